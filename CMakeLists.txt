@@ -1,0 +1,35 @@
+cmake_minimum_required(VERSION 3.22)
+project(fluidbed_mr VERSION 0.1.0 LANGUAGES C CXX)
+
+# Release by default: the physics is only usable optimised.
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+find_package(OpenMP REQUIRED COMPONENTS CXX)
+find_package(cppzmq REQUIRED)
+find_package(HDF5 REQUIRED COMPONENTS C)
+find_package(tomlplusplus REQUIRED)
+find_package(cxxopts REQUIRED)
+find_package(Eigen3 REQUIRED NO_MODULE)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(FFTW3 REQUIRED IMPORTED_TARGET fftw3)
+find_package(GTest REQUIRED)
+
+include(cmake/fbmr_helpers.cmake)
+
+enable_testing()
+
+add_subdirectory(common)
+add_subdirectory(simulate)
+add_subdirectory(mrsim)
+add_subdirectory(average)
+add_subdirectory(compare)
+add_subdirectory(bench)
+add_subdirectory(tests)

@@ -1,0 +1,40 @@
+# Shared build helpers: one place for warnings and for adding tests (style.md practice 14).
+
+# fbmr_warnings(target): the project's warning set, applied per target, never globally.
+function(fbmr_warnings target)
+  target_compile_options(${target} PRIVATE -Wall -Wextra -Wpedantic)
+endfunction()
+
+# fbmr_add_gtest(NAME name SOURCES src... LIBS lib... [LABELS label...] [TIMEOUT s])
+# Builds one GoogleTest executable and registers it as a single CTest test.
+function(fbmr_add_gtest)
+  cmake_parse_arguments(T "" "NAME;TIMEOUT" "SOURCES;LIBS;LABELS" ${ARGN})
+  add_executable(${T_NAME} ${T_SOURCES})
+  set_target_properties(${T_NAME} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
+  target_link_libraries(${T_NAME} PRIVATE ${T_LIBS} GTest::gtest GTest::gtest_main)
+  target_include_directories(${T_NAME} PRIVATE ${PROJECT_SOURCE_DIR})
+  fbmr_warnings(${T_NAME})
+  add_test(NAME ${T_NAME} COMMAND ${T_NAME} --gtest_brief=1)
+  if(NOT T_TIMEOUT)
+    set(T_TIMEOUT 300)
+  endif()
+  set_tests_properties(${T_NAME} PROPERTIES TIMEOUT ${T_TIMEOUT})
+  if(T_LABELS)
+    set_tests_properties(${T_NAME} PROPERTIES LABELS "${T_LABELS}")
+  endif()
+endfunction()
+
+# fbmr_add_script_test(NAME name SCRIPT path [LABELS label...] [TIMEOUT s])
+# Registers a bash pipeline test; it gets the build dir and source dir as arguments.
+function(fbmr_add_script_test)
+  cmake_parse_arguments(T "" "NAME;SCRIPT;TIMEOUT" "LABELS" ${ARGN})
+  add_test(NAME ${T_NAME}
+           COMMAND bash ${PROJECT_SOURCE_DIR}/${T_SCRIPT} ${CMAKE_BINARY_DIR} ${PROJECT_SOURCE_DIR})
+  if(NOT T_TIMEOUT)
+    set(T_TIMEOUT 300)
+  endif()
+  set_tests_properties(${T_NAME} PROPERTIES TIMEOUT ${T_TIMEOUT})
+  if(T_LABELS)
+    set_tests_properties(${T_NAME} PROPERTIES LABELS "${T_LABELS}")
+  endif()
+endfunction()

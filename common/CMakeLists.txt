@@ -1,0 +1,25 @@
+configure_file(version.h.in ${CMAKE_CURRENT_BINARY_DIR}/generated/common/version.h @ONLY)
+
+add_library(fbmr_common
+  h5.cpp
+  map_file.cpp
+  map_grid.cpp
+  message.cpp
+  message_io.cpp
+  progress.cpp
+  provenance.cpp
+  scene.cpp
+  scene_schema.cpp
+  snapshot_file.cpp
+  stage.cpp
+  transport.cpp
+)
+target_include_directories(fbmr_common
+  PUBLIC ${PROJECT_SOURCE_DIR}
+  PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
+target_include_directories(fbmr_common SYSTEM PUBLIC ${HDF5_C_INCLUDE_DIRS} ${HDF5_INCLUDE_DIRS})
+target_compile_definitions(fbmr_common PUBLIC ${HDF5_C_DEFINITIONS} ${HDF5_DEFINITIONS})
+target_link_libraries(fbmr_common
+  PUBLIC ${HDF5_C_LIBRARIES} cxxopts::cxxopts
+  PRIVATE cppzmq tomlplusplus::tomlplusplus)
+fbmr_warnings(fbmr_common)

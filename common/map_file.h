@@ -1,0 +1,52 @@
+// Velocity maps in HDF5 (design.md, "HDF5 files"), written by average and mrsim, read by compare:
+//   /maps                      attributes: grid (nx, nz, pixel_x_m, pixel_z_m, origin_x_m, origin_z_m)
+//   /maps/<method>/velocity_z  (nz, nx)  m/s, NaN where undefined
+//   /maps/<method>/weight      (nz, nx)  what stands behind each pixel (see weight_meaning)
+//   /maps/<method>             attributes: weight_meaning, weight_units, and method parameters
+// Root attributes: format = "fluidbed-mr maps", format_version, complete; plus /scene, /provenance.
+#pragma once
+
+#include <map>
+#include <string>
+#include <vector>
+
+#include "common/h5.h"
+#include "common/map_grid.h"
+
+namespace fbmr {
+
+inline constexpr const char* c_mapFormat = "fluidbed-mr maps";
+inline constexpr std::int64_t c_mapFormatVersion = 1;
+
+struct VelocityMap {
+  std::string method;                 // frame1, frame2, particle_tophat, ..., mr_type
+  MapGrid grid;
+  std::vector<double> velocity_m_s;   // nz * nx, [n][m], NaN where undefined
+  std::vector<double> weight;         // nz * nx
+  std::string weightMeaning;          // e.g. "sum of slice weights"
+  std::string weightUnits;            // e.g. "1", "m^3"
+  std::map<std::string, double> parameters;  // method parameters, stored as attributes
+  std::map<std::string, std::string> textParameters;
+};
+
+// Creates /maps with the grid attributes in an open output file and writes maps into it.
+class MapWriter {
+ public:
+  MapWriter(hid_t root, const MapGrid& grid);
+  void write(const VelocityMap& map);
+  hid_t group() const noexcept { return maps_.get(); }
+
+ private:
+  h5::Handle maps_;
+  MapGrid grid_;
+};
+
+// Writes the root format attributes of a map file.
+void writeMapFileHeader(hid_t root);
+
+// Names of the maps in a file (validates format and version).
+std::vector<std::string> listMaps(const std::string& path);
+// Reads one map, checking format, version, grid attributes and dataset shapes.
+VelocityMap readMap(const std::string& path, const std::string& method);
+
+}  // namespace fbmr

@@ -1,0 +1,127 @@
+#include "common/message.h"
+
+#include <algorithm>
+#include <cstring>
+
+#include "common/errors.h"
+
+namespace fbmr {
+
+std::string_view topicName(Topic t) noexcept {
+  switch (t) {
+    case Topic::frame: return "frame";
+    case Topic::mr: return "mr";
+    case Topic::end: return "end";
+  }
+  return "unknown";
+}
+
+std::uint32_t fieldsOf(const SnapshotView& v) noexcept {
+  return (v.position.empty() ? 0u : fieldPosition) | (v.velocity.empty() ? 0u : fieldVelocity) |
+         (v.radius.empty() ? 0u : fieldRadius);
+}
+
+namespace {
+
+std::string describe(const std::string& origin, const MessageHeader& h) {
+  return origin + ": " + std::string(topicName(static_cast<Topic>(h.topic))) + " message #" +
+         std::to_string(h.sequence);
+}
+
+void copyArray(std::span<const std::byte> part, std::size_t expectedDoubles, const char* field,
+               const std::string& where, std::vector<double>& out) {
+  if (part.size() != expectedDoubles * sizeof(double))
+    throw ProtocolError(where + ": " + field + " part has " + std::to_string(part.size()) +
+                        " bytes, expected " + std::to_string(expectedDoubles * sizeof(double)));
+  out.resize(expectedDoubles);
+  std::memcpy(out.data(), part.data(), part.size());
+}
+
+}  // namespace
+
+void decodeMessage(const std::vector<std::span<const std::byte>>& parts, const std::string& origin,
+                   Snapshot& out) {
+  if (parts.size() < 2)
+    throw ProtocolError(origin + ": malformed message with " + std::to_string(parts.size()) +
+                        " part(s), expected topic and header");
+  if (parts[1].size() != sizeof(MessageHeader))
+    throw ProtocolError(origin + ": malformed message header of " + std::to_string(parts[1].size()) +
+                        " bytes, expected " + std::to_string(sizeof(MessageHeader)));
+  MessageHeader h;
+  std::memcpy(&h, parts[1].data(), sizeof h);
+  if (h.magic != c_messageMagic) throw ProtocolError(origin + ": not a fluidbed-mr message (bad magic)");
+  if (h.version != c_messageVersion)
+    throw ProtocolError(origin + ": message format version " + std::to_string(h.version) +
+                        " is not supported (this build reads version " +
+                        std::to_string(c_messageVersion) + ")");
+  const auto topic = static_cast<Topic>(h.topic);
+  const std::string_view topicText(reinterpret_cast<const char*>(parts[0].data()), parts[0].size());
+  if (topicName(topic) == "unknown" || topicText != topicName(topic))
+    throw ProtocolError(origin + ": topic '" + std::string(topicText) + "' does not match header topic " +
+                        std::to_string(h.topic));
+  const std::string where = describe(origin, h);
+  out.header = h;
+  out.position.clear();
+  out.velocity.clear();
+  out.radius.clear();
+  out.endReason.clear();
+  out.totals = {};
+
+  if (topic == Topic::end) {
+    if (parts.size() != 4 || parts[2].size() != sizeof(EndTotals))
+      throw ProtocolError(where + ": malformed end message");
+    std::memcpy(&out.totals, parts[2].data(), sizeof(EndTotals));
+    out.endReason.assign(reinterpret_cast<const char*>(parts[3].data()), parts[3].size());
+    return;
+  }
+  if (h.fields & ~(fieldPosition | fieldVelocity | fieldRadius))
+    throw ProtocolError(where + ": unknown field bits " + std::to_string(h.fields));
+  const std::size_t expectedParts = 2 + std::popcount(h.fields);
+  if (parts.size() != expectedParts)
+    throw ProtocolError(where + ": has " + std::to_string(parts.size()) + " parts, header announces " +
+                        std::to_string(expectedParts));
+  const std::size_t n = h.particleCount;
+  std::size_t next = 2;
+  if (h.fields & fieldPosition) copyArray(parts[next++], 3 * n, "position", where, out.position);
+  if (h.fields & fieldVelocity) copyArray(parts[next++], 3 * n, "velocity", where, out.velocity);
+  if (h.fields & fieldRadius) copyArray(parts[next++], n, "radius", where, out.radius);
+  if (topic == Topic::mr && (h.samplesPerWindow == 0 || h.sampleIndex >= h.samplesPerWindow))
+    throw ProtocolError(where + ": sample index " + std::to_string(h.sampleIndex) + " outside a window of " +
+                        std::to_string(h.samplesPerWindow) + " samples");
+}
+
+StreamChecker::StreamChecker(std::string origin, std::vector<Topic> subscribed)
+    : origin_(std::move(origin)), subscribed_(std::move(subscribed)) {}
+
+std::uint64_t StreamChecker::seen(Topic t) const noexcept { return next_[static_cast<int>(t)]; }
+
+bool StreamChecker::accept(const Snapshot& s) {
+  const Topic t = s.topic();
+  const auto idx = static_cast<int>(t);
+  if (s.header.sequence != next_[idx]) {
+    const std::string what = s.header.sequence > next_[idx]
+                                 ? "gap: messages " + std::to_string(next_[idx]) + ".." +
+                                       std::to_string(s.header.sequence - 1) + " never arrived"
+                                 : "out of order (expected #" + std::to_string(next_[idx]) + ")";
+    throw ProtocolError(origin_ + ": " + std::string(topicName(t)) + " message #" +
+                        std::to_string(s.header.sequence) + ": " + what +
+                        (next_[idx] == 0 ? " (subscriber joined late? start the publisher with --wait N)" : ""));
+  }
+  ++next_[idx];
+  if (t == Topic::mr && s.header.sampleIndex + 1 == s.header.samplesPerWindow) ++mrWindowsSeen_;
+  if (t != Topic::end) return false;
+
+  if (s.totals.status != static_cast<std::uint32_t>(EndStatus::complete))
+    throw ProtocolError(origin_ + ": publisher aborted: " + s.endReason);
+  auto wants = [&](Topic x) { return std::find(subscribed_.begin(), subscribed_.end(), x) != subscribed_.end(); };
+  if (wants(Topic::frame) && s.totals.frames != seen(Topic::frame))
+    throw ProtocolError(origin_ + ": end message reports " + std::to_string(s.totals.frames) +
+                        " frames, received " + std::to_string(seen(Topic::frame)));
+  if (wants(Topic::mr) && (s.totals.mrSamples != seen(Topic::mr) || s.totals.mrWindows != mrWindowsSeen_))
+    throw ProtocolError(origin_ + ": end message reports " + std::to_string(s.totals.mrSamples) +
+                        " mr samples in " + std::to_string(s.totals.mrWindows) + " windows, received " +
+                        std::to_string(seen(Topic::mr)) + " in " + std::to_string(mrWindowsSeen_));
+  return true;
+}
+
+}  // namespace fbmr

@@ -1,0 +1,58 @@
+// Where messages go and where they come from, without saying how: a live ZeroMQ stream
+// (common/transport.h) or an HDF5 recording (common/snapshot_file.h). Stages see only these.
+#pragma once
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "common/message.h"
+
+namespace fbmr {
+
+// Receives the messages a stage produces, in order, the end message last.
+class MessageSink {
+ public:
+  virtual ~MessageSink() = default;
+  virtual void write(const SnapshotView& message) = 0;
+};
+
+// Yields messages in order. next() returns false once the end message has arrived and the
+// totals it carries have been verified (StreamChecker); any gap, malformed message, timeout or
+// vanished publisher is a ProtocolError, a bad file an IoError.
+class MessageSource {
+ public:
+  virtual ~MessageSource() = default;
+  virtual bool next(Snapshot& out) = 0;
+  virtual std::string describe() const = 0;
+};
+
+// Numbers a stage's messages per topic, keeps the totals, and hands each message to every sink.
+class OutgoingStream {
+ public:
+  void addSink(MessageSink* sink) { sinks_.push_back(sink); }
+  // Fills magic, version, topic and sequence into the view's header, then writes it everywhere.
+  void emit(Topic topic, SnapshotView message);
+  // Sends the end message with the totals so far.
+  void finish(EndStatus status, const std::string& reason);
+  const EndTotals& totals() const noexcept { return totals_; }
+
+ private:
+  std::vector<MessageSink*> sinks_;
+  EndTotals totals_;
+  std::uint64_t endSent_ = 0;
+};
+
+struct SourceOptions {
+  std::vector<Topic> topics;      // topics wanted (end is always added)
+  double timeout_s = 600.0;       // live streams: longest silence before giving up (a dead
+                                  // publisher is reported at once, see Subscriber)
+};
+
+// Opens FROM: a file ending in .h5 / .hdf5 is replayed; anything else (tcp://, ipc://) is a
+// live stream subscribed to.
+std::unique_ptr<MessageSource> openSource(const std::string& from, const SourceOptions& options);
+
+bool isHdf5Path(const std::string& path);
+
+}  // namespace fbmr

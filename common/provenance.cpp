@@ -1,0 +1,48 @@
+#include "common/provenance.h"
+
+#include <unistd.h>
+
+#include <ctime>
+
+#include "common/h5.h"
+#include "common/scene.h"
+#include "common/version.h"
+
+namespace fbmr {
+
+Provenance Provenance::current(const std::string& program, int argc, const char* const* argv) {
+  Provenance p;
+  p.program = program;
+  p.version = c_projectVersion;
+  for (int i = 0; i < argc; ++i) {
+    if (i > 0) p.commandLine += ' ';
+    p.commandLine += argv[i];
+  }
+  std::time_t now = std::time(nullptr);
+  char buf[32];
+  std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", std::gmtime(&now));
+  p.startTime = buf;
+  char host[256] = {0};
+  gethostname(host, sizeof host - 1);
+  p.host = host;
+  return p;
+}
+
+void writeSceneAndProvenance(hid_t root, const Scene& scene, const Provenance& provenance) {
+  h5::Handle sceneGroup = h5::createGroup(root, "scene");
+  h5::writeAttribute(sceneGroup.get(), "toml", scene.effectiveToml());
+  h5::writeAttribute(sceneGroup.get(), "source", scene.source());
+  h5::Handle prov = h5::createGroup(root, "provenance");
+  h5::writeAttribute(prov.get(), "program", provenance.program);
+  h5::writeAttribute(prov.get(), "version", provenance.version);
+  h5::writeAttribute(prov.get(), "command_line", provenance.commandLine);
+  h5::writeAttribute(prov.get(), "start_time", provenance.startTime);
+  h5::writeAttribute(prov.get(), "host", provenance.host);
+}
+
+std::string readSceneToml(hid_t root, const std::string& file) {
+  h5::Handle g = h5::openGroup(root, "scene", file);
+  return h5::readStringAttribute(g.get(), "toml", file + ": /scene");
+}
+
+}  // namespace fbmr

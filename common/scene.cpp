@@ -1,0 +1,298 @@
+// Scene loading and validation against the key registry (common/scene_schema.cpp).
+#include "common/scene.h"
+
+#include <toml++/toml.h>
+
+#include <charconv>
+#include <cmath>
+#include <cstdio>
+#include <map>
+#include <set>
+#include <sstream>
+#include <stdexcept>
+
+#include "common/errors.h"
+#include "common/scene_schema.h"
+
+namespace fbmr {
+
+struct Scene::Impl {
+  std::string source;
+  std::map<std::string, SceneValue, std::less<>> given;  // keys present in file or --set
+  std::set<std::string, std::less<>> tables;             // tables present (dotted paths)
+};
+
+namespace {
+
+std::string formatValue(const SceneValue& v) {
+  struct Formatter {
+    std::string operator()(double d) const {
+      char buf[40];
+      std::snprintf(buf, sizeof buf, "%.17g", d);
+      std::string s(buf);
+      if (s.find_first_of(".eEn") == std::string::npos) s += ".0";  // keep it a TOML float
+      return s;
+    }
+    std::string operator()(std::int64_t i) const { return std::to_string(i); }
+    std::string operator()(bool b) const { return b ? "true" : "false"; }
+    std::string operator()(const std::string& s) const {
+      std::string out = "\"";
+      for (char c : s) {
+        if (c == '"' || c == '\\') out += '\\';
+        if (c == '\n') { out += "\\n"; continue; }
+        out += c;
+      }
+      return out + "\"";
+    }
+  };
+  return std::visit(Formatter{}, v);
+}
+
+std::string tableOf(std::string_view key) {
+  auto dot = key.rfind('.');
+  return dot == std::string_view::npos ? std::string() : std::string(key.substr(0, dot));
+}
+
+// Adds a table and all its parents ("output.frames" -> "output", "output.frames").
+void addTableWithParents(std::set<std::string, std::less<>>& tables, std::string_view table) {
+  for (size_t pos = table.find('.'); pos != std::string_view::npos; pos = table.find('.', pos + 1))
+    tables.insert(std::string(table.substr(0, pos)));
+  if (!table.empty()) tables.insert(std::string(table));
+}
+
+std::string keysOfTable(std::string_view table) {
+  std::string list;
+  const std::string prefix = std::string(table) + ".";
+  for (const auto& s : sceneSchema()) {
+    if (s.key.compare(0, prefix.size(), prefix) != 0) continue;
+    std::string_view rest = std::string_view(s.key).substr(prefix.size());
+    if (rest.find('.') != std::string_view::npos) continue;
+    list += (list.empty() ? "" : ", ") + std::string(rest);
+  }
+  return list;
+}
+
+[[noreturn]] void unknownKey(const std::string& source, const std::string& key) {
+  std::string table = tableOf(key);
+  std::string hint;
+  if (!table.empty() && isDeclaredTable(table)) hint = " (keys of [" + table + "]: " + keysOfTable(table) + ")";
+  throw InputError(source + ": unknown key '" + key + "'" + hint);
+}
+
+// Checks type-converted value against the spec's range and choices.
+void checkValue(const std::string& source, const KeySpec& spec, const SceneValue& value) {
+  auto fail = [&](const std::string& what) {
+    throw InputError(source + ": " + spec.key + " = " + formatValue(value) + ": " + what);
+  };
+  if (spec.type == ValueType::real || spec.type == ValueType::integer) {
+    const double v = spec.type == ValueType::real ? std::get<double>(value)
+                                                  : static_cast<double>(std::get<std::int64_t>(value));
+    if (std::isnan(v)) fail("must be a number, not nan");
+    if (!spec.range.contains(v)) fail("must be in " + spec.range.describe());
+  }
+  if (spec.type == ValueType::text && !spec.choices.empty()) {
+    const auto& s = std::get<std::string>(value);
+    bool ok = false;
+    std::string list;
+    for (const auto& c : spec.choices) {
+      ok = ok || c == s;
+      list += (list.empty() ? "" : ", ") + c;
+    }
+    if (!ok) fail("must be one of " + list);
+  }
+}
+
+SceneValue fromToml(const std::string& source, const KeySpec& spec, const toml::node& node) {
+  auto wrongType = [&]() -> SceneValue {
+    std::string shown;
+    if (auto text = node.value_exact<std::string>()) shown = "\"" + *text + "\"";
+    else if (auto i = node.value_exact<std::int64_t>()) shown = std::to_string(*i);
+    else if (auto d = node.value_exact<double>()) shown = formatValue(*d);
+    else if (auto b = node.value_exact<bool>()) shown = *b ? "true" : "false";
+    else shown = node.is_array() ? "[...]" : "<" + std::string(toml::impl::node_type_friendly_names[static_cast<int>(node.type())]) + ">";
+    throw InputError(source + ": " + spec.key + " = " + shown + ": must be " +
+                     std::string(typeName(spec.type)));
+  };
+  switch (spec.type) {
+    case ValueType::real:
+      if (auto d = node.value_exact<double>()) return *d;
+      if (auto i = node.value_exact<std::int64_t>()) return static_cast<double>(*i);
+      return wrongType();
+    case ValueType::integer:
+      if (auto i = node.value_exact<std::int64_t>()) return *i;
+      return wrongType();
+    case ValueType::boolean:
+      if (auto b = node.value_exact<bool>()) return *b;
+      return wrongType();
+    case ValueType::text:
+      if (auto s = node.value_exact<std::string>()) return *s;
+      return wrongType();
+  }
+  return wrongType();
+}
+
+SceneValue fromText(const std::string& where, const KeySpec& spec, std::string_view text) {
+  auto fail = [&]() -> SceneValue {
+    throw InputError(where + ": " + spec.key + " = '" + std::string(text) + "': must be " +
+                     std::string(typeName(spec.type)));
+  };
+  const char* first = text.data();
+  const char* last = text.data() + text.size();
+  switch (spec.type) {
+    case ValueType::real: {
+      double d = 0;
+      auto [p, ec] = std::from_chars(first, last, d);
+      if (ec != std::errc() || p != last || text.empty()) return fail();
+      return d;
+    }
+    case ValueType::integer: {
+      std::int64_t i = 0;
+      auto [p, ec] = std::from_chars(first, last, i);
+      if (ec != std::errc() || p != last || text.empty()) return fail();
+      return i;
+    }
+    case ValueType::boolean:
+      if (text == "true") return true;
+      if (text == "false") return false;
+      return fail();
+    case ValueType::text:
+      if (text.size() >= 2 && text.front() == '"' && text.back() == '"')
+        return std::string(text.substr(1, text.size() - 2));
+      return std::string(text);
+  }
+  return fail();
+}
+
+void walk(Scene::Impl& impl, const toml::table& table, const std::string& prefix) {
+  for (const auto& [k, node] : table) {
+    const std::string key = prefix.empty() ? std::string(k.str()) : prefix + "." + std::string(k.str());
+    if (const toml::table* sub = node.as_table()) {
+      if (!isDeclaredTable(key)) throw InputError(impl.source + ": unknown table [" + key + "]");
+      addTableWithParents(impl.tables, key);
+      walk(impl, *sub, key);
+      continue;
+    }
+    const KeySpec* spec = findKeySpec(key);
+    if (!spec) unknownKey(impl.source, key);
+    SceneValue value = fromToml(impl.source, *spec, node);
+    checkValue(impl.source, *spec, value);
+    impl.given[key] = std::move(value);
+    addTableWithParents(impl.tables, tableOf(key));
+  }
+}
+
+void applyOverride(Scene::Impl& impl, const std::string& assignment) {
+  const std::string where = "--set " + assignment;
+  const auto eq = assignment.find('=');
+  if (eq == std::string::npos || eq == 0)
+    throw InputError(where + ": expected table.key=value");
+  const std::string key = assignment.substr(0, eq);
+  const KeySpec* spec = findKeySpec(key);
+  if (!spec) unknownKey("--set", key);
+  SceneValue value = fromText("--set", *spec, std::string_view(assignment).substr(eq + 1));
+  checkValue("--set", *spec, value);
+  impl.given[key] = std::move(value);
+  addTableWithParents(impl.tables, tableOf(key));
+}
+
+void checkRequired(const Scene::Impl& impl) {
+  for (const auto& spec : sceneSchema()) {
+    if (spec.fallback) continue;
+    if (impl.tables.count(tableOf(spec.key)) && !impl.given.count(spec.key) &&
+        spec.type != ValueType::text)
+      throw InputError(impl.source + ": missing required key " + spec.key + " (" + spec.doc + ")");
+  }
+}
+
+}  // namespace
+
+Scene::Scene(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
+Scene::Scene(Scene&&) noexcept = default;
+Scene& Scene::operator=(Scene&&) noexcept = default;
+Scene::Scene(const Scene& other) : impl_(std::make_unique<Impl>(*other.impl_)) {}
+Scene::~Scene() = default;
+
+Scene Scene::fromString(std::string_view tomlText, const std::string& sourceName,
+                        const std::vector<std::string>& overrides) {
+  auto impl = std::make_unique<Impl>();
+  impl->source = sourceName;
+  toml::table root;
+  try {
+    root = toml::parse(tomlText, sourceName);
+  } catch (const toml::parse_error& e) {
+    const auto& b = e.source().begin;
+    throw InputError(sourceName + ":" + std::to_string(b.line) + ":" + std::to_string(b.column) +
+                     ": " + std::string(e.description()));
+  }
+  walk(*impl, root, "");
+  for (const auto& o : overrides) applyOverride(*impl, o);
+  checkRequired(*impl);
+  return Scene(std::move(impl));
+}
+
+Scene Scene::load(const std::string& path, const std::vector<std::string>& overrides) {
+  FILE* f = std::fopen(path.c_str(), "rb");
+  if (!f) throw InputError(path + ": cannot open scene file");
+  std::string text;
+  char buf[65536];
+  size_t n;
+  while ((n = std::fread(buf, 1, sizeof buf, f)) > 0) text.append(buf, n);
+  std::fclose(f);
+  return fromString(text, path, overrides);
+}
+
+bool Scene::hasTable(std::string_view tablePath) const { return impl_->tables.count(tablePath) > 0; }
+
+bool Scene::isSet(std::string_view key) const { return impl_->given.count(key) > 0; }
+
+namespace {
+const SceneValue& lookup(const Scene::Impl& impl, std::string_view key, ValueType want) {
+  const KeySpec* spec = findKeySpec(key);
+  if (!spec) throw std::logic_error("scene key not declared in scene_schema.cpp: " + std::string(key));
+  if (spec->type != want) throw std::logic_error("scene key read with the wrong type: " + std::string(key));
+  if (auto it = impl.given.find(key); it != impl.given.end()) return it->second;
+  if (!spec->fallback)
+    throw InputError(impl.source + ": missing required key " + std::string(key) + " (" + spec->doc + ")");
+  return *spec->fallback;
+}
+}  // namespace
+
+double Scene::getDouble(std::string_view key) const {
+  return std::get<double>(lookup(*impl_, key, ValueType::real));
+}
+std::int64_t Scene::getInt(std::string_view key) const {
+  return std::get<std::int64_t>(lookup(*impl_, key, ValueType::integer));
+}
+bool Scene::getBool(std::string_view key) const {
+  return std::get<bool>(lookup(*impl_, key, ValueType::boolean));
+}
+std::string Scene::getString(std::string_view key) const {
+  return std::get<std::string>(lookup(*impl_, key, ValueType::text));
+}
+
+std::string Scene::effectiveToml() const {
+  // Every key of every present table, given or defaulted, in schema order: the file then says
+  // exactly what was used, and loading it again reproduces the run.
+  std::ostringstream out;
+  out << "# effective scene (source: " << impl_->source << ", after --set overrides and defaults)\n";
+  std::string currentTable = "\x01";
+  for (const auto& spec : sceneSchema()) {
+    const std::string table = tableOf(spec.key);
+    if (!impl_->tables.count(table)) continue;
+    const SceneValue* v = nullptr;
+    if (auto it = impl_->given.find(spec.key); it != impl_->given.end()) v = &it->second;
+    else if (spec.fallback) v = &*spec.fallback;
+    if (table != currentTable) {
+      out << "\n[" << table << "]\n";
+      currentTable = table;
+    }
+    if (v) out << spec.key.substr(table.size() + 1) << " = " << formatValue(*v) << "\n";
+  }
+  return out.str();
+}
+
+const std::string& Scene::source() const { return impl_->source; }
+
+std::string Scene::where(std::string_view key) const { return impl_->source + ": " + std::string(key); }
+
+}  // namespace fbmr

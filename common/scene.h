@@ -1,0 +1,62 @@
+// Scene files: one TOML file says what to simulate and which effects to include (design.md).
+//
+// Every key a scene may hold is declared once, with its type, default and allowed range, in the
+// registry of common/scene_schema.cpp. Loading a scene checks every key against it: an unknown
+// key, a wrong type or an out-of-range value is an InputError naming the file, the key, the value
+// and the allowed range. `--set table.key=value` overrides go through the same checks.
+//
+// Presence of a table switches an effect on ("simulate only the effects a scene calls for"):
+// hasTable("fluid"), hasTable("mr"), hasTable("gravity"), ...
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace fbmr {
+
+class Scene {
+ public:
+  // Reads and validates a scene file, then applies `table.key=value` overrides in order.
+  static Scene load(const std::string& path, const std::vector<std::string>& overrides = {});
+  // Same from TOML text; sourceName stands for the file in error messages.
+  static Scene fromString(std::string_view tomlText, const std::string& sourceName,
+                          const std::vector<std::string>& overrides = {});
+
+  Scene(Scene&&) noexcept;
+  Scene& operator=(Scene&&) noexcept;
+  Scene(const Scene&);
+  ~Scene();
+
+  // True if the table (dotted path, e.g. "output.frames") is present in the scene.
+  bool hasTable(std::string_view tablePath) const;
+  // True if the key was given in the file or by --set (not just defaulted).
+  bool isSet(std::string_view key) const;
+
+  // Typed access to a declared key: the given value, else the schema default. A key with no
+  // default that is missing is an InputError naming it. Asking for an undeclared key, or with
+  // the wrong type, is a programming error (std::logic_error).
+  double getDouble(std::string_view key) const;
+  std::int64_t getInt(std::string_view key) const;
+  bool getBool(std::string_view key) const;
+  std::string getString(std::string_view key) const;
+
+  // The effective scene (file + overrides) as TOML text, stored in every output file.
+  std::string effectiveToml() const;
+  // Where the scene came from (file path or sourceName).
+  const std::string& source() const;
+
+  // An InputError message prefix naming the source and key: "scene.toml: mr.averages".
+  std::string where(std::string_view key) const;
+
+ public:
+  struct Impl;  // implementation detail (scene.cpp)
+
+ private:
+  explicit Scene(std::unique_ptr<Impl> impl);
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace fbmr

@@ -1,0 +1,50 @@
+// The registry of every scene key (style.md practices 4, 5 and 9; AMReX ParmParse-like).
+// To add a key: add one KeySpec line to common/scene_schema.cpp; Scene checks the rest.
+#pragma once
+
+#include <cstdint>
+#include <limits>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <variant>
+#include <vector>
+
+namespace fbmr {
+
+enum class ValueType { real, integer, boolean, text };
+
+using SceneValue = std::variant<double, std::int64_t, bool, std::string>;
+
+// An interval with open or closed ends, for real and integer keys.
+struct Range {
+  double lo = -std::numeric_limits<double>::infinity();
+  double hi = std::numeric_limits<double>::infinity();
+  bool loClosed = true;
+  bool hiClosed = true;
+
+  bool contains(double v) const noexcept {
+    return (loClosed ? v >= lo : v > lo) && (hiClosed ? v <= hi : v < hi);
+  }
+  std::string describe() const;  // "[0, 0.5)", "(0, inf)"
+};
+
+struct KeySpec {
+  std::string key;                    // dotted path: "particles.diameter_m"
+  ValueType type;
+  std::optional<SceneValue> fallback; // default; nullopt = required when its table is present
+  Range range;                        // real and integer keys
+  std::vector<std::string> choices;   // text keys: allowed values (empty = any)
+  std::string doc;                    // one line, with the unit
+};
+
+// All declared keys, in the order they are documented.
+const std::vector<KeySpec>& sceneSchema();
+// The spec of a key, or nullptr if undeclared.
+const KeySpec* findKeySpec(std::string_view key);
+// True if the dotted path names a declared table ("mr", "output.frames").
+bool isDeclaredTable(std::string_view tablePath);
+
+std::string_view typeName(ValueType t);
+
+}  // namespace fbmr

@@ -1,0 +1,256 @@
+#include "common/snapshot_file.h"
+
+#include <algorithm>
+#include <optional>
+
+#include "common/errors.h"
+#include "common/scene.h"
+
+namespace fbmr {
+
+// ------------------------------------------------------------------------------------------
+struct SnapshotFileWriter::Datasets {
+  std::optional<h5::AppendableDataset> frameTime, framePosition, frameVelocity;
+  std::optional<h5::AppendableDataset> mrTime, mrWindow, mrSample, mrWindowStart, mrPosition, mrVelocity;
+  h5::Handle frames, mr;
+  std::uint64_t particles = 0;
+};
+
+SnapshotFileWriter::SnapshotFileWriter(const std::string& path, const Scene& scene,
+                                       const Provenance& provenance, bool recordMr)
+    : file_(path), recordMr_(recordMr), ds_(std::make_unique<Datasets>()) {
+  h5::writeAttribute(file_.root(), "format", std::string(c_snapshotFormat));
+  h5::writeAttribute(file_.root(), "format_version", c_snapshotFormatVersion);
+  writeSceneAndProvenance(file_.root(), scene, provenance);
+}
+
+SnapshotFileWriter::~SnapshotFileWriter() = default;
+
+void SnapshotFileWriter::write(const SnapshotView& m) {
+  const auto topic = static_cast<Topic>(m.header.topic);
+  const hid_t root = file_.root();
+  auto& d = *ds_;
+  if (topic != Topic::end) {
+    const hsize_t n = m.header.particleCount;
+    if (d.particles == 0) {
+      d.particles = n;
+      h5::Handle particles = h5::createGroup(root, "particles");
+      if (m.radius.empty()) throw std::logic_error("first recorded message must carry radii");
+      radius_.assign(m.radius.begin(), m.radius.end());
+      h5::writeDoubles(particles.get(), "radius", {n}, radius_.data(), "m");
+    }
+    if (n != d.particles)
+      throw IoError(file_.path() + ": particle count changed from " + std::to_string(d.particles) + " to " +
+                    std::to_string(n) + "; a recording holds one particle set");
+    if (!m.radius.empty() && !std::equal(m.radius.begin(), m.radius.end(), radius_.begin()))
+      throw IoError(file_.path() + ": particle radii changed during the run; a recording holds one set");
+  }
+  if (topic == Topic::frame) {
+    if (!d.frameTime) {
+      d.frames = h5::createGroup(root, "frames");
+      d.frameTime.emplace(d.frames.get(), "time", std::vector<hsize_t>{}, H5T_NATIVE_DOUBLE, "s");
+      d.framePosition.emplace(d.frames.get(), "position", std::vector<hsize_t>{d.particles, 3}, H5T_NATIVE_DOUBLE, "m");
+      d.frameVelocity.emplace(d.frames.get(), "velocity", std::vector<hsize_t>{d.particles, 3}, H5T_NATIVE_DOUBLE, "m/s");
+    }
+    d.frameTime->append(&m.header.time_s);
+    d.framePosition->append(m.position.data());
+    d.frameVelocity->append(m.velocity.data());
+    return;
+  }
+  if (topic == Topic::mr) {
+    if (!recordMr_) return;
+    if (!d.mrTime) {
+      d.mr = h5::createGroup(root, "mr_windows");
+      h5::writeAttribute(d.mr.get(), "samples_per_window", static_cast<std::int64_t>(m.header.samplesPerWindow));
+      h5::writeAttribute(d.mr.get(), "sample_interval_s", m.header.sampleInterval_s);
+      d.mrTime.emplace(d.mr.get(), "time", std::vector<hsize_t>{}, H5T_NATIVE_DOUBLE, "s");
+      d.mrWindowStart.emplace(d.mr.get(), "window_start", std::vector<hsize_t>{}, H5T_NATIVE_DOUBLE, "s");
+      d.mrWindow.emplace(d.mr.get(), "window_index", std::vector<hsize_t>{}, H5T_NATIVE_INT64, "1");
+      d.mrSample.emplace(d.mr.get(), "sample_index", std::vector<hsize_t>{}, H5T_NATIVE_INT64, "1");
+      d.mrPosition.emplace(d.mr.get(), "position", std::vector<hsize_t>{d.particles, 3}, H5T_NATIVE_DOUBLE, "m");
+      d.mrVelocity.emplace(d.mr.get(), "velocity", std::vector<hsize_t>{d.particles, 3}, H5T_NATIVE_DOUBLE, "m/s");
+    }
+    const std::int64_t window = m.header.windowIndex, sample = m.header.sampleIndex;
+    if ((sample == 0) != !m.velocity.empty())
+      throw std::logic_error("mr messages carry velocities exactly at a window's first sample");
+    d.mrTime->append(&m.header.time_s);
+    d.mrWindowStart->append(&m.header.windowStart_s);
+    d.mrWindow->append(&window);
+    d.mrSample->append(&sample);
+    d.mrPosition->append(m.position.data());
+    if (!m.velocity.empty()) d.mrVelocity->append(m.velocity.data());
+    return;
+  }
+  // end
+  h5::Handle end = h5::createGroup(root, "end");
+  h5::writeAttribute(end.get(), "frames", static_cast<std::int64_t>(m.totals.frames));
+  h5::writeAttribute(end.get(), "mr_samples", static_cast<std::int64_t>(recordMr_ ? m.totals.mrSamples : 0));
+  h5::writeAttribute(end.get(), "mr_windows", static_cast<std::int64_t>(recordMr_ ? m.totals.mrWindows : 0));
+  h5::writeAttribute(end.get(), "mr_recorded", static_cast<std::int64_t>(recordMr_ ? 1 : 0));
+  h5::writeAttribute(end.get(), "status", static_cast<std::int64_t>(m.totals.status));
+  h5::writeAttribute(end.get(), "reason", std::string(m.endReason));
+  if (m.totals.status == static_cast<std::uint32_t>(EndStatus::complete)) file_.commit();
+}
+
+// ------------------------------------------------------------------------------------------
+struct SnapshotFileReader::State {
+  h5::Handle file;
+  std::vector<Topic> topics;
+  std::vector<double> radius;
+  std::uint64_t particles = 0;
+  // frames
+  h5::Handle framePosition, frameVelocity;
+  std::vector<double> frameTime;
+  // mr
+  bool hasMr = false;
+  h5::Handle mrPosition, mrVelocity;
+  std::vector<double> mrTime, mrWindowStart;
+  std::vector<std::int64_t> mrWindow, mrSample;
+  std::uint32_t samplesPerWindow = 0;
+  double sampleInterval_s = 0;
+  // end
+  EndTotals totals;
+  std::string reason;
+  // cursors
+  std::size_t nextFrame = 0, nextMr = 0, nextMrVelocity = 0;
+  bool endSent = false;
+  std::optional<StreamChecker> checker;
+
+  bool wants(Topic t) const { return std::find(topics.begin(), topics.end(), t) != topics.end(); }
+};
+
+namespace {
+void expectShape(const std::string& path, const std::string& name, const std::vector<hsize_t>& actual,
+                 const std::vector<hsize_t>& expected) {
+  if (actual == expected) return;
+  auto show = [](const std::vector<hsize_t>& v) {
+    std::string s = "(";
+    for (std::size_t i = 0; i < v.size(); ++i) s += (i ? ", " : "") + std::to_string(v[i]);
+    return s + ")";
+  };
+  throw IoError(path + ": dataset '" + name + "' has shape " + show(actual) + ", expected " + show(expected));
+}
+}  // namespace
+
+SnapshotFileReader::SnapshotFileReader(const std::string& path, std::vector<Topic> topics)
+    : path_(path), state_(std::make_unique<State>()) {
+  auto& s = *state_;
+  s.topics = std::move(topics);
+  s.file = h5::openForReading(path);
+  const hid_t root = s.file.get();
+  if (!h5::hasAttribute(root, "format") || h5::readStringAttribute(root, "format", path) != c_snapshotFormat)
+    throw IoError(path + ": not a fluidbed-mr snapshot recording (format attribute)");
+  const auto version = h5::readIntAttribute(root, "format_version", path);
+  if (version != c_snapshotFormatVersion)
+    throw IoError(path + ": snapshot format version " + std::to_string(version) + " is not supported (this build reads " +
+                  std::to_string(c_snapshotFormatVersion) + ")");
+  h5::Handle end = h5::openGroup(root, "end", path);
+  s.totals.frames = static_cast<std::uint64_t>(h5::readIntAttribute(end.get(), "frames", path + ": /end"));
+  s.totals.mrSamples = static_cast<std::uint64_t>(h5::readIntAttribute(end.get(), "mr_samples", path + ": /end"));
+  s.totals.mrWindows = static_cast<std::uint64_t>(h5::readIntAttribute(end.get(), "mr_windows", path + ": /end"));
+  s.totals.status = static_cast<std::uint32_t>(h5::readIntAttribute(end.get(), "status", path + ": /end"));
+  s.reason = h5::readStringAttribute(end.get(), "reason", path + ": /end");
+
+  if (s.totals.frames > 0 || s.totals.mrSamples > 0) {
+    s.radius = h5::readDoubles(root, "particles/radius", path);
+    s.particles = s.radius.size();
+  }
+  const hsize_t n = s.particles;
+  if (s.totals.frames > 0) {
+    s.frameTime = h5::readDoubles(root, "frames/time", path);
+    const hsize_t f = s.frameTime.size();
+    if (f != s.totals.frames)
+      throw IoError(path + ": /frames/time has " + std::to_string(f) + " frames, /end says " +
+                    std::to_string(s.totals.frames));
+    expectShape(path, "/frames/position", h5::shapeOf(root, "frames/position", path), {f, n, 3});
+    expectShape(path, "/frames/velocity", h5::shapeOf(root, "frames/velocity", path), {f, n, 3});
+    s.framePosition = h5::Handle(H5Dopen2(root, "frames/position", H5P_DEFAULT));
+    s.frameVelocity = h5::Handle(H5Dopen2(root, "frames/velocity", H5P_DEFAULT));
+  }
+  const bool mrRecorded = h5::readIntAttribute(end.get(), "mr_recorded", path + ": /end") == 1;
+  if (s.wants(Topic::mr) && !mrRecorded)
+    throw IoError(path + ": has no mr windows (record with simulate --record-mr to replay them)");
+  if (s.wants(Topic::mr) && s.totals.mrSamples > 0) {
+    s.hasMr = true;
+    h5::Handle g = h5::openGroup(root, "mr_windows", path);
+    s.samplesPerWindow = static_cast<std::uint32_t>(h5::readIntAttribute(g.get(), "samples_per_window", path));
+    s.sampleInterval_s = h5::readDoubleAttribute(g.get(), "sample_interval_s", path);
+    s.mrTime = h5::readDoubles(root, "mr_windows/time", path);
+    s.mrWindowStart = h5::readDoubles(root, "mr_windows/window_start", path);
+    s.mrWindow = h5::readInts(root, "mr_windows/window_index", path);
+    s.mrSample = h5::readInts(root, "mr_windows/sample_index", path);
+    const hsize_t m = s.mrTime.size();
+    if (m != s.totals.mrSamples || s.mrWindowStart.size() != m || s.mrWindow.size() != m || s.mrSample.size() != m)
+      throw IoError(path + ": /mr_windows index datasets disagree with /end (" + std::to_string(s.totals.mrSamples) +
+                    " samples)");
+    const auto windowsWithVelocity = static_cast<hsize_t>(std::count(s.mrSample.begin(), s.mrSample.end(), 0));
+    expectShape(path, "/mr_windows/position", h5::shapeOf(root, "mr_windows/position", path), {m, n, 3});
+    expectShape(path, "/mr_windows/velocity", h5::shapeOf(root, "mr_windows/velocity", path),
+                {windowsWithVelocity, n, 3});
+    s.mrPosition = h5::Handle(H5Dopen2(root, "mr_windows/position", H5P_DEFAULT));
+    s.mrVelocity = h5::Handle(H5Dopen2(root, "mr_windows/velocity", H5P_DEFAULT));
+  }
+  std::vector<Topic> checked = s.topics;
+  checked.push_back(Topic::end);
+  s.checker.emplace(path, checked);
+}
+
+SnapshotFileReader::~SnapshotFileReader() = default;
+
+std::string SnapshotFileReader::sceneToml() const { return readSceneToml(state_->file.get(), path_); }
+
+bool SnapshotFileReader::next(Snapshot& out) {
+  auto& s = *state_;
+  if (s.endSent) return false;
+  const bool frameLeft = s.wants(Topic::frame) && s.nextFrame < s.frameTime.size();
+  const bool mrLeft = s.hasMr && s.nextMr < s.mrTime.size();
+  out.position.clear();
+  out.velocity.clear();
+  out.radius.clear();
+  out.endReason.clear();
+  MessageHeader h;
+  h.particleCount = s.particles;
+  const std::size_t n3 = 3 * s.particles;
+  if (frameLeft && (!mrLeft || s.frameTime[s.nextFrame] <= s.mrTime[s.nextMr])) {
+    const std::size_t i = s.nextFrame++;
+    h.topic = static_cast<std::uint16_t>(Topic::frame);
+    h.sequence = i;
+    h.time_s = s.frameTime[i];
+    h.fields = fieldPosition | fieldVelocity | fieldRadius;
+    out.position.resize(n3);
+    out.velocity.resize(n3);
+    h5::readRow(s.framePosition.get(), i, H5T_NATIVE_DOUBLE, out.position.data(), path_ + ": /frames/position");
+    h5::readRow(s.frameVelocity.get(), i, H5T_NATIVE_DOUBLE, out.velocity.data(), path_ + ": /frames/velocity");
+    out.radius = s.radius;
+  } else if (mrLeft) {
+    const std::size_t i = s.nextMr++;
+    h.topic = static_cast<std::uint16_t>(Topic::mr);
+    h.sequence = i;
+    h.time_s = s.mrTime[i];
+    h.windowIndex = static_cast<std::uint32_t>(s.mrWindow[i]);
+    h.sampleIndex = static_cast<std::uint32_t>(s.mrSample[i]);
+    h.samplesPerWindow = s.samplesPerWindow;
+    h.windowStart_s = s.mrWindowStart[i];
+    h.sampleInterval_s = s.sampleInterval_s;
+    h.fields = fieldPosition;
+    out.position.resize(n3);
+    h5::readRow(s.mrPosition.get(), i, H5T_NATIVE_DOUBLE, out.position.data(), path_ + ": /mr_windows/position");
+    if (h.sampleIndex == 0) {
+      h.fields |= fieldVelocity | fieldRadius;
+      out.velocity.resize(n3);
+      h5::readRow(s.mrVelocity.get(), s.nextMrVelocity++, H5T_NATIVE_DOUBLE, out.velocity.data(),
+                  path_ + ": /mr_windows/velocity");
+      out.radius = s.radius;
+    }
+  } else {
+    h.topic = static_cast<std::uint16_t>(Topic::end);
+    h.sequence = 0;
+    out.totals = s.totals;
+    out.endReason = s.reason;
+    s.endSent = true;
+  }
+  out.header = h;
+  return !s.checker->accept(out);
+}
+
+}  // namespace fbmr

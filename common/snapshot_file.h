@@ -1,0 +1,64 @@
+// Recordings of the stream in HDF5 (design.md, "HDF5 files"):
+//   /scene, /provenance                 what produced it
+//   /particles/radius      (N)          m
+//   /frames/time           (F)          s
+//   /frames/position       (F, N, 3)    m
+//   /frames/velocity       (F, N, 3)    m/s
+//   /mr_windows/time, window_index, sample_index, window_start   (S)   only with --record-mr
+//   /mr_windows/position   (S, N, 3)    m
+//   /mr_windows/velocity   (W, N, 3)    m/s, at each window's first sample
+//   /end (attributes frames, mr_samples, mr_windows, status, reason)
+// Root attributes: format = "fluidbed-mr snapshots", format_version, complete.
+// Replaying a recording yields exactly the messages that were published, in per-topic order.
+#pragma once
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "common/h5.h"
+#include "common/message_io.h"
+#include "common/provenance.h"
+
+namespace fbmr {
+
+class Scene;
+
+inline constexpr const char* c_snapshotFormat = "fluidbed-mr snapshots";
+inline constexpr std::int64_t c_snapshotFormatVersion = 1;
+
+// A MessageSink that records frames (and mr samples if recordMr) to PATH; the file appears
+// under its name only when the end message (complete) has been written.
+class SnapshotFileWriter final : public MessageSink {
+ public:
+  SnapshotFileWriter(const std::string& path, const Scene& scene, const Provenance& provenance,
+                     bool recordMr);
+  ~SnapshotFileWriter() override;
+  void write(const SnapshotView& message) override;
+
+ private:
+  struct Datasets;
+  h5::OutputFile file_;
+  bool recordMr_;
+  std::unique_ptr<Datasets> ds_;
+  std::vector<double> radius_;
+};
+
+// A MessageSource replaying a recording: validates format, version, completeness and shapes
+// first, then yields frames and mr samples merged by time (frames first on a tie), then end.
+class SnapshotFileReader final : public MessageSource {
+ public:
+  SnapshotFileReader(const std::string& path, std::vector<Topic> topics);
+  ~SnapshotFileReader() override;
+  bool next(Snapshot& out) override;
+  std::string describe() const override { return path_; }
+  // The effective scene of the run that was recorded.
+  std::string sceneToml() const;
+
+ private:
+  struct State;
+  std::string path_;
+  std::unique_ptr<State> state_;
+};
+
+}  // namespace fbmr

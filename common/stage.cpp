@@ -1,0 +1,90 @@
+#include "common/stage.h"
+
+#include <csignal>
+#include <cstdio>
+#include <iostream>
+
+#include "common/errors.h"
+
+namespace fbmr {
+
+namespace {
+volatile std::sig_atomic_t g_stop = 0;
+extern "C" void onStopSignal(int) { g_stop = 1; }
+
+class Interrupted : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+}  // namespace
+
+bool stopRequested() noexcept { return g_stop != 0; }
+
+void throwIfStopRequested(const std::string& stage) {
+  if (stopRequested()) throw Interrupted(stage + ": stopped by signal; no output was committed");
+}
+
+Scene StageEnv::loadScene() const {
+  const std::string path = required("scene");
+  std::vector<std::string> overrides;
+  if (args_.count("set")) overrides = args_["set"].as<std::vector<std::string>>();
+  return Scene::load(path, overrides);
+}
+
+std::string StageEnv::required(const std::string& flag) const {
+  if (!args_.count(flag) || args_[flag].as<std::string>().empty())
+    throw InputError("missing required option --" + flag + " (see " + name_ + " --help)");
+  return args_[flag].as<std::string>();
+}
+
+void StageEnv::log(const std::string& line) const { std::cerr << name_ << ": " << line << std::endl; }
+
+int runStage(int argc, char** argv, const StageDefinition& stage) {
+  std::signal(SIGINT, onStopSignal);
+  std::signal(SIGTERM, onStopSignal);
+  std::signal(SIGPIPE, SIG_IGN);
+  auto fail = [&](ExitCode code, const std::string& message) {
+    std::cerr << stage.name << ": error: " << message << std::endl;
+    return static_cast<int>(code);
+  };
+  try {
+    cxxopts::Options options(stage.name, stage.description);
+    options.add_options()("h,help", "show this help");
+    if (stage.usesScene)
+      options.add_options()("scene", "scene file (TOML)", cxxopts::value<std::string>())(
+          "set", "override a scene key: table.key=value (repeatable)", cxxopts::value<std::vector<std::string>>());
+    stage.addOptions(options);
+    cxxopts::ParseResult args = [&] {
+      try {
+        return options.parse(argc, argv);
+      } catch (const cxxopts::exceptions::exception& e) {
+        throw InputError(std::string(e.what()) + " (see " + stage.name + " --help)");
+      }
+    }();
+    if (args.count("help")) {
+      std::cout << options.help() << std::endl;
+      return 0;
+    }
+    if (!args.unmatched().empty())
+      throw InputError("unexpected argument '" + args.unmatched().front() + "' (see " + stage.name + " --help)");
+    StageEnv env(stage.name, args, Provenance::current(stage.name, argc, argv));
+    stage.run(env);
+    return static_cast<int>(ExitCode::ok);
+  } catch (const InputError& e) {
+    return fail(ExitCode::inputError, e.what());
+  } catch (const IoError& e) {
+    return fail(ExitCode::ioError, e.what());
+  } catch (const ProtocolError& e) {
+    return fail(ExitCode::protocolError, e.what());
+  } catch (const InstabilityError& e) {
+    return fail(ExitCode::instabilityError, e.what());
+  } catch (const Interrupted& e) {
+    return fail(ExitCode::interrupted, e.what());
+  } catch (const cxxopts::exceptions::exception& e) {
+    return fail(ExitCode::inputError, e.what());
+  } catch (const std::exception& e) {
+    return fail(ExitCode::internalError, std::string("internal error: ") + e.what());
+  }
+}
+
+}  // namespace fbmr

@@ -1,0 +1,36 @@
+#!/usr/bin/env bash
+# Installs every Debian package fluidbed-mr needs, then configures and builds it in Release.
+# Usage: scripts/setup.sh            (idempotent; skips apt when everything is present)
+#        BUILD_DIR=build-debug BUILD_TYPE=Debug scripts/setup.sh
+set -euo pipefail
+cd "$(dirname "$0")/.."
+
+packages=(
+  build-essential cmake pkg-config
+  libzmq3-dev cppzmq-dev
+  libfftw3-dev
+  libhdf5-dev
+  libeigen3-dev
+  libcxxopts-dev
+  libgtest-dev
+  libtomlplusplus-dev
+  python3 python3-matplotlib python3-h5py python3-numpy
+)
+
+missing=()
+for p in "${packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if ((${#missing[@]})); then
+  echo "setup: installing ${missing[*]}" >&2
+  sudo_cmd=()
+  [[ $(id -u) -eq 0 ]] || sudo_cmd=(sudo)
+  "${sudo_cmd[@]}" apt-get update -qq
+  DEBIAN_FRONTEND=noninteractive "${sudo_cmd[@]}" apt-get install -y -qq --no-install-recommends "${missing[@]}"
+fi
+
+build_dir=${BUILD_DIR:-build}
+build_type=${BUILD_TYPE:-Release}
+cmake -S . -B "$build_dir" -DCMAKE_BUILD_TYPE="$build_type"
+cmake --build "$build_dir" -j "$(nproc)"
+echo "setup: executables are in $build_dir/bin/" >&2

@@ -1,0 +1,435 @@
+#!/usr/bin/python3
+"""Figures for the `compare` stage (called as `compare --figures DIR`).
+
+Draws time-averaged axial velocity maps the way the paper (/work/shared/seed/paper.txt) shows them:
+
+  maps.png        all maps side by side on one symmetric colour scale   (paper Figure 5)
+  difference.png  each map minus the reference, comparison region z <= zmax marked   (paper Figure 4c)
+  profiles.png    v_z on the axis vs z, and v_z vs x at z = 20 mm and 35 mm   (paper Figure 6)
+
+Usage:
+  figures.py --out DIR --zmax-m 0.04 --bed-radius-m 0.022 --reference FILE.h5:METHOD FILE.h5:METHOD [...]
+
+Reads map files in the layout of common/map_file.h (format "fluidbed-mr maps", version 1, complete = 1).
+On bad input it exits with status 2 and one line on stderr naming the file/method and the problem.
+Needs only numpy, h5py and matplotlib (Agg).
+"""
+
+import argparse
+import math
+import os
+import sys
+import warnings
+from dataclasses import dataclass
+
+import numpy as np
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402  (after the backend is chosen)
+
+MAP_FORMAT = "fluidbed-mr maps"
+MAP_FORMAT_VERSION = 1
+FIELD_TOP_M = 0.047          # the paper's field of view along z (Figures 4-5 captions)
+PROFILE_HEIGHTS_M = (0.020, 0.035)  # horizontal slices of Figure 6b and 6c
+DPI = 150
+NAN_GREY = "0.72"
+MAP_CMAP = "RdBu_r"
+DIFF_CMAP = "PuOr_r"
+MARKERS = ("D", "s", "o", "^", "v", "<", ">", "p", "h", "*", "X", "P")
+
+
+class FiguresError(Exception):
+    """Bad input; the message is the one line printed on stderr."""
+
+
+@dataclass(frozen=True)
+class Grid:
+    """The map grid of common/map_grid.h: pixel edges meet the axis (x = 0) and the distributor (z = 0)."""
+
+    nx: int
+    nz: int
+    pixel_x_m: float
+    pixel_z_m: float
+    origin_x_m: float
+    origin_z_m: float
+
+    def x_centres_m(self):
+        return (np.arange(self.nx) - 0.5 * (self.nx - 1)) * self.pixel_x_m
+
+    def z_centres_m(self):
+        return self.origin_z_m + (np.arange(self.nz) + 0.5) * self.pixel_z_m
+
+    def same_as(self, other):
+        ints = (self.nx, self.nz) == (other.nx, other.nz)
+        mine = (self.pixel_x_m, self.pixel_z_m, self.origin_x_m, self.origin_z_m)
+        theirs = (other.pixel_x_m, other.pixel_z_m, other.origin_x_m, other.origin_z_m)
+        return ints and all(math.isclose(a, b, rel_tol=1e-9, abs_tol=1e-12) for a, b in zip(mine, theirs))
+
+    def describe(self):
+        return f"{self.nx} x {self.nz} pixels of {self.pixel_x_m * 1e3:g} mm x {self.pixel_z_m * 1e3:g} mm"
+
+
+@dataclass
+class VelocityMap:
+    path: str
+    method: str
+    grid: Grid
+    v: np.ndarray  # (nz, nx) m/s, NaN where undefined
+    label: str = ""
+
+    @property
+    def spec(self):
+        return f"{self.path}:{self.method}"
+
+
+# ----------------------------------------------------------------------------------------- input
+
+
+class _Parser(argparse.ArgumentParser):
+    def error(self, message):  # one line, like every other failure
+        raise FiguresError(f"arguments: {message}")
+
+
+def parse_args(argv):
+    p = _Parser(description="Velocity-map figures for compare (paper Figures 4c, 5, 6).")
+    p.add_argument("--out", required=True, help="directory for the PNG files (created if missing)")
+    p.add_argument("--zmax-m", type=float, required=True, help="top of the comparison region, m")
+    p.add_argument("--bed-radius-m", type=float, required=True, help="bed radius, m (maps are cropped to it)")
+    p.add_argument("--reference", required=True, metavar="FILE.h5:METHOD", help="map the others are compared to")
+    p.add_argument("maps", nargs="+", metavar="FILE.h5:METHOD", help="maps to compare with the reference")
+    args = p.parse_args(argv)
+    for name in ("zmax_m", "bed_radius_m"):
+        value = getattr(args, name)
+        if not (math.isfinite(value) and value > 0):
+            raise FiguresError(f"arguments: --{name.replace('_', '-')} must be positive (got {value})")
+    return args
+
+
+def split_spec(spec):
+    """'FILE.h5:METHOD' -> (FILE.h5, METHOD); the last ':' separates them."""
+    path, sep, method = spec.rpartition(":")
+    if not sep or not path or not method:
+        raise FiguresError(f"{spec}: expected FILE.h5:METHOD")
+    return path, method
+
+
+def text_attr(attrs, name):
+    value = attrs.get(name)
+    if isinstance(value, np.ndarray) and value.size == 1:
+        value = value.reshape(()).item()
+    return value.decode("utf-8", "replace") if isinstance(value, (bytes, np.bytes_)) else value
+
+
+def int_attr(attrs, name, where):
+    if name not in attrs:
+        raise FiguresError(f"{where}: missing attribute '{name}'")
+    return int(np.asarray(attrs[name]).reshape(()))
+
+
+def float_attr(attrs, name, where):
+    if name not in attrs:
+        raise FiguresError(f"{where}: missing attribute '{name}'")
+    return float(np.asarray(attrs[name]).reshape(()))
+
+
+def check_header(f, path):
+    """Rejects files that are not complete fluidbed-mr map files of the supported version."""
+    if text_attr(f.attrs, "format") != MAP_FORMAT:
+        raise FiguresError(f"{path}: not a fluidbed-mr map file (format attribute is not '{MAP_FORMAT}')")
+    version = int_attr(f.attrs, "format_version", path)
+    if version != MAP_FORMAT_VERSION:
+        raise FiguresError(f"{path}: map format version {version} is not supported (this reads {MAP_FORMAT_VERSION})")
+    if "complete" not in f.attrs or int_attr(f.attrs, "complete", path) != 1:
+        raise FiguresError(f"{path}: incomplete file (complete != 1: the run that wrote it did not finish)")
+
+
+def read_grid(f, path):
+    if "maps" not in f:
+        raise FiguresError(f"{path}: no /maps group")
+    attrs, where = f["maps"].attrs, f"{path}: /maps"
+    grid = Grid(int_attr(attrs, "nx", where), int_attr(attrs, "nz", where),
+                float_attr(attrs, "pixel_x_m", where), float_attr(attrs, "pixel_z_m", where),
+                float_attr(attrs, "origin_x_m", where), float_attr(attrs, "origin_z_m", where))
+    if grid.nx <= 0 or grid.nz <= 0 or not (grid.pixel_x_m > 0 and grid.pixel_z_m > 0):
+        raise FiguresError(f"{where}: invalid grid attributes ({grid.describe()})")
+    return grid
+
+
+def read_velocity(f, path, method, grid):
+    maps = f["maps"]
+    if method not in maps:
+        raise FiguresError(f"{path}: no map '{method}' (maps in file: {', '.join(sorted(maps)) or 'none'})")
+    for name in ("velocity_z", "weight"):
+        if name not in maps[method]:
+            raise FiguresError(f"{path}:{method}: missing dataset /maps/{method}/{name}")
+        if maps[method][name].shape != (grid.nz, grid.nx):
+            raise FiguresError(f"{path}:{method}: /maps/{method}/{name} has shape {maps[method][name].shape}, "
+                               f"the grid is (nz, nx) = ({grid.nz}, {grid.nx})")
+    return np.asarray(maps[method]["velocity_z"][()], dtype=float)
+
+
+def load_map(spec):
+    import h5py  # here, so that argument errors need no HDF5
+
+    path, method = split_spec(spec)
+    if not os.path.isfile(path):
+        raise FiguresError(f"{path}: no such file (for map '{method}')")
+    try:
+        with h5py.File(path, "r") as f:
+            check_header(f, path)
+            grid = read_grid(f, path)
+            return VelocityMap(path, method, grid, read_velocity(f, path, method, grid))
+    except OSError as e:
+        raise FiguresError(f"{path}: cannot read as HDF5 ({e})") from None
+
+
+def load_maps(reference_spec, specs):
+    """The reference first, then the other maps (a repeat of the reference is dropped); all on one grid."""
+    reference = load_map(reference_spec)
+    ref_key = (os.path.realpath(reference.path), reference.method)
+    others = [load_map(s) for s in specs if (os.path.realpath(split_spec(s)[0]), split_spec(s)[1]) != ref_key]
+    if not others:
+        raise FiguresError(f"{reference.spec}: no maps besides the reference to compare with it")
+    for m in others:
+        if not m.grid.same_as(reference.grid):
+            raise FiguresError(f"{m.spec}: grids differ ({m.grid.describe()}, origin {m.grid.origin_x_m:g} m, "
+                               f"{m.grid.origin_z_m:g} m vs reference {reference.spec}: {reference.grid.describe()}, "
+                               f"origin {reference.grid.origin_x_m:g} m, {reference.grid.origin_z_m:g} m)")
+    assign_labels([reference] + others)
+    return reference, others
+
+
+def assign_labels(maps):
+    """Method name; the file stem is added where two maps share a method name."""
+    counts = {}
+    for m in maps:
+        counts[m.method] = counts.get(m.method, 0) + 1
+    for m in maps:
+        stem = os.path.splitext(os.path.basename(m.path))[0]
+        m.label = f"{m.method} ({stem})" if counts[m.method] > 1 else m.method
+
+
+# ------------------------------------------------------------------------------------- geometry
+
+
+@dataclass(frozen=True)
+class View:
+    """The part of the grid that is drawn: |x| <= bed radius, z up to the paper's field of view or the grid top."""
+
+    cols: np.ndarray  # column indices
+    rows: np.ndarray  # row indices
+    extent_mm: tuple  # (left, right, bottom, top) pixel edges, mm
+
+    def crop(self, v):
+        return v[np.ix_(self.rows, self.cols)]
+
+
+def make_view(grid, bed_radius_m):
+    x, z = grid.x_centres_m(), grid.z_centres_m()
+    cols = np.flatnonzero(np.abs(x) <= bed_radius_m * (1 + 1e-9))
+    rows = np.flatnonzero(z <= min(FIELD_TOP_M, grid.origin_z_m + grid.nz * grid.pixel_z_m) * (1 + 1e-9))
+    if cols.size == 0:  # bed narrower than one pixel: keep the axis columns
+        cols = axis_columns(grid)
+    if rows.size == 0:
+        rows = np.arange(1)
+    half_x, half_z = 0.5 * grid.pixel_x_m, 0.5 * grid.pixel_z_m
+    extent = (1e3 * (x[cols[0]] - half_x), 1e3 * (x[cols[-1]] + half_x),
+              1e3 * (z[rows[0]] - half_z), 1e3 * (z[rows[-1]] + half_z))
+    return View(cols, rows, extent)
+
+
+def axis_columns(grid):
+    """The two columns whose edges meet at x = 0 (the one centred on it if nx is odd)."""
+    centre = grid.nx // 2
+    return np.array([centre]) if grid.nx % 2 else np.array([centre - 1, centre])
+
+
+def nanmean_columns(v, cols):
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", RuntimeWarning)  # all-NaN rows stay NaN
+        return np.nanmean(v[:, cols], axis=1)
+
+
+def symmetric_limit(arrays):
+    """Largest finite |value| over the arrays (1 if there is none), for a colour scale centred on zero."""
+    finite = [np.abs(a[np.isfinite(a)]) for a in arrays]
+    peak = max((a.max() for a in finite if a.size), default=0.0)
+    return float(peak) if peak > 0 else 1.0
+
+
+def grid_shape(n):
+    """(rows, columns) of panels: one row of up to four, else balanced rows (six maps: 2 x 3)."""
+    nrows = math.ceil(n / 4)
+    return nrows, math.ceil(n / nrows)
+
+
+def colormap(name):
+    cmap = plt.get_cmap(name).copy()
+    cmap.set_bad(NAN_GREY)
+    return cmap
+
+
+# -------------------------------------------------------------------------------------- figures
+
+
+def draw_panels(images, titles, view, cmap, limit, colorbar_label, suptitle):
+    """A grid of map panels sharing one symmetric colour scale and one colour bar; returns (fig, axes)."""
+    nrows, ncols = grid_shape(len(images))
+    panel_w = 2.9 * (view.extent_mm[1] - view.extent_mm[0]) / max(view.extent_mm[3] - view.extent_mm[2], 1e-9)
+    fig, axes = plt.subplots(nrows, ncols, squeeze=False, sharex=True, sharey=True, layout="constrained",
+                             figsize=(min(max(panel_w, 1.8), 4.0) * ncols + 1.2, 3.3 * nrows + 0.5))
+    for ax, image, title in zip(axes.flat, images, titles):
+        im = ax.imshow(image, origin="lower", extent=view.extent_mm, cmap=cmap, vmin=-limit, vmax=limit,
+                       interpolation="nearest")
+        ax.set_title(title, fontsize=10)
+    for ax in axes.flat[len(images):]:
+        ax.set_visible(False)
+    for ax in axes.flat[max(0, len(images) - ncols):len(images)]:  # the lowest panel of each column
+        ax.set_xlabel("x (mm)")
+        ax.tick_params(labelbottom=True)
+    for ax in axes[:, 0]:
+        ax.set_ylabel("z above distributor (mm)")
+    bar = fig.colorbar(im, ax=axes, shrink=0.9, aspect=25, pad=0.02)
+    bar.set_label(colorbar_label)
+    fig.suptitle(suptitle, fontsize=11)
+    return fig, axes
+
+
+def plot_maps(maps, reference, view, out_dir):
+    """All maps side by side on one shared symmetric colour scale, like the paper's Figure 5."""
+    images = [view.crop(m.v) for m in maps]
+    titles = [m.label + ("\n(reference)" if m is reference else "") for m in maps]
+    fig, _ = draw_panels(images, titles, view, colormap(MAP_CMAP), symmetric_limit(images),
+                         "axial velocity $v_z$ (m/s)", "Time-averaged axial particle velocity (grey: undefined)")
+    return save(fig, out_dir, "maps.png")
+
+
+def plot_differences(reference, others, view, zmax_m, out_dir):
+    """Each map minus the reference on a symmetric diverging scale, like the paper's Figure 4c,
+    with a dashed line at z = zmax bounding the comparison region (Table 5)."""
+    images = [view.crop(m.v - reference.v) for m in others]
+    titles = [f"{m.label}\n− {reference.label}" for m in others]
+    fig, axes = draw_panels(images, titles, view, colormap(DIFF_CMAP), symmetric_limit(images),
+                            "velocity difference (m/s)",
+                            f"Difference from the reference; compared region below the dashed line "
+                            f"(z ≤ {zmax_m * 1e3:g} mm)")
+    if zmax_m * 1e3 < view.extent_mm[3]:  # above the field shown, the whole panel is compared
+        for ax in axes.flat[:len(images)]:
+            ax.axhline(zmax_m * 1e3, color="k", linestyle="--", linewidth=1.2)
+    return save(fig, out_dir, "difference.png")
+
+
+def line_style(index, is_reference):
+    """Reference: black filled circles (the paper's experimental MR); others: open markers in colour."""
+    if is_reference:
+        return dict(color="k", marker="o", markersize=4.5, linewidth=1.4, markerfacecolor="k")
+    colour = plt.get_cmap("tab10")(index % 10)
+    return dict(color=colour, marker=MARKERS[index % len(MARKERS)], markersize=4.5, linewidth=1.1,
+                markerfacecolor="none", markeredgewidth=1.1)
+
+
+def legend_label(m, reference):
+    return f"{m.label}, reference" if m is reference else m.label
+
+
+def nearest_row(grid, z_m):
+    """Row whose centre is nearest z_m, or None if z_m lies outside the grid."""
+    top = grid.origin_z_m + grid.nz * grid.pixel_z_m
+    if not (grid.origin_z_m <= z_m <= top):
+        return None
+    return int(np.argmin(np.abs(grid.z_centres_m() - z_m)))
+
+
+def plot_axis_profile(ax, maps, reference, view, zmax_m):
+    """Figure 6a: v_z on the axis against z: the mean of the two columns meeting at x = 0
+    (where one of them is NaN, the other one alone)."""
+    z_mm = 1e3 * maps[0].grid.z_centres_m()[view.rows]
+    cols = axis_columns(maps[0].grid)
+    for i, m in enumerate(maps):
+        ax.plot(z_mm, nanmean_columns(m.v, cols)[view.rows], label=legend_label(m, reference),
+                **line_style(i, m is reference))
+    ax.set_xlim(view.extent_mm[2], view.extent_mm[3])
+    if zmax_m * 1e3 < view.extent_mm[3]:
+        ax.axvline(zmax_m * 1e3, color="0.4", linestyle="--", linewidth=1)
+        ax.annotate("$z_{max}$", (zmax_m * 1e3, 1), xycoords=("data", "axes fraction"), xytext=(3, -3),
+                    textcoords="offset points", va="top", color="0.3", fontsize=9)
+    ax.set_xlabel("z above distributor (mm)")
+    ax.set_title("(a) on the axis, x = 0", fontsize=10, loc="left")
+
+
+def plot_row_profile(ax, maps, reference, view, z_m, letter):
+    """Figure 6b/6c: v_z against x along the row whose centre is nearest z_m."""
+    grid = maps[0].grid
+    n = nearest_row(grid, z_m)
+    if n is None:
+        ax.text(0.5, 0.5, f"z = {z_m * 1e3:g} mm is outside the grid", ha="center", va="center",
+                transform=ax.transAxes)
+        ax.set_xticks([])
+        ax.set_yticks([])
+        ax.set_title(f"({letter}) z = {z_m * 1e3:g} mm", fontsize=10, loc="left")
+        return
+    x_mm = 1e3 * grid.x_centres_m()[view.cols]
+    for i, m in enumerate(maps):
+        ax.plot(x_mm, m.v[n, view.cols], label=legend_label(m, reference), **line_style(i, m is reference))
+    ax.set_xlabel("x (mm)")
+    ax.set_title(f"({letter}) z = {z_m * 1e3:g} mm (row centre {grid.z_centres_m()[n] * 1e3:.2f} mm)",
+                 fontsize=10, loc="left")
+
+
+def plot_profiles(maps, reference, view, zmax_m, out_dir):
+    """Three stacked panels like the paper's Figure 6: on the axis vs z, and across the bed at 20 and 35 mm."""
+    fig, axes = plt.subplots(4, 1, figsize=(7.5, 10.5), layout="constrained",
+                             gridspec_kw=dict(height_ratios=(1, 1, 1, 0.22)))
+    legend_ax, axes = axes[3], axes[:3]
+    plot_axis_profile(axes[0], maps, reference, view, zmax_m)
+    for ax, z_m, letter in zip(axes[1:], PROFILE_HEIGHTS_M, "bc"):
+        plot_row_profile(ax, maps, reference, view, z_m, letter)
+    for ax in axes:
+        ax.axhline(0, color="0.6", linewidth=0.8)
+        ax.set_ylabel("$v_z$ (m/s)")
+        ax.grid(True, alpha=0.3)
+    handles, labels = axes[0].get_legend_handles_labels()
+    legend_ax.axis("off")
+    legend_ax.legend(handles, labels, loc="center", ncols=min(len(labels), 3), fontsize=9, frameon=False)
+    fig.suptitle("Time-averaged axial particle velocity profiles", fontsize=11)
+    return save(fig, out_dir, "profiles.png")
+
+
+def save(fig, out_dir, name):
+    path = os.path.join(out_dir, name)
+    fig.savefig(path, dpi=DPI)
+    plt.close(fig)
+    return path
+
+
+# ----------------------------------------------------------------------------------------- main
+
+
+def make_figures(args):
+    reference, others = load_maps(args.reference, args.maps)
+    maps = [reference] + others
+    view = make_view(reference.grid, args.bed_radius_m)
+    try:
+        os.makedirs(args.out, exist_ok=True)
+    except OSError as e:
+        raise FiguresError(f"{args.out}: cannot create the output directory ({e.strerror})") from None
+    return [plot_maps(maps, reference, view, args.out),
+            plot_differences(reference, others, view, args.zmax_m, args.out),
+            plot_profiles(maps, reference, view, args.zmax_m, args.out)]
+
+
+def main(argv=None):
+    try:
+        written = make_figures(parse_args(sys.argv[1:] if argv is None else argv))
+    except FiguresError as e:
+        print(f"figures.py: error: {e}", file=sys.stderr)
+        return 2
+    for path in written:
+        print(path)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

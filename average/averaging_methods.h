@@ -1,0 +1,79 @@
+// The five time-averaging methods of the paper (section 3.1-3.2, eq 1-6), as accumulators over
+// frames. Memory is a few arrays of grid size, independent of the number of frames.
+//
+//  frame1                    eq 1-3: per frame, the top-hat-weighted mean velocity of each voxel;
+//                            averaged over the frames in which the voxel holds a particle.
+//  frame2                    as frame1, but a frame with an empty voxel counts as zero velocity:
+//                            the sum is divided by all frames. (A voxel never occupied is NaN.)
+//  particle_tophat           eq 4 with eq 3: sum over frames and particles of w v / sum of w.
+//  particle_gaussian         eq 4 with eq 5.
+//  particle_volume_gaussian  eq 4 with eq 6.
+// A particle belongs to the voxel that holds its centre (section 3.1); voxels are the pixels of
+// the shared MapGrid in x-z; y is the slice direction.
+#pragma once
+
+#include <cstdint>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "common/map_file.h"
+#include "common/map_grid.h"
+
+namespace fbmr {
+
+class Scene;
+
+enum class AveragingMethod { frame1, frame2, particleTophat, particleGaussian, particleVolumeGaussian };
+
+// The registry of method names (one visible list, style.md practice 4).
+const std::vector<std::pair<std::string, AveragingMethod>>& averagingMethodRegistry();
+// Parses "frame1,particle_gaussian" (InputError naming an unknown method and listing the known).
+std::vector<AveragingMethod> parseAveragingMethods(const std::string& list);
+std::string methodName(AveragingMethod m);
+
+struct SliceConfig {
+  double tophatHalfwidth_m = 2.5e-3;
+  double gaussianSigma_m = 1.165e-3;
+  double centreY_m = 0.0;
+  static SliceConfig fromScene(const Scene& scene);
+};
+
+// One frame as the averager needs it (N particles).
+struct FrameData {
+  std::span<const double> position;  // N x 3, m
+  std::span<const double> velocity;  // N x 3, m/s
+  std::span<const double> radius;    // N, m
+};
+
+class Averager {
+ public:
+  Averager(const MapGrid& grid, const SliceConfig& slice, std::vector<AveragingMethod> methods);
+  // Adds one frame. Deterministic: the result does not depend on the OpenMP thread count.
+  void addFrame(const FrameData& frame);
+  std::uint64_t frames() const noexcept { return frames_; }
+  // Particle-frames whose centre lay outside the map grid (counted, not silently dropped).
+  std::uint64_t outsideGrid() const noexcept { return outside_; }
+  std::vector<VelocityMap> maps() const;
+
+ private:
+  void prepare(const FrameData& frame);
+  void accumulateFrameMethods(std::size_t n);
+  void accumulateParticleMethods(std::size_t n);
+
+  MapGrid grid_;
+  SliceConfig slice_;
+  std::vector<AveragingMethod> methods_;
+  bool frameMethods_ = false, tophat_ = false, gaussian_ = false, volume_ = false;
+  std::uint64_t frames_ = 0, outside_ = 0;
+  // Per-particle scratch of the current frame (reused).
+  std::vector<std::int32_t> pixel_;
+  std::vector<double> vz_, wTophat_, wGaussian_, wVolume_;
+  // Per-frame voxel sums for frame1/frame2.
+  std::vector<double> frameW_, frameWv_;
+  // Accumulators over all frames.
+  std::vector<double> f1Sum_, f2Sum_, occupied_;
+  std::vector<double> tophatWv_, tophatW_, gaussWv_, gaussW_, volWv_, volW_;
+};
+
+}  // namespace fbmr

@@ -1,0 +1,3 @@
+#include "average/average_stage.h"
+
+int main(int argc, char** argv) { return fbmr::runStage(argc, argv, fbmr::averageStage()); }

@@ -1,0 +1,163 @@
+#include "compare/compare_stage.h"
+
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+
+#include "common/errors.h"
+#include "common/h5.h"
+#include "common/map_file.h"
+#include "common/message_io.h"
+#include "common/scene.h"
+#include "compare/map_difference.h"
+
+#ifndef FBMR_FIGURES_SCRIPT
+#error "FBMR_FIGURES_SCRIPT must name compare/figures.py"
+#endif
+#ifndef FBMR_PYTHON
+#define FBMR_PYTHON "/usr/bin/python3"
+#endif
+
+namespace fbmr {
+
+namespace {
+
+struct MapRef {
+  std::string file;
+  std::string method;  // empty: every map in the file
+};
+
+MapRef parseMapRef(const std::string& text) {
+  // FILE.h5[:METHOD]; the method part never holds a '/', which keeps paths with ':' intact.
+  const auto colon = text.rfind(':');
+  if (colon != std::string::npos && text.find('/', colon) == std::string::npos && isHdf5Path(text.substr(0, colon)))
+    return {text.substr(0, colon), text.substr(colon + 1)};
+  if (!isHdf5Path(text)) throw InputError("'" + text + "': expected FILE.h5 or FILE.h5:METHOD");
+  return {text, ""};
+}
+
+std::vector<VelocityMap> loadMaps(const MapRef& ref) {
+  std::vector<VelocityMap> maps;
+  if (!ref.method.empty()) {
+    maps.push_back(readMap(ref.file, ref.method));
+    return maps;
+  }
+  for (const auto& name : listMaps(ref.file)) maps.push_back(readMap(ref.file, name));
+  if (maps.empty()) throw IoError(ref.file + ": holds no maps");
+  return maps;
+}
+
+// The bed radius from the reference file's scene (bed.diameter_m), unless given on the command line.
+double bedRadiusOf(const std::string& file) {
+  h5::Handle f = h5::openForReading(file);
+  const Scene scene = Scene::fromString(readSceneToml(f.get(), file), file + ":/scene");
+  return 0.5 * scene.getDouble("bed.diameter_m");
+}
+
+void addOptions(cxxopts::Options& o) {
+  o.add_options()("reference", "reference map FILE.h5[:METHOD] (e.g. mr.h5:mr_type)", cxxopts::value<std::string>())(
+      "maps", "maps to compare: FILE.h5[:METHOD] ... (positional)", cxxopts::value<std::vector<std::string>>())(
+      "zmax-m", "compare pixels with centre z <= zmax (paper: 40 mm)", cxxopts::value<double>()->default_value("0.04"))(
+      "bed-radius-m", "compare pixels with centre |x| < radius (default: the reference scene's bed)",
+      cxxopts::value<double>())("csv", "write the table as CSV to FILE", cxxopts::value<std::string>())(
+      "figures", "write PNG figures into DIR", cxxopts::value<std::string>());
+  o.parse_positional({"maps"});
+  o.positional_help("FILE.h5[:METHOD] ...");
+}
+
+void writeFigures(const std::string& dir, const std::string& reference, const std::vector<std::string>& maps,
+                  double zMax, double bedRadius) {
+  std::filesystem::create_directories(dir);
+  std::vector<std::string> args = {FBMR_PYTHON, FBMR_FIGURES_SCRIPT, "--out", dir, "--zmax-m", std::to_string(zMax),
+                                   "--bed-radius-m", std::to_string(bedRadius), "--reference", reference};
+  for (const auto& m : maps) args.push_back(m);
+  std::vector<char*> argv;
+  for (auto& a : args) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  std::fflush(stdout);
+  const pid_t pid = fork();
+  if (pid == 0) {
+    execv(argv[0], argv.data());
+    std::fprintf(stderr, "compare: error: cannot run %s: %s\n", argv[0], std::strerror(errno));
+    _exit(127);
+  }
+  int status = 0;
+  waitpid(pid, &status, 0);
+  if (!WIFEXITED(status) || WEXITSTATUS(status) != 0)
+    throw IoError("--figures " + dir + ": " FBMR_FIGURES_SCRIPT " failed (exit " +
+                  std::to_string(WIFEXITED(status) ? WEXITSTATUS(status) : -1) + ")");
+}
+
+void run(StageEnv& env) {
+  const auto& a = env.args();
+  const MapRef refSpec = parseMapRef(env.required("reference"));
+  if (!a.count("maps")) throw InputError("no maps to compare: give FILE.h5[:METHOD] ... after --reference");
+  const auto refMaps = loadMaps(refSpec);
+  if (refMaps.size() != 1)
+    throw InputError("--reference " + refSpec.file + " holds " + std::to_string(refMaps.size()) +
+                     " maps: name one as FILE.h5:METHOD");
+  const VelocityMap& ref = refMaps.front();
+  const double zMax = a["zmax-m"].as<double>();
+  const double bedRadius = a.count("bed-radius-m") ? a["bed-radius-m"].as<double>() : bedRadiusOf(refSpec.file);
+  const auto region = comparisonRegion(ref.grid, bedRadius, zMax);
+
+  struct Row {
+    std::string method, file;
+    SquaredDifference d;
+  };
+  std::vector<Row> rows;
+  std::vector<std::string> figureArgs;
+  for (const auto& text : a["maps"].as<std::vector<std::string>>()) {
+    const MapRef spec = parseMapRef(text);
+    for (const auto& map : loadMaps(spec)) {
+      if (!(map.grid == ref.grid))
+        throw InputError(spec.file + ":" + map.method + " is on a " + map.grid.describe() + " grid, the reference " +
+                         refSpec.file + " on " + ref.grid.describe());
+      const SquaredDifference d = squaredDifference(map.velocity_m_s, ref.velocity_m_s, region);
+      if (d.pixels == 0)
+        throw InputError(spec.file + ":" + map.method + ": no pixel inside the bed below z = " + std::to_string(zMax) +
+                         " m is defined in both it and the reference");
+      rows.push_back({map.method, spec.file, d});
+      figureArgs.push_back(spec.file + ":" + map.method);
+    }
+  }
+
+  std::printf("Squared velocity difference from %s:%s (paper eq 11-12), pixels with |x| < %.4g mm, z <= %.4g mm\n",
+              refSpec.file.c_str(), ref.method.c_str(), bedRadius * 1e3, zMax * 1e3);
+  std::printf("%-28s %22s %8s  %s\n", "averaging procedure", "dv^2 (1e-3 m^2/s^2)", "pixels", "file");
+  for (const auto& r : rows)
+    std::printf("%-28s %22.4g %8zu  %s\n", r.method.c_str(), r.d.meanSquare_m2_s2 * 1e3, r.d.pixels, r.file.c_str());
+
+  if (a.count("csv")) {
+    const std::string path = a["csv"].as<std::string>();
+    const std::string partial = path + ".partial";
+    {
+      std::ofstream csv(partial);
+      if (!csv) throw IoError(path + ": cannot write CSV");
+      csv.precision(17);
+      csv << "method,file,squared_difference_m2_s2,pixels,reference,zmax_m,bed_radius_m\n";
+      for (const auto& r : rows)
+        csv << r.method << "," << r.file << "," << r.d.meanSquare_m2_s2 << "," << r.d.pixels << "," << refSpec.file
+            << ":" << ref.method << "," << zMax << "," << bedRadius << "\n";
+      if (!csv) throw IoError(path + ": writing the CSV failed");
+    }
+    std::filesystem::rename(partial, path);
+  }
+  if (a.count("figures"))
+    writeFigures(a["figures"].as<std::string>(), refSpec.file + ":" + ref.method, figureArgs, zMax, bedRadius);
+}
+
+}  // namespace
+
+StageDefinition compareStage() {
+  return {"compare", "squared-difference table (paper Table 5), CSV and figures of velocity maps", false, addOptions,
+          run};
+}
+
+}  // namespace fbmr

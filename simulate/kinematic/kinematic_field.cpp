@@ -1,0 +1,106 @@
+#include "simulate/kinematic/kinematic_field.h"
+
+#include <cmath>
+
+#include "common/constants.h"
+#include "common/errors.h"
+#include "common/rng.h"
+#include "common/scene.h"
+
+namespace fbmr {
+
+KinematicConfig KinematicConfig::fromScene(const Scene& scene) {
+  KinematicConfig c;
+  const std::string field = scene.getString("motion.field");
+  c.field = field == "plug"          ? KinematicFieldKind::plug
+            : field == "gulf_stream" ? KinematicFieldKind::gulfStream
+            : field == "rest"        ? KinematicFieldKind::rest
+                                     : KinematicFieldKind::pulsed;
+  c.velocity_m_s = scene.getDouble("motion.velocity_m_s");
+  c.period_s = scene.getDouble("motion.period_s");
+  c.bedHeight_m = scene.getDouble("motion.bed_height_m");
+  c.bedRadius_m = 0.5 * scene.getDouble("bed.diameter_m");
+  c.count = static_cast<std::size_t>(scene.getInt("particles.count"));
+  c.diameter_m = scene.getDouble("particles.diameter_m");
+  c.diameterSpread = scene.getDouble("particles.diameter_spread");
+  c.seed = static_cast<std::uint64_t>(scene.getInt("particles.seed"));
+  if (c.bedHeight_m > scene.getDouble("bed.height_m"))
+    throw InputError(scene.where("motion.bed_height_m") + " = " + std::to_string(c.bedHeight_m) +
+                     ": must not exceed bed.height_m = " + std::to_string(scene.getDouble("bed.height_m")));
+  if (c.diameter_m * (1.0 + 4.0 * c.diameterSpread) >= c.bedRadius_m)
+    throw InputError(scene.where("particles.diameter_m") + ": particles do not fit in the tube (bed.diameter_m)");
+  if (scene.isSet("particles.from_file"))
+    throw InputError(scene.where("particles.from_file") + ": not used by kinematic scenes (placement is random)");
+  return c;
+}
+
+double kinematicVelocity(KinematicFieldKind field, double V, double r, double R, double t, double T) noexcept {
+  switch (field) {
+    case KinematicFieldKind::plug: return V;
+    case KinematicFieldKind::gulfStream: return V * (1.0 - 2.0 * r * r / (R * R));
+    case KinematicFieldKind::rest: return 0.0;
+    case KinematicFieldKind::pulsed: return V * std::sin(2.0 * c_pi * t / T);
+  }
+  return 0.0;
+}
+
+double kinematicDisplacement(KinematicFieldKind field, double V, double r, double R, double t, double T) noexcept {
+  switch (field) {
+    case KinematicFieldKind::plug: return V * t;
+    case KinematicFieldKind::gulfStream: return V * (1.0 - 2.0 * r * r / (R * R)) * t;
+    case KinematicFieldKind::rest: return 0.0;
+    case KinematicFieldKind::pulsed: return V * T / (2.0 * c_pi) * (1.0 - std::cos(2.0 * c_pi * t / T));
+  }
+  return 0.0;
+}
+
+namespace {
+// Standard normal deviate from two counter-based uniforms (Box-Muller).
+double normalDeviate(std::uint64_t seed, std::uint64_t index) {
+  const double u1 = 1.0 - uniform01(seed, RngStream::packing, 2 * index);  // (0, 1]
+  const double u2 = uniform01(seed, RngStream::packing, 2 * index + 1);
+  return std::sqrt(-2.0 * std::log(u1)) * std::cos(2.0 * c_pi * u2);
+}
+}  // namespace
+
+KinematicMotion::KinematicMotion(const KinematicConfig& c)
+    : config_(c), x0_(c.count), y0_(c.count), z0_(c.count), r_(c.count), radius_(c.count) {
+  for (std::size_t i = 0; i < c.count; ++i) {
+    // Diameter: mean d, relative spread s, truncated at 4 sigma so no particle is degenerate.
+    double d = c.diameter_m;
+    if (c.diameterSpread > 0) {
+      double g = normalDeviate(c.seed, i);
+      g = std::max(-4.0, std::min(4.0, g));
+      d *= 1.0 + c.diameterSpread * g;
+    }
+    radius_[i] = 0.5 * d;
+    // Uniform over the disk the centre can reach (r <= R - radius), uniform in z.
+    const double rMax = c.bedRadius_m - radius_[i];
+    const double r = rMax * std::sqrt(uniform01(c.seed, RngStream::initialPositionX, i));
+    const double theta = 2.0 * c_pi * uniform01(c.seed, RngStream::initialPositionY, i);
+    x0_[i] = r * std::cos(theta);
+    y0_[i] = r * std::sin(theta);
+    z0_[i] = c.bedHeight_m * uniform01(c.seed, RngStream::initialPositionZ, i);
+    r_[i] = r;
+  }
+}
+
+void KinematicMotion::evaluate(double t, std::span<double> position, std::span<double> velocity) const {
+  const auto& c = config_;
+  const double H = c.bedHeight_m;
+  const std::size_t n = count();
+#pragma omp parallel for schedule(static)
+  for (std::size_t i = 0; i < n; ++i) {
+    double z = std::fmod(z0_[i] + kinematicDisplacement(c.field, c.velocity_m_s, r_[i], c.bedRadius_m, t, c.period_s), H);
+    if (z < 0.0) z += H;
+    if (z >= H) z -= H;  // -tiny + H rounds to H
+    position[3 * i] = x0_[i];
+    position[3 * i + 1] = y0_[i];
+    position[3 * i + 2] = z;
+    velocity[3 * i] = 0.0;
+    velocity[3 * i + 1] = 0.0;
+    velocity[3 * i + 2] = kinematicVelocity(c.field, c.velocity_m_s, r_[i], c.bedRadius_m, t, c.period_s);
+  }
+}
+
+}  // namespace fbmr

@@ -1,0 +1,10 @@
+// The simulate executable: runs a scene and publishes/records its snapshots.
+#pragma once
+
+#include "common/stage.h"
+
+namespace fbmr {
+
+StageDefinition simulateStage();
+
+}  // namespace fbmr

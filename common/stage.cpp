@@ -1,6 +1,9 @@
 #include "common/stage.h"
 
+#include <unistd.h>
+
 #include <csignal>
+#include <cstdlib>
 #include <cstdio>
 #include <iostream>
 
@@ -39,7 +42,21 @@ std::string StageEnv::required(const std::string& flag) const {
 
 void StageEnv::log(const std::string& line) const { std::cerr << name_ << ": " << line << std::endl; }
 
+namespace {
+// The stages of a pipeline often share one host (simulate, mrsim and average on 2 cores). With
+// libgomp's default spin-waiting, OpenMP threads of one process then burn the cores the others
+// need: measured here, a 6000-particle stream ran 12x slower. Passive waiting avoids that; libgomp
+// reads the variable when it loads, before main, so the process re-executes itself once with it
+// set. A user who sets OMP_WAIT_POLICY themselves is left alone.
+void ensurePassiveOpenMpWaiting(char** argv) {
+  if (std::getenv("OMP_WAIT_POLICY")) return;
+  setenv("OMP_WAIT_POLICY", "passive", 1);
+  execv("/proc/self/exe", argv);  // returns only on failure: then carry on as we are
+}
+}  // namespace
+
 int runStage(int argc, char** argv, const StageDefinition& stage) {
+  ensurePassiveOpenMpWaiting(argv);
   std::signal(SIGINT, onStopSignal);
   std::signal(SIGTERM, onStopSignal);
   std::signal(SIGPIPE, SIG_IGN);

@@ -1,0 +1,48 @@
+#!/usr/bin/env bash
+# Bad input gets one clear error line naming the file, key or message, and a non-zero exit.
+set -euo pipefail
+source "$(dirname "$0")/lib.sh" "$@"
+SCENE="$SRC/scenes/kinematic_plug.toml"
+
+# Scene errors.
+printf '[particles]\ncount = 10\ncolour = "red"\n' >"$WORK/bad.toml"
+expect_fail "unknown key" "$BIN/simulate" --scene "$WORK/bad.toml"
+expect_stderr "bad.toml: unknown key 'particles.colour'"
+expect_fail "out of range" "$BIN/simulate" --scene "$SCENE" --set particles.diameter_spread=0.5
+expect_stderr "particles.diameter_spread = 0.5"
+expect_fail "bad --set" "$BIN/simulate" --scene "$SCENE" --set particles.count=many
+expect_stderr "particles.count = 'many'"
+expect_fail "missing scene" "$BIN/simulate" --scene "$WORK/nope.toml"
+expect_stderr "nope.toml: cannot open"
+expect_fail "run too short for mr" "$BIN/simulate" --scene "$SCENE" --set mr.averages=200
+expect_stderr "run.duration_s"
+
+# A truncated recording is rejected by name; so is a file that is not HDF5.
+"$BIN/simulate" --scene "$SCENE" --set run.duration_s=0.5 --record "$WORK/rec.h5" >/dev/null
+size=$(stat -c %s "$WORK/rec.h5")
+head -c $((size / 2)) "$WORK/rec.h5" >"$WORK/truncated.h5"
+expect_fail "truncated" "$BIN/average" --scene "$SCENE" --from "$WORK/truncated.h5" --out "$WORK/a.h5"
+expect_stderr "truncated.h5"
+$CHECK absent "$WORK/a.h5"
+echo "not hdf5" >"$WORK/text.h5"
+expect_fail "not hdf5" "$BIN/average" --scene "$SCENE" --from "$WORK/text.h5" --out "$WORK/a.h5"
+expect_stderr "text.h5: not an HDF5 file"
+expect_fail "unknown method" "$BIN/average" --scene "$SCENE" --from "$WORK/rec.h5" --out "$WORK/a.h5" --methods frame9
+expect_stderr "unknown method 'frame9'"
+
+# A subscriber that joins a stream late sees a gap and says so.
+EP=$(ipc_endpoint late)
+"$BIN/simulate" --scene "$SCENE" --set run.duration_s=100 --publish "$EP" --hwm 4 >/dev/null &
+PIDS+=($!)
+sleep 0.5
+expect_fail "late joiner" "$BIN/average" --scene "$SCENE" --from "$EP" --out "$WORK/late.h5" --timeout-s 10
+expect_stderr "gap"
+$CHECK absent "$WORK/late.h5"
+
+# compare: a reference with several maps must name one; unknown map is named.
+"$BIN/average" --scene "$SCENE" --from "$WORK/rec.h5" --out "$WORK/maps.h5" >/dev/null
+expect_fail "ambiguous reference" "$BIN/compare" --reference "$WORK/maps.h5" "$WORK/maps.h5"
+expect_stderr "name one as FILE.h5:METHOD"
+expect_fail "unknown map" "$BIN/compare" --reference "$WORK/maps.h5:mr_type" "$WORK/maps.h5"
+expect_stderr "no map 'mr_type'"
+echo "PASS bad_input"

@@ -1,1 +1,8 @@
-# placeholder until the stage lands
+# Benchmarks: executables and scripts that measure; never pass/fail tests.
+add_executable(average_bench average_bench.cpp)
+target_link_libraries(average_bench PRIVATE fbmr_average fbmr_simulate OpenMP::OpenMP_CXX)
+fbmr_warnings(average_bench)
+
+add_executable(stream_sink stream_sink.cpp)
+target_link_libraries(stream_sink PRIVATE fbmr_common)
+fbmr_warnings(stream_sink)

@@ -27,9 +27,11 @@ namespace {
 std::string formatValue(const SceneValue& v) {
   struct Formatter {
     std::string operator()(double d) const {
+      // The shortest text that reads back as exactly d: 0.7 stays "0.7" (not %.17g's
+      // "0.69999999999999996") in messages and in the effective scene, and still round-trips.
       char buf[40];
-      std::snprintf(buf, sizeof buf, "%.17g", d);
-      std::string s(buf);
+      const auto res = std::to_chars(buf, buf + sizeof buf, d);
+      std::string s(buf, res.ptr);
       if (s.find_first_of(".eEn") == std::string::npos) s += ".0";  // keep it a TOML float
       return s;
     }

@@ -1,0 +1,334 @@
+// Unit tests of common/message.cpp: decoding multipart messages (built by hand as
+// Publisher::write lays them out) and the per-topic order checks of StreamChecker.
+#include "common/message.h"
+
+#include <gtest/gtest.h>
+
+#include <cstring>
+#include <string>
+#include <vector>
+
+#include "common/errors.h"
+
+namespace fbmr {
+namespace {
+
+using Part = std::vector<std::byte>;
+
+Part bytesOf(const void* data, std::size_t size) {
+  Part p(size);
+  if (size) std::memcpy(p.data(), data, size);
+  return p;
+}
+
+// The parts Publisher::write sends: topic text, header, then one array per present field
+// (end: topic, header, totals, reason).
+std::vector<Part> encode(const SnapshotView& m) {
+  std::vector<Part> parts;
+  const std::string_view topic = topicName(static_cast<Topic>(m.header.topic));
+  parts.push_back(bytesOf(topic.data(), topic.size()));
+  parts.push_back(bytesOf(&m.header, sizeof m.header));
+  if (static_cast<Topic>(m.header.topic) == Topic::end) {
+    parts.push_back(bytesOf(&m.totals, sizeof m.totals));
+    parts.push_back(bytesOf(m.endReason.data(), m.endReason.size()));
+    return parts;
+  }
+  for (auto a : {m.position, m.velocity, m.radius})
+    if (!a.empty()) parts.push_back(bytesOf(a.data(), a.size_bytes()));
+  return parts;
+}
+
+std::vector<std::span<const std::byte>> spans(const std::vector<Part>& parts) {
+  return {parts.begin(), parts.end()};
+}
+
+struct Sample {
+  std::vector<double> position{0.001, -0.002, 0.003, 0.004, 0.005, -0.006};
+  std::vector<double> velocity{0.1, 0.2, 0.3, -0.4, -0.5, -0.6};
+  std::vector<double> radius{6e-4, 5.5e-4};
+
+  SnapshotView frame(std::uint64_t sequence) const {
+    SnapshotView v{};
+    v.header.topic = static_cast<std::uint16_t>(Topic::frame);
+    v.header.sequence = sequence;
+    v.header.time_s = 0.5 + 0.01 * sequence;
+    v.header.particleCount = 2;
+    v.position = position;
+    v.velocity = velocity;
+    v.radius = radius;
+    v.header.fields = fieldsOf(v);
+    return v;
+  }
+  SnapshotView mr(std::uint32_t window, std::uint32_t sample, std::uint32_t perWindow) const {
+    SnapshotView v{};
+    v.header.topic = static_cast<std::uint16_t>(Topic::mr);
+    v.header.sequence = window * perWindow + sample;
+    v.header.particleCount = 2;
+    v.header.windowIndex = window;
+    v.header.sampleIndex = sample;
+    v.header.samplesPerWindow = perWindow;
+    v.header.windowStart_s = 0.01 * window;
+    v.header.sampleInterval_s = 1e-5;
+    v.header.time_s = v.header.windowStart_s + sample * 1e-5;
+    v.position = position;
+    if (sample == 0) v.velocity = velocity;
+    v.header.fields = fieldsOf(v);
+    return v;
+  }
+};
+
+std::string decodeError(const std::vector<Part>& parts) {
+  Snapshot out;
+  try {
+    decodeMessage(spans(parts), "tcp://test:1", out);
+  } catch (const ProtocolError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+void expectContains(const std::string& message, const std::vector<std::string>& parts) {
+  for (const auto& p : parts)
+    EXPECT_NE(message.find(p), std::string::npos) << "expected the message to contain: " << p
+                                                  << "\n  actual message: " << message;
+}
+
+TEST(MessageHeader, FieldsOfReflectsNonEmptyArrays) {
+  Sample s;
+  EXPECT_EQ(fieldsOf(s.frame(0)), fieldPosition | fieldVelocity | fieldRadius);
+  EXPECT_EQ(fieldsOf(s.mr(0, 1, 3)), static_cast<std::uint32_t>(fieldPosition));
+  EXPECT_EQ(topicName(Topic::frame), "frame");
+  EXPECT_EQ(topicName(Topic::mr), "mr");
+  EXPECT_EQ(topicName(Topic::end), "end");
+}
+
+TEST(DecodeMessage, FrameRoundTrip) {
+  Sample s;
+  const SnapshotView sent = s.frame(7);
+  Snapshot out;
+  decodeMessage(spans(encode(sent)), "test", out);
+  EXPECT_EQ(out.topic(), Topic::frame);
+  EXPECT_EQ(std::memcmp(&out.header, &sent.header, sizeof(MessageHeader)), 0) << "header bytes differ";
+  EXPECT_EQ(out.position, s.position);
+  EXPECT_EQ(out.velocity, s.velocity);
+  EXPECT_EQ(out.radius, s.radius);
+}
+
+TEST(DecodeMessage, MrRoundTripWithPositionOnly) {
+  Sample s;
+  Snapshot out;
+  out.velocity = {9.0};  // stale content must be cleared
+  decodeMessage(spans(encode(s.mr(2, 5, 339))), "test", out);
+  EXPECT_EQ(out.topic(), Topic::mr);
+  EXPECT_EQ(out.header.windowIndex, 2u);
+  EXPECT_EQ(out.header.sampleIndex, 5u);
+  EXPECT_EQ(out.header.samplesPerWindow, 339u);
+  EXPECT_EQ(out.header.sampleInterval_s, 1e-5);
+  EXPECT_EQ(out.position, s.position);
+  EXPECT_TRUE(out.velocity.empty());
+  EXPECT_TRUE(out.radius.empty());
+}
+
+TEST(DecodeMessage, EndRoundTrip) {
+  SnapshotView end{};
+  end.header.topic = static_cast<std::uint16_t>(Topic::end);
+  end.totals = {12, 678, 2, static_cast<std::uint32_t>(EndStatus::complete), 0};
+  end.endReason = "finished";
+  Snapshot out;
+  decodeMessage(spans(encode(end)), "test", out);
+  EXPECT_EQ(out.topic(), Topic::end);
+  EXPECT_EQ(out.totals.frames, 12u);
+  EXPECT_EQ(out.totals.mrSamples, 678u);
+  EXPECT_EQ(out.totals.mrWindows, 2u);
+  EXPECT_EQ(out.totals.status, 0u);
+  EXPECT_EQ(out.endReason, "finished");
+}
+
+TEST(DecodeMessage, RejectsBadMagic) {
+  Sample s;
+  SnapshotView v = s.frame(0);
+  v.header.magic = 0x12345678u;
+  expectContains(decodeError(encode(v)), {"tcp://test:1", "bad magic"});
+}
+
+TEST(DecodeMessage, RejectsVersion2) {
+  Sample s;
+  SnapshotView v = s.frame(0);
+  v.header.version = 2;
+  expectContains(decodeError(encode(v)), {"tcp://test:1", "version 2 is not supported", "reads version 1"});
+}
+
+TEST(DecodeMessage, RejectsTopicTextMismatch) {
+  Sample s;
+  auto parts = encode(s.frame(0));
+  const std::string wrong = "mr";
+  parts[0] = bytesOf(wrong.data(), wrong.size());
+  expectContains(decodeError(parts), {"topic 'mr' does not match header topic 1"});
+  SnapshotView v = s.frame(0);
+  v.header.topic = 9;
+  auto unknown = encode(v);
+  expectContains(decodeError(unknown), {"does not match header topic 9"});
+}
+
+TEST(DecodeMessage, RejectsWrongPartCount) {
+  Sample s;
+  auto parts = encode(s.frame(3));
+  parts.pop_back();  // radius missing
+  expectContains(decodeError(parts), {"frame message #3", "has 4 parts, header announces 5"});
+  auto tooMany = encode(s.frame(3));
+  tooMany.push_back(tooMany.back());
+  expectContains(decodeError(tooMany), {"has 6 parts, header announces 5"});
+  expectContains(decodeError({tooMany[0]}), {"1 part(s)"});
+  auto end = encode([] {
+    SnapshotView e{};
+    e.header.topic = static_cast<std::uint16_t>(Topic::end);
+    return e;
+  }());
+  end.pop_back();
+  expectContains(decodeError(end), {"malformed end message"});
+}
+
+TEST(DecodeMessage, RejectsWrongHeaderSize) {
+  Sample s;
+  auto parts = encode(s.frame(0));
+  parts[1].resize(60);
+  expectContains(decodeError(parts), {"header of 60 bytes, expected 64"});
+}
+
+TEST(DecodeMessage, RejectsWrongArrayByteSize) {
+  Sample s;
+  auto parts = encode(s.frame(4));
+  parts[3].resize(parts[3].size() - 8);  // velocity one double short
+  expectContains(decodeError(parts), {"frame message #4", "velocity part has 40 bytes, expected 48"});
+  auto radius = encode(s.frame(4));
+  radius[4].resize(24);
+  expectContains(decodeError(radius), {"radius part has 24 bytes, expected 16"});
+}
+
+TEST(DecodeMessage, RejectsUnknownFieldBits) {
+  Sample s;
+  SnapshotView v = s.frame(0);
+  v.header.fields |= 8u;
+  expectContains(decodeError(encode(v)), {"unknown field bits 15"});
+}
+
+TEST(DecodeMessage, RejectsSampleIndexOutsideWindow) {
+  Sample s;
+  SnapshotView v = s.mr(0, 1, 3);
+  v.header.sampleIndex = 3;  // == samplesPerWindow
+  expectContains(decodeError(encode(v)), {"sample index 3 outside a window of 3 samples"});
+  v.header.sampleIndex = 4;
+  expectContains(decodeError(encode(v)), {"sample index 4 outside a window of 3 samples"});
+  v.header.sampleIndex = 0;
+  v.header.samplesPerWindow = 0;
+  expectContains(decodeError(encode(v)), {"outside a window of 0 samples"});
+  v.header.sampleIndex = 2;
+  v.header.samplesPerWindow = 3;
+  EXPECT_EQ(decodeError(encode(v)), "") << "the last sample of a window is valid";
+}
+
+// ---- StreamChecker ------------------------------------------------------------------------
+
+Snapshot snapshotOf(Topic t, std::uint64_t sequence) {
+  Snapshot s;
+  s.header.topic = static_cast<std::uint16_t>(t);
+  s.header.sequence = sequence;
+  return s;
+}
+
+Snapshot mrSample(std::uint64_t sequence, std::uint32_t sample, std::uint32_t perWindow) {
+  Snapshot s = snapshotOf(Topic::mr, sequence);
+  s.header.sampleIndex = sample;
+  s.header.samplesPerWindow = perWindow;
+  return s;
+}
+
+Snapshot endOf(std::uint64_t frames, std::uint64_t mrSamples, std::uint64_t mrWindows,
+               EndStatus status = EndStatus::complete, std::string reason = "") {
+  Snapshot s = snapshotOf(Topic::end, 0);
+  s.totals = {frames, mrSamples, mrWindows, static_cast<std::uint32_t>(status), 0};
+  s.endReason = std::move(reason);
+  return s;
+}
+
+std::string acceptError(StreamChecker& c, const Snapshot& s) {
+  try {
+    c.accept(s);
+  } catch (const ProtocolError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(StreamChecker, CompleteStreamIsAccepted) {
+  StreamChecker c("ipc://x", {Topic::frame, Topic::mr, Topic::end});
+  EXPECT_FALSE(c.accept(snapshotOf(Topic::frame, 0)));
+  EXPECT_FALSE(c.accept(mrSample(0, 0, 2)));
+  EXPECT_FALSE(c.accept(mrSample(1, 1, 2)));
+  EXPECT_FALSE(c.accept(snapshotOf(Topic::frame, 1)));
+  EXPECT_FALSE(c.accept(mrSample(2, 0, 2)));
+  EXPECT_FALSE(c.accept(mrSample(3, 1, 2)));
+  EXPECT_EQ(c.seen(Topic::frame), 2u);
+  EXPECT_EQ(c.seen(Topic::mr), 4u);
+  EXPECT_TRUE(c.accept(endOf(2, 4, 2)));
+}
+
+TEST(StreamChecker, GapNamesTheMissingRange) {
+  StreamChecker c("ipc://x", {Topic::frame});
+  c.accept(snapshotOf(Topic::frame, 0));
+  c.accept(snapshotOf(Topic::frame, 1));
+  expectContains(acceptError(c, snapshotOf(Topic::frame, 5)),
+                 {"ipc://x", "frame message #5", "gap: messages 2..4 never arrived"});
+}
+
+TEST(StreamChecker, GapAtTheStartSuggestsWait) {
+  StreamChecker c("ipc://x", {Topic::frame});
+  expectContains(acceptError(c, snapshotOf(Topic::frame, 3)),
+                 {"gap: messages 0..2 never arrived", "--wait N"});
+}
+
+TEST(StreamChecker, SequencesArePerTopic) {
+  StreamChecker c("ipc://x", {Topic::frame, Topic::mr});
+  c.accept(snapshotOf(Topic::frame, 0));
+  EXPECT_EQ(acceptError(c, mrSample(0, 0, 3)), "") << "mr numbering starts at 0 on its own";
+  expectContains(acceptError(c, mrSample(2, 2, 3)), {"mr message #2", "gap: messages 1..1 never arrived"});
+}
+
+TEST(StreamChecker, OutOfOrderIsRejected) {
+  StreamChecker c("ipc://x", {Topic::frame});
+  c.accept(snapshotOf(Topic::frame, 0));
+  c.accept(snapshotOf(Topic::frame, 1));
+  c.accept(snapshotOf(Topic::frame, 2));
+  expectContains(acceptError(c, snapshotOf(Topic::frame, 1)),
+                 {"frame message #1", "out of order (expected #3)"});
+}
+
+TEST(StreamChecker, EndFrameTotalsMismatch) {
+  StreamChecker c("ipc://x", {Topic::frame});
+  c.accept(snapshotOf(Topic::frame, 0));
+  c.accept(snapshotOf(Topic::frame, 1));
+  expectContains(acceptError(c, endOf(3, 0, 0)), {"ipc://x", "end message reports 3 frames, received 2"});
+}
+
+TEST(StreamChecker, EndMrTotalsMismatch) {
+  StreamChecker c("ipc://x", {Topic::mr});
+  c.accept(mrSample(0, 0, 2));
+  c.accept(mrSample(1, 1, 2));
+  expectContains(acceptError(c, endOf(0, 2, 2)),
+                 {"end message reports 2 mr samples in 2 windows, received 2 in 1"});
+}
+
+TEST(StreamChecker, UnsubscribedTopicsAreNotChecked) {
+  StreamChecker c("ipc://x", {Topic::mr});
+  EXPECT_TRUE(c.accept(endOf(99, 0, 0))) << "frames were not subscribed, their total is not checked";
+}
+
+TEST(StreamChecker, AbortedEndIsAnError) {
+  StreamChecker c("ipc://x", {Topic::frame});
+  c.accept(snapshotOf(Topic::frame, 0));
+  expectContains(acceptError(c, endOf(1, 0, 0, EndStatus::aborted, "instability at t = 0.3 s")),
+                 {"ipc://x", "publisher aborted: instability at t = 0.3 s"});
+}
+
+}  // namespace
+}  // namespace fbmr

@@ -150,6 +150,8 @@ std::vector<KeySpec> buildSchema() {
       real("mr.coil_z_max_m", 66.56e-3, {-inf, inf}, "top of the coil's sensitive region, m"),
       real("mr.encoding_warn_fraction", 0.9, {0.0, 1.0, false, true},
            "report pixels whose |v| exceeds this fraction of the encoding limit"),
+      real("mr.jump_speed_m_s", 10.0, positive(),
+           "a particle moving faster than this between two samples has jumped (no signal), m/s"),
   };
 }
 

@@ -1,0 +1,135 @@
+#include "mrsim/mrsim_stage.h"
+
+#include <omp.h>
+
+#include <algorithm>
+#include <cstdio>
+#include <iostream>
+
+#include "common/errors.h"
+#include "common/message_io.h"
+#include "common/progress.h"
+#include "mrsim/acquisition.h"
+#include "mrsim/mr_file.h"
+#include "mrsim/reconstruct.h"
+
+namespace fbmr::mr {
+
+namespace {
+
+// Keys --reconstruct may override: they change the reconstruction, not what was acquired.
+const std::vector<std::string> c_reconstructionKeys = {"mr.t2star", "mr.t2star_s", "mr.mask_threshold",
+                                                        "mr.encoding_warn_fraction"};
+
+void setThreads(const StageEnv& env) {
+  if (!env.args().count("threads")) return;
+  const int n = env.args()["threads"].as<int>();
+  if (n < 1) throw InputError("--threads " + std::to_string(n) + ": must be at least 1");
+  omp_set_num_threads(n);
+}
+
+std::string fmt(const char* format, double a, double b = 0.0, double c = 0.0) {
+  char buf[256];
+  std::snprintf(buf, sizeof buf, format, a, b, c);
+  return buf;
+}
+
+void report(const StageEnv& env, const AcquisitionStats& s, const Reconstruction& r, const std::string& out) {
+  const double pe = static_cast<double>(std::max<std::uint64_t>(s.particleExcitations, 1));
+  env.log(fmt("%.0f excitations, %.0f particle-excitations", static_cast<double>(s.excitations),
+              static_cast<double>(s.particleExcitations)) +
+          fmt("; dropped %.0f (%.3g %%) for a jump within the window", static_cast<double>(s.droppedJump),
+              100.0 * s.droppedJump / pe) +
+          fmt(", %.0f for crossing the coil region; %.0f outside the coil", static_cast<double>(s.droppedCoilCrossing),
+              static_cast<double>(s.outsideCoil)));
+  if (r.unvisitedLines > 0)
+    env.log(fmt("warning: %.0f k-space lines were never acquired (left at zero)", static_cast<double>(r.unvisitedLines)));
+  if (r.nearLimitPixels > 0)
+    env.log(fmt("warning: %.0f of %.0f defined pixels read |v| above %.3g m/s, near the encoding limit",
+                static_cast<double>(r.nearLimitPixels), static_cast<double>(r.definedPixels),
+                env.args().count("reconstruct") ? 0.0 : 0.0) +
+            fmt(" (%.4g m/s)", r.encodingLimit_m_s));
+  if (r.aliasedPixels > 0)
+    env.log(fmt("warning: ALIASED: %.0f of %.0f defined pixels get most of their signal from particles faster than "
+                "the encoding limit %.4g m/s; their velocities are wrapped",
+                static_cast<double>(r.aliasedPixels), static_cast<double>(r.definedPixels), r.encodingLimit_m_s));
+  std::cout << "mrsim: wrote " << out << ": mr_type map, " << r.definedPixels << " defined pixels, encoding limit "
+            << r.encodingLimit_m_s << " m/s, near-limit pixels " << r.nearLimitPixels << ", aliased pixels "
+            << r.aliasedPixels << ", dropped particle-excitations " << s.dropped() << std::endl;
+}
+
+void acquire(StageEnv& env) {
+  const Scene scene = env.loadScene();
+  if (!scene.hasTable("mr")) throw InputError(scene.source() + ": no [mr] table: the scene acquires nothing");
+  const SequenceParams params = SequenceParams::fromScene(scene);
+  const std::string from = env.required("from"), out = env.required("out");
+  setThreads(env);
+  SourceOptions options;
+  options.topics = {Topic::mr};
+  if (env.args().count("timeout-s")) options.timeout_s = env.args()["timeout-s"].as<double>();
+  auto source = openSource(from, options);
+  Acquisition acquisition(params, source->describe());
+  ProgressReporter progress("mrsim", "excitations", static_cast<double>(acquisition.required()));
+  Snapshot message;
+  while (source->next(message)) {
+    throwIfStopRequested("mrsim");
+    if (message.topic() != Topic::mr) continue;
+    acquisition.add(message.view());
+    if (message.header.sampleIndex + 1 == message.header.samplesPerWindow) {
+      const auto done = static_cast<double>(acquisition.done());
+      progress.update(done, done, fmt("%.0f particles", static_cast<double>(message.header.particleCount)));
+    }
+  }
+  acquisition.checkComplete();
+  progress.finish(static_cast<double>(acquisition.done()));
+  if (acquisition.ignoredWindows() > 0)
+    env.log(fmt("ignored %.0f windows after the %.0f the scene asks for", static_cast<double>(acquisition.ignoredWindows()),
+                static_cast<double>(acquisition.required())));
+  Reconstructor reconstructor(params);
+  const Reconstruction result = reconstructor.run(acquisition.kspace(), acquisition.stats());
+  writeResult(out, scene, env.provenance(), params, acquisition.kspace(), acquisition.stats(), result);
+  report(env, acquisition.stats(), result, out);
+}
+
+void reconstructOnly(StageEnv& env) {
+  const std::string in = env.args()["reconstruct"].as<std::string>(), out = env.required("out");
+  if (env.args().count("scene")) throw InputError("--reconstruct takes the scene stored in " + in + "; drop --scene");
+  std::vector<std::string> overrides;
+  if (env.args().count("set")) overrides = env.args()["set"].as<std::vector<std::string>>();
+  for (const auto& o : overrides) {
+    const std::string key = o.substr(0, o.find('='));
+    if (std::find(c_reconstructionKeys.begin(), c_reconstructionKeys.end(), key) == c_reconstructionKeys.end())
+      throw InputError("--set " + o + ": --reconstruct can change only mr.t2star, mr.t2star_s, mr.mask_threshold and "
+                       "mr.encoding_warn_fraction (the rest was fixed by the acquisition)");
+  }
+  StoredAcquisition stored = readAcquisition(in);
+  const Scene scene = Scene::fromString(stored.sceneToml, in + ":/scene", overrides);
+  const SequenceParams params = SequenceParams::fromScene(scene);
+  checkAcquisition(stored, params, in);
+  Reconstructor reconstructor(params);
+  const Reconstruction result = reconstructor.run(stored.kspace, stored.stats);
+  writeResult(out, scene, env.provenance(), params, stored.kspace, stored.stats, result);
+  report(env, stored.stats, result, out);
+}
+
+}  // namespace
+
+StageDefinition mrsimStage() {
+  StageDefinition d;
+  d.name = "mrsim";
+  d.description = "MR velocity-imaging acquisition of the particle stream: k-space, reconstruction, mr_type map";
+  d.addOptions = [](cxxopts::Options& o) {
+    o.add_options()("from", "mr stream endpoint (tcp://, ipc://) or recording (.h5)", cxxopts::value<std::string>())(
+        "out", "output file (.h5)", cxxopts::value<std::string>())(
+        "reconstruct", "rerun only the reconstruction from this mrsim output", cxxopts::value<std::string>())(
+        "threads", "OpenMP threads", cxxopts::value<int>())(
+        "timeout-s", "longest silence of a live stream, s", cxxopts::value<double>());
+  };
+  d.run = [](StageEnv& env) {
+    if (env.args().count("reconstruct")) reconstructOnly(env);
+    else acquire(env);
+  };
+  return d;
+}
+
+}  // namespace fbmr::mr

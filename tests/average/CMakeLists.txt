@@ -1,0 +1,2 @@
+# tests of average/ (added below)
+fbmr_add_gtest(NAME averaging_methods_test SOURCES averaging_methods_test.cpp LIBS fbmr_average OpenMP::OpenMP_CXX)

@@ -175,6 +175,7 @@ WindowLayout WindowLayout::build(const SequenceParams& p) {
     w.pe.push_back(phaseWeights(mp, g, h));
     Moments mfg{mf.i0 * p.flowGradient_T_m, mf.i1 * p.flowGradient_T_m};
     w.flow.push_back(phaseWeights(mfg, g, h));
+    w.active.push_back(mx.i0 != 0.0 || mx.i1 != 0.0 || mp.i0 != 0.0 || mp.i1 != 0.0 || mf.i0 != 0.0 || mf.i1 != 0.0);
     w.pePhasePerZ += g * mp.i0;
     w.flowPhasePerZ += g * mfg.i0;
     w.flowPhasePerVz += g * (mfg.i0 * a + mfg.i1);

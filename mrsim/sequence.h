@@ -105,6 +105,7 @@ struct WindowLayout {
   double h_s = 0.0;
   // Per interval k (samples k -> k+1), k = 0..samples-2, rad/m (pe: per line index; flow: for +G)
   std::vector<PhaseWeights> x, pe, flow;
+  std::vector<bool> active;           // any component non-zero in interval k
   // Readout sample j lies in interval readInterval[j]; readPartial[j] are the x weights of the
   // part of that interval before t_j (the whole interval when t_j is its end).
   std::vector<int> readInterval;

@@ -27,11 +27,11 @@ void WindowIntegrator::begin(std::span<const double> position, std::span<const d
   if (radius.size() != n_)
     throw ProtocolError("mr window sample 0 carries " + std::to_string(radius.size()) + " radii for " +
                         std::to_string(n_) + " particles (radius is needed for the signal density)");
-  for (auto* v : {&prevX_, &prevY_, &prevZ_, &z0_, &vz_, &phaseX_, &phaseP_, &phaseF_, &rho_, &weight_})
+  for (auto* v : {&prevX_, &prevY_, &prevZ_, &z0_, &vz_, &phaseX_, &phaseP_, &phaseF_, &rho_, &weight_, &maxStep2_})
     v->assign(n_, 0.0);
-  flags_.assign(n_, 0);
+  minZ_.resize(n_);
+  maxZ_.resize(n_);
   readPhase_.assign(static_cast<std::size_t>(p_.grid.nx) * n_, 0.0);
-  const double zLo = p_.coilZMin_m, zHi = p_.coilZMax_m;
   const bool hasVelocity = velocity.size() == 3 * n_;
   for (std::size_t i = 0; i < n_; ++i) {
     const double z = position[3 * i + 2];
@@ -41,7 +41,7 @@ void WindowIntegrator::begin(std::span<const double> position, std::span<const d
     z0_[i] = z;
     vz_[i] = hasVelocity ? velocity[3 * i + 2] : std::numeric_limits<double>::quiet_NaN();
     rho_[i] = signalDensity(radius[i]);
-    flags_[i] = (z >= zLo && z <= zHi) ? flagInsideCoil : flagOutsideCoil;
+    minZ_[i] = maxZ_[i] = prevZ_[i];
   }
   lastZ_s_ = 0.0;
   if (p_.motion == Motion::frozen) {
@@ -84,7 +84,8 @@ void WindowIntegrator::addSample(int s, std::span<const double> position, std::s
     for (std::size_t i = 0; i < n_; ++i)
       weight_[i] = rho_[i] * sliceWeight(p_, lerp(prevY_[i], position[3 * i + 1], f));
   }
-  integrateInterval(k, position);
+  if (layout_.active[static_cast<std::size_t>(k)]) integrateInterval(k, position);
+  else checkInterval(position);
 }
 
 // phi_x(t_j) = phi_x(t_a) + x_a alpha' + x_b beta' with the partial weights of [t_a, t_j].
@@ -99,27 +100,48 @@ void WindowIntegrator::storeReadout(int j, const PhaseWeights& w, std::span<cons
              (pos[3 * i] - isoX) * w.beta;
 }
 
+
+// An interval with no gradient on any axis: only the jump and coil bookkeeping, and the move.
+void WindowIntegrator::checkInterval(std::span<const double> position) {
+  const double isoX = p_.isocentreX_m, isoZ = p_.isocentreZ_m;
+  const double* pos = position.data();
+  double *px = prevX_.data(), *py = prevY_.data(), *pz = prevZ_.data();
+  double *ms = maxStep2_.data(), *lo = minZ_.data(), *hi = maxZ_.data();
+  const auto n = static_cast<std::int64_t>(n_);
+#pragma omp parallel for simd schedule(static) if (n > 4096)
+  for (std::int64_t i = 0; i < n; ++i) {
+    const double xb = pos[3 * i] - isoX, yb = pos[3 * i + 1], zb = pos[3 * i + 2] - isoZ;
+    const double dx = xb - px[i], dy = yb - py[i], dz = zb - pz[i];
+    const double d2 = dx * dx + dy * dy + dz * dz;
+    ms[i] = d2 > ms[i] ? d2 : ms[i];
+    lo[i] = zb < lo[i] ? zb : lo[i];
+    hi[i] = zb > hi[i] ? zb : hi[i];
+    px[i] = xb;
+    py[i] = yb;
+    pz[i] = zb;
+  }
+}
+
 // One interval [t_k, t_k+1] for every particle: jump and coil checks, then each component adds
 // r_a alpha + r_b beta (exact for linear motion, mr-sequence.md "Integrating the phase").
 void WindowIntegrator::integrateInterval(int k, std::span<const double> position) {
   const auto kk = static_cast<std::size_t>(k);
   const PhaseWeights wx = layout_.x[kk], wp = layout_.pe[kk], wf = layout_.flow[kk];
-  const double maxStep = p_.jumpSpeed_m_s * layout_.h_s, maxStep2 = maxStep * maxStep;
-  const double zLo = p_.coilZMin_m - p_.isocentreZ_m, zHi = p_.coilZMax_m - p_.isocentreZ_m;
   const double isoX = p_.isocentreX_m, isoZ = p_.isocentreZ_m;
   const double* pos = position.data();
   double *px = prevX_.data(), *py = prevY_.data(), *pz = prevZ_.data();
   double *fx = phaseX_.data(), *fp = phaseP_.data(), *ff = phaseF_.data();
-  std::uint8_t* flags = flags_.data();
+  double *ms = maxStep2_.data(), *lo = minZ_.data(), *hi = maxZ_.data();
   const auto n = static_cast<std::int64_t>(n_);
 #pragma omp parallel for simd schedule(static) if (n > 4096)
   for (std::int64_t i = 0; i < n; ++i) {
     const double xb = pos[3 * i] - isoX, yb = pos[3 * i + 1], zb = pos[3 * i + 2] - isoZ;
     const double xa = px[i], ya = py[i], za = pz[i];
     const double dx = xb - xa, dy = yb - ya, dz = zb - za;
-    const bool jumped = dx * dx + dy * dy + dz * dz > maxStep2;
-    const bool inside = zb >= zLo && zb <= zHi;
-    flags[i] |= static_cast<std::uint8_t>((jumped ? flagJumped : 0) | (inside ? flagInsideCoil : flagOutsideCoil));
+    const double d2 = dx * dx + dy * dy + dz * dz;
+    ms[i] = d2 > ms[i] ? d2 : ms[i];
+    lo[i] = zb < lo[i] ? zb : lo[i];
+    hi[i] = zb > hi[i] ? zb : hi[i];
     fx[i] += xa * wx.alpha + xb * wx.beta;
     fp[i] += za * wp.alpha + zb * wp.beta;
     ff[i] += za * wf.alpha + zb * wf.beta;
@@ -135,7 +157,7 @@ void WindowIntegrator::blockSums(std::size_t block, int n, double* out) const {
   const std::size_t i0 = block * c_blockSize, len = std::min(c_blockSize, n_ - i0);
   double q[c_blockSize], ct[c_blockSize], st[c_blockSize], pn[c_blockSize];
   for (std::size_t i = 0; i < len; ++i) {
-    q[i] = flags_[i0 + i] == flagInsideCoil ? weight_[i0 + i] : 0.0;
+    q[i] = contributes(i0 + i) ? weight_[i0 + i] : 0.0;
     fastSinCos(phaseF_[i0 + i], st[i], ct[i]);
     pn[i] = n * phaseP_[i0 + i];
   }
@@ -157,6 +179,17 @@ void WindowIntegrator::blockSums(std::size_t block, int n, double* out) const {
     double* o = out + 6 * j;
     o[0] = sr, o[1] = si, o[2] = sx, o[3] = sy, o[4] = sz, o[5] = sw;
   }
+}
+
+// A jump is a step longer than mr.jump_speed_m_s * h; the coil region is [coil_z_min, coil_z_max].
+WindowFate WindowIntegrator::fate(std::size_t i) const noexcept {
+  const double maxStep = p_.jumpSpeed_m_s * layout_.h_s;
+  const double zLo = p_.coilZMin_m - p_.isocentreZ_m, zHi = p_.coilZMax_m - p_.isocentreZ_m;
+  const bool allInside = minZ_[i] >= zLo && maxZ_[i] <= zHi;
+  const bool allOutside = maxZ_[i] < zLo || minZ_[i] > zHi;
+  if (allOutside) return WindowFate::outsideCoil;
+  if (maxStep2_[i] > maxStep * maxStep) return WindowFate::jumped;
+  return allInside ? WindowFate::contributes : WindowFate::crossedCoil;
 }
 
 void WindowIntegrator::finishWindow(int line, KSpace& kspace, AcquisitionStats& stats) {
@@ -193,20 +226,12 @@ void WindowIntegrator::countWindow(AcquisitionStats& stats) const {
   stats.particleExcitations += n_;
   stats.particleIntervals += n_ * static_cast<std::uint64_t>(layout_.samples - 1);
   for (std::size_t i = 0; i < n_; ++i) {
-    const std::uint8_t f = flags_[i];
-    if (f == flagOutsideCoil) {
-      ++stats.outsideCoil;
-      continue;
+    switch (fate(i)) {
+      case WindowFate::outsideCoil: ++stats.outsideCoil; continue;
+      case WindowFate::jumped: ++stats.droppedJump; continue;
+      case WindowFate::crossedCoil: ++stats.droppedCoilCrossing; continue;
+      case WindowFate::contributes: ++stats.contributing; break;
     }
-    if (f & flagJumped) {
-      ++stats.droppedJump;
-      continue;
-    }
-    if (f != flagInsideCoil) {
-      ++stats.droppedCoilCrossing;
-      continue;
-    }
-    ++stats.contributing;
     // Pixel by the last sample (frozen: the excitation position).
     const std::int64_t pixel = g.pixelOf(prevX_[i] + p_.isocentreX_m, prevZ_[i] + p_.isocentreZ_m);
     if (pixel < 0) continue;

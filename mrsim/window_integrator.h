@@ -22,8 +22,8 @@ namespace fbmr::mr {
 
 inline constexpr std::size_t c_blockSize = 256;
 
-// Per-particle window flags (bits, OR-ed over the window).
-enum ParticleFlags : std::uint8_t { flagJumped = 1, flagInsideCoil = 2, flagOutsideCoil = 4 };
+// What a particle did in one window, from the largest squared step and the z range it covered.
+enum class WindowFate { contributes, jumped, crossedCoil, outsideCoil };
 
 class WindowIntegrator {
  public:
@@ -42,12 +42,14 @@ class WindowIntegrator {
   double pePhasePerLine(std::size_t i) const noexcept { return phaseP_[i]; }
   double flowPhase(std::size_t i) const noexcept { return phaseF_[i]; }  // for +G_flow
   double weight(std::size_t i) const noexcept { return weight_[i]; }
-  bool contributes(std::size_t i) const noexcept { return flags_[i] == flagInsideCoil; }
+  WindowFate fate(std::size_t i) const noexcept;
+  bool contributes(std::size_t i) const noexcept { return fate(i) == WindowFate::contributes; }
 
  private:
   void begin(std::span<const double> position, std::span<const double> radius, std::span<const double> velocity);
   void freeze(std::span<const double> position);
   void integrateInterval(int k, std::span<const double> position);
+  void checkInterval(std::span<const double> position);  // no gradient: checks and moves only
   void storeReadout(int j, const PhaseWeights& w, std::span<const double> position);
   void blockSums(std::size_t block, int n, double* out) const;
   void countWindow(AcquisitionStats& stats) const;
@@ -59,7 +61,9 @@ class WindowIntegrator {
   std::vector<double> prevX_, prevY_, prevZ_;  // previous sample; x, z from the isocentre
   std::vector<double> z0_, vz_;                // at excitation (vz_: NaN if the stream had none)
   std::vector<double> phaseX_, phaseP_, phaseF_, rho_, weight_;
-  std::vector<std::uint8_t> flags_;
+  // Largest squared step (m^2), lowest and highest z from the isocentre (m) in the window: kept
+  // as doubles so the particle loops vectorise (max/min), judged once in fate().
+  std::vector<double> maxStep2_, minZ_, maxZ_;
   std::vector<double> readPhase_;              // [j][i]
   std::vector<double> partial_;                // [block][j][6]
   double lastZ_s_ = 0.0;                       // time of the last sample seen (for displacement)

@@ -6,3 +6,7 @@ fbmr_warnings(average_bench)
 add_executable(stream_sink stream_sink.cpp)
 target_link_libraries(stream_sink PRIVATE fbmr_common)
 fbmr_warnings(stream_sink)
+
+add_executable(mrsim_bench mrsim_bench.cpp)
+target_link_libraries(mrsim_bench PRIVATE fbmr_mrsim OpenMP::OpenMP_CXX)
+fbmr_warnings(mrsim_bench)

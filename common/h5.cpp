@@ -71,7 +71,11 @@ Handle::~Handle() {
 
 OutputFile::OutputFile(std::string path) : path_(std::move(path)), partialPath_(path_ + ".partial") {
   (void)silence();
-  hid_t id = H5Fcreate(partialPath_.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
+  // STRONG close: commit() closes every object still open in the file, so the data is on disk
+  // before the file gets its final name (a reader can never see a renamed, unflushed file).
+  Handle fapl(H5Pcreate(H5P_FILE_ACCESS));
+  H5Pset_fclose_degree(fapl.get(), H5F_CLOSE_STRONG);
+  hid_t id = H5Fcreate(partialPath_.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, fapl.get());
   if (id < 0) throw IoError(path_ + ": cannot create output file (" + partialPath_ + ")");
   file_ = Handle(id);
   writeAttribute(root(), "complete", std::int64_t{0});

@@ -28,6 +28,11 @@ std::string ProgressReporter::line(double done, double steps, const std::string&
   const double rate = t > 0 ? steps / t : 0;
   const double eta = done > 0 ? t * (total_ - done) / done : NAN;
   char buf[256];
+  if (!std::isfinite(total_)) {  // open-ended work (a stream of unknown length)
+    std::snprintf(buf, sizeof buf, "%s: %s %.6g, %.3g /s, elapsed %s", stage_.c_str(), unit_.c_str(), done, rate,
+                  formatDuration(t).c_str());
+    return std::string(buf) + (extra.empty() ? "" : ", " + extra);
+  }
   std::snprintf(buf, sizeof buf, "%s: %s %.4g / %.4g (%.1f %%), %.3g /s, elapsed %s, ETA %s", stage_.c_str(),
                 unit_.c_str(), done, total_, total_ > 0 ? 100.0 * done / total_ : 0.0, rate,
                 formatDuration(t).c_str(), formatDuration(eta).c_str());
@@ -44,7 +49,7 @@ void ProgressReporter::update(double done, double steps, const std::string& extr
 
 void ProgressReporter::finish(double steps, const std::string& extra, bool force) {
   if (!printed_ && !force) return;
-  std::cerr << line(total_, steps, extra) << " (done)" << std::endl;
+  std::cerr << line(std::isfinite(total_) ? total_ : steps, steps, extra) << " (done)" << std::endl;
 }
 
 }  // namespace fbmr

@@ -9,7 +9,8 @@ namespace fbmr {
 
 class ProgressReporter {
  public:
-  // total: the amount of work (simulated seconds, messages, ...) that makes 100 %.
+  // total: the amount of work (simulated seconds, messages, ...) that makes 100 %; NaN when
+  // unknown (a stream): then no percentage or ETA is shown.
   ProgressReporter(std::string stage, std::string unit, double total, double interval_s = 2.0);
   // done: work done so far; steps: count behind the rate (steps, messages); extra: appended text.
   void update(double done, double steps, const std::string& extra = "");

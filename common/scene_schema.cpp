@@ -11,8 +11,8 @@ namespace {
 
 constexpr double inf = std::numeric_limits<double>::infinity();
 
-Range positive() { return {0.0, inf, false, true}; }
-Range nonNegative() { return {0.0, inf, true, true}; }
+Range positive() { return {0.0, inf, false, false}; }
+Range nonNegative() { return {0.0, inf, true, false}; }
 Range closed(double lo, double hi) { return {lo, hi, true, true}; }
 Range halfOpen(double lo, double hi) { return {lo, hi, true, false}; }
 
@@ -58,7 +58,7 @@ std::vector<KeySpec> buildSchema() {
              "dem: contact mechanics (+ fluid if [fluid]); kinematic: prescribed velocity field"),
       choice("motion.field", "plug", {"plug", "gulf_stream", "rest", "pulsed"},
              "kinematic field: plug v=V; gulf_stream v=V(1-2r^2/R^2); rest; pulsed v=V sin(2 pi t/T)"),
-      real("motion.velocity_m_s", 0.1, {-inf, inf}, "kinematic velocity scale V, m/s"),
+      real("motion.velocity_m_s", 0.1, {-inf, inf, false, false}, "kinematic velocity scale V, m/s"),
       real("motion.period_s", 0.06, positive(), "pulsed field period T, s"),
       real("motion.bed_height_m", 0.03, positive(),
            "kinematic: particles fill z in [0, bed_height) and wrap periodically, m"),
@@ -70,6 +70,26 @@ std::vector<KeySpec> buildSchema() {
       real("contact.friction", 0.1, nonNegative(), "Coulomb sliding friction coefficient"),
       real("contact.normal_damping", 0.02, nonNegative(), "normal damping coefficient (Tsuji alpha)"),
       real("contact.tangential_damping", 1e-4, nonNegative(), "tangential damping coefficient"),
+
+      real("contact.neighbour_skin_m", 1.2e-4, positive(), "Verlet neighbour-list skin, m (0.1 d)"),
+      real("contact.max_overlap_fraction", 0.05, {0.0, 1.0, false, true},
+           "an overlap beyond this fraction of the smaller diameter stops the run (InstabilityError)"),
+
+      // --- [walls]: cylinder wall, distributor plate, optional lid (physics.md 3) ---------------
+      real("walls.youngs_modulus_pa", 1.2e8, positive(), "wall Young's modulus, Pa (default: the particles')"),
+      real("walls.poisson_ratio", 0.33, halfOpen(0.0, 0.5), "wall Poisson's ratio"),
+      real("walls.friction", 0.1, nonNegative(), "particle-wall Coulomb friction coefficient"),
+      boolean("walls.lid", true, "a reflecting lid at bed.height_m (a safety net above the bed)"),
+
+      // --- [packing]: simulate --pack inserts and settles the bed (soft, damped, then real) -------
+      real("packing.lattice_spacing", 1.08, {1.0, 3.0, false, true}, "insertion lattice spacing / max diameter"),
+      real("packing.jitter", 0.02, closed(0.0, 0.5), "random insertion offset / max diameter"),
+      real("packing.youngs_modulus_pa", 1.2e6, positive(), "Young's modulus while settling, Pa (softer: larger step)"),
+      real("packing.normal_damping", 0.5, nonNegative(), "normal damping (Tsuji alpha) while settling"),
+      real("packing.time_step_s", 8e-6, positive(), "time step while settling, s"),
+      real("packing.max_duration_s", 1.5, positive(), "longest settling time, s"),
+      real("packing.rest_velocity_m_s", 2e-3, positive(), "settled when the largest speed is below this, m/s"),
+      real("packing.relax_duration_s", 2e-3, nonNegative(), "final relaxation with the scene's real contact law, s"),
 
       // --- [gravity]: present => gravity on ------------------------------------------------------
       real("gravity.acceleration_m_s2", 9.81, nonNegative(), "magnitude of g, along -z, m/s^2"),
@@ -116,7 +136,7 @@ std::vector<KeySpec> buildSchema() {
       // --- [average]: particle- and frame-based maps (paper section 3.1-3.2) --------------------
       real("average.tophat_halfwidth_m", 2.5e-3, positive(), "top-hat slice: |y| < halfwidth, m (eq 3)"),
       real("average.gaussian_sigma_m", 1.165e-3, positive(), "Gaussian slice sigma, m (eq 5)"),
-      real("average.slice_centre_y_m", 0.0, {-inf, inf}, "slice centre along y, m"),
+      real("average.slice_centre_y_m", 0.0, {-inf, inf, false, false}, "slice centre along y, m"),
 
       // --- [mr]: MR acquisition (mr-sequence.md; times from excitation, effective gradients) ------
       real("mr.excitation_interval_s", 0.01, positive(), "time between excitations, s"),
@@ -129,7 +149,7 @@ std::vector<KeySpec> buildSchema() {
       choice("mr.slice", "gaussian", {"gaussian", "tophat"}, "slice profile"),
       real("mr.slice_sigma_m", 1.165e-3, positive(), "Gaussian slice sigma, m"),
       real("mr.slice_halfwidth_m", 2.5e-3, positive(), "top-hat slice half-width, m"),
-      real("mr.slice_centre_y_m", 0.0, {-inf, inf}, "slice centre along y, m"),
+      real("mr.slice_centre_y_m", 0.0, {-inf, inf, false, false}, "slice centre along y, m"),
       real("mr.slice_pulse_s", 1.53e-3, nonNegative(), "time of the slice-selective 180 pulse, s"),
       boolean("mr.motion_during_sequence", true, "integrate motion through the window (off: frozen)"),
       boolean("mr.t2star", true, "apply T2* weighting along the read direction"),
@@ -144,10 +164,10 @@ std::vector<KeySpec> buildSchema() {
       real("mr.echo_time_s", 3.06e-3, positive(), "time of the echo (k_x = 0), s"),
       real("mr.dwell_s", 1e-5, positive(), "readout dwell time t_d, s"),
       real("mr.mask_threshold", 0.1, closed(0.0, 1.0), "magnitude mask as a fraction of the maximum"),
-      real("mr.isocentre_x_m", 0.0, {-inf, inf}, "gradient isocentre x, m"),
-      real("mr.isocentre_z_m", 33.28e-3, {-inf, inf}, "gradient isocentre z, m"),
-      real("mr.coil_z_min_m", 0.0, {-inf, inf}, "bottom of the coil's sensitive region, m"),
-      real("mr.coil_z_max_m", 66.56e-3, {-inf, inf}, "top of the coil's sensitive region, m"),
+      real("mr.isocentre_x_m", 0.0, {-inf, inf, false, false}, "gradient isocentre x, m"),
+      real("mr.isocentre_z_m", 33.28e-3, {-inf, inf, false, false}, "gradient isocentre z, m"),
+      real("mr.coil_z_min_m", 0.0, {-inf, inf, false, false}, "bottom of the coil's sensitive region, m"),
+      real("mr.coil_z_max_m", 66.56e-3, {-inf, inf, false, false}, "top of the coil's sensitive region, m"),
       real("mr.encoding_warn_fraction", 0.9, {0.0, 1.0, false, true},
            "report pixels whose |v| exceeds this fraction of the encoding limit"),
       real("mr.jump_speed_m_s", 10.0, positive(),

@@ -1,9 +1,19 @@
+add_library(fbmr_dem
+  dem/contact_forces.cpp
+  dem/dem_config.cpp
+  dem/dem_system.cpp
+  dem/neighbour_list.cpp
+  dem/particle_state.cpp
+)
+target_link_libraries(fbmr_dem PUBLIC fbmr_common OpenMP::OpenMP_CXX)
+fbmr_warnings(fbmr_dem)
+
 add_library(fbmr_simulate
   kinematic/kinematic_field.cpp
   output/output_schedule.cpp
   simulate_stage.cpp
 )
-target_link_libraries(fbmr_simulate PUBLIC fbmr_common PRIVATE OpenMP::OpenMP_CXX)
+target_link_libraries(fbmr_simulate PUBLIC fbmr_common fbmr_dem PRIVATE OpenMP::OpenMP_CXX)
 fbmr_warnings(fbmr_simulate)
 
 add_executable(simulate main.cpp)

@@ -1,0 +1,89 @@
+// Contact laws of the paper's DEM (section 2.2, Table 2; physics.md section 2): stateless,
+// noexcept functions of plain inputs, SI units. The particle loop (dem/contact_forces.cpp) only
+// computes geometry and calls these.
+//
+// Sign conventions (physics.md 2.1): n points from i to j (or from the particle to the wall),
+// overlap delta > 0 in contact, v_n = (v_i - v_j + ...) . n > 0 when approaching.
+#pragma once
+
+#include <cmath>
+
+namespace fbmr::contact {
+
+// Effective elastic moduli of a pair (physics.md 2.1):
+//   1/E* = (1 - nu_i^2)/E_i + (1 - nu_j^2)/E_j,   1/G* = (2 - nu_i)/G_i + (2 - nu_j)/G_j, G = E/(2(1+nu)).
+inline double effectiveYoungs(double E_i, double nu_i, double E_j, double nu_j) noexcept {
+  return 1.0 / ((1.0 - nu_i * nu_i) / E_i + (1.0 - nu_j * nu_j) / E_j);
+}
+inline double effectiveShear(double E_i, double nu_i, double E_j, double nu_j) noexcept {
+  const double G_i = E_i / (2.0 * (1.0 + nu_i)), G_j = E_j / (2.0 * (1.0 + nu_j));
+  return 1.0 / ((2.0 - nu_i) / G_i + (2.0 - nu_j) / G_j);
+}
+
+// Hertz stiffness k_n = 4/3 E* sqrt(R*)   [N m^-3/2]   (physics.md 2.2; 1.555e6 for the paper's pair).
+inline double hertzStiffness(double Estar_pa, double Rstar_m) noexcept {
+  return (4.0 / 3.0) * Estar_pa * std::sqrt(Rstar_m);
+}
+
+// Mindlin no-slip tangential stiffness coefficient k_t' = 8 G* sqrt(R*), so that
+// k_t = k_t' sqrt(delta)   [N m^-3/2]   (physics.md 2.4; 1.872e6 for the paper's pair).
+inline double mindlinStiffness(double Gstar_pa, double Rstar_m) noexcept {
+  return 8.0 * Gstar_pa * std::sqrt(Rstar_m);
+}
+
+// Normal force magnitude along -n on i (positive = repulsive), Hertz spring + Tsuji dashpot:
+//   F = k_n delta^{3/2} + alpha_n sqrt(m* k_n) delta^{1/4} v_n     (physics.md 2.2)
+// Not clipped: with alpha_n = 0.02 the attraction just before separation is a tiny fraction of
+// the peak force (tested in tests/simulate/dem/contact/hertz_tsuji_test.cpp).
+// sqrtMk = sqrt(m* k_n), precomputed per pair type [kg s^-1 m^-1/4].
+inline double normalForce(double kn, double sqrtMk, double alphaN, double delta_m, double vn_m_s) noexcept {
+  const double sqrtDelta = std::sqrt(delta_m);
+  return kn * delta_m * sqrtDelta + alphaN * sqrtMk * std::sqrt(sqrtDelta) * vn_m_s;
+}
+
+// Result of the tangential law: force on i and the updated spring displacement.
+struct Tangential {
+  double fx, fy, fz;     // N
+  double dx, dy, dz;     // m, spring displacement after the Coulomb limit
+  bool sliding;
+};
+
+// Tsuji tangential force with Coulomb sliding (physics.md 2.4):
+//   trial F* = -k_t delta_t - eta_t v_t,  k_t = k_t' sqrt(delta_n),  eta_t = alpha_t sqrt(m* k_t') delta_n^{1/4}
+//   |F*| <= mu |F_n|: stick, F = F*;   else slide: F = -mu |F_n| t, t = v_t/|v_t| (or -F*/|F*| when
+//   |v_t| ~ 0), and the spring is set to the Coulomb limit, delta_t = -F/k_t.
+// ds* is the spring displacement already rotated into the tangent plane and incremented by v_t dt.
+inline Tangential tangentialForce(double ktPrime, double sqrtMkt, double alphaT, double mu, double deltaN,
+                                  double fnAbs, double vtx, double vty, double vtz, double dsx, double dsy,
+                                  double dsz) noexcept {
+  const double sqrtDelta = std::sqrt(deltaN);
+  const double kt = ktPrime * sqrtDelta;
+  const double etat = alphaT * sqrtMkt * std::sqrt(sqrtDelta);
+  double fx = -kt * dsx - etat * vtx, fy = -kt * dsy - etat * vty, fz = -kt * dsz - etat * vtz;
+  const double trial2 = fx * fx + fy * fy + fz * fz;
+  const double limit = mu * fnAbs;
+  if (trial2 <= limit * limit) return {fx, fy, fz, dsx, dsy, dsz, false};
+  const double vt = std::sqrt(vtx * vtx + vty * vty + vtz * vtz);
+  double tx, ty, tz;
+  if (vt > 1e-12) {
+    tx = vtx / vt; ty = vty / vt; tz = vtz / vt;
+  } else {
+    const double f = std::sqrt(trial2);
+    tx = -fx / f; ty = -fy / f; tz = -fz / f;
+  }
+  fx = -limit * tx; fy = -limit * ty; fz = -limit * tz;
+  // Spring at the Coulomb limit (physics.md 2.4).
+  const double inv = kt > 0.0 ? 1.0 / kt : 0.0;
+  return {fx, fy, fz, -fx * inv, -fy * inv, -fz * inv, true};
+}
+
+// Head-on elastic Hertz collision (Johnson 1985; physics.md 2.5), for tests and start-up checks:
+//   delta_max = (15 m* v^2 / (16 E* sqrt(R*)))^{2/5},  t_c = 2.868 (m*^2 / (R* E*^2 v))^{1/5}.
+inline double hertzMaxOverlap(double mStar_kg, double Estar_pa, double Rstar_m, double v_m_s) noexcept {
+  return std::pow(15.0 * mStar_kg * v_m_s * v_m_s / (16.0 * Estar_pa * std::sqrt(Rstar_m)), 0.4);
+}
+inline double hertzContactTime(double mStar_kg, double Estar_pa, double Rstar_m, double v_m_s) noexcept {
+  return 2.868 * std::pow(mStar_kg * mStar_kg / (Rstar_m * Estar_pa * Estar_pa * v_m_s), 0.2);
+}
+
+}  // namespace fbmr::contact

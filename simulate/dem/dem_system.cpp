@@ -1,0 +1,239 @@
+#include "simulate/dem/dem_system.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <string>
+
+#include "common/errors.h"
+#include "simulate/dem/contact/hertz_tsuji.h"
+
+namespace fbmr::dem {
+
+DemSystem::DemSystem(const DemConfig& config, ParticleState state)
+    : config_(config), state_(std::move(state)), list_(config.skin_m), contacts_(config) {
+  force_.resize(state_.size());
+  torque_.resize(state_.size());
+  contacts_.resize(state_.size());
+  list_.build(state_);
+  verletPrimed_ = config_.integrator == Integrator::velocityVerlet && state_.historyDepth > 0;
+}
+
+void DemSystem::computeForces() {
+  const std::size_t n = state_.size();
+  std::fill(force_.x.begin(), force_.x.end(), 0.0);
+  std::fill(force_.y.begin(), force_.y.end(), 0.0);
+  std::fill(force_.z.begin(), force_.z.end(), 0.0);
+  for (ExternalForce* f : external_) f->addForces(state_, force_);
+  if (list_.needsRebuild(state_)) list_.build(state_);
+  if (config_.contacts) {
+    lastStats_ = contacts_.compute(state_, list_, config_.timeStep_s, force_, torque_);
+  } else {
+    std::fill(torque_.x.begin(), torque_.x.end(), 0.0);
+    std::fill(torque_.y.begin(), torque_.y.end(), 0.0);
+    std::fill(torque_.z.begin(), torque_.z.end(), 0.0);
+    lastStats_ = {};
+  }
+  (void)n;
+}
+
+// AB3 (physics.md 6.1, 6.4): y_{n+1} = y_n + h (23 f_n - 16 f_{n-1} + 5 f_{n-2}) / 12, with forward
+// Euler for the first step and AB2 for the second. v uses the acceleration history, x the
+// velocity history, w the angular-acceleration history.
+void DemSystem::integrateAb3() {
+  ParticleState& s = state_;
+  const std::size_t n = s.size();
+  const double h = config_.timeStep_s, g = config_.gravity_m_s2;
+  double c0, c1, c2;
+  if (s.historyDepth == 0) { c0 = 1.0; c1 = 0.0; c2 = 0.0; }
+  else if (s.historyDepth == 1) { c0 = 1.5; c1 = -0.5; c2 = 0.0; }
+  else { c0 = 23.0 / 12.0; c1 = -16.0 / 12.0; c2 = 5.0 / 12.0; }
+  auto& p = s.position;
+  auto& v = s.velocity;
+  auto& w = s.angularVelocity;
+#pragma omp parallel for if (n >= c_minParallelParticles) schedule(static)
+  for (std::size_t i = 0; i < n; ++i) {
+    const double ax = force_.x[i] * s.invMass[i], ay = force_.y[i] * s.invMass[i],
+                 az = force_.z[i] * s.invMass[i] - g;
+    const double bx = torque_.x[i] * s.invInertia[i], by = torque_.y[i] * s.invInertia[i],
+                 bz = torque_.z[i] * s.invInertia[i];
+    const double vx = v.x[i], vy = v.y[i], vz = v.z[i];
+    p.x[i] += h * (c0 * vx + c1 * s.vel1.x[i] + c2 * s.vel2.x[i]);
+    p.y[i] += h * (c0 * vy + c1 * s.vel1.y[i] + c2 * s.vel2.y[i]);
+    p.z[i] += h * (c0 * vz + c1 * s.vel1.z[i] + c2 * s.vel2.z[i]);
+    v.x[i] += h * (c0 * ax + c1 * s.accel1.x[i] + c2 * s.accel2.x[i]);
+    v.y[i] += h * (c0 * ay + c1 * s.accel1.y[i] + c2 * s.accel2.y[i]);
+    v.z[i] += h * (c0 * az + c1 * s.accel1.z[i] + c2 * s.accel2.z[i]);
+    w.x[i] += h * (c0 * bx + c1 * s.alpha1.x[i] + c2 * s.alpha2.x[i]);
+    w.y[i] += h * (c0 * by + c1 * s.alpha1.y[i] + c2 * s.alpha2.y[i]);
+    w.z[i] += h * (c0 * bz + c1 * s.alpha1.z[i] + c2 * s.alpha2.z[i]);
+    // Shift the history: slot 2 <- slot 1 <- now.
+    s.vel2.x[i] = s.vel1.x[i]; s.vel2.y[i] = s.vel1.y[i]; s.vel2.z[i] = s.vel1.z[i];
+    s.vel1.x[i] = vx; s.vel1.y[i] = vy; s.vel1.z[i] = vz;
+    s.accel2.x[i] = s.accel1.x[i]; s.accel2.y[i] = s.accel1.y[i]; s.accel2.z[i] = s.accel1.z[i];
+    s.accel1.x[i] = ax; s.accel1.y[i] = ay; s.accel1.z[i] = az;
+    s.alpha2.x[i] = s.alpha1.x[i]; s.alpha2.y[i] = s.alpha1.y[i]; s.alpha2.z[i] = s.alpha1.z[i];
+    s.alpha1.x[i] = bx; s.alpha1.y[i] = by; s.alpha1.z[i] = bz;
+  }
+  s.historyDepth = std::min(s.historyDepth + 1, 2);
+}
+
+// Velocity Verlet: half kick with a_n (kept in accel1/alpha1), drift, forces, half kick.
+void DemSystem::integrateVerletFirstHalf() {
+  ParticleState& s = state_;
+  const double h = config_.timeStep_s;
+  const std::size_t n = s.size();
+#pragma omp parallel for if (n >= c_minParallelParticles) schedule(static)
+  for (std::size_t i = 0; i < n; ++i) {
+    s.velocity.x[i] += 0.5 * h * s.accel1.x[i];
+    s.velocity.y[i] += 0.5 * h * s.accel1.y[i];
+    s.velocity.z[i] += 0.5 * h * s.accel1.z[i];
+    s.angularVelocity.x[i] += 0.5 * h * s.alpha1.x[i];
+    s.angularVelocity.y[i] += 0.5 * h * s.alpha1.y[i];
+    s.angularVelocity.z[i] += 0.5 * h * s.alpha1.z[i];
+    s.position.x[i] += h * s.velocity.x[i];
+    s.position.y[i] += h * s.velocity.y[i];
+    s.position.z[i] += h * s.velocity.z[i];
+  }
+}
+
+void DemSystem::integrateVerletSecondHalf() {
+  ParticleState& s = state_;
+  const double h = config_.timeStep_s, g = config_.gravity_m_s2;
+  const std::size_t n = s.size();
+#pragma omp parallel for if (n >= c_minParallelParticles) schedule(static)
+  for (std::size_t i = 0; i < n; ++i) {
+    s.accel1.x[i] = force_.x[i] * s.invMass[i];
+    s.accel1.y[i] = force_.y[i] * s.invMass[i];
+    s.accel1.z[i] = force_.z[i] * s.invMass[i] - g;
+    s.alpha1.x[i] = torque_.x[i] * s.invInertia[i];
+    s.alpha1.y[i] = torque_.y[i] * s.invInertia[i];
+    s.alpha1.z[i] = torque_.z[i] * s.invInertia[i];
+    s.velocity.x[i] += 0.5 * h * s.accel1.x[i];
+    s.velocity.y[i] += 0.5 * h * s.accel1.y[i];
+    s.velocity.z[i] += 0.5 * h * s.accel1.z[i];
+    s.angularVelocity.x[i] += 0.5 * h * s.alpha1.x[i];
+    s.angularVelocity.y[i] += 0.5 * h * s.alpha1.y[i];
+    s.angularVelocity.z[i] += 0.5 * h * s.alpha1.z[i];
+  }
+}
+
+void DemSystem::step() {
+  if (config_.integrator == Integrator::ab3) {
+    computeForces();
+    integrateAb3();
+  } else {
+    if (!verletPrimed_) {  // a_0 from the initial state
+      computeForces();
+      integrateVerletSecondHalf();  // sets a_0; the half kick it adds is undone below
+      const double h = config_.timeStep_s;
+      auto& s = state_;
+      for (std::size_t i = 0; i < s.size(); ++i) {
+        s.velocity.x[i] -= 0.5 * h * s.accel1.x[i];
+        s.velocity.y[i] -= 0.5 * h * s.accel1.y[i];
+        s.velocity.z[i] -= 0.5 * h * s.accel1.z[i];
+        s.angularVelocity.x[i] -= 0.5 * h * s.alpha1.x[i];
+        s.angularVelocity.y[i] -= 0.5 * h * s.alpha1.y[i];
+        s.angularVelocity.z[i] -= 0.5 * h * s.alpha1.z[i];
+      }
+      verletPrimed_ = true;
+      state_.historyDepth = 1;
+    }
+    integrateVerletFirstHalf();
+    computeForces();
+    integrateVerletSecondHalf();
+  }
+  ++state_.step;
+  state_.time_s = static_cast<double>(state_.step) * config_.timeStep_s;
+  checkStability();
+}
+
+namespace {
+std::string fmt(const char* f, double v) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, f, v);
+  return buf;
+}
+}  // namespace
+
+void DemSystem::checkStability() const {
+  const ParticleState& s = state_;
+  const std::size_t n = s.size();
+  const double Rw = config_.bedRadius_m, H = config_.domainHeight_m;
+  std::size_t bad = n;
+#pragma omp parallel for if (n >= c_minParallelParticles) schedule(static) reduction(min : bad)
+  for (std::size_t i = 0; i < n; ++i) {
+    const double x = s.position.x[i], y = s.position.y[i], z = s.position.z[i];
+    const double r = s.radius[i];
+    const bool finite = std::isfinite(x) && std::isfinite(y) && std::isfinite(z) && std::isfinite(s.velocity.x[i]) &&
+                        std::isfinite(s.velocity.y[i]) && std::isfinite(s.velocity.z[i]) &&
+                        std::isfinite(s.angularVelocity.x[i]) && std::isfinite(s.angularVelocity.y[i]) &&
+                        std::isfinite(s.angularVelocity.z[i]);
+    const bool inside = x * x + y * y < (Rw + r) * (Rw + r) && z > -r && z < H + r;
+    if (!finite || !inside) bad = std::min(bad, i);
+  }
+  const std::string where = "step " + std::to_string(s.step) + " (t = " + fmt("%.6g", s.time_s) + " s)";
+  const double dt = config_.timeStep_s;
+  // Hertz contact time of the particle pair at 2 m/s: the resolution the step must give.
+  const double r0 = n ? s.radius[0] : 0.0, m0 = n ? s.mass[0] : 0.0;
+  const double Estar = contact::effectiveYoungs(config_.particle.youngs_pa, config_.particle.poisson,
+                                                config_.particle.youngs_pa, config_.particle.poisson);
+  const double tc = contact::hertzContactTime(0.5 * m0, Estar, 0.5 * r0, 2.0);
+  const std::string cause = "likely cause: integration.time_step_s = " + fmt("%.3g", dt) +
+                            " s too large for the contact stiffness (Hertz contact time at 2 m/s is " +
+                            fmt("%.3g", tc) + " s = " + fmt("%.0f", tc / dt) +
+                            " steps; keep at least ~20), or an initial packing that overlaps";
+  if (bad < n) {
+    const double x = s.position.x[bad], y = s.position.y[bad], z = s.position.z[bad];
+    const bool finite = std::isfinite(x) && std::isfinite(y) && std::isfinite(z);
+    throw InstabilityError(where + ": particle " + std::to_string(bad) +
+                           (finite ? " left the domain at (" + fmt("%.4g", x) + ", " + fmt("%.4g", y) + ", " +
+                                         fmt("%.4g", z) + ") m"
+                                   : " has a non-finite position or velocity") +
+                           "; " + cause);
+  }
+  if (lastStats_.maxOverlapFraction > config_.maxOverlapFraction) {
+    const WorstContact wc = findWorstContact(s, list_, config_);
+    static const char* wallNames[] = {"the cylinder wall", "the distributor plate", "the lid"};
+    const std::string other = wc.j >= 0 ? "particle " + std::to_string(wc.j) : wallNames[-1 - wc.j];
+    throw InstabilityError(where + ": particle " + std::to_string(wc.i) + " overlaps " + other + " by " +
+                           fmt("%.3g", 100 * wc.overlapFraction) + " % of its diameter (limit " +
+                           fmt("%.3g", 100 * config_.maxOverlapFraction) +
+                           " %, contact.max_overlap_fraction); " + cause);
+  }
+}
+
+DemDiagnostics DemSystem::diagnostics() const {
+  const ParticleState& s = state_;
+  DemDiagnostics d;
+  // Fixed blocks summed in order: independent of the thread count.
+  constexpr std::size_t block = 4096;
+  const std::size_t n = s.size(), blocks = (n + block - 1) / block;
+  std::vector<double> ke(blocks, 0.0), vmax(blocks, 0.0);
+#pragma omp parallel for if (n >= c_minParallelParticles) schedule(static)
+  for (std::size_t b = 0; b < blocks; ++b) {
+    double e = 0.0, m = 0.0;
+    for (std::size_t i = b * block; i < std::min(n, (b + 1) * block); ++i) {
+      const double v2 = s.velocity.x[i] * s.velocity.x[i] + s.velocity.y[i] * s.velocity.y[i] +
+                        s.velocity.z[i] * s.velocity.z[i];
+      const double w2 = s.angularVelocity.x[i] * s.angularVelocity.x[i] +
+                        s.angularVelocity.y[i] * s.angularVelocity.y[i] +
+                        s.angularVelocity.z[i] * s.angularVelocity.z[i];
+      e += 0.5 * s.mass[i] * v2 + 0.5 * w2 / s.invInertia[i];
+      m = std::max(m, v2);
+    }
+    ke[b] = e;
+    vmax[b] = m;
+  }
+  for (std::size_t b = 0; b < blocks; ++b) {
+    d.kineticEnergy_j += ke[b];
+    d.maxSpeed_m_s = std::max(d.maxSpeed_m_s, vmax[b]);
+  }
+  d.maxSpeed_m_s = std::sqrt(d.maxSpeed_m_s);
+  d.maxOverlapFraction = lastStats_.maxOverlapFraction;
+  d.contactsPerParticle = n ? (2.0 * lastStats_.pairContacts + lastStats_.wallContacts) / n : 0.0;
+  d.neighbourBuilds = list_.builds();
+  return d;
+}
+
+}  // namespace fbmr::dem

@@ -1,0 +1,64 @@
+// One DEM time step (physics.md 1, 6): neighbour list, contact and external forces, then the
+// integrator (AB3 with Euler and AB2 start-up, or velocity Verlet). Checks for instability after
+// every step and stops with an InstabilityError that names the particle, the step and the cause.
+#pragma once
+
+#include <memory>
+#include <vector>
+
+#include "simulate/dem/contact_forces.h"
+#include "simulate/dem/dem_config.h"
+#include "simulate/dem/external_force.h"
+#include "simulate/dem/neighbour_list.h"
+#include "simulate/dem/particle_state.h"
+
+namespace fbmr::dem {
+
+struct DemDiagnostics {
+  double kineticEnergy_j = 0.0;     // translational + rotational
+  double maxOverlapFraction = 0.0;  // largest overlap / diameter this step
+  double contactsPerParticle = 0.0; // 2 * pair contacts / N  (+ wall contacts / N)
+  double maxSpeed_m_s = 0.0;
+  std::uint64_t neighbourBuilds = 0;
+};
+
+class DemSystem {
+ public:
+  DemSystem(const DemConfig& config, ParticleState state);
+
+  void addExternalForce(ExternalForce* f) { external_.push_back(f); }
+  void step();
+  void run(std::uint64_t steps) {
+    for (std::uint64_t k = 0; k < steps; ++k) step();
+  }
+
+  const ParticleState& state() const noexcept { return state_; }
+  ParticleState& mutableState() noexcept { return state_; }
+  const DemConfig& config() const noexcept { return config_; }
+  const NeighbourList& neighbours() const noexcept { return list_; }
+  NeighbourList& mutableNeighbours() noexcept { return list_; }
+  ContactForces& contacts() noexcept { return contacts_; }
+  const ContactStats& lastContacts() const noexcept { return lastStats_; }
+  // Diagnostics of the current state (sums in a fixed order).
+  DemDiagnostics diagnostics() const;
+  // Makes the neighbour list current (after a restart or a change of positions).
+  void rebuildNeighbours() { list_.build(state_); }
+
+ private:
+  void computeForces();
+  void integrateAb3();
+  void integrateVerletFirstHalf();
+  void integrateVerletSecondHalf();
+  void checkStability() const;
+
+  DemConfig config_;
+  ParticleState state_;
+  NeighbourList list_;
+  ContactForces contacts_;
+  std::vector<ExternalForce*> external_;
+  Vec3Array force_, torque_;
+  ContactStats lastStats_;
+  bool verletPrimed_ = false;
+};
+
+}  // namespace fbmr::dem

@@ -1,0 +1,157 @@
+#include "simulate/dem/neighbour_list.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "common/errors.h"
+
+namespace fbmr::dem {
+
+bool NeighbourList::needsRebuild(const ParticleState& s) const {
+  if (refX_.size() != s.size()) return true;
+  const double limit2 = 0.25 * skin_m_ * skin_m_;
+  const std::size_t n = s.size();
+  const auto& p = s.position;
+  int rebuild = 0;
+#pragma omp parallel for if (n >= c_minParallelParticles) reduction(| : rebuild) schedule(static)
+  for (std::size_t i = 0; i < n; ++i) {
+    const double dx = p.x[i] - refX_[i], dy = p.y[i] - refY_[i], dz = p.z[i] - refZ_[i];
+    rebuild |= (dx * dx + dy * dy + dz * dz > limit2) ? 1 : 0;
+  }
+  return rebuild != 0;
+}
+
+std::int64_t NeighbourList::findPair(std::uint32_t i, std::uint32_t j) const noexcept {
+  if (i + 1 >= offset_.size()) return -1;
+  const auto first = partner_.begin() + offset_[i], last = partner_.begin() + offset_[i + 1];
+  const auto it = std::lower_bound(first, last, j);
+  return (it != last && *it == j) ? it - partner_.begin() : -1;
+}
+
+std::vector<NeighbourList::SavedPair> NeighbourList::activeSprings() const {
+  std::vector<SavedPair> out;
+  for (std::uint32_t i = 0; i + 1 < offset_.size(); ++i)
+    for (std::uint32_t k = offset_[i]; k < offset_[i + 1]; ++k)
+      if (spring.x[k] != 0.0 || spring.y[k] != 0.0 || spring.z[k] != 0.0)
+        out.push_back({i, partner_[k], spring.x[k], spring.y[k], spring.z[k]});
+  return out;
+}
+
+void NeighbourList::restoreSprings(const std::vector<SavedPair>& saved) {
+  for (const auto& p : saved) {
+    const std::int64_t k = findPair(p.i, p.j);
+    if (k < 0)
+      throw IoError("checkpoint: contact (" + std::to_string(p.i) + ", " + std::to_string(p.j) +
+                    ") has a tangential spring but the particles are not neighbours");
+    spring.x[k] = p.sx;
+    spring.y[k] = p.sy;
+    spring.z[k] = p.sz;
+  }
+}
+
+void NeighbourList::build(const ParticleState& s) {
+  const std::size_t n = s.size();
+  const auto& p = s.position;
+  if (n >= std::numeric_limits<std::uint32_t>::max()) throw InputError("too many particles for 32-bit indices");
+
+  // Cell grid over the particles' bounding box; cells at least one interaction range wide.
+  double lo[3] = {1e300, 1e300, 1e300}, hi[3] = {-1e300, -1e300, -1e300}, rMax = 0.0;
+  for (std::size_t i = 0; i < n; ++i) {
+    const double c[3] = {p.x[i], p.y[i], p.z[i]};
+    for (int a = 0; a < 3; ++a) {
+      lo[a] = std::min(lo[a], c[a]);
+      hi[a] = std::max(hi[a], c[a]);
+    }
+    rMax = std::max(rMax, s.radius[i]);
+  }
+  const double cell = 2.0 * rMax + skin_m_;
+  int dims[3];
+  for (int a = 0; a < 3; ++a) dims[a] = std::max(1, static_cast<int>((hi[a] - lo[a]) / cell) + 1);
+  const std::size_t cells = static_cast<std::size_t>(dims[0]) * dims[1] * dims[2];
+  auto cellCoord = [&](double v, int a) { return std::min(dims[a] - 1, static_cast<int>((v - lo[a]) / cell)); };
+  std::vector<std::uint32_t> cellOf(n);
+  cellStart_.assign(cells + 1, 0);
+  for (std::size_t i = 0; i < n; ++i) {
+    const std::size_t c = (static_cast<std::size_t>(cellCoord(p.z[i], 2)) * dims[1] + cellCoord(p.y[i], 1)) * dims[0] +
+                          cellCoord(p.x[i], 0);
+    cellOf[i] = static_cast<std::uint32_t>(c);
+    ++cellStart_[c + 1];
+  }
+  for (std::size_t c = 0; c < cells; ++c) cellStart_[c + 1] += cellStart_[c];
+  cellParticles_.resize(n);
+  {
+    std::vector<std::uint32_t> fill(cellStart_.begin(), cellStart_.end() - 1);
+    for (std::size_t i = 0; i < n; ++i) cellParticles_[fill[cellOf[i]]++] = static_cast<std::uint32_t>(i);
+  }
+
+  // Candidates j > i in the 27 surrounding cells, sorted by j: first count, then fill.
+  auto visit = [&](std::size_t i, auto&& emit) {
+    const std::uint32_t c = cellOf[i];
+    const int cx = static_cast<int>(c % dims[0]), cy = static_cast<int>((c / dims[0]) % dims[1]),
+              cz = static_cast<int>(c / (static_cast<std::size_t>(dims[0]) * dims[1]));
+    for (int dz = -1; dz <= 1; ++dz)
+      for (int dy = -1; dy <= 1; ++dy)
+        for (int dx = -1; dx <= 1; ++dx) {
+          const int x = cx + dx, y = cy + dy, z = cz + dz;
+          if (x < 0 || y < 0 || z < 0 || x >= dims[0] || y >= dims[1] || z >= dims[2]) continue;
+          const std::size_t cc = (static_cast<std::size_t>(z) * dims[1] + y) * dims[0] + x;
+          for (std::uint32_t k = cellStart_[cc]; k < cellStart_[cc + 1]; ++k) {
+            const std::uint32_t j = cellParticles_[k];
+            if (j <= i) continue;
+            const double rx = p.x[j] - p.x[i], ry = p.y[j] - p.y[i], rz = p.z[j] - p.z[i];
+            const double range = s.radius[i] + s.radius[j] + skin_m_;
+            if (rx * rx + ry * ry + rz * rz < range * range) emit(j);
+          }
+        }
+  };
+  std::vector<std::uint32_t> count(n + 1, 0);
+#pragma omp parallel for if (n >= c_minParallelParticles) schedule(dynamic, 256)
+  for (std::size_t i = 0; i < n; ++i) {
+    std::uint32_t c = 0;
+    visit(i, [&](std::uint32_t) { ++c; });
+    count[i + 1] = c;
+  }
+  std::vector<std::uint32_t> newOffset(n + 1, 0);
+  for (std::size_t i = 0; i < n; ++i) newOffset[i + 1] = newOffset[i] + count[i + 1];
+  std::vector<std::uint32_t> newPartner(newOffset[n]);
+#pragma omp parallel for if (n >= c_minParallelParticles) schedule(dynamic, 256)
+  for (std::size_t i = 0; i < n; ++i) {
+    std::uint32_t k = newOffset[i];
+    visit(i, [&](std::uint32_t j) { newPartner[k++] = j; });
+    std::sort(newPartner.begin() + newOffset[i], newPartner.begin() + newOffset[i + 1]);
+  }
+
+  // Carry tangential springs over by (i, j); pairs that are new start unloaded.
+  Vec3Array newSpring;
+  newSpring.resize(newPartner.size());
+#pragma omp parallel for if (n >= c_minParallelParticles) schedule(dynamic, 256)
+  for (std::size_t i = 0; i < n; ++i)
+    for (std::uint32_t k = newOffset[i]; k < newOffset[i + 1]; ++k) {
+      const std::int64_t old = findPair(static_cast<std::uint32_t>(i), newPartner[k]);
+      if (old < 0) continue;
+      newSpring.x[k] = spring.x[old];
+      newSpring.y[k] = spring.y[old];
+      newSpring.z[k] = spring.z[old];
+    }
+  offset_.swap(newOffset);
+  partner_.swap(newPartner);
+  spring.swap(newSpring);
+  touching.assign(partner_.size(), 0);
+
+  // Transposed index: for each j, the pairs (ascending) in which it is the partner.
+  revOffset_.assign(n + 1, 0);
+  for (std::uint32_t j : partner_) ++revOffset_[j + 1];
+  for (std::size_t j = 0; j < n; ++j) revOffset_[j + 1] += revOffset_[j];
+  revPair_.resize(partner_.size());
+  {
+    std::vector<std::uint32_t> fill(revOffset_.begin(), revOffset_.end() - 1);
+    for (std::uint32_t k = 0; k < partner_.size(); ++k) revPair_[fill[partner_[k]]++] = k;
+  }
+  refX_ = p.x;
+  refY_ = p.y;
+  refZ_ = p.z;
+  ++builds_;
+}
+
+}  // namespace fbmr::dem

@@ -1,0 +1,57 @@
+// Cell lists plus a Verlet half list with a skin (issue 4, item 2).
+//
+// Pairs (i, j) with i < j and |x_j - x_i| < R_i + R_j + skin are stored in CSR form, each row
+// sorted by j; a transposed index lists, for each particle, the pairs where it is j. The list is
+// rebuilt when the largest displacement since the last build exceeds skin / 2. The tangential
+// spring of every pair (physics.md 2.4) lives here and is carried across rebuilds by (i, j).
+// Building is deterministic and does not depend on the thread count.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "simulate/dem/particle_state.h"
+
+namespace fbmr::dem {
+
+class NeighbourList {
+ public:
+  explicit NeighbourList(double skin_m) : skin_m_(skin_m) {}
+
+  bool needsRebuild(const ParticleState& s) const;
+  void build(const ParticleState& s);
+
+  std::size_t pairCount() const noexcept { return partner_.size(); }
+  std::uint64_t builds() const noexcept { return builds_; }
+
+  // Row i: pairs offset(i) .. offset(i+1)-1, partner j > i.
+  const std::vector<std::uint32_t>& offsets() const noexcept { return offset_; }
+  const std::vector<std::uint32_t>& partners() const noexcept { return partner_; }
+  // Pairs in which particle j is the partner: reverseOffsets / reversePairs (pair indices, ascending).
+  const std::vector<std::uint32_t>& reverseOffsets() const noexcept { return revOffset_; }
+  const std::vector<std::uint32_t>& reversePairs() const noexcept { return revPair_; }
+
+  // Tangential spring displacement of each pair (m), and whether the pair touched this step.
+  Vec3Array spring;
+  std::vector<std::uint8_t> touching;
+
+  // Pairs as (i, j) with their springs, for checkpoints; restore() after build() puts them back.
+  struct SavedPair {
+    std::uint32_t i, j;
+    double sx, sy, sz;
+  };
+  std::vector<SavedPair> activeSprings() const;
+  void restoreSprings(const std::vector<SavedPair>& saved);
+
+ private:
+  std::int64_t findPair(std::uint32_t i, std::uint32_t j) const noexcept;
+
+  double skin_m_;
+  std::uint64_t builds_ = 0;
+  std::vector<std::uint32_t> offset_, partner_, revOffset_, revPair_;
+  std::vector<double> refX_, refY_, refZ_;  // positions at the last build
+  // cell-list scratch
+  std::vector<std::uint32_t> cellStart_, cellParticles_;
+};
+
+}  // namespace fbmr::dem

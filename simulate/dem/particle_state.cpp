@@ -1,0 +1,24 @@
+#include "simulate/dem/particle_state.h"
+
+#include "common/constants.h"
+
+namespace fbmr::dem {
+
+void ParticleState::initialise(const std::vector<double>& radii, double density) {
+  const std::size_t n = radii.size();
+  radius = radii;
+  mass.resize(n);
+  invMass.resize(n);
+  invInertia.resize(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const double r = radii[i];
+    mass[i] = density * 4.0 / 3.0 * c_pi * r * r * r;
+    invMass[i] = 1.0 / mass[i];
+    invInertia[i] = 1.0 / (0.4 * mass[i] * r * r);
+  }
+  for (Vec3Array* a : {&position, &velocity, &angularVelocity, &accel1, &accel2, &vel1, &vel2, &alpha1, &alpha2})
+    a->resize(n);
+  historyDepth = 0;
+}
+
+}  // namespace fbmr::dem

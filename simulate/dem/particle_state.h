@@ -1,0 +1,47 @@
+// Particle data of the DEM in structure-of-arrays form, with the Adams-Bashforth history that is
+// part of the state (physics.md 6.1, 6.4: it must be saved in checkpoints).
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+namespace fbmr::dem {
+
+// Below this many particles a loop runs on one thread: the fork/join would cost more than the work.
+inline constexpr std::size_t c_minParallelParticles = 2048;
+
+struct Vec3Array {
+  std::vector<double> x, y, z;
+  void resize(std::size_t n) {
+    x.assign(n, 0.0);
+    y.assign(n, 0.0);
+    z.assign(n, 0.0);
+  }
+  std::size_t size() const noexcept { return x.size(); }
+  void swap(Vec3Array& o) noexcept {
+    x.swap(o.x);
+    y.swap(o.y);
+    z.swap(o.z);
+  }
+  bool operator==(const Vec3Array&) const = default;
+};
+
+struct ParticleState {
+  Vec3Array position;        // m
+  Vec3Array velocity;        // m/s
+  Vec3Array angularVelocity; // rad/s
+  std::vector<double> radius, mass, invMass, invInertia;  // m, kg, 1/kg, 1/(kg m^2)
+
+  // AB3 history: derivatives at steps n-1 and n-2 (acceleration, velocity, angular acceleration).
+  Vec3Array accel1, accel2, vel1, vel2, alpha1, alpha2;
+  int historyDepth = 0;  // 0: Euler next, 1: AB2 next, 2: AB3
+
+  std::uint64_t step = 0;
+  double time_s = 0.0;
+
+  std::size_t size() const noexcept { return radius.size(); }
+  // Sets radii, masses and inertias (solid spheres, I = 2/5 m r^2) and sizes every array.
+  void initialise(const std::vector<double>& radii, double density_kg_m3);
+};
+
+}  // namespace fbmr::dem

@@ -1,0 +1,2 @@
+# DEM tests (physics.md 11): analytic collisions, walls, rolling, packing, restart, threads.
+fbmr_add_gtest(NAME dem_collision_test SOURCES collision_test.cpp LIBS fbmr_dem)

@@ -6,6 +6,7 @@
 #include <sys/resource.h>
 
 #include <chrono>
+#include <ctime>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -22,6 +23,13 @@
 namespace {
 
 using Clock = std::chrono::steady_clock;
+
+// CPU time of the whole process (all threads), s: on a shared machine the fairer figure.
+double cpu_s() {
+  timespec t{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
+}
 
 struct Options {
   std::size_t particles = 30250;
@@ -72,9 +80,10 @@ struct Bed {
       v[i] = gulf ? 0.1 * (1 - 2 * r * r / (R * R)) : 0.1;
     }
   }
+  // Serial on purpose: the feed is not what is measured, and a parallel region per sample would
+  // time the machine's scheduler on a shared 2-core host.
   void fill(double t, std::vector<double>& pos, std::vector<double>& vel) const {
     const auto n = static_cast<std::int64_t>(x.size());
-#pragma omp parallel for schedule(static)
     for (std::int64_t i = 0; i < n; ++i) {
       const auto k = static_cast<std::size_t>(i);
       double z = z0[k] + v[k] * t;
@@ -92,16 +101,17 @@ void run(const Options& o, int threads) {
   fbmr::mr::Acquisition acq(p, "bench");
   const Bed bed(o.particles, o.gulf);
   std::vector<double> pos(3 * o.particles), vel(3 * o.particles), rad(o.particles, 0.6e-3);
-  double feed_s = 0.0, mr_s = 0.0;
+  double feed_s = 0.0, mr_s = 0.0, mrCpu_s = 0.0;
   const int samples = p.samplesPerWindow();
   const auto start = Clock::now();
-  std::clock_t cpu0 = std::clock();
+  const double cpu0 = cpu_s();
   for (std::uint32_t w = 0; w < o.windows; ++w) {
     for (int s = 0; s < samples; ++s) {
       const double t = w * p.excitationInterval_s + s * p.sampleInterval_s;
       const auto a = Clock::now();
       bed.fill(t, pos, vel);
       const auto b = Clock::now();
+      const double c0 = cpu_s();
       fbmr::SnapshotView view{};
       view.header.particleCount = o.particles;
       view.header.windowIndex = w;
@@ -111,6 +121,7 @@ void run(const Options& o, int threads) {
       view.position = pos;
       if (s == 0) view.velocity = vel, view.radius = rad;
       acq.add(view);
+      mrCpu_s += cpu_s() - c0;
       feed_s += std::chrono::duration<double>(b - a).count();
       mr_s += std::chrono::duration<double>(Clock::now() - b).count();
     }
@@ -120,12 +131,13 @@ void run(const Options& o, int threads) {
   const auto result = rec.run(acq.kspace(), acq.stats());
   const double rec_s = std::chrono::duration<double>(Clock::now() - r0).count();
   const double total_s = std::chrono::duration<double>(Clock::now() - start).count();
-  const double cpu_s = static_cast<double>(std::clock() - cpu0) / CLOCKS_PER_SEC;
+  const double cpuTotal_s = cpu_s() - cpu0;
   const double pi = static_cast<double>(acq.stats().particleIntervals);
-  std::printf("threads %d: %u windows x %zu particles x %d instants: mrsim %.2f s (%.3g particle-intervals/s), "
-              "position generation %.2f s, reconstruction %.3f s, wall %.2f s, CPU %.2f s; dropped %llu; "
-              "peak RSS %.1f MiB\n",
-              threads, o.windows, o.particles, samples, mr_s, pi / mr_s, feed_s, rec_s, total_s, cpu_s,
+  std::printf("threads %d: %u windows x %zu particles x %d instants: mrsim wall %.2f s (%.3g particle-intervals/s), "
+              "mrsim CPU %.2f s (%.3g particle-intervals per CPU-s); position generation %.2f s, reconstruction "
+              "%.3f s, total wall %.2f s, CPU %.2f s; dropped %llu; peak RSS %.1f MiB\n",
+              threads, o.windows, o.particles, samples, mr_s, pi / mr_s, mrCpu_s, pi / mrCpu_s, feed_s, rec_s,
+              total_s, cpuTotal_s,
               static_cast<unsigned long long>(acq.stats().dropped()), peakRss_MiB());
   std::fflush(stdout);
   (void)result;

@@ -69,6 +69,8 @@ void WindowIntegrator::addSample(int s, std::span<const double> position, std::s
                                  std::span<const double> velocity) {
   if (s == 0) {
     begin(position, radius, velocity);
+    chunkFirst_ = 0;
+    chunkCount_ = 0;
     return;
   }
   if (position.size() != 3 * n_)
@@ -76,40 +78,59 @@ void WindowIntegrator::addSample(int s, std::span<const double> position, std::s
                         " particles, the window started with " + std::to_string(n_));
   lastZ_s_ = s * layout_.h_s;
   if (p_.motion == Motion::frozen) return;
-  const int k = s - 1;  // interval from sample s-1 to s
-  for (int j = readBegin_[static_cast<std::size_t>(k)]; j < readBegin_[static_cast<std::size_t>(k) + 1]; ++j)
-    storeReadout(j, layout_.readPartial[static_cast<std::size_t>(j)], position);
-  if (k == layout_.sliceInterval) {
-    const double f = layout_.sliceFraction;
-    for (std::size_t i = 0; i < n_; ++i)
-      weight_[i] = rho_[i] * sliceWeight(p_, lerp(prevY_[i], position[3 * i + 1], f));
+  // Integrate a few samples per parallel region, particle block by particle block, so the
+  // fork-join cost is shared; as many as fit c_chunkBytes, so they are read back from cache.
+  // When only one fits, the message itself is integrated, without a copy.
+  const std::size_t bytesPerSample = 3 * n_ * sizeof(double);
+  const std::size_t chunkSamples = std::clamp<std::size_t>(c_chunkBytes / std::max<std::size_t>(bytesPerSample, 1), 1, 16);
+  if (chunkCount_ == 0) chunkFirst_ = s - 1;  // interval from sample s-1 to s
+  if (chunkSamples == 1) {
+    chunkCount_ = 1;
+    flushChunk(position.data());
+    return;
   }
-  if (layout_.active[static_cast<std::size_t>(k)]) integrateInterval(k, position);
-  else checkInterval(position);
+  chunk_.resize(chunkSamples * 3 * n_);
+  std::copy(position.begin(), position.end(), chunk_.begin() + static_cast<std::ptrdiff_t>(chunkCount_ * 3 * n_));
+  if (++chunkCount_ == chunkSamples || s == layout_.samples - 1) flushChunk(chunk_.data());
+}
+
+void WindowIntegrator::flushChunk(const double* samples) {
+  const auto blocks = static_cast<std::int64_t>((n_ + c_blockSize - 1) / c_blockSize);
+#pragma omp parallel for schedule(static) if (blocks > 1)
+  for (std::int64_t b = 0; b < blocks; ++b) {
+    const std::size_t i0 = static_cast<std::size_t>(b) * c_blockSize, i1 = std::min(n_, i0 + c_blockSize);
+    for (std::size_t c = 0; c < chunkCount_; ++c) {
+      const int k = chunkFirst_ + static_cast<int>(c);
+      const double* pos = samples + c * 3 * n_;
+      for (int j = readBegin_[static_cast<std::size_t>(k)]; j < readBegin_[static_cast<std::size_t>(k) + 1]; ++j)
+        storeReadout(j, layout_.readPartial[static_cast<std::size_t>(j)], pos, i0, i1);
+      if (k == layout_.sliceInterval)
+        for (std::size_t i = i0; i < i1; ++i)
+          weight_[i] = rho_[i] * sliceWeight(p_, lerp(prevY_[i], pos[3 * i + 1], layout_.sliceFraction));
+      if (layout_.active[static_cast<std::size_t>(k)]) integrateInterval(k, pos, i0, i1);
+      else checkInterval(pos, i0, i1);
+    }
+  }
+  chunkCount_ = 0;
 }
 
 // phi_x(t_j) = phi_x(t_a) + x_a alpha' + x_b beta' with the partial weights of [t_a, t_j].
-void WindowIntegrator::storeReadout(int j, const PhaseWeights& w, std::span<const double> position) {
+void WindowIntegrator::storeReadout(int j, const PhaseWeights& w, const double* pos, std::size_t i0,
+                                    std::size_t i1) noexcept {
   double* out = &readPhase_[static_cast<std::size_t>(j) * n_];
   const double isoX = p_.isocentreX_m;
-  const double* pos = position.data();
-  const auto n = static_cast<std::int64_t>(n_);
-#pragma omp parallel for simd schedule(static) if (n > 4096)
-  for (std::int64_t i = 0; i < n; ++i)
-    out[i] = phaseX_[static_cast<std::size_t>(i)] + prevX_[static_cast<std::size_t>(i)] * w.alpha +
-             (pos[3 * i] - isoX) * w.beta;
+  const double *fx = phaseX_.data(), *px = prevX_.data();
+#pragma omp simd
+  for (std::size_t i = i0; i < i1; ++i) out[i] = fx[i] + px[i] * w.alpha + (pos[3 * i] - isoX) * w.beta;
 }
 
-
 // An interval with no gradient on any axis: only the jump and coil bookkeeping, and the move.
-void WindowIntegrator::checkInterval(std::span<const double> position) {
+void WindowIntegrator::checkInterval(const double* pos, std::size_t i0, std::size_t i1) noexcept {
   const double isoX = p_.isocentreX_m, isoZ = p_.isocentreZ_m;
-  const double* pos = position.data();
   double *px = prevX_.data(), *py = prevY_.data(), *pz = prevZ_.data();
   double *ms = maxStep2_.data(), *lo = minZ_.data(), *hi = maxZ_.data();
-  const auto n = static_cast<std::int64_t>(n_);
-#pragma omp parallel for simd schedule(static) if (n > 4096)
-  for (std::int64_t i = 0; i < n; ++i) {
+#pragma omp simd
+  for (std::size_t i = i0; i < i1; ++i) {
     const double xb = pos[3 * i] - isoX, yb = pos[3 * i + 1], zb = pos[3 * i + 2] - isoZ;
     const double dx = xb - px[i], dy = yb - py[i], dz = zb - pz[i];
     const double d2 = dx * dx + dy * dy + dz * dz;
@@ -122,19 +143,17 @@ void WindowIntegrator::checkInterval(std::span<const double> position) {
   }
 }
 
-// One interval [t_k, t_k+1] for every particle: jump and coil checks, then each component adds
-// r_a alpha + r_b beta (exact for linear motion, mr-sequence.md "Integrating the phase").
-void WindowIntegrator::integrateInterval(int k, std::span<const double> position) {
+// One interval [t_k, t_k+1] for particles [i0, i1): jump and coil bookkeeping, then each component
+// adds r_a alpha + r_b beta (exact for linear motion, mr-sequence.md "Integrating the phase").
+void WindowIntegrator::integrateInterval(int k, const double* pos, std::size_t i0, std::size_t i1) noexcept {
   const auto kk = static_cast<std::size_t>(k);
   const PhaseWeights wx = layout_.x[kk], wp = layout_.pe[kk], wf = layout_.flow[kk];
   const double isoX = p_.isocentreX_m, isoZ = p_.isocentreZ_m;
-  const double* pos = position.data();
   double *px = prevX_.data(), *py = prevY_.data(), *pz = prevZ_.data();
   double *fx = phaseX_.data(), *fp = phaseP_.data(), *ff = phaseF_.data();
   double *ms = maxStep2_.data(), *lo = minZ_.data(), *hi = maxZ_.data();
-  const auto n = static_cast<std::int64_t>(n_);
-#pragma omp parallel for simd schedule(static) if (n > 4096)
-  for (std::int64_t i = 0; i < n; ++i) {
+#pragma omp simd
+  for (std::size_t i = i0; i < i1; ++i) {
     const double xb = pos[3 * i] - isoX, yb = pos[3 * i + 1], zb = pos[3 * i + 2] - isoZ;
     const double xa = px[i], ya = py[i], za = pz[i];
     const double dx = xb - xa, dy = yb - ya, dz = zb - za;

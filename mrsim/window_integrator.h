@@ -20,7 +20,8 @@
 
 namespace fbmr::mr {
 
-inline constexpr std::size_t c_blockSize = 256;
+inline constexpr std::size_t c_blockSize = 256;     // particles per block (integration and sums)
+inline constexpr std::size_t c_chunkBytes = 2u << 20;  // buffered samples per parallel region (<= 16)
 
 // What a particle did in one window, from the largest squared step and the z range it covered.
 enum class WindowFate { contributes, jumped, crossedCoil, outsideCoil };
@@ -48,9 +49,11 @@ class WindowIntegrator {
  private:
   void begin(std::span<const double> position, std::span<const double> radius, std::span<const double> velocity);
   void freeze(std::span<const double> position);
-  void integrateInterval(int k, std::span<const double> position);
-  void checkInterval(std::span<const double> position);  // no gradient: checks and moves only
-  void storeReadout(int j, const PhaseWeights& w, std::span<const double> position);
+  void flushChunk(const double* samples);  // chunkCount_ samples of 3N, from interval chunkFirst_
+  // Particle range [i0, i1) over one interval k; pos is that interval's end sample (3N).
+  void integrateInterval(int k, const double* pos, std::size_t i0, std::size_t i1) noexcept;
+  void checkInterval(const double* pos, std::size_t i0, std::size_t i1) noexcept;  // no gradient
+  void storeReadout(int j, const PhaseWeights& w, const double* pos, std::size_t i0, std::size_t i1) noexcept;
   void blockSums(std::size_t block, int n, double* out) const;
   void countWindow(AcquisitionStats& stats) const;
 
@@ -66,6 +69,9 @@ class WindowIntegrator {
   std::vector<double> maxStep2_, minZ_, maxZ_;
   std::vector<double> readPhase_;              // [j][i]
   std::vector<double> partial_;                // [block][j][6]
+  std::vector<double> chunk_;                  // buffered samples, 3N each
+  int chunkFirst_ = 0;                         // interval of the first buffered sample
+  std::size_t chunkCount_ = 0;
   double lastZ_s_ = 0.0;                       // time of the last sample seen (for displacement)
 };
 

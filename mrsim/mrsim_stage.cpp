@@ -34,7 +34,8 @@ std::string fmt(const char* format, double a, double b = 0.0, double c = 0.0) {
   return buf;
 }
 
-void report(const StageEnv& env, const AcquisitionStats& s, const Reconstruction& r, const std::string& out) {
+void report(const StageEnv& env, const SequenceParams& p, const AcquisitionStats& s, const Reconstruction& r,
+            const std::string& out) {
   const double pe = static_cast<double>(std::max<std::uint64_t>(s.particleExcitations, 1));
   env.log(fmt("%.0f excitations, %.0f particle-excitations", static_cast<double>(s.excitations),
               static_cast<double>(s.particleExcitations)) +
@@ -47,7 +48,7 @@ void report(const StageEnv& env, const AcquisitionStats& s, const Reconstruction
   if (r.nearLimitPixels > 0)
     env.log(fmt("warning: %.0f of %.0f defined pixels read |v| above %.3g m/s, near the encoding limit",
                 static_cast<double>(r.nearLimitPixels), static_cast<double>(r.definedPixels),
-                env.args().count("reconstruct") ? 0.0 : 0.0) +
+                p.encodingWarnFraction * r.encodingLimit_m_s) +
             fmt(" (%.4g m/s)", r.encodingLimit_m_s));
   if (r.aliasedPixels > 0)
     env.log(fmt("warning: ALIASED: %.0f of %.0f defined pixels get most of their signal from particles faster than "
@@ -88,7 +89,7 @@ void acquire(StageEnv& env) {
   Reconstructor reconstructor(params);
   const Reconstruction result = reconstructor.run(acquisition.kspace(), acquisition.stats());
   writeResult(out, scene, env.provenance(), params, acquisition.kspace(), acquisition.stats(), result);
-  report(env, acquisition.stats(), result, out);
+  report(env, params, acquisition.stats(), result, out);
 }
 
 void reconstructOnly(StageEnv& env) {
@@ -109,7 +110,7 @@ void reconstructOnly(StageEnv& env) {
   Reconstructor reconstructor(params);
   const Reconstruction result = reconstructor.run(stored.kspace, stored.stats);
   writeResult(out, scene, env.provenance(), params, stored.kspace, stored.stats, result);
-  report(env, stored.stats, result, out);
+  report(env, params, stored.stats, result, out);
 }
 
 }  // namespace

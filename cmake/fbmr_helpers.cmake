@@ -1,8 +1,13 @@
 # Shared build helpers: one place for warnings and for adding tests (style.md practice 14).
 
 # fbmr_warnings(target): the project's warning set, applied per target, never globally.
+# -Wno-restrict: GCC 12 reports false -Wrestrict overlaps inside libstdc++'s std::string code when
+# it is inlined at -O2 (GCC bug 105329), including from cxxopts.hpp; no project code is concerned.
 function(fbmr_warnings target)
   target_compile_options(${target} PRIVATE -Wall -Wextra -Wpedantic)
+  if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
+    target_compile_options(${target} PRIVATE -Wno-restrict)
+  endif()
 endfunction()
 
 # fbmr_add_gtest(NAME name SOURCES src... LIBS lib... [LABELS label...] [TIMEOUT s])

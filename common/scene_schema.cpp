@@ -84,11 +84,13 @@ std::vector<KeySpec> buildSchema() {
       // --- [packing]: simulate --pack inserts and settles the bed (soft, damped, then real) -------
       real("packing.lattice_spacing", 1.08, {1.0, 3.0, false, true}, "insertion lattice spacing / max diameter"),
       real("packing.jitter", 0.02, closed(0.0, 0.5), "random insertion offset / max diameter"),
-      real("packing.youngs_modulus_pa", 1.2e6, positive(), "Young's modulus while settling, Pa (softer: larger step)"),
-      real("packing.normal_damping", 0.5, nonNegative(), "normal damping (Tsuji alpha) while settling"),
-      real("packing.time_step_s", 8e-6, positive(), "time step while settling, s"),
+      real("packing.youngs_modulus_pa", 1.2e5, positive(), "Young's modulus while settling, Pa (softer: larger step)"),
+      real("packing.normal_damping", 0.5, nonNegative(), "normal and tangential damping (Tsuji alpha) while settling"),
+      real("packing.time_step_s", 1.6e-5, positive(), "time step while settling, s"),
       real("packing.max_duration_s", 1.5, positive(), "longest settling time, s"),
-      real("packing.rest_velocity_m_s", 2e-3, positive(), "settled when the largest speed is below this, m/s"),
+      real("packing.rest_velocity_m_s", 1e-3, positive(), "settled when the rms particle speed is below this, m/s"),
+      real("packing.viscous_damping_1_s", 20.0, nonNegative(),
+           "drag -c m v on every particle while settling (stops surface particles rolling for ever), 1/s"),
       real("packing.relax_duration_s", 2e-3, nonNegative(), "final relaxation with the scene's real contact law, s"),
 
       // --- [gravity]: present => gravity on ------------------------------------------------------

@@ -12,7 +12,8 @@ namespace fbmr {
 struct SnapshotFileWriter::Datasets {
   std::optional<h5::AppendableDataset> frameTime, framePosition, frameVelocity;
   std::optional<h5::AppendableDataset> mrTime, mrWindow, mrSample, mrWindowStart, mrPosition, mrVelocity;
-  h5::Handle frames, mr;
+  h5::Handle frames, mr, diagnostics;
+  std::vector<h5::AppendableDataset> diagnosticColumns;
   std::uint64_t particles = 0;
 };
 
@@ -25,6 +26,19 @@ SnapshotFileWriter::SnapshotFileWriter(const std::string& path, const Scene& sce
 }
 
 SnapshotFileWriter::~SnapshotFileWriter() = default;
+
+void SnapshotFileWriter::appendDiagnostics(const std::vector<std::pair<std::string, double>>& values,
+                                           const std::vector<std::string>& units) {
+  auto& d = *ds_;
+  if (d.diagnosticColumns.empty()) {
+    d.diagnostics = h5::createGroup(file_.root(), "diagnostics");
+    for (std::size_t k = 0; k < values.size(); ++k)
+      d.diagnosticColumns.emplace_back(d.diagnostics.get(), values[k].first, std::vector<hsize_t>{}, H5T_NATIVE_DOUBLE,
+                                       units.at(k));
+  }
+  if (values.size() != d.diagnosticColumns.size()) throw std::logic_error("diagnostic columns changed");
+  for (std::size_t k = 0; k < values.size(); ++k) d.diagnosticColumns[k].append(&values[k].second);
+}
 
 void SnapshotFileWriter::write(const SnapshotView& m) {
   const auto topic = static_cast<Topic>(m.header.topic);

@@ -7,6 +7,7 @@
 //   /mr_windows/time, window_index, sample_index, window_start   (S)   only with --record-mr
 //   /mr_windows/position   (S, N, 3)    m
 //   /mr_windows/velocity   (W, N, 3)    m/s, at each window's first sample
+//   /diagnostics/<name>    (D)          run diagnostics (DEM: kinetic energy, overlap, ...), optional
 //   /end (attributes frames, mr_samples, mr_windows, status, reason)
 // Root attributes: format = "fluidbed-mr snapshots", format_version, complete.
 // Replaying a recording yields exactly the messages that were published, in per-topic order.
@@ -35,6 +36,10 @@ class SnapshotFileWriter final : public MessageSink {
                      bool recordMr);
   ~SnapshotFileWriter() override;
   void write(const SnapshotView& message) override;
+  // Appends one row of run diagnostics (/diagnostics/<name>, one value per call); the names and
+  // their units must be the same on every call.
+  void appendDiagnostics(const std::vector<std::pair<std::string, double>>& values,
+                         const std::vector<std::string>& units);
 
  private:
   struct Datasets;

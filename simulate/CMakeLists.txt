@@ -3,7 +3,10 @@ add_library(fbmr_dem
   dem/dem_config.cpp
   dem/dem_system.cpp
   dem/neighbour_list.cpp
+  dem/packing.cpp
   dem/particle_state.cpp
+  dem/state_file.cpp
+  particle_sizes.cpp
 )
 target_link_libraries(fbmr_dem PUBLIC fbmr_common OpenMP::OpenMP_CXX)
 fbmr_warnings(fbmr_dem)
@@ -11,7 +14,10 @@ fbmr_warnings(fbmr_dem)
 add_library(fbmr_simulate
   kinematic/kinematic_field.cpp
   output/output_schedule.cpp
+  run_dem.cpp
+  run_kinematic.cpp
   simulate_stage.cpp
+  stage_outputs.cpp
 )
 target_link_libraries(fbmr_simulate PUBLIC fbmr_common fbmr_dem PRIVATE OpenMP::OpenMP_CXX)
 fbmr_warnings(fbmr_simulate)

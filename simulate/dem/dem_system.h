@@ -38,6 +38,7 @@ class DemSystem {
   const NeighbourList& neighbours() const noexcept { return list_; }
   NeighbourList& mutableNeighbours() noexcept { return list_; }
   ContactForces& contacts() noexcept { return contacts_; }
+  const ContactForces& contacts() const noexcept { return contacts_; }
   const ContactStats& lastContacts() const noexcept { return lastStats_; }
   // Diagnostics of the current state (sums in a fixed order).
   DemDiagnostics diagnostics() const;

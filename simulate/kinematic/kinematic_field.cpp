@@ -6,6 +6,7 @@
 #include "common/errors.h"
 #include "common/rng.h"
 #include "common/scene.h"
+#include "simulate/particle_sizes.h"
 
 namespace fbmr {
 
@@ -54,26 +55,11 @@ double kinematicDisplacement(KinematicFieldKind field, double V, double r, doubl
   return 0.0;
 }
 
-namespace {
-// Standard normal deviate from two counter-based uniforms (Box-Muller).
-double normalDeviate(std::uint64_t seed, std::uint64_t index) {
-  const double u1 = 1.0 - uniform01(seed, RngStream::packing, 2 * index);  // (0, 1]
-  const double u2 = uniform01(seed, RngStream::packing, 2 * index + 1);
-  return std::sqrt(-2.0 * std::log(u1)) * std::cos(2.0 * c_pi * u2);
-}
-}  // namespace
 
 KinematicMotion::KinematicMotion(const KinematicConfig& c)
-    : config_(c), x0_(c.count), y0_(c.count), z0_(c.count), r_(c.count), radius_(c.count) {
+    : config_(c), x0_(c.count), y0_(c.count), z0_(c.count), r_(c.count),
+      radius_(particleRadii(c.count, c.diameter_m, c.diameterSpread, c.seed)) {
   for (std::size_t i = 0; i < c.count; ++i) {
-    // Diameter: mean d, relative spread s, truncated at 4 sigma so no particle is degenerate.
-    double d = c.diameter_m;
-    if (c.diameterSpread > 0) {
-      double g = normalDeviate(c.seed, i);
-      g = std::max(-4.0, std::min(4.0, g));
-      d *= 1.0 + c.diameterSpread * g;
-    }
-    radius_[i] = 0.5 * d;
     // Uniform over the disk the centre can reach (r <= R - radius), uniform in z.
     const double rMax = c.bedRadius_m - radius_[i];
     const double r = rMax * std::sqrt(uniform01(c.seed, RngStream::initialPositionX, i));

@@ -1,0 +1,196 @@
+#include "simulate/dem/state_file.h"
+
+#include "common/errors.h"
+#include "common/h5.h"
+#include "common/provenance.h"
+#include "common/scene.h"
+#include "common/snapshot_file.h"
+
+namespace fbmr::dem {
+
+namespace {
+
+const char* const c_wallNames[wallCount] = {"cylinder", "plate", "lid"};
+
+void writeVec(hid_t g, const std::string& name, const Vec3Array& a, const std::string& units) {
+  const std::size_t n = a.size();
+  std::vector<double> buf(3 * n);
+  for (std::size_t i = 0; i < n; ++i) {
+    buf[3 * i] = a.x[i];
+    buf[3 * i + 1] = a.y[i];
+    buf[3 * i + 2] = a.z[i];
+  }
+  h5::writeDoubles(g, name, {n, 3}, buf.data(), units);
+}
+
+Vec3Array readVec(hid_t g, const std::string& name, std::size_t n, const std::string& path) {
+  const auto shape = h5::shapeOf(g, name, path);
+  if (shape != std::vector<hsize_t>{n, 3})
+    throw IoError(path + ": dataset '" + name + "' is not (" + std::to_string(n) + ", 3)");
+  const auto buf = h5::readDoubles(g, name, path);
+  Vec3Array a;
+  a.resize(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    a.x[i] = buf[3 * i];
+    a.y[i] = buf[3 * i + 1];
+    a.z[i] = buf[3 * i + 2];
+  }
+  return a;
+}
+
+h5::Handle openState(const std::string& path) {
+  h5::Handle f = h5::openForReading(path);
+  if (!h5::hasAttribute(f.get(), "format") || h5::readStringAttribute(f.get(), "format", path) != c_stateFormat)
+    throw IoError(path + ": not a fluidbed-mr state file (format attribute)");
+  const auto v = h5::readIntAttribute(f.get(), "format_version", path);
+  if (v != c_stateFormatVersion)
+    throw IoError(path + ": state format version " + std::to_string(v) + " is not supported");
+  return f;
+}
+
+ParticleState readStateFile(const std::string& path, double density) {
+  h5::Handle f = openState(path);
+  const auto radius = h5::readDoubles(f.get(), "particles/radius", path);
+  const std::size_t n = radius.size();
+  if (n == 0) throw IoError(path + ": holds no particles");
+  for (std::size_t i = 0; i < n; ++i)
+    if (!(radius[i] > 0.0)) throw IoError(path + ": particle " + std::to_string(i) + " has radius " + std::to_string(radius[i]));
+  ParticleState s;
+  s.initialise(radius, density);
+  h5::Handle g = h5::openGroup(f.get(), "state", path);
+  s.position = readVec(g.get(), "position", n, path);
+  s.velocity = readVec(g.get(), "velocity", n, path);
+  s.angularVelocity = readVec(g.get(), "angular_velocity", n, path);
+  s.time_s = h5::readDoubleAttribute(f.get(), "time_s", path);
+  return s;
+}
+
+ParticleState readRecordingLastFrame(const std::string& path, double density) {
+  SnapshotFileReader reader(path, {Topic::frame});
+  Snapshot s, last;
+  bool any = false;
+  while (reader.next(s)) {
+    if (s.topic() != Topic::frame) continue;
+    last = s;
+    any = true;
+  }
+  if (!any) throw IoError(path + ": recording holds no frame to start from");
+  const std::size_t n = last.radius.size();
+  ParticleState st;
+  st.initialise(last.radius, density);
+  for (std::size_t i = 0; i < n; ++i) {
+    st.position.x[i] = last.position[3 * i];
+    st.position.y[i] = last.position[3 * i + 1];
+    st.position.z[i] = last.position[3 * i + 2];
+    st.velocity.x[i] = last.velocity[3 * i];
+    st.velocity.y[i] = last.velocity[3 * i + 1];
+    st.velocity.z[i] = last.velocity[3 * i + 2];
+  }
+  return st;
+}
+
+}  // namespace
+
+void writeState(const std::string& path, const ParticleState& s, const Scene& scene, const Provenance& provenance,
+                const DemSystem* system) {
+  h5::OutputFile out(path);
+  const hid_t root = out.root();
+  h5::writeAttribute(root, "format", std::string(c_stateFormat));
+  h5::writeAttribute(root, "format_version", c_stateFormatVersion);
+  h5::writeAttribute(root, "time_s", s.time_s);
+  writeSceneAndProvenance(root, scene, provenance);
+  {
+    h5::Handle particles = h5::createGroup(root, "particles");
+    h5::writeDoubles(particles.get(), "radius", {s.size()}, s.radius.data(), "m");
+    h5::Handle g = h5::createGroup(root, "state");
+    writeVec(g.get(), "position", s.position, "m");
+    writeVec(g.get(), "velocity", s.velocity, "m/s");
+    writeVec(g.get(), "angular_velocity", s.angularVelocity, "rad/s");
+  }
+  if (system) {
+    h5::Handle c = h5::createGroup(root, "checkpoint");
+    const hid_t g = c.get();
+    h5::writeAttribute(g, "step", static_cast<std::int64_t>(s.step));
+    h5::writeAttribute(g, "history_depth", static_cast<std::int64_t>(s.historyDepth));
+    h5::writeAttribute(g, "integrator",
+                       std::string(system->config().integrator == Integrator::ab3 ? "ab3" : "velocity_verlet"));
+    h5::writeAttribute(g, "time_step_s", system->config().timeStep_s);
+    writeVec(g, "accel1", s.accel1, "m/s^2");
+    writeVec(g, "accel2", s.accel2, "m/s^2");
+    writeVec(g, "vel1", s.vel1, "m/s");
+    writeVec(g, "vel2", s.vel2, "m/s");
+    writeVec(g, "alpha1", s.alpha1, "rad/s^2");
+    writeVec(g, "alpha2", s.alpha2, "rad/s^2");
+    const auto springs = system->neighbours().activeSprings();
+    std::vector<std::int64_t> pi(springs.size()), pj(springs.size());
+    std::vector<double> sp(3 * springs.size());
+    for (std::size_t k = 0; k < springs.size(); ++k) {
+      pi[k] = springs[k].i;
+      pj[k] = springs[k].j;
+      sp[3 * k] = springs[k].sx;
+      sp[3 * k + 1] = springs[k].sy;
+      sp[3 * k + 2] = springs[k].sz;
+    }
+    h5::writeInts(g, "pair_i", {pi.size()}, pi.data(), "1");
+    h5::writeInts(g, "pair_j", {pj.size()}, pj.data(), "1");
+    h5::writeDoubles(g, "pair_spring", {springs.size(), 3}, sp.data(), "m");
+    const auto& contacts = system->contacts();
+    for (int w = 0; w < wallCount; ++w)
+      writeVec(g, std::string("wall_spring_") + c_wallNames[w], contacts.wallSpring[w], "m");
+  }
+  out.commit();
+}
+
+ParticleState readInitialState(const std::string& path, double density) {
+  h5::Handle f = h5::openForReading(path);
+  const std::string format = h5::hasAttribute(f.get(), "format") ? h5::readStringAttribute(f.get(), "format", path) : "";
+  f = h5::Handle();
+  if (format == c_snapshotFormat) return readRecordingLastFrame(path, density);
+  return readStateFile(path, density);
+}
+
+ParticleState readCheckpointState(const std::string& path, double density) {
+  ParticleState s = readStateFile(path, density);
+  h5::Handle f = openState(path);
+  h5::Handle g = h5::openGroup(f.get(), "checkpoint", path);
+  const std::size_t n = s.size();
+  s.step = static_cast<std::uint64_t>(h5::readIntAttribute(g.get(), "step", path));
+  s.historyDepth = static_cast<int>(h5::readIntAttribute(g.get(), "history_depth", path));
+  s.accel1 = readVec(g.get(), "accel1", n, path);
+  s.accel2 = readVec(g.get(), "accel2", n, path);
+  s.vel1 = readVec(g.get(), "vel1", n, path);
+  s.vel2 = readVec(g.get(), "vel2", n, path);
+  s.alpha1 = readVec(g.get(), "alpha1", n, path);
+  s.alpha2 = readVec(g.get(), "alpha2", n, path);
+  return s;
+}
+
+void restoreCheckpoint(const std::string& path, DemSystem& system) {
+  h5::Handle f = openState(path);
+  h5::Handle g = h5::openGroup(f.get(), "checkpoint", path);
+  const std::string integrator = h5::readStringAttribute(g.get(), "integrator", path);
+  const std::string want = system.config().integrator == Integrator::ab3 ? "ab3" : "velocity_verlet";
+  if (integrator != want)
+    throw IoError(path + ": checkpoint was made with integration.scheme = \"" + integrator + "\", the scene asks for \"" +
+                  want + "\"");
+  const double dt = h5::readDoubleAttribute(g.get(), "time_step_s", path);
+  if (dt != system.config().timeStep_s)
+    throw IoError(path + ": checkpoint time step " + std::to_string(dt) + " s differs from integration.time_step_s = " +
+                  std::to_string(system.config().timeStep_s) + " (AB3 needs a constant step)");
+  const auto pi = h5::readInts(g.get(), "pair_i", path);
+  const auto pj = h5::readInts(g.get(), "pair_j", path);
+  const auto sp = h5::readDoubles(g.get(), "pair_spring", path);
+  if (pj.size() != pi.size() || sp.size() != 3 * pi.size()) throw IoError(path + ": /checkpoint pair datasets disagree");
+  std::vector<NeighbourList::SavedPair> saved(pi.size());
+  for (std::size_t k = 0; k < pi.size(); ++k)
+    saved[k] = {static_cast<std::uint32_t>(pi[k]), static_cast<std::uint32_t>(pj[k]), sp[3 * k], sp[3 * k + 1],
+                sp[3 * k + 2]};
+  system.rebuildNeighbours();
+  system.mutableNeighbours().restoreSprings(saved);
+  auto& contacts = system.contacts();
+  contacts.resize(system.state().size());
+  for (int w = 0; w < wallCount; ++w)
+    contacts.wallSpring[w] = readVec(g.get(), std::string("wall_spring_") + c_wallNames[w], system.state().size(), path);
+}
+
+}  // namespace fbmr::dem

@@ -1,0 +1,39 @@
+// DEM states on disk: the packed bed (`simulate --pack`), initial states (`particles.from_file`)
+// and checkpoints (`--checkpoint` / `--restart`).
+//
+// State file:  root attrs format = "fluidbed-mr state", format_version = 1, complete, time_s;
+//              /state/position, /state/velocity, /state/angular_velocity (N, 3); /particles/radius (N)
+// Checkpoint:  a state file plus /checkpoint: attrs step, history_depth, integrator, time_step_s;
+//              AB3 history accel1, accel2, vel1, vel2, alpha1, alpha2 (N, 3); tangential springs
+//              pair_i, pair_j (M) and pair_spring (M, 3); wall_spring_<wall> (N, 3).
+// particles.from_file also accepts a recording (simulate --record): its last frame, at rest in w.
+#pragma once
+
+#include <string>
+
+#include "simulate/dem/dem_system.h"
+
+namespace fbmr {
+class Scene;
+struct Provenance;
+}  // namespace fbmr
+
+namespace fbmr::dem {
+
+inline constexpr const char* c_stateFormat = "fluidbed-mr state";
+inline constexpr std::int64_t c_stateFormatVersion = 1;
+
+// Writes positions, velocities, angular velocities and radii (and, if `system` is given, the full
+// checkpoint) to PATH atomically.
+void writeState(const std::string& path, const ParticleState& state, const Scene& scene,
+                const Provenance& provenance, const DemSystem* checkpointOf = nullptr);
+
+// Reads an initial state (state file or recording); masses from the density.
+ParticleState readInitialState(const std::string& path, double density_kg_m3);
+
+// Restores a checkpoint into a freshly built system (same particles): history, springs, step, time.
+// Throws IoError if the file is not a checkpoint or does not match the scene (count, integrator, dt).
+void restoreCheckpoint(const std::string& path, DemSystem& system);
+ParticleState readCheckpointState(const std::string& path, double density_kg_m3);
+
+}  // namespace fbmr::dem

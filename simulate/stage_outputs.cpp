@@ -1,0 +1,71 @@
+#include "simulate/stage_outputs.h"
+
+#include "common/errors.h"
+
+namespace fbmr {
+
+void addOutputOptions(cxxopts::Options& o) {
+  o.add_options()("publish", "bind and publish snapshots on ENDPOINT (tcp://*:5555, ipc:///tmp/x)",
+                  cxxopts::value<std::string>())(
+      "wait", "wait for N subscribers before the first message", cxxopts::value<int>()->default_value("0"))(
+      "wait-timeout-s", "give up waiting for subscribers after this many seconds",
+      cxxopts::value<double>()->default_value("120"))(
+      "hwm", "messages queued per subscriber before back-pressure", cxxopts::value<int>()->default_value("32"))(
+      "record", "record frames to FILE.h5", cxxopts::value<std::string>())(
+      "record-mr", "also record the mr windows (large: N x 3 doubles per sample)");
+}
+
+std::unique_ptr<StageOutputs> openStageOutputs(const StageEnv& env, const Scene& scene) {
+  const auto& a = env.args();
+  auto out = std::make_unique<StageOutputs>();
+  if (a.count("record-mr") && !a.count("record")) throw InputError("--record-mr needs --record FILE.h5");
+  if (a.count("record-mr") && !scene.hasTable("mr"))
+    throw InputError("--record-mr: the scene " + scene.source() + " has no [mr] table, so there are no mr windows");
+  if (a.count("record")) {
+    const std::string path = a["record"].as<std::string>();
+    if (!isHdf5Path(path)) throw InputError("--record " + path + ": the file name must end in .h5");
+    out->recorder = std::make_unique<SnapshotFileWriter>(path, scene, env.provenance(), a.count("record-mr") > 0);
+    out->stream.addSink(out->recorder.get());
+  }
+  if (a.count("publish")) {
+    PublisherOptions p;
+    p.endpoint = a["publish"].as<std::string>();
+    p.waitForSubscribers = a["wait"].as<int>();
+    p.waitTimeout_s = a["wait-timeout-s"].as<double>();
+    p.highWaterMark = a["hwm"].as<int>();
+    if (p.waitForSubscribers > 0)
+      env.log("waiting for " + std::to_string(p.waitForSubscribers) + " subscriber(s) on " + p.endpoint);
+    out->publisher = std::make_unique<Publisher>(p);
+    out->stream.addSink(out->publisher.get());
+  } else if (a["wait"].as<int>() > 0) {
+    throw InputError("--wait needs --publish ENDPOINT");
+  }
+  return out;
+}
+
+void emitEvent(OutgoingStream& stream, const OutputEvent& e, const OutputSchedule& schedule, double time_s,
+               std::span<const double> position, std::span<const double> velocity, std::span<const double> radius) {
+  SnapshotView v{};
+  v.header.time_s = time_s;
+  v.header.particleCount = radius.size();
+  v.position = position;
+  if (e.kind == OutputEvent::Kind::frame) {
+    v.velocity = velocity;
+    v.radius = radius;
+    stream.emit(Topic::frame, v);
+    return;
+  }
+  const MrWindowLayout& m = *schedule.mr();
+  v.header.windowIndex = e.window;
+  v.header.sampleIndex = e.sample;
+  v.header.samplesPerWindow = m.samplesPerWindow;
+  v.header.windowStart_s = m.windowStart_s(e.window);
+  v.header.sampleInterval_s = m.sampleInterval_s;
+  if (e.sample == 0) {
+    v.velocity = velocity;
+    v.radius = radius;
+  }
+  stream.emit(Topic::mr, v);
+}
+
+}  // namespace fbmr

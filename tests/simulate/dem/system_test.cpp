@@ -1,0 +1,168 @@
+// Whole-system DEM checks (issue 4 tests; physics.md 11, hazards 5 and 23): tangential history,
+// coincident particles, a packed bed at rest, bit-identical restart, 1 thread == 2 threads.
+#include <gtest/gtest.h>
+#include <omp.h>
+
+#include <cmath>
+#include <filesystem>
+
+#include "common/errors.h"
+#include "common/provenance.h"
+#include "common/rng.h"
+#include "common/scene.h"
+#include "simulate/dem/packing.h"
+#include "simulate/dem/state_file.h"
+#include "tests/simulate/dem/dem_test_support.h"
+
+namespace fbmr::dem {
+namespace {
+
+using testing::P;
+constexpr double r = 0.6e-3;
+
+TEST(TangentialHistory, StaysInTheTangentPlaneAndIsErasedWhenTheContactOpens) {
+  // B rests obliquely on A (A on the plate): B slides and rolls off, the contact rotates.
+  DemConfig c = testing::paperConfig(1.25e-6, 0.02, true);
+  DemSystem sys(c, testing::makeState({{0, 0, r, 0, 0, 0}, {0.5 * r, 0, r + std::sqrt(4 * r * r - 0.25 * r * r) - 1e-8, 0, 0, 0}}));
+  bool sawSpring = false, opened = false;
+  for (int k = 0; k < 60000 && !opened; ++k) {
+    sys.step();
+    const auto& list = sys.neighbours();
+    if (list.pairCount() == 0) continue;
+    const auto& s = sys.state();
+    const double dx = s.position.x[1] - s.position.x[0], dy = s.position.y[1] - s.position.y[0],
+                 dz = s.position.z[1] - s.position.z[0];
+    const double d = std::sqrt(dx * dx + dy * dy + dz * dz);
+    const double sx = list.spring.x[0], sy = list.spring.y[0], sz = list.spring.z[0];
+    const double len = std::sqrt(sx * sx + sy * sy + sz * sz);
+    if (d < 2 * r && len > 1e-14) {  // below ~1e-14 m the spring is round-off from v_t ~ 0
+      sawSpring = true;
+      // The spring was made tangent to the normal of this step's contact; B has moved since by
+      // one step, so allow the rotation of n in one step.
+      EXPECT_LT(std::abs(sx * dx + sy * dy + sz * dz) / (d * len), 1e-3) << "step " << k;
+    }
+    if (sawSpring && d > 2 * r) {
+      opened = true;
+      sys.step();  // the contact loop sees the gap and forgets the spring
+      EXPECT_EQ(sys.neighbours().spring.x[0], 0.0);
+      EXPECT_EQ(sys.neighbours().spring.z[0], 0.0);
+    }
+  }
+  EXPECT_TRUE(sawSpring);
+  EXPECT_TRUE(opened) << "B never left A";
+}
+
+TEST(Hazards, CoincidentParticlesStopTheRunLoudlyWithoutNaN) {
+  DemConfig c = testing::paperConfig();
+  DemSystem sys(c, testing::makeState({{1e-3, 1e-3, 0.01, 0, 0, 0}, {1e-3, 1e-3, 0.01, 0, 0, 0}}));
+  try {
+    sys.step();
+    FAIL() << "two particles at one point must be an InstabilityError";
+  } catch (const InstabilityError& e) {
+    EXPECT_NE(std::string(e.what()).find("overlaps particle 1"), std::string::npos) << e.what();
+  }
+}
+
+// A small settled bed shared by the tests below (300 particles in an 8 mm tube).
+struct SmallBed {
+  DemConfig config;
+  ParticleState state;
+  PackingReport report;
+};
+const SmallBed& smallBed() {
+  static const SmallBed bed = [] {
+    SmallBed b;
+    b.config = testing::paperConfig(1.25e-6, 0.02, true);
+    b.config.bedRadius_m = 4e-3;
+    b.config.domainHeight_m = 0.03;
+    b.config.lid = true;
+    PackingConfig pc;
+    b.state = insertParticles(std::vector<double>(300, r), 900.0, b.config.bedRadius_m, b.config.domainHeight_m, pc);
+    b.report = settleBed(b.state, b.config, pc, [](double, double) {});
+    return b;
+  }();
+  return bed;
+}
+
+TEST(Packing, SettlesToRestInsideTheTubeAtAPhysicalPackingFraction) {
+  const SmallBed& b = smallBed();
+  EXPECT_LT(b.report.finalRmsSpeed_m_s, 5e-3);
+  EXPECT_GT(b.report.bed.packingFraction, 0.50);
+  EXPECT_LT(b.report.bed.packingFraction, 0.66);
+  for (std::size_t i = 0; i < b.state.size(); ++i) {
+    const double rc = std::hypot(b.state.position.x[i], b.state.position.y[i]);
+    ASSERT_LE(rc + r, b.config.bedRadius_m + 0.01 * r) << "particle " << i << " escaped radially";
+    ASSERT_GE(b.state.position.z[i], r - 0.01 * r) << "particle " << i << " below the plate";
+  }
+  // At rest it stays at rest: no energy gain, no runaway spin (physics.md 11.5).
+  DemSystem sys(b.config, b.state);
+  sys.run(20000);
+  const DemDiagnostics d = sys.diagnostics();
+  EXPECT_LT(d.maxSpeed_m_s, 0.02);
+  double wMax = 0;
+  for (std::size_t i = 0; i < sys.state().size(); ++i)
+    wMax = std::max(wMax, std::hypot(sys.state().angularVelocity.x[i], sys.state().angularVelocity.y[i],
+                                     sys.state().angularVelocity.z[i]));
+  EXPECT_LT(wMax * r, 0.02) << "runaway spin";
+}
+
+void expectIdentical(const ParticleState& a, const ParticleState& b) {
+  ASSERT_EQ(a.size(), b.size());
+  EXPECT_TRUE(a.position == b.position) << "positions differ";
+  EXPECT_TRUE(a.velocity == b.velocity) << "velocities differ";
+  EXPECT_TRUE(a.angularVelocity == b.angularVelocity) << "angular velocities differ";
+  EXPECT_EQ(a.step, b.step);
+}
+
+// A dense, agitated start: the bed with random velocities of ~0.3 m/s.
+ParticleState agitated(const ParticleState& bed) {
+  ParticleState s = bed;
+  for (std::size_t i = 0; i < s.size(); ++i) {
+    s.velocity.x[i] = 0.3 * (2 * uniform01(5, RngStream::velocityJitter, 3 * i) - 1);
+    s.velocity.y[i] = 0.3 * (2 * uniform01(5, RngStream::velocityJitter, 3 * i + 1) - 1);
+    s.velocity.z[i] = 0.3 * (2 * uniform01(5, RngStream::velocityJitter, 3 * i + 2) - 1);
+  }
+  return s;
+}
+
+TEST(Restart, CheckpointedRunReproducesTheUninterruptedRunBitForBit) {
+  const SmallBed& b = smallBed();
+  for (Integrator integrator : {Integrator::ab3, Integrator::velocityVerlet}) {
+    DemConfig c = b.config;
+    c.integrator = integrator;
+    DemSystem straight(c, agitated(b.state));
+    straight.run(3000);
+    DemSystem first(c, agitated(b.state));
+    first.run(1500);
+    const auto path = std::filesystem::temp_directory_path() / ("fbmr_restart_" + std::to_string(getpid()) + ".h5");
+    const Scene scene = Scene::fromString("[particles]\ncount = 300\n", "test");
+    writeState(path.string(), first.state(), scene, Provenance{}, &first);
+    DemSystem resumed(c, readCheckpointState(path.string(), 900.0));
+    restoreCheckpoint(path.string(), resumed);
+    resumed.run(1500);
+    std::filesystem::remove(path);
+    expectIdentical(straight.state(), resumed.state());
+  }
+}
+
+TEST(Threads, OneThreadAndTwoThreadsGiveIdenticalResults) {
+  // Above the parallel threshold: 2500 particles inserted on a lattice, agitated, falling.
+  DemConfig c = testing::paperConfig(1.25e-6, 0.02, true);
+  PackingConfig pc;
+  pc.latticeSpacing = 1.02;
+  pc.jitter = 0.005;
+  const ParticleState start = agitated(insertParticles(std::vector<double>(2500, r), 900.0, 0.022, 0.12, pc));
+  ParticleState result[2];
+  for (int threads = 1; threads <= 2; ++threads) {
+    omp_set_num_threads(threads);
+    DemSystem sys(c, start);
+    sys.run(400);
+    result[threads - 1] = sys.state();
+    EXPECT_GT(sys.lastContacts().pairContacts, 100u) << "the test needs contacts to mean anything";
+  }
+  omp_set_num_threads(2);
+  expectIdentical(result[0], result[1]);
+}
+
+}  // namespace
+}  // namespace fbmr::dem

@@ -10,3 +10,7 @@ fbmr_warnings(stream_sink)
 add_executable(mrsim_bench mrsim_bench.cpp)
 target_link_libraries(mrsim_bench PRIVATE fbmr_mrsim OpenMP::OpenMP_CXX)
 fbmr_warnings(mrsim_bench)
+
+add_executable(dem_bench dem_bench.cpp)
+target_link_libraries(dem_bench PRIVATE fbmr_dem OpenMP::OpenMP_CXX)
+fbmr_warnings(dem_bench)

@@ -1,6 +1,7 @@
 #include "simulate/dem/contact_forces.h"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <limits>
 
@@ -28,16 +29,24 @@ inline Vec projectSpring(Vec s, Vec n) noexcept {
   return {p.x * scale, p.y * scale, p.z * scale};
 }
 
+// Stiffness and damping constants of one contact, from E*, G*, R*, m* (physics.md 2.2, 2.4).
+struct PairConstants {
+  double kn, sqrtMkn, ktPrime, sqrtMkt;
+};
+inline PairConstants pairConstants(double Estar, double Gstar, double Rstar, double mStar) noexcept {
+  const double kn = contact::hertzStiffness(Estar, Rstar), kt = contact::mindlinStiffness(Gstar, Rstar);
+  return {kn, std::sqrt(mStar * kn), kt, std::sqrt(mStar * kt)};
+}
+
 // One contact: relative contact-point velocity v (of i w.r.t. j or the wall), normal n (i -> j),
 // overlap delta; returns the force on i and n x F_t, and updates the spring.
 struct ContactResult {
   Vec force, nCrossFt;
 };
-inline ContactResult evaluateContact(const ContactMaterial& mat, double Estar, double Gstar, double Rstar,
-                                     double mStar, double delta, Vec n, Vec v, Vec& spring, double dt) noexcept {
+inline ContactResult evaluateContact(const ContactMaterial& mat, const PairConstants& k, double delta, Vec n, Vec v,
+                                     Vec& spring, double dt) noexcept {
   const double vn = dot(v, n);
-  const double kn = contact::hertzStiffness(Estar, Rstar);
-  const double fn = contact::normalForce(kn, std::sqrt(mStar * kn), mat.alphaN, delta, vn);
+  const double fn = contact::normalForce(k.kn, k.sqrtMkn, mat.alphaN, delta, vn);
   Vec f{-fn * n.x, -fn * n.y, -fn * n.z};
   if (mat.friction <= 0.0) {
     spring = {0.0, 0.0, 0.0};
@@ -46,13 +55,26 @@ inline ContactResult evaluateContact(const ContactMaterial& mat, double Estar, d
   const Vec vt{v.x - vn * n.x, v.y - vn * n.y, v.z - vn * n.z};
   Vec s = projectSpring(spring, n);
   s = {s.x + vt.x * dt, s.y + vt.y * dt, s.z + vt.z * dt};
-  const double ktPrime = contact::mindlinStiffness(Gstar, Rstar);
-  const auto t = contact::tangentialForce(ktPrime, std::sqrt(mStar * ktPrime), mat.alphaT, mat.friction, delta,
-                                          std::abs(fn), vt.x, vt.y, vt.z, s.x, s.y, s.z);
+  const auto t = contact::tangentialForce(k.ktPrime, k.sqrtMkt, mat.alphaT, mat.friction, delta, std::abs(fn), vt.x,
+                                          vt.y, vt.z, s.x, s.y, s.z);
   spring = {t.dx, t.dy, t.dz};
   const Vec ft{t.fx, t.fy, t.fz};
   f = {f.x + ft.x, f.y + ft.y, f.z + ft.z};
   return {f, cross(n, ft)};
+}
+
+// True if every particle has the same radius and mass: the pair constants are then computed once.
+bool monodisperse(const ParticleState& s) noexcept {
+  for (std::size_t i = 1; i < s.size(); ++i)
+    if (s.radius[i] != s.radius[0] || s.mass[i] != s.mass[0]) return false;
+  return true;
+}
+
+void resizeKeeping(Vec3Array& a, std::size_t n) {
+  if (a.size() == n) return;
+  a.x.resize(n);
+  a.y.resize(n);
+  a.z.resize(n);
 }
 
 }  // namespace
@@ -64,55 +86,77 @@ void ContactForces::resize(std::size_t n) {
 
 void ContactForces::pairLoop(const ParticleState& s, NeighbourList& list, double dt, ContactStats& stats) {
   const std::size_t n = s.size();
-  const auto& off = list.offsets();
-  const auto& partner = list.partners();
-  pairForce_.resize(partner.size());
-  pairTorque_.resize(partner.size());
+  const std::uint32_t* __restrict off = list.offsets().data();
+  const std::uint32_t* __restrict partner = list.partners().data();
+  resizeKeeping(pairForce_, list.partners().size());
+  resizeKeeping(pairTorque_, list.partners().size());
+  resizeKeeping(ownForce_, n);
+  resizeKeeping(ownTorque_, n);
   const ContactMaterial& mat = config_.particle;
   const double Estar = contact::effectiveYoungs(mat.youngs_pa, mat.poisson, mat.youngs_pa, mat.poisson);
   const double Gstar = contact::effectiveShear(mat.youngs_pa, mat.poisson, mat.youngs_pa, mat.poisson);
-  const auto& p = s.position;
-  const auto& v = s.velocity;
-  const auto& w = s.angularVelocity;
+  const bool mono = monodisperse(s);
+  const PairConstants monoK =
+      n ? pairConstants(Estar, Gstar, 0.5 * s.radius[0], 0.5 * s.mass[0]) : PairConstants{0, 0, 0, 0};
+  // Raw pointers: the compiler may then keep them in registers (no aliasing with the outputs).
+  const double *__restrict px = s.position.x.data(), *__restrict py = s.position.y.data(),
+                           *__restrict pz = s.position.z.data();
+  const double *__restrict vx = s.velocity.x.data(), *__restrict vy = s.velocity.y.data(),
+                           *__restrict vz = s.velocity.z.data();
+  const double *__restrict wx = s.angularVelocity.x.data(), *__restrict wy = s.angularVelocity.y.data(),
+                           *__restrict wz = s.angularVelocity.z.data();
+  const double *__restrict rad = s.radius.data(), *__restrict mass = s.mass.data();
+  double *__restrict sx = list.spring.x.data(), *__restrict sy = list.spring.y.data(), *__restrict sz = list.spring.z.data();
+  std::uint8_t* __restrict touching = list.touching.data();
+  double *__restrict fx = pairForce_.x.data(), *__restrict fy = pairForce_.y.data(), *__restrict fz = pairForce_.z.data();
+  double *__restrict tx = pairTorque_.x.data(), *__restrict ty = pairTorque_.y.data(),
+                     *__restrict tz = pairTorque_.z.data();
   std::uint64_t contacts = 0;
   double worst = 0.0;
 #pragma omp parallel for if (n >= c_minParallelParticles) schedule(dynamic, 512) reduction(+ : contacts) reduction(max : worst)
   for (std::size_t i = 0; i < n; ++i) {
+    const double xi = px[i], yi = py[i], zi = pz[i], ri = rad[i];
+    double ofx = 0, ofy = 0, ofz = 0, otx = 0, oty = 0, otz = 0;  // i's own pairs, ascending j
     for (std::uint32_t k = off[i]; k < off[i + 1]; ++k) {
       const std::uint32_t j = partner[k];
-      const Vec d{p.x[j] - p.x[i], p.y[j] - p.y[i], p.z[j] - p.z[i]};
-      const double dist2 = dot(d, d), rsum = s.radius[i] + s.radius[j];
+      const Vec d{px[j] - xi, py[j] - yi, pz[j] - zi};
+      const double dist2 = dot(d, d), rsum = ri + rad[j];
       if (dist2 >= rsum * rsum) {
-        list.touching[k] = 0;
-        list.spring.x[k] = list.spring.y[k] = list.spring.z[k] = 0.0;  // contact open: forget
+        touching[k] = 0;
+        if (sx[k] != 0.0 || sy[k] != 0.0 || sz[k] != 0.0) sx[k] = sy[k] = sz[k] = 0.0;  // contact open: forget
         continue;
       }
-      list.touching[k] = 1;
+      touching[k] = 1;
       ++contacts;
       const double dist = std::sqrt(dist2);
       // Two centres at the same point: any normal will do; pick +z (tested: no NaN).
-      const Vec nrm = dist > 0.0 ? Vec{d.x / dist, d.y / dist, d.z / dist} : Vec{0.0, 0.0, 1.0};
+      const double inv = dist > 0.0 ? 1.0 / dist : 0.0;
+      const Vec nrm = dist > 0.0 ? Vec{d.x * inv, d.y * inv, d.z * inv} : Vec{0.0, 0.0, 1.0};
       const double delta = rsum - dist;
-      worst = std::max(worst, delta / (2.0 * std::min(s.radius[i], s.radius[j])));
+      worst = std::max(worst, delta / (2.0 * std::min(ri, rad[j])));
       // v_ij = v_i - v_j + (R_i w_i + R_j w_j) x n   (physics.md 2.1)
-      const Vec rw{s.radius[i] * w.x[i] + s.radius[j] * w.x[j], s.radius[i] * w.y[i] + s.radius[j] * w.y[j],
-                   s.radius[i] * w.z[i] + s.radius[j] * w.z[j]};
+      const Vec rw{ri * wx[i] + rad[j] * wx[j], ri * wy[i] + rad[j] * wy[j], ri * wz[i] + rad[j] * wz[j]};
       const Vec spin = cross(rw, nrm);
-      const Vec vij{v.x[i] - v.x[j] + spin.x, v.y[i] - v.y[j] + spin.y, v.z[i] - v.z[j] + spin.z};
-      const double Rstar = s.radius[i] * s.radius[j] / rsum;
-      const double mStar = s.mass[i] * s.mass[j] / (s.mass[i] + s.mass[j]);
-      Vec spring{list.spring.x[k], list.spring.y[k], list.spring.z[k]};
-      const ContactResult r = evaluateContact(mat, Estar, Gstar, Rstar, mStar, delta, nrm, vij, spring, dt);
-      list.spring.x[k] = spring.x;
-      list.spring.y[k] = spring.y;
-      list.spring.z[k] = spring.z;
-      pairForce_.x[k] = r.force.x;
-      pairForce_.y[k] = r.force.y;
-      pairForce_.z[k] = r.force.z;
-      pairTorque_.x[k] = r.nCrossFt.x;
-      pairTorque_.y[k] = r.nCrossFt.y;
-      pairTorque_.z[k] = r.nCrossFt.z;
+      const Vec vij{vx[i] - vx[j] + spin.x, vy[i] - vy[j] + spin.y, vz[i] - vz[j] + spin.z};
+      const PairConstants kc =
+          mono ? monoK
+               : pairConstants(Estar, Gstar, ri * rad[j] / rsum, mass[i] * mass[j] / (mass[i] + mass[j]));
+      Vec spring{sx[k], sy[k], sz[k]};
+      const ContactResult r = evaluateContact(mat, kc, delta, nrm, vij, spring, dt);
+      sx[k] = spring.x;
+      sy[k] = spring.y;
+      sz[k] = spring.z;
+      fx[k] = r.force.x;
+      fy[k] = r.force.y;
+      fz[k] = r.force.z;
+      tx[k] = r.nCrossFt.x;
+      ty[k] = r.nCrossFt.y;
+      tz[k] = r.nCrossFt.z;
+      ofx += r.force.x; ofy += r.force.y; ofz += r.force.z;
+      otx += r.nCrossFt.x; oty += r.nCrossFt.y; otz += r.nCrossFt.z;
     }
+    ownForce_.x[i] = ofx; ownForce_.y[i] = ofy; ownForce_.z[i] = ofz;
+    ownTorque_.x[i] = otx; ownTorque_.y[i] = oty; ownTorque_.z[i] = otz;
   }
   stats.pairContacts = contacts;
   stats.maxOverlapFraction = worst;
@@ -121,15 +165,21 @@ void ContactForces::pairLoop(const ParticleState& s, NeighbourList& list, double
 void ContactForces::gather(const ParticleState& s, const NeighbourList& list, double dt, Vec3Array& force,
                            Vec3Array& torque, ContactStats& stats) {
   const std::size_t n = s.size();
-  const auto& off = list.offsets();
-  const auto& roff = list.reverseOffsets();
-  const auto& rpair = list.reversePairs();
+  const std::uint32_t* __restrict roff = list.reverseOffsets().data();
+  const std::uint32_t* __restrict rpair = list.reversePairs().data();
+  const std::uint8_t* __restrict touching = list.touching.data();
+  const double *__restrict pfx = pairForce_.x.data(), *__restrict pfy = pairForce_.y.data(),
+                           *__restrict pfz = pairForce_.z.data();
+  const double *__restrict ptx = pairTorque_.x.data(), *__restrict pty = pairTorque_.y.data(),
+                           *__restrict ptz = pairTorque_.z.data();
   const ContactMaterial& wm = config_.wall;
   const ContactMaterial& pm = config_.particle;
   const double Estar = contact::effectiveYoungs(pm.youngs_pa, pm.poisson, wm.youngs_pa, wm.poisson);
   const double Gstar = contact::effectiveShear(pm.youngs_pa, pm.poisson, wm.youngs_pa, wm.poisson);
   const double Rw = config_.bedRadius_m, H = config_.domainHeight_m;
   const bool lid = config_.lid;
+  const bool mono = monodisperse(s);
+  const PairConstants monoWall = n ? pairConstants(Estar, Gstar, s.radius[0], s.mass[0]) : PairConstants{0, 0, 0, 0};
   const auto& p = s.position;
   const auto& v = s.velocity;
   const auto& w = s.angularVelocity;
@@ -137,18 +187,15 @@ void ContactForces::gather(const ParticleState& s, const NeighbourList& list, do
   double worst = 0.0;
 #pragma omp parallel for if (n >= c_minParallelParticles) schedule(static) reduction(+ : wallContacts) reduction(max : worst)
   for (std::size_t i = 0; i < n; ++i) {
-    // Pairs in a fixed order: as i (ascending j), then as j (ascending pair index).
-    double fx = 0, fy = 0, fz = 0, tx = 0, ty = 0, tz = 0;
-    for (std::uint32_t k = off[i]; k < off[i + 1]; ++k) {
-      if (!list.touching[k]) continue;
-      fx += pairForce_.x[k]; fy += pairForce_.y[k]; fz += pairForce_.z[k];
-      tx += pairTorque_.x[k]; ty += pairTorque_.y[k]; tz += pairTorque_.z[k];
-    }
+    // Pairs in a fixed order: as i (ascending j, summed in the pair loop), then as j (ascending
+    // pair index): the sums do not depend on the thread count.
+    double fx = ownForce_.x[i], fy = ownForce_.y[i], fz = ownForce_.z[i];
+    double tx = ownTorque_.x[i], ty = ownTorque_.y[i], tz = ownTorque_.z[i];
     for (std::uint32_t r = roff[i]; r < roff[i + 1]; ++r) {
       const std::uint32_t k = rpair[r];
-      if (!list.touching[k]) continue;
-      fx -= pairForce_.x[k]; fy -= pairForce_.y[k]; fz -= pairForce_.z[k];
-      tx += pairTorque_.x[k]; ty += pairTorque_.y[k]; tz += pairTorque_.z[k];
+      if (!touching[k]) continue;
+      fx -= pfx[k]; fy -= pfy[k]; fz -= pfz[k];
+      tx += ptx[k]; ty += pty[k]; tz += ptz[k];
     }
     const double Ri = s.radius[i];
     tx *= Ri; ty *= Ri; tz *= Ri;  // T = R n x F_t for both partners (physics.md 2.4)
@@ -171,7 +218,8 @@ void ContactForces::gather(const ParticleState& s, const NeighbourList& list, do
       const Vec spin = cross(Vec{Ri * w.x[i], Ri * w.y[i], Ri * w.z[i]}, nrm);
       const Vec vc{v.x[i] + spin.x, v.y[i] + spin.y, v.z[i] + spin.z};  // wall at rest
       Vec spring{ws.x[i], ws.y[i], ws.z[i]};
-      const ContactResult r = evaluateContact(wm, Estar, Gstar, Ri, s.mass[i], delta, nrm, vc, spring, dt);
+      const ContactResult r = evaluateContact(wm, mono ? monoWall : pairConstants(Estar, Gstar, Ri, s.mass[i]), delta,
+                                              nrm, vc, spring, dt);
       ws.x[i] = spring.x; ws.y[i] = spring.y; ws.z[i] = spring.z;
       fx += r.force.x; fy += r.force.y; fz += r.force.z;
       tx += Ri * r.nCrossFt.x; ty += Ri * r.nCrossFt.y; tz += Ri * r.nCrossFt.z;
@@ -187,8 +235,13 @@ ContactStats ContactForces::compute(const ParticleState& s, NeighbourList& list,
                                     Vec3Array& torque) {
   resize(s.size());
   ContactStats stats;
+  const auto t0 = std::chrono::steady_clock::now();
   pairLoop(s, list, dt, stats);
+  const auto t1 = std::chrono::steady_clock::now();
   gather(s, list, dt, force, torque, stats);
+  const auto t2 = std::chrono::steady_clock::now();
+  pairSeconds += std::chrono::duration<double>(t1 - t0).count();
+  gatherSeconds += std::chrono::duration<double>(t2 - t1).count();
   return stats;
 }
 

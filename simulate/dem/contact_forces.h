@@ -37,6 +37,9 @@ class ContactForces {
   // already in `force` are kept (they are added to, not overwritten).
   ContactStats compute(const ParticleState& s, NeighbourList& list, double dt, Vec3Array& force, Vec3Array& torque);
 
+  // Wall time spent in the pair loop and in the gather (+ walls) loop, s.
+  double pairSeconds = 0.0, gatherSeconds = 0.0;
+
   // Tangential springs of the wall contacts, [wall][particle] (m); saved in checkpoints.
   Vec3Array wallSpring[wallCount];
   void resize(std::size_t n);
@@ -48,6 +51,7 @@ class ContactForces {
 
   DemConfig config_;
   Vec3Array pairForce_, pairTorque_;  // per pair: force on i; n x F_t (torque / radius, same for i and j)
+  Vec3Array ownForce_, ownTorque_;    // per particle: the sums over its own row of pairs
 };
 
 }  // namespace fbmr::dem

@@ -1,6 +1,7 @@
 #include "simulate/dem/dem_system.h"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <string>
@@ -9,6 +10,11 @@
 #include "simulate/dem/contact/hertz_tsuji.h"
 
 namespace fbmr::dem {
+
+namespace {
+using Clock = std::chrono::steady_clock;
+double seconds(Clock::time_point a, Clock::time_point b) { return std::chrono::duration<double>(b - a).count(); }
+}  // namespace
 
 DemSystem::DemSystem(const DemConfig& config, ParticleState state)
     : config_(config), state_(std::move(state)), list_(config.skin_m), contacts_(config) {
@@ -24,8 +30,12 @@ void DemSystem::computeForces() {
   std::fill(force_.x.begin(), force_.x.end(), 0.0);
   std::fill(force_.y.begin(), force_.y.end(), 0.0);
   std::fill(force_.z.begin(), force_.z.end(), 0.0);
+  auto t0 = Clock::now();
   for (ExternalForce* f : external_) f->addForces(state_, force_);
+  auto t1 = Clock::now();
   if (list_.needsRebuild(state_)) list_.build(state_);
+  timings_.external_s += seconds(t0, t1);
+  timings_.neighbour_s += seconds(t1, Clock::now());
   if (config_.contacts) {
     lastStats_ = contacts_.compute(state_, list_, config_.timeStep_s, force_, torque_);
   } else {
@@ -121,7 +131,9 @@ void DemSystem::integrateVerletSecondHalf() {
 void DemSystem::step() {
   if (config_.integrator == Integrator::ab3) {
     computeForces();
+    const auto t0 = Clock::now();
     integrateAb3();
+    timings_.integrate_s += seconds(t0, Clock::now());
   } else {
     if (!verletPrimed_) {  // a_0 from the initial state
       computeForces();
@@ -145,7 +157,9 @@ void DemSystem::step() {
   }
   ++state_.step;
   state_.time_s = static_cast<double>(state_.step) * config_.timeStep_s;
+  const auto t0 = Clock::now();
   checkStability();
+  timings_.check_s += seconds(t0, Clock::now());
 }
 
 namespace {

@@ -22,6 +22,11 @@ struct DemDiagnostics {
   std::uint64_t neighbourBuilds = 0;
 };
 
+// Where the wall time goes (the benchmark's profile: pair, neighbour, integrate).
+struct DemTimings {
+  double neighbour_s = 0, pair_s = 0, gather_s = 0, external_s = 0, integrate_s = 0, check_s = 0;
+};
+
 class DemSystem {
  public:
   DemSystem(const DemConfig& config, ParticleState state);
@@ -40,6 +45,12 @@ class DemSystem {
   ContactForces& contacts() noexcept { return contacts_; }
   const ContactForces& contacts() const noexcept { return contacts_; }
   const ContactStats& lastContacts() const noexcept { return lastStats_; }
+  DemTimings timings() const noexcept {
+    DemTimings t = timings_;
+    t.pair_s = contacts_.pairSeconds;
+    t.gather_s = contacts_.gatherSeconds;
+    return t;
+  }
   // Diagnostics of the current state (sums in a fixed order).
   DemDiagnostics diagnostics() const;
   // Makes the neighbour list current (after a restart or a change of positions).
@@ -59,6 +70,7 @@ class DemSystem {
   std::vector<ExternalForce*> external_;
   Vec3Array force_, torque_;
   ContactStats lastStats_;
+  DemTimings timings_;
   bool verletPrimed_ = false;
 };
 

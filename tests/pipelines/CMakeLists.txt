@@ -7,6 +7,7 @@ foreach(t
     publisher_dies
     bad_input
     compare_plug
-    quick_pipeline)
+    quick_pipeline
+    dem_pipeline)
   fbmr_add_script_test(NAME pipeline_${t} SCRIPT tests/pipelines/${t}_test.sh TIMEOUT 180)
 endforeach()

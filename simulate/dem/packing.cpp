@@ -173,14 +173,16 @@ PackingReport settleBed(ParticleState& state, const DemConfig& real, const Packi
   };
   // 1. Fall and settle with soft, damped contacts.
   runStage(soft, 0.05, pc.maxDuration_s, true);
-  // 2. Stiffen tenfold per stage up to the real modulus, relaxing each time.
+  // 2. Stiffen gradually, eight steps per decade of modulus, 1 ms each: a tenfold jump released
+  //    the settled overlaps of a 30 mm soft bed as a 0.3 m/s burst; 1.33x steps stay quasi-static.
   DemConfig stage = soft;
+  const double factor = std::pow(10.0, 1.0 / 8.0);
   while (stage.particle.youngs_pa < real.particle.youngs_pa) {
-    stage.particle.youngs_pa = std::min(10.0 * stage.particle.youngs_pa, real.particle.youngs_pa);
-    stage.wall.youngs_pa = std::min(10.0 * stage.wall.youngs_pa, real.wall.youngs_pa);
+    stage.particle.youngs_pa = std::min(factor * stage.particle.youngs_pa, real.particle.youngs_pa);
+    stage.wall.youngs_pa = std::min(factor * stage.wall.youngs_pa, real.wall.youngs_pa);
     stage.timeStep_s = std::min(soft.timeStep_s, stepFor(stage, state));
     const bool last = stage.particle.youngs_pa >= real.particle.youngs_pa;
-    runStage(stage, 3e-3, last ? pc.maxDuration_s : 3e-3, last);  // the real stiffness: until at rest
+    runStage(stage, 1e-3, last ? pc.maxDuration_s : 1e-3, last);  // the real stiffness: until at rest
   }
   // 3. The scene's own law and step, without the settling drag.
   runStage(finalConfig, pc.relaxDuration_s, pc.relaxDuration_s, false);

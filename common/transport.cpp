@@ -10,6 +10,7 @@
 #include <thread>
 
 #include "common/errors.h"
+#include "common/stage.h"
 
 namespace fbmr {
 
@@ -22,6 +23,16 @@ double secondsSince(Clock::time_point t0) {
 }
 
 int toMilliseconds(double s) { return static_cast<int>(std::min(s * 1e3, 2.0e9)); }
+
+// zmq::poll, treating a signal (EINTR) as a timeout: the caller then checks stopRequested().
+void pollFor(zmq::pollitem_t* items, std::size_t n, int ms) {
+  try {
+    zmq::poll(items, n, std::chrono::milliseconds(ms));
+  } catch (const zmq::error_t& e) {
+    if (e.num() != EINTR) throw;
+    for (std::size_t k = 0; k < n; ++k) items[k].revents = 0;
+  }
+}
 
 }  // namespace
 
@@ -51,8 +62,9 @@ Publisher::Publisher(const PublisherOptions& options)
                           std::to_string(subscribers_) + " subscriber(s) on " + options.endpoint +
                           " after " + std::to_string(static_cast<int>(options.waitTimeout_s)) + " s");
     zmq::pollitem_t item{s.handle(), 0, ZMQ_POLLIN, 0};
-    zmq::poll(&item, 1, std::chrono::milliseconds(100));
+    pollFor(&item, 1, 100);
     drainSubscriptions();
+    throwIfStopRequested("--wait on " + options.endpoint);
   }
 }
 
@@ -83,6 +95,7 @@ void Publisher::sendPart(const void* data, std::size_t bytes, bool more) {
       blockedSince = Clock::now();
     }
     drainSubscriptions();
+    throwIfStopRequested("publisher on " + options_.endpoint);
     std::this_thread::sleep_for(std::chrono::microseconds(200));
   }
   if (blocked) blocked_s_ += secondsSince(blockedSince);
@@ -154,6 +167,7 @@ bool Subscriber::next(Snapshot& out) {
   if (ended_) return false;
   const auto t0 = Clock::now();
   for (;;) {
+    throwIfStopRequested("subscriber of " + endpoint_);
     // After a disconnect, only what is already queued can still arrive: allow a short grace.
     const double limit_s = disconnected_ ? std::min(options_.timeout_s, 2.0) : options_.timeout_s;
     const double left_s = limit_s - secondsSince(t0);
@@ -165,7 +179,7 @@ bool Subscriber::next(Snapshot& out) {
                           std::to_string(checker_.seen(Topic::mr)) + " mr messages");
     zmq::pollitem_t items[2] = {{zmq_->socket.handle(), 0, ZMQ_POLLIN, 0},
                                 {zmq_->monitor.handle(), 0, ZMQ_POLLIN, 0}};
-    zmq::poll(items, 2, std::chrono::milliseconds(std::max(1, std::min(toMilliseconds(left_s), 200))));
+    pollFor(items, 2, std::max(1, std::min(toMilliseconds(left_s), 200)));
     if (items[1].revents & ZMQ_POLLIN) {
       std::vector<zmq::message_t> event;
       (void)zmq::recv_multipart(zmq_->monitor, std::back_inserter(event));

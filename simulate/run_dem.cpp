@@ -167,6 +167,7 @@ void runPacking(StageEnv& env, const Scene& scene, const std::string& outPath) {
           fmt("%.4g", measureBed(state, config.bedRadius_m).height_m * 1e3) + " mm; settling");
   ProgressReporter progress(env.name(), "settling t [s]", pc.maxDuration_s);
   const PackingReport r = settleBed(state, config, pc, [&](double t, double speed) {
+    throwIfStopRequested(env.name());
     progress.update(t, t, "rms speed " + fmt("%.3g", speed) + " m/s");
   });
   writeState(outPath, state, scene, env.provenance());

@@ -45,4 +45,14 @@ expect_fail "ambiguous reference" "$BIN/compare" --reference "$WORK/maps.h5" "$W
 expect_stderr "name one as FILE.h5:METHOD"
 expect_fail "unknown map" "$BIN/compare" --reference "$WORK/maps.h5:mr_type" "$WORK/maps.h5"
 expect_stderr "no map 'mr_type'"
+# SIGTERM stops a waiting subscriber at once with exit 130, one line, and no output.
+"$BIN/average" --scene "$SCENE" --from "$(ipc_endpoint silent)" --out "$WORK/term.h5" 2>"$WORK/last.err" &
+TERM_PID=$!
+sleep 0.5
+kill -TERM $TERM_PID
+rc=0
+wait $TERM_PID || rc=$?
+[[ $rc == 130 ]] || fail "SIGTERM: expected exit 130, got $rc"
+expect_stderr "stopped by signal"
+$CHECK absent "$WORK/term.h5"
 echo "PASS bad_input"

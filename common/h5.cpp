@@ -117,6 +117,23 @@ Handle openForReading(const std::string& path) {
   return file;
 }
 
+void writeFormat(hid_t root, const FileFormat& format) {
+  writeAttribute(root, "format", std::string(format.name));
+  writeAttribute(root, "format_version", format.version);
+}
+
+Handle openFormatted(const std::string& path, const FileFormat& format) {
+  Handle file = openForReading(path);
+  const hid_t root = file.get();
+  if (!hasAttribute(root, "format") || readStringAttribute(root, "format", path) != format.name)
+    throw IoError(path + ": not a fluidbed-mr " + format.what + " (format attribute)");
+  const auto version = readIntAttribute(root, "format_version", path);
+  if (version != format.version)
+    throw IoError(path + ": " + format.what + " format version " + std::to_string(version) +
+                  " is not supported (this build reads " + std::to_string(format.version) + ")");
+  return file;
+}
+
 Handle createGroup(hid_t parent, const std::string& name) {
   return check(H5Gcreate2(parent, name.c_str(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), parent,
                "cannot create group " + name);

@@ -50,6 +50,16 @@ class OutputFile {
 // Opens an existing file read-only; a missing, truncated or non-HDF5 file is an IoError.
 Handle openForReading(const std::string& path);
 
+// The kind of a fluidbed-mr file: root attributes `format` and `format_version`.
+struct FileFormat {
+  const char* name;       // e.g. "fluidbed-mr maps"
+  std::int64_t version;
+  const char* what;       // for messages: "map file", "snapshot recording", "state file"
+};
+void writeFormat(hid_t root, const FileFormat& format);
+// openForReading, then checks the format and version, naming the file and what is wrong.
+Handle openFormatted(const std::string& path, const FileFormat& format);
+
 Handle createGroup(hid_t parent, const std::string& name);
 Handle openGroup(hid_t parent, const std::string& name, const std::string& file);
 bool exists(hid_t parent, const std::string& path);

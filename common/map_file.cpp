@@ -4,10 +4,7 @@
 
 namespace fbmr {
 
-void writeMapFileHeader(hid_t root) {
-  h5::writeAttribute(root, "format", std::string(c_mapFormat));
-  h5::writeAttribute(root, "format_version", c_mapFormatVersion);
-}
+void writeMapFileHeader(hid_t root) { h5::writeFormat(root, c_mapFormat); }
 
 MapWriter::MapWriter(hid_t root, const MapGrid& grid) : maps_(h5::createGroup(root, "maps")), grid_(grid) {
   const hid_t g = maps_.get();
@@ -33,17 +30,7 @@ void MapWriter::write(const VelocityMap& map) {
 }
 
 namespace {
-h5::Handle openMapFile(const std::string& path) {
-  h5::Handle file = h5::openForReading(path);
-  const hid_t root = file.get();
-  if (!h5::hasAttribute(root, "format") || h5::readStringAttribute(root, "format", path) != c_mapFormat)
-    throw IoError(path + ": not a fluidbed-mr map file (format attribute)");
-  const auto version = h5::readIntAttribute(root, "format_version", path);
-  if (version != c_mapFormatVersion)
-    throw IoError(path + ": map format version " + std::to_string(version) + " is not supported (this build reads " +
-                  std::to_string(c_mapFormatVersion) + ")");
-  return file;
-}
+h5::Handle openMapFile(const std::string& path) { return h5::openFormatted(path, c_mapFormat); }
 }  // namespace
 
 std::vector<std::string> listMaps(const std::string& path) {

@@ -15,8 +15,7 @@
 
 namespace fbmr {
 
-inline constexpr const char* c_mapFormat = "fluidbed-mr maps";
-inline constexpr std::int64_t c_mapFormatVersion = 1;
+inline constexpr h5::FileFormat c_mapFormat{"fluidbed-mr maps", 1, "map file"};
 
 struct VelocityMap {
   std::string method;                 // frame1, frame2, particle_tophat, ..., mr_type

@@ -20,8 +20,7 @@ struct SnapshotFileWriter::Datasets {
 SnapshotFileWriter::SnapshotFileWriter(const std::string& path, const Scene& scene,
                                        const Provenance& provenance, bool recordMr)
     : file_(path), recordMr_(recordMr), ds_(std::make_unique<Datasets>()) {
-  h5::writeAttribute(file_.root(), "format", std::string(c_snapshotFormat));
-  h5::writeAttribute(file_.root(), "format_version", c_snapshotFormatVersion);
+  h5::writeFormat(file_.root(), c_snapshotFormat);
   writeSceneAndProvenance(file_.root(), scene, provenance);
 }
 
@@ -150,14 +149,8 @@ SnapshotFileReader::SnapshotFileReader(const std::string& path, std::vector<Topi
     : path_(path), state_(std::make_unique<State>()) {
   auto& s = *state_;
   s.topics = std::move(topics);
-  s.file = h5::openForReading(path);
+  s.file = h5::openFormatted(path, c_snapshotFormat);
   const hid_t root = s.file.get();
-  if (!h5::hasAttribute(root, "format") || h5::readStringAttribute(root, "format", path) != c_snapshotFormat)
-    throw IoError(path + ": not a fluidbed-mr snapshot recording (format attribute)");
-  const auto version = h5::readIntAttribute(root, "format_version", path);
-  if (version != c_snapshotFormatVersion)
-    throw IoError(path + ": snapshot format version " + std::to_string(version) + " is not supported (this build reads " +
-                  std::to_string(c_snapshotFormatVersion) + ")");
   h5::Handle end = h5::openGroup(root, "end", path);
   s.totals.frames = static_cast<std::uint64_t>(h5::readIntAttribute(end.get(), "frames", path + ": /end"));
   s.totals.mrSamples = static_cast<std::uint64_t>(h5::readIntAttribute(end.get(), "mr_samples", path + ": /end"));

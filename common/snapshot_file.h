@@ -25,8 +25,7 @@ namespace fbmr {
 
 class Scene;
 
-inline constexpr const char* c_snapshotFormat = "fluidbed-mr snapshots";
-inline constexpr std::int64_t c_snapshotFormatVersion = 1;
+inline constexpr h5::FileFormat c_snapshotFormat{"fluidbed-mr snapshots", 1, "snapshot recording"};
 
 // A MessageSink that records frames (and mr samples if recordMr) to PATH; the file appears
 // under its name only when the end message (complete) has been written.

@@ -38,15 +38,7 @@ Vec3Array readVec(hid_t g, const std::string& name, std::size_t n, const std::st
   return a;
 }
 
-h5::Handle openState(const std::string& path) {
-  h5::Handle f = h5::openForReading(path);
-  if (!h5::hasAttribute(f.get(), "format") || h5::readStringAttribute(f.get(), "format", path) != c_stateFormat)
-    throw IoError(path + ": not a fluidbed-mr state file (format attribute)");
-  const auto v = h5::readIntAttribute(f.get(), "format_version", path);
-  if (v != c_stateFormatVersion)
-    throw IoError(path + ": state format version " + std::to_string(v) + " is not supported");
-  return f;
-}
+h5::Handle openState(const std::string& path) { return h5::openFormatted(path, c_stateFormat); }
 
 ParticleState readStateFile(const std::string& path, double density) {
   h5::Handle f = openState(path);
@@ -95,8 +87,7 @@ void writeState(const std::string& path, const ParticleState& s, const Scene& sc
                 const DemSystem* system) {
   h5::OutputFile out(path);
   const hid_t root = out.root();
-  h5::writeAttribute(root, "format", std::string(c_stateFormat));
-  h5::writeAttribute(root, "format_version", c_stateFormatVersion);
+  h5::writeFormat(root, c_stateFormat);
   h5::writeAttribute(root, "time_s", s.time_s);
   writeSceneAndProvenance(root, scene, provenance);
   {
@@ -145,7 +136,7 @@ ParticleState readInitialState(const std::string& path, double density) {
   h5::Handle f = h5::openForReading(path);
   const std::string format = h5::hasAttribute(f.get(), "format") ? h5::readStringAttribute(f.get(), "format", path) : "";
   f = h5::Handle();
-  if (format == c_snapshotFormat) return readRecordingLastFrame(path, density);
+  if (format == c_snapshotFormat.name) return readRecordingLastFrame(path, density);
   return readStateFile(path, density);
 }
 

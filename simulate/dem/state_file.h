@@ -11,6 +11,7 @@
 
 #include <string>
 
+#include "common/h5.h"
 #include "simulate/dem/dem_system.h"
 
 namespace fbmr {
@@ -20,8 +21,7 @@ struct Provenance;
 
 namespace fbmr::dem {
 
-inline constexpr const char* c_stateFormat = "fluidbed-mr state";
-inline constexpr std::int64_t c_stateFormatVersion = 1;
+inline constexpr h5::FileFormat c_stateFormat{"fluidbed-mr state", 1, "state file"};
 
 // Writes positions, velocities, angular velocities and radii (and, if `system` is given, the full
 // checkpoint) to PATH atomically.

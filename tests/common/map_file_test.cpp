@@ -126,12 +126,12 @@ TEST(MapFile, UnknownFormatVersionIsRejected) {
   const std::string path = dir.file("v2.h5");
   {
     h5::OutputFile file(path);
-    h5::writeAttribute(file.root(), "format", std::string(c_mapFormat));
+    h5::writeAttribute(file.root(), "format", std::string(c_mapFormat.name));
     h5::writeAttribute(file.root(), "format_version", std::int64_t{2});
     file.commit();
   }
   const std::string e = readError(path, "frame1");
-  EXPECT_NE(e.find("map format version 2 is not supported"), std::string::npos) << "actual: " << e;
+  EXPECT_NE(e.find("map file format version 2 is not supported"), std::string::npos) << "actual: " << e;
 }
 
 }  // namespace

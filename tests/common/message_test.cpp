@@ -1,5 +1,6 @@
 // Unit tests of common/message.cpp: decoding multipart messages (built by hand as
 // Publisher::write lays them out) and the per-topic order checks of StreamChecker.
+#include "tests/support/expect_message.h"
 #include "common/message.h"
 
 #include <gtest/gtest.h>
@@ -12,6 +13,8 @@
 
 namespace fbmr {
 namespace {
+
+using testing::expectContains;
 
 using Part = std::vector<std::byte>;
 
@@ -85,12 +88,6 @@ std::string decodeError(const std::vector<Part>& parts) {
     return e.what();
   }
   return "";
-}
-
-void expectContains(const std::string& message, const std::vector<std::string>& parts) {
-  for (const auto& p : parts)
-    EXPECT_NE(message.find(p), std::string::npos) << "expected the message to contain: " << p
-                                                  << "\n  actual message: " << message;
 }
 
 TEST(MessageHeader, FieldsOfReflectsNonEmptyArrays) {

@@ -1,5 +1,6 @@
 // Unit tests of common/scene.cpp and common/scene_schema.cpp: validation against the key registry,
 // --set overrides, defaults, table presence and the effective-scene round trip.
+#include "tests/support/expect_message.h"
 #include "common/scene.h"
 
 #include <gtest/gtest.h>
@@ -14,6 +15,8 @@
 namespace fbmr {
 namespace {
 
+using testing::expectContains;
+
 // The InputError message of loading `toml` (with overrides), or "" if it loads.
 std::string loadError(const std::string& toml, const std::vector<std::string>& overrides = {}) {
   try {
@@ -22,13 +25,6 @@ std::string loadError(const std::string& toml, const std::vector<std::string>& o
     return e.what();
   }
   return "";
-}
-
-// Expects `message` to contain every one of `parts`.
-void expectContains(const std::string& message, const std::vector<std::string>& parts) {
-  for (const auto& p : parts)
-    EXPECT_NE(message.find(p), std::string::npos) << "expected the message to contain: " << p
-                                                  << "\n  actual message: " << message;
 }
 
 TEST(SceneValidation, UnknownKeyNamesFileAndKey) {

@@ -1,5 +1,6 @@
 // Unit tests of simulate/output/output_schedule.cpp: frame counts, MR window layout, the merged
 // event order and the timing checks.
+#include "tests/support/expect_message.h"
 #include "simulate/output/output_schedule.h"
 
 #include <gtest/gtest.h>
@@ -13,6 +14,8 @@
 namespace fbmr {
 namespace {
 
+using testing::expectContains;
+
 OutputSchedule schedule(const std::string& toml, const std::vector<std::string>& overrides = {}) {
   return OutputSchedule::fromScene(Scene::fromString(toml, "s.toml", overrides));
 }
@@ -24,12 +27,6 @@ std::string scheduleError(const std::string& toml, const std::vector<std::string
     return e.what();
   }
   return "";
-}
-
-void expectContains(const std::string& message, const std::vector<std::string>& parts) {
-  for (const auto& p : parts)
-    EXPECT_NE(message.find(p), std::string::npos) << "expected the message to contain: " << p
-                                                  << "\n  actual message: " << message;
 }
 
 std::vector<OutputEvent> drain(OutputSchedule& s) {

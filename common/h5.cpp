@@ -207,6 +207,7 @@ std::string readStringAttribute(hid_t obj, const std::string& name, const std::s
     char* text = nullptr;
     Handle mem(H5Tcopy(H5T_C_S1));
     H5Tset_size(mem.get(), H5T_VARIABLE);
+    H5Tset_cset(mem.get(), H5Tget_cset(type.get()));  // h5py writes UTF-8 variable-length strings
     if (H5Aread(attr.get(), mem.get(), &text) < 0) throw IoError(where + ": cannot read attribute '" + name + "'");
     std::string s = text ? text : "";
     H5free_memory(text);

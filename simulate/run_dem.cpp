@@ -36,18 +36,23 @@ std::string fmt(const char* f, double v) {
   return buf;
 }
 
-// Interleaves the SoA state into message arrays (N x 3).
-void pack(const ParticleState& s, std::vector<double>& position, std::vector<double>& velocity) {
+// Interleaves the SoA state into message arrays (N x 3, N) in particle-id order, so that every
+// message of a run (and of its restarts) lists the particles in the same order.
+void pack(const ParticleState& s, std::vector<double>& position, std::vector<double>& velocity,
+          std::vector<double>& radius) {
   const std::size_t n = s.size();
   position.resize(3 * n);
   velocity.resize(3 * n);
+  radius.resize(n);
   for (std::size_t i = 0; i < n; ++i) {
-    position[3 * i] = s.position.x[i];
-    position[3 * i + 1] = s.position.y[i];
-    position[3 * i + 2] = s.position.z[i];
-    velocity[3 * i] = s.velocity.x[i];
-    velocity[3 * i + 1] = s.velocity.y[i];
-    velocity[3 * i + 2] = s.velocity.z[i];
+    const std::size_t k = s.id[i];
+    position[3 * k] = s.position.x[i];
+    position[3 * k + 1] = s.position.y[i];
+    position[3 * k + 2] = s.position.z[i];
+    velocity[3 * k] = s.velocity.x[i];
+    velocity[3 * k + 1] = s.velocity.y[i];
+    velocity[3 * k + 2] = s.velocity.z[i];
+    radius[k] = s.radius[i];
   }
 }
 
@@ -85,7 +90,8 @@ void runDem(StageEnv& env, const Scene& scene) {
     throw InputError(scene.source() + ": [fluid]: the gas phase is not part of this build yet (issue 5); "
                      "remove [fluid] (or --set) to run the DEM alone");
   const auto& a = env.args();
-  DemSystem sys(config, initialState(env, scene, config));
+  DemSystem sys(config, initialState(env, scene, config),
+                a.count("restart") ? DemSystem::Ordering::keepOrder : DemSystem::Ordering::sortSpatially);
   if (a.count("restart")) restoreCheckpoint(a["restart"].as<std::string>(), sys);
   logContactModel(env, config, sys.state());
 
@@ -103,7 +109,7 @@ void runDem(StageEnv& env, const Scene& scene) {
                      " s, beyond run.duration_s");
 
   ProgressReporter progress(env.name(), "t [s]", lastStep * dt);
-  std::vector<double> position, velocity;
+  std::vector<double> position, velocity, radius;
   auto advanceTo = [&](std::uint64_t target) {
     while (sys.state().step < target) {
       throwIfStopRequested(env.name());
@@ -124,8 +130,8 @@ void runDem(StageEnv& env, const Scene& scene) {
       if (target < firstStep) continue;  // before the restart point
       if (target > lastStep) break;
       advanceTo(target);
-      pack(sys.state(), position, velocity);
-      emitEvent(out->stream, *e, schedule, sys.state().time_s, position, velocity, sys.state().radius);
+      pack(sys.state(), position, velocity, radius);
+      emitEvent(out->stream, *e, schedule, sys.state().time_s, position, velocity, radius);
       if (e->kind == OutputEvent::Kind::frame && out->recorder) {
         const DemDiagnostics d = sys.diagnostics();
         out->recorder->appendDiagnostics({{"time", sys.state().time_s},

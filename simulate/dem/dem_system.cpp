@@ -16,8 +16,36 @@ using Clock = std::chrono::steady_clock;
 double seconds(Clock::time_point a, Clock::time_point b) { return std::chrono::duration<double>(b - a).count(); }
 }  // namespace
 
-DemSystem::DemSystem(const DemConfig& config, ParticleState state)
+namespace {
+// Rows ordered by the cell (z-major, then y, then x) of a grid of about two diameters, so that
+// neighbours sit close in memory; a stable sort keeps the given order within a cell.
+std::vector<std::uint32_t> spatialOrder(const ParticleState& s) {
+  const std::size_t n = s.size();
+  std::vector<std::uint32_t> order(n);
+  for (std::size_t i = 0; i < n; ++i) order[i] = static_cast<std::uint32_t>(i);
+  if (n < 2) return order;
+  const double cell = 4.0 * *std::max_element(s.radius.begin(), s.radius.end());
+  double lo[3] = {1e300, 1e300, 1e300};
+  for (std::size_t i = 0; i < n; ++i) {
+    lo[0] = std::min(lo[0], s.position.x[i]);
+    lo[1] = std::min(lo[1], s.position.y[i]);
+    lo[2] = std::min(lo[2], s.position.z[i]);
+  }
+  std::vector<std::uint64_t> key(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const auto c = [&](double v, int a) { return static_cast<std::uint64_t>(std::max(0.0, (v - lo[a]) / cell)); };
+    key[i] = (c(s.position.z[i], 2) << 42) | (c(s.position.y[i], 1) << 21) | c(s.position.x[i], 0);
+  }
+  std::stable_sort(order.begin(), order.end(), [&](std::uint32_t a, std::uint32_t b) { return key[a] < key[b]; });
+  return order;
+}
+}  // namespace
+
+DemSystem::DemSystem(const DemConfig& config, ParticleState state, Ordering ordering)
     : config_(config), state_(std::move(state)), list_(config.skin_m), contacts_(config) {
+  if (state_.id.size() != state_.size()) throw std::logic_error("ParticleState without ids");
+  const bool finite = std::all_of(state_.position.x.begin(), state_.position.x.end(), [](double v) { return std::isfinite(v); });
+  if (ordering == Ordering::sortSpatially && finite) state_.permute(spatialOrder(state_));
   force_.resize(state_.size());
   torque_.resize(state_.size());
   contacts_.resize(state_.size());
@@ -200,7 +228,7 @@ void DemSystem::checkStability() const {
   if (bad < n) {
     const double x = s.position.x[bad], y = s.position.y[bad], z = s.position.z[bad];
     const bool finite = std::isfinite(x) && std::isfinite(y) && std::isfinite(z);
-    throw InstabilityError(where + ": particle " + std::to_string(bad) +
+    throw InstabilityError(where + ": particle " + std::to_string(s.id[bad]) +
                            (finite ? " left the domain at (" + fmt("%.4g", x) + ", " + fmt("%.4g", y) + ", " +
                                          fmt("%.4g", z) + ") m"
                                    : " has a non-finite position or velocity") +
@@ -209,8 +237,8 @@ void DemSystem::checkStability() const {
   if (lastStats_.maxOverlapFraction > config_.maxOverlapFraction) {
     const WorstContact wc = findWorstContact(s, list_, config_);
     static const char* wallNames[] = {"the cylinder wall", "the distributor plate", "the lid"};
-    const std::string other = wc.j >= 0 ? "particle " + std::to_string(wc.j) : wallNames[-1 - wc.j];
-    throw InstabilityError(where + ": particle " + std::to_string(wc.i) + " overlaps " + other + " by " +
+    const std::string other = wc.j >= 0 ? "particle " + std::to_string(s.id[wc.j]) : wallNames[-1 - wc.j];
+    throw InstabilityError(where + ": particle " + std::to_string(s.id[wc.i]) + " overlaps " + other + " by " +
                            fmt("%.3g", 100 * wc.overlapFraction) + " % of its diameter (limit " +
                            fmt("%.3g", 100 * config_.maxOverlapFraction) +
                            " %, contact.max_overlap_fraction); " + cause);

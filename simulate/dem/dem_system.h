@@ -29,7 +29,10 @@ struct DemTimings {
 
 class DemSystem {
  public:
-  DemSystem(const DemConfig& config, ParticleState state);
+  // ordering = sortSpatially reorders the rows by cell (z, y, x) for cache locality; a restart
+  // keeps the checkpoint's order (keepOrder), so that its sums run exactly as before.
+  enum class Ordering { sortSpatially, keepOrder };
+  DemSystem(const DemConfig& config, ParticleState state, Ordering ordering = Ordering::sortSpatially);
 
   void addExternalForce(ExternalForce* f) { external_.push_back(f); }
   void step();

@@ -19,6 +19,27 @@ void ParticleState::initialise(const std::vector<double>& radii, double density)
   for (Vec3Array* a : {&position, &velocity, &angularVelocity, &accel1, &accel2, &vel1, &vel2, &alpha1, &alpha2})
     a->resize(n);
   historyDepth = 0;
+  id.resize(n);
+  for (std::size_t i = 0; i < n; ++i) id[i] = static_cast<std::uint32_t>(i);
+}
+
+namespace {
+template <class T>
+void permuteVector(std::vector<T>& v, const std::vector<std::uint32_t>& order) {
+  std::vector<T> out(v.size());
+  for (std::size_t k = 0; k < order.size(); ++k) out[k] = v[order[k]];
+  v.swap(out);
+}
+}  // namespace
+
+void ParticleState::permute(const std::vector<std::uint32_t>& order) {
+  for (Vec3Array* a : {&position, &velocity, &angularVelocity, &accel1, &accel2, &vel1, &vel2, &alpha1, &alpha2}) {
+    permuteVector(a->x, order);
+    permuteVector(a->y, order);
+    permuteVector(a->z, order);
+  }
+  for (std::vector<double>* v : {&radius, &mass, &invMass, &invInertia}) permuteVector(*v, order);
+  permuteVector(id, order);
 }
 
 }  // namespace fbmr::dem

@@ -39,9 +39,15 @@ struct ParticleState {
   std::uint64_t step = 0;
   double time_s = 0.0;
 
+  // The particle's identity: row i holds particle id[i]. The DEM keeps rows in a spatial order
+  // for cache locality; messages and files name particles by id, so the order never shows.
+  std::vector<std::uint32_t> id;
+
   std::size_t size() const noexcept { return radius.size(); }
-  // Sets radii, masses and inertias (solid spheres, I = 2/5 m r^2) and sizes every array.
+  // Sets radii, masses and inertias (solid spheres, I = 2/5 m r^2), ids 0..N-1, sizes every array.
   void initialise(const std::vector<double>& radii, double density_kg_m3);
+  // Reorders every per-particle array: new row k is old row order[k].
+  void permute(const std::vector<std::uint32_t>& order);
 };
 
 }  // namespace fbmr::dem

@@ -53,6 +53,17 @@ ParticleState readStateFile(const std::string& path, double density) {
   s.position = readVec(g.get(), "position", n, path);
   s.velocity = readVec(g.get(), "velocity", n, path);
   s.angularVelocity = readVec(g.get(), "angular_velocity", n, path);
+  if (h5::exists(g.get(), "id")) {  // rows in the simulation's order; ids name the particles
+    const auto ids = h5::readInts(g.get(), "id", path);
+    if (ids.size() != n) throw IoError(path + ": /state/id does not have " + std::to_string(n) + " entries");
+    std::vector<bool> seen(n, false);
+    for (std::size_t i = 0; i < n; ++i) {
+      if (ids[i] < 0 || static_cast<std::size_t>(ids[i]) >= n || seen[ids[i]])
+        throw IoError(path + ": /state/id is not a permutation of 0.." + std::to_string(n - 1));
+      seen[ids[i]] = true;
+      s.id[i] = static_cast<std::uint32_t>(ids[i]);
+    }
+  }
   s.time_s = h5::readDoubleAttribute(f.get(), "time_s", path);
   return s;
 }
@@ -97,6 +108,8 @@ void writeState(const std::string& path, const ParticleState& s, const Scene& sc
     writeVec(g.get(), "position", s.position, "m");
     writeVec(g.get(), "velocity", s.velocity, "m/s");
     writeVec(g.get(), "angular_velocity", s.angularVelocity, "rad/s");
+    std::vector<std::int64_t> ids(s.id.begin(), s.id.end());
+    h5::writeInts(g.get(), "id", {ids.size()}, ids.data(), "1");
   }
   if (system) {
     h5::Handle c = h5::createGroup(root, "checkpoint");

@@ -2,7 +2,9 @@
 // and checkpoints (`--checkpoint` / `--restart`).
 //
 // State file:  root attrs format = "fluidbed-mr state", format_version = 1, complete, time_s;
-//              /state/position, /state/velocity, /state/angular_velocity (N, 3); /particles/radius (N)
+//              /state/position, /state/velocity, /state/angular_velocity (N, 3); /particles/radius (N);
+//              /state/id (N): row i holds particle id[i] (the DEM keeps rows in a spatial order;
+//              absent = 0..N-1, as in files made by other tools)
 // Checkpoint:  a state file plus /checkpoint: attrs step, history_depth, integrator, time_step_s;
 //              AB3 history accel1, accel2, vel1, vel2, alpha1, alpha2 (N, 3); tangential springs
 //              pair_i, pair_j (M) and pair_spring (M, 3); wall_spring_<wall> (N, 3).
@@ -31,7 +33,8 @@ void writeState(const std::string& path, const ParticleState& state, const Scene
 // Reads an initial state (state file or recording); masses from the density.
 ParticleState readInitialState(const std::string& path, double density_kg_m3);
 
-// Restores a checkpoint into a freshly built system (same particles): history, springs, step, time.
+// Restores a checkpoint into a system built from readCheckpointState with Ordering::keepOrder:
+// history, springs, step, time.
 // Throws IoError if the file is not a checkpoint or does not match the scene (count, integrator, dt).
 void restoreCheckpoint(const std::string& path, DemSystem& system);
 ParticleState readCheckpointState(const std::string& path, double density_kg_m3);

@@ -137,7 +137,7 @@ TEST(Restart, CheckpointedRunReproducesTheUninterruptedRunBitForBit) {
     const auto path = std::filesystem::temp_directory_path() / ("fbmr_restart_" + std::to_string(getpid()) + ".h5");
     const Scene scene = Scene::fromString("[particles]\ncount = 300\n", "test");
     writeState(path.string(), first.state(), scene, Provenance{}, &first);
-    DemSystem resumed(c, readCheckpointState(path.string(), 900.0));
+    DemSystem resumed(c, readCheckpointState(path.string(), 900.0), DemSystem::Ordering::keepOrder);
     restoreCheckpoint(path.string(), resumed);
     resumed.run(1500);
     std::filesystem::remove(path);

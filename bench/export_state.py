@@ -109,9 +109,8 @@ def run_fluidbed(repo, outdir):
     if "pack" not in text:
         print("fluidbed-mr DEM not built yet")
         return []
-    print("fluidbed-mr DEM found at %s; timing hook not wired yet (run_fluidbed in %s): "
-          "states are %s and %s" % (exe, __file__, os.path.join(outdir, "state.h5"),
-                                    os.path.join(outdir, "state_agitated.h5")))
+    print("fluidbed-mr DEM found at %s: pipelines/bench-dem-reference.sh times it with build/bin/dem_bench "
+          "on %s and %s" % (exe, os.path.join(outdir, "state.h5"), os.path.join(outdir, "state_agitated.h5")))
     return []
 
 

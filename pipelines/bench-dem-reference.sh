@@ -72,14 +72,22 @@ fi
 runs=()
 for bed in settled agitated; do
   data=bed.data; [[ $bed == agitated ]] && data=bed_agitated.data
-  for code in liggghts lammps; do
+  state=state.h5; [[ $bed == agitated ]] && state=state_agitated.h5
+  codes="liggghts lammps"
+  [[ ${#skipfb[@]} -eq 0 && -x $here/build/bin/dem_bench ]] && codes="fluidbed liggghts lammps"
+  for code in $codes; do
     for np in $nps; do
       exe=lmp; in=$here/bench/lammps/in.bed_timed
       [[ $code == liggghts ]] && { exe=liggghts; in=$here/bench/liggghts/in.bed_timed; }
       log=$work/timed_${code}_${bed}_np${np}.log
       load=$(cut -d' ' -f1 /proc/loadavg)
+      if [[ $code == fluidbed ]]; then  # ours: same bed, same steps; np = OpenMP threads
+        OMP_WAIT_POLICY=passive "$here/build/bin/dem_bench" "$work/$state" --steps "$steps" --threads "$np" \
+          --scene "$here/scenes/paper.toml" >"$log"
+      else
       (cd "$work" && "${mpi[@]}" -np "$np" "$exe" -in "$in" -log "$log" -screen none \
          -var data "$data" -var steps "$steps" -var label "$bed")
+      fi
       echo "load1=$load" >>"$log"
       runs+=("$code $np $bed $log")
       echo "done: $code np=$np $bed (load before $load)"

@@ -25,3 +25,14 @@ fbmr_warnings(fbmr_simulate)
 add_executable(simulate main.cpp)
 target_link_libraries(simulate PRIVATE fbmr_simulate)
 fbmr_warnings(simulate)
+
+# Gas-phase building blocks (issue 5): drag laws and their registry, gas properties, the
+# constant-volume cylindrical grid and the particle-cell voidage weights.
+add_library(fbmr_fluid
+  fluid/drag/drag_laws.cpp
+  fluid/drag/fluidisation.cpp
+  fluid/drag/register_drag_laws.cpp
+  fluid/gas_properties.cpp
+)
+target_link_libraries(fbmr_fluid PUBLIC fbmr_common PRIVATE OpenMP::OpenMP_CXX)
+fbmr_warnings(fbmr_fluid)

@@ -29,6 +29,7 @@ fbmr_warnings(simulate)
 # Gas-phase building blocks (issue 5): drag laws and their registry, gas properties, the
 # constant-volume cylindrical grid and the particle-cell voidage weights.
 add_library(fbmr_fluid
+  fluid/cylindrical_grid.cpp
   fluid/drag/drag_laws.cpp
   fluid/drag/fluidisation.cpp
   fluid/drag/register_drag_laws.cpp

@@ -2,3 +2,4 @@
 fbmr_add_gtest(NAME fluid_drag_laws_test SOURCES drag/drag_laws_test.cpp LIBS fbmr_fluid TIMEOUT 60)
 fbmr_add_gtest(NAME fluid_fluidisation_test SOURCES drag/fluidisation_test.cpp LIBS fbmr_fluid TIMEOUT 60)
 fbmr_add_gtest(NAME fluid_gas_properties_test SOURCES gas_properties_test.cpp LIBS fbmr_fluid TIMEOUT 60)
+fbmr_add_gtest(NAME fluid_cylindrical_grid_test SOURCES cylindrical_grid_test.cpp LIBS fbmr_fluid TIMEOUT 60)

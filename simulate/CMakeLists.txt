@@ -34,6 +34,7 @@ add_library(fbmr_fluid
   fluid/drag/fluidisation.cpp
   fluid/drag/register_drag_laws.cpp
   fluid/gas_properties.cpp
+  fluid/voidage.cpp
 )
 target_link_libraries(fbmr_fluid PUBLIC fbmr_common PRIVATE OpenMP::OpenMP_CXX)
 fbmr_warnings(fbmr_fluid)

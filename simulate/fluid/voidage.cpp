@@ -1,0 +1,168 @@
+#include "simulate/fluid/voidage.h"
+
+#include <omp.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "common/constants.h"
+
+namespace fbmr::fluid {
+namespace {
+
+// Fraction of a sphere of radius R whose coordinate relative to the centre is below s
+// (physics.md 7.4: one minus the cap fraction f(s)); exactly 0 / 1 beyond -R / +R.
+double capBelow(double s, double radius) noexcept {
+  const double u = s / radius;
+  if (u <= -1.0) return 0.0;
+  if (u >= 1.0) return 1.0;
+  return 0.25 * (1.0 + u) * (1.0 + u) * (2.0 - u);
+}
+
+struct Factor {
+  int index;
+  double weight;
+};
+
+// Split of a sphere at `centre` (radius R) over the slabs [k w, (k+1) w), k = 0 .. n-1, the first
+// and last slab extended to -inf / +inf. Appends the non-zero factors to `out`.
+void slabFactors(double centre, double radius, double width, int n, std::vector<Factor>& out) {
+  const auto clampSlab = [n](double x) { return x <= 0.0 ? 0 : std::min(static_cast<int>(x), n - 1); };
+  const int first = clampSlab((centre - radius) / width), last = clampSlab((centre + radius) / width);
+  for (int k = first; k <= last; ++k) {
+    const double lo = k == 0 ? 0.0 : capBelow(k * width - centre, radius);
+    const double hi = k == n - 1 ? 1.0 : capBelow((k + 1) * width - centre, radius);
+    if (hi > lo) out.push_back({k, hi - lo});
+  }
+}
+
+// f_theta(j | annulus) of voidage.h: arc-coordinate cap fractions mixed with an even split.
+void sectorFactors(int sectors, double rc, double thetaC, double radius, double evenShare,
+                   std::vector<Factor>& out) {
+  const double dTheta = 2.0 * c_pi / sectors;
+  const double kernelShare = 1.0 - evenShare;
+  if (evenShare > 0.0)
+    for (int j = 0; j < sectors; ++j) out.push_back({j, evenShare / sectors});
+  if (kernelShare <= 0.0) return;
+  const double rho = std::max(rc, 2.0 * radius / c_pi), halfWidth = radius / rho;  // halfWidth <= pi / 2
+  const auto first = static_cast<long>(std::floor((thetaC - halfWidth) / dTheta));
+  const auto last = static_cast<long>(std::floor((thetaC + halfWidth) / dTheta));
+  for (long jj = first; jj <= last; ++jj) {
+    const double lo = capBelow(rho * (jj * dTheta - thetaC), radius);
+    const double hi = capBelow(rho * ((jj + 1) * dTheta - thetaC), radius);
+    if (!(hi > lo)) continue;
+    const int j = static_cast<int>(((jj % sectors) + sectors) % sectors);
+    if (evenShare > 0.0)
+      out[out.size() - sectors + j].weight += kernelShare * (hi - lo);
+    else
+      out.push_back({j, kernelShare * (hi - lo)});
+  }
+}
+
+}  // namespace
+
+double particleCellWeights(const CylindricalGrid& grid, double x_m, double y_m, double z_m, double radius_m,
+                           std::vector<CellWeight>& out) {
+  thread_local std::vector<Factor> layers, annuli, sectors;
+  out.clear();
+  layers.clear();
+  annuli.clear();
+  const double rc = std::hypot(x_m, y_m);
+  slabFactors(z_m, radius_m, grid.layerHeight_m(), grid.layers(), layers);
+  slabFactors(rc, radius_m, grid.annulusWidth_m(), grid.annuli(), annuli);
+  // Even split near the axis; no angle at all on it (hazard 22).
+  const bool onAxis = rc < c_axisRadius_m;
+  const double evenShare = onAxis ? 1.0 : (rc < radius_m ? (1.0 - rc / radius_m) * (1.0 - rc / radius_m) : 0.0);
+  const double thetaC = onAxis ? 0.0 : std::atan2(y_m, x_m);
+  double sum = 0.0;
+  for (const Factor& a : annuli) {
+    sectors.clear();
+    sectorFactors(grid.sectors(a.index), rc, thetaC, radius_m, evenShare, sectors);
+    for (const Factor& k : layers)
+      for (const Factor& s : sectors) {
+        const double w = k.weight * a.weight * s.weight;
+        if (!(w > 0.0)) continue;
+        const std::size_t cell = grid.flatIndex({a.index, s.index, k.index});
+        out.push_back({static_cast<std::uint32_t>(cell), w});
+        sum += w;
+      }
+  }
+  for (CellWeight& e : out) e.weight /= sum;
+  const double outside = capBelow(-z_m, radius_m) + (1.0 - capBelow(grid.height_m() - z_m, radius_m)) +
+                         (1.0 - capBelow(grid.radius_m() - rc, radius_m));
+  return std::min(outside, 1.0);
+}
+
+VoidageField::VoidageField(const CylindricalGrid& grid)
+    : grid_(&grid), cellVolume_m3_(grid.cellVolume_m3()), offsets_{0}, solid_(grid.cellCount(), 0.0) {}
+
+void VoidageField::update(const ParticleSpheres& spheres) {
+  const std::size_t n = spheres.size();
+  const int threads = n < c_minParallelSpheres ? 1 : omp_get_max_threads();
+  std::vector<std::vector<CellWeight>> chunkEntries(threads);
+  std::vector<std::size_t> counts(n);
+  outsideFraction_.assign(n, 0.0);
+  particleVolume_.assign(n, 0.0);
+#pragma omp parallel num_threads(threads)
+  {
+    const int t = omp_get_thread_num(), nt = omp_get_num_threads();
+    const std::size_t begin = n * t / nt, end = n * (t + 1) / nt;
+    std::vector<CellWeight> one;
+    std::vector<CellWeight>& mine = chunkEntries[t];
+    for (std::size_t p = begin; p < end; ++p) {
+      const double r = spheres.radius_m[p];
+      outsideFraction_[p] = particleCellWeights(*grid_, spheres.x_m[p], spheres.y_m[p], spheres.z_m[p], r, one);
+      particleVolume_[p] = 4.0 / 3.0 * c_pi * r * r * r;
+      counts[p] = one.size();
+      mine.insert(mine.end(), one.begin(), one.end());
+    }
+  }
+  offsets_.assign(n + 1, 0);
+  for (std::size_t p = 0; p < n; ++p) offsets_[p + 1] = offsets_[p] + counts[p];
+  entries_.clear();
+  entries_.reserve(offsets_[n]);
+  for (const auto& chunk : chunkEntries) entries_.insert(entries_.end(), chunk.begin(), chunk.end());
+  std::fill(solid_.begin(), solid_.end(), 0.0);
+  for (std::size_t p = 0; p < n; ++p)
+    for (const CellWeight& e : weights(p)) solid_[e.cell] += e.weight * particleVolume_[p];
+}
+
+std::vector<double> VoidageField::voidages() const {
+  std::vector<double> eps(solid_.size());
+  for (std::size_t c = 0; c < solid_.size(); ++c) eps[c] = voidage(c);
+  return eps;
+}
+
+double VoidageField::interpolate(std::size_t particle, std::span<const double> cellField) const noexcept {
+  double q = 0.0;
+  for (const CellWeight& e : weights(particle)) q += e.weight * cellField[e.cell];
+  return q;
+}
+
+void VoidageField::spread(std::span<const double> particleValues, std::span<double> cellSums) const noexcept {
+  for (std::size_t p = 0; p < particleCount(); ++p)
+    for (const CellWeight& e : weights(p)) cellSums[e.cell] += e.weight * particleValues[p];
+}
+
+VoidageStats VoidageField::stats(double flagBelow) const {
+  VoidageStats s;
+  if (solid_.empty()) return s;
+  double sum = 0.0;
+  s.minVoidage = s.maxVoidage = voidage(0);
+  for (std::size_t c = 0; c < solid_.size(); ++c) {
+    const double eps = voidage(c);
+    s.minVoidage = std::min(s.minVoidage, eps);
+    s.maxVoidage = std::max(s.maxVoidage, eps);
+    s.cellsBelowMinimum += eps < flagBelow;
+    sum += eps;
+  }
+  s.meanVoidage = sum / static_cast<double>(solid_.size());
+  for (std::size_t p = 0; p < outsideFraction_.size(); ++p)
+    if (outsideFraction_[p] > 0.0) {
+      ++s.particlesOutsideGrid;
+      s.volumeOutsideGrid_m3 += outsideFraction_[p] * particleVolume_[p];
+    }
+  return s;
+}
+
+}  // namespace fbmr::fluid

@@ -1,0 +1,105 @@
+// Voidage from particles by splitting each particle's volume over the cells it overlaps
+// (physics.md 7.4, method 2, the recommended analytic fractional split), and the particle-cell
+// weights w_ic that go with it.
+//
+// THE SAME WEIGHTS serve all three couplings of physics.md 5.6: the voidage
+// eps_c = 1 - (1/V_c) sum_i w_ic V_i, interpolation of gas quantities to a particle
+// q_i = sum_c w_ic q_c, and spreading particle forces back S_p,c V_c = sum_i w_ic F_i. Using one set
+// makes sum_c S_p,c V_c = sum_i F_i hold to round-off (hazard 12).
+//
+// Weights (particle of radius R at centre (r_c, theta_c, z_c)): w = f_z(layer) f_r(annulus) f_theta(sector | annulus).
+//   capBelow(s) = fraction of the sphere with (coordinate - centre) < s = (1 + s/R)^2 (2 - s/R) / 4 on |s| <= R.
+//   f_z: exact cap fractions between the layer planes.
+//   f_r: the circles r = i dr treated as planes at s = i dr - r_c (physics.md 7.4; error O(R/r_b)).
+//   f_theta: cap fractions along the arc coordinate rho (theta - theta_c) between the annulus' own sector
+//     boundaries, rho = max(r_c, 2R/pi) so the angular support never exceeds +-90 degrees, mixed with an
+//     even split over the annulus' sectors, lambda = (1 - r_c/R)^2 for r_c < R, else 0:
+//     f_theta = lambda / N_theta + (1 - lambda) arc-fraction. At the axis (r_c = 0) this is the even split
+//     physics.md 7.4 asks for, and the angle theta_c (undefined there) drops out continuously (hazard 22).
+// Every factor sums to 1 over its index, so sum_c w_ic = 1 (weights are renormalised to remove the
+// last round-off); every factor is continuous in the particle position, so the voidage changes
+// continuously as a particle crosses a cell boundary (hazard 19): on the paper grid at most
+// 1.6e-5 per 1 um of travel, against 0.0119 per crossing for centroid binning.
+// Accuracy against a finely sampled sphere (tests/simulate/fluid/voidage_continuity_test.cpp): exact
+// at single layer and sector planes and at the wall; 0.3-0.6 % of the particle volume misplaced
+// in corners (the product form), 1 % at the 4.4 mm circle (planar circles), 3 % within 0.3 mm of
+// the axis (the even-split blend). Conservation does not depend on it. Volume beyond the wall, below
+// z = 0 or above the top goes into the boundary cells (the doc's renormalisation over cells inside
+// the domain) and is counted in VoidageStats, never silently.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include "simulate/fluid/cylindrical_grid.h"
+
+namespace fbmr::fluid {
+
+struct CellWeight {
+  std::uint32_t cell = 0;  // flat cell index
+  double weight = 0.0;     // fraction of the particle's volume in that cell, (0, 1]
+};
+
+// The weights of one particle (centre x, y, z and radius in m), replacing the contents of `out`.
+// Returns the fraction of the sphere (planar estimate) lying outside the grid, put into boundary cells.
+double particleCellWeights(const CylindricalGrid& grid, double x_m, double y_m, double z_m, double radius_m,
+                           std::vector<CellWeight>& out);
+
+// Particle centres and radii, one entry per particle (e.g. a DEM ParticleState's arrays).
+struct ParticleSpheres {
+  std::span<const double> x_m, y_m, z_m, radius_m;
+  std::size_t size() const noexcept { return radius_m.size(); }
+};
+
+struct VoidageStats {
+  double minVoidage = 1.0, meanVoidage = 1.0, maxVoidage = 1.0;  // over all cells
+  std::size_t cellsBelowMinimum = 0;   // cells with eps below the threshold given to stats()
+  std::size_t particlesOutsideGrid = 0;  // particles with volume beyond the wall, plate or top
+  double volumeOutsideGrid_m3 = 0.0;     // that volume, assigned to the boundary cells
+};
+
+class VoidageField {
+ public:
+  explicit VoidageField(const CylindricalGrid& grid);
+
+  // Recomputes every particle's weights and the per-cell solid volume. Weights are computed in
+  // parallel (OpenMP, above c_minParallelSpheres) and summed into cells in particle order, so the
+  // result does not depend on the thread count.
+  void update(const ParticleSpheres& spheres);
+
+  std::size_t particleCount() const noexcept { return offsets_.empty() ? 0 : offsets_.size() - 1; }
+  std::span<const CellWeight> weights(std::size_t particle) const noexcept {
+    return std::span<const CellWeight>(entries_).subspan(offsets_[particle], offsets_[particle + 1] - offsets_[particle]);
+  }
+  // Solid volume sum_i w_ic V_i per cell (m^3), flat cell order.
+  std::span<const double> solidVolume_m3() const noexcept { return solid_; }
+  // eps_c = 1 - solid_c / V_c (physics.md 7.4); not clipped (it can only exceed 1 by round-off).
+  double voidage(std::size_t cell) const noexcept { return 1.0 - solid_[cell] / cellVolume_m3_; }
+  std::vector<double> voidages() const;
+
+  // q_i = sum_c w_ic q_c for a per-cell field (physics.md 5.6).
+  double interpolate(std::size_t particle, std::span<const double> cellField) const noexcept;
+  // cellSums[c] += sum_i w_ic q_i for a per-particle quantity, in particle order (physics.md 5.6; for the
+  // drag source divide by V_c afterwards).
+  void spread(std::span<const double> particleValues, std::span<double> cellSums) const noexcept;
+
+  // Cell voidage extremes and what was put into boundary cells; cells with eps below
+  // `flagBelow` are counted (hazard 20 flags eps < 0.3).
+  VoidageStats stats(double flagBelow = 0.3) const;
+
+ private:
+  const CylindricalGrid* grid_;
+  double cellVolume_m3_;
+  std::vector<std::size_t> offsets_;
+  std::vector<CellWeight> entries_;
+  std::vector<double> solid_;
+  std::vector<double> outsideFraction_;  // per particle
+  std::vector<double> particleVolume_;   // per particle
+};
+
+// Below this many particles update() runs on one thread.
+inline constexpr std::size_t c_minParallelSpheres = 2048;
+
+}  // namespace fbmr::fluid

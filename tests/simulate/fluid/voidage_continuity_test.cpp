@@ -1,0 +1,211 @@
+// Voidage weights in motion and in use (physics.md 7.4, 5.6; hazards 12, 19, 22): no jumps as a
+// particle crosses cell boundaries or the axis, agreement with a sampled sphere, thread
+// independence, interpolation and spreading with the same weights.
+#include <gtest/gtest.h>
+#include <omp.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <vector>
+
+#include "common/rng.h"
+#include "common/scene.h"
+#include "simulate/fluid/voidage.h"
+
+namespace fbmr::fluid {
+namespace {
+
+constexpr double c_pi_ = 3.14159265358979323846;
+constexpr double c_radius = 0.6e-3;
+
+CylindricalGrid paperGrid() { return CylindricalGrid::fromScene(Scene::fromString("[fluid]\n", "grid.toml")); }
+
+struct Point {
+  double x, y, z;
+};
+
+// Largest change of any cell voidage between successive positions of one particle on a path.
+double maxVoidageStep(const CylindricalGrid& g, const std::vector<Point>& path) {
+  const double share = 4.0 / 3.0 * c_pi_ * c_radius * c_radius * c_radius / g.cellVolume_m3();
+  std::vector<double> prev(g.cellCount(), 0.0), cur(g.cellCount(), 0.0);
+  std::vector<CellWeight> w, wPrev;
+  double worst = 0.0;
+  for (std::size_t k = 0; k < path.size(); ++k) {
+    particleCellWeights(g, path[k].x, path[k].y, path[k].z, c_radius, w);
+    for (const CellWeight& e : w) cur[e.cell] = e.weight;
+    if (k > 0) {
+      for (const CellWeight& e : w) worst = std::max(worst, share * std::fabs(cur[e.cell] - prev[e.cell]));
+      for (const CellWeight& e : wPrev) worst = std::max(worst, share * std::fabs(cur[e.cell] - prev[e.cell]));
+    }
+    for (const CellWeight& e : wPrev) prev[e.cell] = 0.0;
+    for (const CellWeight& e : w) prev[e.cell] = cur[e.cell], cur[e.cell] = 0.0;
+    wPrev = w;
+  }
+  return worst;
+}
+
+// Points from a to b, `step` apart (the last one at b).
+std::vector<Point> line(Point a, Point b, double step) {
+  const double len = std::hypot(b.x - a.x, b.y - a.y, b.z - a.z);
+  const auto n = static_cast<std::size_t>(std::ceil(len / step));
+  std::vector<Point> pts;
+  for (std::size_t k = 0; k <= n; ++k) {
+    const double t = static_cast<double>(k) / n;
+    pts.push_back({a.x + t * (b.x - a.x), a.y + t * (b.y - a.y), a.z + t * (b.z - a.z)});
+  }
+  return pts;
+}
+
+std::vector<Point> arc(double r, double theta0, double theta1, double z, double step) {
+  const auto n = static_cast<std::size_t>(std::ceil(r * (theta1 - theta0) / step));
+  std::vector<Point> pts;
+  for (std::size_t k = 0; k <= n; ++k) {
+    const double t = theta0 + (theta1 - theta0) * k / n;
+    pts.push_back({r * std::cos(t), r * std::sin(t), z});
+  }
+  return pts;
+}
+
+struct Path {
+  const char* name;
+  std::vector<Point> (*make)(double step);
+};
+
+const Path c_paths[] = {
+    {"vertical through layer planes", [](double h) { return line({0.01, 0.002, 0.002}, {0.01, 0.002, 0.012}, h); }},
+    {"azimuthal through sector planes", [](double h) { return arc(0.011, 0.0, c_pi_ / 3, 0.012, h); }},
+    {"radial through annulus circles to the wall", [](double h) { return line({0.002, 0.0002, 0.012}, {0.0214, 0.002147, 0.012}, h); }},
+    {"straight through the axis", [](double h) { return line({-0.002, 0.0, 0.012}, {0.002, 0.0, 0.012}, h); }},
+    {"past the axis at 0.2 mm", [](double h) { return line({-0.002, 0.0002, 0.012}, {0.002, 0.0002, 0.012}, h); }},
+    {"diagonal across everything", [](double h) { return line({-0.015, -0.012, 0.001}, {0.012, 0.017, 0.014}, h); }},
+};
+
+TEST(VoidageContinuity, ACrossingParticleChangesTheVoidageSmoothly) {
+  // Hazard 19: centroid binning jumps by V_p / V_c = 0.0119 at every crossing. Here the largest
+  // change per 1 um step must be tiny, and halve when the step halves (no jump anywhere).
+  const CylindricalGrid g = paperGrid();
+  const double jump = 4.0 / 3.0 * c_pi_ * c_radius * c_radius * c_radius / g.cellVolume_m3();
+  EXPECT_NEAR(jump, 0.0119, 0.00005);
+  for (const Path& p : c_paths) {
+    const double coarse = maxVoidageStep(g, p.make(1e-6)), fine = maxVoidageStep(g, p.make(0.5e-6));
+    std::printf("%-44s max |d eps| per 1 um: %.3g, per 0.5 um: %.3g (ratio %.3f)\n", p.name, coarse, fine,
+                fine / coarse);
+    EXPECT_LT(coarse, 1e-4) << p.name;
+    EXPECT_GT(coarse, 0.0) << p.name;
+    EXPECT_NEAR(fine / coarse, 0.5, 0.1) << p.name;
+  }
+}
+
+// Reference weights: the sphere sampled on a cubic lattice of spacing R/n, each point binned.
+std::vector<double> sampledWeights(const CylindricalGrid& g, double x, double y, double z, int n) {
+  std::vector<double> w(g.cellCount(), 0.0);
+  double count = 0.0;
+  for (int i = -n; i < n; ++i)
+    for (int j = -n; j < n; ++j)
+      for (int k = -n; k < n; ++k) {
+        const double dx = (i + 0.5) / n, dy = (j + 0.5) / n, dz = (k + 0.5) / n;
+        if (dx * dx + dy * dy + dz * dz > 1.0) continue;
+        w[g.flatIndex(g.locateCartesian(x + c_radius * dx, y + c_radius * dy, z + c_radius * dz))] += 1.0;
+        count += 1.0;
+      }
+  for (double& v : w) v /= count;
+  return w;
+}
+
+double maxWeightError(const CylindricalGrid& g, double x, double y, double z) {
+  const std::vector<double> ref = sampledWeights(g, x, y, z, 40);
+  std::vector<double> mine(g.cellCount(), 0.0);
+  std::vector<CellWeight> w;
+  particleCellWeights(g, x, y, z, c_radius, w);
+  for (const CellWeight& e : w) mine[e.cell] = e.weight;
+  double worst = 0.0;
+  for (std::size_t c = 0; c < ref.size(); ++c) worst = std::max(worst, std::fabs(ref[c] - mine[c]));
+  return worst;
+}
+
+TEST(VoidageAccuracy, WeightsMatchASampledSphere) {
+  // physics.md 7.4: exact for layers, near-exact for sectors away from the axis, O(R/r_b) for the
+  // annulus circles; corners carry the error of the product form (the volume beyond two planes is
+  // not the product of the two fractions); the axis region is an approximation (even split
+  // blended in). The lattice reference itself is good to about 1e-3.
+  const CylindricalGrid g = paperGrid();
+  struct Case {
+    const char* name;
+    double r, theta, z, tolerance;
+  };
+  const Case cases[] = {
+      {"layer plane", 0.010, 9.0 * c_pi_ / 180, 0.0053, 0.001},
+      {"sector plane, annulus 5", 0.0195, 0.03, 0.012, 0.001},
+      {"sector and layer corner", 0.010, 0.3, 0.0053, 0.01},
+      {"sector, layer, circle corner", 0.0155, 12.9 * c_pi_ / 180, 0.0098, 0.01},
+      {"annulus circle at 4.4 mm", 0.0046, 0.3, 0.012, 0.02},
+      {"annulus circle at 17.6 mm", 0.0174, 0.05, 0.012, 0.01},
+      {"wall contact", 0.0214, 0.0, 0.012, 0.01},
+      {"0.9 mm from the axis", 0.0009, 0.4, 0.012, 0.05},
+      {"0.3 mm from the axis", 0.0003, 0.4, 0.012, 0.05},
+  };
+  for (const Case& c : cases) {
+    const double err = maxWeightError(g, c.r * std::cos(c.theta), c.r * std::sin(c.theta), c.z);
+    std::printf("%-28s largest |w - w_sampled| = %.4f\n", c.name, err);
+    EXPECT_LT(err, c.tolerance) << c.name;
+  }
+}
+
+TEST(VoidageField, ResultDoesNotDependOnTheThreadCount) {
+  const CylindricalGrid g = paperGrid();
+  std::vector<double> x, y, z, r;
+  for (std::uint64_t k = 0; k < 6000; ++k) {
+    const double rr = 0.0214 * std::sqrt(uniform01(5, RngStream::initialPositionX, k));
+    const double t = 2 * c_pi_ * uniform01(5, RngStream::initialPositionY, k);
+    x.push_back(rr * std::cos(t)), y.push_back(rr * std::sin(t));
+    z.push_back(0.0006 + 0.04 * uniform01(5, RngStream::initialPositionZ, k)), r.push_back(c_radius);
+  }
+  const ParticleSpheres spheres{x, y, z, r};
+  const int saved = omp_get_max_threads();
+  VoidageField one(g), two(g);
+  omp_set_num_threads(1);
+  one.update(spheres);
+  omp_set_num_threads(2);
+  two.update(spheres);
+  omp_set_num_threads(saved);
+  for (std::size_t c = 0; c < g.cellCount(); ++c) ASSERT_EQ(one.solidVolume_m3()[c], two.solidVolume_m3()[c]);
+  for (std::size_t p = 0; p < spheres.size(); ++p) {
+    const auto a = one.weights(p), b = two.weights(p);
+    ASSERT_EQ(a.size(), b.size());
+    for (std::size_t k = 0; k < a.size(); ++k) ASSERT_TRUE(a[k].cell == b[k].cell && a[k].weight == b[k].weight);
+  }
+}
+
+TEST(VoidageCoupling, SpreadingConservesForceAndInterpolationKeepsConstants) {
+  // Hazard 12: sum_c S_p,c V_c = sum_i F_i to round-off with the voidage weights.
+  const CylindricalGrid g = paperGrid();
+  std::vector<double> x, y, z, r, force;
+  for (std::uint64_t k = 0; k < 3000; ++k) {
+    const double rr = 0.0216 * std::sqrt(uniform01(9, RngStream::initialPositionX, k));
+    const double t = 2 * c_pi_ * uniform01(9, RngStream::initialPositionY, k);
+    x.push_back(rr * std::cos(t)), y.push_back(rr * std::sin(t));
+    z.push_back(0.11 * uniform01(9, RngStream::initialPositionZ, k)), r.push_back(c_radius);
+    force.push_back(3e-6 * (uniform01(9, RngStream::velocityJitter, k) - 0.3));
+  }
+  VoidageField field(g);
+  field.update({x, y, z, r});
+  std::vector<double> cellSums(g.cellCount(), 0.0);
+  field.spread(force, cellSums);
+  double given = 0.0, received = 0.0, scale = 0.0;
+  for (double f : force) given += f, scale += std::fabs(f);
+  for (double s : cellSums) received += s;
+  EXPECT_NEAR(received, given, 1e-14 * scale);
+  const std::vector<double> constant(g.cellCount(), 7.25);
+  for (std::size_t p = 0; p < field.particleCount(); ++p) ASSERT_NEAR(field.interpolate(p, constant), 7.25, 1e-14);
+  // Interpolating the voidage field gives each particle a value inside the cells' range.
+  const std::vector<double> eps = field.voidages();
+  const VoidageStats s = field.stats();
+  for (std::size_t p = 0; p < field.particleCount(); ++p) {
+    const double e = field.interpolate(p, eps);
+    ASSERT_TRUE(e >= s.minVoidage - 1e-15 && e <= s.maxVoidage + 1e-15);
+  }
+}
+
+}  // namespace
+}  // namespace fbmr::fluid

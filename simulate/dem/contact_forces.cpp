@@ -81,21 +81,33 @@ void resizeKeeping(Vec3Array& a, std::size_t n) {
 
 void ContactForces::resize(std::size_t n) {
   for (auto& w : wallSpring)
-    if (w.size() != n) w.resize(n);
+    if (w.size() != n) {
+      w.resize(n);
+      monodisperse_ = -1;
+    }
+  if (wallTouching_.size() != n) wallSpringsChanged();
+}
+
+void ContactForces::wallSpringsChanged() {
+  const std::size_t n = wallSpring[0].size();
+  wallTouching_.assign(n, 0);
+  for (int w = 0; w < wallCount; ++w)
+    for (std::size_t i = 0; i < n; ++i)
+      if (wallSpring[w].x[i] != 0.0 || wallSpring[w].y[i] != 0.0 || wallSpring[w].z[i] != 0.0)
+        wallTouching_[i] |= static_cast<std::uint8_t>(1u << w);
 }
 
 void ContactForces::pairLoop(const ParticleState& s, NeighbourList& list, double dt, ContactStats& stats) {
   const std::size_t n = s.size();
   const std::uint32_t* __restrict off = list.offsets().data();
   const std::uint32_t* __restrict partner = list.partners().data();
-  resizeKeeping(pairForce_, list.partners().size());
-  resizeKeeping(pairTorque_, list.partners().size());
+  pairResult_.resize(list.partners().size());
   resizeKeeping(ownForce_, n);
   resizeKeeping(ownTorque_, n);
   const ContactMaterial& mat = config_.particle;
   const double Estar = contact::effectiveYoungs(mat.youngs_pa, mat.poisson, mat.youngs_pa, mat.poisson);
   const double Gstar = contact::effectiveShear(mat.youngs_pa, mat.poisson, mat.youngs_pa, mat.poisson);
-  const bool mono = monodisperse(s);
+  const bool mono = monodisperse_ == 1;
   const PairConstants monoK =
       n ? pairConstants(Estar, Gstar, 0.5 * s.radius[0], 0.5 * s.mass[0]) : PairConstants{0, 0, 0, 0};
   // Raw pointers: the compiler may then keep them in registers (no aliasing with the outputs).
@@ -108,9 +120,7 @@ void ContactForces::pairLoop(const ParticleState& s, NeighbourList& list, double
   const double *__restrict rad = s.radius.data(), *__restrict mass = s.mass.data();
   double *__restrict sx = list.spring.x.data(), *__restrict sy = list.spring.y.data(), *__restrict sz = list.spring.z.data();
   std::uint8_t* __restrict touching = list.touching.data();
-  double *__restrict fx = pairForce_.x.data(), *__restrict fy = pairForce_.y.data(), *__restrict fz = pairForce_.z.data();
-  double *__restrict tx = pairTorque_.x.data(), *__restrict ty = pairTorque_.y.data(),
-                     *__restrict tz = pairTorque_.z.data();
+  PairResult* __restrict result = pairResult_.data();
   std::uint64_t contacts = 0;
   double worst = 0.0;
 #pragma omp parallel for if (n >= c_minParallelParticles) schedule(dynamic, 512) reduction(+ : contacts) reduction(max : worst)
@@ -122,8 +132,11 @@ void ContactForces::pairLoop(const ParticleState& s, NeighbourList& list, double
       const Vec d{px[j] - xi, py[j] - yi, pz[j] - zi};
       const double dist2 = dot(d, d), rsum = ri + rad[j];
       if (dist2 >= rsum * rsum) {
-        touching[k] = 0;
-        if (sx[k] != 0.0 || sy[k] != 0.0 || sz[k] != 0.0) sx[k] = sy[k] = sz[k] = 0.0;  // contact open: forget
+        if (touching[k]) {  // the contact just opened: forget its spring
+          touching[k] = 0;
+          sx[k] = sy[k] = sz[k] = 0.0;
+        }
+        result[k].touching = 0;
         continue;
       }
       touching[k] = 1;
@@ -146,12 +159,7 @@ void ContactForces::pairLoop(const ParticleState& s, NeighbourList& list, double
       sx[k] = spring.x;
       sy[k] = spring.y;
       sz[k] = spring.z;
-      fx[k] = r.force.x;
-      fy[k] = r.force.y;
-      fz[k] = r.force.z;
-      tx[k] = r.nCrossFt.x;
-      ty[k] = r.nCrossFt.y;
-      tz[k] = r.nCrossFt.z;
+      result[k] = {r.force.x, r.force.y, r.force.z, r.nCrossFt.x, r.nCrossFt.y, r.nCrossFt.z, 1};
       ofx += r.force.x; ofy += r.force.y; ofz += r.force.z;
       otx += r.nCrossFt.x; oty += r.nCrossFt.y; otz += r.nCrossFt.z;
     }
@@ -167,18 +175,15 @@ void ContactForces::gather(const ParticleState& s, const NeighbourList& list, do
   const std::size_t n = s.size();
   const std::uint32_t* __restrict roff = list.reverseOffsets().data();
   const std::uint32_t* __restrict rpair = list.reversePairs().data();
-  const std::uint8_t* __restrict touching = list.touching.data();
-  const double *__restrict pfx = pairForce_.x.data(), *__restrict pfy = pairForce_.y.data(),
-                           *__restrict pfz = pairForce_.z.data();
-  const double *__restrict ptx = pairTorque_.x.data(), *__restrict pty = pairTorque_.y.data(),
-                           *__restrict ptz = pairTorque_.z.data();
+  const PairResult* __restrict result = pairResult_.data();
+  std::uint8_t* __restrict wallTouching = wallTouching_.data();
   const ContactMaterial& wm = config_.wall;
   const ContactMaterial& pm = config_.particle;
   const double Estar = contact::effectiveYoungs(pm.youngs_pa, pm.poisson, wm.youngs_pa, wm.poisson);
   const double Gstar = contact::effectiveShear(pm.youngs_pa, pm.poisson, wm.youngs_pa, wm.poisson);
   const double Rw = config_.bedRadius_m, H = config_.domainHeight_m;
   const bool lid = config_.lid;
-  const bool mono = monodisperse(s);
+  const bool mono = monodisperse_ == 1;
   const PairConstants monoWall = n ? pairConstants(Estar, Gstar, s.radius[0], s.mass[0]) : PairConstants{0, 0, 0, 0};
   const auto& p = s.position;
   const auto& v = s.velocity;
@@ -192,10 +197,10 @@ void ContactForces::gather(const ParticleState& s, const NeighbourList& list, do
     double fx = ownForce_.x[i], fy = ownForce_.y[i], fz = ownForce_.z[i];
     double tx = ownTorque_.x[i], ty = ownTorque_.y[i], tz = ownTorque_.z[i];
     for (std::uint32_t r = roff[i]; r < roff[i + 1]; ++r) {
-      const std::uint32_t k = rpair[r];
-      if (!touching[k]) continue;
-      fx -= pfx[k]; fy -= pfy[k]; fz -= pfz[k];
-      tx += ptx[k]; ty += pty[k]; tz += ptz[k];
+      const PairResult& pr = result[rpair[r]];
+      if (!pr.touching) continue;
+      fx -= pr.fx; fy -= pr.fy; fz -= pr.fz;
+      tx += pr.tx; ty += pr.ty; tz += pr.tz;
     }
     const double Ri = s.radius[i];
     tx *= Ri; ty *= Ri; tz *= Ri;  // T = R n x F_t for both partners (physics.md 2.4)
@@ -206,10 +211,15 @@ void ContactForces::gather(const ParticleState& s, const NeighbourList& list, do
     for (int wall = 0; wall < wallCount; ++wall) {
       Vec3Array& ws = wallSpring[wall];
       const double delta = deltaWall[wall];
+      const auto bit = static_cast<std::uint8_t>(1u << wall);
       if (delta <= 0.0 || (wall == wallCylinder && rc < 1e-12)) {
-        ws.x[i] = ws.y[i] = ws.z[i] = 0.0;
+        if (wallTouching[i] & bit) {  // the contact just opened: forget its spring
+          wallTouching[i] &= static_cast<std::uint8_t>(~bit);
+          ws.x[i] = ws.y[i] = ws.z[i] = 0.0;
+        }
         continue;
       }
+      wallTouching[i] |= bit;
       ++wallContacts;
       worst = std::max(worst, delta / (2.0 * Ri));
       const Vec nrm = wall == wallCylinder ? Vec{p.x[i] / rc, p.y[i] / rc, 0.0}
@@ -234,6 +244,7 @@ void ContactForces::gather(const ParticleState& s, const NeighbourList& list, do
 ContactStats ContactForces::compute(const ParticleState& s, NeighbourList& list, double dt, Vec3Array& force,
                                     Vec3Array& torque) {
   resize(s.size());
+  if (monodisperse_ < 0) monodisperse_ = monodisperse(s) ? 1 : 0;
   ContactStats stats;
   const auto t0 = std::chrono::steady_clock::now();
   pairLoop(s, list, dt, stats);

@@ -40,8 +40,10 @@ class ContactForces {
   // Wall time spent in the pair loop and in the gather (+ walls) loop, s.
   double pairSeconds = 0.0, gatherSeconds = 0.0;
 
-  // Tangential springs of the wall contacts, [wall][particle] (m); saved in checkpoints.
+  // Tangential springs of the wall contacts, [wall][particle] (m); saved in checkpoints. After
+  // setting them from outside (a restart) call wallSpringsChanged().
   Vec3Array wallSpring[wallCount];
+  void wallSpringsChanged();
   void resize(std::size_t n);
 
  private:
@@ -50,7 +52,15 @@ class ContactForces {
               ContactStats& stats);
 
   DemConfig config_;
-  Vec3Array pairForce_, pairTorque_;  // per pair: force on i; n x F_t (torque / radius, same for i and j)
+  int monodisperse_ = -1;
+  std::vector<std::uint8_t> wallTouching_;  // per particle: bit w set while touching wall w  // -1: not yet known for this particle set; radii never change in a run
+  // Per pair, in one cache line so that the gather's reverse lookups touch one line per pair:
+  // the force on i, n x F_t (torque / radius, the same for i and j), and whether it touched.
+  struct PairResult {
+    double fx, fy, fz, tx, ty, tz;
+    std::uint64_t touching;
+  };
+  std::vector<PairResult> pairResult_;
   Vec3Array ownForce_, ownTorque_;    // per particle: the sums over its own row of pairs
 };
 

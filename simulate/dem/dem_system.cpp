@@ -86,33 +86,42 @@ void DemSystem::integrateAb3() {
   if (s.historyDepth == 0) { c0 = 1.0; c1 = 0.0; c2 = 0.0; }
   else if (s.historyDepth == 1) { c0 = 1.5; c1 = -0.5; c2 = 0.0; }
   else { c0 = 23.0 / 12.0; c1 = -16.0 / 12.0; c2 = 5.0 / 12.0; }
-  auto& p = s.position;
-  auto& v = s.velocity;
-  auto& w = s.angularVelocity;
+  // Raw pointers (no aliasing between the arrays). The history rotates: the new derivative goes
+  // into slot 2's storage once slot 2 has been read, then slots 1 and 2 swap (no copies).
+  double *__restrict px = s.position.x.data(), *__restrict py = s.position.y.data(), *__restrict pz = s.position.z.data();
+  double *__restrict vx = s.velocity.x.data(), *__restrict vy = s.velocity.y.data(), *__restrict vz = s.velocity.z.data();
+  double *__restrict wx = s.angularVelocity.x.data(), *__restrict wy = s.angularVelocity.y.data(),
+                     *__restrict wz = s.angularVelocity.z.data();
+  double *__restrict v1x = s.vel1.x.data(), *__restrict v1y = s.vel1.y.data(), *__restrict v1z = s.vel1.z.data();
+  double *__restrict v2x = s.vel2.x.data(), *__restrict v2y = s.vel2.y.data(), *__restrict v2z = s.vel2.z.data();
+  double *__restrict a1x = s.accel1.x.data(), *__restrict a1y = s.accel1.y.data(), *__restrict a1z = s.accel1.z.data();
+  double *__restrict a2x = s.accel2.x.data(), *__restrict a2y = s.accel2.y.data(), *__restrict a2z = s.accel2.z.data();
+  double *__restrict b1x = s.alpha1.x.data(), *__restrict b1y = s.alpha1.y.data(), *__restrict b1z = s.alpha1.z.data();
+  double *__restrict b2x = s.alpha2.x.data(), *__restrict b2y = s.alpha2.y.data(), *__restrict b2z = s.alpha2.z.data();
+  const double *__restrict fx = force_.x.data(), *__restrict fy = force_.y.data(), *__restrict fz = force_.z.data();
+  const double *__restrict tx = torque_.x.data(), *__restrict ty = torque_.y.data(), *__restrict tz = torque_.z.data();
+  const double *__restrict im = s.invMass.data(), *__restrict ii = s.invInertia.data();
 #pragma omp parallel for if (n >= c_minParallelParticles) schedule(static)
   for (std::size_t i = 0; i < n; ++i) {
-    const double ax = force_.x[i] * s.invMass[i], ay = force_.y[i] * s.invMass[i],
-                 az = force_.z[i] * s.invMass[i] - g;
-    const double bx = torque_.x[i] * s.invInertia[i], by = torque_.y[i] * s.invInertia[i],
-                 bz = torque_.z[i] * s.invInertia[i];
-    const double vx = v.x[i], vy = v.y[i], vz = v.z[i];
-    p.x[i] += h * (c0 * vx + c1 * s.vel1.x[i] + c2 * s.vel2.x[i]);
-    p.y[i] += h * (c0 * vy + c1 * s.vel1.y[i] + c2 * s.vel2.y[i]);
-    p.z[i] += h * (c0 * vz + c1 * s.vel1.z[i] + c2 * s.vel2.z[i]);
-    v.x[i] += h * (c0 * ax + c1 * s.accel1.x[i] + c2 * s.accel2.x[i]);
-    v.y[i] += h * (c0 * ay + c1 * s.accel1.y[i] + c2 * s.accel2.y[i]);
-    v.z[i] += h * (c0 * az + c1 * s.accel1.z[i] + c2 * s.accel2.z[i]);
-    w.x[i] += h * (c0 * bx + c1 * s.alpha1.x[i] + c2 * s.alpha2.x[i]);
-    w.y[i] += h * (c0 * by + c1 * s.alpha1.y[i] + c2 * s.alpha2.y[i]);
-    w.z[i] += h * (c0 * bz + c1 * s.alpha1.z[i] + c2 * s.alpha2.z[i]);
-    // Shift the history: slot 2 <- slot 1 <- now.
-    s.vel2.x[i] = s.vel1.x[i]; s.vel2.y[i] = s.vel1.y[i]; s.vel2.z[i] = s.vel1.z[i];
-    s.vel1.x[i] = vx; s.vel1.y[i] = vy; s.vel1.z[i] = vz;
-    s.accel2.x[i] = s.accel1.x[i]; s.accel2.y[i] = s.accel1.y[i]; s.accel2.z[i] = s.accel1.z[i];
-    s.accel1.x[i] = ax; s.accel1.y[i] = ay; s.accel1.z[i] = az;
-    s.alpha2.x[i] = s.alpha1.x[i]; s.alpha2.y[i] = s.alpha1.y[i]; s.alpha2.z[i] = s.alpha1.z[i];
-    s.alpha1.x[i] = bx; s.alpha1.y[i] = by; s.alpha1.z[i] = bz;
+    const double ax = fx[i] * im[i], ay = fy[i] * im[i], az = fz[i] * im[i] - g;
+    const double bx = tx[i] * ii[i], by = ty[i] * ii[i], bz = tz[i] * ii[i];
+    const double ux = vx[i], uy = vy[i], uz = vz[i];
+    px[i] += h * (c0 * ux + c1 * v1x[i] + c2 * v2x[i]);
+    py[i] += h * (c0 * uy + c1 * v1y[i] + c2 * v2y[i]);
+    pz[i] += h * (c0 * uz + c1 * v1z[i] + c2 * v2z[i]);
+    vx[i] += h * (c0 * ax + c1 * a1x[i] + c2 * a2x[i]);
+    vy[i] += h * (c0 * ay + c1 * a1y[i] + c2 * a2y[i]);
+    vz[i] += h * (c0 * az + c1 * a1z[i] + c2 * a2z[i]);
+    wx[i] += h * (c0 * bx + c1 * b1x[i] + c2 * b2x[i]);
+    wy[i] += h * (c0 * by + c1 * b1y[i] + c2 * b2y[i]);
+    wz[i] += h * (c0 * bz + c1 * b1z[i] + c2 * b2z[i]);
+    v2x[i] = ux; v2y[i] = uy; v2z[i] = uz;  // becomes slot 1 after the swap below
+    a2x[i] = ax; a2y[i] = ay; a2z[i] = az;
+    b2x[i] = bx; b2y[i] = by; b2z[i] = bz;
   }
+  s.vel1.swap(s.vel2);
+  s.accel1.swap(s.accel2);
+  s.alpha1.swap(s.alpha2);
   s.historyDepth = std::min(s.historyDepth + 1, 2);
 }
 

@@ -195,6 +195,7 @@ void restoreCheckpoint(const std::string& path, DemSystem& system) {
   contacts.resize(system.state().size());
   for (int w = 0; w < wallCount; ++w)
     contacts.wallSpring[w] = readVec(g.get(), std::string("wall_spring_") + c_wallNames[w], system.state().size(), path);
+  contacts.wallSpringsChanged();
 }
 
 }  // namespace fbmr::dem

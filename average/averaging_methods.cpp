@@ -68,85 +68,91 @@ Averager::Averager(const MapGrid& grid, const SliceConfig& slice, std::vector<Av
   tophat_ = has(AveragingMethod::particleTophat);
   gaussian_ = has(AveragingMethod::particleGaussian);
   volume_ = has(AveragingMethod::particleVolumeGaussian);
-  const std::size_t p = grid.pixelCount();
-  for (auto* v : {&frameW_, &frameWv_, &f1Sum_, &f2Sum_, &occupied_, &tophatWv_, &tophatW_, &gaussWv_, &gaussW_,
-                  &volWv_, &volW_})
-    v->assign(p, 0.0);
+  for (auto* v : {&f1Sum_, &f2Sum_, &occupied_}) v->assign(grid.pixelCount(), 0.0);
 }
 
-// Per-particle work, in parallel: pixel, axial velocity and the slice weights each method needs.
-void Averager::prepare(const FrameData& f) {
-  const std::size_t n = f.radius.size();
-  pixel_.resize(n);
-  vz_.resize(n);
-  wTophat_.resize(n);
-  wGaussian_.resize(n);
-  wVolume_.resize(n);
+// One block of particles of one frame: pixel, slice weights (eq 3, 5, 6), and the sums of eq 2
+// (this frame, top-hat) and eq 4 (all frames).
+void Averager::accumulateBlock(const FrameData& f, std::size_t first, std::size_t last, BlockSums& b) const {
   const bool needTophat = frameMethods_ || tophat_, needGauss = gaussian_ || volume_;
-  const MapGrid grid = grid_;
-  const SliceConfig s = slice_;
-#pragma omp parallel for schedule(static)
-  for (std::size_t i = 0; i < n; ++i) {
-    pixel_[i] = static_cast<std::int32_t>(grid.pixelOf(f.position[3 * i], f.position[3 * i + 2]));
-    vz_[i] = f.velocity[3 * i + 2];
-    const double y = f.position[3 * i + 1] - s.centreY_m;
-    wTophat_[i] = needTophat ? tophatWeight(y, s.tophatHalfwidth_m) : 0.0;
-    const double g = needGauss ? gaussianWeight(y, s.gaussianSigma_m) : 0.0;
-    wGaussian_[i] = g;
-    wVolume_[i] = volume_ ? g * sphereVolume(f.radius[i]) : 0.0;  // eq 6
+  if (frameMethods_) {
+    std::fill(b.frameW.begin(), b.frameW.end(), 0.0);
+    std::fill(b.frameWv.begin(), b.frameWv.end(), 0.0);
   }
-}
-
-// Eq 2 per frame, then eq 1 for frame1 (occupied frames only) and frame2 (all frames).
-void Averager::accumulateFrameMethods(std::size_t n) {
-  std::fill(frameW_.begin(), frameW_.end(), 0.0);
-  std::fill(frameWv_.begin(), frameWv_.end(), 0.0);
-  for (std::size_t i = 0; i < n; ++i) {
-    const std::int32_t p = pixel_[i];
-    if (p < 0 || wTophat_[i] == 0.0) continue;
-    frameW_[p] += wTophat_[i];
-    frameWv_[p] += wTophat_[i] * vz_[i];
-  }
-  for (std::size_t p = 0; p < frameW_.size(); ++p) {
-    if (frameW_[p] == 0.0) continue;  // empty voxel: frame1 skips it, frame2 adds zero
-    const double v = frameWv_[p] / frameW_[p];
-    f1Sum_[p] += v;
-    f2Sum_[p] += v;
-    occupied_[p] += 1.0;
-  }
-}
-
-// Eq 4 with the weights of eq 3, 5 and 6: sums over particles and frames.
-void Averager::accumulateParticleMethods(std::size_t n) {
-  for (std::size_t i = 0; i < n; ++i) {
-    const std::int32_t p = pixel_[i];
-    if (p < 0) continue;
-    const double v = vz_[i];
-    if (tophat_) {
-      tophatW_[p] += wTophat_[i];
-      tophatWv_[p] += wTophat_[i] * v;
+  for (std::size_t i = first; i < last; ++i) {
+    const std::int64_t p = grid_.pixelOf(f.position[3 * i], f.position[3 * i + 2]);
+    if (p < 0) {
+      ++b.outside;  // counted, never silently dropped
+      continue;
     }
+    const double v = f.velocity[3 * i + 2];
+    const double y = f.position[3 * i + 1] - slice_.centreY_m;
+    const double wt = needTophat ? tophatWeight(y, slice_.tophatHalfwidth_m) : 0.0;
+    if (frameMethods_ && wt != 0.0) {
+      b.frameW[p] += wt;
+      b.frameWv[p] += wt * v;
+    }
+    if (tophat_) {
+      b.tophatW[p] += wt;
+      b.tophatWv[p] += wt * v;
+    }
+    if (!needGauss) continue;
+    const double wg = gaussianWeight(y, slice_.gaussianSigma_m);
     if (gaussian_) {
-      gaussW_[p] += wGaussian_[i];
-      gaussWv_[p] += wGaussian_[i] * v;
+      b.gaussW[p] += wg;
+      b.gaussWv[p] += wg * v;
     }
     if (volume_) {
-      volW_[p] += wVolume_[i];
-      volWv_[p] += wVolume_[i] * v;
+      const double wv = wg * sphereVolume(f.radius[i]);  // eq 6
+      b.volW[p] += wv;
+      b.volWv[p] += wv * v;
     }
   }
 }
 
 void Averager::addFrame(const FrameData& f) {
   const std::size_t n = f.radius.size();
-  prepare(f);
-  std::uint64_t outside = 0;
-  for (std::size_t i = 0; i < n; ++i) outside += pixel_[i] < 0;
-  outside_ += outside;
-  // The sums run serially in particle order, so they do not depend on the thread count.
-  if (frameMethods_) accumulateFrameMethods(n);
-  if (tophat_ || gaussian_ || volume_) accumulateParticleMethods(n);
+  const std::size_t nBlocks = (n + c_blockParticles - 1) / c_blockParticles;
+  const std::size_t pixels = grid_.pixelCount();
+  while (blocks_.size() < nBlocks) {
+    BlockSums b;
+    for (auto* v : {&b.frameW, &b.frameWv, &b.tophatWv, &b.tophatW, &b.gaussWv, &b.gaussW, &b.volWv, &b.volW})
+      v->assign(pixels, 0.0);
+    blocks_.push_back(std::move(b));
+  }
+#pragma omp parallel for schedule(static, 1)
+  for (std::size_t k = 0; k < nBlocks; ++k)
+    accumulateBlock(f, k * c_blockParticles, std::min(n, (k + 1) * c_blockParticles), blocks_[k]);
+
+  // Eq 2 per voxel from the blocks in order, then eq 1: frame1 over occupied frames, frame2 over
+  // all frames (an empty voxel adds zero).
+  if (frameMethods_) {
+    for (std::size_t p = 0; p < pixels; ++p) {
+      double w = 0.0, wv = 0.0;
+      for (std::size_t k = 0; k < nBlocks; ++k) {
+        w += blocks_[k].frameW[p];
+        wv += blocks_[k].frameWv[p];
+      }
+      if (w == 0.0) continue;
+      f1Sum_[p] += wv / w;
+      f2Sum_[p] += wv / w;
+      occupied_[p] += 1.0;
+    }
+  }
   ++frames_;
+}
+
+std::uint64_t Averager::outsideGrid() const noexcept {
+  std::uint64_t total = 0;
+  for (const auto& b : blocks_) total += b.outside;
+  return total;
+}
+
+std::vector<double> Averager::summed(std::vector<double> BlockSums::*field) const {
+  std::vector<double> total(grid_.pixelCount(), 0.0);
+  for (const auto& b : blocks_)
+    for (std::size_t p = 0; p < total.size(); ++p) total[p] += (b.*field)[p];
+  return total;
 }
 
 std::vector<VelocityMap> Averager::maps() const {
@@ -184,19 +190,19 @@ std::vector<VelocityMap> Averager::maps() const {
         map.parameters["tophat_halfwidth_m"] = slice_.tophatHalfwidth_m;
         map.weightMeaning = "particle-frames in the top-hat slice (sum of eq 3 weights)";
         map.weightUnits = c_dimensionless;
-        ratio(tophatWv_, tophatW_);
+        ratio(summed(&BlockSums::tophatWv), summed(&BlockSums::tophatW));
         break;
       case AveragingMethod::particleGaussian:
         map.parameters["gaussian_sigma_m"] = slice_.gaussianSigma_m;
         map.weightMeaning = "sum of Gaussian slice weights (eq 5) over particle-frames";
         map.weightUnits = c_dimensionless;
-        ratio(gaussWv_, gaussW_);
+        ratio(summed(&BlockSums::gaussWv), summed(&BlockSums::gaussW));
         break;
       case AveragingMethod::particleVolumeGaussian:
         map.parameters["gaussian_sigma_m"] = slice_.gaussianSigma_m;
         map.weightMeaning = "sum of volume-weighted Gaussian slice weights (eq 6) over particle-frames";
         map.weightUnits = "m^3";
-        ratio(volWv_, volW_);
+        ratio(summed(&BlockSums::volWv), summed(&BlockSums::volW));
         break;
     }
     out.push_back(std::move(map));

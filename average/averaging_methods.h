@@ -53,27 +53,31 @@ class Averager {
   void addFrame(const FrameData& frame);
   std::uint64_t frames() const noexcept { return frames_; }
   // Particle-frames whose centre lay outside the map grid (counted, not silently dropped).
-  std::uint64_t outsideGrid() const noexcept { return outside_; }
+  std::uint64_t outsideGrid() const noexcept;
   std::vector<VelocityMap> maps() const;
 
  private:
-  void prepare(const FrameData& frame);
-  void accumulateFrameMethods(std::size_t n);
-  void accumulateParticleMethods(std::size_t n);
+  // Particles are split into fixed blocks of c_blockParticles (independent of the thread count);
+  // each block keeps its own sums, over its particles and all frames, and the blocks are added in
+  // block order when a frame's voxel means or the final maps are formed. So the result is the
+  // same for any number of threads, and no per-particle scratch is needed.
+  static constexpr std::size_t c_blockParticles = 8192;
+  struct BlockSums {
+    std::vector<double> frameW, frameWv;  // this frame's top-hat sums (frame1/frame2)
+    std::vector<double> tophatWv, tophatW, gaussWv, gaussW, volWv, volW;  // over all frames
+    std::uint64_t outside = 0;
+  };
+  void accumulateBlock(const FrameData& frame, std::size_t first, std::size_t last, BlockSums& sums) const;
+  std::vector<double> summed(std::vector<double> BlockSums::*field) const;
 
   MapGrid grid_;
   SliceConfig slice_;
   std::vector<AveragingMethod> methods_;
   bool frameMethods_ = false, tophat_ = false, gaussian_ = false, volume_ = false;
-  std::uint64_t frames_ = 0, outside_ = 0;
-  // Per-particle scratch of the current frame (reused).
-  std::vector<std::int32_t> pixel_;
-  std::vector<double> vz_, wTophat_, wGaussian_, wVolume_;
-  // Per-frame voxel sums for frame1/frame2.
-  std::vector<double> frameW_, frameWv_;
-  // Accumulators over all frames.
+  std::uint64_t frames_ = 0;
+  std::vector<BlockSums> blocks_;
+  // frame1/frame2 accumulators over all frames.
   std::vector<double> f1Sum_, f2Sum_, occupied_;
-  std::vector<double> tophatWv_, tophatW_, gaussWv_, gaussW_, volWv_, volW_;
 };
 
 }  // namespace fbmr

@@ -125,28 +125,38 @@ void DemSystem::integrateAb3() {
   s.historyDepth = std::min(s.historyDepth + 1, 2);
 }
 
-// Velocity Verlet: half kick with a_n (kept in accel1/alpha1), drift, forces, half kick.
-void DemSystem::integrateVerletFirstHalf() {
+// Velocity Verlet: half kick with a_n (kept in accel1/alpha1), drift, forces, a_{n+1}, half kick.
+void DemSystem::kick(double fraction) {
+  ParticleState& s = state_;
+  const double k = fraction * config_.timeStep_s;
+  const std::size_t n = s.size();
+#pragma omp parallel for if (n >= c_minParallelParticles) schedule(static)
+  for (std::size_t i = 0; i < n; ++i) {
+    s.velocity.x[i] += k * s.accel1.x[i];
+    s.velocity.y[i] += k * s.accel1.y[i];
+    s.velocity.z[i] += k * s.accel1.z[i];
+    s.angularVelocity.x[i] += k * s.alpha1.x[i];
+    s.angularVelocity.y[i] += k * s.alpha1.y[i];
+    s.angularVelocity.z[i] += k * s.alpha1.z[i];
+  }
+}
+
+void DemSystem::drift() {
   ParticleState& s = state_;
   const double h = config_.timeStep_s;
   const std::size_t n = s.size();
 #pragma omp parallel for if (n >= c_minParallelParticles) schedule(static)
   for (std::size_t i = 0; i < n; ++i) {
-    s.velocity.x[i] += 0.5 * h * s.accel1.x[i];
-    s.velocity.y[i] += 0.5 * h * s.accel1.y[i];
-    s.velocity.z[i] += 0.5 * h * s.accel1.z[i];
-    s.angularVelocity.x[i] += 0.5 * h * s.alpha1.x[i];
-    s.angularVelocity.y[i] += 0.5 * h * s.alpha1.y[i];
-    s.angularVelocity.z[i] += 0.5 * h * s.alpha1.z[i];
     s.position.x[i] += h * s.velocity.x[i];
     s.position.y[i] += h * s.velocity.y[i];
     s.position.z[i] += h * s.velocity.z[i];
   }
 }
 
-void DemSystem::integrateVerletSecondHalf() {
+// a = F/m - g z, alpha = T/I into accel1 / alpha1.
+void DemSystem::storeAccelerations() {
   ParticleState& s = state_;
-  const double h = config_.timeStep_s, g = config_.gravity_m_s2;
+  const double g = config_.gravity_m_s2;
   const std::size_t n = s.size();
 #pragma omp parallel for if (n >= c_minParallelParticles) schedule(static)
   for (std::size_t i = 0; i < n; ++i) {
@@ -156,12 +166,6 @@ void DemSystem::integrateVerletSecondHalf() {
     s.alpha1.x[i] = torque_.x[i] * s.invInertia[i];
     s.alpha1.y[i] = torque_.y[i] * s.invInertia[i];
     s.alpha1.z[i] = torque_.z[i] * s.invInertia[i];
-    s.velocity.x[i] += 0.5 * h * s.accel1.x[i];
-    s.velocity.y[i] += 0.5 * h * s.accel1.y[i];
-    s.velocity.z[i] += 0.5 * h * s.accel1.z[i];
-    s.angularVelocity.x[i] += 0.5 * h * s.alpha1.x[i];
-    s.angularVelocity.y[i] += 0.5 * h * s.alpha1.y[i];
-    s.angularVelocity.z[i] += 0.5 * h * s.alpha1.z[i];
   }
 }
 
@@ -174,23 +178,19 @@ void DemSystem::step() {
   } else {
     if (!verletPrimed_) {  // a_0 from the initial state
       computeForces();
-      integrateVerletSecondHalf();  // sets a_0; the half kick it adds is undone below
-      const double h = config_.timeStep_s;
-      auto& s = state_;
-      for (std::size_t i = 0; i < s.size(); ++i) {
-        s.velocity.x[i] -= 0.5 * h * s.accel1.x[i];
-        s.velocity.y[i] -= 0.5 * h * s.accel1.y[i];
-        s.velocity.z[i] -= 0.5 * h * s.accel1.z[i];
-        s.angularVelocity.x[i] -= 0.5 * h * s.alpha1.x[i];
-        s.angularVelocity.y[i] -= 0.5 * h * s.alpha1.y[i];
-        s.angularVelocity.z[i] -= 0.5 * h * s.alpha1.z[i];
-      }
+      storeAccelerations();
       verletPrimed_ = true;
       state_.historyDepth = 1;
     }
-    integrateVerletFirstHalf();
+    const auto t0 = Clock::now();
+    kick(0.5);
+    drift();
+    timings_.integrate_s += seconds(t0, Clock::now());
     computeForces();
-    integrateVerletSecondHalf();
+    const auto t1 = Clock::now();
+    storeAccelerations();
+    kick(0.5);
+    timings_.integrate_s += seconds(t1, Clock::now());
   }
   ++state_.step;
   state_.time_s = static_cast<double>(state_.step) * config_.timeStep_s;

@@ -62,8 +62,9 @@ class DemSystem {
  private:
   void computeForces();
   void integrateAb3();
-  void integrateVerletFirstHalf();
-  void integrateVerletSecondHalf();
+  void kick(double fraction);  // v += fraction h a, w += fraction h alpha (velocity Verlet)
+  void drift();                // x += h v
+  void storeAccelerations();
   void checkStability() const;
 
   DemConfig config_;

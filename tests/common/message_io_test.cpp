@@ -1,5 +1,6 @@
 // Unit tests of common/message_io.cpp: OutgoingStream numbering per topic, totals and the end
 // message, seen through a capturing MessageSink; isHdf5Path.
+#include "tests/support/capturing_sink.h"
 #include "common/message_io.h"
 
 #include <gtest/gtest.h>
@@ -10,21 +11,7 @@ namespace fbmr {
 
 namespace {
 
-// Keeps an owned copy of every message written to it.
-class CapturingSink final : public MessageSink {
- public:
-  void write(const SnapshotView& m) override {
-    Snapshot s;
-    s.header = m.header;
-    s.position.assign(m.position.begin(), m.position.end());
-    s.velocity.assign(m.velocity.begin(), m.velocity.end());
-    s.radius.assign(m.radius.begin(), m.radius.end());
-    s.totals = m.totals;
-    s.endReason = std::string(m.endReason);
-    messages.push_back(std::move(s));
-  }
-  std::vector<Snapshot> messages;
-};
+using testing::CapturingSink;
 
 TEST(OutgoingStream, NumbersEachTopicFromZeroAndKeepsTotals) {
   CapturingSink a, b;

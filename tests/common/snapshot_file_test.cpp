@@ -1,5 +1,6 @@
 // Unit tests of common/snapshot_file.cpp: recording a stream (frames and mr samples) with
 // SnapshotFileWriter and replaying it with SnapshotFileReader gives back the same messages.
+#include "tests/support/capturing_sink.h"
 #include "common/snapshot_file.h"
 
 #include <gtest/gtest.h>
@@ -15,20 +16,7 @@
 namespace fbmr {
 namespace {
 
-class CapturingSink final : public MessageSink {
- public:
-  void write(const SnapshotView& m) override {
-    Snapshot s;
-    s.header = m.header;
-    s.position.assign(m.position.begin(), m.position.end());
-    s.velocity.assign(m.velocity.begin(), m.velocity.end());
-    s.radius.assign(m.radius.begin(), m.radius.end());
-    s.totals = m.totals;
-    s.endReason = std::string(m.endReason);
-    messages.push_back(std::move(s));
-  }
-  std::vector<Snapshot> messages;
-};
+using testing::CapturingSink;
 
 constexpr std::size_t c_n = 3;  // particles
 

@@ -46,7 +46,8 @@ struct ContactResult {
 inline ContactResult evaluateContact(const ContactMaterial& mat, const PairConstants& k, double delta, Vec n, Vec v,
                                      Vec& spring, double dt) noexcept {
   const double vn = dot(v, n);
-  const double fn = contact::normalForce(k.kn, k.sqrtMkn, mat.alphaN, delta, vn);
+  const contact::Overlap o = contact::Overlap::of(delta);
+  const double fn = contact::normalForce(k.kn, k.sqrtMkn, mat.alphaN, o, vn);
   Vec f{-fn * n.x, -fn * n.y, -fn * n.z};
   if (mat.friction <= 0.0) {
     spring = {0.0, 0.0, 0.0};
@@ -55,7 +56,7 @@ inline ContactResult evaluateContact(const ContactMaterial& mat, const PairConst
   const Vec vt{v.x - vn * n.x, v.y - vn * n.y, v.z - vn * n.z};
   Vec s = projectSpring(spring, n);
   s = {s.x + vt.x * dt, s.y + vt.y * dt, s.z + vt.z * dt};
-  const auto t = contact::tangentialForce(k.ktPrime, k.sqrtMkt, mat.alphaT, mat.friction, delta, std::abs(fn), vt.x,
+  const auto t = contact::tangentialForce(k.ktPrime, k.sqrtMkt, mat.alphaT, mat.friction, o, std::abs(fn), vt.x,
                                           vt.y, vt.z, s.x, s.y, s.z);
   spring = {t.dx, t.dy, t.dz};
   const Vec ft{t.fx, t.fy, t.fz};

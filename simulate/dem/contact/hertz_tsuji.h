@@ -31,14 +31,22 @@ inline double mindlinStiffness(double Gstar_pa, double Rstar_m) noexcept {
   return 8.0 * Gstar_pa * std::sqrt(Rstar_m);
 }
 
+// The overlap and the two roots both laws need, taken once per contact (m, m^1/2, m^1/4).
+struct Overlap {
+  double delta, sqrtDelta, quarterDelta;
+  static Overlap of(double delta_m) noexcept {
+    const double s = std::sqrt(delta_m);
+    return {delta_m, s, std::sqrt(s)};
+  }
+};
+
 // Normal force magnitude along -n on i (positive = repulsive), Hertz spring + Tsuji dashpot:
 //   F = k_n delta^{3/2} + alpha_n sqrt(m* k_n) delta^{1/4} v_n     (physics.md 2.2)
 // Not clipped: with alpha_n = 0.02 the attraction just before separation is a tiny fraction of
-// the peak force (tested in tests/simulate/dem/contact/hertz_tsuji_test.cpp).
+// the peak force (tested in tests/simulate/dem/collision_test.cpp).
 // sqrtMk = sqrt(m* k_n), precomputed per pair type [kg s^-1 m^-1/4].
-inline double normalForce(double kn, double sqrtMk, double alphaN, double delta_m, double vn_m_s) noexcept {
-  const double sqrtDelta = std::sqrt(delta_m);
-  return kn * delta_m * sqrtDelta + alphaN * sqrtMk * std::sqrt(sqrtDelta) * vn_m_s;
+inline double normalForce(double kn, double sqrtMk, double alphaN, const Overlap& o, double vn_m_s) noexcept {
+  return kn * o.delta * o.sqrtDelta + alphaN * sqrtMk * o.quarterDelta * vn_m_s;
 }
 
 // Result of the tangential law: force on i and the updated spring displacement.
@@ -53,12 +61,11 @@ struct Tangential {
 //   |F*| <= mu |F_n|: stick, F = F*;   else slide: F = -mu |F_n| t, t = v_t/|v_t| (or -F*/|F*| when
 //   |v_t| ~ 0), and the spring is set to the Coulomb limit, delta_t = -F/k_t.
 // ds* is the spring displacement already rotated into the tangent plane and incremented by v_t dt.
-inline Tangential tangentialForce(double ktPrime, double sqrtMkt, double alphaT, double mu, double deltaN,
+inline Tangential tangentialForce(double ktPrime, double sqrtMkt, double alphaT, double mu, const Overlap& o,
                                   double fnAbs, double vtx, double vty, double vtz, double dsx, double dsy,
                                   double dsz) noexcept {
-  const double sqrtDelta = std::sqrt(deltaN);
-  const double kt = ktPrime * sqrtDelta;
-  const double etat = alphaT * sqrtMkt * std::sqrt(sqrtDelta);
+  const double kt = ktPrime * o.sqrtDelta;
+  const double etat = alphaT * sqrtMkt * o.quarterDelta;
   double fx = -kt * dsx - etat * vtx, fy = -kt * dsy - etat * vty, fz = -kt * dsz - etat * vtz;
   const double trial2 = fx * fx + fy * fy + fz * fz;
   const double limit = mu * fnAbs;

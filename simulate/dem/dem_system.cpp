@@ -54,7 +54,6 @@ DemSystem::DemSystem(const DemConfig& config, ParticleState state, Ordering orde
 }
 
 void DemSystem::computeForces() {
-  const std::size_t n = state_.size();
   std::fill(force_.x.begin(), force_.x.end(), 0.0);
   std::fill(force_.y.begin(), force_.y.end(), 0.0);
   std::fill(force_.z.begin(), force_.z.end(), 0.0);
@@ -72,7 +71,6 @@ void DemSystem::computeForces() {
     std::fill(torque_.z.begin(), torque_.z.end(), 0.0);
     lastStats_ = {};
   }
-  (void)n;
 }
 
 // AB3 (physics.md 6.1, 6.4): y_{n+1} = y_n + h (23 f_n - 16 f_{n-1} + 5 f_{n-2}) / 12, with forward

@@ -11,3 +11,7 @@ foreach(t
     dem_pipeline)
   fbmr_add_script_test(NAME pipeline_${t} SCRIPT tests/pipelines/${t}_test.sh TIMEOUT 180)
 endforeach()
+
+# Validation tier: minutes each, out of the default run (scripts/test.sh -L long runs them).
+fbmr_add_script_test(NAME pipeline_paper_bed_pack SCRIPT tests/pipelines/paper_bed_pack_test.sh
+                     TIMEOUT 3600 LABELS long)

@@ -117,6 +117,17 @@ std::vector<KeySpec> buildSchema() {
       real("fluid.voidage_grid_axial_m", 4e-3, positive(), "voidage grid size (physics.md 7.1), m"),
       integer("fluid.steps_per_particle_step", 1, closed(1, 1000),
               "gas sub-cycling: one gas step every N particle steps"),
+      choice("fluid.inlet_profile", "table3", {"table3", "uniform"},
+             "inlet: Table 3's inner/outer annulus velocities scaled to superficial_velocity_m_s, or uniform"),
+      choice("fluid.outlet", "characteristic", {"characteristic", "fixed_pressure"},
+             "outlet condition: NSCBC (physics.md 8.1) or fixed pressure (reflecting; comparison only)"),
+      real("fluid.outlet_relaxation", 0.25, closed(0.0, 2.0), "NSCBC relaxation sigma (physics.md 8.1)"),
+      real("fluid.pressure_dissipation", 0.1, closed(0.0, 0.15),
+           "mass-flux pressure dissipation xi against checkerboard modes (gas_solver.h)"),
+      real("fluid.drag_voidage_min", 0.3, halfOpen(0.05, 1.0),
+           "drag-law voidage argument clipped (and counted) below this (physics.md 7.4)"),
+      real("fluid.voidage_error_below", 0.2, halfOpen(0.0, 1.0),
+           "a cell voidage below this stops the run (InstabilityError, physics.md 7.4)"),
 
       // --- [integration] ------------------------------------------------------------------------
       real("integration.time_step_s", 1.25e-6, positive(), "particle time step, s"),

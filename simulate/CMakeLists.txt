@@ -33,7 +33,10 @@ add_library(fbmr_fluid
   fluid/drag/drag_laws.cpp
   fluid/drag/fluidisation.cpp
   fluid/drag/register_drag_laws.cpp
+  fluid/gas_config.cpp
+  fluid/gas_faces.cpp
   fluid/gas_properties.cpp
+  fluid/gas_solver.cpp
   fluid/voidage.cpp
 )
 target_link_libraries(fbmr_fluid PUBLIC fbmr_common PRIVATE OpenMP::OpenMP_CXX)

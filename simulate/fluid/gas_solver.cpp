@@ -1,0 +1,389 @@
+#include "simulate/fluid/gas_solver.h"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+namespace fbmr::fluid {
+namespace {
+
+// AB3 with Euler and AB2 start-up (physics.md 6.1): y += h (23 f0 - 16 f1 + 5 f2) / 12.
+inline double ab3Increment(int depth, double h, double f0, double f1, double f2) noexcept {
+  if (depth == 0) return h * f0;
+  if (depth == 1) return h * (1.5 * f0 - 0.5 * f1);
+  return h * (23.0 * f0 - 16.0 * f1 + 5.0 * f2) / 12.0;
+}
+
+}  // namespace
+
+GasSolver::GasSolver(const CylindricalGrid& grid, GasConfig config) : faces_(grid), config_(std::move(config)) {
+  soundSpeed_ = config_.gas.isothermalSoundSpeed_m_s();
+  soundSpeed2_ = soundSpeed_ * soundSpeed_;
+  cellVolume_ = grid.cellVolume_m3();
+  if (static_cast<int>(config_.inletInterstitial_m_s.size()) != grid.annuli())
+    throw std::invalid_argument("GasSolver: one inlet velocity per annulus is needed");
+  const std::size_t n = grid.cellCount();
+  for (auto* v : {&alpha_, &mx_, &my_, &mz_, &p_, &ux_, &uy_, &uz_, &gradX_, &gradY_, &gradZ_, &particleFx_,
+                  &particleFy_, &particleFz_})
+    v->assign(n, 0.0);
+  eps_.assign(n, 1.0);
+  const std::size_t nTop = faces_.top().size();
+  for (auto* v : {&rhoB_, &uxB_, &uyB_, &wB_, &latMass_, &latMx_, &latMy_, &latMz_, &latPx_, &latPy_}) v->assign(nTop, 0.0);
+  for (auto& h : rhs_)
+    for (auto& f : h) f.assign(n, 0.0);
+  for (auto& h : outletRhs_)
+    for (auto& f : h) f.assign(nTop, 0.0);
+
+  // Hydrostatic rest state: dp/dz = -rho g = -p g / c^2, p(H) = p_infinity, so
+  // p(z) = p_inf exp(g (H - z) / c^2) (isothermal atmosphere).
+  const double height = grid.height_m(), g = config_.gravity_m_s2;
+  std::vector<double> pressure(n), zero(n, 0.0);
+  for (std::size_t c = 0; c < n; ++c)
+    pressure[c] = config_.outletPressure_pa * std::exp(g * (height - faces_.centroids()[c].z) / soundSpeed2_);
+  setState(pressure, zero, zero, zero);
+  for (std::size_t f = 0; f < nTop; ++f) rhoB_[f] = config_.outletPressure_pa / soundSpeed2_;
+  initialMass_ = 0.0;
+  for (double a : alpha_) initialMass_ += a * cellVolume_;
+  updatePrimitives();
+}
+
+void GasSolver::setVoidage(std::span<const double> voidage) { std::copy(voidage.begin(), voidage.end(), eps_.begin()); }
+
+void GasSolver::setParticleForce(std::span<const double> fx, std::span<const double> fy, std::span<const double> fz) {
+  std::copy(fx.begin(), fx.end(), particleFx_.begin());
+  std::copy(fy.begin(), fy.end(), particleFy_.begin());
+  std::copy(fz.begin(), fz.end(), particleFz_.begin());
+}
+
+void GasSolver::setState(std::span<const double> pressure, std::span<const double> ux, std::span<const double> uy,
+                         std::span<const double> uz) {
+  for (std::size_t c = 0; c < alpha_.size(); ++c) {
+    alpha_[c] = eps_[c] * pressure[c] / soundSpeed2_;
+    mx_[c] = alpha_[c] * ux[c];
+    my_[c] = alpha_[c] * uy[c];
+    mz_[c] = alpha_[c] * uz[c];
+  }
+  const auto& top = faces_.top();
+  for (std::size_t f = 0; f < top.size(); ++f) {
+    const std::size_t c = top[f].cell;
+    rhoB_[f] = pressure[c] / soundSpeed2_;
+    uxB_[f] = ux[c];
+    uyB_[f] = uy[c];
+    wB_[f] = uz[c];
+  }
+  historyDepth_ = 0;
+  initialMass_ = 0.0;
+  for (double a : alpha_) initialMass_ += a * cellVolume_;
+  integratedInflow_ = 0.0;
+  updatePrimitives();
+}
+
+void GasSolver::updatePrimitives() {
+  const std::size_t n = alpha_.size();
+  for (std::size_t c = 0; c < n; ++c) {
+    p_[c] = soundSpeed2_ * alpha_[c] / eps_[c];
+    const double inv = 1.0 / alpha_[c];
+    ux_[c] = mx_[c] * inv;
+    uy_[c] = my_[c] * inv;
+    uz_[c] = mz_[c] * inv;
+  }
+  const auto& top = faces_.top();
+  if (config_.outlet == OutletKind::fixedPressure)
+    for (std::size_t f = 0; f < top.size(); ++f) {
+      const std::size_t c = top[f].cell;
+      rhoB_[f] = config_.outletPressure_pa / soundSpeed2_;
+      uxB_[f] = ux_[c];
+      uyB_[f] = uy_[c];
+      wB_[f] = uz_[c];
+    }
+  // Green-Gauss: (grad p)_c = (1/V) sum_f p_f S_f over the closed cell (exact area vectors, hazard 13).
+  std::fill(gradX_.begin(), gradX_.end(), 0.0);
+  std::fill(gradY_.begin(), gradY_.end(), 0.0);
+  std::fill(gradZ_.begin(), gradZ_.end(), 0.0);
+  for (const InteriorFace& f : faces_.interior()) {
+    const double pf = 0.5 * (p_[f.left] + p_[f.right]);
+    gradX_[f.left] += pf * f.area_m2.x;
+    gradY_[f.left] += pf * f.area_m2.y;
+    gradZ_[f.left] += pf * f.area_m2.z;
+    gradX_[f.right] -= pf * f.area_m2.x;
+    gradY_[f.right] -= pf * f.area_m2.y;
+    gradZ_[f.right] -= pf * f.area_m2.z;
+  }
+  for (const BoundaryFace& f : faces_.wall()) {
+    gradX_[f.cell] += p_[f.cell] * f.area_m2.x;
+    gradY_[f.cell] += p_[f.cell] * f.area_m2.y;
+  }
+  const std::size_t perLayer = faces_.grid().cellsPerLayer();
+  const bool twoLayers = faces_.grid().layers() > 1;
+  for (const BoundaryFace& f : faces_.bottom()) {
+    // Linear extrapolation to z = 0 from the two bottom cells, so the bottom cell's gradient is
+    // the full one, not half (a zero-gradient face would halve it).
+    const double pb = twoLayers ? 1.5 * p_[f.cell] - 0.5 * p_[f.cell + perLayer] : p_[f.cell];
+    gradZ_[f.cell] += pb * f.area_m2.z;
+  }
+  for (std::size_t f = 0; f < top.size(); ++f) gradZ_[top[f].cell] += soundSpeed2_ * rhoB_[f] * top[f].area_m2.z;
+  const double invV = 1.0 / cellVolume_;
+  for (std::size_t c = 0; c < n; ++c) {
+    gradX_[c] *= invV;
+    gradY_[c] *= invV;
+    gradZ_[c] *= invV;
+  }
+}
+
+void GasSolver::computeRhs() {
+  auto& [mass, momX, momY, momZ] = rhs_[0];
+  for (auto* v : {&mass, &momX, &momY, &momZ}) std::fill(v->begin(), v->end(), 0.0);
+  std::fill(latMass_.begin(), latMass_.end(), 0.0);
+  std::fill(latMx_.begin(), latMx_.end(), 0.0);
+  std::fill(latMy_.begin(), latMy_.end(), 0.0);
+  std::fill(latMz_.begin(), latMz_.end(), 0.0);
+  const CylindricalGrid& grid = faces_.grid();
+  const std::size_t perLayer = grid.cellsPerLayer();
+  const std::size_t topLayerStart = perLayer * (grid.layers() - 1);
+  const double mu = config_.gas.viscosity_pa_s;
+  const double dissipation = config_.pressureDissipation / soundSpeed_;  // D_f / |d_LR| (s/m)
+  // Lateral pressure force on top cells (sum over in-plane faces of p_f S_f), for the outlet's
+  // transverse terms.
+  std::vector<double>& latPressX = latPx_;
+  std::vector<double>& latPressY = latPy_;
+  std::fill(latPressX.begin(), latPressX.end(), 0.0);
+  std::fill(latPressY.begin(), latPressY.end(), 0.0);
+
+  for (const InteriorFace& f : faces_.interior()) {
+    const std::size_t L = f.left, R = f.right;
+    const Vec3d& S = f.area_m2;
+    const double central = 0.5 * ((mx_[L] + mx_[R]) * S.x + (my_[L] + my_[R]) * S.y + (mz_[L] + mz_[R]) * S.z);
+    const double epsF = 0.5 * (eps_[L] + eps_[R]);
+    const Vec3d& d = f.leftToRight_m;
+    const double thirdDifference =
+        (p_[R] - p_[L]) -
+        0.5 * ((gradX_[L] + gradX_[R]) * d.x + (gradY_[L] + gradY_[R]) * d.y + (gradZ_[L] + gradZ_[R]) * d.z);
+    const double mdot = central - dissipation * epsF * f.areaMagnitude_m2 * thirdDifference;  // kg/s, L -> R
+    const std::size_t up = mdot >= 0.0 ? L : R;
+    const double viscous = mu * epsF * f.areaMagnitude_m2 / f.distance_m;  // kg/s: times (u_R - u_L)
+    const double fx = mdot * ux_[up] - viscous * (ux_[R] - ux_[L]);
+    const double fy = mdot * uy_[up] - viscous * (uy_[R] - uy_[L]);
+    const double fz = mdot * uz_[up] - viscous * (uz_[R] - uz_[L]);
+    mass[L] -= mdot;
+    mass[R] += mdot;
+    momX[L] -= fx;
+    momY[L] -= fy;
+    momZ[L] -= fz;
+    momX[R] += fx;
+    momY[R] += fy;
+    momZ[R] += fz;
+    if (L >= topLayerStart && R >= topLayerStart) {  // an in-plane face of the top layer
+      const std::size_t a = L - topLayerStart, b = R - topLayerStart;
+      const double pf = 0.5 * (p_[L] + p_[R]);
+      latMass_[a] -= mdot;
+      latMass_[b] += mdot;
+      latMx_[a] -= fx;
+      latMy_[a] -= fy;
+      latMz_[a] -= fz;
+      latMx_[b] += fx;
+      latMy_[b] += fy;
+      latMz_[b] += fz;
+      latPressX[a] += pf * S.x;
+      latPressY[a] += pf * S.y;
+      latPressX[b] -= pf * S.x;
+      latPressY[b] -= pf * S.y;
+    }
+  }
+  for (const BoundaryFace& f : faces_.wall())
+    if (f.cell >= topLayerStart) {
+      latPressX[f.cell - topLayerStart] += p_[f.cell] * f.area_m2.x;
+      latPressY[f.cell - topLayerStart] += p_[f.cell] * f.area_m2.y;
+    }
+
+  // Inlet: superficial mass flux rho_c eps_in u_in through each distributor face (physics.md 8.2;
+  // eps_in at the face, not the first cell's eps, hazard 21), axial momentum mdot u_in.
+  double inflow = 0.0, outflow = 0.0;
+  for (const BoundaryFace& f : faces_.bottom()) {
+    const double uIn = config_.inletInterstitial_m_s[faces_.annulusOfCell(f.cell)];
+    const double rho = alpha_[f.cell] / eps_[f.cell];
+    const double mdot = rho * config_.inletVoidage * uIn * f.areaMagnitude_m2;
+    mass[f.cell] += mdot;
+    momZ[f.cell] += mdot * uIn;
+    inflow += mdot;
+  }
+  // Outlet: fluxes from the boundary state (physics.md 8.1).
+  const auto& top = faces_.top();
+  for (std::size_t t = 0; t < top.size(); ++t) {
+    const std::size_t c = top[t].cell;
+    const double mdot = eps_[c] * rhoB_[t] * wB_[t] * top[t].areaMagnitude_m2;
+    mass[c] -= mdot;
+    momX[c] -= mdot * uxB_[t];
+    momY[c] -= mdot * uyB_[t];
+    momZ[c] -= mdot * wB_[t];
+    outflow += mdot;
+  }
+  // Cell sources: -eps V grad p (model A), -F_particles (drag reaction), alpha g V along -z.
+  const double invV = 1.0 / cellVolume_, g = config_.gravity_m_s2;
+  for (std::size_t c = 0; c < mass.size(); ++c) {
+    momX[c] = (momX[c] - particleFx_[c]) * invV - eps_[c] * gradX_[c];
+    momY[c] = (momY[c] - particleFy_[c]) * invV - eps_[c] * gradY_[c];
+    momZ[c] = (momZ[c] - particleFz_[c]) * invV - eps_[c] * gradZ_[c] - alpha_[c] * g;
+    mass[c] *= invV;
+  }
+  for (std::size_t t = 0; t < latMass_.size(); ++t) {
+    const std::size_t c = topLayerStart + t;
+    latMass_[t] *= invV;
+    latMx_[t] = latMx_[t] * invV - eps_[c] * latPressX[t] * invV;
+    latMy_[t] = latMy_[t] * invV - eps_[c] * latPressY[t] * invV;
+    latMz_[t] *= invV;
+  }
+  netInflow_ = inflow - outflow;
+  diag_.inletMassFlow_kg_s = inflow;
+  diag_.outletMassFlow_kg_s = outflow;
+}
+
+void GasSolver::computeOutletRhs() {
+  auto& [dRho, dUx, dUy, dW] = outletRhs_[0];
+  const auto& top = faces_.top();
+  if (config_.outlet == OutletKind::fixedPressure) {
+    for (auto* v : {&dRho, &dUx, &dUy, &dW}) std::fill(v->begin(), v->end(), 0.0);
+    return;
+  }
+  const double c = soundSpeed_, c2 = soundSpeed2_, g = config_.gravity_m_s2;
+  const double lRef = faces_.grid().height_m();
+  for (std::size_t t = 0; t < top.size(); ++t) {
+    const std::size_t cell = top[t].cell;
+    const double h = top[t].halfThickness_m;
+    const double rho = rhoB_[t], w = wB_[t], pb = c2 * rho;
+    // One-sided derivatives from the interior (physics.md 8.1).
+    const double dpdz = (pb - p_[cell]) / h, dwdz = (w - uz_[cell]) / h;
+    const double lPlus = (w + c) * (dpdz + rho * c * dwdz);  // outgoing acoustic wave
+    const double mach = w / c;
+    const double k = config_.outletRelaxation * (1.0 - mach * mach) * c / lRef;
+    // Incoming wave: linear relaxation to p_inf, plus rho c g so that the hydrostatic state with
+    // p_b = p_inf is steady (without it the outlet settles rho c g / K = 5 Pa above p_inf).
+    const double lMinus = k * (pb - config_.outletPressure_pa) + rho * c * g;
+    // Transverse terms: the in-plane parts of the top cell's balance, as primitive rates.
+    const double alpha = alpha_[cell];
+    const double dRhoT = latMass_[t] / eps_[cell];
+    const double dUxT = (latMx_[t] - ux_[cell] * latMass_[t]) / alpha;
+    const double dUyT = (latMy_[t] - uy_[cell] * latMass_[t]) / alpha;
+    const double dWT = (latMz_[t] - uz_[cell] * latMass_[t]) / alpha;
+    dRho[t] = -(lPlus + lMinus) / (2.0 * c2) + dRhoT;
+    dW[t] = -(lPlus - lMinus) / (2.0 * rho * c) + dWT - g;
+    // Tangential velocity: carried out of the domain where w > 0; relaxed to 0 on back-flow.
+    const double lx = w > 0.0 ? w * (uxB_[t] - ux_[cell]) / h : k * uxB_[t];
+    const double ly = w > 0.0 ? w * (uyB_[t] - uy_[cell]) / h : k * uyB_[t];
+    dUx[t] = -lx + dUxT;
+    dUy[t] = -ly + dUyT;
+  }
+}
+
+void GasSolver::updateDiagnostics() {
+  const auto& bottom = faces_.bottom();
+  const auto& top = faces_.top();
+  const std::size_t perLayer = faces_.grid().cellsPerLayer();
+  const bool twoLayers = faces_.grid().layers() > 1;
+  double pBottom = 0.0, pTop = 0.0;
+  for (const BoundaryFace& f : bottom)
+    pBottom += twoLayers ? 1.5 * p_[f.cell] - 0.5 * p_[f.cell + perLayer] : p_[f.cell];
+  for (std::size_t t = 0; t < top.size(); ++t) pTop += soundSpeed2_ * rhoB_[t];
+  diag_.bottomPressure_pa = pBottom / static_cast<double>(bottom.size());
+  diag_.topPressure_pa = pTop / static_cast<double>(top.size());
+  double maxSpeed2 = 0.0;
+  for (std::size_t c = 0; c < alpha_.size(); ++c)
+    maxSpeed2 = std::max(maxSpeed2, ux_[c] * ux_[c] + uy_[c] * uy_[c] + uz_[c] * uz_[c]);
+  diag_.maxSpeed_m_s = std::sqrt(maxSpeed2);
+  diag_.maxAcousticCourant = (diag_.maxSpeed_m_s + soundSpeed_) * config_.timeStep_s / faces_.shortestDistance_m();
+}
+
+GasSolver::Residual GasSolver::residual() {
+  updatePrimitives();
+  computeRhs();
+  computeOutletRhs();
+  return {rhs_[0][0], rhs_[0][1], rhs_[0][2], rhs_[0][3]};
+}
+
+void GasSolver::step() {
+  updatePrimitives();
+  computeRhs();
+  computeOutletRhs();
+  updateDiagnostics();
+  const double h = config_.timeStep_s;
+  const int depth = std::min(historyDepth_, 2);
+  std::array<std::vector<double>*, c_fields> state{&alpha_, &mx_, &my_, &mz_};
+  for (int q = 0; q < c_fields; ++q) {
+    std::vector<double>& y = *state[q];
+    const auto& f0 = rhs_[0][q];
+    const auto& f1 = rhs_[1][q];
+    const auto& f2 = rhs_[2][q];
+    for (std::size_t c = 0; c < y.size(); ++c) y[c] += ab3Increment(depth, h, f0[c], f1[c], f2[c]);
+  }
+  if (config_.outlet == OutletKind::characteristic) {
+    std::array<std::vector<double>*, c_outletFields> outlet{&rhoB_, &uxB_, &uyB_, &wB_};
+    for (int q = 0; q < c_outletFields; ++q) {
+      std::vector<double>& y = *outlet[q];
+      const auto& f0 = outletRhs_[0][q];
+      const auto& f1 = outletRhs_[1][q];
+      const auto& f2 = outletRhs_[2][q];
+      for (std::size_t t = 0; t < y.size(); ++t) y[t] += ab3Increment(depth, h, f0[t], f1[t], f2[t]);
+    }
+  }
+  netInflowHistory_[2] = netInflowHistory_[1];
+  netInflowHistory_[1] = netInflowHistory_[0];
+  netInflowHistory_[0] = netInflow_;
+  integratedInflow_ += ab3Increment(depth, h, netInflowHistory_[0], netInflowHistory_[1], netInflowHistory_[2]);
+  std::swap(rhs_[2], rhs_[1]);
+  std::swap(rhs_[1], rhs_[0]);
+  std::swap(outletRhs_[2], outletRhs_[1]);
+  std::swap(outletRhs_[1], outletRhs_[0]);
+  historyDepth_ = std::min(historyDepth_ + 1, 2);
+  ++steps_;
+  double massNow = 0.0;
+  for (double a : alpha_) massNow += a * cellVolume_;
+  diag_.gasMass_kg = massNow;
+  diag_.massBalanceError = (massNow - initialMass_ - integratedInflow_) / initialMass_;
+  if (!std::isfinite(massNow)) throw std::runtime_error("gas state is not finite");
+}
+
+std::vector<double> GasSolver::saveState() const {
+  std::vector<double> out;
+  auto append = [&](const std::vector<double>& v) { out.insert(out.end(), v.begin(), v.end()); };
+  for (const auto* v : {&alpha_, &mx_, &my_, &mz_, &eps_, &rhoB_, &uxB_, &uyB_, &wB_}) append(*v);
+  for (int h = 1; h <= 2; ++h) {
+    for (const auto& f : rhs_[h]) append(f);
+    for (const auto& f : outletRhs_[h]) append(f);
+  }
+  out.push_back(static_cast<double>(historyDepth_));
+  out.push_back(static_cast<double>(steps_));
+  out.push_back(netInflowHistory_[0]);
+  out.push_back(netInflowHistory_[1]);
+  out.push_back(netInflowHistory_[2]);
+  out.push_back(initialMass_);
+  out.push_back(integratedInflow_);
+  return out;
+}
+
+void GasSolver::restoreState(std::span<const double> saved) {
+  std::size_t pos = 0;
+  const std::size_t n = alpha_.size(), nTop = rhoB_.size();
+  const std::size_t expected = 5 * n + 4 * nTop + 2 * (c_fields * n + c_outletFields * nTop) + 7;
+  if (saved.size() != expected)
+    throw std::invalid_argument("gas state has " + std::to_string(saved.size()) + " values, expected " +
+                                std::to_string(expected) + " for this grid");
+  auto take = [&](std::vector<double>& v) {
+    std::copy(saved.begin() + static_cast<std::ptrdiff_t>(pos), saved.begin() + static_cast<std::ptrdiff_t>(pos + v.size()),
+              v.begin());
+    pos += v.size();
+  };
+  for (auto* v : {&alpha_, &mx_, &my_, &mz_, &eps_, &rhoB_, &uxB_, &uyB_, &wB_}) take(*v);
+  for (int h = 1; h <= 2; ++h) {
+    for (auto& f : rhs_[h]) take(f);
+    for (auto& f : outletRhs_[h]) take(f);
+  }
+  historyDepth_ = static_cast<int>(saved[pos++]);
+  steps_ = static_cast<std::uint64_t>(saved[pos++]);
+  netInflowHistory_[0] = saved[pos++];
+  netInflowHistory_[1] = saved[pos++];
+  netInflowHistory_[2] = saved[pos++];
+  initialMass_ = saved[pos++];
+  integratedInflow_ = saved[pos++];
+  updatePrimitives();
+}
+
+}  // namespace fbmr::fluid

@@ -1,0 +1,161 @@
+// The gas phase: compressible, isothermal, volume-averaged (model A of physics.md 5.1), finite
+// volume on the constant-volume cylindrical grid (5.4) with Cartesian velocity components at cell
+// centres, explicit AB3 in time (6.1) with Euler and AB2 start-up.
+//
+// Conserved variables per cell c (per unit cell volume): alpha = eps rho_g (kg/m^3) and
+// m = eps rho_g u (kg m^-2 s^-1). eps is given from outside (the particles); p = c_T^2 alpha / eps.
+//
+//   V dalpha/dt = - sum_f mdot_f
+//   V dm/dt     = - sum_f mdot_f u_upwind - eps_c V (grad p)_c + sum_f mu eps_f (u_R - u_L) A_f / d_f
+//                 - F_particles,c + alpha g V
+//
+// Spatial scheme (physics.md 5.4 leaves it open; chosen here, documented in ARCHITECTURE.md):
+//   * mass flux: central, mdot_f = (m_L + m_R)/2 . S_f, plus a pressure dissipation of Rhie-Chow type
+//     that removes the odd-even (checkerboard) pressure mode of collocated grids,
+//       - D_f eps_f [ (p_R - p_L) - (grad p_L + grad p_R)/2 . d_LR ] A_f / |d_LR|,  D_f = xi |d_LR| / c_T,
+//     a third-difference term that vanishes for any linear pressure (the hydrostatic column is exact);
+//   * momentum advection: first-order upwind in the sign of mdot_f (robust at cell Reynolds numbers
+//     of ~450; its numerical viscosity |u| d / 2 is far below the drag relaxation in the bed);
+//   * pressure: Green-Gauss gradient with face pressure (p_L + p_R)/2, exact area vectors (hazard 13);
+//   * viscous stress: the Laplacian part div(eps mu grad u) of div(eps tau) (physics.md 5.1 lets the
+//     code choose the eps placement; the transpose and dilatation terms are dropped, they vanish for
+//     uniform eps and incompressible flow and are O(1e-3) of the drag here).
+// Boundaries (physics.md 8): full-slip wall (no mass or momentum flux, p_w = p_c); velocity inlet per
+// annulus with the superficial mass flux rho_c eps_in u_in (8.2), face pressure extrapolated linearly
+// from the two bottom cells; characteristic outlet (8.1) with one boundary state (rho_b, u_b) per top
+// face advanced by the same AB3 step, or a fixed-pressure outlet for comparison (hazard 15).
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include "simulate/fluid/gas_faces.h"
+#include "simulate/fluid/gas_properties.h"
+
+namespace fbmr {
+class Scene;
+}
+
+namespace fbmr::fluid {
+
+enum class OutletKind {
+  characteristic,  // NSCBC, partially non-reflecting (physics.md 8.1)
+  fixedPressure,   // p_b = p_infinity, zero-gradient velocity: reflects acoustic waves (comparison only)
+};
+
+struct GasConfig {
+  GasProperties gas;
+  double gravity_m_s2 = 9.81;             // along -z; 0 without [gravity]
+  double timeStep_s = 1.25e-6;            // the gas step
+  std::vector<double> inletInterstitial_m_s;  // per annulus, axial (physics.md 8.2)
+  double inletVoidage = 0.4;
+  OutletKind outlet = OutletKind::characteristic;
+  double outletPressure_pa = 1e5;         // p_infinity
+  double outletRelaxation = 0.25;         // sigma of physics.md 8.1
+  double pressureDissipation = 0.1;       // xi of the mass-flux pressure dissipation (see above)
+
+  // fluid.* keys (inlet velocities by annulus: inner annuli r < R - dr get fluid.inlet_velocity_inner_m_s,
+  // the outer annulus fluid.inlet_velocity_outer_m_s, both scaled by fluid.superficial_velocity_m_s /
+  // the mean superficial velocity they give, so the total matches the scene's superficial velocity).
+  static GasConfig fromScene(const Scene& scene, const CylindricalGrid& grid, double gasTimeStep_s);
+};
+
+// What the gas did in the last step (for the progress line and the output file).
+struct GasDiagnostics {
+  double inletMassFlow_kg_s = 0.0, outletMassFlow_kg_s = 0.0;
+  double gasMass_kg = 0.0;
+  double massBalanceError = 0.0;       // (M - M_0 - integrated net inflow) / M_0
+  double bottomPressure_pa = 0.0;      // area-mean pressure at the distributor face
+  double topPressure_pa = 0.0;         // area-mean pressure at the outlet face
+  double maxSpeed_m_s = 0.0;           // largest |u| in a cell
+  double maxAcousticCourant = 0.0;     // (|u| + c_T) dt / d_min
+};
+
+class GasSolver {
+ public:
+  // Starts at rest (u = 0) in hydrostatic equilibrium with the outlet pressure at the top
+  // (p differs from uniform by rho g H = 1.3 Pa on the paper grid), voidage 1 everywhere.
+  GasSolver(const CylindricalGrid& grid, GasConfig config);
+
+  const GasFaces& faces() const noexcept { return faces_; }
+  const GasConfig& config() const noexcept { return config_; }
+  std::size_t cellCount() const noexcept { return alpha_.size(); }
+
+  // Sets the cell voidage (from the particles). alpha = eps rho is conserved, so the pressure
+  // responds (p = c^2 alpha / eps): a particle entering a cell compresses its gas.
+  void setVoidage(std::span<const double> voidage);
+  // Total force on the particles of each cell from the drag (sum_i w_ic F_d,i, N); the gas receives
+  // minus this (physics.md 5.6; the -V grad p part is not returned, model A).
+  void setParticleForce(std::span<const double> fx_N, std::span<const double> fy_N, std::span<const double> fz_N);
+  // Overwrites the state (tests: uniform flow, pulses); keeps the voidage. Resets the AB3 history.
+  void setState(std::span<const double> pressure_pa, std::span<const double> ux, std::span<const double> uy,
+                std::span<const double> uz);
+
+  // One AB3 step of config.timeStep_s.
+  void step();
+
+  // Fields of the current state (flat cell order).
+  double voidage(std::size_t c) const noexcept { return eps_[c]; }
+  double density(std::size_t c) const noexcept { return alpha_[c] / eps_[c]; }
+  double pressure(std::size_t c) const noexcept { return soundSpeed2_ * alpha_[c] / eps_[c]; }
+  Vec3d velocity(std::size_t c) const noexcept {
+    const double inv = 1.0 / alpha_[c];
+    return {mx_[c] * inv, my_[c] * inv, mz_[c] * inv};
+  }
+  // Green-Gauss pressure gradient of the current state (Pa/m), per cell; also what the particles feel.
+  std::span<const double> pressureGradientX() const noexcept { return gradX_; }
+  std::span<const double> pressureGradientY() const noexcept { return gradY_; }
+  std::span<const double> pressureGradientZ() const noexcept { return gradZ_; }
+  std::span<const double> pressures() const noexcept { return p_; }
+  std::span<const double> velocitiesX() const noexcept { return ux_; }
+  std::span<const double> velocitiesY() const noexcept { return uy_; }
+  std::span<const double> velocitiesZ() const noexcept { return uz_; }
+
+  // The residual (time derivative per unit volume) of the current state without advancing it:
+  // tests of geometric conservation and of the hydrostatic balance.
+  struct Residual {
+    std::vector<double> mass, momX, momY, momZ;
+  };
+  Residual residual();
+
+  const GasDiagnostics& diagnostics() const noexcept { return diag_; }
+  std::uint64_t steps() const noexcept { return steps_; }
+
+  // The state for checkpoints: conserved variables, outlet states and the AB3 history, flattened.
+  std::vector<double> saveState() const;
+  void restoreState(std::span<const double> saved);
+
+ private:
+  void updatePrimitives();      // p, u and the Green-Gauss gradient from alpha, m, eps and the outlet state
+  void computeRhs();            // into rhs_[0]
+  void computeOutletRhs();      // boundary-state derivatives into outletRhs_[0]
+  void updateDiagnostics();
+
+  // Per-cell conserved quantities and their right-hand sides (d/dt per unit volume).
+  static constexpr int c_fields = 4;  // alpha, m_x, m_y, m_z
+  static constexpr int c_outletFields = 4;  // rho_b, u_x,b, u_y,b, w_b
+
+  GasFaces faces_;
+  GasConfig config_;
+  double soundSpeed_, soundSpeed2_, cellVolume_;
+  std::vector<double> alpha_, mx_, my_, mz_, eps_;
+  std::vector<double> p_, ux_, uy_, uz_, gradX_, gradY_, gradZ_;
+  std::vector<double> particleFx_, particleFy_, particleFz_;
+  // Outlet boundary state per top face.
+  std::vector<double> rhoB_, uxB_, uyB_, wB_;
+  // Transverse (in-plane) parts of the top cells' right-hand sides, for the 3D outlet condition.
+  std::vector<double> latMass_, latMx_, latMy_, latMz_, latPx_, latPy_;
+  // rhs_[h][field][cell]: h = 0 current, 1 previous, 2 the one before.
+  std::array<std::array<std::vector<double>, c_fields>, 3> rhs_;
+  std::array<std::array<std::vector<double>, c_outletFields>, 3> outletRhs_;
+  int historyDepth_ = 0;
+  std::uint64_t steps_ = 0;
+  double netInflow_ = 0.0;     // last step's inflow - outflow (kg/s), and its AB3 history
+  std::array<double, 3> netInflowHistory_{};
+  double initialMass_ = 0.0, integratedInflow_ = 0.0;
+  GasDiagnostics diag_;
+};
+
+}  // namespace fbmr::fluid

@@ -124,6 +124,8 @@ std::vector<KeySpec> buildSchema() {
       real("fluid.outlet_relaxation", 0.25, closed(0.0, 2.0), "NSCBC relaxation sigma (physics.md 8.1)"),
       real("fluid.pressure_dissipation", 0.1, closed(0.0, 0.15),
            "mass-flux pressure dissipation xi against checkerboard modes (gas_solver.h)"),
+      real("fluid.momentum_dissipation", 0.05, closed(0.0, 0.5),
+           "momentum-flux dissipation xi_m against odd-even modes of eps rho u (gas_solver.h)"),
       real("fluid.drag_voidage_min", 0.3, halfOpen(0.05, 1.0),
            "drag-law voidage argument clipped (and counted) below this (physics.md 7.4)"),
       real("fluid.voidage_error_below", 0.2, halfOpen(0.0, 1.0),

@@ -41,3 +41,8 @@ add_library(fbmr_fluid
 )
 target_link_libraries(fbmr_fluid PUBLIC fbmr_common PRIVATE OpenMP::OpenMP_CXX)
 fbmr_warnings(fbmr_fluid)
+
+# Two-way gas-particle coupling (issue 5): the gas solver as a DEM external force.
+add_library(fbmr_coupling coupling/fluid_coupling.cpp)
+target_link_libraries(fbmr_coupling PUBLIC fbmr_dem fbmr_fluid PRIVATE OpenMP::OpenMP_CXX)
+fbmr_warnings(fbmr_coupling)

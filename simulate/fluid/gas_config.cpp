@@ -17,6 +17,7 @@ GasConfig GasConfig::fromScene(const Scene& scene, const CylindricalGrid& grid, 
   c.outletPressure_pa = c.gas.initialPressure_pa;
   c.outletRelaxation = scene.getDouble("fluid.outlet_relaxation");
   c.pressureDissipation = scene.getDouble("fluid.pressure_dissipation");
+  c.momentumDissipation = scene.getDouble("fluid.momentum_dissipation");
   c.outlet = scene.getString("fluid.outlet") == "fixed_pressure" ? OutletKind::fixedPressure : OutletKind::characteristic;
 
   const double superficial = scene.getDouble("fluid.superficial_velocity_m_s");

@@ -29,6 +29,7 @@ struct InteriorFace {
   double areaMagnitude_m2 = 0.0;
   Vec3d leftToRight_m;                // centroid(right) - centroid(left)
   double distance_m = 0.0;            // |leftToRight|
+  Vec3d centroid_m;                   // of the face (for curved faces: of the arc at its radius)
   FaceKind kind = FaceKind::axial;
 };
 
@@ -37,6 +38,7 @@ struct BoundaryFace {
   Vec3d area_m2;  // outward
   double areaMagnitude_m2 = 0.0;
   double halfThickness_m = 0.0;  // distance from the cell centroid to the face along its normal
+  Vec3d centroid_m;
 };
 
 class GasFaces {

@@ -31,6 +31,8 @@ GasSolver::GasSolver(const CylindricalGrid& grid, GasConfig config) : faces_(gri
   for (auto* v : {&rhoB_, &uxB_, &uyB_, &wB_, &latMass_, &latMx_, &latMy_, &latMz_, &latPx_, &latPy_}) v->assign(nTop, 0.0);
   for (auto& h : rhs_)
     for (auto& f : h) f.assign(n, 0.0);
+  for (auto& g : momGrad_) g.assign(n, 0.0);
+  for (auto* v : {&recUx_, &recUy_, &recUz_}) v->assign(n, 0.0);
   for (auto& h : outletRhs_)
     for (auto& f : h) f.assign(nTop, 0.0);
 
@@ -48,6 +50,13 @@ GasSolver::GasSolver(const CylindricalGrid& grid, GasConfig config) : faces_(gri
 }
 
 void GasSolver::setVoidage(std::span<const double> voidage) { std::copy(voidage.begin(), voidage.end(), eps_.begin()); }
+
+void GasSolver::setVoidageAtConstantPressure(std::span<const double> voidage) {
+  updatePrimitives();
+  const std::vector<double> p = p_, ux = ux_, uy = uy_, uz = uz_;
+  setVoidage(voidage);
+  setState(p, ux, uy, uz);  // also restarts the AB3 history: meant for t = 0
+}
 
 void GasSolver::setParticleForce(std::span<const double> fx, std::span<const double> fy, std::span<const double> fz) {
   std::copy(fx.begin(), fx.end(), particleFx_.begin());
@@ -130,7 +139,85 @@ void GasSolver::updatePrimitives() {
   }
 }
 
+double GasSolver::interiorMassFlux(const InteriorFace& f) const noexcept {
+  const std::size_t L = f.left, R = f.right;
+  const Vec3d& S = f.area_m2;
+  const double central = 0.5 * ((mx_[L] + mx_[R]) * S.x + (my_[L] + my_[R]) * S.y + (mz_[L] + mz_[R]) * S.z);
+  const double epsF = 0.5 * (eps_[L] + eps_[R]);
+  const Vec3d& d = f.leftToRight_m;
+  const double thirdDifference =
+      (p_[R] - p_[L]) - 0.5 * ((gradX_[L] + gradX_[R]) * d.x + (gradY_[L] + gradY_[R]) * d.y + (gradZ_[L] + gradZ_[R]) * d.z);
+  return central - (config_.pressureDissipation / soundSpeed_) * epsF * f.areaMagnitude_m2 * thirdDifference;
+}
+
+void GasSolver::reconstructVelocity() {
+  // m_rec,c = (1/V) sum_f mdot_f (x_f - x_c), mdot_f outward: exact for a uniform m (the cell's
+  // sum_f (x_f - x_c) S_f^T = V I), and equal to the face fluxes' mean in a steady flow, where the
+  // cell-centred m may carry an odd-even mode.
+  for (auto* v : {&recUx_, &recUy_, &recUz_}) std::fill(v->begin(), v->end(), 0.0);
+  const auto& centroid = faces_.centroids();
+  auto add = [&](std::size_t c, double mdotOut, const Vec3d& xf) {
+    recUx_[c] += mdotOut * (xf.x - centroid[c].x);
+    recUy_[c] += mdotOut * (xf.y - centroid[c].y);
+    recUz_[c] += mdotOut * (xf.z - centroid[c].z);
+  };
+  for (const InteriorFace& f : faces_.interior()) {
+    const double mdot = interiorMassFlux(f);
+    add(f.left, mdot, f.centroid_m);
+    add(f.right, -mdot, f.centroid_m);
+  }
+  for (const BoundaryFace& f : faces_.bottom()) {
+    const double uIn = config_.inletInterstitial_m_s[faces_.annulusOfCell(f.cell)];
+    add(f.cell, -(alpha_[f.cell] / eps_[f.cell]) * config_.inletVoidage * uIn * f.areaMagnitude_m2, f.centroid_m);
+  }
+  const auto& top = faces_.top();
+  for (std::size_t t = 0; t < top.size(); ++t) {
+    const std::size_t c = top[t].cell;
+    add(c, eps_[c] * rhoB_[t] * wB_[t] * top[t].areaMagnitude_m2, top[t].centroid_m);
+  }
+  for (std::size_t c = 0; c < recUx_.size(); ++c) {
+    const double inv = 1.0 / (alpha_[c] * cellVolume_);
+    recUx_[c] *= inv;
+    recUy_[c] *= inv;
+    recUz_[c] *= inv;
+  }
+}
+
+void GasSolver::updateMomentumGradient() {
+  // Green-Gauss gradient of m (G_ab = dm_a/dx_b), face value the mean of the two cells; boundary
+  // faces take the cell's own m (wall, top) or the inflow's (bottom). Only for the dissipation below.
+  for (auto& g : momGrad_) std::fill(g.begin(), g.end(), 0.0);
+  const std::array<const std::vector<double>*, 3> m{&mx_, &my_, &mz_};
+  auto add = [&](std::size_t c, const double mf[3], const Vec3d& S, double sign) {
+    for (int a = 0; a < 3; ++a) {
+      momGrad_[3 * a + 0][c] += sign * mf[a] * S.x;
+      momGrad_[3 * a + 1][c] += sign * mf[a] * S.y;
+      momGrad_[3 * a + 2][c] += sign * mf[a] * S.z;
+    }
+  };
+  for (const InteriorFace& f : faces_.interior()) {
+    double mf[3];
+    for (int a = 0; a < 3; ++a) mf[a] = 0.5 * ((*m[a])[f.left] + (*m[a])[f.right]);
+    add(f.left, mf, f.area_m2, 1.0);
+    add(f.right, mf, f.area_m2, -1.0);
+  }
+  for (const auto* list : {&faces_.wall(), &faces_.top()})
+    for (const BoundaryFace& f : *list) {
+      const double mf[3] = {mx_[f.cell], my_[f.cell], mz_[f.cell]};
+      add(f.cell, mf, f.area_m2, 1.0);
+    }
+  for (const BoundaryFace& f : faces_.bottom()) {
+    const double rho = alpha_[f.cell] / eps_[f.cell];
+    const double mf[3] = {0.0, 0.0, rho * config_.inletVoidage * config_.inletInterstitial_m_s[faces_.annulusOfCell(f.cell)]};
+    add(f.cell, mf, f.area_m2, 1.0);
+  }
+  const double invV = 1.0 / cellVolume_;
+  for (auto& g : momGrad_)
+    for (double& v : g) v *= invV;
+}
+
 void GasSolver::computeRhs() {
+  updateMomentumGradient();
   auto& [mass, momX, momY, momZ] = rhs_[0];
   for (auto* v : {&mass, &momX, &momY, &momZ}) std::fill(v->begin(), v->end(), 0.0);
   std::fill(latMass_.begin(), latMass_.end(), 0.0);
@@ -141,7 +228,7 @@ void GasSolver::computeRhs() {
   const std::size_t perLayer = grid.cellsPerLayer();
   const std::size_t topLayerStart = perLayer * (grid.layers() - 1);
   const double mu = config_.gas.viscosity_pa_s;
-  const double dissipation = config_.pressureDissipation / soundSpeed_;  // D_f / |d_LR| (s/m)
+  const double momentumDissipation = 0.5 * config_.momentumDissipation * soundSpeed_;  // m/s
   // Lateral pressure force on top cells (sum over in-plane faces of p_f S_f), for the outlet's
   // transverse terms.
   std::vector<double>& latPressX = latPx_;
@@ -152,18 +239,28 @@ void GasSolver::computeRhs() {
   for (const InteriorFace& f : faces_.interior()) {
     const std::size_t L = f.left, R = f.right;
     const Vec3d& S = f.area_m2;
-    const double central = 0.5 * ((mx_[L] + mx_[R]) * S.x + (my_[L] + my_[R]) * S.y + (mz_[L] + mz_[R]) * S.z);
     const double epsF = 0.5 * (eps_[L] + eps_[R]);
     const Vec3d& d = f.leftToRight_m;
-    const double thirdDifference =
-        (p_[R] - p_[L]) -
-        0.5 * ((gradX_[L] + gradX_[R]) * d.x + (gradY_[L] + gradY_[R]) * d.y + (gradZ_[L] + gradZ_[R]) * d.z);
-    const double mdot = central - dissipation * epsF * f.areaMagnitude_m2 * thirdDifference;  // kg/s, L -> R
+    const double mdot = interiorMassFlux(f);  // kg/s, L -> R
+    // Momentum dissipation: a face pressure -xi_m c_T / 2 times the third difference of the normal
+    // mass flux m . n, which damps the odd-even mode of m that the central mass flux cannot see.
+    const double invA = 1.0 / f.areaMagnitude_m2;
+    const double nx = S.x * invA, ny = S.y * invA, nz = S.z * invA;
+    double averagedSlope = 0.0;  // n . ((G_L + G_R) / 2) d
+    {
+      const double n3[3] = {nx, ny, nz}, d3[3] = {d.x, d.y, d.z};
+      for (int a = 0; a < 3; ++a)
+        for (int b = 0; b < 3; ++b) averagedSlope += n3[a] * 0.5 * (momGrad_[3 * a + b][L] + momGrad_[3 * a + b][R]) * d3[b];
+    }
+    const double fluxThirdDifference =
+        nx * (mx_[R] - mx_[L]) + ny * (my_[R] - my_[L]) + nz * (mz_[R] - mz_[L]) - averagedSlope;
+    const double dissipativePressure = -momentumDissipation * fluxThirdDifference;  // Pa
+    const double pressureFlux = epsF * dissipativePressure;                        // times S: N
     const std::size_t up = mdot >= 0.0 ? L : R;
     const double viscous = mu * epsF * f.areaMagnitude_m2 / f.distance_m;  // kg/s: times (u_R - u_L)
-    const double fx = mdot * ux_[up] - viscous * (ux_[R] - ux_[L]);
-    const double fy = mdot * uy_[up] - viscous * (uy_[R] - uy_[L]);
-    const double fz = mdot * uz_[up] - viscous * (uz_[R] - uz_[L]);
+    const double fx = mdot * ux_[up] - viscous * (ux_[R] - ux_[L]) + pressureFlux * S.x;
+    const double fy = mdot * uy_[up] - viscous * (uy_[R] - uy_[L]) + pressureFlux * S.y;
+    const double fz = mdot * uz_[up] - viscous * (uz_[R] - uz_[L]) + pressureFlux * S.z;
     mass[L] -= mdot;
     mass[R] += mdot;
     momX[L] -= fx;

@@ -14,6 +14,11 @@
 //     that removes the odd-even (checkerboard) pressure mode of collocated grids,
 //       - D_f eps_f [ (p_R - p_L) - (grad p_L + grad p_R)/2 . d_LR ] A_f / |d_LR|,  D_f = xi |d_LR| / c_T,
 //     a third-difference term that vanishes for any linear pressure (the hydrostatic column is exact);
+//   * momentum dissipation: the central mass flux cannot see an odd-even mode of m either (it
+//     appears behind a layered bed and biases the drag by ~2 %); a face pressure
+//       p_diss = - (xi_m c_T / 2) [ (m_R - m_L) . n - n . (G_L + G_R)/2 d_LR ],  G = grad m (Green-Gauss),
+//     applied as a conservative momentum flux eps_f p_diss S_f, damps it at 2 xi_m c_T / dz and
+//     vanishes for linear m (a uniform superficial flow through a layered bed is untouched);
 //   * momentum advection: first-order upwind in the sign of mdot_f (robust at cell Reynolds numbers
 //     of ~450; its numerical viscosity |u| d / 2 is far below the drag relaxation in the bed);
 //   * pressure: Green-Gauss gradient with face pressure (p_L + p_R)/2, exact area vectors (hazard 13);
@@ -55,6 +60,7 @@ struct GasConfig {
   double outletPressure_pa = 1e5;         // p_infinity
   double outletRelaxation = 0.25;         // sigma of physics.md 8.1
   double pressureDissipation = 0.1;       // xi of the mass-flux pressure dissipation (see above)
+  double momentumDissipation = 0.05;      // xi_m of the momentum-flux dissipation (see above)
 
   // fluid.* keys (inlet velocities by annulus: inner annuli r < R - dr get fluid.inlet_velocity_inner_m_s,
   // the outer annulus fluid.inlet_velocity_outer_m_s, both scaled by fluid.superficial_velocity_m_s /
@@ -86,6 +92,9 @@ class GasSolver {
   // Sets the cell voidage (from the particles). alpha = eps rho is conserved, so the pressure
   // responds (p = c^2 alpha / eps): a particle entering a cell compresses its gas.
   void setVoidage(std::span<const double> voidage);
+  // The same, but at constant pressure and velocity (alpha and m rescaled): for the first voidage,
+  // so that particles present at t = 0 start in the hydrostatic rest state. Restarts the mass balance.
+  void setVoidageAtConstantPressure(std::span<const double> voidage);
   // Total force on the particles of each cell from the drag (sum_i w_ic F_d,i, N); the gas receives
   // minus this (physics.md 5.6; the -V grad p part is not returned, model A).
   void setParticleForce(std::span<const double> fx_N, std::span<const double> fy_N, std::span<const double> fz_N);
@@ -95,6 +104,19 @@ class GasSolver {
 
   // One AB3 step of config.timeStep_s.
   void step();
+  // Recomputes p, u and the pressure gradient after setVoidage (step() does this itself).
+  void updateFields() {
+    updatePrimitives();
+    reconstructVelocity();
+  }
+  // The gas velocity reconstructed from the face mass fluxes (m/s), per cell, as of the last
+  // updateFields(): what the particles' drag uses. On this collocated grid a bed whose voidage
+  // varies from layer to layer drives an odd-even mode in the cell-centred m (the cell pressure
+  // gradient cannot follow a drag that changes from cell to cell), which biased the fixed-bed drag
+  // by 4 %; the face fluxes carry no such mode.
+  std::span<const double> reconstructedVelocityX() const noexcept { return recUx_; }
+  std::span<const double> reconstructedVelocityY() const noexcept { return recUy_; }
+  std::span<const double> reconstructedVelocityZ() const noexcept { return recUz_; }
 
   // Fields of the current state (flat cell order).
   double voidage(std::size_t c) const noexcept { return eps_[c]; }
@@ -130,6 +152,9 @@ class GasSolver {
  private:
   void updatePrimitives();      // p, u and the Green-Gauss gradient from alpha, m, eps and the outlet state
   void computeRhs();            // into rhs_[0]
+  void updateMomentumGradient();  // momGrad_ from m
+  void reconstructVelocity();     // recU*_ from the face mass fluxes
+  double interiorMassFlux(const InteriorFace& f) const noexcept;  // kg/s, left -> right
   void computeOutletRhs();      // boundary-state derivatives into outletRhs_[0]
   void updateDiagnostics();
 
@@ -143,6 +168,8 @@ class GasSolver {
   std::vector<double> alpha_, mx_, my_, mz_, eps_;
   std::vector<double> p_, ux_, uy_, uz_, gradX_, gradY_, gradZ_;
   std::vector<double> particleFx_, particleFy_, particleFz_;
+  std::array<std::vector<double>, 9> momGrad_;
+  std::vector<double> recUx_, recUy_, recUz_;  // G_ab = dm_a / dx_b at index 3 a + b
   // Outlet boundary state per top face.
   std::vector<double> rhoB_, uxB_, uyB_, wB_;
   // Transverse (in-plane) parts of the top cells' right-hand sides, for the 3D outlet condition.

@@ -3,3 +3,4 @@ fbmr_add_gtest(NAME kinematic_field_test SOURCES kinematic/kinematic_field_test.
 fbmr_add_gtest(NAME output_schedule_test SOURCES output/output_schedule_test.cpp LIBS fbmr_simulate)
 add_subdirectory(dem)
 add_subdirectory(fluid)
+add_subdirectory(coupling)

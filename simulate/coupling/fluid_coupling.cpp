@@ -1,0 +1,221 @@
+#include "simulate/coupling/fluid_coupling.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <string>
+
+#include "common/constants.h"
+#include "common/errors.h"
+#include "common/scene.h"
+#include "simulate/fluid/drag/drag_laws.h"
+
+namespace fbmr::coupling {
+namespace {
+
+// Explicit-step limits of physics.md 6.3 (hazards 16, 17).
+constexpr double c_maxAcousticCourant = 0.3;
+constexpr double c_maxDragRelaxation = 0.54;  // dt beta / (eps rho_g): AB3 real-axis limit 6/11
+
+std::string fmt(const char* f, double v) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, f, v);
+  return buf;
+}
+
+}  // namespace
+
+FluidCoupling::FluidCoupling(const Scene& scene, double particleTimeStep_s)
+    : grid_(std::make_unique<fluid::CylindricalGrid>(fluid::CylindricalGrid::fromScene(scene))),
+      voidage_(*grid_) {
+  stepsPerGasStep_ = static_cast<int>(scene.getInt("fluid.steps_per_particle_step"));
+  gas_ = std::make_unique<fluid::GasSolver>(
+      *grid_, fluid::GasConfig::fromScene(scene, *grid_, stepsPerGasStep_ * particleTimeStep_s));
+  law_ = &fluid::dragLawFromScene(scene);
+  viscosity_pa_s_ = gas_->config().gas.viscosity_pa_s;
+  dragVoidageMin_ = scene.getDouble("fluid.drag_voidage_min");
+  voidageErrorBelow_ = scene.getDouble("fluid.voidage_error_below");
+  const std::size_t cells = grid_->cellCount();
+  cellFx_.assign(cells, 0.0);
+  cellFy_.assign(cells, 0.0);
+  cellFz_.assign(cells, 0.0);
+  checkStartUp(scene, particleTimeStep_s);
+}
+
+void FluidCoupling::checkStartUp(const Scene& scene, double particleTimeStep_s) const {
+  const fluid::GasConfig& g = gas_->config();
+  const double c = g.gas.isothermalSoundSpeed_m_s();
+  const double uMax = *std::max_element(g.inletInterstitial_m_s.begin(), g.inletInterstitial_m_s.end());
+  const double dMin = gas_->faces().shortestDistance_m();
+  const double courant = (c + uMax) * g.timeStep_s / dMin;
+  const std::string steps = "integration.time_step_s x fluid.steps_per_particle_step = " +
+                            fmt("%.4g", particleTimeStep_s) + " s x " + std::to_string(stepsPerGasStep_);
+  if (courant > c_maxAcousticCourant)
+    throw InputError(scene.where("fluid.steps_per_particle_step") + ": gas step " + steps +
+                     " gives an acoustic Courant number (c_T + |u|) dt / d_min = " + fmt("%.3g", courant) + " > " +
+                     fmt("%.2g", c_maxAcousticCourant) + " (c_T = " + fmt("%.1f", c) + " m/s, d_min = " +
+                     fmt("%.3g", dMin * 1e3) + " mm; physics.md 6.3, hazard 16): use a smaller gas step");
+  // Drag stiffness at the densest voidage the drag law sees (hazard 17), at the inlet velocity.
+  const double d = scene.getDouble("particles.diameter_m");
+  const double rho = g.gas.initialDensity_kg_m3();
+  const double eps = dragVoidageMin_;
+  fluid::DragInput in{d, eps, eps * uMax, rho, viscosity_pa_s_};
+  const double beta = fluid::momentumExchange_kg_m3_s(law_->coefficient, in);
+  const double relaxation = g.timeStep_s * beta / (eps * rho);
+  if (relaxation > c_maxDragRelaxation)
+    throw InputError(scene.where("fluid.steps_per_particle_step") + ": gas step " + steps +
+                     " gives dt beta / (eps rho_g) = " + fmt("%.3g", relaxation) + " > 0.54 at eps = " +
+                     fmt("%.2f", eps) + " (physics.md 6.3, hazard 17): the dense-bed cells would diverge");
+}
+
+void FluidCoupling::refresh(const dem::ParticleState& s) {
+  const std::size_t n = s.size();
+  voidage_.update({s.position.x, s.position.y, s.position.z, s.radius});
+  diag_.voidage = voidage_.stats(dragVoidageMin_);
+  std::vector<double> eps = voidage_.voidages();
+  for (std::size_t c = 0; c < eps.size(); ++c) {
+    if (!(eps[c] >= voidageErrorBelow_)) {
+      const fluid::CellIndex ci = grid_->cellIndex(c);
+      throw InstabilityError("gas cell (annulus " + std::to_string(ci.annulus) + ", sector " +
+                             std::to_string(ci.sector) + ", layer " + std::to_string(ci.layer) + ") has voidage " +
+                             fmt("%.4g", eps[c]) + " < fluid.voidage_error_below = " + fmt("%.3g", voidageErrorBelow_) +
+                             " at step " + std::to_string(s.step) +
+                             ": particles overlap far more than a packing allows (contact time step or stiffness?)");
+    }
+    eps[c] = std::min(eps[c], 1.0);  // > 1 only by rounding (physics.md 7.4)
+  }
+  if (diag_.gasSteps == 0 && calls_ == 0)
+    gas_->setVoidageAtConstantPressure(eps);  // t = 0: the bed starts in the gas at rest
+  else
+    gas_->setVoidage(eps);
+  // The pressure gradient and velocities must be those of the state with this voidage.
+  gas_->updateFields();
+  for (auto* v : {&factor_, &gasUx_, &gasUy_, &gasUz_, &gradX_, &gradY_, &gradZ_}) v->resize(n);
+  const auto ux = gas_->reconstructedVelocityX(), uy = gas_->reconstructedVelocityY(), uz = gas_->reconstructedVelocityZ();
+  const auto gx = gas_->pressureGradientX(), gy = gas_->pressureGradientY(), gz = gas_->pressureGradientZ();
+  std::uint64_t clips = 0;
+  const fluid::DragCoefficientFn law = law_->coefficient;
+  const double mu = viscosity_pa_s_, epsMin = dragVoidageMin_;
+#pragma omp parallel for schedule(static) reduction(+ : clips) if (n >= dem::c_minParallelParticles)
+  for (std::size_t i = 0; i < n; ++i) {
+    double e = 0, vx = 0, vy = 0, vz = 0, px = 0, py = 0, pz = 0, rho = 0;
+    for (const fluid::CellWeight& w : voidage_.weights(i)) {
+      e += w.weight * eps[w.cell];
+      vx += w.weight * ux[w.cell];
+      vy += w.weight * uy[w.cell];
+      vz += w.weight * uz[w.cell];
+      px += w.weight * gx[w.cell];
+      py += w.weight * gy[w.cell];
+      pz += w.weight * gz[w.cell];
+      rho += w.weight * gas_->density(w.cell);
+    }
+    gasUx_[i] = vx, gasUy_[i] = vy, gasUz_[i] = vz;
+    gradX_[i] = px, gradY_[i] = py, gradZ_[i] = pz;
+    const double dx = vx - s.velocity.x[i], dy = vy - s.velocity.y[i], dz = vz - s.velocity.z[i];
+    const double slip = std::sqrt(dx * dx + dy * dy + dz * dz);
+    double eDrag = std::min(e, 1.0);
+    if (eDrag < epsMin) {
+      eDrag = epsMin;
+      ++clips;
+    }
+    // Physics.md 5.6: Re_i = eps_i rho_g |u_i - v_i| d / mu, k_i = 3 pi mu d eps_i F.
+    const fluid::DragInput in{2.0 * s.radius[i], eDrag, eDrag * slip, rho, mu};
+    factor_[i] = fluid::dragFactor_kg_s(law, in);
+  }
+  diag_.dragVoidageClips += clips;
+}
+
+void FluidCoupling::addForces(const dem::ParticleState& s, dem::Vec3Array& force) {
+  const bool gasStep = calls_ % static_cast<std::uint64_t>(stepsPerGasStep_) == 0;
+  if (gasStep || factor_.size() != s.size()) refresh(s);
+  ++calls_;
+  const std::size_t n = s.size();
+  if (drag_.size() != n) {
+    drag_.resize(n);
+    pressureForce_.resize(n);
+  }
+#pragma omp parallel for schedule(static) if (n >= dem::c_minParallelParticles)
+  for (std::size_t i = 0; i < n; ++i) {
+    const double k = factor_[i];
+    const double fx = k * (gasUx_[i] - s.velocity.x[i]);
+    const double fy = k * (gasUy_[i] - s.velocity.y[i]);
+    const double fz = k * (gasUz_[i] - s.velocity.z[i]);
+    const double r = s.radius[i];
+    const double volume = (4.0 / 3.0) * c_pi * r * r * r;
+    const double px = -volume * gradX_[i], py = -volume * gradY_[i], pz = -volume * gradZ_[i];
+    drag_.x[i] = fx, drag_.y[i] = fy, drag_.z[i] = fz;
+    pressureForce_.x[i] = px, pressureForce_.y[i] = py, pressureForce_.z[i] = pz;
+    force.x[i] += fx + px;
+    force.y[i] += fy + py;
+    force.z[i] += fz + pz;
+  }
+  if (!gasStep) return;
+  // Back-coupling with the same weights (hazard 12), in particle order.
+  std::fill(cellFx_.begin(), cellFx_.end(), 0.0);
+  std::fill(cellFy_.begin(), cellFy_.end(), 0.0);
+  std::fill(cellFz_.begin(), cellFz_.end(), 0.0);
+  voidage_.spread(drag_.x, cellFx_);
+  voidage_.spread(drag_.y, cellFy_);
+  voidage_.spread(drag_.z, cellFz_);
+  double particleSum = 0.0, cellSum = 0.0, pressureSum = 0.0;
+  for (std::size_t i = 0; i < n; ++i) {
+    particleSum += drag_.z[i];
+    pressureSum += pressureForce_.z[i];
+  }
+  double cellSumX = 0.0, cellSumY = 0.0, particleSumX = 0.0, particleSumY = 0.0;
+  for (std::size_t c = 0; c < cellFz_.size(); ++c) {
+    cellSum += cellFz_[c];
+    cellSumX += cellFx_[c];
+    cellSumY += cellFy_[c];
+  }
+  for (std::size_t i = 0; i < n; ++i) {
+    particleSumX += drag_.x[i];
+    particleSumY += drag_.y[i];
+  }
+  diag_.dragForceZ_N = particleSum;
+  diag_.pressureForceZ_N = pressureSum;
+  diag_.momentumExchangeResidual_N =
+      std::max({std::abs(cellSum - particleSum), std::abs(cellSumX - particleSumX), std::abs(cellSumY - particleSumY)});
+  gas_->setParticleForce(cellFx_, cellFy_, cellFz_);
+  gas_->step();
+  ++diag_.gasSteps;
+  const fluid::GasDiagnostics& g = gas_->diagnostics();
+  const fluid::GasConfig& gc = gas_->config();
+  diag_.bedPressureDrop_pa = g.bottomPressure_pa - g.topPressure_pa -
+                             gc.gas.initialDensity_kg_m3() * gc.gravity_m_s2 * grid_->height_m();
+}
+
+std::vector<double> FluidCoupling::saveState() const {
+  std::vector<double> out = gas_->saveState();
+  out.push_back(static_cast<double>(calls_));
+  out.push_back(static_cast<double>(diag_.dragVoidageClips));
+  out.push_back(static_cast<double>(factor_.size()));
+  for (const auto* v : {&factor_, &gasUx_, &gasUy_, &gasUz_, &gradX_, &gradY_, &gradZ_})
+    out.insert(out.end(), v->begin(), v->end());
+  return out;
+}
+
+void FluidCoupling::restoreState(std::span<const double> saved) {
+  // Layout: gas state, calls, clips, n, then 7 arrays of n.
+  if (saved.size() < 3) throw IoError("fluid checkpoint: too short");
+  // The gas part's length is fixed by the grid: find n from the tail.
+  const std::size_t gasSize = gas_->saveState().size();
+  if (saved.size() < gasSize + 3) throw IoError("fluid checkpoint: " + std::to_string(saved.size()) +
+                                                " values, fewer than the gas state of this grid needs");
+  gas_->restoreState(saved.subspan(0, gasSize));
+  std::size_t pos = gasSize;
+  calls_ = static_cast<std::uint64_t>(saved[pos++]);
+  diag_.dragVoidageClips = static_cast<std::uint64_t>(saved[pos++]);
+  const auto n = static_cast<std::size_t>(saved[pos++]);
+  if (saved.size() != pos + 7 * n)
+    throw IoError("fluid checkpoint: per-particle part has " + std::to_string(saved.size() - pos) +
+                  " values, expected 7 x " + std::to_string(n));
+  for (auto* v : {&factor_, &gasUx_, &gasUy_, &gasUz_, &gradX_, &gradY_, &gradZ_}) {
+    v->assign(saved.begin() + static_cast<std::ptrdiff_t>(pos), saved.begin() + static_cast<std::ptrdiff_t>(pos + n));
+    pos += n;
+  }
+  // The voidage weights are recomputed from the restored positions at the next gas step; between
+  // gas steps only the frozen per-particle fields above are used.
+}
+
+}  // namespace fbmr::coupling

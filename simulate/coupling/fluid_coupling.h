@@ -1,0 +1,87 @@
+// Two-way coupling of the gas (fluid::GasSolver) and the particles (dem::DemSystem), model A
+// (physics.md 5.1, 5.6, 5.7). Plugs into the DEM as an ExternalForce, so the contact code does not
+// know about the gas.
+//
+// Each particle step n (called by the DEM with the state at n, before it integrates):
+//   on a gas step (every fluid.steps_per_particle_step particle steps):
+//     1. voidage eps_c from the particle positions (volume split, physics.md 7.4);
+//     2. eps_i, u_i, (grad p)_i interpolated to each particle with the same weights w_ic;
+//     3. the drag factor k_i = 3 pi mu d eps_i F(eps_i*, Re_i) (eps_i* = max(eps_i, fluid.drag_voidage_min),
+//        each clip counted) - kept until the next gas step;
+//   every particle step: F_d,i = k_i (u_i - v_i) with the current v_i, F_gradp,i = -V_i (grad p)_i;
+//   on a gas step: S_p,c V_c = sum_i w_ic F_d,i spread with the same weights (so sum_c = sum_i to
+//     round-off, hazard 12), then one gas AB3 step of fluid.steps_per_particle_step x dt.
+// Particles see gas fields that are frozen between gas steps; with one gas step per particle
+// step (the paper's, the default) every quantity is current.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <vector>
+
+#include "simulate/dem/external_force.h"
+#include "simulate/fluid/drag/drag_registry.h"
+#include "simulate/fluid/gas_solver.h"
+#include "simulate/fluid/voidage.h"
+
+namespace fbmr {
+class Scene;
+}
+
+namespace fbmr::coupling {
+
+struct CouplingDiagnostics {
+  fluid::VoidageStats voidage;            // of the last gas step
+  std::uint64_t dragVoidageClips = 0;     // particle-steps whose drag voidage was clipped (cumulative)
+  std::uint64_t gasSteps = 0;
+  double dragForceZ_N = 0.0;              // sum_i F_d,i . e_z at the last gas step
+  double pressureForceZ_N = 0.0;          // sum_i F_gradp,i . e_z at the last gas step
+  double momentumExchangeResidual_N = 0.0;  // |sum_c S_p,c V_c - sum_i F_d,i| (hazard 12)
+  double bedPressureDrop_pa = 0.0;        // p(distributor) - p(outlet) - gas head (physics.md 9)
+};
+
+class FluidCoupling : public dem::ExternalForce {
+ public:
+  // From the scene's [fluid] (and [gravity]) tables; particleTimeStep_s is the DEM step.
+  FluidCoupling(const Scene& scene, double particleTimeStep_s);
+
+  void addForces(const dem::ParticleState& state, dem::Vec3Array& force) override;
+
+  const fluid::CylindricalGrid& grid() const noexcept { return *grid_; }
+  const fluid::GasSolver& gas() const noexcept { return *gas_; }
+  fluid::GasSolver& mutableGas() noexcept { return *gas_; }
+  const fluid::VoidageField& voidage() const noexcept { return voidage_; }
+  const CouplingDiagnostics& diagnostics() const noexcept { return diag_; }
+  int particleStepsPerGasStep() const noexcept { return stepsPerGasStep_; }
+  const fluid::DragLaw& dragLaw() const noexcept { return *law_; }
+
+  // Per-particle drag and pressure-gradient forces of the last call (N), rows as in the state.
+  const dem::Vec3Array& dragForce() const noexcept { return drag_; }
+  const dem::Vec3Array& pressureForce() const noexcept { return pressureForce_; }
+  // The per-cell force sum_i w_ic F_d,i given to the gas at the last gas step (N).
+  const std::vector<double>& cellForceZ() const noexcept { return cellFz_; }
+
+  // Checkpoint contents: the gas state and the per-particle fields frozen between gas steps.
+  std::vector<double> saveState() const;
+  void restoreState(std::span<const double> saved);
+
+ private:
+  void refresh(const dem::ParticleState& state);  // steps 1-3 above
+  void checkStartUp(const Scene& scene, double particleTimeStep_s) const;
+
+  std::unique_ptr<fluid::CylindricalGrid> grid_;
+  std::unique_ptr<fluid::GasSolver> gas_;
+  fluid::VoidageField voidage_;
+  const fluid::DragLaw* law_ = nullptr;
+  double viscosity_pa_s_ = 0.0, dragVoidageMin_ = 0.3, voidageErrorBelow_ = 0.2;
+  int stepsPerGasStep_ = 1;
+  std::uint64_t calls_ = 0;
+  // Frozen between gas steps, per particle row: drag factor k_i (kg/s), gas velocity u_i (m/s) and
+  // pressure gradient (Pa/m) at the particle.
+  std::vector<double> factor_, gasUx_, gasUy_, gasUz_, gradX_, gradY_, gradZ_;
+  dem::Vec3Array drag_, pressureForce_;
+  std::vector<double> cellFx_, cellFy_, cellFz_;
+  CouplingDiagnostics diag_;
+};
+
+}  // namespace fbmr::coupling

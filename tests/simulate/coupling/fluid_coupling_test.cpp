@@ -1,0 +1,201 @@
+// The gas-particle coupling with particles held still (no DEM): buoyancy of a bed in gas at
+// rest, momentum exchange to round-off, the fixed-bed pressure drop against the closed form of
+// physics.md 4.3, a particle crossing cells without pressure spikes, and the start-up checks
+// (hazards 9, 10, 12, 16, 17, 19).
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <string>
+#include <vector>
+
+#include "common/constants.h"
+#include "common/errors.h"
+#include "common/rng.h"
+#include "common/scene.h"
+#include "simulate/coupling/fluid_coupling.h"
+#include "simulate/fluid/drag/fluidisation.h"
+
+namespace fbmr::coupling {
+namespace {
+
+constexpr double c_diameter = 1.2e-3, c_density = 900.0;
+
+// A simple cubic lattice of spacing a filling r < R, 0 < z < layers a: solid fraction
+// (pi/6) d^3 / a^3 on average (the spheres overlap; they are held still).
+dem::ParticleState latticeBed(double radius_m, double spacing_m, int layers) {
+  std::vector<double> x, y, z;
+  const int half = static_cast<int>(radius_m / spacing_m) + 1;
+  for (int k = 0; k < layers; ++k)
+    for (int i = -half; i <= half; ++i)
+      for (int j = -half; j <= half; ++j) {
+        const double px = (i + 0.5) * spacing_m, py = (j + 0.5) * spacing_m;
+        if (px * px + py * py >= radius_m * radius_m) continue;
+        x.push_back(px), y.push_back(py), z.push_back((k + 0.5) * spacing_m);
+      }
+  dem::ParticleState s;
+  s.initialise(std::vector<double>(x.size(), 0.5 * c_diameter), c_density);
+  s.position.x = x, s.position.y = y, s.position.z = z;
+  return s;
+}
+
+std::string bedScene(double superficial, int annuli, int stepsPerGasStep = 1, bool gravity = true) {
+  return "[particles]\ncount = 1\n[fluid]\ninlet_profile = \"uniform\"\nsuperficial_velocity_m_s = " +
+         std::to_string(superficial) + "\nannuli = " + std::to_string(annuli) +
+         "\nsteps_per_particle_step = " + std::to_string(stepsPerGasStep) + "\n[bed]\ndiameter_m = " +
+         std::to_string(2 * 4.4e-3 * annuli) + "\n" + (gravity ? "[gravity]\n" : "");
+}
+
+void advance(FluidCoupling& coupling, dem::ParticleState& s, int steps) {
+  dem::Vec3Array force;
+  for (int k = 0; k < steps; ++k) {
+    force.resize(s.size());
+    coupling.addForces(s, force);
+    ++s.step;
+  }
+}
+
+TEST(FluidCoupling, BedInGasAtRestFeelsArchimedesBuoyancyAndNoDrag) {
+  // Hazard 9: with particles fixed and the gas at rest, the fluid force is -rho_g V_p g per particle.
+  dem::ParticleState s = latticeBed(8.8e-3, 1.1467e-3, 26);
+  FluidCoupling coupling(Scene::fromString(bedScene(0.0, 2), "rest.toml"), 1.25e-6);
+  advance(coupling, s, 2000);
+  const double volume = (4.0 / 3.0) * c_pi * std::pow(0.5 * c_diameter, 3);
+  const double archimedes = 1.168 * volume * 9.81 * static_cast<double>(s.size());
+  const CouplingDiagnostics& d = coupling.diagnostics();
+  std::printf("%zu particles: pressure force %.6g N (Archimedes %.6g N), drag %.3g N\n", s.size(), d.pressureForceZ_N,
+              archimedes, d.dragForceZ_N);
+  EXPECT_NEAR(d.pressureForceZ_N / archimedes, 1.0, 0.01);
+  EXPECT_LT(std::abs(d.dragForceZ_N), 1e-3 * archimedes);
+}
+
+TEST(FluidCoupling, MomentumExchangeBalancesToRoundOffEveryStep) {
+  // Hazard 12: sum_c S_p,c V_c = sum_i F_d,i, with moving particles straddling every boundary.
+  dem::ParticleState s = latticeBed(8.8e-3, 1.1467e-3, 26);
+  for (std::size_t i = 0; i < s.size(); ++i) s.velocity.x[i] = 0.1 * std::sin(0.7 * i), s.velocity.z[i] = -0.2;
+  FluidCoupling coupling(Scene::fromString(bedScene(0.3, 2), "exchange.toml"), 1.25e-6);
+  dem::Vec3Array force;
+  for (int k = 0; k < 200; ++k) {
+    force.resize(s.size());
+    coupling.addForces(s, force);
+    const CouplingDiagnostics& d = coupling.diagnostics();
+    ASSERT_LT(d.momentumExchangeResidual_N, 1e-13 * (std::abs(d.dragForceZ_N) + 1e-3)) << "step " << k;
+    ++s.step;
+  }
+}
+
+// A bed of uniform voidage on the grid: in every cell of the bottom `layers` layers of a grid of
+// `annuli` annuli, `perCell` particle centres on a jittered 5 x 5 x 2 stratification of the cell
+// (uniform in expectation, so the volume a particle spills into a neighbour is balanced by the
+// neighbour's; far less cell-to-cell scatter than purely random centres, whose looser cells the gas
+// would channel through). Top-layer centres stay R below the bed surface so that no volume spills
+// above it: the bed is exactly layers x dz high.
+dem::ParticleState stratifiedBed(int annuli, int layers, int perCell) {
+  const fluid::CylindricalGrid grid(annuli, 4.4e-3, 23, 5e-3);
+  const double radius = 0.5 * c_diameter, top = layers * 5e-3 - radius;
+  std::vector<double> x, y, z;
+  std::uint64_t draw = 0;
+  auto u = [&](int stratum, int strata) { return (stratum + uniform01(5, RngStream::packing, draw++)) / strata; };
+  for (int layer = 0; layer < layers; ++layer)
+    for (int q = 0; q < grid.cellsPerLayer(); ++q) {
+      fluid::CellIndex ci = grid.cellIndex(q);
+      ci.layer = layer;
+      const fluid::CellBounds b = grid.bounds(ci);
+      for (int n = 0; n < perCell; ++n) {
+        const double r = std::sqrt(b.rInner_m * b.rInner_m + u(n % 5, 5) * (b.rOuter_m * b.rOuter_m - b.rInner_m * b.rInner_m));
+        const double theta = b.thetaBegin_rad + u((n / 5) % 5, 5) * (b.thetaEnd_rad - b.thetaBegin_rad);
+        x.push_back(r * std::cos(theta));
+        y.push_back(r * std::sin(theta));
+        z.push_back(std::min(b.zBottom_m + u((n / 25) % 2, 2) * (b.zTop_m - b.zBottom_m), top));
+      }
+    }
+  dem::ParticleState s;
+  s.initialise(std::vector<double>(x.size(), radius), c_density);
+  s.position.x = x, s.position.y = y, s.position.z = z;
+  return s;
+}
+
+// Runs gas through the held bed until the pressure drop settles; returns it and the bed voidage.
+struct FixedBed {
+  double pressureDrop_pa, voidage, height_m, dragForce_N;
+};
+FixedBed fixedBedPressureDrop(double superficial) {
+  const int layers = 6;  // 30 mm
+  dem::ParticleState s = stratifiedBed(2, layers, 50);
+  FluidCoupling coupling(Scene::fromString(bedScene(superficial, 2, 2), "fixed_bed.toml"), 1.25e-6);
+  advance(coupling, s, 12000);  // 15 ms: the start-up wave and the outlet relaxation (1.6 ms) are over
+  const double height = layers * 5e-3;
+  const double solid = static_cast<double>(s.size()) * (4.0 / 3.0) * c_pi * std::pow(0.5 * c_diameter, 3);
+  const double voidage = 1.0 - solid / (c_pi * 8.8e-3 * 8.8e-3 * height);
+  // The diagnostic already removes the gas head rho_g g H_domain (model A: -dp/dz = rho_g g + S_p / eps).
+  return {coupling.diagnostics().bedPressureDrop_pa, voidage, height, coupling.diagnostics().dragForceZ_N};
+}
+
+TEST(FluidCoupling, FixedBedPressureDropMatchesTheClosedFormOverAVelocitySweep) {
+  // Hazards 9 and 10: -dp/dz - rho_g g = beta U / eps^2 within 2 % (physics.md 4.3).
+  const fluid::DragLaw& law = fluid::findDragLaw("beetstra");
+  const fluid::BedMaterial material;
+  for (double u : {0.05, 0.15, 0.30}) {
+    const FixedBed bed = fixedBedPressureDrop(u);
+    const double expected = fluid::fixedBedPressureDrop_pa(law, material, bed.voidage, u, bed.height_m);
+    // Force balance of the gas (physics.md 5.6): sum_i F_d,i = eps Delta P A.
+    const double balance = bed.dragForce_N / (bed.voidage * c_pi * 8.8e-3 * 8.8e-3);
+    std::printf("U = %.2f m/s: eps = %.4f, H = %.1f mm: Delta P = %.3f Pa, closed form %.3f Pa (%+.2f %%); "
+                "sum F_d / (eps A) = %.3f Pa\n",
+                u, bed.voidage, bed.height_m * 1e3, bed.pressureDrop_pa, expected,
+                100.0 * (bed.pressureDrop_pa / expected - 1.0), balance);
+    EXPECT_NEAR(bed.pressureDrop_pa / expected, 1.0, 0.02) << "U = " << u;
+    EXPECT_NEAR(balance / bed.pressureDrop_pa, 1.0, 0.01) << "U = " << u;
+  }
+}
+
+TEST(FluidCoupling, ParticleCrossingCellsMakesNoPressureSpike) {
+  // Hazard 19: one particle at 0.5 m/s through gas at rest crosses a layer plane (z = 5 mm) and a
+  // sector plane; the pressure perturbation must stay far below 10 Pa (centroid binning: 3 kPa).
+  dem::ParticleState s;
+  s.initialise({0.5 * c_diameter}, c_density);
+  s.position.x = {6.0e-3}, s.position.y = {-0.4e-3}, s.position.z = {4.0e-3};
+  s.velocity.y = {0.35}, s.velocity.z = {0.35};
+  FluidCoupling coupling(Scene::fromString(bedScene(0.0, 5, 1, false), "crossing.toml"), 1.25e-6);
+  dem::Vec3Array force;
+  double worst = 0.0;
+  for (int k = 0; k < 6400; ++k) {  // 8 ms: 2.8 mm up and sideways
+    force.resize(1);
+    coupling.addForces(s, force);
+    s.position.y[0] += 1.25e-6 * s.velocity.y[0];
+    s.position.z[0] += 1.25e-6 * s.velocity.z[0];
+    ++s.step;
+    // The impulsive start launches an acoustic pulse (2.6 Pa peak over the first 20 steps: the
+    // rho c v of the particle's surface averaged over a cell); after 0.1 ms only the crossing remains.
+    if (k < 80) continue;
+    for (double p : coupling.gas().pressures()) worst = std::max(worst, std::abs(p - 1e5));
+  }
+  std::printf("largest pressure perturbation after the start: %.4g Pa\n", worst);
+  EXPECT_GT(s.position.z[0], 5.5e-3);
+  EXPECT_LT(worst, 0.5);
+}
+
+TEST(FluidCoupling, StartUpRejectsAGasStepBeyondTheAcousticLimit) {
+  // Hazard 16: 4 x 1.25 us = 5 us on 3.46 mm cells gives (c + u) dt / d = 0.43 > 0.3.
+  try {
+    FluidCoupling coupling(Scene::fromString(bedScene(0.6, 5, 4), "acoustic.toml"), 1.25e-6);
+    FAIL() << "no error";
+  } catch (const InputError& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("fluid.steps_per_particle_step"), std::string::npos) << what;
+    EXPECT_NE(what.find("hazard 16"), std::string::npos) << what;
+  }
+}
+
+TEST(FluidCoupling, OverlappingParticlesStopTheRunWithAnInstabilityError) {
+  // physics.md 7.4: eps < 0.2 is not a packing; it must stop, not be clipped.
+  dem::ParticleState s = latticeBed(4.4e-3, 0.7e-3, 4);
+  FluidCoupling coupling(Scene::fromString(bedScene(0.0, 1), "overlap.toml"), 1.25e-6);
+  dem::Vec3Array force;
+  force.resize(s.size());
+  EXPECT_THROW(coupling.addForces(s, force), InstabilityError);
+}
+
+}  // namespace
+}  // namespace fbmr::coupling

@@ -19,7 +19,7 @@ add_library(fbmr_simulate
   simulate_stage.cpp
   stage_outputs.cpp
 )
-target_link_libraries(fbmr_simulate PUBLIC fbmr_common fbmr_dem PRIVATE OpenMP::OpenMP_CXX)
+target_link_libraries(fbmr_simulate PUBLIC fbmr_common fbmr_dem fbmr_coupling PRIVATE OpenMP::OpenMP_CXX)
 fbmr_warnings(fbmr_simulate)
 
 add_executable(simulate main.cpp)

@@ -1,6 +1,7 @@
 #include "simulate/run_dem.h"
 
 #include <cmath>
+#include <memory>
 #include <cstdio>
 #include <vector>
 
@@ -9,6 +10,7 @@
 #include "simulate/dem/contact/hertz_tsuji.h"
 #include "simulate/dem/dem_system.h"
 #include "simulate/dem/packing.h"
+#include "simulate/coupling/fluid_coupling.h"
 #include "simulate/dem/state_file.h"
 #include "simulate/output/output_schedule.h"
 #include "simulate/particle_sizes.h"
@@ -82,18 +84,59 @@ ParticleState initialState(const StageEnv& env, const Scene& scene, const DemCon
   return s;
 }
 
+
+void logGasModel(const StageEnv& env, const coupling::FluidCoupling& c) {
+  const fluid::GasConfig& g = c.gas().config();
+  std::string inlet;
+  for (double u : g.inletInterstitial_m_s) inlet += (inlet.empty() ? "" : ", ") + fmt("%.4g", u);
+  const fluid::CylindricalGrid& grid = c.grid();
+  env.log("gas: model A, isothermal (c_T = " + fmt("%.1f", g.gas.isothermalSoundSpeed_m_s()) + " m/s), grid " +
+          std::to_string(grid.annuli()) + " annuli x " + std::to_string(grid.layers()) + " layers = " +
+          std::to_string(grid.cellCount()) + " cells; gas step " + fmt("%.3g", g.timeStep_s * 1e6) + " us (every " +
+          std::to_string(c.particleStepsPerGasStep()) + " particle steps), acoustic Courant " +
+          fmt("%.3f", (g.gas.isothermalSoundSpeed_m_s()) * g.timeStep_s / c.gas().faces().shortestDistance_m()) +
+          "; drag " + std::string(c.dragLaw().name) + "; inlet interstitial velocity by annulus [" + inlet +
+          "] m/s at voidage " + fmt("%.3g", g.inletVoidage) + "; outlet " +
+          (g.outlet == fluid::OutletKind::characteristic ? "characteristic (sigma " + fmt("%.3g", g.outletRelaxation) + ")"
+                                                          : std::string("fixed pressure")));
+}
+
+// Running means of the gas diagnostics over the output period (for the end-of-run summary).
+struct GasAverages {
+  double pressureDrop_pa = 0.0, inletMassFlow_kg_s = 0.0;
+  std::uint64_t samples = 0;
+  void add(const coupling::FluidCoupling& c) {
+    pressureDrop_pa += c.diagnostics().bedPressureDrop_pa;
+    inletMassFlow_kg_s += c.gas().diagnostics().inletMassFlow_kg_s;
+    ++samples;
+  }
+};
+
 }  // namespace
 
 void runDem(StageEnv& env, const Scene& scene) {
   const DemConfig config = DemConfig::fromScene(scene);
-  if (scene.hasTable("fluid"))
-    throw InputError(scene.source() + ": [fluid]: the gas phase is not part of this build yet (issue 5); "
-                     "remove [fluid] (or --set) to run the DEM alone");
   const auto& a = env.args();
   DemSystem sys(config, initialState(env, scene, config),
                 a.count("restart") ? DemSystem::Ordering::keepOrder : DemSystem::Ordering::sortSpatially);
-  if (a.count("restart")) restoreCheckpoint(a["restart"].as<std::string>(), sys);
+  std::unique_ptr<coupling::FluidCoupling> gas;
+  if (scene.hasTable("fluid")) {
+    gas = std::make_unique<coupling::FluidCoupling>(scene, config.timeStep_s);
+    sys.addExternalForce(gas.get());
+  }
+  if (a.count("restart")) {
+    const std::string path = a["restart"].as<std::string>();
+    restoreCheckpoint(path, sys);
+    const std::vector<double> fluidState = readCheckpointFluidState(path);
+    if (gas && fluidState.empty())
+      throw IoError(path + ": checkpoint of a DEM-only run (no /checkpoint/fluid_state), but the scene has [fluid]");
+    if (!gas && !fluidState.empty())
+      throw IoError(path + ": checkpoint of a coupled run (it has /checkpoint/fluid_state), but the scene has no [fluid]");
+    if (gas) gas->restoreState(fluidState);
+  }
   logContactModel(env, config, sys.state());
+  if (gas) logGasModel(env, *gas);
+  auto fluidState = [&]() { return gas ? gas->saveState() : std::vector<double>{}; };
 
   OutputSchedule schedule = OutputSchedule::fromScene(scene);
   auto out = openStageOutputs(env, scene);
@@ -109,18 +152,28 @@ void runDem(StageEnv& env, const Scene& scene) {
                      " s, beyond run.duration_s");
 
   ProgressReporter progress(env.name(), "t [s]", lastStep * dt);
+  const double settle_s = scene.getDouble("run.settle_s");
+  GasAverages averages;
   std::vector<double> position, velocity, radius;
   auto advanceTo = [&](std::uint64_t target) {
     while (sys.state().step < target) {
       throwIfStopRequested(env.name());
       sys.step();
       const std::uint64_t k = sys.state().step;
-      if (checkpointSteps && k % checkpointSteps == 0) writeState(checkpointPath, sys.state(), scene, env.provenance(), &sys);
+      if (checkpointSteps && k % checkpointSteps == 0)
+        writeState(checkpointPath, sys.state(), scene, env.provenance(), &sys, fluidState());
+      if (gas && sys.state().time_s >= settle_s) averages.add(*gas);
       if ((k & 63) == 0) {
         const auto& st = sys.lastContacts();
+        std::string gasPart;
+        if (gas) {
+          const auto& cd = gas->diagnostics();
+          gasPart = ", dP " + fmt("%.1f", cd.bedPressureDrop_pa) + " Pa, eps " + fmt("%.2f", cd.voidage.minVoidage) +
+                    "-" + fmt("%.2f", cd.voidage.maxVoidage);
+        }
         progress.update(sys.state().time_s, static_cast<double>(k - firstStep),
                         "steps, max overlap " + fmt("%.3g", 100 * st.maxOverlapFraction) + " % d, " +
-                            fmt("%.2f", 2.0 * st.pairContacts / sys.state().size()) + " contacts/particle");
+                            fmt("%.2f", 2.0 * st.pairContacts / sys.state().size()) + " contacts/particle" + gasPart);
       }
     }
   };
@@ -134,13 +187,40 @@ void runDem(StageEnv& env, const Scene& scene) {
       emitEvent(out->stream, *e, schedule, sys.state().time_s, position, velocity, radius);
       if (e->kind == OutputEvent::Kind::frame && out->recorder) {
         const DemDiagnostics d = sys.diagnostics();
-        out->recorder->appendDiagnostics({{"time", sys.state().time_s},
-                                          {"kinetic_energy", d.kineticEnergy_j},
-                                          {"max_overlap_fraction", d.maxOverlapFraction},
-                                          {"contacts_per_particle", d.contactsPerParticle},
-                                          {"max_speed", d.maxSpeed_m_s},
-                                          {"steps_per_second", (sys.state().step - firstStep) / progress.elapsed_s()}},
-                                         {"s", "J", "1", "1", "m/s", "1/s"});
+        std::vector<std::pair<std::string, double>> values{
+            {"time", sys.state().time_s},
+            {"kinetic_energy", d.kineticEnergy_j},
+            {"max_overlap_fraction", d.maxOverlapFraction},
+            {"contacts_per_particle", d.contactsPerParticle},
+            {"max_speed", d.maxSpeed_m_s},
+            {"steps_per_second", (sys.state().step - firstStep) / progress.elapsed_s()}};
+        std::vector<std::string> units{"s", "J", "1", "1", "m/s", "1/s"};
+        if (gas) {
+          const auto& cd = gas->diagnostics();
+          const auto& gd = gas->gas().diagnostics();
+          const BedMeasure bed = measureBed(sys.state(), config.bedRadius_m);
+          const std::vector<std::pair<std::string, double>> more{
+              {"pressure_drop", cd.bedPressureDrop_pa},
+              {"bed_height", bed.height_m},
+              {"voidage_min", cd.voidage.minVoidage},
+              {"voidage_mean", cd.voidage.meanVoidage},
+              {"voidage_max", cd.voidage.maxVoidage},
+              {"cells_below_drag_voidage_min", static_cast<double>(cd.voidage.cellsBelowMinimum)},
+              {"drag_voidage_clips", static_cast<double>(cd.dragVoidageClips)},
+              {"inlet_mass_flow", gd.inletMassFlow_kg_s},
+              {"outlet_mass_flow", gd.outletMassFlow_kg_s},
+              {"gas_mass", gd.gasMass_kg},
+              {"gas_mass_balance_error", gd.massBalanceError},
+              {"drag_force_z", cd.dragForceZ_N},
+              {"pressure_force_z", cd.pressureForceZ_N},
+              {"momentum_exchange_residual", cd.momentumExchangeResidual_N},
+              {"max_gas_speed", gd.maxSpeed_m_s}};
+          const std::vector<std::string> moreUnits{"Pa", "m", "1", "1", "1", "1", "1", "kg/s", "kg/s", "kg", "1",
+                                                   "N", "N", "N", "m/s"};
+          values.insert(values.end(), more.begin(), more.end());
+          units.insert(units.end(), moreUnits.begin(), moreUnits.end());
+        }
+        out->recorder->appendDiagnostics(values, units);
       }
     }
     advanceTo(lastStep);
@@ -149,7 +229,7 @@ void runDem(StageEnv& env, const Scene& scene) {
     throw;
   }
   out->stream.finish(EndStatus::complete, "");
-  if (!checkpointPath.empty()) writeState(checkpointPath, sys.state(), scene, env.provenance(), &sys);
+  if (!checkpointPath.empty()) writeState(checkpointPath, sys.state(), scene, env.provenance(), &sys, fluidState());
   const double wall = progress.elapsed_s();
   progress.finish(static_cast<double>(sys.state().step - firstStep));
   const DemDiagnostics d = sys.diagnostics();
@@ -159,6 +239,18 @@ void runDem(StageEnv& env, const Scene& scene) {
               scene.source().c_str(), sys.state().size(), static_cast<unsigned long long>(sys.state().step - firstStep),
               sys.state().time_s, wall, particleSteps / wall, d.kineticEnergy_j, 100 * d.maxOverlapFraction,
               d.contactsPerParticle, static_cast<unsigned long long>(d.neighbourBuilds));
+  if (gas) {
+    const auto& cd = gas->diagnostics();
+    const auto& gd = gas->gas().diagnostics();
+    const double n = static_cast<double>(std::max<std::uint64_t>(averages.samples, 1));
+    std::printf("simulate: gas: mean bed pressure drop %.2f Pa over t >= %.3g s (%llu steps), now %.2f Pa; mean inlet "
+                "mass flow %.4g kg/s; gas mass balance error %.2g; voidage %.3f-%.3f (mean %.3f); %llu drag voidage "
+                "clips; momentum exchange residual %.2g N\n",
+                averages.pressureDrop_pa / n, settle_s, static_cast<unsigned long long>(averages.samples),
+                cd.bedPressureDrop_pa, averages.inletMassFlow_kg_s / n, gd.massBalanceError, cd.voidage.minVoidage,
+                cd.voidage.maxVoidage, cd.voidage.meanVoidage, static_cast<unsigned long long>(cd.dragVoidageClips),
+                cd.momentumExchangeResidual_N);
+  }
 }
 
 void runPacking(StageEnv& env, const Scene& scene, const std::string& outPath) {

@@ -95,7 +95,7 @@ ParticleState readRecordingLastFrame(const std::string& path, double density) {
 }  // namespace
 
 void writeState(const std::string& path, const ParticleState& s, const Scene& scene, const Provenance& provenance,
-                const DemSystem* system) {
+                const DemSystem* system, std::span<const double> fluidState) {
   h5::OutputFile out(path);
   const hid_t root = out.root();
   h5::writeFormat(root, c_stateFormat);
@@ -141,6 +141,7 @@ void writeState(const std::string& path, const ParticleState& s, const Scene& sc
     const auto& contacts = system->contacts();
     for (int w = 0; w < wallCount; ++w)
       writeVec(g, std::string("wall_spring_") + c_wallNames[w], contacts.wallSpring[w], "m");
+    if (!fluidState.empty()) h5::writeDoubles(g, "fluid_state", {fluidState.size()}, fluidState.data(), "mixed");
   }
   out.commit();
 }
@@ -167,6 +168,13 @@ ParticleState readCheckpointState(const std::string& path, double density) {
   s.alpha1 = readVec(g.get(), "alpha1", n, path);
   s.alpha2 = readVec(g.get(), "alpha2", n, path);
   return s;
+}
+
+std::vector<double> readCheckpointFluidState(const std::string& path) {
+  h5::Handle f = openState(path);
+  h5::Handle g = h5::openGroup(f.get(), "checkpoint", path);
+  if (!h5::exists(g.get(), "fluid_state")) return {};
+  return h5::readDoubles(g.get(), "fluid_state", path);
 }
 
 void restoreCheckpoint(const std::string& path, DemSystem& system) {

@@ -7,11 +7,14 @@
 //              absent = 0..N-1, as in files made by other tools)
 // Checkpoint:  a state file plus /checkpoint: attrs step, history_depth, integrator, time_step_s;
 //              AB3 history accel1, accel2, vel1, vel2, alpha1, alpha2 (N, 3); tangential springs
-//              pair_i, pair_j (M) and pair_spring (M, 3); wall_spring_<wall> (N, 3).
+//              pair_i, pair_j (M) and pair_spring (M, 3); wall_spring_<wall> (N, 3); in a coupled run
+//              fluid_state (the gas solver's and the coupling's state, FluidCoupling::saveState).
 // particles.from_file also accepts a recording (simulate --record): its last frame, at rest in w.
 #pragma once
 
+#include <span>
 #include <string>
+#include <vector>
 
 #include "common/h5.h"
 #include "simulate/dem/dem_system.h"
@@ -27,8 +30,10 @@ inline constexpr h5::FileFormat c_stateFormat{"fluidbed-mr state", 1, "state fil
 
 // Writes positions, velocities, angular velocities and radii (and, if `system` is given, the full
 // checkpoint) to PATH atomically.
+// fluidState: the gas and coupling state of a coupled run (stored as /checkpoint/fluid_state).
 void writeState(const std::string& path, const ParticleState& state, const Scene& scene,
-                const Provenance& provenance, const DemSystem* checkpointOf = nullptr);
+                const Provenance& provenance, const DemSystem* checkpointOf = nullptr,
+                std::span<const double> fluidState = {});
 
 // Reads an initial state (state file or recording); masses from the density.
 ParticleState readInitialState(const std::string& path, double density_kg_m3);
@@ -38,5 +43,7 @@ ParticleState readInitialState(const std::string& path, double density_kg_m3);
 // Throws IoError if the file is not a checkpoint or does not match the scene (count, integrator, dt).
 void restoreCheckpoint(const std::string& path, DemSystem& system);
 ParticleState readCheckpointState(const std::string& path, double density_kg_m3);
+// The /checkpoint/fluid_state of a coupled run's checkpoint; empty for a DEM-only checkpoint.
+std::vector<double> readCheckpointFluidState(const std::string& path);
 
 }  // namespace fbmr::dem

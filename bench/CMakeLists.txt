@@ -14,3 +14,7 @@ fbmr_warnings(mrsim_bench)
 add_executable(dem_bench dem_bench.cpp)
 target_link_libraries(dem_bench PRIVATE fbmr_dem OpenMP::OpenMP_CXX)
 fbmr_warnings(dem_bench)
+
+add_executable(coupled_bench coupled_bench.cpp)
+target_link_libraries(coupled_bench PRIVATE fbmr_coupling OpenMP::OpenMP_CXX)
+fbmr_warnings(coupled_bench)

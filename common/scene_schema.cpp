@@ -119,6 +119,8 @@ std::vector<KeySpec> buildSchema() {
       real("fluid.voidage_grid_axial_m", 4e-3, positive(), "voidage grid layer height (physics.md 7.1), m"),
       integer("fluid.steps_per_particle_step", 1, closed(1, 1000),
               "gas sub-cycling: one gas step every N particle steps"),
+      integer("fluid.coupling_interval_steps", 1, closed(1, 1000),
+              "voidage, gas interpolation and drag factors refreshed every N particle steps (fluid_coupling.h)"),
       choice("fluid.inlet_profile", "table3", {"table3", "uniform"},
              "inlet: Table 3's inner/outer annulus velocities scaled to superficial_velocity_m_s, or uniform"),
       choice("fluid.outlet", "characteristic", {"characteristic", "fixed_pressure"},

@@ -1,6 +1,7 @@
 #include "simulate/coupling/fluid_coupling.h"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <string>
@@ -17,6 +18,9 @@ namespace {
 constexpr double c_maxAcousticCourant = 0.3;
 constexpr double c_maxDragRelaxation = 0.54;  // dt beta / (eps rho_g): AB3 real-axis limit 6/11
 
+using Clock = std::chrono::steady_clock;
+double since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+
 std::string fmt(const char* f, double v) {
   char buf[64];
   std::snprintf(buf, sizeof buf, f, v);
@@ -29,6 +33,12 @@ FluidCoupling::FluidCoupling(const Scene& scene, double particleTimeStep_s)
     : grid_(std::make_unique<fluid::CylindricalGrid>(fluid::CylindricalGrid::fromScene(scene))),
       voidage_(*grid_) {
   stepsPerGasStep_ = static_cast<int>(scene.getInt("fluid.steps_per_particle_step"));
+  // The refresh happens on gas steps: an interval shorter than the gas step means every gas step.
+  refreshInterval_ = std::max(static_cast<int>(scene.getInt("fluid.coupling_interval_steps")), stepsPerGasStep_);
+  if (refreshInterval_ % stepsPerGasStep_ != 0)
+    throw InputError(scene.where("fluid.coupling_interval_steps") + " = " + std::to_string(refreshInterval_) +
+                     ": must be a multiple of fluid.steps_per_particle_step = " + std::to_string(stepsPerGasStep_) +
+                     " (the voidage is refreshed on gas steps)");
   gas_ = std::make_unique<fluid::GasSolver>(
       *grid_, fluid::GasConfig::fromScene(scene, *grid_, stepsPerGasStep_ * particleTimeStep_s));
   law_ = &fluid::dragLawFromScene(scene);
@@ -39,6 +49,7 @@ FluidCoupling::FluidCoupling(const Scene& scene, double particleTimeStep_s)
   cellFx_.assign(cells, 0.0);
   cellFy_.assign(cells, 0.0);
   cellFz_.assign(cells, 0.0);
+  epsRamp_.assign(cells, 1.0);
   checkStartUp(scene, particleTimeStep_s);
 }
 
@@ -61,15 +72,67 @@ void FluidCoupling::checkStartUp(const Scene& scene, double particleTimeStep_s) 
   const double eps = dragVoidageMin_;
   fluid::DragInput in{d, eps, eps * uMax, rho, viscosity_pa_s_};
   const double beta = fluid::momentumExchange_kg_m3_s(law_->coefficient, in);
-  const double relaxation = g.timeStep_s * beta / (eps * rho);
+  // The drag factor and the gas velocity it multiplies are frozen over the coupling interval, so
+  // the gas's drag relaxation is explicit over that interval too.
+  const double frozen_s = std::max(g.timeStep_s, refreshInterval_ * particleTimeStep_s);
+  const double relaxation = frozen_s * beta / (eps * rho);
   if (relaxation > c_maxDragRelaxation)
-    throw InputError(scene.where("fluid.steps_per_particle_step") + ": gas step " + steps +
-                     " gives dt beta / (eps rho_g) = " + fmt("%.3g", relaxation) + " > 0.54 at eps = " +
-                     fmt("%.2f", eps) + " (physics.md 6.3, hazard 17): the dense-bed cells would diverge");
+    throw InputError(scene.where(refreshInterval_ * particleTimeStep_s > g.timeStep_s ? "fluid.coupling_interval_steps"
+                                                                                     : "fluid.steps_per_particle_step") +
+                     ": drag frozen for " + fmt("%.3g", frozen_s) + " s gives dt beta / (eps rho_g) = " +
+                     fmt("%.3g", relaxation) + " > 0.54 at eps = " + fmt("%.2f", eps) +
+                     " (physics.md 6.3, hazard 17): the dense-bed cells would diverge");
+}
+
+void FluidCoupling::applyVoidage(int stepsSinceRefresh) {
+  // Interval 1: the current voidage. Longer intervals: linear in time from the previous refresh's
+  // voidage to this one's, reached at the next refresh, so the gas sees a continuous eps(t) (a jump
+  // would be a pressure jump, hazard 19) one interval late.
+  if (refreshInterval_ == 1) {
+    gas_->setVoidage(epsNext_);
+  } else {
+    const double f = static_cast<double>(stepsSinceRefresh) / refreshInterval_;
+    for (std::size_t c = 0; c < epsRamp_.size(); ++c) epsRamp_[c] = epsPrevious_[c] + f * (epsNext_[c] - epsPrevious_[c]);
+    gas_->setVoidage(epsRamp_);
+  }
+  gas_->updateFields();
+}
+
+void FluidCoupling::spreadDrag() {
+  // sum_i w_ic F_d,i per cell, in fixed blocks of particles summed in block order: the same bits
+  // for any thread count (hazard 12 and the project's determinism rule).
+  const std::size_t n = drag_.size(), cells = cellFx_.size();
+  const std::size_t blocks = (n + c_spreadBlock - 1) / c_spreadBlock;
+  blockSums_.assign(blocks * 3 * cells, 0.0);
+#pragma omp parallel for schedule(static) if (blocks > 1)
+  for (std::size_t b = 0; b < blocks; ++b) {
+    double* fx = blockSums_.data() + b * 3 * cells;
+    double* fy = fx + cells;
+    double* fz = fy + cells;
+    const std::size_t end = std::min(n, (b + 1) * c_spreadBlock);
+    for (std::size_t i = b * c_spreadBlock; i < end; ++i)
+      for (const fluid::CellWeight& w : voidage_.weights(i)) {
+        fx[w.cell] += w.weight * drag_.x[i];
+        fy[w.cell] += w.weight * drag_.y[i];
+        fz[w.cell] += w.weight * drag_.z[i];
+      }
+  }
+  std::fill(cellFx_.begin(), cellFx_.end(), 0.0);
+  std::fill(cellFy_.begin(), cellFy_.end(), 0.0);
+  std::fill(cellFz_.begin(), cellFz_.end(), 0.0);
+  for (std::size_t b = 0; b < blocks; ++b) {
+    const double* fx = blockSums_.data() + b * 3 * cells;
+    for (std::size_t c = 0; c < cells; ++c) {
+      cellFx_[c] += fx[c];
+      cellFy_[c] += fx[cells + c];
+      cellFz_[c] += fx[2 * cells + c];
+    }
+  }
 }
 
 void FluidCoupling::refresh(const dem::ParticleState& s) {
   const std::size_t n = s.size();
+  auto t0 = Clock::now();
   voidage_.update({s.position.x, s.position.y, s.position.z, s.radius});
   diag_.voidage = voidage_.stats(dragVoidageMin_);
   std::vector<double> eps = voidage_.voidages();
@@ -84,12 +147,20 @@ void FluidCoupling::refresh(const dem::ParticleState& s) {
     }
     eps[c] = std::min(eps[c], 1.0);  // > 1 only by rounding (physics.md 7.4)
   }
-  if (diag_.gasSteps == 0 && calls_ == 0)
-    gas_->setVoidageAtConstantPressure(eps);  // t = 0: the bed starts in the gas at rest
-  else
-    gas_->setVoidage(eps);
-  // The pressure gradient and velocities must be those of the state with this voidage.
-  gas_->updateFields();
+  if (epsNext_.empty()) {
+    epsPrevious_ = eps;
+    epsNext_ = eps;
+    if (diag_.gasSteps == 0) gas_->setVoidageAtConstantPressure(eps);  // t = 0: the bed starts in the gas at rest
+  } else if (refreshInterval_ == 1) {
+    epsPrevious_ = eps;
+    epsNext_ = eps;
+  } else {
+    epsPrevious_.swap(epsNext_);
+    epsNext_ = eps;
+  }
+  applyVoidage(0);
+  timings_.voidage_s += since(t0);
+  t0 = Clock::now();
   for (auto* v : {&factor_, &gasUx_, &gasUy_, &gasUz_, &gradX_, &gradY_, &gradZ_}) v->resize(n);
   const auto ux = gas_->reconstructedVelocityX(), uy = gas_->reconstructedVelocityY(), uz = gas_->reconstructedVelocityZ();
   const auto gx = gas_->pressureGradientX(), gy = gas_->pressureGradientY(), gz = gas_->pressureGradientZ();
@@ -123,12 +194,18 @@ void FluidCoupling::refresh(const dem::ParticleState& s) {
     factor_[i] = fluid::dragFactor_kg_s(law, in);
   }
   diag_.dragVoidageClips += clips;
+  timings_.interpolateDrag_s += since(t0);
 }
 
 void FluidCoupling::addForces(const dem::ParticleState& s, dem::Vec3Array& force) {
   const bool gasStep = calls_ % static_cast<std::uint64_t>(stepsPerGasStep_) == 0;
-  if (gasStep || factor_.size() != s.size()) refresh(s);
+  const auto sinceRefresh = static_cast<int>(calls_ % static_cast<std::uint64_t>(refreshInterval_));
+  if (sinceRefresh == 0 || factor_.size() != s.size())
+    refresh(s);
+  else if (gasStep)
+    applyVoidage(sinceRefresh);
   ++calls_;
+  auto t0 = Clock::now();
   const std::size_t n = s.size();
   if (drag_.size() != n) {
     drag_.resize(n);
@@ -149,14 +226,11 @@ void FluidCoupling::addForces(const dem::ParticleState& s, dem::Vec3Array& force
     force.y[i] += fy + py;
     force.z[i] += fz + pz;
   }
+  timings_.forces_s += since(t0);
   if (!gasStep) return;
-  // Back-coupling with the same weights (hazard 12), in particle order.
-  std::fill(cellFx_.begin(), cellFx_.end(), 0.0);
-  std::fill(cellFy_.begin(), cellFy_.end(), 0.0);
-  std::fill(cellFz_.begin(), cellFz_.end(), 0.0);
-  voidage_.spread(drag_.x, cellFx_);
-  voidage_.spread(drag_.y, cellFy_);
-  voidage_.spread(drag_.z, cellFz_);
+  t0 = Clock::now();
+  // Back-coupling with the same weights (hazard 12).
+  spreadDrag();
   double particleSum = 0.0, cellSum = 0.0, pressureSum = 0.0;
   for (std::size_t i = 0; i < n; ++i) {
     particleSum += drag_.z[i];
@@ -177,7 +251,10 @@ void FluidCoupling::addForces(const dem::ParticleState& s, dem::Vec3Array& force
   diag_.momentumExchangeResidual_N =
       std::max({std::abs(cellSum - particleSum), std::abs(cellSumX - particleSumX), std::abs(cellSumY - particleSumY)});
   gas_->setParticleForce(cellFx_, cellFy_, cellFz_);
+  timings_.spread_s += since(t0);
+  t0 = Clock::now();
   gas_->step();
+  timings_.gas_s += since(t0);
   ++diag_.gasSteps;
   const fluid::GasDiagnostics& g = gas_->diagnostics();
   const fluid::GasConfig& gc = gas_->config();
@@ -192,6 +269,9 @@ std::vector<double> FluidCoupling::saveState() const {
   out.push_back(static_cast<double>(factor_.size()));
   for (const auto* v : {&factor_, &gasUx_, &gasUy_, &gasUz_, &gradX_, &gradY_, &gradZ_})
     out.insert(out.end(), v->begin(), v->end());
+  out.push_back(static_cast<double>(epsNext_.size()));
+  out.insert(out.end(), epsPrevious_.begin(), epsPrevious_.end());
+  out.insert(out.end(), epsNext_.begin(), epsNext_.end());
   return out;
 }
 
@@ -207,13 +287,19 @@ void FluidCoupling::restoreState(std::span<const double> saved) {
   calls_ = static_cast<std::uint64_t>(saved[pos++]);
   diag_.dragVoidageClips = static_cast<std::uint64_t>(saved[pos++]);
   const auto n = static_cast<std::size_t>(saved[pos++]);
-  if (saved.size() != pos + 7 * n)
+  const std::size_t cells = grid_->cellCount();
+  const std::size_t rampCells = saved.size() > pos + 7 * n ? static_cast<std::size_t>(saved[pos + 7 * n]) : 0;
+  if (saved.size() != pos + 7 * n + 1 + 2 * rampCells || (rampCells != 0 && rampCells != cells))
     throw IoError("fluid checkpoint: per-particle part has " + std::to_string(saved.size() - pos) +
-                  " values, expected 7 x " + std::to_string(n));
+                  " values, expected 7 x " + std::to_string(n) + " + 1 + 2 x " + std::to_string(cells));
   for (auto* v : {&factor_, &gasUx_, &gasUy_, &gasUz_, &gradX_, &gradY_, &gradZ_}) {
     v->assign(saved.begin() + static_cast<std::ptrdiff_t>(pos), saved.begin() + static_cast<std::ptrdiff_t>(pos + n));
     pos += n;
   }
+  ++pos;
+  epsPrevious_.assign(saved.begin() + static_cast<std::ptrdiff_t>(pos), saved.begin() + static_cast<std::ptrdiff_t>(pos + rampCells));
+  pos += rampCells;
+  epsNext_.assign(saved.begin() + static_cast<std::ptrdiff_t>(pos), saved.begin() + static_cast<std::ptrdiff_t>(pos + rampCells));
   // The voidage weights are recomputed from the restored positions at the next gas step; between
   // gas steps only the frozen per-particle fields above are used.
 }

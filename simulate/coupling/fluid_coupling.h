@@ -13,6 +13,12 @@
 //     round-off, hazard 12), then one gas AB3 step of fluid.steps_per_particle_step x dt.
 // Particles see gas fields that are frozen between gas steps; with one gas step per particle
 // step (the paper's, the default) every quantity is current.
+//
+// fluid.coupling_interval_steps = K > 1 trades accuracy for time: steps 1-3 run every K particle
+// steps only (the weights, the interpolated gas fields and the drag factors are kept for K steps,
+// particles move ~K um), and the gas sees the voidage linearly interpolated in time between the
+// last two refreshes (continuous, one interval late). The drag force still uses each step's
+// particle velocity, and the back-coupling uses the same weights, so momentum stays exact.
 #pragma once
 
 #include <cstdint>
@@ -40,6 +46,12 @@ struct CouplingDiagnostics {
   double bedPressureDrop_pa = 0.0;        // p(distributor) - p(outlet) - gas head (physics.md 9)
 };
 
+// Where the coupling's wall time goes (benchmarks).
+struct CouplingTimings {
+  double voidage_s = 0, interpolateDrag_s = 0, forces_s = 0, spread_s = 0, gas_s = 0;
+  double total() const noexcept { return voidage_s + interpolateDrag_s + forces_s + spread_s + gas_s; }
+};
+
 class FluidCoupling : public dem::ExternalForce {
  public:
   // From the scene's [fluid] (and [gravity]) tables; particleTimeStep_s is the DEM step.
@@ -52,6 +64,7 @@ class FluidCoupling : public dem::ExternalForce {
   fluid::GasSolver& mutableGas() noexcept { return *gas_; }
   const fluid::VoidageField& voidage() const noexcept { return voidage_; }
   const CouplingDiagnostics& diagnostics() const noexcept { return diag_; }
+  const CouplingTimings& timings() const noexcept { return timings_; }
   int particleStepsPerGasStep() const noexcept { return stepsPerGasStep_; }
   const fluid::DragLaw& dragLaw() const noexcept { return *law_; }
 
@@ -67,6 +80,8 @@ class FluidCoupling : public dem::ExternalForce {
 
  private:
   void refresh(const dem::ParticleState& state);  // steps 1-3 above
+  void applyVoidage(int stepsSinceRefresh);        // the gas's voidage at this step (ramp)
+  void spreadDrag();                               // cellF* = sum_i w_ic F_d,i
   void checkStartUp(const Scene& scene, double particleTimeStep_s) const;
 
   std::unique_ptr<fluid::CylindricalGrid> grid_;
@@ -75,6 +90,10 @@ class FluidCoupling : public dem::ExternalForce {
   const fluid::DragLaw* law_ = nullptr;
   double viscosity_pa_s_ = 0.0, dragVoidageMin_ = 0.3, voidageErrorBelow_ = 0.2;
   int stepsPerGasStep_ = 1;
+  int refreshInterval_ = 1;  // fluid.coupling_interval_steps
+  static constexpr std::size_t c_spreadBlock = 8192;  // particles per block of the deterministic spread
+  std::vector<double> epsPrevious_, epsNext_, epsRamp_;  // cell voidage at the last two refreshes
+  std::vector<double> blockSums_;
   std::uint64_t calls_ = 0;
   // Frozen between gas steps, per particle row: drag factor k_i (kg/s), gas velocity u_i (m/s) and
   // pressure gradient (Pa/m) at the particle.
@@ -82,6 +101,7 @@ class FluidCoupling : public dem::ExternalForce {
   dem::Vec3Array drag_, pressureForce_;
   std::vector<double> cellFx_, cellFy_, cellFz_;
   CouplingDiagnostics diag_;
+  CouplingTimings timings_;
 };
 
 }  // namespace fbmr::coupling

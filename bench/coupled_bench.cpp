@@ -1,0 +1,93 @@
+// Benchmark (not a test): what the gas and its coupling cost on top of the DEM (issue 5). Runs the
+// same bed DEM-only and coupled, alternately, in one process, and prints particle-steps/s for both,
+// the overhead and where the coupling's time goes.
+//
+//   build/bin/coupled_bench STATE.h5 --scene scenes/paper.toml [--steps 400] [--threads N] [--repeat 2]
+// The scene must have [fluid]; the DEM-only run uses the same scene without it.
+#include <omp.h>
+#include <sys/resource.h>
+
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <memory>
+#include <string>
+
+#include "common/errors.h"
+#include "common/scene.h"
+#include "simulate/coupling/fluid_coupling.h"
+#include "simulate/dem/dem_config.h"
+#include "simulate/dem/dem_system.h"
+#include "simulate/dem/state_file.h"
+
+int main(int argc, char** argv) {
+  using namespace fbmr;
+  using namespace fbmr::dem;
+  if (argc < 2 || argv[1][0] == '-') {
+    std::fprintf(stderr, "usage: coupled_bench STATE.h5 --scene FILE [--steps N] [--threads N] [--repeat N]\n");
+    return 2;
+  }
+  const std::string bed = argv[1];
+  int steps = 400, threads = omp_get_num_procs(), repeat = 2;
+  std::string scenePath = "scenes/paper.toml";
+  for (int k = 2; k + 1 < argc; k += 2) {
+    const std::string flag = argv[k], value = argv[k + 1];
+    if (flag == "--steps") steps = std::atoi(value.c_str());
+    else if (flag == "--threads") threads = std::atoi(value.c_str());
+    else if (flag == "--repeat") repeat = std::atoi(value.c_str());
+    else if (flag == "--scene") scenePath = value;
+    else {
+      std::fprintf(stderr, "coupled_bench: error: unknown option %s\n", flag.c_str());
+      return 2;
+    }
+  }
+  try {
+    const Scene scene = Scene::load(scenePath);
+    if (!scene.hasTable("fluid")) throw InputError(scenePath + ": coupled_bench needs a scene with [fluid]");
+    const DemConfig config = DemConfig::fromScene(scene);
+    const ParticleState start = readInitialState(bed, config.density_kg_m3);
+    omp_set_num_threads(threads);
+    double bestDem = 0.0, bestCoupled = 0.0;
+    coupling::CouplingTimings split;
+    for (int r = 0; r < repeat; ++r) {
+      for (int coupled = 0; coupled < 2; ++coupled) {
+        DemSystem sys(config, start);
+        std::unique_ptr<coupling::FluidCoupling> gas;
+        if (coupled) {
+          gas = std::make_unique<coupling::FluidCoupling>(scene, config.timeStep_s);
+          sys.addExternalForce(gas.get());
+        }
+        sys.run(20);  // warm-up: first list build, AB3 start-up, first voidage
+        const coupling::CouplingTimings before = gas ? gas->timings() : coupling::CouplingTimings{};
+        const auto t0 = std::chrono::steady_clock::now();
+        sys.run(static_cast<std::uint64_t>(steps));
+        const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        const double rate = static_cast<double>(steps) * start.size() / s;
+        std::printf("run %d %-8s %.4g particle-steps/s (%.3f s)\n", r, coupled ? "coupled" : "dem-only", rate, s);
+        if (!coupled) bestDem = std::max(bestDem, rate);
+        if (coupled && rate > bestCoupled) {
+          bestCoupled = rate;
+          const auto& t = gas->timings();
+          split = {t.voidage_s - before.voidage_s, t.interpolateDrag_s - before.interpolateDrag_s,
+                   t.forces_s - before.forces_s, t.spread_s - before.spread_s, t.gas_s - before.gas_s};
+        }
+      }
+    }
+    rusage usage{};
+    getrusage(RUSAGE_SELF, &usage);
+    const double perStep = 1e3 / steps;
+    std::printf("coupled_bench %s: %zu particles, %d steps, %d thread(s), gas every %lld particle step(s)\n",
+                bed.c_str(), start.size(), steps, threads,
+                static_cast<long long>(scene.getInt("fluid.steps_per_particle_step")));
+    std::printf("best: dem-only %.4g, coupled %.4g particle-steps/s: CFD + coupling adds %.1f %% to the DEM step\n",
+                bestDem, bestCoupled, 100.0 * (bestDem / bestCoupled - 1.0));
+    std::printf("coupling per particle step (ms): voidage %.3f, interpolate+drag %.3f, forces %.3f, spread %.3f, "
+                "gas %.3f; peak RSS %.1f MiB\n",
+                split.voidage_s * perStep, split.interpolateDrag_s * perStep, split.forces_s * perStep,
+                split.spread_s * perStep, split.gas_s * perStep, usage.ru_maxrss / 1024.0);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "coupled_bench: error: %s\n", e.what());
+    return 1;
+  }
+  return 0;
+}

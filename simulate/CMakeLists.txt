@@ -38,6 +38,7 @@ add_library(fbmr_fluid
   fluid/gas_properties.cpp
   fluid/gas_solver.cpp
   fluid/voidage.cpp
+  fluid/voidage_grid.cpp
 )
 target_link_libraries(fbmr_fluid PUBLIC fbmr_common PRIVATE OpenMP::OpenMP_CXX)
 fbmr_warnings(fbmr_fluid)

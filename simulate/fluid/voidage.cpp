@@ -6,6 +6,9 @@
 #include <cmath>
 
 #include "common/constants.h"
+#include "common/errors.h"
+#include "common/scene.h"
+#include "simulate/fluid/voidage_grid.h"
 
 namespace fbmr::fluid {
 namespace {
@@ -88,13 +91,38 @@ double particleCellWeights(const CylindricalGrid& grid, double x_m, double y_m, 
       }
   }
   for (CellWeight& e : out) e.weight /= sum;
-  const double outside = capBelow(-z_m, radius_m) + (1.0 - capBelow(grid.height_m() - z_m, radius_m)) +
-                         (1.0 - capBelow(grid.radius_m() - rc, radius_m));
+  return sphereFractionOutside(grid.radius_m(), grid.height_m(), x_m, y_m, z_m, radius_m);
+}
+
+double sphereFractionOutside(double domainRadius_m, double domainHeight_m, double x_m, double y_m, double z_m,
+                             double radius_m) noexcept {
+  const double rc = std::hypot(x_m, y_m);
+  const double outside = capBelow(-z_m, radius_m) + (1.0 - capBelow(domainHeight_m - z_m, radius_m)) +
+                         (1.0 - capBelow(domainRadius_m - rc, radius_m));
   return std::min(outside, 1.0);
 }
 
-VoidageField::VoidageField(const CylindricalGrid& grid)
-    : grid_(&grid), cellVolume_m3_(grid.cellVolume_m3()), offsets_{0}, solid_(grid.cellCount(), 0.0) {}
+VoidageOptions VoidageOptions::fromScene(const Scene& scene) {
+  VoidageOptions o;
+  const std::string method = scene.getString("fluid.voidage_method");
+  if (method == "analytic")
+    o.method = VoidageMethod::analytic;
+  else if (method == "voidage_grid")
+    o.method = VoidageMethod::voidageGrid;
+  else
+    throw InputError(scene.where("fluid.voidage_method") + " = '" + method + "': must be analytic or voidage_grid");
+  o.voidageGridRadial_m = scene.getDouble("fluid.voidage_grid_radial_m");
+  o.voidageGridAxial_m = scene.getDouble("fluid.voidage_grid_axial_m");
+  o.origin = scene.source();
+  return o;
+}
+
+VoidageField::VoidageField(const CylindricalGrid& grid, const VoidageOptions& options)
+    : grid_(&grid), cellVolume_m3_(grid.cellVolume_m3()), offsets_{0}, solid_(grid.cellCount(), 0.0) {
+  if (options.method == VoidageMethod::voidageGrid)
+    voidageGrid_ = std::make_shared<const VoidageGrid>(grid, options.voidageGridRadial_m, options.voidageGridAxial_m,
+                                                       options.origin);
+}
 
 void VoidageField::update(const ParticleSpheres& spheres) {
   const std::size_t n = spheres.size();
@@ -111,7 +139,9 @@ void VoidageField::update(const ParticleSpheres& spheres) {
     std::vector<CellWeight>& mine = chunkEntries[t];
     for (std::size_t p = begin; p < end; ++p) {
       const double r = spheres.radius_m[p];
-      outsideFraction_[p] = particleCellWeights(*grid_, spheres.x_m[p], spheres.y_m[p], spheres.z_m[p], r, one);
+      outsideFraction_[p] =
+          voidageGrid_ ? voidageGrid_->fluidCellWeights(spheres.x_m[p], spheres.y_m[p], spheres.z_m[p], r, one)
+                       : particleCellWeights(*grid_, spheres.x_m[p], spheres.y_m[p], spheres.z_m[p], r, one);
       particleVolume_[p] = 4.0 / 3.0 * c_pi * r * r * r;
       counts[p] = one.size();
       mine.insert(mine.end(), one.begin(), one.end());

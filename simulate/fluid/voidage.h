@@ -26,16 +26,43 @@
 // the axis (the even-split blend). Conservation does not depend on it. Volume beyond the wall, below
 // z = 0 or above the top goes into the boundary cells (the doc's renormalisation over cells inside
 // the domain) and is counted in VoidageStats, never silently.
+//
+// VoidageOptions picks the method (fluid.voidage_method): "analytic", the split above straight onto
+// the fluid cells (the default), or "voidage_grid", the same split onto a finer grid first, carried
+// to the fluid cells by exact overlap volumes (voidage_grid.h: a smoother, about twice the cost).
 #pragma once
 
 #include <cstddef>
 #include <cstdint>
+#include <memory>
 #include <span>
+#include <string>
 #include <vector>
 
 #include "simulate/fluid/cylindrical_grid.h"
 
+namespace fbmr {
+class Scene;
+}
+
 namespace fbmr::fluid {
+
+class VoidageGrid;
+
+enum class VoidageMethod {
+  analytic,     // fluid.voidage_method = "analytic": cap split onto the fluid cells
+  voidageGrid,  // fluid.voidage_method = "voidage_grid": cap split onto the voidage grid, then overlaps
+};
+
+struct VoidageOptions {
+  VoidageMethod method = VoidageMethod::analytic;
+  double voidageGridRadial_m = 2.2e-3;  // fluid.voidage_grid_radial_m: fine annulus width, divides R
+  double voidageGridAxial_m = 4e-3;     // fluid.voidage_grid_axial_m: fine layer height
+  std::string origin;                   // prefix of error messages (the scene file), may be empty
+
+  // From fluid.voidage_method, fluid.voidage_grid_radial_m and fluid.voidage_grid_axial_m.
+  static VoidageOptions fromScene(const Scene& scene);
+};
 
 struct CellWeight {
   std::uint32_t cell = 0;  // flat cell index
@@ -46,6 +73,11 @@ struct CellWeight {
 // Returns the fraction of the sphere (planar estimate) lying outside the grid, put into boundary cells.
 double particleCellWeights(const CylindricalGrid& grid, double x_m, double y_m, double z_m, double radius_m,
                            std::vector<CellWeight>& out);
+
+// Fraction of a sphere (planar estimate: caps beyond the planes z = 0, z = height and r = radius)
+// outside the cylinder r < domainRadius, 0 < z < domainHeight; at most 1.
+double sphereFractionOutside(double domainRadius_m, double domainHeight_m, double x_m, double y_m, double z_m,
+                             double radius_m) noexcept;
 
 // Particle centres and radii, one entry per particle (e.g. a DEM ParticleState's arrays).
 struct ParticleSpheres {
@@ -62,7 +94,13 @@ struct VoidageStats {
 
 class VoidageField {
  public:
-  explicit VoidageField(const CylindricalGrid& grid);
+  // The grid must outlive the field. With VoidageMethod::voidageGrid the fine grid and its overlap
+  // table are built here (InputError for a voidage grid that does not fit, see voidage_grid.h).
+  explicit VoidageField(const CylindricalGrid& grid, const VoidageOptions& options = {});
+
+  VoidageMethod method() const noexcept { return voidageGrid_ ? VoidageMethod::voidageGrid : VoidageMethod::analytic; }
+  // The voidage grid in use, or nullptr for the analytic method.
+  const VoidageGrid* voidageGrid() const noexcept { return voidageGrid_.get(); }
 
   // Recomputes every particle's weights and the per-cell solid volume. Weights are computed in
   // parallel (OpenMP, above c_minParallelSpheres) and summed into cells in particle order, so the
@@ -91,6 +129,7 @@ class VoidageField {
 
  private:
   const CylindricalGrid* grid_;
+  std::shared_ptr<const VoidageGrid> voidageGrid_;  // null: analytic; immutable, shared by copies
   double cellVolume_m3_;
   std::vector<std::size_t> offsets_;
   std::vector<CellWeight> entries_;

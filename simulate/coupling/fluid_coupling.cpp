@@ -31,7 +31,7 @@ std::string fmt(const char* f, double v) {
 
 FluidCoupling::FluidCoupling(const Scene& scene, double particleTimeStep_s)
     : grid_(std::make_unique<fluid::CylindricalGrid>(fluid::CylindricalGrid::fromScene(scene))),
-      voidage_(*grid_) {
+      voidage_(*grid_, fluid::VoidageOptions::fromScene(scene)) {
   stepsPerGasStep_ = static_cast<int>(scene.getInt("fluid.steps_per_particle_step"));
   // The refresh happens on gas steps: an interval shorter than the gas step means every gas step.
   refreshInterval_ = std::max(static_cast<int>(scene.getInt("fluid.coupling_interval_steps")), stepsPerGasStep_);
@@ -134,6 +134,7 @@ void FluidCoupling::refresh(const dem::ParticleState& s) {
   const std::size_t n = s.size();
   auto t0 = Clock::now();
   voidage_.update({s.position.x, s.position.y, s.position.z, s.radius});
+  refreshPosition_ = s.position;  // so that a restart can rebuild these weights exactly
   diag_.voidage = voidage_.stats(dragVoidageMin_);
   std::vector<double> eps = voidage_.voidages();
   for (std::size_t c = 0; c < eps.size(); ++c) {
@@ -200,6 +201,12 @@ void FluidCoupling::refresh(const dem::ParticleState& s) {
 void FluidCoupling::addForces(const dem::ParticleState& s, dem::Vec3Array& force) {
   const bool gasStep = calls_ % static_cast<std::uint64_t>(stepsPerGasStep_) == 0;
   const auto sinceRefresh = static_cast<int>(calls_ % static_cast<std::uint64_t>(refreshInterval_));
+  if (weightsFromCheckpoint_ && sinceRefresh != 0) {
+    // Restarted inside a coupling interval: the weights of the last refresh, from its positions.
+    voidage_.update({refreshPosition_.x, refreshPosition_.y, refreshPosition_.z, s.radius});
+    diag_.voidage = voidage_.stats(dragVoidageMin_);
+  }
+  weightsFromCheckpoint_ = false;
   if (sinceRefresh == 0 || factor_.size() != s.size())
     refresh(s);
   else if (gasStep)
@@ -272,6 +279,7 @@ std::vector<double> FluidCoupling::saveState() const {
   out.push_back(static_cast<double>(epsNext_.size()));
   out.insert(out.end(), epsPrevious_.begin(), epsPrevious_.end());
   out.insert(out.end(), epsNext_.begin(), epsNext_.end());
+  for (const auto* v : {&refreshPosition_.x, &refreshPosition_.y, &refreshPosition_.z}) out.insert(out.end(), v->begin(), v->end());
   return out;
 }
 
@@ -289,9 +297,9 @@ void FluidCoupling::restoreState(std::span<const double> saved) {
   const auto n = static_cast<std::size_t>(saved[pos++]);
   const std::size_t cells = grid_->cellCount();
   const std::size_t rampCells = saved.size() > pos + 7 * n ? static_cast<std::size_t>(saved[pos + 7 * n]) : 0;
-  if (saved.size() != pos + 7 * n + 1 + 2 * rampCells || (rampCells != 0 && rampCells != cells))
+  if (saved.size() != pos + 10 * n + 1 + 2 * rampCells || (rampCells != 0 && rampCells != cells))
     throw IoError("fluid checkpoint: per-particle part has " + std::to_string(saved.size() - pos) +
-                  " values, expected 7 x " + std::to_string(n) + " + 1 + 2 x " + std::to_string(cells));
+                  " values, expected 10 x " + std::to_string(n) + " + 1 + 2 x " + std::to_string(cells));
   for (auto* v : {&factor_, &gasUx_, &gasUy_, &gasUz_, &gradX_, &gradY_, &gradZ_}) {
     v->assign(saved.begin() + static_cast<std::ptrdiff_t>(pos), saved.begin() + static_cast<std::ptrdiff_t>(pos + n));
     pos += n;
@@ -300,6 +308,12 @@ void FluidCoupling::restoreState(std::span<const double> saved) {
   epsPrevious_.assign(saved.begin() + static_cast<std::ptrdiff_t>(pos), saved.begin() + static_cast<std::ptrdiff_t>(pos + rampCells));
   pos += rampCells;
   epsNext_.assign(saved.begin() + static_cast<std::ptrdiff_t>(pos), saved.begin() + static_cast<std::ptrdiff_t>(pos + rampCells));
+  pos += rampCells;
+  for (auto* v : {&refreshPosition_.x, &refreshPosition_.y, &refreshPosition_.z}) {
+    v->assign(saved.begin() + static_cast<std::ptrdiff_t>(pos), saved.begin() + static_cast<std::ptrdiff_t>(pos + n));
+    pos += n;
+  }
+  weightsFromCheckpoint_ = true;
   // The voidage weights are recomputed from the restored positions at the next gas step; between
   // gas steps only the frozen per-particle fields above are used.
 }

@@ -94,6 +94,8 @@ class FluidCoupling : public dem::ExternalForce {
   static constexpr std::size_t c_spreadBlock = 8192;  // particles per block of the deterministic spread
   std::vector<double> epsPrevious_, epsNext_, epsRamp_;  // cell voidage at the last two refreshes
   std::vector<double> blockSums_;
+  dem::Vec3Array refreshPosition_;     // particle positions at the last refresh (checkpoints)
+  bool weightsFromCheckpoint_ = false;  // restored: rebuild the weights from refreshPosition_
   std::uint64_t calls_ = 0;
   // Frozen between gas steps, per particle row: drag factor k_i (kg/s), gas velocity u_i (m/s) and
   // pressure gradient (Pa/m) at the particle.

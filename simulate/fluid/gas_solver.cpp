@@ -85,6 +85,12 @@ void GasSolver::setState(std::span<const double> pressure, std::span<const doubl
   for (double a : alpha_) initialMass_ += a * cellVolume_;
   integratedInflow_ = 0.0;
   updatePrimitives();
+  // Diagnostics of this state (flows, pressures), so that a frame written before the first step
+  // reports the inlet flow that is about to enter rather than zeros.
+  computeRhs();
+  updateDiagnostics();
+  diag_.gasMass_kg = initialMass_;
+  diag_.massBalanceError = 0.0;
 }
 
 void GasSolver::updatePrimitives() {

@@ -8,7 +8,8 @@ foreach(t
     bad_input
     compare_plug
     quick_pipeline
-    dem_pipeline)
+    dem_pipeline
+    coupled_pipeline)
   fbmr_add_script_test(NAME pipeline_${t} SCRIPT tests/pipelines/${t}_test.sh TIMEOUT 180)
 endforeach()
 

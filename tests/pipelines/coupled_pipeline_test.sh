@@ -1,0 +1,65 @@
+#!/usr/bin/env bash
+# The coupled DEM-CFD through the command line: pack a tiny bed, run it with gas recording frames
+# and fluid diagnostics, restart from a checkpoint bit for bit (gas state, AB3 histories and the
+# coupling's frozen fields included, also mid-way through a coupling interval), average the
+# recording, and fail loudly on bad gas setups.
+set -euo pipefail
+source "$(dirname "$0")/lib.sh" "$@"
+SCENE="$SRC/tests/pipelines/scenes/coupled_tiny.toml"
+BED=(--set particles.from_file="$WORK/bed.h5")
+
+"$BIN/simulate" --scene "$SCENE" --pack "$WORK/bed.h5" >/dev/null
+
+"$BIN/simulate" --scene "$SCENE" "${BED[@]}" --record "$WORK/rec.h5" --checkpoint "$WORK/full.h5" | tee "$WORK/run.out"
+grep -q "mean bed pressure drop" "$WORK/run.out" || fail "no gas summary line"
+# Restart half-way (step 1600), with the paper's interval and with a 7-step coupling interval
+# (1600 = 7 x 228 + 4: the restart lands inside an interval, on the voidage ramp).
+for k in 1 7; do
+  K=(--set fluid.coupling_interval_steps=$k)
+  "$BIN/simulate" --scene "$SCENE" "${BED[@]}" "${K[@]}" --checkpoint "$WORK/full$k.h5" >/dev/null
+  "$BIN/simulate" --scene "$SCENE" "${BED[@]}" "${K[@]}" --set run.duration_s=0.002 --checkpoint "$WORK/half$k.h5" >/dev/null
+  "$BIN/simulate" --scene "$SCENE" "${BED[@]}" "${K[@]}" --restart "$WORK/half$k.h5" --checkpoint "$WORK/resumed$k.h5" >/dev/null
+done
+$PY - "$WORK" <<'PYEOF'
+import sys, h5py, numpy as np
+w = sys.argv[1]
+for k in (1, 7):
+    a, b = h5py.File(f"{w}/full{k}.h5", "r"), h5py.File(f"{w}/resumed{k}.h5", "r")
+    for name in ("position", "velocity", "angular_velocity"):
+        x, y = a["state"][name][()], b["state"][name][()]
+        assert np.array_equal(x, y), f"K={k}: restart differs in {name}: max |diff| = {np.max(np.abs(x - y))}"
+    fa, fb = a["checkpoint/fluid_state"][()], b["checkpoint/fluid_state"][()]
+    assert fa.shape == fb.shape and np.array_equal(fa, fb), f"K={k}: gas state differs after the restart"
+    assert a["checkpoint"].attrs["step"] == 3200
+full = h5py.File(f"{w}/full.h5", "r")["checkpoint/fluid_state"][()]
+assert np.array_equal(full, h5py.File(f"{w}/full1.h5", "r")["checkpoint/fluid_state"][()]), "runs are not reproducible"
+rec = h5py.File(f"{w}/rec.h5", "r")
+d = rec["diagnostics"]
+frames = rec["frames/position"].shape[0]
+for name in ("pressure_drop", "bed_height", "voidage_min", "voidage_mean", "voidage_max", "inlet_mass_flow",
+             "outlet_mass_flow", "gas_mass", "gas_mass_balance_error", "drag_voidage_clips",
+             "momentum_exchange_residual", "drag_force_z"):
+    assert name in d and d[name].shape == (frames,), f"diagnostics/{name} missing or wrong shape"
+    assert d[name].attrs["units"] is not None
+assert np.all(np.abs(d["gas_mass_balance_error"][()]) < 1e-12), d["gas_mass_balance_error"][()]
+assert np.all(d["voidage_min"][()] > 0.25) and np.all(d["voidage_max"][()] <= 1.0)
+q = 0.6 * np.pi * 0.0044**2 * 1.168
+assert np.all(np.abs(d["inlet_mass_flow"][()] / q - 1) < 0.01), d["inlet_mass_flow"][()] / q
+# The gas lifts the bed: by 4 ms the drag carries a good part of the bed's weight (0.0097 N).
+assert d["drag_force_z"][-1] > 0.002, d["drag_force_z"][()]
+print("ok: coupled restart bit-identical (K = 1 and 7); diagnostics", list(d))
+PYEOF
+"$BIN/average" --scene "$SCENE" --from "$WORK/rec.h5" --out "$WORK/avg.h5" >/dev/null
+
+# Bad gas setups: a gas step beyond the acoustic limit, restarting a coupled scene from a DEM-only
+# checkpoint.
+expect_fail "acoustic limit" "$BIN/simulate" --scene "$SCENE" "${BED[@]}" --set fluid.steps_per_particle_step=4
+expect_stderr "hazard 16"
+grep -c . "$WORK/last.err" | grep -qx 1 || fail "expected one error line, got: $(cat "$WORK/last.err")"
+"$BIN/simulate" --scene "$SCENE" "${BED[@]}" --set run.duration_s=0.0005 --set fluid.superficial_velocity_m_s=0 \
+  --checkpoint "$WORK/gas0.h5" >/dev/null
+DEMONLY="$SRC/scenes/dem_small.toml"
+expect_fail "coupled restart from a DEM checkpoint" "$BIN/simulate" --scene "$DEMONLY" \
+  --set particles.count=1210 --set bed.diameter_m=0.0088 --set bed.height_m=0.08 --restart "$WORK/gas0.h5"
+expect_stderr "fluid_state"
+echo "PASS coupled_pipeline"

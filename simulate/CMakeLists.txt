@@ -4,12 +4,15 @@ add_library(fbmr_dem
   dem/dem_system.cpp
   dem/neighbour_list.cpp
   dem/packing.cpp
+  dem/pair_kernel.cpp
   dem/particle_state.cpp
   dem/state_file.cpp
   particle_sizes.cpp
 )
 target_link_libraries(fbmr_dem PUBLIC fbmr_common OpenMP::OpenMP_CXX)
 fbmr_warnings(fbmr_dem)
+# sqrt without the errno check (nothing reads errno): the pair kernel's square roots vectorise.
+target_compile_options(fbmr_dem PRIVATE -fno-math-errno)
 
 add_library(fbmr_simulate
   kinematic/kinematic_field.cpp

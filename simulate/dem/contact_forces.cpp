@@ -5,64 +5,12 @@
 #include <cmath>
 #include <limits>
 
-#include "simulate/dem/contact/hertz_tsuji.h"
+#include "simulate/dem/contact/evaluate_contact.h"
+#include "simulate/dem/pair_kernel.h"
 
 namespace fbmr::dem {
 
 namespace {
-
-struct Vec {
-  double x, y, z;
-};
-inline Vec cross(Vec a, Vec b) noexcept { return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x}; }
-inline double dot(Vec a, Vec b) noexcept { return a.x * b.x + a.y * b.y + a.z * b.z; }
-
-// Rotates a stored spring into the current tangent plane, keeping its length (physics.md 2.4).
-inline Vec projectSpring(Vec s, Vec n) noexcept {
-  const double len2 = dot(s, s);
-  if (len2 == 0.0) return s;
-  const double sn = dot(s, n);
-  Vec p{s.x - sn * n.x, s.y - sn * n.y, s.z - sn * n.z};
-  const double p2 = dot(p, p);
-  if (p2 == 0.0) return {0.0, 0.0, 0.0};
-  const double scale = std::sqrt(len2 / p2);
-  return {p.x * scale, p.y * scale, p.z * scale};
-}
-
-// Stiffness and damping constants of one contact, from E*, G*, R*, m* (physics.md 2.2, 2.4).
-struct PairConstants {
-  double kn, sqrtMkn, ktPrime, sqrtMkt;
-};
-inline PairConstants pairConstants(double Estar, double Gstar, double Rstar, double mStar) noexcept {
-  const double kn = contact::hertzStiffness(Estar, Rstar), kt = contact::mindlinStiffness(Gstar, Rstar);
-  return {kn, std::sqrt(mStar * kn), kt, std::sqrt(mStar * kt)};
-}
-
-// One contact: relative contact-point velocity v (of i w.r.t. j or the wall), normal n (i -> j),
-// overlap delta; returns the force on i and n x F_t, and updates the spring.
-struct ContactResult {
-  Vec force, nCrossFt;
-};
-inline ContactResult evaluateContact(const ContactMaterial& mat, const PairConstants& k, double delta, Vec n, Vec v,
-                                     Vec& spring, double dt) noexcept {
-  const double vn = dot(v, n);
-  const contact::Overlap o = contact::Overlap::of(delta);
-  const double fn = contact::normalForce(k.kn, k.sqrtMkn, mat.alphaN, o, vn);
-  Vec f{-fn * n.x, -fn * n.y, -fn * n.z};
-  if (mat.friction <= 0.0) {
-    spring = {0.0, 0.0, 0.0};
-    return {f, {0.0, 0.0, 0.0}};
-  }
-  const Vec vt{v.x - vn * n.x, v.y - vn * n.y, v.z - vn * n.z};
-  Vec s = projectSpring(spring, n);
-  s = {s.x + vt.x * dt, s.y + vt.y * dt, s.z + vt.z * dt};
-  const auto t = contact::tangentialForce(k.ktPrime, k.sqrtMkt, mat.alphaT, mat.friction, o, std::abs(fn), vt.x,
-                                          vt.y, vt.z, s.x, s.y, s.z);
-  spring = {t.dx, t.dy, t.dz};
-  const Vec ft{t.fx, t.fy, t.fz};
-  f = {f.x + ft.x, f.y + ft.y, f.z + ft.z};
-  return {f, cross(n, ft)};
-}
 
 // True if every particle has the same radius and mass: the pair constants are then computed once.
 bool monodisperse(const ParticleState& s) noexcept {
@@ -99,73 +47,37 @@ void ContactForces::wallSpringsChanged() {
 }
 
 void ContactForces::pairLoop(const ParticleState& s, NeighbourList& list, double dt, ContactStats& stats) {
-  const std::size_t n = s.size();
-  const std::uint32_t* __restrict off = list.offsets().data();
-  const std::uint32_t* __restrict partner = list.partners().data();
-  pairResult_.resize(list.partners().size());
-  resizeKeeping(ownForce_, n);
-  resizeKeeping(ownTorque_, n);
+  const std::size_t n = s.size(), pairs = list.pairCount();
+  resizeKeeping(pairForce_, pairs);
+  resizeKeeping(pairNCrossFt_, pairs);
   const ContactMaterial& mat = config_.particle;
-  const double Estar = contact::effectiveYoungs(mat.youngs_pa, mat.poisson, mat.youngs_pa, mat.poisson);
-  const double Gstar = contact::effectiveShear(mat.youngs_pa, mat.poisson, mat.youngs_pa, mat.poisson);
-  const bool mono = monodisperse_ == 1;
-  const PairConstants monoK =
-      n ? pairConstants(Estar, Gstar, 0.5 * s.radius[0], 0.5 * s.mass[0]) : PairConstants{0, 0, 0, 0};
-  // Raw pointers: the compiler may then keep them in registers (no aliasing with the outputs).
-  const double *__restrict px = s.position.x.data(), *__restrict py = s.position.y.data(),
-                           *__restrict pz = s.position.z.data();
-  const double *__restrict vx = s.velocity.x.data(), *__restrict vy = s.velocity.y.data(),
-                           *__restrict vz = s.velocity.z.data();
-  const double *__restrict wx = s.angularVelocity.x.data(), *__restrict wy = s.angularVelocity.y.data(),
-                           *__restrict wz = s.angularVelocity.z.data();
-  const double *__restrict rad = s.radius.data(), *__restrict mass = s.mass.data();
-  double *__restrict sx = list.spring.x.data(), *__restrict sy = list.spring.y.data(), *__restrict sz = list.spring.z.data();
-  std::uint8_t* __restrict touching = list.touching.data();
-  PairResult* __restrict result = pairResult_.data();
+  PairKernelArgs a{};
+  a.px = s.position.x.data(); a.py = s.position.y.data(); a.pz = s.position.z.data();
+  a.vx = s.velocity.x.data(); a.vy = s.velocity.y.data(); a.vz = s.velocity.z.data();
+  a.wx = s.angularVelocity.x.data(); a.wy = s.angularVelocity.y.data(); a.wz = s.angularVelocity.z.data();
+  a.radius = s.radius.data(); a.mass = s.mass.data();
+  a.row = list.rows().data(); a.partner = list.partners().data();
+  a.sx = list.spring.x.data(); a.sy = list.spring.y.data(); a.sz = list.spring.z.data();
+  a.touching = list.touching.data();
+  a.fx = pairForce_.x.data(); a.fy = pairForce_.y.data(); a.fz = pairForce_.z.data();
+  a.tx = pairNCrossFt_.x.data(); a.ty = pairNCrossFt_.y.data(); a.tz = pairNCrossFt_.z.data();
+  a.material = mat;
+  a.Estar_pa = contact::effectiveYoungs(mat.youngs_pa, mat.poisson, mat.youngs_pa, mat.poisson);
+  a.Gstar_pa = contact::effectiveShear(mat.youngs_pa, mat.poisson, mat.youngs_pa, mat.poisson);
+  a.dt_s = dt;
+  a.mono = monodisperse_ == 1;
+  a.monoK = n ? pairConstants(a.Estar_pa, a.Gstar_pa, 0.5 * s.radius[0], 0.5 * s.mass[0]) : PairConstants{0, 0, 0, 0};
+  a.monoRadius_m = n ? s.radius[0] : 0.0;
+  // Fixed blocks of pairs, split statically: each thread gets a contiguous run of pairs.
+  constexpr std::size_t block = 2048;
+  const std::size_t blocks = (pairs + block - 1) / block;
   std::uint64_t contacts = 0;
   double worst = 0.0;
-#pragma omp parallel for if (n >= c_minParallelParticles) schedule(dynamic, 512) reduction(+ : contacts) reduction(max : worst)
-  for (std::size_t i = 0; i < n; ++i) {
-    const double xi = px[i], yi = py[i], zi = pz[i], ri = rad[i];
-    double ofx = 0, ofy = 0, ofz = 0, otx = 0, oty = 0, otz = 0;  // i's own pairs, ascending j
-    for (std::uint32_t k = off[i]; k < off[i + 1]; ++k) {
-      const std::uint32_t j = partner[k];
-      const Vec d{px[j] - xi, py[j] - yi, pz[j] - zi};
-      const double dist2 = dot(d, d), rsum = ri + rad[j];
-      if (dist2 >= rsum * rsum) {
-        if (touching[k]) {  // the contact just opened: forget its spring
-          touching[k] = 0;
-          sx[k] = sy[k] = sz[k] = 0.0;
-        }
-        result[k].touching = 0;
-        continue;
-      }
-      touching[k] = 1;
-      ++contacts;
-      const double dist = std::sqrt(dist2);
-      // Two centres at the same point: any normal will do; pick +z (tested: no NaN).
-      const double inv = dist > 0.0 ? 1.0 / dist : 0.0;
-      const Vec nrm = dist > 0.0 ? Vec{d.x * inv, d.y * inv, d.z * inv} : Vec{0.0, 0.0, 1.0};
-      const double delta = rsum - dist;
-      worst = std::max(worst, delta / (2.0 * std::min(ri, rad[j])));
-      // v_ij = v_i - v_j + (R_i w_i + R_j w_j) x n   (physics.md 2.1)
-      const Vec rw{ri * wx[i] + rad[j] * wx[j], ri * wy[i] + rad[j] * wy[j], ri * wz[i] + rad[j] * wz[j]};
-      const Vec spin = cross(rw, nrm);
-      const Vec vij{vx[i] - vx[j] + spin.x, vy[i] - vy[j] + spin.y, vz[i] - vz[j] + spin.z};
-      const PairConstants kc =
-          mono ? monoK
-               : pairConstants(Estar, Gstar, ri * rad[j] / rsum, mass[i] * mass[j] / (mass[i] + mass[j]));
-      Vec spring{sx[k], sy[k], sz[k]};
-      const ContactResult r = evaluateContact(mat, kc, delta, nrm, vij, spring, dt);
-      sx[k] = spring.x;
-      sy[k] = spring.y;
-      sz[k] = spring.z;
-      result[k] = {r.force.x, r.force.y, r.force.z, r.nCrossFt.x, r.nCrossFt.y, r.nCrossFt.z, 1};
-      ofx += r.force.x; ofy += r.force.y; ofz += r.force.z;
-      otx += r.nCrossFt.x; oty += r.nCrossFt.y; otz += r.nCrossFt.z;
-    }
-    ownForce_.x[i] = ofx; ownForce_.y[i] = ofy; ownForce_.z[i] = ofz;
-    ownTorque_.x[i] = otx; ownTorque_.y[i] = oty; ownTorque_.z[i] = otz;
+#pragma omp parallel for if (n >= c_minParallelParticles) schedule(static) reduction(+ : contacts) reduction(max : worst)
+  for (std::size_t b = 0; b < blocks; ++b) {
+    const PairKernelTally t = evaluatePairs(a, b * block, std::min(pairs, (b + 1) * block));
+    contacts += t.contacts;
+    worst = std::max(worst, t.maxOverlapFraction);
   }
   stats.pairContacts = contacts;
   stats.maxOverlapFraction = worst;
@@ -176,7 +88,11 @@ void ContactForces::gather(const ParticleState& s, const NeighbourList& list, do
   const std::size_t n = s.size();
   const std::uint32_t* __restrict roff = list.reverseOffsets().data();
   const std::uint32_t* __restrict rpair = list.reversePairs().data();
-  const PairResult* __restrict result = pairResult_.data();
+  const std::uint32_t* __restrict off = list.offsets().data();
+  const double *__restrict pfx = pairForce_.x.data(), *__restrict pfy = pairForce_.y.data(),
+                           *__restrict pfz = pairForce_.z.data();
+  const double *__restrict ptx = pairNCrossFt_.x.data(), *__restrict pty = pairNCrossFt_.y.data(),
+                           *__restrict ptz = pairNCrossFt_.z.data();
   std::uint8_t* __restrict wallTouching = wallTouching_.data();
   const ContactMaterial& wm = config_.wall;
   const ContactMaterial& pm = config_.particle;
@@ -193,15 +109,17 @@ void ContactForces::gather(const ParticleState& s, const NeighbourList& list, do
   double worst = 0.0;
 #pragma omp parallel for if (n >= c_minParallelParticles) schedule(static) reduction(+ : wallContacts) reduction(max : worst)
   for (std::size_t i = 0; i < n; ++i) {
-    // Pairs in a fixed order: as i (ascending j, summed in the pair loop), then as j (ascending
-    // pair index): the sums do not depend on the thread count.
-    double fx = ownForce_.x[i], fy = ownForce_.y[i], fz = ownForce_.z[i];
-    double tx = ownTorque_.x[i], ty = ownTorque_.y[i], tz = ownTorque_.z[i];
+    // Pairs in a fixed order: as i (ascending j), then as j (ascending pair index): the sums do
+    // not depend on the thread count. Pairs not touching hold exact zeros.
+    double fx = 0.0, fy = 0.0, fz = 0.0, tx = 0.0, ty = 0.0, tz = 0.0;
+    for (std::uint32_t k = off[i]; k < off[i + 1]; ++k) {
+      fx += pfx[k]; fy += pfy[k]; fz += pfz[k];
+      tx += ptx[k]; ty += pty[k]; tz += ptz[k];
+    }
     for (std::uint32_t r = roff[i]; r < roff[i + 1]; ++r) {
-      const PairResult& pr = result[rpair[r]];
-      if (!pr.touching) continue;
-      fx -= pr.fx; fy -= pr.fy; fz -= pr.fz;
-      tx += pr.tx; ty += pr.ty; tz += pr.tz;
+      const std::uint32_t k = rpair[r];
+      fx -= pfx[k]; fy -= pfy[k]; fz -= pfz[k];
+      tx += ptx[k]; ty += pty[k]; tz += ptz[k];
     }
     const double Ri = s.radius[i];
     tx *= Ri; ty *= Ri; tz *= Ri;  // T = R n x F_t for both partners (physics.md 2.4)

@@ -54,14 +54,9 @@ class ContactForces {
   DemConfig config_;
   int monodisperse_ = -1;
   std::vector<std::uint8_t> wallTouching_;  // per particle: bit w set while touching wall w  // -1: not yet known for this particle set; radii never change in a run
-  // Per pair, in one cache line so that the gather's reverse lookups touch one line per pair:
-  // the force on i, n x F_t (torque / radius, the same for i and j), and whether it touched.
-  struct PairResult {
-    double fx, fy, fz, tx, ty, tz;
-    std::uint64_t touching;
-  };
-  std::vector<PairResult> pairResult_;
-  Vec3Array ownForce_, ownTorque_;    // per particle: the sums over its own row of pairs
+  // Per pair of the half list (zero where not touching): the force on i (N) and n x F_t (N;
+  // torque / radius, the same for i and j). The gather sums them per particle.
+  Vec3Array pairForce_, pairNCrossFt_;
 };
 
 }  // namespace fbmr::dem

@@ -142,6 +142,9 @@ void NeighbourList::build(const ParticleState& s) {
   spring.swap(newSpring);
   touching.swap(newTouching);
 
+  row_.resize(partner_.size());
+  for (std::size_t i = 0; i < n; ++i) std::fill(row_.begin() + offset_[i], row_.begin() + offset_[i + 1], static_cast<std::uint32_t>(i));
+
   // Transposed index: for each j, the pairs (ascending) in which it is the partner.
   revOffset_.assign(n + 1, 0);
   for (std::uint32_t j : partner_) ++revOffset_[j + 1];

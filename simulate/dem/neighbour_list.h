@@ -27,6 +27,8 @@ class NeighbourList {
   // Row i: pairs offset(i) .. offset(i+1)-1, partner j > i.
   const std::vector<std::uint32_t>& offsets() const noexcept { return offset_; }
   const std::vector<std::uint32_t>& partners() const noexcept { return partner_; }
+  // The row (particle i) of each pair, so that the pair kernel can run over all pairs in one loop.
+  const std::vector<std::uint32_t>& rows() const noexcept { return row_; }
   // Pairs in which particle j is the partner: reverseOffsets / reversePairs (pair indices, ascending).
   const std::vector<std::uint32_t>& reverseOffsets() const noexcept { return revOffset_; }
   const std::vector<std::uint32_t>& reversePairs() const noexcept { return revPair_; }
@@ -48,7 +50,7 @@ class NeighbourList {
 
   double skin_m_;
   std::uint64_t builds_ = 0;
-  std::vector<std::uint32_t> offset_, partner_, revOffset_, revPair_;
+  std::vector<std::uint32_t> offset_, partner_, row_, revOffset_, revPair_;
   std::vector<double> refX_, refY_, refZ_;  // positions at the last build
   // cell-list scratch
   std::vector<std::uint32_t> cellStart_, cellParticles_;

@@ -8,6 +8,8 @@
 
 #include <cmath>
 
+#include "simulate/dem/contact/simd.h"
+
 namespace fbmr::contact {
 
 // Effective elastic moduli of a pair (physics.md 2.1):
@@ -21,39 +23,45 @@ inline double effectiveShear(double E_i, double nu_i, double E_j, double nu_j) n
 }
 
 // Hertz stiffness k_n = 4/3 E* sqrt(R*)   [N m^-3/2]   (physics.md 2.2; 1.555e6 for the paper's pair).
-inline double hertzStiffness(double Estar_pa, double Rstar_m) noexcept {
-  return (4.0 / 3.0) * Estar_pa * std::sqrt(Rstar_m);
+template <class T>
+inline T hertzStiffness(double Estar_pa, T Rstar_m) noexcept {
+  return (4.0 / 3.0) * Estar_pa * simd::sqrt(Rstar_m);
 }
 
 // Mindlin no-slip tangential stiffness coefficient k_t' = 8 G* sqrt(R*), so that
 // k_t = k_t' sqrt(delta)   [N m^-3/2]   (physics.md 2.4; 1.872e6 for the paper's pair).
-inline double mindlinStiffness(double Gstar_pa, double Rstar_m) noexcept {
-  return 8.0 * Gstar_pa * std::sqrt(Rstar_m);
+template <class T>
+inline T mindlinStiffness(double Gstar_pa, T Rstar_m) noexcept {
+  return 8.0 * Gstar_pa * simd::sqrt(Rstar_m);
 }
 
 // The overlap and the two roots both laws need, taken once per contact (m, m^1/2, m^1/4).
-struct Overlap {
-  double delta, sqrtDelta, quarterDelta;
-  static Overlap of(double delta_m) noexcept {
-    const double s = std::sqrt(delta_m);
-    return {delta_m, s, std::sqrt(s)};
+// T is double, or simd::Double4 for four pairs at once (the pair kernel).
+template <class T>
+struct OverlapOf {
+  T delta, sqrtDelta, quarterDelta;
+  static OverlapOf of(T delta_m) noexcept {
+    const T s = simd::sqrt(delta_m);
+    return {delta_m, s, simd::sqrt(s)};
   }
 };
+using Overlap = OverlapOf<double>;
 
 // Normal force magnitude along -n on i (positive = repulsive), Hertz spring + Tsuji dashpot:
 //   F = k_n delta^{3/2} + alpha_n sqrt(m* k_n) delta^{1/4} v_n     (physics.md 2.2)
 // Not clipped: with alpha_n = 0.02 the attraction just before separation is a tiny fraction of
 // the peak force (tested in tests/simulate/dem/collision_test.cpp).
-// sqrtMk = sqrt(m* k_n), precomputed per pair type [kg s^-1 m^-1/4].
-inline double normalForce(double kn, double sqrtMk, double alphaN, const Overlap& o, double vn_m_s) noexcept {
+// sqrtMk = sqrt(m* k_n), precomputed per pair type [kg s^-1 m^-1/4]; K is double or T.
+template <class T, class K>
+inline T normalForce(K kn, K sqrtMk, double alphaN, const OverlapOf<T>& o, T vn_m_s) noexcept {
   return kn * o.delta * o.sqrtDelta + alphaN * sqrtMk * o.quarterDelta * vn_m_s;
 }
 
 // Result of the tangential law: force on i and the updated spring displacement.
-struct Tangential {
-  double fx, fy, fz;     // N
-  double dx, dy, dz;     // m, spring displacement after the Coulomb limit
-  bool sliding;
+template <class T>
+struct TangentialOf {
+  T fx, fy, fz;     // N
+  T dx, dy, dz;     // m, spring displacement after the Coulomb limit
 };
 
 // Tsuji tangential force with Coulomb sliding (physics.md 2.4):
@@ -61,27 +69,29 @@ struct Tangential {
 //   |F*| <= mu |F_n|: stick, F = F*;   else slide: F = -mu |F_n| t, t = v_t/|v_t| (or -F*/|F*| when
 //   |v_t| ~ 0), and the spring is set to the Coulomb limit, delta_t = -F/k_t.
 // ds* is the spring displacement already rotated into the tangent plane and incremented by v_t dt.
-inline Tangential tangentialForce(double ktPrime, double sqrtMkt, double alphaT, double mu, const Overlap& o,
-                                  double fnAbs, double vtx, double vty, double vtz, double dsx, double dsy,
-                                  double dsz) noexcept {
-  const double kt = ktPrime * o.sqrtDelta;
-  const double etat = alphaT * sqrtMkt * o.quarterDelta;
-  double fx = -kt * dsx - etat * vtx, fy = -kt * dsy - etat * vty, fz = -kt * dsz - etat * vtz;
-  const double trial2 = fx * fx + fy * fy + fz * fz;
-  const double limit = mu * fnAbs;
-  if (trial2 <= limit * limit) return {fx, fy, fz, dsx, dsy, dsz, false};
-  const double vt = std::sqrt(vtx * vtx + vty * vty + vtz * vtz);
-  double tx, ty, tz;
-  if (vt > 1e-12) {
-    tx = vtx / vt; ty = vty / vt; tz = vtz / vt;
-  } else {
-    const double f = std::sqrt(trial2);
-    tx = -fx / f; ty = -fy / f; tz = -fz / f;
-  }
-  fx = -limit * tx; fy = -limit * ty; fz = -limit * tz;
+// Both outcomes are computed and one selected (no branches, so that it runs on SIMD lanes).
+template <class T, class K>
+inline TangentialOf<T> tangentialForce(K ktPrime, K sqrtMkt, double alphaT, double mu, const OverlapOf<T>& o,
+                                       T fnAbs, T vtx, T vty, T vtz, T dsx, T dsy, T dsz) noexcept {
+  using simd::select;
+  const T kt = ktPrime * o.sqrtDelta;
+  const T etat = alphaT * sqrtMkt * o.quarterDelta;
+  const T fx = -kt * dsx - etat * vtx, fy = -kt * dsy - etat * vty, fz = -kt * dsz - etat * vtz;
+  const T trial2 = fx * fx + fy * fy + fz * fz;
+  const T limit = mu * fnAbs;
+  const simd::MaskOf<T> stick = trial2 <= limit * limit;
+  // Sliding direction t = v_t/|v_t|, or -F*/|F*| when |v_t| ~ 0.
+  const T vt = simd::sqrt(vtx * vtx + vty * vty + vtz * vtz), trial = simd::sqrt(trial2);
+  const simd::MaskOf<T> alongV = vt > 1e-12;
+  const T len = select(alongV, vt, trial);
+  const T tx = select(alongV, vtx, -fx) / len, ty = select(alongV, vty, -fy) / len,
+          tz = select(alongV, vtz, -fz) / len;
+  const T sfx = -limit * tx, sfy = -limit * ty, sfz = -limit * tz;
   // Spring at the Coulomb limit (physics.md 2.4).
-  const double inv = kt > 0.0 ? 1.0 / kt : 0.0;
-  return {fx, fy, fz, -fx * inv, -fy * inv, -fz * inv, true};
+  const simd::MaskOf<T> stiff = kt > 0.0;
+  const T inv = select(stiff, 1.0 / select(stiff, kt, simd::splat<T>(1.0)), simd::splat<T>(0.0));
+  return {select(stick, fx, sfx),  select(stick, fy, sfy),  select(stick, fz, sfz),
+          select(stick, dsx, -sfx * inv), select(stick, dsy, -sfy * inv), select(stick, dsz, -sfz * inv)};
 }
 
 // Head-on elastic Hertz collision (Johnson 1985; physics.md 2.5), for tests and start-up checks:

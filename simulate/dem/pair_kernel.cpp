@@ -1,0 +1,131 @@
+// (Double4 by value only between inlined functions: GCC's AVX calling-convention note does not apply.)
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic ignored "-Wpsabi"
+#endif
+
+#include "simulate/dem/pair_kernel.h"
+
+#include <cstring>
+
+namespace fbmr::dem {
+
+namespace {
+
+using simd::Double4;
+using simd::select;
+
+// Loads of one pair (double) or four consecutive pairs (Double4): by pair index k, or through the
+// pairs' particle indices idx[0..lanes).
+template <class T>
+[[gnu::always_inline]] inline T loadAt(const double* p) noexcept {
+  T v;
+  std::memcpy(&v, p, sizeof v);
+  return v;
+}
+template <class T>
+[[gnu::always_inline]] inline void storeAt(double* p, T v) noexcept {
+  std::memcpy(p, &v, sizeof v);
+}
+template <class T>
+[[gnu::always_inline]] inline T gather(const double* __restrict p, const std::uint32_t* idx) noexcept {
+  if constexpr (sizeof(T) == sizeof(double)) return p[idx[0]];
+  else return T{p[idx[0]], p[idx[1]], p[idx[2]], p[idx[3]]};
+}
+
+// Pairs k .. k + lanes - 1 (lanes = 1 for double, 4 for Double4). worst: the largest overlap (m)
+// for mono, else the largest overlap fraction; touchCount: the lanes' count of touching pairs
+// (Mask4 lanes are -1 when true, hence the subtraction).
+template <class T, bool mono>
+[[gnu::always_inline]] inline void evaluateLanes(const PairKernelArgs& a, std::size_t k, T& worst,
+                                                 simd::MaskOf<T>& touchCount) noexcept {
+  const std::uint32_t *i = a.row + k, *j = a.partner + k;
+  const T zero = simd::splat<T>(0.0);
+  const T ri = mono ? simd::splat<T>(a.monoRadius_m) : gather<T>(a.radius, i);
+  const T rj = mono ? simd::splat<T>(a.monoRadius_m) : gather<T>(a.radius, j);
+  const Vec3<T> d{gather<T>(a.px, j) - gather<T>(a.px, i), gather<T>(a.py, j) - gather<T>(a.py, i),
+                  gather<T>(a.pz, j) - gather<T>(a.pz, i)};
+  const T dist2 = dot(d, d), rsum = ri + rj;
+  const simd::MaskOf<T> touch = dist2 < rsum * rsum;
+  const T dist = simd::sqrt(dist2);
+  // Two centres at the same point: any normal will do; pick +z (tested: no NaN).
+  const simd::MaskOf<T> apart = dist > 0.0;
+  const T inv = 1.0 / select(apart, dist, simd::splat<T>(1.0));
+  const Vec3<T> nrm{select(apart, d.x * inv, zero), select(apart, d.y * inv, zero),
+                    select(apart, d.z * inv, simd::splat<T>(1.0))};
+  const T delta = select(touch, rsum - dist, zero);
+  const T overlap = mono ? delta : delta / (2.0 * select(ri < rj, ri, rj));
+  worst = select(overlap > worst, overlap, worst);
+  // v_ij = v_i - v_j + (R_i w_i + R_j w_j) x n   (physics.md 2.1)
+  const Vec3<T> rw{ri * gather<T>(a.wx, i) + rj * gather<T>(a.wx, j), ri * gather<T>(a.wy, i) + rj * gather<T>(a.wy, j),
+                   ri * gather<T>(a.wz, i) + rj * gather<T>(a.wz, j)};
+  const Vec3<T> spin = cross(rw, nrm);
+  const Vec3<T> vij{gather<T>(a.vx, i) - gather<T>(a.vx, j) + spin.x, gather<T>(a.vy, i) - gather<T>(a.vy, j) + spin.y,
+                    gather<T>(a.vz, i) - gather<T>(a.vz, j) + spin.z};
+  Vec3<T> spring{loadAt<T>(a.sx + k), loadAt<T>(a.sy + k), loadAt<T>(a.sz + k)};
+  ContactResultOf<T> r;
+  if constexpr (mono) {
+    r = evaluateContact(a.material, a.monoK, delta, nrm, vij, spring, a.dt_s);
+  } else {
+    const T mi = gather<T>(a.mass, i), mj = gather<T>(a.mass, j);
+    const auto kc = pairConstants(a.Estar_pa, a.Gstar_pa, ri * rj / rsum, mi * mj / (mi + mj));
+    r = evaluateContact(a.material, kc, delta, nrm, vij, spring, a.dt_s);
+  }
+  storeAt(a.sx + k, select(touch, spring.x, zero));
+  storeAt(a.sy + k, select(touch, spring.y, zero));
+  storeAt(a.sz + k, select(touch, spring.z, zero));
+  storeAt(a.fx + k, select(touch, r.force.x, zero));
+  storeAt(a.fy + k, select(touch, r.force.y, zero));
+  storeAt(a.fz + k, select(touch, r.force.z, zero));
+  storeAt(a.tx + k, select(touch, r.nCrossFt.x, zero));
+  storeAt(a.ty + k, select(touch, r.nCrossFt.y, zero));
+  storeAt(a.tz + k, select(touch, r.nCrossFt.z, zero));
+  if constexpr (sizeof(T) == sizeof(double)) {
+    a.touching[k] = touch ? 1 : 0;
+    touchCount += touch;
+  } else {
+    for (int l = 0; l < simd::c_lanes; ++l) a.touching[k + l] = touch[l] ? 1 : 0;
+    touchCount -= touch;
+  }
+}
+
+template <bool mono>
+[[gnu::always_inline]] inline PairKernelTally pairLoop(const PairKernelArgs& a, std::size_t begin,
+                                                       std::size_t end) noexcept {
+  Double4 worst4 = simd::splat<Double4>(0.0);
+  simd::Mask4 count4 = {0, 0, 0, 0};
+  std::size_t k = begin;
+  for (; k + simd::c_lanes <= end; k += simd::c_lanes) evaluateLanes<Double4, mono>(a, k, worst4, count4);
+  double worst = 0.0;
+  bool touchOne = false;
+  std::uint64_t contacts = 0;
+  for (; k < end; ++k) {  // the last few pairs, one at a time (the same operations)
+    evaluateLanes<double, mono>(a, k, worst, touchOne);
+    contacts += touchOne ? 1 : 0;
+    touchOne = false;
+  }
+  for (int l = 0; l < simd::c_lanes; ++l) {
+    worst = worst4[l] > worst ? worst4[l] : worst;
+    contacts += static_cast<std::uint64_t>(count4[l]);
+  }
+  // Division by a positive constant is monotonic, so max(delta) / (2 r) = max(delta / (2 r)) exactly.
+  return {contacts, mono ? worst / (2.0 * a.monoRadius_m) : worst};
+}
+
+// One clone per instruction set, picked once at load time (GNU ifunc).
+[[gnu::target_clones("avx2", "default")]] PairKernelTally pairLoopMono(const PairKernelArgs& a, std::size_t begin,
+                                                                        std::size_t end) noexcept {
+  return pairLoop<true>(a, begin, end);
+}
+[[gnu::target_clones("avx2", "default")]] PairKernelTally pairLoopAnySize(const PairKernelArgs& a,
+                                                                           std::size_t begin,
+                                                                           std::size_t end) noexcept {
+  return pairLoop<false>(a, begin, end);
+}
+
+}  // namespace
+
+PairKernelTally evaluatePairs(const PairKernelArgs& args, std::size_t begin, std::size_t end) noexcept {
+  return args.mono ? pairLoopMono(args, begin, end) : pairLoopAnySize(args, begin, end);
+}
+
+}  // namespace fbmr::dem

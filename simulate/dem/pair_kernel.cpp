@@ -46,6 +46,16 @@ template <class T, bool mono>
                   gather<T>(a.pz, j) - gather<T>(a.pz, i)};
   const T dist2 = dot(d, d), rsum = ri + rj;
   const simd::MaskOf<T> touch = dist2 < rsum * rsum;
+  if constexpr (sizeof(T) != sizeof(double)) {
+    // No lane touches (common in an agitated bed): the results are the zeros the selects below
+    // would give, without the contact law's roots and divisions.
+    const simd::Mask4 none = {0, 0, 0, 0};
+    if (std::memcmp(&touch, &none, sizeof touch) == 0) {
+      for (double* out : {a.sx, a.sy, a.sz, a.fx, a.fy, a.fz, a.tx, a.ty, a.tz}) storeAt(out + k, zero);
+      std::memset(a.touching + k, 0, simd::c_lanes);
+      return;
+    }
+  }
   const T dist = simd::sqrt(dist2);
   // Two centres at the same point: any normal will do; pick +z (tested: no NaN).
   const simd::MaskOf<T> apart = dist > 0.0;

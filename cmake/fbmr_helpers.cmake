@@ -23,7 +23,10 @@ function(fbmr_add_gtest)
   if(NOT T_TIMEOUT)
     set(T_TIMEOUT 300)
   endif()
-  set_tests_properties(${T_NAME} PROPERTIES TIMEOUT ${T_TIMEOUT})
+  # ctest runs tests side by side (-j nproc); OpenMP threads that spin-wait for each other's
+  # cores then make a coupled test 15x slower (measured: 70 s instead of 5 s on 2 cores). The
+  # stages set this themselves (runStage); test programs get it here.
+  set_tests_properties(${T_NAME} PROPERTIES TIMEOUT ${T_TIMEOUT} ENVIRONMENT "OMP_WAIT_POLICY=passive")
   if(T_LABELS)
     set_tests_properties(${T_NAME} PROPERTIES LABELS "${T_LABELS}")
   endif()

@@ -16,3 +16,5 @@ endforeach()
 # Validation tier: minutes each, out of the default run (scripts/test.sh -L long runs them).
 fbmr_add_script_test(NAME pipeline_paper_bed_pack SCRIPT tests/pipelines/paper_bed_pack_test.sh
                      TIMEOUT 3600 LABELS long)
+fbmr_add_script_test(NAME pipeline_bubbling_small SCRIPT tests/pipelines/bubbling_small_test.sh
+                     TIMEOUT 3600 LABELS long)

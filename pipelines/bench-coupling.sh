@@ -1,0 +1,71 @@
+#!/usr/bin/env bash
+# Benchmark (not a test): what the gas costs and what the faster coupling settings cost in accuracy.
+#
+#   pipelines/bench-coupling.sh [--bed STATE.h5] [--steps 400] [--threads "1 2"] [--work DIR]
+#
+# 1. Cost, on the paper's 30,250-particle bed (--bed, default /tmp/fbref/e2e/state.h5 from
+#    bench-dem-reference.sh, or any simulate --pack output of scenes/paper.toml): coupled_bench
+#    runs the same bed DEM-only and coupled in one process, for the paper's steps (gas every
+#    particle step, refresh every step) and the fast setting (gas every 2 steps, refresh every 10).
+# 2. Accuracy, on the tiny coupled bed (tests/pipelines/scenes/coupled_tiny.toml, packed here): the
+#    first 20 ms of fluidisation at 2 U_mf from rest (deterministic: the gas lifts the bed before
+#    chaos sets in) for several (gas step, refresh interval) settings against the paper's (1, 1):
+#    wall time, rms deviation of the bed pressure drop and of the particle positions at 20 ms.
+set -euo pipefail
+here=$(cd "$(dirname "$0")/.." && pwd)
+bin=$here/build/bin
+bed=/tmp/fbref/e2e/state.h5
+steps=400
+threads="1 2"
+work=""
+while [[ $# -gt 0 ]]; do
+  case $1 in
+    --bed) bed=$2; shift 2 ;;
+    --steps) steps=$2; shift 2 ;;
+    --threads) threads=$2; shift 2 ;;
+    --work) work=$2; shift 2 ;;
+    -h|--help) sed -n '2,13p' "$0"; exit 0 ;;
+    *) echo "bench-coupling.sh: unknown argument $1" >&2; exit 2 ;;
+  esac
+done
+[[ -n $work ]] || work=$(mktemp -d /tmp/fbmr-bench-coupling.XXXXXX)
+mkdir -p "$work"
+export OMP_WAIT_POLICY=passive
+echo "== cost on the paper bed ($bed), load $(cut -d' ' -f1 /proc/loadavg)"
+fast=$work/paper_fast.toml
+sed 's/^coupling_interval_steps = 1/coupling_interval_steps = 10/; s/^steps_per_particle_step = 1 /steps_per_particle_step = 2 /' \
+  "$here/scenes/paper.toml" >"$fast"
+for t in $threads; do
+  for s in "$here/scenes/paper.toml" "$fast"; do
+    "$bin/coupled_bench" "$bed" --scene "$s" --steps "$steps" --threads "$t" --repeat 2 | grep -v '^run '
+  done
+done
+
+echo "== accuracy on the tiny bed (first 20 ms at 2 U_mf), load $(cut -d' ' -f1 /proc/loadavg)"
+tiny=$here/tests/pipelines/scenes/coupled_tiny.toml
+[[ -s $work/tiny_bed.h5 ]] || "$bin/simulate" --scene "$tiny" --pack "$work/tiny_bed.h5" >/dev/null 2>&1
+for cfg in "1 1" "1 10" "2 2" "2 10" "2 20"; do
+  set -- $cfg
+  start=$(date +%s.%N)
+  OMP_NUM_THREADS=1 "$bin/simulate" --scene "$tiny" --set particles.from_file="$work/tiny_bed.h5" \
+    --set fluid.steps_per_particle_step=$1 --set fluid.coupling_interval_steps=$2 --set run.duration_s=0.02 \
+    --set output.frames.interval_s=0.0005 --record "$work/tiny_$1_$2.h5" >/dev/null 2>&1
+  echo "$1 $2 $(echo "$(date +%s.%N) - $start" | bc)" >>"$work/times.txt"
+done
+/usr/bin/python3 - "$work" <<'PYEOF'
+import sys, h5py, numpy as np
+w = sys.argv[1]
+times = {tuple(l.split()[:2]): float(l.split()[2]) for l in open(f"{w}/times.txt")}
+ref = h5py.File(f"{w}/tiny_1_1.h5", "r")
+def ids_sorted(f):
+    return f["frames/position"][-1]
+pref, dpref = ids_sorted(ref), ref["diagnostics/pressure_drop"][()]
+print(f"{'gas every':>9} {'refresh':>8} {'wall s':>7} {'speed-up':>8} {'rms dP dev [Pa]':>16} {'rms position dev at 20 ms [um]':>31}")
+for key in [("1", "1"), ("1", "10"), ("2", "2"), ("2", "10"), ("2", "20")]:
+    f = h5py.File(f"{w}/tiny_{key[0]}_{key[1]}.h5", "r")
+    dp = f["diagnostics/pressure_drop"][()]
+    dev = np.sqrt(np.mean((dp - dpref) ** 2))
+    pdev = np.sqrt(np.mean(np.sum((ids_sorted(f) - pref) ** 2, axis=1))) * 1e6
+    print(f"{key[0]:>9} {key[1]:>8} {times[key]:7.1f} {times[('1','1')] / times[key]:8.2f} {dev:16.3f} {pdev:31.1f}")
+print(f"(reference: mean dP over the 20 ms {dpref.mean():.1f} Pa)")
+PYEOF

@@ -3,6 +3,7 @@
 // physics.md 4.3, a particle crossing cells without pressure spikes, and the start-up checks
 // (hazards 9, 10, 12, 16, 17, 19).
 #include <gtest/gtest.h>
+#include <omp.h>
 
 #include <algorithm>
 #include <cmath>
@@ -174,6 +175,34 @@ TEST(FluidCoupling, ParticleCrossingCellsMakesNoPressureSpike) {
   std::printf("largest pressure perturbation after the start: %.4g Pa\n", worst);
   EXPECT_GT(s.position.z[0], 5.5e-3);
   EXPECT_LT(worst, 0.5);
+}
+
+TEST(FluidCoupling, OneThreadAndTwoThreadsGiveTheSameBits) {
+  // 9,600 moving particles (above every parallel threshold, two blocks of the spread), with a
+  // coupling interval of 3 so that the voidage ramp runs too.
+  auto run = [](int threads) {
+    omp_set_num_threads(threads);
+    dem::ParticleState s = stratifiedBed(2, 12, 50);
+    for (std::size_t i = 0; i < s.size(); ++i) {
+      s.velocity.x[i] = 0.2 * std::sin(1.3 * i);
+      s.velocity.z[i] = 0.3 * std::cos(0.7 * i);
+    }
+    std::string scene = bedScene(0.5, 2);
+    scene.replace(scene.find("[bed]"), 5, "coupling_interval_steps = 3\n[bed]");
+    FluidCoupling coupling(Scene::fromString(scene, "threads.toml"), 1.25e-6);
+    dem::Vec3Array force;
+    for (int k = 0; k < 40; ++k) {
+      force.resize(s.size());
+      coupling.addForces(s, force);
+      for (std::size_t i = 0; i < s.size(); ++i) s.position.z[i] += 1.25e-6 * s.velocity.z[i];
+      ++s.step;
+    }
+    return std::make_pair(coupling.saveState(), force);
+  };
+  const auto one = run(1), two = run(2);
+  omp_set_num_threads(2);
+  EXPECT_TRUE(one.first == two.first) << "gas and coupling state differ between 1 and 2 threads";
+  EXPECT_TRUE(one.second == two.second) << "particle forces differ between 1 and 2 threads";
 }
 
 TEST(FluidCoupling, StartUpRejectsAGasStepBeyondTheAcousticLimit) {

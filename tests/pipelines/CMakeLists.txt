@@ -18,3 +18,5 @@ fbmr_add_script_test(NAME pipeline_paper_bed_pack SCRIPT tests/pipelines/paper_b
                      TIMEOUT 3600 LABELS long)
 fbmr_add_script_test(NAME pipeline_bubbling_small SCRIPT tests/pipelines/bubbling_small_test.sh
                      TIMEOUT 3600 LABELS long)
+fbmr_add_script_test(NAME pipeline_umf_sweep SCRIPT tests/pipelines/umf_sweep_test.sh
+                     TIMEOUT 3600 LABELS long)

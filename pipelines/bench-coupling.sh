@@ -35,9 +35,19 @@ echo "== cost on the paper bed ($bed), load $(cut -d' ' -f1 /proc/loadavg)"
 fast=$work/paper_fast.toml
 sed 's/^coupling_interval_steps = 1/coupling_interval_steps = 10/; s/^steps_per_particle_step = 1 /steps_per_particle_step = 2 /' \
   "$here/scenes/paper.toml" >"$fast"
-for t in $threads; do
-  for s in "$here/scenes/paper.toml" "$fast"; do
-    "$bin/coupled_bench" "$bed" --scene "$s" --steps "$steps" --threads "$t" --repeat 2 | grep -v '^run '
+grep -q "^coupling_interval_steps = 10" "$fast" && grep -q "^steps_per_particle_step = 2" "$fast" \
+  || { echo "bench-coupling.sh: could not derive the fast scene from scenes/paper.toml" >&2; exit 1; }
+# The settled bed and, if present next to it, the same bed agitated to 0.3 m/s rms (a stand-in
+# for a bubbling bed's neighbour-list traffic; bench-dem-reference.sh makes both).
+beds=("$bed")
+agitated=${bed%.h5}_agitated.h5
+[[ -s $agitated ]] && beds+=("$agitated")
+for b in "${beds[@]}"; do
+  for t in $threads; do
+    for s in "$here/scenes/paper.toml" "$fast"; do
+      echo "-- $(basename "$b"), $(basename "$s")"
+      "$bin/coupled_bench" "$b" --scene "$s" --steps "$steps" --threads "$t" --repeat 2 | grep -v '^run '
+    done
   done
 done
 

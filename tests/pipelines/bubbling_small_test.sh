@@ -17,6 +17,8 @@ SCENE="$SRC/scenes/bubbling_small.toml"
   --set fluid.steps_per_particle_step=2 --set fluid.coupling_interval_steps=10 \
   --set run.duration_s=1.2 --set run.settle_s=0.2 --record "$WORK/run.h5" 2>/dev/null | tee "$WORK/run.out"
 "$BIN/average" --scene "$SCENE" --from "$WORK/run.h5" --out "$WORK/avg.h5" >/dev/null
+# Keep the run for inspection (figures, maps, the issue note's numbers).
+cp "$WORK/run.h5" "$WORK/avg.h5" "$BUILD/Testing/" 2>/dev/null || true
 $PY - "$WORK/run.h5" "$WORK/avg.h5" <<'PYEOF'
 import sys, h5py, numpy as np
 rec, avg = h5py.File(sys.argv[1], "r"), h5py.File(sys.argv[2], "r")
@@ -42,15 +44,21 @@ ft = rec["frames/time"][()] if "time" in rec["frames"] else np.linspace(0.2, 0.7
 z95 = np.percentile(pos[:, :, 2], 95, axis=1).mean()
 print(f"95 % of the particles below {z95 * 1e3:.1f} mm on average (settled bed 30 mm)")
 assert z95 > 0.032, "the bed did not expand"
-# Gulf stream: time-averaged v_z in the bed body (5-25 mm), near the axis and near the wall.
+# Gulf stream: the time-averaged vertical particle flux per unit area (sum of v_z over the
+# particles in a radial bin, per bin area) in the bed body (10-25 mm), relative to the mean flux
+# over the whole cross-section, is up near the axis and down near the wall. (The mean itself is
+# zero only over many bubble periods.)
 r = np.hypot(pos[:, :, 0], pos[:, :, 1])
-body = (pos[:, :, 2] > 0.005) & (pos[:, :, 2] < 0.025)
+slab = (pos[:, :, 2] > 0.010) & (pos[:, :, 2] < 0.025)
 vz = vel[:, :, 2]
-centre = vz.mean()  # the bed's centre-of-mass velocity, averaged over the frames
-inner = vz[body & (r < 0.003)].mean() - centre
-outer = vz[body & (r > 0.0068)].mean() - centre
-print(f"time-averaged particle v_z in the bed body relative to the centre of mass ({centre * 1e3:+.1f} mm/s): "
-      f"r < 3 mm {inner * 1e3:+.1f} mm/s, r > 6.8 mm {outer * 1e3:+.1f} mm/s")
+def flux(lo, hi):
+    sel = slab & (r >= lo) & (r < hi)
+    return vz[sel].sum() / (np.pi * (hi * hi - lo * lo))
+mean = flux(0.0, R)
+inner = flux(0.0, 0.003) - mean
+outer = flux(0.0068, R) - mean
+print(f"time-averaged particle flux per area in the bed body (10-25 mm) relative to the cross-section mean: "
+      f"r < 3 mm {inner:+.3g}, r > 6.8 mm {outer:+.3g} (m/s per m^2, summed over frames)")
 assert inner > 0.0 and outer < 0.0, "no gulf-stream circulation (up at the axis, down at the wall)"
 m = avg["maps/particle_tophat"][()]
 assert np.isfinite(m).sum() > 100, "average produced no particle map"

@@ -5,8 +5,7 @@
 #   * time-averaged bed pressure drop = buoyant bed weight per area, 158.7 Pa, within 3 %;
 #   * the gas mass balance holds to round-off; inlet mass flow = rho_g U A;
 #   * the bed expands (physics.md 9: ~40-47 mm) and bubbles (the pressure drop fluctuates);
-#   * gulf stream: time-averaged particle velocity up near the axis and down near the wall, relative
-#     to the bed's centre-of-mass velocity (which averages to zero only over many bubble periods).
+#   * gulf stream: the time-averaged particle flux is up near the axis and down near the wall.
 # Run with the faster coupling (gas every 2 steps, refresh every 10) that the issue 5 note
 # measures against the paper's steps.
 set -euo pipefail
@@ -51,16 +50,18 @@ assert z95 > 0.032, "the bed did not expand"
 r = np.hypot(pos[:, :, 0], pos[:, :, 1])
 slab = (pos[:, :, 2] > 0.010) & (pos[:, :, 2] < 0.025)
 vz = vel[:, :, 2]
+volume = np.pi / 6 * dp_**3
 def flux(lo, hi):
+    # solids volume flux per unit area (m/s): sum of V_p v_z / (bin area x slab height x frames)
     sel = slab & (r >= lo) & (r < hi)
-    return vz[sel].sum() / (np.pi * (hi * hi - lo * lo))
+    return vz[sel].sum() * volume / (np.pi * (hi * hi - lo * lo) * 0.015 * pos.shape[0])
 mean = flux(0.0, R)
 inner = flux(0.0, 0.003) - mean
 outer = flux(0.0068, R) - mean
-print(f"time-averaged particle flux per area in the bed body (10-25 mm) relative to the cross-section mean: "
-      f"r < 3 mm {inner:+.3g}, r > 6.8 mm {outer:+.3g} (m/s per m^2, summed over frames)")
+print(f"time-averaged solids flux in the bed body (10-25 mm) relative to the cross-section mean "
+      f"({mean * 1e3:+.2f} mm/s): r < 3 mm {inner * 1e3:+.2f} mm/s, r > 6.8 mm {outer * 1e3:+.2f} mm/s")
 assert inner > 0.0 and outer < 0.0, "no gulf-stream circulation (up at the axis, down at the wall)"
-m = avg["maps/particle_tophat"][()]
+m = avg["maps/particle_tophat/velocity_z"][()]
 assert np.isfinite(m).sum() > 100, "average produced no particle map"
 print("ok")
 PYEOF

@@ -70,7 +70,7 @@ double particleCellWeights(const CylindricalGrid& grid, double x_m, double y_m, 
   out.clear();
   layers.clear();
   annuli.clear();
-  const double rc = std::hypot(x_m, y_m);
+  const double rc = std::sqrt(x_m * x_m + y_m * y_m);  // not hypot: 5x slower, and |x| < 1 m here
   slabFactors(z_m, radius_m, grid.layerHeight_m(), grid.layers(), layers);
   slabFactors(rc, radius_m, grid.annulusWidth_m(), grid.annuli(), annuli);
   // Even split near the axis; no angle at all on it (hazard 22).
@@ -96,7 +96,7 @@ double particleCellWeights(const CylindricalGrid& grid, double x_m, double y_m, 
 
 double sphereFractionOutside(double domainRadius_m, double domainHeight_m, double x_m, double y_m, double z_m,
                              double radius_m) noexcept {
-  const double rc = std::hypot(x_m, y_m);
+  const double rc = std::sqrt(x_m * x_m + y_m * y_m);  // not hypot: 5x slower, and |x| < 1 m here
   const double outside = capBelow(-z_m, radius_m) + (1.0 - capBelow(domainHeight_m - z_m, radius_m)) +
                          (1.0 - capBelow(domainRadius_m - rc, radius_m));
   return std::min(outside, 1.0);

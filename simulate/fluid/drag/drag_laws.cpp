@@ -10,8 +10,12 @@ double beetstraDrag(double voidage, double reynolds) noexcept {
   const double eps = voidage, phi = 1.0 - voidage, eps2 = eps * eps;
   const double f0 = 10.0 * phi / eps2 + eps2 * (1.0 + 1.5 * std::sqrt(phi));
   if (reynolds < c_beetstraStokesLimitRe) return f0;
-  const double numerator = 1.0 / eps + 3.0 * phi * eps + 8.4 * std::pow(reynolds, -0.343);
-  const double denominator = 1.0 + std::pow(10.0, 3.0 * phi) * std::pow(reynolds, -0.5 * (1.0 + 4.0 * phi));
+  // The powers through one logarithm and two exponentials (three pow calls cost twice as much;
+  // this is the coupling's hottest law): Re^-0.343 and 10^(3 phi) Re^-(1 + 4 phi)/2.
+  constexpr double c_ln10 = 2.302585092994045684;
+  const double lnRe = std::log(reynolds);
+  const double numerator = 1.0 / eps + 3.0 * phi * eps + 8.4 * std::exp(-0.343 * lnRe);
+  const double denominator = 1.0 + std::exp(3.0 * phi * c_ln10 - 0.5 * (1.0 + 4.0 * phi) * lnRe);
   return f0 + 0.413 * reynolds / (24.0 * eps2) * numerator / denominator;
 }
 

@@ -127,31 +127,38 @@ VoidageField::VoidageField(const CylindricalGrid& grid, const VoidageOptions& op
 void VoidageField::update(const ParticleSpheres& spheres) {
   const std::size_t n = spheres.size();
   const int threads = n < c_minParallelSpheres ? 1 : omp_get_max_threads();
-  std::vector<std::vector<CellWeight>> chunkEntries(threads);
-  std::vector<std::size_t> counts(n);
-  outsideFraction_.assign(n, 0.0);
-  particleVolume_.assign(n, 0.0);
+  // Buffers keep their capacity from update to update (no allocation or page faults per step).
+  if (chunkEntries_.size() < static_cast<std::size_t>(threads)) chunkEntries_.resize(threads);
+  counts_.resize(n);
+  outsideFraction_.resize(n);
+  particleVolume_.resize(n);
+  offsets_.resize(n + 1);
 #pragma omp parallel num_threads(threads)
   {
     const int t = omp_get_thread_num(), nt = omp_get_num_threads();
     const std::size_t begin = n * t / nt, end = n * (t + 1) / nt;
-    std::vector<CellWeight> one;
-    std::vector<CellWeight>& mine = chunkEntries[t];
+    thread_local std::vector<CellWeight> one;
+    std::vector<CellWeight>& mine = chunkEntries_[t];
+    mine.clear();
     for (std::size_t p = begin; p < end; ++p) {
       const double r = spheres.radius_m[p];
       outsideFraction_[p] =
           voidageGrid_ ? voidageGrid_->fluidCellWeights(spheres.x_m[p], spheres.y_m[p], spheres.z_m[p], r, one)
                        : particleCellWeights(*grid_, spheres.x_m[p], spheres.y_m[p], spheres.z_m[p], r, one);
       particleVolume_[p] = 4.0 / 3.0 * c_pi * r * r * r;
-      counts[p] = one.size();
+      counts_[p] = one.size();
       mine.insert(mine.end(), one.begin(), one.end());
     }
   }
-  offsets_.assign(n + 1, 0);
-  for (std::size_t p = 0; p < n; ++p) offsets_[p + 1] = offsets_[p] + counts[p];
-  entries_.clear();
-  entries_.reserve(offsets_[n]);
-  for (const auto& chunk : chunkEntries) entries_.insert(entries_.end(), chunk.begin(), chunk.end());
+  offsets_[0] = 0;
+  for (std::size_t p = 0; p < n; ++p) offsets_[p + 1] = offsets_[p] + counts_[p];
+  entries_.resize(offsets_[n]);
+  // Each thread's chunk goes to its particles' place (chunk t holds particles [n t / nt, n (t+1) / nt)).
+#pragma omp parallel for schedule(static, 1) num_threads(threads)
+  for (int t = 0; t < threads; ++t) {
+    const std::size_t begin = n * t / threads;
+    std::copy(chunkEntries_[t].begin(), chunkEntries_[t].end(), entries_.begin() + static_cast<std::ptrdiff_t>(offsets_[begin]));
+  }
   std::fill(solid_.begin(), solid_.end(), 0.0);
   for (std::size_t p = 0; p < n; ++p)
     for (const CellWeight& e : weights(p)) solid_[e.cell] += e.weight * particleVolume_[p];

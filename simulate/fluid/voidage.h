@@ -135,6 +135,8 @@ class VoidageField {
   std::vector<CellWeight> entries_;
   std::vector<double> solid_;
   std::vector<double> outsideFraction_;  // per particle
+  std::vector<std::vector<CellWeight>> chunkEntries_;  // per thread, reused across updates
+  std::vector<std::size_t> counts_;
   std::vector<double> particleVolume_;   // per particle
 };
 

@@ -80,6 +80,9 @@ inline TangentialOf<T> tangentialForce(K ktPrime, K sqrtMkt, double alphaT, doub
   const T trial2 = fx * fx + fy * fy + fz * fz;
   const T limit = mu * fnAbs;
   const simd::MaskOf<T> stick = trial2 <= limit * limit;
+  // Every lane sticks (most contacts of a bed at rest): the selects below would keep exactly these
+  // values, so skip the sliding branch's two roots and four divisions.
+  if (simd::all(stick)) return {fx, fy, fz, dsx, dsy, dsz};
   // Sliding direction t = v_t/|v_t|, or -F*/|F*| when |v_t| ~ 0.
   const T vt = simd::sqrt(vtx * vtx + vty * vty + vtz * vtz), trial = simd::sqrt(trial2);
   const simd::MaskOf<T> alongV = vt > 1e-12;

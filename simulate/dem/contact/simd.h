@@ -41,6 +41,12 @@ template <class T> [[gnu::always_inline]] inline T splat(double x) noexcept {
   return r;
 }
 
+// True when every lane of the mask is true.
+[[gnu::always_inline]] inline bool all(bool m) noexcept { return m; }
+[[gnu::always_inline]] inline bool all(Mask4 m) noexcept {
+  return (m[0] & m[1] & m[2] & m[3]) != 0;  // lanes are all ones or zero
+}
+
 // (The same select for double as for the lanes, so that -0.0 stays -0.0 in both.)
 [[gnu::always_inline]] inline double abs(double x) noexcept { return x < 0.0 ? -x : x; }
 [[gnu::always_inline]] inline Double4 abs(Double4 x) noexcept { return x < 0.0 ? -x : x; }

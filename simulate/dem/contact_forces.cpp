@@ -19,13 +19,6 @@ bool monodisperse(const ParticleState& s) noexcept {
   return true;
 }
 
-void resizeKeeping(Vec3Array& a, std::size_t n) {
-  if (a.size() == n) return;
-  a.x.resize(n);
-  a.y.resize(n);
-  a.z.resize(n);
-}
-
 }  // namespace
 
 void ContactForces::resize(std::size_t n) {
@@ -48,8 +41,7 @@ void ContactForces::wallSpringsChanged() {
 
 void ContactForces::pairLoop(const ParticleState& s, NeighbourList& list, double dt, ContactStats& stats) {
   const std::size_t n = s.size(), pairs = list.pairCount();
-  resizeKeeping(pairForce_, pairs);
-  resizeKeeping(pairNCrossFt_, pairs);
+  pairResult_.resize(c_pairRecord * pairs);
   const ContactMaterial& mat = config_.particle;
   PairKernelArgs a{};
   a.px = s.position.x.data(); a.py = s.position.y.data(); a.pz = s.position.z.data();
@@ -59,8 +51,7 @@ void ContactForces::pairLoop(const ParticleState& s, NeighbourList& list, double
   a.row = list.rows().data(); a.partner = list.partners().data();
   a.sx = list.spring.x.data(); a.sy = list.spring.y.data(); a.sz = list.spring.z.data();
   a.touching = list.touching.data();
-  a.fx = pairForce_.x.data(); a.fy = pairForce_.y.data(); a.fz = pairForce_.z.data();
-  a.tx = pairNCrossFt_.x.data(); a.ty = pairNCrossFt_.y.data(); a.tz = pairNCrossFt_.z.data();
+  a.result = pairResult_.data();
   a.material = mat;
   a.Estar_pa = contact::effectiveYoungs(mat.youngs_pa, mat.poisson, mat.youngs_pa, mat.poisson);
   a.Gstar_pa = contact::effectiveShear(mat.youngs_pa, mat.poisson, mat.youngs_pa, mat.poisson);
@@ -89,10 +80,7 @@ void ContactForces::gather(const ParticleState& s, const NeighbourList& list, do
   const std::uint32_t* __restrict roff = list.reverseOffsets().data();
   const std::uint32_t* __restrict rpair = list.reversePairs().data();
   const std::uint32_t* __restrict off = list.offsets().data();
-  const double *__restrict pfx = pairForce_.x.data(), *__restrict pfy = pairForce_.y.data(),
-                           *__restrict pfz = pairForce_.z.data();
-  const double *__restrict ptx = pairNCrossFt_.x.data(), *__restrict pty = pairNCrossFt_.y.data(),
-                           *__restrict ptz = pairNCrossFt_.z.data();
+  const double* __restrict pr = pairResult_.data();  // [Fx Fy Fz Tx Ty Tz] per pair
   std::uint8_t* __restrict wallTouching = wallTouching_.data();
   const ContactMaterial& wm = config_.wall;
   const ContactMaterial& pm = config_.particle;
@@ -113,13 +101,14 @@ void ContactForces::gather(const ParticleState& s, const NeighbourList& list, do
     // not depend on the thread count. Pairs not touching hold exact zeros.
     double fx = 0.0, fy = 0.0, fz = 0.0, tx = 0.0, ty = 0.0, tz = 0.0;
     for (std::uint32_t k = off[i]; k < off[i + 1]; ++k) {
-      fx += pfx[k]; fy += pfy[k]; fz += pfz[k];
-      tx += ptx[k]; ty += pty[k]; tz += ptz[k];
+      const double* q = pr + c_pairRecord * k;
+      fx += q[0]; fy += q[1]; fz += q[2];
+      tx += q[3]; ty += q[4]; tz += q[5];
     }
     for (std::uint32_t r = roff[i]; r < roff[i + 1]; ++r) {
-      const std::uint32_t k = rpair[r];
-      fx -= pfx[k]; fy -= pfy[k]; fz -= pfz[k];
-      tx += ptx[k]; ty += pty[k]; tz += ptz[k];
+      const double* q = pr + c_pairRecord * rpair[r];
+      fx -= q[0]; fy -= q[1]; fz -= q[2];
+      tx += q[3]; ty += q[4]; tz += q[5];
     }
     const double Ri = s.radius[i];
     tx *= Ri; ty *= Ri; tz *= Ri;  // T = R n x F_t for both partners (physics.md 2.4)

@@ -54,9 +54,10 @@ class ContactForces {
   DemConfig config_;
   int monodisperse_ = -1;
   std::vector<std::uint8_t> wallTouching_;  // per particle: bit w set while touching wall w  // -1: not yet known for this particle set; radii never change in a run
-  // Per pair of the half list (zero where not touching): the force on i (N) and n x F_t (N;
-  // torque / radius, the same for i and j). The gather sums them per particle.
-  Vec3Array pairForce_, pairNCrossFt_;
+  // Per pair of the half list (zero where not touching), one record each (pair_kernel.h): the
+  // force on i (N) and n x F_t (N; torque / radius, the same for i and j). The gather sums them
+  // per particle.
+  std::vector<double> pairResult_;
 };
 
 }  // namespace fbmr::dem

@@ -32,6 +32,33 @@ template <class T>
   else return T{p[idx[0]], p[idx[1]], p[idx[2]], p[idx[3]]};
 }
 
+// The results of pairs k .. k + lanes - 1 as records [Fx Fy Fz Tx Ty Tz] (pair_kernel.h). For
+// four lanes, in-lane unpacks only and 16-byte stores (no cross-lane shuffles).
+template <class T>
+[[gnu::always_inline]] inline void storeResults(double* __restrict out, const Vec3<T>& f, const Vec3<T>& t) noexcept {
+  if constexpr (sizeof(T) == sizeof(double)) {
+    out[0] = f.x; out[1] = f.y; out[2] = f.z; out[3] = t.x; out[4] = t.y; out[5] = t.z;
+  } else {
+    using Double2 = double __attribute__((vector_size(16)));
+    const T xy02 = __builtin_shufflevector(f.x, f.y, 0, 4, 2, 6), xy13 = __builtin_shufflevector(f.x, f.y, 1, 5, 3, 7);
+    const T zt02 = __builtin_shufflevector(f.z, t.x, 0, 4, 2, 6), zt13 = __builtin_shufflevector(f.z, t.x, 1, 5, 3, 7);
+    const T yz02 = __builtin_shufflevector(t.y, t.z, 0, 4, 2, 6), yz13 = __builtin_shufflevector(t.y, t.z, 1, 5, 3, 7);
+    const auto put = [&](int lane, const T& a, const T& b, const T& c, int half) {
+      double* r = out + c_pairRecord * lane;
+      const Double2 ha = half ? __builtin_shufflevector(a, a, 2, 3) : __builtin_shufflevector(a, a, 0, 1);
+      const Double2 hb = half ? __builtin_shufflevector(b, b, 2, 3) : __builtin_shufflevector(b, b, 0, 1);
+      const Double2 hc = half ? __builtin_shufflevector(c, c, 2, 3) : __builtin_shufflevector(c, c, 0, 1);
+      storeAt(r, ha);
+      storeAt(r + 2, hb);
+      storeAt(r + 4, hc);
+    };
+    put(0, xy02, zt02, yz02, 0);
+    put(1, xy13, zt13, yz13, 0);
+    put(2, xy02, zt02, yz02, 1);
+    put(3, xy13, zt13, yz13, 1);
+  }
+}
+
 // Pairs k .. k + lanes - 1 (lanes = 1 for double, 4 for Double4). worst: the largest overlap (m)
 // for mono, else the largest overlap fraction; touchCount: the lanes' count of touching pairs
 // (Mask4 lanes are -1 when true, hence the subtraction).
@@ -51,7 +78,8 @@ template <class T, bool mono>
     // would give, without the contact law's roots and divisions.
     const simd::Mask4 none = {0, 0, 0, 0};
     if (std::memcmp(&touch, &none, sizeof touch) == 0) {
-      for (double* out : {a.sx, a.sy, a.sz, a.fx, a.fy, a.fz, a.tx, a.ty, a.tz}) storeAt(out + k, zero);
+      for (double* out : {a.sx, a.sy, a.sz}) storeAt(out + k, zero);
+      std::memset(a.result + c_pairRecord * k, 0, c_pairRecord * simd::c_lanes * sizeof(double));
       std::memset(a.touching + k, 0, simd::c_lanes);
       return;
     }
@@ -83,12 +111,10 @@ template <class T, bool mono>
   storeAt(a.sx + k, select(touch, spring.x, zero));
   storeAt(a.sy + k, select(touch, spring.y, zero));
   storeAt(a.sz + k, select(touch, spring.z, zero));
-  storeAt(a.fx + k, select(touch, r.force.x, zero));
-  storeAt(a.fy + k, select(touch, r.force.y, zero));
-  storeAt(a.fz + k, select(touch, r.force.z, zero));
-  storeAt(a.tx + k, select(touch, r.nCrossFt.x, zero));
-  storeAt(a.ty + k, select(touch, r.nCrossFt.y, zero));
-  storeAt(a.tz + k, select(touch, r.nCrossFt.z, zero));
+  storeResults<T>(a.result + c_pairRecord * k,
+                  {select(touch, r.force.x, zero), select(touch, r.force.y, zero), select(touch, r.force.z, zero)},
+                  {select(touch, r.nCrossFt.x, zero), select(touch, r.nCrossFt.y, zero),
+                   select(touch, r.nCrossFt.z, zero)});
   if constexpr (sizeof(T) == sizeof(double)) {
     a.touching[k] = touch ? 1 : 0;
     touchCount += touch;

@@ -12,6 +12,8 @@
 
 namespace fbmr::dem {
 
+inline constexpr std::size_t c_pairRecord = 6;
+
 struct PairKernelArgs {
   // Particles (SoA): position (m), velocity (m/s), angular velocity (rad/s), radius (m), mass (kg).
   const double *px, *py, *pz, *vx, *vy, *vz, *wx, *wy, *wz, *radius, *mass;
@@ -19,8 +21,11 @@ struct PairKernelArgs {
   const std::uint32_t *row, *partner;
   double *sx, *sy, *sz;
   std::uint8_t* touching;
-  // Out, per pair: force on i (N) and n x F_t (N; the torque on either partner over its radius).
-  double *fx, *fy, *fz, *tx, *ty, *tz;
+  // Out, per pair k: one record of c_pairRecord doubles at result + c_pairRecord k, the force on
+  // i (N) and n x F_t (N; the torque on either partner over its radius): [Fx Fy Fz Tx Ty Tz].
+  // One record per pair, so that the gather's reverse (scattered) reads touch one or two cache
+  // lines per pair instead of six.
+  double* result;
   ContactMaterial material;
   double Estar_pa, Gstar_pa, dt_s;
   // Monodisperse beds: every pair has the constants monoK and radii monoRadius_m (no per-pair roots).

@@ -113,34 +113,41 @@ void ContactForces::gather(const ParticleState& s, const NeighbourList& list, do
     const double Ri = s.radius[i];
     tx *= Ri; ty *= Ri; tz *= Ri;  // T = R n x F_t for both partners (physics.md 2.4)
 
-    // Walls (physics.md 3): m* = m_i, R* = R_i, each wall its own spring.
-    const double rc = std::sqrt(p.x[i] * p.x[i] + p.y[i] * p.y[i]);
-    const double deltaWall[wallCount] = {rc + Ri - Rw, Ri - p.z[i], lid ? p.z[i] + Ri - H : -1.0};
-    for (int wall = 0; wall < wallCount; ++wall) {
-      Vec3Array& ws = wallSpring[wall];
-      const double delta = deltaWall[wall];
-      const auto bit = static_cast<std::uint8_t>(1u << wall);
-      if (delta <= 0.0 || (wall == wallCylinder && rc < 1e-12)) {
-        if (wallTouching[i] & bit) {  // the contact just opened: forget its spring
-          wallTouching[i] &= static_cast<std::uint8_t>(~bit);
-          ws.x[i] = ws.y[i] = ws.z[i] = 0.0;
+    // Walls (physics.md 3): m* = m_i, R* = R_i, each wall its own spring. Most particles touch
+    // no wall and had no wall spring: then the loop below would do nothing, so skip it (and the
+    // root). Clear of the cylinder is tested on rc^2 with a 1 % margin, far beyond rounding.
+    const double xi = p.x[i], yi = p.y[i], zi = p.z[i], inner = Rw - Ri;
+    const bool clear = wallTouching[i] == 0 && inner > 0.0 && xi * xi + yi * yi < 0.98 * inner * inner &&
+                       Ri - zi <= 0.0 && (!lid || zi + Ri - H <= 0.0);
+    if (!clear) {
+      const double rc = std::sqrt(xi * xi + yi * yi);
+      const double deltaWall[wallCount] = {rc + Ri - Rw, Ri - zi, lid ? zi + Ri - H : -1.0};
+      for (int wall = 0; wall < wallCount; ++wall) {
+        Vec3Array& ws = wallSpring[wall];
+        const double delta = deltaWall[wall];
+        const auto bit = static_cast<std::uint8_t>(1u << wall);
+        if (delta <= 0.0 || (wall == wallCylinder && rc < 1e-12)) {
+          if (wallTouching[i] & bit) {  // the contact just opened: forget its spring
+            wallTouching[i] &= static_cast<std::uint8_t>(~bit);
+            ws.x[i] = ws.y[i] = ws.z[i] = 0.0;
+          }
+          continue;
         }
-        continue;
+        wallTouching[i] |= bit;
+        ++wallContacts;
+        worst = std::max(worst, delta / (2.0 * Ri));
+        const Vec nrm = wall == wallCylinder ? Vec{xi / rc, yi / rc, 0.0}
+                        : wall == wallPlate  ? Vec{0.0, 0.0, -1.0}
+                                             : Vec{0.0, 0.0, 1.0};
+        const Vec spin = cross(Vec{Ri * w.x[i], Ri * w.y[i], Ri * w.z[i]}, nrm);
+        const Vec vc{v.x[i] + spin.x, v.y[i] + spin.y, v.z[i] + spin.z};  // wall at rest
+        Vec spring{ws.x[i], ws.y[i], ws.z[i]};
+        const ContactResult r = evaluateContact(wm, mono ? monoWall : pairConstants(Estar, Gstar, Ri, s.mass[i]), delta,
+                                                nrm, vc, spring, dt);
+        ws.x[i] = spring.x; ws.y[i] = spring.y; ws.z[i] = spring.z;
+        fx += r.force.x; fy += r.force.y; fz += r.force.z;
+        tx += Ri * r.nCrossFt.x; ty += Ri * r.nCrossFt.y; tz += Ri * r.nCrossFt.z;
       }
-      wallTouching[i] |= bit;
-      ++wallContacts;
-      worst = std::max(worst, delta / (2.0 * Ri));
-      const Vec nrm = wall == wallCylinder ? Vec{p.x[i] / rc, p.y[i] / rc, 0.0}
-                      : wall == wallPlate  ? Vec{0.0, 0.0, -1.0}
-                                           : Vec{0.0, 0.0, 1.0};
-      const Vec spin = cross(Vec{Ri * w.x[i], Ri * w.y[i], Ri * w.z[i]}, nrm);
-      const Vec vc{v.x[i] + spin.x, v.y[i] + spin.y, v.z[i] + spin.z};  // wall at rest
-      Vec spring{ws.x[i], ws.y[i], ws.z[i]};
-      const ContactResult r = evaluateContact(wm, mono ? monoWall : pairConstants(Estar, Gstar, Ri, s.mass[i]), delta,
-                                              nrm, vc, spring, dt);
-      ws.x[i] = spring.x; ws.y[i] = spring.y; ws.z[i] = spring.z;
-      fx += r.force.x; fy += r.force.y; fz += r.force.z;
-      tx += Ri * r.nCrossFt.x; ty += Ri * r.nCrossFt.y; tz += Ri * r.nCrossFt.z;
     }
     force.x[i] += fx; force.y[i] += fy; force.z[i] += fz;
     torque.x[i] = tx; torque.y[i] = ty; torque.z[i] = tz;

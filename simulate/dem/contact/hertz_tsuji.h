@@ -83,12 +83,13 @@ inline TangentialOf<T> tangentialForce(K ktPrime, K sqrtMkt, double alphaT, doub
   // Every lane sticks (most contacts of a bed at rest): the selects below would keep exactly these
   // values, so skip the sliding branch's two roots and four divisions.
   if (simd::all(stick)) return {fx, fy, fz, dsx, dsy, dsz};
-  // Sliding direction t = v_t/|v_t|, or -F*/|F*| when |v_t| ~ 0.
-  const T vt = simd::sqrt(vtx * vtx + vty * vty + vtz * vtz), trial = simd::sqrt(trial2);
-  const simd::MaskOf<T> alongV = vt > 1e-12;
-  const T len = select(alongV, vt, trial);
-  const T tx = select(alongV, vtx, -fx) / len, ty = select(alongV, vty, -fy) / len,
-          tz = select(alongV, vtz, -fz) / len;
+  // Sliding direction t = v_t/|v_t|, or -F*/|F*| when |v_t| ~ 0 (|v_t| <= 1e-12 m/s): one root of
+  // the chosen square and one division for the three components.
+  const T vt2 = vtx * vtx + vty * vty + vtz * vtz;
+  const simd::MaskOf<T> alongV = vt2 > 1e-24;
+  const T invLen = 1.0 / simd::sqrt(select(alongV, vt2, trial2));
+  const T tx = select(alongV, vtx, -fx) * invLen, ty = select(alongV, vty, -fy) * invLen,
+          tz = select(alongV, vtz, -fz) * invLen;
   const T sfx = -limit * tx, sfy = -limit * ty, sfz = -limit * tz;
   // Spring at the Coulomb limit (physics.md 2.4).
   const simd::MaskOf<T> stiff = kt > 0.0;

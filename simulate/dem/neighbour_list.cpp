@@ -86,42 +86,48 @@ void NeighbourList::build(const ParticleState& s) {
     for (std::size_t i = 0; i < n; ++i) cellParticles_[fill[cellOf[i]]++] = static_cast<std::uint32_t>(i);
   }
 
-  // Candidates j > i in the 27 surrounding cells, sorted by j: first count, then fill.
-  auto visit = [&](std::size_t i, auto&& emit) {
+  // Candidates j > i in the 27 surrounding cells: the three cells along x of each (y, z) row
+  // are consecutive in cellParticles_, so nine ranges. One pass, in fixed chunks of particles
+  // (each its own buffer, rows sorted by j), then the chunks are concatenated in order.
+  auto visit = [&](std::size_t i, std::vector<std::uint32_t>& out) {
     const std::uint32_t c = cellOf[i];
     const int cx = static_cast<int>(c % dims[0]), cy = static_cast<int>((c / dims[0]) % dims[1]),
               cz = static_cast<int>(c / (static_cast<std::size_t>(dims[0]) * dims[1]));
-    for (int dz = -1; dz <= 1; ++dz)
-      for (int dy = -1; dy <= 1; ++dy)
-        for (int dx = -1; dx <= 1; ++dx) {
-          const int x = cx + dx, y = cy + dy, z = cz + dz;
-          if (x < 0 || y < 0 || z < 0 || x >= dims[0] || y >= dims[1] || z >= dims[2]) continue;
-          const std::size_t cc = (static_cast<std::size_t>(z) * dims[1] + y) * dims[0] + x;
-          for (std::uint32_t k = cellStart_[cc]; k < cellStart_[cc + 1]; ++k) {
-            const std::uint32_t j = cellParticles_[k];
-            if (j <= i) continue;
-            const double rx = p.x[j] - p.x[i], ry = p.y[j] - p.y[i], rz = p.z[j] - p.z[i];
-            const double range = s.radius[i] + s.radius[j] + skin_m_;
-            if (rx * rx + ry * ry + rz * rz < range * range) emit(j);
-          }
+    const int x0 = std::max(0, cx - 1), x1 = std::min(dims[0] - 1, cx + 1);
+    const double xi = p.x[i], yi = p.y[i], zi = p.z[i], ri = s.radius[i] + skin_m_;
+    const std::size_t first = out.size();
+    for (int z = std::max(0, cz - 1); z <= std::min(dims[2] - 1, cz + 1); ++z)
+      for (int y = std::max(0, cy - 1); y <= std::min(dims[1] - 1, cy + 1); ++y) {
+        const std::size_t row = (static_cast<std::size_t>(z) * dims[1] + y) * dims[0];
+        for (std::uint32_t k = cellStart_[row + x0]; k < cellStart_[row + x1 + 1]; ++k) {
+          const std::uint32_t j = cellParticles_[k];
+          if (j <= i) continue;
+          const double rx = p.x[j] - xi, ry = p.y[j] - yi, rz = p.z[j] - zi;
+          const double range = ri + s.radius[j];
+          if (rx * rx + ry * ry + rz * rz < range * range) out.push_back(j);
         }
+      }
+    std::sort(out.begin() + static_cast<std::ptrdiff_t>(first), out.end());
   };
-  std::vector<std::uint32_t> count(n + 1, 0);
-#pragma omp parallel for if (n >= c_minParallelParticles) schedule(dynamic, 256)
-  for (std::size_t i = 0; i < n; ++i) {
-    std::uint32_t c = 0;
-    visit(i, [&](std::uint32_t) { ++c; });
-    count[i + 1] = c;
-  }
+  constexpr std::size_t chunk = 512;
+  const std::size_t chunks = (n + chunk - 1) / chunk;
+  chunkPartners_.resize(chunks);
   std::vector<std::uint32_t> newOffset(n + 1, 0);
-  for (std::size_t i = 0; i < n; ++i) newOffset[i + 1] = newOffset[i] + count[i + 1];
-  std::vector<std::uint32_t> newPartner(newOffset[n]);
-#pragma omp parallel for if (n >= c_minParallelParticles) schedule(dynamic, 256)
-  for (std::size_t i = 0; i < n; ++i) {
-    std::uint32_t k = newOffset[i];
-    visit(i, [&](std::uint32_t j) { newPartner[k++] = j; });
-    std::sort(newPartner.begin() + newOffset[i], newPartner.begin() + newOffset[i + 1]);
+#pragma omp parallel for if (n >= c_minParallelParticles) schedule(dynamic, 4)
+  for (std::size_t b = 0; b < chunks; ++b) {
+    std::vector<std::uint32_t>& out = chunkPartners_[b];
+    out.clear();
+    for (std::size_t i = b * chunk; i < std::min(n, (b + 1) * chunk); ++i) {
+      const std::size_t before = out.size();
+      visit(i, out);
+      newOffset[i + 1] = static_cast<std::uint32_t>(out.size() - before);
+    }
   }
+  for (std::size_t i = 0; i < n; ++i) newOffset[i + 1] += newOffset[i];
+  std::vector<std::uint32_t> newPartner(newOffset[n]);
+#pragma omp parallel for if (n >= c_minParallelParticles) schedule(static)
+  for (std::size_t b = 0; b < chunks; ++b)
+    std::copy(chunkPartners_[b].begin(), chunkPartners_[b].end(), newPartner.begin() + newOffset[b * chunk]);
 
   // Carry tangential springs over by (i, j); pairs that are new start unloaded.
   Vec3Array newSpring;

@@ -54,6 +54,7 @@ class NeighbourList {
   std::vector<double> refX_, refY_, refZ_;  // positions at the last build
   // cell-list scratch
   std::vector<std::uint32_t> cellStart_, cellParticles_;
+  std::vector<std::vector<std::uint32_t>> chunkPartners_;  // per chunk of rows, kept for their capacity
 };
 
 }  // namespace fbmr::dem

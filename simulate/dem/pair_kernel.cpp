@@ -5,6 +5,7 @@
 
 #include "simulate/dem/pair_kernel.h"
 
+#include <algorithm>
 #include <cstring>
 
 namespace fbmr::dem {
@@ -32,19 +33,21 @@ template <class T>
   else return T{p[idx[0]], p[idx[1]], p[idx[2]], p[idx[3]]};
 }
 
-// The results of pairs k .. k + lanes - 1 as records [Fx Fy Fz Tx Ty Tz] (pair_kernel.h). For
-// four lanes, in-lane unpacks only and 16-byte stores (no cross-lane shuffles).
+// The results of pairs ks[0..lanes) as records [Fx Fy Fz Tx Ty Tz] (pair_kernel.h). For four
+// lanes, in-lane unpacks only and 16-byte stores (no cross-lane shuffles).
 template <class T>
-[[gnu::always_inline]] inline void storeResults(double* __restrict out, const Vec3<T>& f, const Vec3<T>& t) noexcept {
+[[gnu::always_inline]] inline void storeResults(double* __restrict out, const std::uint32_t* ks, const Vec3<T>& f,
+                                                const Vec3<T>& t) noexcept {
   if constexpr (sizeof(T) == sizeof(double)) {
-    out[0] = f.x; out[1] = f.y; out[2] = f.z; out[3] = t.x; out[4] = t.y; out[5] = t.z;
+    double* r = out + c_pairRecord * ks[0];
+    r[0] = f.x; r[1] = f.y; r[2] = f.z; r[3] = t.x; r[4] = t.y; r[5] = t.z;
   } else {
     using Double2 = double __attribute__((vector_size(16)));
     const T xy02 = __builtin_shufflevector(f.x, f.y, 0, 4, 2, 6), xy13 = __builtin_shufflevector(f.x, f.y, 1, 5, 3, 7);
     const T zt02 = __builtin_shufflevector(f.z, t.x, 0, 4, 2, 6), zt13 = __builtin_shufflevector(f.z, t.x, 1, 5, 3, 7);
     const T yz02 = __builtin_shufflevector(t.y, t.z, 0, 4, 2, 6), yz13 = __builtin_shufflevector(t.y, t.z, 1, 5, 3, 7);
     const auto put = [&](int lane, const T& a, const T& b, const T& c, int half) {
-      double* r = out + c_pairRecord * lane;
+      double* r = out + c_pairRecord * ks[lane];
       const Double2 ha = half ? __builtin_shufflevector(a, a, 2, 3) : __builtin_shufflevector(a, a, 0, 1);
       const Double2 hb = half ? __builtin_shufflevector(b, b, 2, 3) : __builtin_shufflevector(b, b, 0, 1);
       const Double2 hc = half ? __builtin_shufflevector(c, c, 2, 3) : __builtin_shufflevector(c, c, 0, 1);
@@ -59,38 +62,67 @@ template <class T>
   }
 }
 
-// Pairs k .. k + lanes - 1 (lanes = 1 for double, 4 for Double4). worst: the largest overlap (m)
-// for mono, else the largest overlap fraction; touchCount: the lanes' count of touching pairs
-// (Mask4 lanes are -1 when true, hence the subtraction).
+// Centre distance vector j - i (m) and radius sum (m) of pairs whose particles are i[..], j[..].
 template <class T, bool mono>
-[[gnu::always_inline]] inline void evaluateLanes(const PairKernelArgs& a, std::size_t k, T& worst,
-                                                 simd::MaskOf<T>& touchCount) noexcept {
-  const std::uint32_t *i = a.row + k, *j = a.partner + k;
-  const T zero = simd::splat<T>(0.0);
-  const T ri = mono ? simd::splat<T>(a.monoRadius_m) : gather<T>(a.radius, i);
-  const T rj = mono ? simd::splat<T>(a.monoRadius_m) : gather<T>(a.radius, j);
-  const Vec3<T> d{gather<T>(a.px, j) - gather<T>(a.px, i), gather<T>(a.py, j) - gather<T>(a.py, i),
-                  gather<T>(a.pz, j) - gather<T>(a.pz, i)};
+[[gnu::always_inline]] inline void geometry(const PairKernelArgs& a, const std::uint32_t* i, const std::uint32_t* j,
+                                            Vec3<T>& d, T& ri, T& rj) noexcept {
+  ri = mono ? simd::splat<T>(a.monoRadius_m) : gather<T>(a.radius, i);
+  rj = mono ? simd::splat<T>(a.monoRadius_m) : gather<T>(a.radius, j);
+  d = {gather<T>(a.px, j) - gather<T>(a.px, i), gather<T>(a.py, j) - gather<T>(a.py, i),
+       gather<T>(a.pz, j) - gather<T>(a.pz, i)};
+}
+
+// Screening of pairs k .. k + lanes - 1: a pair that does not touch gets the exact zeros of the
+// contact law's selects (results, spring, flag); the touching ones are appended to list (pair
+// indices, ascending) for the contact law, their results and flags zero until then.
+template <class T, bool mono>
+[[gnu::always_inline]] inline void screenLanes(const PairKernelArgs& a, std::size_t k, std::uint32_t* list,
+                                               std::size_t& count) noexcept {
+  Vec3<T> d;
+  T ri, rj;
+  geometry<T, mono>(a, a.row + k, a.partner + k, d, ri, rj);
   const T dist2 = dot(d, d), rsum = ri + rj;
   const simd::MaskOf<T> touch = dist2 < rsum * rsum;
-  if constexpr (sizeof(T) != sizeof(double)) {
-    // No lane touches (common in an agitated bed): the results are the zeros the selects below
-    // would give, without the contact law's roots and divisions.
-    const simd::Mask4 none = {0, 0, 0, 0};
-    if (std::memcmp(&touch, &none, sizeof touch) == 0) {
-      for (double* out : {a.sx, a.sy, a.sz}) storeAt(out + k, zero);
-      std::memset(a.result + c_pairRecord * k, 0, c_pairRecord * simd::c_lanes * sizeof(double));
-      std::memset(a.touching + k, 0, simd::c_lanes);
-      return;
+  const T zero = simd::splat<T>(0.0);
+  storeAt(a.sx + k, select(touch, loadAt<T>(a.sx + k), zero));
+  storeAt(a.sy + k, select(touch, loadAt<T>(a.sy + k), zero));
+  storeAt(a.sz + k, select(touch, loadAt<T>(a.sz + k), zero));
+  std::memset(a.result + c_pairRecord * k, 0, c_pairRecord * sizeof(T));
+  std::memset(a.touching + k, 0, sizeof(T) / sizeof(double));
+  if constexpr (sizeof(T) == sizeof(double)) {
+    list[count] = static_cast<std::uint32_t>(k);
+    count += touch ? 1 : 0;
+  } else {
+    for (int l = 0; l < simd::c_lanes; ++l) {  // (branch-free append)
+      list[count] = static_cast<std::uint32_t>(k + l);
+      count += touch[l] ? 1 : 0;
     }
   }
+}
+
+// The contact law on touching pairs ks[0..lanes) (lanes = 1 for double, 4 for Double4). worst:
+// the largest overlap (m) for mono, else the largest overlap fraction. Each lane is one pair, on
+// its own: the bits of a pair do not depend on which lane or which other pairs it shares with.
+template <class T, bool mono>
+[[gnu::always_inline]] inline void evaluateLanes(const PairKernelArgs& a, const std::uint32_t* ks, T& worst) noexcept {
+  constexpr int lanes = sizeof(T) / sizeof(double);
+  std::uint32_t i[lanes], j[lanes];
+  for (int l = 0; l < lanes; ++l) {
+    i[l] = a.row[ks[l]];
+    j[l] = a.partner[ks[l]];
+  }
+  const T zero = simd::splat<T>(0.0);
+  Vec3<T> d;
+  T ri, rj;
+  geometry<T, mono>(a, i, j, d, ri, rj);
+  const T dist2 = dot(d, d), rsum = ri + rj;
   const T dist = simd::sqrt(dist2);
   // Two centres at the same point: any normal will do; pick +z (tested: no NaN).
   const simd::MaskOf<T> apart = dist > 0.0;
   const T inv = 1.0 / select(apart, dist, simd::splat<T>(1.0));
   const Vec3<T> nrm{select(apart, d.x * inv, zero), select(apart, d.y * inv, zero),
                     select(apart, d.z * inv, simd::splat<T>(1.0))};
-  const T delta = select(touch, rsum - dist, zero);
+  const T delta = rsum - dist;
   const T overlap = mono ? delta : delta / (2.0 * select(ri < rj, ri, rj));
   worst = select(overlap > worst, overlap, worst);
   // v_ij = v_i - v_j + (R_i w_i + R_j w_j) x n   (physics.md 2.1)
@@ -99,7 +131,7 @@ template <class T, bool mono>
   const Vec3<T> spin = cross(rw, nrm);
   const Vec3<T> vij{gather<T>(a.vx, i) - gather<T>(a.vx, j) + spin.x, gather<T>(a.vy, i) - gather<T>(a.vy, j) + spin.y,
                     gather<T>(a.vz, i) - gather<T>(a.vz, j) + spin.z};
-  Vec3<T> spring{loadAt<T>(a.sx + k), loadAt<T>(a.sy + k), loadAt<T>(a.sz + k)};
+  Vec3<T> spring{gather<T>(a.sx, ks), gather<T>(a.sy, ks), gather<T>(a.sz, ks)};
   ContactResultOf<T> r;
   if constexpr (mono) {
     r = evaluateContact(a.material, a.monoK, delta, nrm, vij, spring, a.dt_s);
@@ -108,41 +140,38 @@ template <class T, bool mono>
     const auto kc = pairConstants(a.Estar_pa, a.Gstar_pa, ri * rj / rsum, mi * mj / (mi + mj));
     r = evaluateContact(a.material, kc, delta, nrm, vij, spring, a.dt_s);
   }
-  storeAt(a.sx + k, select(touch, spring.x, zero));
-  storeAt(a.sy + k, select(touch, spring.y, zero));
-  storeAt(a.sz + k, select(touch, spring.z, zero));
-  storeResults<T>(a.result + c_pairRecord * k,
-                  {select(touch, r.force.x, zero), select(touch, r.force.y, zero), select(touch, r.force.z, zero)},
-                  {select(touch, r.nCrossFt.x, zero), select(touch, r.nCrossFt.y, zero),
-                   select(touch, r.nCrossFt.z, zero)});
-  if constexpr (sizeof(T) == sizeof(double)) {
-    a.touching[k] = touch ? 1 : 0;
-    touchCount += touch;
-  } else {
-    for (int l = 0; l < simd::c_lanes; ++l) a.touching[k + l] = touch[l] ? 1 : 0;
-    touchCount -= touch;
+  for (int l = 0; l < lanes; ++l) {
+    if constexpr (lanes == 1) {
+      a.sx[ks[0]] = spring.x; a.sy[ks[0]] = spring.y; a.sz[ks[0]] = spring.z;
+    } else {
+      a.sx[ks[l]] = spring.x[l]; a.sy[ks[l]] = spring.y[l]; a.sz[ks[l]] = spring.z[l];
+    }
+    a.touching[ks[l]] = 1;
   }
+  storeResults<T>(a.result, ks, r.force, r.nCrossFt);
 }
 
 template <bool mono>
 [[gnu::always_inline]] inline PairKernelTally pairLoop(const PairKernelArgs& a, std::size_t begin,
                                                        std::size_t end) noexcept {
+  // Chunks of pairs: screen every pair (positions only), then run the contact law, four at a
+  // time, on the touching ones alone (in an agitated bed a small fraction of the list).
+  constexpr std::size_t chunk = 512;
+  std::uint32_t list[chunk];
   Double4 worst4 = simd::splat<Double4>(0.0);
-  simd::Mask4 count4 = {0, 0, 0, 0};
-  std::size_t k = begin;
-  for (; k + simd::c_lanes <= end; k += simd::c_lanes) evaluateLanes<Double4, mono>(a, k, worst4, count4);
   double worst = 0.0;
-  bool touchOne = false;
   std::uint64_t contacts = 0;
-  for (; k < end; ++k) {  // the last few pairs, one at a time (the same operations)
-    evaluateLanes<double, mono>(a, k, worst, touchOne);
-    contacts += touchOne ? 1 : 0;
-    touchOne = false;
+  for (std::size_t c = begin; c < end; c += chunk) {
+    const std::size_t last = std::min(end, c + chunk);
+    std::size_t count = 0, k = c;
+    for (; k + simd::c_lanes <= last; k += simd::c_lanes) screenLanes<Double4, mono>(a, k, list, count);
+    for (; k < last; ++k) screenLanes<double, mono>(a, k, list, count);  // (the same operations)
+    std::size_t t = 0;
+    for (; t + simd::c_lanes <= count; t += simd::c_lanes) evaluateLanes<Double4, mono>(a, list + t, worst4);
+    for (; t < count; ++t) evaluateLanes<double, mono>(a, list + t, worst);
+    contacts += count;
   }
-  for (int l = 0; l < simd::c_lanes; ++l) {
-    worst = worst4[l] > worst ? worst4[l] : worst;
-    contacts += static_cast<std::uint64_t>(count4[l]);
-  }
+  for (int l = 0; l < simd::c_lanes; ++l) worst = worst4[l] > worst ? worst4[l] : worst;
   // Division by a positive constant is monotonic, so max(delta) / (2 r) = max(delta / (2 r)) exactly.
   return {contacts, mono ? worst / (2.0 * a.monoRadius_m) : worst};
 }

@@ -1,7 +1,9 @@
-// The pair kernel: every pair of the Verlet half list in one flat loop with no branches
-// (contact/evaluate_contact.h), so that it runs as SIMD over pairs: AVX2 where the CPU has it,
-// SSE2 otherwise, with the same IEEE operations (no FMA) and so the same bits either way.
-// A pair that does not touch gives exact zeros and forgets its tangential spring.
+// The pair kernel: every pair of the Verlet half list, in chunks: a screening pass (positions
+// only) gives the pairs that do not touch their exact zeros and lists the touching ones, then the
+// contact law (contact/evaluate_contact.h, branch-free) runs on those alone, four at a time as
+// SIMD: AVX2 where the CPU has it, SSE2 otherwise, with the same IEEE operations (no FMA) and so
+// the same bits either way. Each lane is one pair on its own, so a pair's bits do not depend on
+// which pairs share its vector. A pair that does not touch forgets its tangential spring.
 #pragma once
 
 #include <cstddef>

@@ -94,7 +94,7 @@ void NeighbourList::build(const ParticleState& s) {
     const int cx = static_cast<int>(c % dims[0]), cy = static_cast<int>((c / dims[0]) % dims[1]),
               cz = static_cast<int>(c / (static_cast<std::size_t>(dims[0]) * dims[1]));
     const int x0 = std::max(0, cx - 1), x1 = std::min(dims[0] - 1, cx + 1);
-    const double xi = p.x[i], yi = p.y[i], zi = p.z[i], ri = s.radius[i] + skin_m_;
+    const double xi = p.x[i], yi = p.y[i], zi = p.z[i], ri = s.radius[i];
     const std::size_t first = out.size();
     for (int z = std::max(0, cz - 1); z <= std::min(dims[2] - 1, cz + 1); ++z)
       for (int y = std::max(0, cy - 1); y <= std::min(dims[1] - 1, cy + 1); ++y) {
@@ -103,7 +103,7 @@ void NeighbourList::build(const ParticleState& s) {
           const std::uint32_t j = cellParticles_[k];
           if (j <= i) continue;
           const double rx = p.x[j] - xi, ry = p.y[j] - yi, rz = p.z[j] - zi;
-          const double range = ri + s.radius[j];
+          const double range = ri + s.radius[j] + skin_m_;  // (the same roundings as before)
           if (rx * rx + ry * ry + rz * rz < range * range) out.push_back(j);
         }
       }

@@ -1,7 +1,9 @@
-// The pair kernel: every pair of the Verlet half list in one flat loop with no branches
-// (contact/evaluate_contact.h), so that it runs as SIMD over pairs: AVX2 where the CPU has it,
-// SSE2 otherwise, with the same IEEE operations (no FMA) and so the same bits either way.
-// A pair that does not touch gives exact zeros and forgets its tangential spring.
+// The pair kernel: every pair of the Verlet half list, in chunks: a screening pass (positions
+// only) gives the pairs that do not touch their exact zeros and lists the touching ones, then the
+// contact law (contact/evaluate_contact.h, branch-free) runs on those alone, four at a time as
+// SIMD: AVX2 where the CPU has it, SSE2 otherwise, with the same IEEE operations (no FMA) and so
+// the same bits either way. Each lane is one pair on its own, so a pair's bits do not depend on
+// which pairs share its vector. A pair that does not touch forgets its tangential spring.
 #pragma once
 
 #include <cstddef>
@@ -12,6 +14,8 @@
 
 namespace fbmr::dem {
 
+inline constexpr std::size_t c_pairRecord = 6;
+
 struct PairKernelArgs {
   // Particles (SoA): position (m), velocity (m/s), angular velocity (rad/s), radius (m), mass (kg).
   const double *px, *py, *pz, *vx, *vy, *vz, *wx, *wy, *wz, *radius, *mass;
@@ -19,8 +23,11 @@ struct PairKernelArgs {
   const std::uint32_t *row, *partner;
   double *sx, *sy, *sz;
   std::uint8_t* touching;
-  // Out, per pair: force on i (N) and n x F_t (N; the torque on either partner over its radius).
-  double *fx, *fy, *fz, *tx, *ty, *tz;
+  // Out, per pair k: one record of c_pairRecord doubles at result + c_pairRecord k, the force on
+  // i (N) and n x F_t (N; the torque on either partner over its radius): [Fx Fy Fz Tx Ty Tz].
+  // One record per pair, so that the gather's reverse (scattered) reads touch one or two cache
+  // lines per pair instead of six.
+  double* result;
   ContactMaterial material;
   double Estar_pa, Gstar_pa, dt_s;
   // Monodisperse beds: every pair has the constants monoK and radii monoRadius_m (no per-pair roots).

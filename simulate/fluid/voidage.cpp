@@ -138,7 +138,11 @@ void VoidageField::update(const ParticleSpheres& spheres) {
     const int t = omp_get_thread_num(), nt = omp_get_num_threads();
     const std::size_t begin = n * t / nt, end = n * (t + 1) / nt;
     thread_local std::vector<CellWeight> one;
-    std::vector<CellWeight>& mine = chunkEntries_[t];
+    // A local vector (its buffer taken from, and given back to, chunkEntries_[t]): the vectors'
+    // headers sit side by side in chunkEntries_, so pushing through a reference to them would
+    // share a cache line between the threads on every particle (measured: no speed-up at all).
+    std::vector<CellWeight> mine;
+    mine.swap(chunkEntries_[t]);
     mine.clear();
     for (std::size_t p = begin; p < end; ++p) {
       const double r = spheres.radius_m[p];
@@ -149,6 +153,7 @@ void VoidageField::update(const ParticleSpheres& spheres) {
       counts_[p] = one.size();
       mine.insert(mine.end(), one.begin(), one.end());
     }
+    chunkEntries_[t].swap(mine);
   }
   offsets_[0] = 0;
   for (std::size_t p = 0; p < n; ++p) offsets_[p + 1] = offsets_[p] + counts_[p];

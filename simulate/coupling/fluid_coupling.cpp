@@ -162,7 +162,7 @@ void FluidCoupling::refresh(const dem::ParticleState& s) {
   applyVoidage(0);
   timings_.voidage_s += since(t0);
   t0 = Clock::now();
-  for (auto* v : {&factor_, &gasUx_, &gasUy_, &gasUz_, &gradX_, &gradY_, &gradZ_}) v->resize(n);
+  for (auto* v : {&factor_, &gasUx_, &gasUy_, &gasUz_, &pressureForce_.x, &pressureForce_.y, &pressureForce_.z}) v->resize(n);
   const auto ux = gas_->reconstructedVelocityX(), uy = gas_->reconstructedVelocityY(), uz = gas_->reconstructedVelocityZ();
   const auto gx = gas_->pressureGradientX(), gy = gas_->pressureGradientY(), gz = gas_->pressureGradientZ();
   std::uint64_t clips = 0;
@@ -182,7 +182,9 @@ void FluidCoupling::refresh(const dem::ParticleState& s) {
       rho += w.weight * gas_->density(w.cell);
     }
     gasUx_[i] = vx, gasUy_[i] = vy, gasUz_[i] = vz;
-    gradX_[i] = px, gradY_[i] = py, gradZ_[i] = pz;
+    // F_gradp = -V_i (grad p)_i (physics.md 5.6), fixed until the next refresh.
+    const double volume = (4.0 / 3.0) * c_pi * s.radius[i] * s.radius[i] * s.radius[i];
+    pressureForce_.x[i] = -volume * px, pressureForce_.y[i] = -volume * py, pressureForce_.z[i] = -volume * pz;
     const double dx = vx - s.velocity.x[i], dy = vy - s.velocity.y[i], dz = vz - s.velocity.z[i];
     const double slip = std::sqrt(dx * dx + dy * dy + dz * dz);
     double eDrag = std::min(e, 1.0);
@@ -214,24 +216,29 @@ void FluidCoupling::addForces(const dem::ParticleState& s, dem::Vec3Array& force
   ++calls_;
   auto t0 = Clock::now();
   const std::size_t n = s.size();
-  if (drag_.size() != n) {
-    drag_.resize(n);
-    pressureForce_.resize(n);
-  }
+  if (drag_.size() != n) drag_.resize(n);
+  // F_d = k (u - v) with this step's v; -V grad p was formed at the refresh. The drag per
+  // particle is stored only when the gas needs it (gas steps): one pass over fewer arrays.
+  if (gasStep) {
 #pragma omp parallel for schedule(static) if (n >= dem::c_minParallelParticles)
-  for (std::size_t i = 0; i < n; ++i) {
-    const double k = factor_[i];
-    const double fx = k * (gasUx_[i] - s.velocity.x[i]);
-    const double fy = k * (gasUy_[i] - s.velocity.y[i]);
-    const double fz = k * (gasUz_[i] - s.velocity.z[i]);
-    const double r = s.radius[i];
-    const double volume = (4.0 / 3.0) * c_pi * r * r * r;
-    const double px = -volume * gradX_[i], py = -volume * gradY_[i], pz = -volume * gradZ_[i];
-    drag_.x[i] = fx, drag_.y[i] = fy, drag_.z[i] = fz;
-    pressureForce_.x[i] = px, pressureForce_.y[i] = py, pressureForce_.z[i] = pz;
-    force.x[i] += fx + px;
-    force.y[i] += fy + py;
-    force.z[i] += fz + pz;
+    for (std::size_t i = 0; i < n; ++i) {
+      const double k = factor_[i];
+      const double fx = k * (gasUx_[i] - s.velocity.x[i]);
+      const double fy = k * (gasUy_[i] - s.velocity.y[i]);
+      const double fz = k * (gasUz_[i] - s.velocity.z[i]);
+      drag_.x[i] = fx, drag_.y[i] = fy, drag_.z[i] = fz;
+      force.x[i] += fx + pressureForce_.x[i];
+      force.y[i] += fy + pressureForce_.y[i];
+      force.z[i] += fz + pressureForce_.z[i];
+    }
+  } else {
+#pragma omp parallel for schedule(static) if (n >= dem::c_minParallelParticles)
+    for (std::size_t i = 0; i < n; ++i) {
+      const double k = factor_[i];
+      force.x[i] += k * (gasUx_[i] - s.velocity.x[i]) + pressureForce_.x[i];
+      force.y[i] += k * (gasUy_[i] - s.velocity.y[i]) + pressureForce_.y[i];
+      force.z[i] += k * (gasUz_[i] - s.velocity.z[i]) + pressureForce_.z[i];
+    }
   }
   timings_.forces_s += since(t0);
   if (!gasStep) return;
@@ -274,7 +281,7 @@ std::vector<double> FluidCoupling::saveState() const {
   out.push_back(static_cast<double>(calls_));
   out.push_back(static_cast<double>(diag_.dragVoidageClips));
   out.push_back(static_cast<double>(factor_.size()));
-  for (const auto* v : {&factor_, &gasUx_, &gasUy_, &gasUz_, &gradX_, &gradY_, &gradZ_})
+  for (const auto* v : {&factor_, &gasUx_, &gasUy_, &gasUz_, &pressureForce_.x, &pressureForce_.y, &pressureForce_.z})
     out.insert(out.end(), v->begin(), v->end());
   out.push_back(static_cast<double>(epsNext_.size()));
   out.insert(out.end(), epsPrevious_.begin(), epsPrevious_.end());
@@ -300,7 +307,7 @@ void FluidCoupling::restoreState(std::span<const double> saved) {
   if (saved.size() != pos + 10 * n + 1 + 2 * rampCells || (rampCells != 0 && rampCells != cells))
     throw IoError("fluid checkpoint: per-particle part has " + std::to_string(saved.size() - pos) +
                   " values, expected 10 x " + std::to_string(n) + " + 1 + 2 x " + std::to_string(cells));
-  for (auto* v : {&factor_, &gasUx_, &gasUy_, &gasUz_, &gradX_, &gradY_, &gradZ_}) {
+  for (auto* v : {&factor_, &gasUx_, &gasUy_, &gasUz_, &pressureForce_.x, &pressureForce_.y, &pressureForce_.z}) {
     v->assign(saved.begin() + static_cast<std::ptrdiff_t>(pos), saved.begin() + static_cast<std::ptrdiff_t>(pos + n));
     pos += n;
   }

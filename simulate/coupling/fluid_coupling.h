@@ -68,7 +68,8 @@ class FluidCoupling : public dem::ExternalForce {
   int particleStepsPerGasStep() const noexcept { return stepsPerGasStep_; }
   const fluid::DragLaw& dragLaw() const noexcept { return *law_; }
 
-  // Per-particle drag and pressure-gradient forces of the last call (N), rows as in the state.
+  // Per-particle drag (of the last gas step) and pressure-gradient (of the last refresh) forces (N),
+  // rows as in the state.
   const dem::Vec3Array& dragForce() const noexcept { return drag_; }
   const dem::Vec3Array& pressureForce() const noexcept { return pressureForce_; }
   // The per-cell force sum_i w_ic F_d,i given to the gas at the last gas step (N).
@@ -97,9 +98,9 @@ class FluidCoupling : public dem::ExternalForce {
   dem::Vec3Array refreshPosition_;     // particle positions at the last refresh (checkpoints)
   bool weightsFromCheckpoint_ = false;  // restored: rebuild the weights from refreshPosition_
   std::uint64_t calls_ = 0;
-  // Frozen between gas steps, per particle row: drag factor k_i (kg/s), gas velocity u_i (m/s) and
-  // pressure gradient (Pa/m) at the particle.
-  std::vector<double> factor_, gasUx_, gasUy_, gasUz_, gradX_, gradY_, gradZ_;
+  // Frozen between refreshes, per particle row: drag factor k_i (kg/s), gas velocity u_i (m/s) at
+  // the particle; the pressure-gradient force -V_i (grad p)_i (N) is pressureForce_.
+  std::vector<double> factor_, gasUx_, gasUy_, gasUz_;
   dem::Vec3Array drag_, pressureForce_;
   std::vector<double> cellFx_, cellFy_, cellFz_;
   CouplingDiagnostics diag_;

@@ -17,7 +17,7 @@ SCENE="$SRC/scenes/bubbling_small.toml"
   --set run.duration_s=1.2 --set run.settle_s=0.2 --record "$WORK/run.h5" 2>/dev/null | tee "$WORK/run.out"
 "$BIN/average" --scene "$SCENE" --from "$WORK/run.h5" --out "$WORK/avg.h5" >/dev/null
 # Keep the run for inspection (figures, maps, the issue note's numbers).
-cp "$WORK/run.h5" "$WORK/avg.h5" "$BUILD/Testing/" 2>/dev/null || true
+mkdir -p "$BUILD/Testing" && cp "$WORK/run.h5" "$BUILD/Testing/bubbling_small_run.h5" && cp "$WORK/avg.h5" "$BUILD/Testing/bubbling_small_maps.h5"
 $PY - "$WORK/run.h5" "$WORK/avg.h5" <<'PYEOF'
 import sys, h5py, numpy as np
 rec, avg = h5py.File(sys.argv[1], "r"), h5py.File(sys.argv[2], "r")

@@ -15,7 +15,7 @@
 //       - D_f eps_f [ (p_R - p_L) - (grad p_L + grad p_R)/2 . d_LR ] A_f / |d_LR|,  D_f = xi |d_LR| / c_T,
 //     a third-difference term that vanishes for any linear pressure (the hydrostatic column is exact);
 //   * momentum dissipation: the central mass flux cannot see an odd-even mode of m either (it
-//     appears behind a layered bed and biases the drag by ~2 %); a face pressure
+//     appears behind a layered bed: cell eps u alternated 0.046 / 0.052 between layers); a face pressure
 //       p_diss = - (xi_m c_T / 2) [ (m_R - m_L) . n - n . (G_L + G_R)/2 d_LR ],  G = grad m (Green-Gauss),
 //     applied as a conservative momentum flux eps_f p_diss S_f, damps it at 2 xi_m c_T / dz and
 //     vanishes for linear m (a uniform superficial flow through a layered bed is untouched);
@@ -112,8 +112,9 @@ class GasSolver {
   // The gas velocity reconstructed from the face mass fluxes (m/s), per cell, as of the last
   // updateFields(): what the particles' drag uses. On this collocated grid a bed whose voidage
   // varies from layer to layer drives an odd-even mode in the cell-centred m (the cell pressure
-  // gradient cannot follow a drag that changes from cell to cell), which biased the fixed-bed drag
-  // by 4 %; the face fluxes carry no such mode.
+  // gradient cannot follow a drag that changes from cell to cell; measured on a layered lattice
+  // bed: cell eps u alternated 0.046 / 0.052 between layers, the face fluxes gave 0.0500 in every
+  // layer). The drag should see the flux that actually passes, so it uses the face fluxes.
   std::span<const double> reconstructedVelocityX() const noexcept { return recUx_; }
   std::span<const double> reconstructedVelocityY() const noexcept { return recUy_; }
   std::span<const double> reconstructedVelocityZ() const noexcept { return recUz_; }

@@ -12,22 +12,16 @@
 #include "common/rng.h"
 #include "common/scene.h"
 #include "simulate/fluid/voidage.h"
+#include "tests/simulate/fluid/voidage_test_support.h"
 
 namespace fbmr::fluid {
 namespace {
 
-constexpr double c_pi_ = 3.14159265358979323846;
-constexpr double c_radius = 0.6e-3;
-
-CylindricalGrid paperGrid() { return CylindricalGrid::fromScene(Scene::fromString("[fluid]\n", "grid.toml")); }
-
-struct Point {
-  double x, y, z;
-};
+using namespace fbmr::fluid::testing;
 
 // Largest change of any cell voidage between successive positions of one particle on a path.
 double maxVoidageStep(const CylindricalGrid& g, const std::vector<Point>& path) {
-  const double share = 4.0 / 3.0 * c_pi_ * c_radius * c_radius * c_radius / g.cellVolume_m3();
+  const double share = c_volume / g.cellVolume_m3();
   std::vector<double> prev(g.cellCount(), 0.0), cur(g.cellCount(), 0.0);
   std::vector<CellWeight> w, wPrev;
   double worst = 0.0;
@@ -45,28 +39,6 @@ double maxVoidageStep(const CylindricalGrid& g, const std::vector<Point>& path) 
   return worst;
 }
 
-// Points from a to b, `step` apart (the last one at b).
-std::vector<Point> line(Point a, Point b, double step) {
-  const double len = std::hypot(b.x - a.x, b.y - a.y, b.z - a.z);
-  const auto n = static_cast<std::size_t>(std::ceil(len / step));
-  std::vector<Point> pts;
-  for (std::size_t k = 0; k <= n; ++k) {
-    const double t = static_cast<double>(k) / n;
-    pts.push_back({a.x + t * (b.x - a.x), a.y + t * (b.y - a.y), a.z + t * (b.z - a.z)});
-  }
-  return pts;
-}
-
-std::vector<Point> arc(double r, double theta0, double theta1, double z, double step) {
-  const auto n = static_cast<std::size_t>(std::ceil(r * (theta1 - theta0) / step));
-  std::vector<Point> pts;
-  for (std::size_t k = 0; k <= n; ++k) {
-    const double t = theta0 + (theta1 - theta0) * k / n;
-    pts.push_back({r * std::cos(t), r * std::sin(t), z});
-  }
-  return pts;
-}
-
 struct Path {
   const char* name;
   std::vector<Point> (*make)(double step);
@@ -74,7 +46,7 @@ struct Path {
 
 const Path c_paths[] = {
     {"vertical through layer planes", [](double h) { return line({0.01, 0.002, 0.002}, {0.01, 0.002, 0.012}, h); }},
-    {"azimuthal through sector planes", [](double h) { return arc(0.011, 0.0, c_pi_ / 3, 0.012, h); }},
+    {"azimuthal through sector planes", [](double h) { return arc(0.011, 0.0, c_pi / 3, 0.012, h); }},
     {"radial through annulus circles to the wall", [](double h) { return line({0.002, 0.0002, 0.012}, {0.0214, 0.002147, 0.012}, h); }},
     {"straight through the axis", [](double h) { return line({-0.002, 0.0, 0.012}, {0.002, 0.0, 0.012}, h); }},
     {"past the axis at 0.2 mm", [](double h) { return line({-0.002, 0.0002, 0.012}, {0.002, 0.0002, 0.012}, h); }},
@@ -85,7 +57,7 @@ TEST(VoidageContinuity, ACrossingParticleChangesTheVoidageSmoothly) {
   // Hazard 19: centroid binning jumps by V_p / V_c = 0.0119 at every crossing. Here the largest
   // change per 1 um step must be tiny, and halve when the step halves (no jump anywhere).
   const CylindricalGrid g = paperGrid();
-  const double jump = 4.0 / 3.0 * c_pi_ * c_radius * c_radius * c_radius / g.cellVolume_m3();
+  const double jump = c_volume / g.cellVolume_m3();
   EXPECT_NEAR(jump, 0.0119, 0.00005);
   for (const Path& p : c_paths) {
     const double coarse = maxVoidageStep(g, p.make(1e-6)), fine = maxVoidageStep(g, p.make(0.5e-6));
@@ -97,24 +69,8 @@ TEST(VoidageContinuity, ACrossingParticleChangesTheVoidageSmoothly) {
   }
 }
 
-// Reference weights: the sphere sampled on a cubic lattice of spacing R/n, each point binned.
-std::vector<double> sampledWeights(const CylindricalGrid& g, double x, double y, double z, int n) {
-  std::vector<double> w(g.cellCount(), 0.0);
-  double count = 0.0;
-  for (int i = -n; i < n; ++i)
-    for (int j = -n; j < n; ++j)
-      for (int k = -n; k < n; ++k) {
-        const double dx = (i + 0.5) / n, dy = (j + 0.5) / n, dz = (k + 0.5) / n;
-        if (dx * dx + dy * dy + dz * dz > 1.0) continue;
-        w[g.flatIndex(g.locateCartesian(x + c_radius * dx, y + c_radius * dy, z + c_radius * dz))] += 1.0;
-        count += 1.0;
-      }
-  for (double& v : w) v /= count;
-  return w;
-}
-
 double maxWeightError(const CylindricalGrid& g, double x, double y, double z) {
-  const std::vector<double> ref = sampledWeights(g, x, y, z, 40);
+  const std::vector<double> ref = sampledWeights(g, {x, y, z}, 40);
   std::vector<double> mine(g.cellCount(), 0.0);
   std::vector<CellWeight> w;
   particleCellWeights(g, x, y, z, c_radius, w);
@@ -135,10 +91,10 @@ TEST(VoidageAccuracy, WeightsMatchASampledSphere) {
     double r, theta, z, tolerance;
   };
   const Case cases[] = {
-      {"layer plane", 0.010, 9.0 * c_pi_ / 180, 0.0053, 0.001},
+      {"layer plane", 0.010, 9.0 * c_pi / 180, 0.0053, 0.001},
       {"sector plane, annulus 5", 0.0195, 0.03, 0.012, 0.001},
       {"sector and layer corner", 0.010, 0.3, 0.0053, 0.01},
-      {"sector, layer, circle corner", 0.0155, 12.9 * c_pi_ / 180, 0.0098, 0.01},
+      {"sector, layer, circle corner", 0.0155, 12.9 * c_pi / 180, 0.0098, 0.01},
       {"annulus circle at 4.4 mm", 0.0046, 0.3, 0.012, 0.02},
       {"annulus circle at 17.6 mm", 0.0174, 0.05, 0.012, 0.01},
       {"wall contact", 0.0214, 0.0, 0.012, 0.01},
@@ -157,7 +113,7 @@ TEST(VoidageField, ResultDoesNotDependOnTheThreadCount) {
   std::vector<double> x, y, z, r;
   for (std::uint64_t k = 0; k < 6000; ++k) {
     const double rr = 0.0214 * std::sqrt(uniform01(5, RngStream::initialPositionX, k));
-    const double t = 2 * c_pi_ * uniform01(5, RngStream::initialPositionY, k);
+    const double t = 2 * c_pi * uniform01(5, RngStream::initialPositionY, k);
     x.push_back(rr * std::cos(t)), y.push_back(rr * std::sin(t));
     z.push_back(0.0006 + 0.04 * uniform01(5, RngStream::initialPositionZ, k)), r.push_back(c_radius);
   }
@@ -183,7 +139,7 @@ TEST(VoidageCoupling, SpreadingConservesForceAndInterpolationKeepsConstants) {
   std::vector<double> x, y, z, r, force;
   for (std::uint64_t k = 0; k < 3000; ++k) {
     const double rr = 0.0216 * std::sqrt(uniform01(9, RngStream::initialPositionX, k));
-    const double t = 2 * c_pi_ * uniform01(9, RngStream::initialPositionY, k);
+    const double t = 2 * c_pi * uniform01(9, RngStream::initialPositionY, k);
     x.push_back(rr * std::cos(t)), y.push_back(rr * std::sin(t));
     z.push_back(0.11 * uniform01(9, RngStream::initialPositionZ, k)), r.push_back(c_radius);
     force.push_back(3e-6 * (uniform01(9, RngStream::velocityJitter, k) - 0.3));

@@ -17,16 +17,14 @@
 #include "common/rng.h"
 #include "common/scene.h"
 #include "simulate/fluid/voidage.h"
+#include "tests/simulate/fluid/voidage_test_support.h"
 #include "simulate/fluid/voidage_grid.h"
 
 namespace fbmr::fluid {
 namespace {
 
-constexpr double c_pi_ = 3.14159265358979323846;
-constexpr double c_radius = 0.6e-3;  // the paper's particle
-const double c_volume = 4.0 / 3.0 * c_pi_ * c_radius * c_radius * c_radius;
+using namespace fbmr::fluid::testing;
 
-CylindricalGrid paperGrid() { return CylindricalGrid::fromScene(Scene::fromString("[fluid]\n", "grid.toml")); }
 VoidageOptions gridOptions(double radial_m = 2.2e-3, double axial_m = 4e-3) {
   VoidageOptions o;
   o.method = VoidageMethod::voidageGrid;
@@ -34,11 +32,6 @@ VoidageOptions gridOptions(double radial_m = 2.2e-3, double axial_m = 4e-3) {
   o.voidageGridAxial_m = axial_m;
   return o;
 }
-
-struct Point {
-  double x, y, z;
-};
-Point polar(double r, double theta, double z) { return {r * std::cos(theta), r * std::sin(theta), z}; }
 
 // ---------------------------------------------------------------------------------------------
 // The overlap table.
@@ -108,7 +101,7 @@ TEST(VoidageGridTable, RowsSumToTheInDomainVolumeAndColumnsToTheFluidCellVolume)
     }
     const double vc = g.cellVolume_m3();
     for (std::size_t c = 0; c < g.cellCount(); ++c) ASSERT_NEAR(columns[c], vc, 1e-12 * vc) << gc.name << ": fluid cell " << c;
-    const double domain = c_pi_ * g.radius_m() * g.radius_m() * g.height_m();
+    const double domain = c_pi * g.radius_m() * g.radius_m() * g.height_m();
     EXPECT_NEAR(total, domain, 1e-12 * domain) << gc.name;
   }
 }
@@ -139,14 +132,14 @@ TEST(VoidageGridTable, CoincidentPlanesGiveNoSlivers) {
 
 // Particles straddling the fine and the fluid boundaries of the paper grids.
 std::vector<Point> boundaryCases() {
-  const double deg = c_pi_ / 180.0;
+  const double deg = c_pi / 180.0;
   return {
       polar(0.010, 0.3, 0.004),       polar(0.010, 0.3, 0.0043),                // fine layer plane
       polar(0.010, 0.3, 0.005),       polar(0.010, 0.3, 0.0053),                // fluid layer plane
       polar(0.010, 0.3, 0.020),       polar(0.010, 0.3, 0.0197),                // both
       polar(0.011, 18 * deg, 0.013),  polar(0.011, 18.5 * deg, 0.013),          // fluid sector plane, annulus 3
       polar(0.0121, 360.0 / 44 * deg, 0.013), polar(0.0121, 360.0 / 44 * deg + 0.03, 0.013),  // fine sector, fine annulus 5
-      polar(0.0066, 0.0, 0.013),      polar(0.0066, 2 * c_pi_ - 1e-9, 0.013),   // theta = 0 in annulus 1
+      polar(0.0066, 0.0, 0.013),      polar(0.0066, 2 * c_pi - 1e-9, 0.013),   // theta = 0 in annulus 1
       polar(0.0022, 0.3, 0.013),      polar(0.0024, 2.0, 0.013),                // fine annulus circle
       polar(0.0044, 0.3, 0.013),      polar(0.0090, 2.0, 0.013),                // fluid annulus circles
       polar(0.0175, 10 * deg, 0.0098),                                          // circle + sector + layer
@@ -201,7 +194,7 @@ ParticleSpheres randomSpheres(std::size_t n, std::uint64_t seed, double zMin, do
   for (auto& v : store) v.clear();
   for (std::uint64_t k = 0; k < n; ++k) {
     const double rr = rMax * std::sqrt(uniform01(seed, RngStream::initialPositionX, k));
-    const double t = 2 * c_pi_ * uniform01(seed, RngStream::initialPositionY, k);
+    const double t = 2 * c_pi * uniform01(seed, RngStream::initialPositionY, k);
     store[0].push_back(rr * std::cos(t));
     store[1].push_back(rr * std::sin(t));
     store[2].push_back(zMin + (zMax - zMin) * uniform01(seed, RngStream::initialPositionZ, k));
@@ -292,27 +285,6 @@ TEST(VoidageGridField, SpreadingConservesForce) {
 // ---------------------------------------------------------------------------------------------
 // Continuity.
 
-std::vector<Point> line(Point a, Point b, double step) {
-  const double len = std::hypot(b.x - a.x, b.y - a.y, b.z - a.z);
-  const auto n = static_cast<std::size_t>(std::ceil(len / step));
-  std::vector<Point> pts;
-  for (std::size_t k = 0; k <= n; ++k) {
-    const double t = static_cast<double>(k) / n;
-    pts.push_back({a.x + t * (b.x - a.x), a.y + t * (b.y - a.y), a.z + t * (b.z - a.z)});
-  }
-  return pts;
-}
-
-std::vector<Point> arc(double r, double theta0, double theta1, double z, double step) {
-  const auto n = static_cast<std::size_t>(std::ceil(r * (theta1 - theta0) / step));
-  std::vector<Point> pts;
-  for (std::size_t k = 0; k <= n; ++k) {
-    const double t = theta0 + (theta1 - theta0) * k / n;
-    pts.push_back({r * std::cos(t), r * std::sin(t), z});
-  }
-  return pts;
-}
-
 struct Path {
   const char* name;
   bool nearAxis;  // passes within R_p of the axis
@@ -321,8 +293,8 @@ struct Path {
 
 const Path c_paths[] = {
     {"vertical through fine and fluid layers", false, [](double h) { return line({0.01, 0.002, 0.002}, {0.01, 0.002, 0.022}, h); }},
-    {"azimuthal through sector planes", false, [](double h) { return arc(0.011, 0.0, c_pi_ / 3, 0.012, h); }},
-    {"azimuthal in fine annulus 1", false, [](double h) { return arc(0.0030, 0.0, c_pi_, 0.013, h); }},
+    {"azimuthal through sector planes", false, [](double h) { return arc(0.011, 0.0, c_pi / 3, 0.012, h); }},
+    {"azimuthal in fine annulus 1", false, [](double h) { return arc(0.0030, 0.0, c_pi, 0.013, h); }},
     {"radial through circles to the wall", false, [](double h) { return line({0.0012, 0.0002, 0.012}, {0.0214, 0.002147, 0.012}, h); }},
     {"through the top", false, [](double h) { return line({0.005, 0.001, 0.112}, {0.006, 0.001, 0.1153}, h); }},
     {"straight through the axis", true, [](double h) { return line({-0.002, 0.0, 0.012}, {0.002, 0.0, 0.012}, h); }},
@@ -380,7 +352,7 @@ TEST(VoidageGridContinuity, ACrossingParticleChangesTheVoidageWithinTheDerivedBo
   const VoidageGrid vg(g, 2.2e-3, 4e-3);
   const double share = c_volume / g.cellVolume_m3(), perPlane = 3.0 * 1e-6 / (4.0 * c_radius);
   const double offAxisBound = share * perPlane * (2.0 + 2.0 * std::sqrt(2.0));
-  const double axisBound = share * perPlane * (2.0 + 8.0 / 3.0 + 2.0 * std::sqrt(1.0 + c_pi_ * c_pi_ / 4.0));
+  const double axisBound = share * perPlane * (2.0 + 8.0 / 3.0 + 2.0 * std::sqrt(1.0 + c_pi * c_pi / 4.0));
   EXPECT_NEAR(offAxisBound, 7.18e-5, 0.01e-5);
   EXPECT_NEAR(axisBound, 1.248e-4, 0.001e-4);
   std::printf("bound per 1 um: %.3g away from the axis, %.3g near it (centroid binning jumps %.4f)\n", offAxisBound,
@@ -398,22 +370,6 @@ TEST(VoidageGridContinuity, ACrossingParticleChangesTheVoidageWithinTheDerivedBo
 
 // ---------------------------------------------------------------------------------------------
 // Accuracy against a sampled sphere.
-
-// Reference weights: the sphere sampled on a cubic lattice of spacing R/n, each point binned.
-std::vector<double> sampledWeights(const CylindricalGrid& g, const Point& p, int n) {
-  std::vector<double> w(g.cellCount(), 0.0);
-  double count = 0.0;
-  for (int i = -n; i < n; ++i)
-    for (int j = -n; j < n; ++j)
-      for (int k = -n; k < n; ++k) {
-        const double dx = (i + 0.5) / n, dy = (j + 0.5) / n, dz = (k + 0.5) / n;
-        if (dx * dx + dy * dy + dz * dz > 1.0) continue;
-        w[g.flatIndex(g.locateCartesian(p.x + c_radius * dx, p.y + c_radius * dy, p.z + c_radius * dz))] += 1.0;
-        count += 1.0;
-      }
-  for (double& v : w) v /= count;
-  return w;
-}
 
 // Fraction of the particle volume in the wrong cell: (1/2) sum_c |w_c - w_c,sampled|.
 double misplaced(const std::vector<double>& reference, const std::vector<CellWeight>& w) {
@@ -435,7 +391,7 @@ TEST(VoidageGridAccuracy, MisplacedVolumeAgainstASampledSphereForBothMethods) {
     const char* name;
     Point p;
   };
-  const double deg = c_pi_ / 180;
+  const double deg = c_pi / 180;
   const Case cases[] = {
       {"layer plane", polar(0.010, 9.0 * deg, 0.0053)},
       {"inside one fluid cell", polar(0.0066, 15.0 * deg, 0.0075)},
@@ -457,7 +413,7 @@ TEST(VoidageGridAccuracy, MisplacedVolumeAgainstASampledSphereForBothMethods) {
   constexpr int c_samples = 60;
   for (std::uint64_t k = 0; k < c_samples; ++k) {
     const Point p = polar(0.0214 * std::sqrt(uniform01(21, RngStream::initialPositionX, k)),
-                          2 * c_pi_ * uniform01(21, RngStream::initialPositionY, k),
+                          2 * c_pi * uniform01(21, RngStream::initialPositionY, k),
                           0.0006 + 0.03 * uniform01(21, RngStream::initialPositionZ, k));
     const std::vector<double> ref = sampledWeights(g, p, 30);
     particleCellWeights(g, p.x, p.y, p.z, c_radius, a);

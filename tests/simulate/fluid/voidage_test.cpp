@@ -12,24 +12,16 @@
 #include "common/rng.h"
 #include "common/scene.h"
 #include "simulate/fluid/voidage.h"
+#include "tests/simulate/fluid/voidage_test_support.h"
 
 namespace fbmr::fluid {
 namespace {
 
-constexpr double c_pi_ = 3.14159265358979323846;
-constexpr double c_radius = 0.6e-3;  // the paper's particle
-const double c_volume = 4.0 / 3.0 * c_pi_ * c_radius * c_radius * c_radius;
-
-CylindricalGrid paperGrid() { return CylindricalGrid::fromScene(Scene::fromString("[fluid]\n", "grid.toml")); }
-
-struct Point {
-  double x, y, z;
-};
-Point polar(double r, double theta, double z) { return {r * std::cos(theta), r * std::sin(theta), z}; }
+using namespace fbmr::fluid::testing;
 
 // Particles straddling every kind of boundary of the paper grid (hazard 18).
 std::vector<Point> boundaryCases() {
-  const double deg = c_pi_ / 180.0;
+  const double deg = c_pi / 180.0;
   return {
       polar(0.010, 0.3, 0.005),           polar(0.010, 0.3, 0.0053),          // layer plane
       polar(0.011, 18 * deg, 0.02),       polar(0.011, 18.5 * deg, 0.02),     // sector plane, annulus 3
@@ -76,11 +68,11 @@ std::map<std::uint32_t, double> weightMap(const CylindricalGrid& g, const Point&
 TEST(VoidageWeights, SymmetricPositionsSplitExactly) {
   const CylindricalGrid g = paperGrid();
   // Centre on a layer plane: half in each layer.
-  auto m = weightMap(g, polar(0.011, 9 * c_pi_ / 180, 0.010));
+  auto m = weightMap(g, polar(0.011, 9 * c_pi / 180, 0.010));
   ASSERT_EQ(m.size(), 2u);
   for (const auto& [cell, w] : m) EXPECT_NEAR(w, 0.5, 1e-15);
   // Centre on a sector plane of annulus 3: half in each sector.
-  m = weightMap(g, polar(0.011, 18 * c_pi_ / 180, 0.012));
+  m = weightMap(g, polar(0.011, 18 * c_pi / 180, 0.012));
   ASSERT_EQ(m.size(), 2u);
   for (const auto& [cell, w] : m) EXPECT_NEAR(w, 0.5, 1e-14);
   // On the axis: a quarter in each of the four 90-degree sectors (physics.md 7.4).
@@ -93,7 +85,7 @@ std::vector<Point> randomBed(std::size_t n, double radius, double height) {
   std::vector<Point> pts(n);
   for (std::size_t k = 0; k < n; ++k) {
     const double r = (radius - c_radius) * std::sqrt(uniform01(3, RngStream::initialPositionX, k));
-    const double theta = 2.0 * c_pi_ * uniform01(3, RngStream::initialPositionY, k);
+    const double theta = 2.0 * c_pi * uniform01(3, RngStream::initialPositionY, k);
     pts[k] = polar(r, theta, c_radius + (height - c_radius) * uniform01(3, RngStream::initialPositionZ, k));
   }
   for (const Point& p : boundaryCases()) pts.push_back(p);

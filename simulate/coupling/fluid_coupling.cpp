@@ -245,20 +245,18 @@ void FluidCoupling::addForces(const dem::ParticleState& s, dem::Vec3Array& force
   t0 = Clock::now();
   // Back-coupling with the same weights (hazard 12).
   spreadDrag();
-  double particleSum = 0.0, cellSum = 0.0, pressureSum = 0.0;
+  double particleSum = 0.0, particleSumX = 0.0, particleSumY = 0.0, pressureSum = 0.0;
   for (std::size_t i = 0; i < n; ++i) {
     particleSum += drag_.z[i];
+    particleSumX += drag_.x[i];
+    particleSumY += drag_.y[i];
     pressureSum += pressureForce_.z[i];
   }
-  double cellSumX = 0.0, cellSumY = 0.0, particleSumX = 0.0, particleSumY = 0.0;
+  double cellSum = 0.0, cellSumX = 0.0, cellSumY = 0.0;
   for (std::size_t c = 0; c < cellFz_.size(); ++c) {
     cellSum += cellFz_[c];
     cellSumX += cellFx_[c];
     cellSumY += cellFy_[c];
-  }
-  for (std::size_t i = 0; i < n; ++i) {
-    particleSumX += drag_.x[i];
-    particleSumY += drag_.y[i];
   }
   diag_.dragForceZ_N = particleSum;
   diag_.pressureForceZ_N = pressureSum;
@@ -292,8 +290,7 @@ std::vector<double> FluidCoupling::saveState() const {
 
 void FluidCoupling::restoreState(std::span<const double> saved) {
   // Layout: gas state, calls, clips, n, then 7 arrays of n.
-  if (saved.size() < 3) throw IoError("fluid checkpoint: too short");
-  // The gas part's length is fixed by the grid: find n from the tail.
+  // The gas part's length is fixed by the grid.
   const std::size_t gasSize = gas_->saveState().size();
   if (saved.size() < gasSize + 3) throw IoError("fluid checkpoint: " + std::to_string(saved.size()) +
                                                 " values, fewer than the gas state of this grid needs");

@@ -44,9 +44,7 @@ GasSolver::GasSolver(const CylindricalGrid& grid, GasConfig config) : faces_(gri
     pressure[c] = config_.outletPressure_pa * std::exp(g * (height - faces_.centroids()[c].z) / soundSpeed2_);
   setState(pressure, zero, zero, zero);
   for (std::size_t f = 0; f < nTop; ++f) rhoB_[f] = config_.outletPressure_pa / soundSpeed2_;
-  initialMass_ = 0.0;
-  for (double a : alpha_) initialMass_ += a * cellVolume_;
-  updatePrimitives();
+  updatePrimitives();  // the outlet pressure enters the top cells' gradient
 }
 
 void GasSolver::setVoidage(std::span<const double> voidage) { std::copy(voidage.begin(), voidage.end(), eps_.begin()); }
@@ -128,14 +126,7 @@ void GasSolver::updatePrimitives() {
     gradX_[f.cell] += p_[f.cell] * f.area_m2.x;
     gradY_[f.cell] += p_[f.cell] * f.area_m2.y;
   }
-  const std::size_t perLayer = faces_.grid().cellsPerLayer();
-  const bool twoLayers = faces_.grid().layers() > 1;
-  for (const BoundaryFace& f : faces_.bottom()) {
-    // Linear extrapolation to z = 0 from the two bottom cells, so the bottom cell's gradient is
-    // the full one, not half (a zero-gradient face would halve it).
-    const double pb = twoLayers ? 1.5 * p_[f.cell] - 0.5 * p_[f.cell + perLayer] : p_[f.cell];
-    gradZ_[f.cell] += pb * f.area_m2.z;
-  }
+  for (const BoundaryFace& f : faces_.bottom()) gradZ_[f.cell] += bottomFacePressure(f) * f.area_m2.z;
   for (std::size_t f = 0; f < top.size(); ++f) gradZ_[top[f].cell] += soundSpeed2_ * rhoB_[f] * top[f].area_m2.z;
   const double invV = 1.0 / cellVolume_;
   for (std::size_t c = 0; c < n; ++c) {
@@ -143,6 +134,18 @@ void GasSolver::updatePrimitives() {
     gradY_[c] *= invV;
     gradZ_[c] *= invV;
   }
+}
+
+double GasSolver::inletMassFlux(const BoundaryFace& f) const noexcept {
+  const double uIn = config_.inletInterstitial_m_s[faces_.annulusOfCell(f.cell)];
+  return (alpha_[f.cell] / eps_[f.cell]) * config_.inletVoidage * uIn;
+}
+
+double GasSolver::bottomFacePressure(const BoundaryFace& f) const noexcept {
+  // Linear extrapolation to z = 0 from the two bottom cells, so the bottom cell's gradient is
+  // the full one, not half (a zero-gradient face would halve it).
+  if (faces_.grid().layers() == 1) return p_[f.cell];
+  return 1.5 * p_[f.cell] - 0.5 * p_[f.cell + faces_.grid().cellsPerLayer()];
 }
 
 double GasSolver::interiorMassFlux(const InteriorFace& f) const noexcept {
@@ -172,10 +175,7 @@ void GasSolver::reconstructVelocity() {
     add(f.left, mdot, f.centroid_m);
     add(f.right, -mdot, f.centroid_m);
   }
-  for (const BoundaryFace& f : faces_.bottom()) {
-    const double uIn = config_.inletInterstitial_m_s[faces_.annulusOfCell(f.cell)];
-    add(f.cell, -(alpha_[f.cell] / eps_[f.cell]) * config_.inletVoidage * uIn * f.areaMagnitude_m2, f.centroid_m);
-  }
+  for (const BoundaryFace& f : faces_.bottom()) add(f.cell, -inletMassFlux(f) * f.areaMagnitude_m2, f.centroid_m);
   const auto& top = faces_.top();
   for (std::size_t t = 0; t < top.size(); ++t) {
     const std::size_t c = top[t].cell;
@@ -213,8 +213,7 @@ void GasSolver::updateMomentumGradient() {
       add(f.cell, mf, f.area_m2, 1.0);
     }
   for (const BoundaryFace& f : faces_.bottom()) {
-    const double rho = alpha_[f.cell] / eps_[f.cell];
-    const double mf[3] = {0.0, 0.0, rho * config_.inletVoidage * config_.inletInterstitial_m_s[faces_.annulusOfCell(f.cell)]};
+    const double mf[3] = {0.0, 0.0, inletMassFlux(f)};
     add(f.cell, mf, f.area_m2, 1.0);
   }
   const double invV = 1.0 / cellVolume_;
@@ -303,8 +302,7 @@ void GasSolver::computeRhs() {
   double inflow = 0.0, outflow = 0.0;
   for (const BoundaryFace& f : faces_.bottom()) {
     const double uIn = config_.inletInterstitial_m_s[faces_.annulusOfCell(f.cell)];
-    const double rho = alpha_[f.cell] / eps_[f.cell];
-    const double mdot = rho * config_.inletVoidage * uIn * f.areaMagnitude_m2;
+    const double mdot = inletMassFlux(f) * f.areaMagnitude_m2;
     mass[f.cell] += mdot;
     momZ[f.cell] += mdot * uIn;
     inflow += mdot;
@@ -380,11 +378,8 @@ void GasSolver::computeOutletRhs() {
 void GasSolver::updateDiagnostics() {
   const auto& bottom = faces_.bottom();
   const auto& top = faces_.top();
-  const std::size_t perLayer = faces_.grid().cellsPerLayer();
-  const bool twoLayers = faces_.grid().layers() > 1;
   double pBottom = 0.0, pTop = 0.0;
-  for (const BoundaryFace& f : bottom)
-    pBottom += twoLayers ? 1.5 * p_[f.cell] - 0.5 * p_[f.cell + perLayer] : p_[f.cell];
+  for (const BoundaryFace& f : bottom) pBottom += bottomFacePressure(f);
   for (std::size_t t = 0; t < top.size(); ++t) pTop += soundSpeed2_ * rhoB_[t];
   diag_.bottomPressure_pa = pBottom / static_cast<double>(bottom.size());
   diag_.topPressure_pa = pTop / static_cast<double>(top.size());

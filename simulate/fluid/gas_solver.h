@@ -156,6 +156,9 @@ class GasSolver {
   void updateMomentumGradient();  // momGrad_ from m
   void reconstructVelocity();     // recU*_ from the face mass fluxes
   double interiorMassFlux(const InteriorFace& f) const noexcept;  // kg/s, left -> right
+  // Superficial mass flux rho_c eps_in u_in through a distributor face (kg m^-2 s^-1, physics.md 8.2).
+  double inletMassFlux(const BoundaryFace& f) const noexcept;
+  double bottomFacePressure(const BoundaryFace& f) const noexcept;  // Pa, at z = 0
   void computeOutletRhs();      // boundary-state derivatives into outletRhs_[0]
   void updateDiagnostics();
 

@@ -77,13 +77,13 @@ int main(int argc, char** argv) {
     rusage usage{};
     getrusage(RUSAGE_SELF, &usage);
     const double pair = t.pair_s - before.pair_s, neigh = t.neighbour_s - before.neighbour_s;
-    const double modify = (t.gather_s - before.gather_s) + (t.integrate_s - before.integrate_s);
+    const double modify = (t.walls_s - before.walls_s) + (t.integrate_s - before.integrate_s);
     std::printf("dem_bench %s: %zu particles, %d steps of %.3g s, %d thread(s), agitate %.3g m/s\n", bed.c_str(),
                 start.size(), steps, config.timeStep_s, threads, agitate);
     std::printf("Loop time of %.6g on %d procs for %d steps with %zu atoms\n", s, threads, steps, start.size());
     std::printf("Pair   | | %.6g   (pair loop)\n", pair);
     std::printf("Neigh  | | %.6g   (list checks and builds)\n", neigh);
-    std::printf("Modify | | %.6g   (gather + walls %.6g, integrate %.6g)\n", modify, t.gather_s - before.gather_s,
+    std::printf("Modify | | %.6g   (walls %.6g, integrate %.6g)\n", modify, t.walls_s - before.walls_s,
                 t.integrate_s - before.integrate_s);
     std::printf("Other  | | %.6g   (stability checks and the rest)\n", s - pair - neigh - modify);
     std::printf("particle-steps/s %.4g; %.2f contacts/particle; %llu list builds; peak RSS %.1f MiB\n",

@@ -39,9 +39,16 @@ void ContactForces::wallSpringsChanged() {
         wallTouching_[i] |= static_cast<std::uint8_t>(1u << w);
 }
 
-void ContactForces::pairLoop(const ParticleState& s, NeighbourList& list, double dt, ContactStats& stats) {
-  const std::size_t n = s.size(), pairs = list.pairCount();
-  pairResult_.resize(c_pairRecord * pairs);
+// Pairs in blocks of S = s.pairBlockRows rows: block b holds the pairs whose row i is in
+// [bS, (b+1)S) and may write rows [bS, (b+C)S), C = c_pairBlockColours. C passes, one per colour
+// b mod C, each in parallel: blocks of one colour never write the same row. Within a block,
+// pairs add their results in pair order; pairs reaching beyond (b+C)S are added after all
+// passes, in block and pair order. So each particle's sum runs in one fixed order for any
+// thread count. (C blocks of reach, not two, so that each pass has many small blocks to share
+// out evenly between the threads.)
+void ContactForces::pairLoop(const ParticleState& s, NeighbourList& list, double dt, Vec3Array& force,
+                             Vec3Array& torque, ContactStats& stats) {
+  const std::size_t n = s.size();
   const ContactMaterial& mat = config_.particle;
   PairKernelArgs a{};
   a.px = s.position.x.data(); a.py = s.position.y.data(); a.pz = s.position.z.data();
@@ -51,7 +58,8 @@ void ContactForces::pairLoop(const ParticleState& s, NeighbourList& list, double
   a.row = list.rows().data(); a.partner = list.partners().data();
   a.sx = list.spring.x.data(); a.sy = list.spring.y.data(); a.sz = list.spring.z.data();
   a.touching = list.touching.data();
-  a.result = pairResult_.data();
+  a.fx = force.x.data(); a.fy = force.y.data(); a.fz = force.z.data();
+  a.tx = torque.x.data(); a.ty = torque.y.data(); a.tz = torque.z.data();
   a.material = mat;
   a.Estar_pa = contact::effectiveYoungs(mat.youngs_pa, mat.poisson, mat.youngs_pa, mat.poisson);
   a.Gstar_pa = contact::effectiveShear(mat.youngs_pa, mat.poisson, mat.youngs_pa, mat.poisson);
@@ -59,37 +67,67 @@ void ContactForces::pairLoop(const ParticleState& s, NeighbourList& list, double
   a.mono = monodisperse_ == 1;
   a.monoK = n ? pairConstants(a.Estar_pa, a.Gstar_pa, 0.5 * s.radius[0], 0.5 * s.mass[0]) : PairConstants{0, 0, 0, 0};
   a.monoRadius_m = n ? s.radius[0] : 0.0;
-  // Fixed blocks of pairs, split statically: each thread gets a contiguous run of pairs.
-  constexpr std::size_t block = 2048;
-  const std::size_t blocks = (pairs + block - 1) / block;
+  const std::size_t rowsPerBlock = s.pairBlockRows ? s.pairBlockRows : std::max<std::size_t>(n, 1);
+  const std::size_t blocks = (n + rowsPerBlock - 1) / rowsPerBlock;
+  const std::uint32_t* off = list.offsets().data();
+  farPairs_.resize(blocks);
   std::uint64_t contacts = 0;
   double worst = 0.0;
-#pragma omp parallel for if (n >= c_minParallelParticles) schedule(static) reduction(+ : contacts) reduction(max : worst)
-  for (std::size_t b = 0; b < blocks; ++b) {
-    const PairKernelTally t = evaluatePairs(a, b * block, std::min(pairs, (b + 1) * block));
-    contacts += t.contacts;
-    worst = std::max(worst, t.maxOverlapFraction);
+  for (std::size_t colour = 0; colour < c_pairBlockColours; ++colour) {
+#pragma omp parallel for if (n >= c_minParallelParticles) schedule(dynamic, 1) reduction(+ : contacts) reduction(max : worst)
+    for (std::size_t b = colour; b < blocks; b += c_pairBlockColours) {
+      const std::size_t rowBegin = b * rowsPerBlock, rowEnd = std::min(n, rowBegin + rowsPerBlock);
+      const auto jLimit = static_cast<std::uint32_t>(std::min(n, rowBegin + c_pairBlockColours * rowsPerBlock));
+      farPairs_[b].clear();
+      const PairKernelTally t = evaluatePairs(a, off[rowBegin], off[rowEnd], jLimit, farPairs_[b]);
+      contacts += t.contacts;
+      worst = std::max(worst, t.maxOverlapFraction);
+    }
+  }
+  std::uint64_t far = 0;
+  for (const auto& block : farPairs_) {
+    far += block.size();
+    for (const FarPair& q : block) {
+      force.x[q.i] += q.fx; force.y[q.i] += q.fy; force.z[q.i] += q.fz;
+      torque.x[q.i] += q.tx; torque.y[q.i] += q.ty; torque.z[q.i] += q.tz;
+      force.x[q.j] -= q.fx; force.y[q.j] -= q.fy; force.z[q.j] -= q.fz;
+      torque.x[q.j] += q.tx; torque.y[q.j] += q.ty; torque.z[q.j] += q.tz;
+    }
   }
   stats.pairContacts = contacts;
+  stats.farPairContacts = far;
   stats.maxOverlapFraction = worst;
 }
 
-void ContactForces::gather(const ParticleState& s, const NeighbourList& list, double dt, Vec3Array& force,
-                           Vec3Array& torque, ContactStats& stats) {
-  const std::size_t n = s.size();
-  const std::uint32_t* __restrict roff = list.reverseOffsets().data();
-  const std::uint32_t* __restrict rpair = list.reversePairs().data();
-  const std::uint32_t* __restrict off = list.offsets().data();
-  const double* __restrict pr = pairResult_.data();  // [Fx Fy Fz Tx Ty Tz] per pair
-  std::uint8_t* __restrict wallTouching = wallTouching_.data();
-  const ContactMaterial& wm = config_.wall;
+WallKernel ContactForces::wallKernel(const ParticleState& s, double dt) {
+  resize(s.size());
+  if (monodisperse_ < 0) monodisperse_ = monodisperse(s) ? 1 : 0;
   const ContactMaterial& pm = config_.particle;
-  const double Estar = contact::effectiveYoungs(pm.youngs_pa, pm.poisson, wm.youngs_pa, wm.poisson);
-  const double Gstar = contact::effectiveShear(pm.youngs_pa, pm.poisson, wm.youngs_pa, wm.poisson);
-  const double Rw = config_.bedRadius_m, H = config_.domainHeight_m;
-  const bool lid = config_.lid;
-  const bool mono = monodisperse_ == 1;
-  const PairConstants monoWall = n ? pairConstants(Estar, Gstar, s.radius[0], s.mass[0]) : PairConstants{0, 0, 0, 0};
+  WallKernel k{};
+  k.material = config_.wall;
+  k.Estar_pa = contact::effectiveYoungs(pm.youngs_pa, pm.poisson, k.material.youngs_pa, k.material.poisson);
+  k.Gstar_pa = contact::effectiveShear(pm.youngs_pa, pm.poisson, k.material.youngs_pa, k.material.poisson);
+  k.mono = monodisperse_ == 1;
+  k.monoK = s.size() ? pairConstants(k.Estar_pa, k.Gstar_pa, s.radius[0], s.mass[0]) : PairConstants{0, 0, 0, 0};
+  k.bedRadius_m = config_.bedRadius_m;
+  k.height_m = config_.domainHeight_m;
+  k.dt_s = dt;
+  k.lid = config_.lid;
+  k.mass = s.mass.data();
+  for (int w = 0; w < wallCount; ++w) {
+    k.sx[w] = wallSpring[w].x.data();
+    k.sy[w] = wallSpring[w].y.data();
+    k.sz[w] = wallSpring[w].z.data();
+  }
+  k.touching = wallTouching_.data();
+  return k;
+}
+
+// Per particle: the pair torques scaled by the radius, then the walls.
+void ContactForces::walls(const ParticleState& s, double dt, Vec3Array& force, Vec3Array& torque,
+                          ContactStats& stats) {
+  const std::size_t n = s.size();
+  const WallKernel kernel = wallKernel(s, dt);
   const auto& p = s.position;
   const auto& v = s.velocity;
   const auto& w = s.angularVelocity;
@@ -97,77 +135,39 @@ void ContactForces::gather(const ParticleState& s, const NeighbourList& list, do
   double worst = 0.0;
 #pragma omp parallel for if (n >= c_minParallelParticles) schedule(static) reduction(+ : wallContacts) reduction(max : worst)
   for (std::size_t i = 0; i < n; ++i) {
-    // Pairs in a fixed order: as i (ascending j), then as j (ascending pair index): the sums do
-    // not depend on the thread count. Pairs not touching hold exact zeros.
-    double fx = 0.0, fy = 0.0, fz = 0.0, tx = 0.0, ty = 0.0, tz = 0.0;
-    for (std::uint32_t k = off[i]; k < off[i + 1]; ++k) {
-      const double* q = pr + c_pairRecord * k;
-      fx += q[0]; fy += q[1]; fz += q[2];
-      tx += q[3]; ty += q[4]; tz += q[5];
-    }
-    for (std::uint32_t r = roff[i]; r < roff[i + 1]; ++r) {
-      const double* q = pr + c_pairRecord * rpair[r];
-      fx -= q[0]; fy -= q[1]; fz -= q[2];
-      tx += q[3]; ty += q[4]; tz += q[5];
-    }
     const double Ri = s.radius[i];
-    tx *= Ri; ty *= Ri; tz *= Ri;  // T = R n x F_t for both partners (physics.md 2.4)
-
-    // Walls (physics.md 3): m* = m_i, R* = R_i, each wall its own spring. Most particles touch
-    // no wall and had no wall spring: then the loop below would do nothing, so skip it (and the
-    // root). Clear of the cylinder is tested on rc^2 with a 1 % margin, far beyond rounding.
-    const double xi = p.x[i], yi = p.y[i], zi = p.z[i], inner = Rw - Ri;
-    const bool clear = wallTouching[i] == 0 && inner > 0.0 && xi * xi + yi * yi < 0.98 * inner * inner &&
-                       Ri - zi <= 0.0 && (!lid || zi + Ri - H <= 0.0);
-    if (!clear) {
-      const double rc = std::sqrt(xi * xi + yi * yi);
-      const double deltaWall[wallCount] = {rc + Ri - Rw, Ri - zi, lid ? zi + Ri - H : -1.0};
-      for (int wall = 0; wall < wallCount; ++wall) {
-        Vec3Array& ws = wallSpring[wall];
-        const double delta = deltaWall[wall];
-        const auto bit = static_cast<std::uint8_t>(1u << wall);
-        if (delta <= 0.0 || (wall == wallCylinder && rc < 1e-12)) {
-          if (wallTouching[i] & bit) {  // the contact just opened: forget its spring
-            wallTouching[i] &= static_cast<std::uint8_t>(~bit);
-            ws.x[i] = ws.y[i] = ws.z[i] = 0.0;
-          }
-          continue;
-        }
-        wallTouching[i] |= bit;
-        ++wallContacts;
-        worst = std::max(worst, delta / (2.0 * Ri));
-        const Vec nrm = wall == wallCylinder ? Vec{xi / rc, yi / rc, 0.0}
-                        : wall == wallPlate  ? Vec{0.0, 0.0, -1.0}
-                                             : Vec{0.0, 0.0, 1.0};
-        const Vec spin = cross(Vec{Ri * w.x[i], Ri * w.y[i], Ri * w.z[i]}, nrm);
-        const Vec vc{v.x[i] + spin.x, v.y[i] + spin.y, v.z[i] + spin.z};  // wall at rest
-        Vec spring{ws.x[i], ws.y[i], ws.z[i]};
-        const ContactResult r = evaluateContact(wm, mono ? monoWall : pairConstants(Estar, Gstar, Ri, s.mass[i]), delta,
-                                                nrm, vc, spring, dt);
-        ws.x[i] = spring.x; ws.y[i] = spring.y; ws.z[i] = spring.z;
-        fx += r.force.x; fy += r.force.y; fz += r.force.z;
-        tx += Ri * r.nCrossFt.x; ty += Ri * r.nCrossFt.y; tz += Ri * r.nCrossFt.z;
-      }
-    }
-    force.x[i] += fx; force.y[i] += fy; force.z[i] += fz;
-    torque.x[i] = tx; torque.y[i] = ty; torque.z[i] = tz;
+    Vec f{0.0, 0.0, 0.0}, t{Ri * torque.x[i], Ri * torque.y[i], Ri * torque.z[i]};  // T = R n x F_t (physics.md 2.4)
+    WallTally tally;
+    kernel.add(i, Vec{p.x[i], p.y[i], p.z[i]}, Vec{v.x[i], v.y[i], v.z[i]}, Vec{w.x[i], w.y[i], w.z[i]}, Ri, f, t, tally);
+    wallContacts += tally.contacts;
+    worst = std::max(worst, tally.worstOverlapFraction);
+    force.x[i] += f.x; force.y[i] += f.y; force.z[i] += f.z;
+    torque.x[i] = t.x; torque.y[i] = t.y; torque.z[i] = t.z;
   }
   stats.wallContacts = wallContacts;
   stats.maxOverlapFraction = std::max(stats.maxOverlapFraction, worst);
 }
 
-ContactStats ContactForces::compute(const ParticleState& s, NeighbourList& list, double dt, Vec3Array& force,
-                                    Vec3Array& torque) {
+ContactStats ContactForces::computePairs(const ParticleState& s, NeighbourList& list, double dt, Vec3Array& force,
+                                         Vec3Array& torque) {
   resize(s.size());
   if (monodisperse_ < 0) monodisperse_ = monodisperse(s) ? 1 : 0;
   ContactStats stats;
   const auto t0 = std::chrono::steady_clock::now();
-  pairLoop(s, list, dt, stats);
-  const auto t1 = std::chrono::steady_clock::now();
-  gather(s, list, dt, force, torque, stats);
-  const auto t2 = std::chrono::steady_clock::now();
-  pairSeconds += std::chrono::duration<double>(t1 - t0).count();
-  gatherSeconds += std::chrono::duration<double>(t2 - t1).count();
+  pairLoop(s, list, dt, force, torque, stats);
+  pairSeconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return stats;
+}
+
+ContactStats ContactForces::compute(const ParticleState& s, NeighbourList& list, double dt, Vec3Array& force,
+                                    Vec3Array& torque) {
+  std::fill(torque.x.begin(), torque.x.end(), 0.0);
+  std::fill(torque.y.begin(), torque.y.end(), 0.0);
+  std::fill(torque.z.begin(), torque.z.end(), 0.0);
+  ContactStats stats = computePairs(s, list, dt, force, torque);
+  const auto t0 = std::chrono::steady_clock::now();
+  walls(s, dt, force, torque, stats);
+  wallSeconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return stats;
 }
 

@@ -1,22 +1,23 @@
-// The contact loops: particle pairs (from the neighbour list) and particle-wall contacts,
-// gathered into per-particle force and torque in a fixed order (deterministic for any thread
-// count). The laws themselves are in contact/hertz_tsuji.h.
+// The contact loops: particle pairs (from the neighbour list), added straight into per-particle
+// force and torque in blocks of rows that never share a row when run at once, then the
+// particle-wall contacts; each particle's sum runs in a fixed order for any thread count
+// (contact_forces.cpp). The laws themselves are in contact/hertz_tsuji.h.
 #pragma once
 
 #include <cstdint>
 
 #include "simulate/dem/dem_config.h"
 #include "simulate/dem/neighbour_list.h"
+#include "simulate/dem/pair_kernel.h"
+#include "simulate/dem/wall_kernel.h"
 #include "simulate/dem/particle_state.h"
 
 namespace fbmr::dem {
 
-// Wall identifiers, also the index of each wall's tangential spring per particle.
-enum Wall : int { wallCylinder = 0, wallPlate = 1, wallLid = 2, wallCount = 3 };
-
 struct ContactStats {
   std::uint64_t pairContacts = 0;
   std::uint64_t wallContacts = 0;
+  std::uint64_t farPairContacts = 0;  // touching pairs added after the block passes (pair_kernel.h)
   double maxOverlapFraction = 0.0;  // largest overlap / smaller diameter
 };
 
@@ -37,8 +38,15 @@ class ContactForces {
   // already in `force` are kept (they are added to, not overwritten).
   ContactStats compute(const ParticleState& s, NeighbourList& list, double dt, Vec3Array& force, Vec3Array& torque);
 
-  // Wall time spent in the pair loop and in the gather (+ walls) loop, s.
-  double pairSeconds = 0.0, gatherSeconds = 0.0;
+  // The two halves of compute(), for a caller that does the walls in its own pass over the
+  // particles: computePairs adds the pair forces (N) to `force` and n x F_t (N, not yet times the
+  // radius) to `torque`, which must hold zeros; wallKernel gives the per-particle wall contacts.
+  ContactStats computePairs(const ParticleState& s, NeighbourList& list, double dt, Vec3Array& force,
+                            Vec3Array& torque);
+  WallKernel wallKernel(const ParticleState& s, double dt);
+
+  // Wall time spent in the pair loop and in the walls loop, s.
+  double pairSeconds = 0.0, wallSeconds = 0.0;
 
   // Tangential springs of the wall contacts, [wall][particle] (m); saved in checkpoints. After
   // setting them from outside (a restart) call wallSpringsChanged().
@@ -47,17 +55,15 @@ class ContactForces {
   void resize(std::size_t n);
 
  private:
-  void pairLoop(const ParticleState& s, NeighbourList& list, double dt, ContactStats& stats);
-  void gather(const ParticleState& s, const NeighbourList& list, double dt, Vec3Array& force, Vec3Array& torque,
-              ContactStats& stats);
+  void pairLoop(const ParticleState& s, NeighbourList& list, double dt, Vec3Array& force, Vec3Array& torque,
+                ContactStats& stats);
+  void walls(const ParticleState& s, double dt, Vec3Array& force, Vec3Array& torque, ContactStats& stats);
 
   DemConfig config_;
-  int monodisperse_ = -1;
-  std::vector<std::uint8_t> wallTouching_;  // per particle: bit w set while touching wall w  // -1: not yet known for this particle set; radii never change in a run
-  // Per pair of the half list (zero where not touching), one record each (pair_kernel.h): the
-  // force on i (N) and n x F_t (N; torque / radius, the same for i and j). The gather sums them
-  // per particle.
-  std::vector<double> pairResult_;
+  int monodisperse_ = -1;  // -1: not yet known for this particle set; radii never change in a run
+  std::vector<std::uint8_t> wallTouching_;  // per particle: bit w set while touching wall w
+  // Per block of rows: its touching pairs that reach beyond the rows it may write (pair_kernel.h).
+  std::vector<std::vector<FarPair>> farPairs_;
 };
 
 }  // namespace fbmr::dem

@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <string>
 
 #include "common/errors.h"
@@ -17,14 +18,15 @@ double seconds(Clock::time_point a, Clock::time_point b) { return std::chrono::d
 }  // namespace
 
 namespace {
-// Rows ordered by the cell (z-major, then y, then x) of a grid of about two diameters, so that
-// neighbours sit close in memory; a stable sort keeps the given order within a cell.
-std::vector<std::uint32_t> spatialOrder(const ParticleState& s) {
+// Rows ordered by the cell (z-major, then y, then x) of a grid as wide as the neighbour range, so
+// that neighbours sit close in memory and a particle's neighbours are at most about two layers of
+// cells further down the rows; a stable sort keeps the given order within a cell.
+std::vector<std::uint32_t> spatialOrder(const ParticleState& s, double skin_m) {
   const std::size_t n = s.size();
   std::vector<std::uint32_t> order(n);
   for (std::size_t i = 0; i < n; ++i) order[i] = static_cast<std::uint32_t>(i);
   if (n < 2) return order;
-  const double cell = 4.0 * *std::max_element(s.radius.begin(), s.radius.end());
+  const double cell = 2.0 * *std::max_element(s.radius.begin(), s.radius.end()) + skin_m;
   double lo[3] = {1e300, 1e300, 1e300};
   for (std::size_t i = 0; i < n; ++i) {
     lo[0] = std::min(lo[0], s.position.x[i]);
@@ -39,43 +41,84 @@ std::vector<std::uint32_t> spatialOrder(const ParticleState& s) {
   std::stable_sort(order.begin(), order.end(), [&](std::uint32_t a, std::uint32_t b) { return key[a] < key[b]; });
   return order;
 }
+
+// Rows per pair-loop block (contact_forces.cpp): the smallest multiple of 64 rows such that
+// c_pairBlockColours - 1 blocks hold the farthest neighbour of the list (j - i), so that no pair
+// reaches beyond the rows its block may write.
+std::uint32_t pairBlockRowsFor(const NeighbourList& list, std::size_t n) {
+  std::uint32_t span = 0;
+  const auto& off = list.offsets();
+  const auto& partner = list.partners();
+  for (std::size_t i = 0; i + 1 < off.size(); ++i)
+    if (off[i + 1] > off[i]) span = std::max(span, static_cast<std::uint32_t>(partner[off[i + 1] - 1] - i));
+  const std::size_t reach = c_pairBlockColours - 1;
+  const std::size_t rows = ((span + reach - 1) / reach + 63) / 64 * 64;
+  return static_cast<std::uint32_t>(std::max<std::size_t>(1, std::min(rows, n)));
+}
+
+// The first row in [begin, end) whose state is not finite or that is outside the domain (its
+// centre beyond the wall or the plate by more than its radius), or s.size() if none.
+std::size_t firstEscapedRow(const ParticleState& s, const DemConfig& config, std::size_t begin, std::size_t end) {
+  const double Rw = config.bedRadius_m, H = config.domainHeight_m;
+  for (std::size_t i = begin; i < end; ++i) {
+    const double x = s.position.x[i], y = s.position.y[i], z = s.position.z[i];
+    const double r = s.radius[i];
+    const bool finite = std::isfinite(x) && std::isfinite(y) && std::isfinite(z) && std::isfinite(s.velocity.x[i]) &&
+                        std::isfinite(s.velocity.y[i]) && std::isfinite(s.velocity.z[i]) &&
+                        std::isfinite(s.angularVelocity.x[i]) && std::isfinite(s.angularVelocity.y[i]) &&
+                        std::isfinite(s.angularVelocity.z[i]);
+    const bool inside = x * x + y * y < (Rw + r) * (Rw + r) && z > -r && z < H + r;
+    if (!finite || !inside) return i;
+  }
+  return s.size();
+}
 }  // namespace
 
 DemSystem::DemSystem(const DemConfig& config, ParticleState state, Ordering ordering)
     : config_(config), state_(std::move(state)), list_(config.skin_m), contacts_(config) {
   if (state_.id.size() != state_.size()) throw std::logic_error("ParticleState without ids");
   const bool finite = std::all_of(state_.position.x.begin(), state_.position.x.end(), [](double v) { return std::isfinite(v); });
-  if (ordering == Ordering::sortSpatially && finite) state_.permute(spatialOrder(state_));
+  const bool sort = ordering == Ordering::sortSpatially && finite;
+  if (sort) state_.permute(spatialOrder(state_, config_.skin_m));
   force_.resize(state_.size());
   torque_.resize(state_.size());
   contacts_.resize(state_.size());
   list_.build(state_);
+  if (sort || state_.pairBlockRows == 0) state_.pairBlockRows = pairBlockRowsFor(list_, state_.size());
   verletPrimed_ = config_.integrator == Integrator::velocityVerlet && state_.historyDepth > 0;
 }
 
 void DemSystem::computeForces() {
-  std::fill(force_.x.begin(), force_.x.end(), 0.0);
-  std::fill(force_.y.begin(), force_.y.end(), 0.0);
-  std::fill(force_.z.begin(), force_.z.end(), 0.0);
+  const bool ab3 = config_.integrator == Integrator::ab3;
+  if (!forcesZero_) {
+    for (Vec3Array* a : {&force_, &torque_}) {
+      std::fill(a->x.begin(), a->x.end(), 0.0);
+      std::fill(a->y.begin(), a->y.end(), 0.0);
+      std::fill(a->z.begin(), a->z.end(), 0.0);
+    }
+  }
+  forcesZero_ = false;
   auto t0 = Clock::now();
   for (ExternalForce* f : external_) f->addForces(state_, force_);
   auto t1 = Clock::now();
-  if (list_.needsRebuild(state_)) list_.build(state_);
+  const bool rebuild = rebuildKnown_ ? rebuildDue_ : list_.needsRebuild(state_);
+  rebuildKnown_ = false;
+  if (rebuild) list_.build(state_);
   timings_.external_s += seconds(t0, t1);
   timings_.neighbour_s += seconds(t1, Clock::now());
-  if (config_.contacts) {
-    lastStats_ = contacts_.compute(state_, list_, config_.timeStep_s, force_, torque_);
-  } else {
-    std::fill(torque_.x.begin(), torque_.x.end(), 0.0);
-    std::fill(torque_.y.begin(), torque_.y.end(), 0.0);
-    std::fill(torque_.z.begin(), torque_.z.end(), 0.0);
-    lastStats_ = {};
-  }
+  if (!config_.contacts) lastStats_ = {};
+  else if (ab3) lastStats_ = contacts_.computePairs(state_, list_, config_.timeStep_s, force_, torque_);  // walls: integrateAb3
+  else lastStats_ = contacts_.compute(state_, list_, config_.timeStep_s, force_, torque_);
 }
 
 // AB3 (physics.md 6.1, 6.4): y_{n+1} = y_n + h (23 f_n - 16 f_{n-1} + 5 f_{n-2}) / 12, with forward
 // Euler for the first step and AB2 for the second. v uses the acceleration history, x the
 // velocity history, w the angular-acceleration history.
+//
+// One pass over the particles does everything that is per particle, so that each array streams
+// through memory once per step: the wall contacts (on top of the pair and external forces), the
+// update, the escape check on the new state and the displacement check for the neighbour list;
+// then force_ and torque_ are left as zeros for the next step.
 void DemSystem::integrateAb3() {
   ParticleState& s = state_;
   const std::size_t n = s.size();
@@ -84,6 +127,16 @@ void DemSystem::integrateAb3() {
   if (s.historyDepth == 0) { c0 = 1.0; c1 = 0.0; c2 = 0.0; }
   else if (s.historyDepth == 1) { c0 = 1.5; c1 = -0.5; c2 = 0.0; }
   else { c0 = 23.0 / 12.0; c1 = -16.0 / 12.0; c2 = 5.0 / 12.0; }
+  const bool walls = config_.contacts;
+  const WallKernel wall = contacts_.wallKernel(s, h);
+  const double Rw = config_.bedRadius_m, H = config_.domainHeight_m;
+  // (The list is built with the system, so it has its positions; if not, it is rebuilt anyway.)
+  const bool listChecked = list_.builtX().size() == n;
+  const std::vector<double> none(listChecked ? 0 : n, 0.0);
+  const double limit2 = list_.rebuildDisplacement2_m2();
+  const double *__restrict refX = listChecked ? list_.builtX().data() : none.data(),
+                           *__restrict refY = listChecked ? list_.builtY().data() : none.data(),
+                           *__restrict refZ = listChecked ? list_.builtZ().data() : none.data();
   // Raw pointers (no aliasing between the arrays). The history rotates: the new derivative goes
   // into slot 2's storage once slot 2 has been read, then slots 1 and 2 swap (no copies).
   double *__restrict px = s.position.x.data(), *__restrict py = s.position.y.data(), *__restrict pz = s.position.z.data();
@@ -96,31 +149,83 @@ void DemSystem::integrateAb3() {
   double *__restrict a2x = s.accel2.x.data(), *__restrict a2y = s.accel2.y.data(), *__restrict a2z = s.accel2.z.data();
   double *__restrict b1x = s.alpha1.x.data(), *__restrict b1y = s.alpha1.y.data(), *__restrict b1z = s.alpha1.z.data();
   double *__restrict b2x = s.alpha2.x.data(), *__restrict b2y = s.alpha2.y.data(), *__restrict b2z = s.alpha2.z.data();
-  const double *__restrict fx = force_.x.data(), *__restrict fy = force_.y.data(), *__restrict fz = force_.z.data();
-  const double *__restrict tx = torque_.x.data(), *__restrict ty = torque_.y.data(), *__restrict tz = torque_.z.data();
-  const double *__restrict im = s.invMass.data(), *__restrict ii = s.invInertia.data();
-#pragma omp parallel for if (n >= c_minParallelParticles) schedule(static)
-  for (std::size_t i = 0; i < n; ++i) {
-    const double ax = fx[i] * im[i], ay = fy[i] * im[i], az = fz[i] * im[i] - g;
-    const double bx = tx[i] * ii[i], by = ty[i] * ii[i], bz = tz[i] * ii[i];
-    const double ux = vx[i], uy = vy[i], uz = vz[i];
-    px[i] += h * (c0 * ux + c1 * v1x[i] + c2 * v2x[i]);
-    py[i] += h * (c0 * uy + c1 * v1y[i] + c2 * v2y[i]);
-    pz[i] += h * (c0 * uz + c1 * v1z[i] + c2 * v2z[i]);
-    vx[i] += h * (c0 * ax + c1 * a1x[i] + c2 * a2x[i]);
-    vy[i] += h * (c0 * ay + c1 * a1y[i] + c2 * a2y[i]);
-    vz[i] += h * (c0 * az + c1 * a1z[i] + c2 * a2z[i]);
-    wx[i] += h * (c0 * bx + c1 * b1x[i] + c2 * b2x[i]);
-    wy[i] += h * (c0 * by + c1 * b1y[i] + c2 * b2y[i]);
-    wz[i] += h * (c0 * bz + c1 * b1z[i] + c2 * b2z[i]);
-    v2x[i] = ux; v2y[i] = uy; v2z[i] = uz;  // becomes slot 1 after the swap below
-    a2x[i] = ax; a2y[i] = ay; a2z[i] = az;
-    b2x[i] = bx; b2y[i] = by; b2z[i] = bz;
+  double *__restrict fx = force_.x.data(), *__restrict fy = force_.y.data(), *__restrict fz = force_.z.data();
+  double *__restrict tx = torque_.x.data(), *__restrict ty = torque_.y.data(), *__restrict tz = torque_.z.data();
+  const double *__restrict im = s.invMass.data(), *__restrict ii = s.invInertia.data(), *__restrict rad = s.radius.data();
+  std::uint64_t wallContacts = 0;
+  double worst = 0.0;
+  std::size_t escaped = n;
+  int rebuild = listChecked ? 0 : 1;
+  // Chunks of rows, small enough to stay in cache between the two loops: the walls (scalar, on the
+  // few particles near one) and then the update (SIMD).
+  constexpr std::size_t chunk = 256;
+  const std::size_t chunks = (n + chunk - 1) / chunk;
+  const double big = std::numeric_limits<double>::max();
+#pragma omp parallel for if (n >= c_minParallelParticles) schedule(static) reduction(+ : wallContacts) \
+    reduction(max : worst) reduction(min : escaped) reduction(| : rebuild)
+  for (std::size_t c = 0; c < chunks; ++c) {
+    const std::size_t begin = c * chunk, end = std::min(n, begin + chunk);
+    for (std::size_t i = begin; i < end; ++i) {  // T = R n x F_t (physics.md 2.4)
+      tx[i] *= rad[i]; ty[i] *= rad[i]; tz[i] *= rad[i];
+    }
+    if (walls) {
+      WallTally tally;
+      for (std::size_t i = begin; i < end; ++i) {
+        Vec f{fx[i], fy[i], fz[i]}, t{tx[i], ty[i], tz[i]};
+        wall.add(i, Vec{px[i], py[i], pz[i]}, Vec{vx[i], vy[i], vz[i]}, Vec{wx[i], wy[i], wz[i]}, rad[i], f, t, tally);
+        fx[i] = f.x; fy[i] = f.y; fz[i] = f.z;
+        tx[i] = t.x; ty[i] = t.y; tz[i] = t.z;
+      }
+      wallContacts += tally.contacts;
+      worst = std::max(worst, tally.worstOverlapFraction);
+    }
+    int bad = 0, moved = 0;
+#pragma omp simd reduction(| : bad, moved)
+    for (std::size_t i = begin; i < end; ++i) {
+      const double ax = fx[i] * im[i], ay = fy[i] * im[i], az = fz[i] * im[i] - g;
+      const double bx = tx[i] * ii[i], by = ty[i] * ii[i], bz = tz[i] * ii[i];
+      fx[i] = 0.0; fy[i] = 0.0; fz[i] = 0.0;
+      tx[i] = 0.0; ty[i] = 0.0; tz[i] = 0.0;
+      const double ux = vx[i], uy = vy[i], uz = vz[i];
+      const double x = px[i] + h * (c0 * ux + c1 * v1x[i] + c2 * v2x[i]);
+      const double y = py[i] + h * (c0 * uy + c1 * v1y[i] + c2 * v2y[i]);
+      const double z = pz[i] + h * (c0 * uz + c1 * v1z[i] + c2 * v2z[i]);
+      const double ex = ux + h * (c0 * ax + c1 * a1x[i] + c2 * a2x[i]);
+      const double ey = uy + h * (c0 * ay + c1 * a1y[i] + c2 * a2y[i]);
+      const double ez = uz + h * (c0 * az + c1 * a1z[i] + c2 * a2z[i]);
+      const double ox = wx[i] + h * (c0 * bx + c1 * b1x[i] + c2 * b2x[i]);
+      const double oy = wy[i] + h * (c0 * by + c1 * b1y[i] + c2 * b2y[i]);
+      const double oz = wz[i] + h * (c0 * bz + c1 * b1z[i] + c2 * b2z[i]);
+      px[i] = x; py[i] = y; pz[i] = z;
+      vx[i] = ex; vy[i] = ey; vz[i] = ez;
+      wx[i] = ox; wy[i] = oy; wz[i] = oz;
+      v2x[i] = ux; v2y[i] = uy; v2z[i] = uz;  // becomes slot 1 after the swap below
+      a2x[i] = ax; a2y[i] = ay; a2z[i] = az;
+      b2x[i] = bx; b2y[i] = by; b2z[i] = bz;
+      // Escape on the new state (|v| <= max is false for NaN and infinities), and the displacement
+      // since the neighbour list was built. (Bitwise & and |, no branches, so that the loop stays SIMD.)
+      const double r = rad[i];
+      const int finite = (std::fabs(x) <= big) & (std::fabs(y) <= big) & (std::fabs(z) <= big) &
+                         (std::fabs(ex) <= big) & (std::fabs(ey) <= big) & (std::fabs(ez) <= big) &
+                         (std::fabs(ox) <= big) & (std::fabs(oy) <= big) & (std::fabs(oz) <= big);
+      const int inside = (x * x + y * y < (Rw + r) * (Rw + r)) & (z > -r) & (z < H + r);
+      bad |= (finite & inside) ^ 1;
+      const double dx = x - refX[i], dy = y - refY[i], dz = z - refZ[i];
+      moved |= dx * dx + dy * dy + dz * dz > limit2;
+    }
+    if (bad) escaped = std::min(escaped, firstEscapedRow(s, config_, begin, end));
+    rebuild |= moved;
   }
   s.vel1.swap(s.vel2);
   s.accel1.swap(s.accel2);
   s.alpha1.swap(s.alpha2);
   s.historyDepth = std::min(s.historyDepth + 1, 2);
+  lastStats_.wallContacts = wallContacts;
+  lastStats_.maxOverlapFraction = std::max(lastStats_.maxOverlapFraction, worst);
+  forcesZero_ = true;
+  rebuildKnown_ = true;
+  rebuildDue_ = rebuild != 0;
+  escapedRow_ = escaped;
 }
 
 // Velocity Verlet: half kick with a_n (kept in accel1/alpha1), drift, forces, a_{n+1}, half kick.
@@ -168,10 +273,12 @@ void DemSystem::storeAccelerations() {
 }
 
 void DemSystem::step() {
+  std::size_t escaped = state_.size();
   if (config_.integrator == Integrator::ab3) {
     computeForces();
     const auto t0 = Clock::now();
     integrateAb3();
+    escaped = escapedRow_;
     timings_.integrate_s += seconds(t0, Clock::now());
   } else {
     if (!verletPrimed_) {  // a_0 from the initial state
@@ -193,7 +300,8 @@ void DemSystem::step() {
   ++state_.step;
   state_.time_s = static_cast<double>(state_.step) * config_.timeStep_s;
   const auto t0 = Clock::now();
-  checkStability();
+  if (config_.integrator != Integrator::ab3) escaped = firstEscapedParticle();
+  checkStability(escaped);
   timings_.check_s += seconds(t0, Clock::now());
 }
 
@@ -205,22 +313,19 @@ std::string fmt(const char* f, double v) {
 }
 }  // namespace
 
-void DemSystem::checkStability() const {
-  const ParticleState& s = state_;
-  const std::size_t n = s.size();
-  const double Rw = config_.bedRadius_m, H = config_.domainHeight_m;
+std::size_t DemSystem::firstEscapedParticle() const {
+  const std::size_t n = state_.size();
+  constexpr std::size_t block = 4096;
   std::size_t bad = n;
 #pragma omp parallel for if (n >= c_minParallelParticles) schedule(static) reduction(min : bad)
-  for (std::size_t i = 0; i < n; ++i) {
-    const double x = s.position.x[i], y = s.position.y[i], z = s.position.z[i];
-    const double r = s.radius[i];
-    const bool finite = std::isfinite(x) && std::isfinite(y) && std::isfinite(z) && std::isfinite(s.velocity.x[i]) &&
-                        std::isfinite(s.velocity.y[i]) && std::isfinite(s.velocity.z[i]) &&
-                        std::isfinite(s.angularVelocity.x[i]) && std::isfinite(s.angularVelocity.y[i]) &&
-                        std::isfinite(s.angularVelocity.z[i]);
-    const bool inside = x * x + y * y < (Rw + r) * (Rw + r) && z > -r && z < H + r;
-    if (!finite || !inside) bad = std::min(bad, i);
-  }
+  for (std::size_t b = 0; b < n; b += block) bad = std::min(bad, firstEscapedRow(state_, config_, b, std::min(n, b + block)));
+  return bad;
+}
+
+void DemSystem::checkStability(std::size_t bad) const {
+  const ParticleState& s = state_;
+  const std::size_t n = s.size();
+  if (bad >= n && lastStats_.maxOverlapFraction <= config_.maxOverlapFraction) return;
   const std::string where = "step " + std::to_string(s.step) + " (t = " + fmt("%.6g", s.time_s) + " s)";
   const double dt = config_.timeStep_s;
   // Hertz contact time of the particle pair at 2 m/s: the resolution the step must give.

@@ -24,7 +24,7 @@ struct DemDiagnostics {
 
 // Where the wall time goes (the benchmark's profile: pair, neighbour, integrate).
 struct DemTimings {
-  double neighbour_s = 0, pair_s = 0, gather_s = 0, external_s = 0, integrate_s = 0, check_s = 0;
+  double neighbour_s = 0, pair_s = 0, walls_s = 0, external_s = 0, integrate_s = 0, check_s = 0;
 };
 
 class DemSystem {
@@ -41,7 +41,11 @@ class DemSystem {
   }
 
   const ParticleState& state() const noexcept { return state_; }
-  ParticleState& mutableState() noexcept { return state_; }
+  // (Whoever changes the state may move particles: the next step checks the list afresh.)
+  ParticleState& mutableState() noexcept {
+    rebuildKnown_ = false;
+    return state_;
+  }
   const DemConfig& config() const noexcept { return config_; }
   const NeighbourList& neighbours() const noexcept { return list_; }
   NeighbourList& mutableNeighbours() noexcept { return list_; }
@@ -51,13 +55,16 @@ class DemSystem {
   DemTimings timings() const noexcept {
     DemTimings t = timings_;
     t.pair_s = contacts_.pairSeconds;
-    t.gather_s = contacts_.gatherSeconds;
+    t.walls_s = contacts_.wallSeconds;
     return t;
   }
   // Diagnostics of the current state (sums in a fixed order).
   DemDiagnostics diagnostics() const;
   // Makes the neighbour list current (after a restart or a change of positions).
-  void rebuildNeighbours() { list_.build(state_); }
+  void rebuildNeighbours() {
+    list_.build(state_);
+    rebuildKnown_ = false;
+  }
 
  private:
   void computeForces();
@@ -65,7 +72,10 @@ class DemSystem {
   void kick(double fraction);  // v += fraction h a, w += fraction h alpha (velocity Verlet)
   void drift();                // x += h v
   void storeAccelerations();
-  void checkStability() const;
+  // The first particle (row) with a non-finite state or outside the domain, or size() if none.
+  std::size_t firstEscapedParticle() const;
+  // Throws the InstabilityError for row `bad` (< size()) or for an overlap beyond the limit.
+  void checkStability(std::size_t bad) const;
 
   DemConfig config_;
   ParticleState state_;
@@ -76,6 +86,11 @@ class DemSystem {
   ContactStats lastStats_;
   DemTimings timings_;
   bool verletPrimed_ = false;
+  // Set by the AB3 pass, which also checks each particle's displacement and escape on the way:
+  // whether the list must be rebuilt before the next forces (valid while rebuildKnown_), whether
+  // force_ and torque_ already hold zeros, and the first escaped row (size() if none).
+  bool rebuildKnown_ = false, rebuildDue_ = false, forcesZero_ = false;
+  std::size_t escapedRow_ = 0;
 };
 
 }  // namespace fbmr::dem

@@ -10,7 +10,7 @@ namespace fbmr::dem {
 
 bool NeighbourList::needsRebuild(const ParticleState& s) const {
   if (refX_.size() != s.size()) return true;
-  const double limit2 = 0.25 * skin_m_ * skin_m_;
+  const double limit2 = rebuildDisplacement2_m2();
   const std::size_t n = s.size();
   const auto& p = s.position;
   int rebuild = 0;

@@ -19,6 +19,13 @@ class NeighbourList {
   explicit NeighbourList(double skin_m) : skin_m_(skin_m) {}
 
   bool needsRebuild(const ParticleState& s) const;
+  // For a caller that checks the displacements in its own pass over the particles
+  // (dem_system.cpp): the positions at the last build (m; empty before the first) and the squared
+  // displacement beyond which the list must be rebuilt (m^2).
+  const std::vector<double>& builtX() const noexcept { return refX_; }
+  const std::vector<double>& builtY() const noexcept { return refY_; }
+  const std::vector<double>& builtZ() const noexcept { return refZ_; }
+  double rebuildDisplacement2_m2() const noexcept { return 0.25 * skin_m_ * skin_m_; }
   void build(const ParticleState& s);
 
   std::size_t pairCount() const noexcept { return partner_.size(); }

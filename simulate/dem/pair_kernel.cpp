@@ -33,32 +33,29 @@ template <class T>
   else return T{p[idx[0]], p[idx[1]], p[idx[2]], p[idx[3]]};
 }
 
-// The results of pairs ks[0..lanes) as records [Fx Fy Fz Tx Ty Tz] (pair_kernel.h). For four
-// lanes, in-lane unpacks only and 16-byte stores (no cross-lane shuffles).
+// Adds the results of pairs (i[l], j[l]), l = 0 .. lanes-1, to their particles, lane by lane in
+// pair order: F to i, -F to j, n x F_t to both; a pair with j >= jLimit goes to `far` instead.
 template <class T>
-[[gnu::always_inline]] inline void storeResults(double* __restrict out, const std::uint32_t* ks, const Vec3<T>& f,
-                                                const Vec3<T>& t) noexcept {
-  if constexpr (sizeof(T) == sizeof(double)) {
-    double* r = out + c_pairRecord * ks[0];
-    r[0] = f.x; r[1] = f.y; r[2] = f.z; r[3] = t.x; r[4] = t.y; r[5] = t.z;
-  } else {
-    using Double2 = double __attribute__((vector_size(16)));
-    const T xy02 = __builtin_shufflevector(f.x, f.y, 0, 4, 2, 6), xy13 = __builtin_shufflevector(f.x, f.y, 1, 5, 3, 7);
-    const T zt02 = __builtin_shufflevector(f.z, t.x, 0, 4, 2, 6), zt13 = __builtin_shufflevector(f.z, t.x, 1, 5, 3, 7);
-    const T yz02 = __builtin_shufflevector(t.y, t.z, 0, 4, 2, 6), yz13 = __builtin_shufflevector(t.y, t.z, 1, 5, 3, 7);
-    const auto put = [&](int lane, const T& a, const T& b, const T& c, int half) {
-      double* r = out + c_pairRecord * ks[lane];
-      const Double2 ha = half ? __builtin_shufflevector(a, a, 2, 3) : __builtin_shufflevector(a, a, 0, 1);
-      const Double2 hb = half ? __builtin_shufflevector(b, b, 2, 3) : __builtin_shufflevector(b, b, 0, 1);
-      const Double2 hc = half ? __builtin_shufflevector(c, c, 2, 3) : __builtin_shufflevector(c, c, 0, 1);
-      storeAt(r, ha);
-      storeAt(r + 2, hb);
-      storeAt(r + 4, hc);
-    };
-    put(0, xy02, zt02, yz02, 0);
-    put(1, xy13, zt13, yz13, 0);
-    put(2, xy02, zt02, yz02, 1);
-    put(3, xy13, zt13, yz13, 1);
+[[gnu::always_inline]] inline void addResults(const PairKernelArgs& a, const std::uint32_t* i, const std::uint32_t* j,
+                                              const Vec3<T>& f, const Vec3<T>& t, std::uint32_t jLimit,
+                                              std::vector<FarPair>& far) {
+  constexpr int lanes = sizeof(T) / sizeof(double);
+  for (int l = 0; l < lanes; ++l) {
+    double fx, fy, fz, tx, ty, tz;
+    if constexpr (lanes == 1) {
+      fx = f.x; fy = f.y; fz = f.z; tx = t.x; ty = t.y; tz = t.z;
+    } else {
+      fx = f.x[l]; fy = f.y[l]; fz = f.z[l]; tx = t.x[l]; ty = t.y[l]; tz = t.z[l];
+    }
+    const std::uint32_t pi = i[l], pj = j[l];
+    if (pj >= jLimit) [[unlikely]] {
+      far.push_back({pi, pj, fx, fy, fz, tx, ty, tz});
+      continue;
+    }
+    a.fx[pi] += fx; a.fy[pi] += fy; a.fz[pi] += fz;
+    a.tx[pi] += tx; a.ty[pi] += ty; a.tz[pi] += tz;
+    a.fx[pj] -= fx; a.fy[pj] -= fy; a.fz[pj] -= fz;
+    a.tx[pj] += tx; a.ty[pj] += ty; a.tz[pj] += tz;
   }
 }
 
@@ -73,8 +70,8 @@ template <class T, bool mono>
 }
 
 // Screening of pairs k .. k + lanes - 1: a pair that does not touch gets the exact zeros of the
-// contact law's selects (results, spring, flag); the touching ones are appended to list (pair
-// indices, ascending) for the contact law, their results and flags zero until then.
+// contact law's selects (spring, flag) and adds nothing; the touching ones are appended to list
+// (pair indices, ascending) for the contact law, their flags zero until then.
 template <class T, bool mono>
 [[gnu::always_inline]] inline void screenLanes(const PairKernelArgs& a, std::size_t k, std::uint32_t* list,
                                                std::size_t& count) noexcept {
@@ -87,7 +84,6 @@ template <class T, bool mono>
   storeAt(a.sx + k, select(touch, loadAt<T>(a.sx + k), zero));
   storeAt(a.sy + k, select(touch, loadAt<T>(a.sy + k), zero));
   storeAt(a.sz + k, select(touch, loadAt<T>(a.sz + k), zero));
-  std::memset(a.result + c_pairRecord * k, 0, c_pairRecord * sizeof(T));
   std::memset(a.touching + k, 0, sizeof(T) / sizeof(double));
   if constexpr (sizeof(T) == sizeof(double)) {
     list[count] = static_cast<std::uint32_t>(k);
@@ -104,7 +100,8 @@ template <class T, bool mono>
 // the largest overlap (m) for mono, else the largest overlap fraction. Each lane is one pair, on
 // its own: the bits of a pair do not depend on which lane or which other pairs it shares with.
 template <class T, bool mono>
-[[gnu::always_inline]] inline void evaluateLanes(const PairKernelArgs& a, const std::uint32_t* ks, T& worst) noexcept {
+[[gnu::always_inline]] inline void evaluateLanes(const PairKernelArgs& a, const std::uint32_t* ks, T& worst,
+                                                 std::uint32_t jLimit, std::vector<FarPair>& far) {
   constexpr int lanes = sizeof(T) / sizeof(double);
   std::uint32_t i[lanes], j[lanes];
   for (int l = 0; l < lanes; ++l) {
@@ -148,12 +145,12 @@ template <class T, bool mono>
     }
     a.touching[ks[l]] = 1;
   }
-  storeResults<T>(a.result, ks, r.force, r.nCrossFt);
+  addResults<T>(a, i, j, r.force, r.nCrossFt, jLimit, far);
 }
 
 template <bool mono>
-[[gnu::always_inline]] inline PairKernelTally pairLoop(const PairKernelArgs& a, std::size_t begin,
-                                                       std::size_t end) noexcept {
+[[gnu::always_inline]] inline PairKernelTally pairLoop(const PairKernelArgs& a, std::size_t begin, std::size_t end,
+                                                       std::uint32_t jLimit, std::vector<FarPair>& far) {
   // Chunks of pairs: screen every pair (positions only), then run the contact law, four at a
   // time, on the touching ones alone (in an agitated bed a small fraction of the list).
   constexpr std::size_t chunk = 512;
@@ -167,8 +164,8 @@ template <bool mono>
     for (; k + simd::c_lanes <= last; k += simd::c_lanes) screenLanes<Double4, mono>(a, k, list, count);
     for (; k < last; ++k) screenLanes<double, mono>(a, k, list, count);  // (the same operations)
     std::size_t t = 0;
-    for (; t + simd::c_lanes <= count; t += simd::c_lanes) evaluateLanes<Double4, mono>(a, list + t, worst4);
-    for (; t < count; ++t) evaluateLanes<double, mono>(a, list + t, worst);
+    for (; t + simd::c_lanes <= count; t += simd::c_lanes) evaluateLanes<Double4, mono>(a, list + t, worst4, jLimit, far);
+    for (; t < count; ++t) evaluateLanes<double, mono>(a, list + t, worst, jLimit, far);
     contacts += count;
   }
   for (int l = 0; l < simd::c_lanes; ++l) worst = worst4[l] > worst ? worst4[l] : worst;
@@ -178,19 +175,21 @@ template <bool mono>
 
 // One clone per instruction set, picked once at load time (GNU ifunc).
 [[gnu::target_clones("avx2", "default")]] PairKernelTally pairLoopMono(const PairKernelArgs& a, std::size_t begin,
-                                                                        std::size_t end) noexcept {
-  return pairLoop<true>(a, begin, end);
+                                                                        std::size_t end, std::uint32_t jLimit,
+                                                                        std::vector<FarPair>& far) {
+  return pairLoop<true>(a, begin, end, jLimit, far);
 }
-[[gnu::target_clones("avx2", "default")]] PairKernelTally pairLoopAnySize(const PairKernelArgs& a,
-                                                                           std::size_t begin,
-                                                                           std::size_t end) noexcept {
-  return pairLoop<false>(a, begin, end);
+[[gnu::target_clones("avx2", "default")]] PairKernelTally pairLoopAnySize(const PairKernelArgs& a, std::size_t begin,
+                                                                           std::size_t end, std::uint32_t jLimit,
+                                                                           std::vector<FarPair>& far) {
+  return pairLoop<false>(a, begin, end, jLimit, far);
 }
 
 }  // namespace
 
-PairKernelTally evaluatePairs(const PairKernelArgs& args, std::size_t begin, std::size_t end) noexcept {
-  return args.mono ? pairLoopMono(args, begin, end) : pairLoopAnySize(args, begin, end);
+PairKernelTally evaluatePairs(const PairKernelArgs& args, std::size_t begin, std::size_t end, std::uint32_t jLimit,
+                              std::vector<FarPair>& far) {
+  return args.mono ? pairLoopMono(args, begin, end, jLimit, far) : pairLoopAnySize(args, begin, end, jLimit, far);
 }
 
 }  // namespace fbmr::dem

@@ -1,5 +1,5 @@
 // The pair kernel: every pair of the Verlet half list, in chunks: a screening pass (positions
-// only) gives the pairs that do not touch their exact zeros and lists the touching ones, then the
+// only) resets the springs of the pairs that do not touch and lists the touching ones, then the
 // contact law (contact/evaluate_contact.h, branch-free) runs on those alone, four at a time as
 // SIMD: AVX2 where the CPU has it, SSE2 otherwise, with the same IEEE operations (no FMA) and so
 // the same bits either way. Each lane is one pair on its own, so a pair's bits do not depend on
@@ -8,13 +8,20 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <vector>
 
 #include "simulate/dem/contact/evaluate_contact.h"
 #include "simulate/dem/dem_config.h"
 
 namespace fbmr::dem {
 
-inline constexpr std::size_t c_pairRecord = 6;
+// A touching pair whose partner j lies beyond the rows its block may write (pair_kernel.cpp):
+// its result, added to both particles after the coloured passes, serially in pair order.
+struct FarPair {
+  std::uint32_t i, j;
+  double fx, fy, fz;  // force on i (N); j gets minus this
+  double tx, ty, tz;  // n x F_t (N): the torque on either partner over its radius
+};
 
 struct PairKernelArgs {
   // Particles (SoA): position (m), velocity (m/s), angular velocity (rad/s), radius (m), mass (kg).
@@ -23,11 +30,9 @@ struct PairKernelArgs {
   const std::uint32_t *row, *partner;
   double *sx, *sy, *sz;
   std::uint8_t* touching;
-  // Out, per pair k: one record of c_pairRecord doubles at result + c_pairRecord k, the force on
-  // i (N) and n x F_t (N; the torque on either partner over its radius): [Fx Fy Fz Tx Ty Tz].
-  // One record per pair, so that the gather's reverse (scattered) reads touch one or two cache
-  // lines per pair instead of six.
-  double* result;
+  // Out, added per particle: force (N) and n x F_t (N; torque over the particle's radius). A pair
+  // adds F to i and -F to j, and n x F_t to both, in pair order.
+  double *fx, *fy, *fz, *tx, *ty, *tz;
   ContactMaterial material;
   double Estar_pa, Gstar_pa, dt_s;
   // Monodisperse beds: every pair has the constants monoK and radii monoRadius_m (no per-pair roots).
@@ -41,7 +46,10 @@ struct PairKernelTally {
   double maxOverlapFraction = 0.0;  // largest overlap / smaller diameter
 };
 
-// Evaluates pairs begin .. end-1; independent pairs, so any split over threads gives the same bits.
-PairKernelTally evaluatePairs(const PairKernelArgs& args, std::size_t begin, std::size_t end) noexcept;
+// Evaluates pairs begin .. end-1 and adds their results to the particles, in pair order; a pair
+// whose partner j is at or beyond row jLimit is appended to `far` instead (its particles may be
+// written by another thread). The caller makes sure no two concurrent calls write the same rows.
+PairKernelTally evaluatePairs(const PairKernelArgs& args, std::size_t begin, std::size_t end, std::uint32_t jLimit,
+                              std::vector<FarPair>& far);
 
 }  // namespace fbmr::dem

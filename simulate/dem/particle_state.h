@@ -9,6 +9,8 @@ namespace fbmr::dem {
 
 // Below this many particles a loop runs on one thread: the fork/join would cost more than the work.
 inline constexpr std::size_t c_minParallelParticles = 2048;
+// Blocks of rows that one pair-loop block may write (contact_forces.cpp), also its number of passes.
+inline constexpr std::size_t c_pairBlockColours = 5;
 
 struct Vec3Array {
   std::vector<double> x, y, z;
@@ -42,6 +44,11 @@ struct ParticleState {
   // The particle's identity: row i holds particle id[i]. The DEM keeps rows in a spatial order
   // for cache locality; messages and files name particles by id, so the order never shows.
   std::vector<std::uint32_t> id;
+  // Rows per block of the pair loop (contact_forces.cpp): chosen with the order, so that a
+  // neighbour's row is at most c_pairBlockColours - 1 blocks beyond its own. Part of the state: a
+  // restart keeps the order and so must keep the blocks, or its sums would run in another order.
+  // 0: not chosen.
+  std::uint32_t pairBlockRows = 0;
 
   std::size_t size() const noexcept { return radius.size(); }
   // Sets radii, masses and inertias (solid spheres, I = 2/5 m r^2), ids 0..N-1, sizes every array.

@@ -116,6 +116,7 @@ void writeState(const std::string& path, const ParticleState& s, const Scene& sc
     const hid_t g = c.get();
     h5::writeAttribute(g, "step", static_cast<std::int64_t>(s.step));
     h5::writeAttribute(g, "history_depth", static_cast<std::int64_t>(s.historyDepth));
+    h5::writeAttribute(g, "pair_block_rows", static_cast<std::int64_t>(s.pairBlockRows));
     h5::writeAttribute(g, "integrator",
                        std::string(system->config().integrator == Integrator::ab3 ? "ab3" : "velocity_verlet"));
     h5::writeAttribute(g, "time_step_s", system->config().timeStep_s);
@@ -161,6 +162,13 @@ ParticleState readCheckpointState(const std::string& path, double density) {
   const std::size_t n = s.size();
   s.step = static_cast<std::uint64_t>(h5::readIntAttribute(g.get(), "step", path));
   s.historyDepth = static_cast<int>(h5::readIntAttribute(g.get(), "history_depth", path));
+  if (h5::hasAttribute(g.get(), "pair_block_rows")) {  // (checkpoints before it: chosen again)
+    const std::int64_t rows = h5::readIntAttribute(g.get(), "pair_block_rows", path);
+    if (rows < 0 || static_cast<std::size_t>(rows) > n)
+      throw IoError(path + ": /checkpoint pair_block_rows = " + std::to_string(rows) + " is not in 0.." +
+                    std::to_string(n));
+    s.pairBlockRows = static_cast<std::uint32_t>(rows);
+  }
   s.accel1 = readVec(g.get(), "accel1", n, path);
   s.accel2 = readVec(g.get(), "accel2", n, path);
   s.vel1 = readVec(g.get(), "vel1", n, path);

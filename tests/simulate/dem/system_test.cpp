@@ -1,10 +1,12 @@
 // Whole-system DEM checks (issue 4 tests; physics.md 11, hazards 5 and 23): tangential history,
-// coincident particles, a packed bed at rest, bit-identical restart, 1 thread == 2 threads.
+// coincident particles, escapes and NaN, a packed bed at rest, bit-identical restart, 1 thread ==
+// 2 threads, and the pair loop's blocks (far pairs, block size).
 #include <gtest/gtest.h>
 #include <omp.h>
 
 #include <cmath>
 #include <filesystem>
+#include <limits>
 
 #include "common/errors.h"
 #include "common/provenance.h"
@@ -125,6 +127,15 @@ ParticleState agitated(const ParticleState& bed) {
   return s;
 }
 
+// 2500 particles inserted on a lattice, agitated, falling: above the parallel threshold. With a
+// spacing below one diameter every lattice neighbour touches from the first step.
+ParticleState fallingLattice(double spacing = 1.02) {
+  PackingConfig pc;
+  pc.latticeSpacing = spacing;
+  pc.jitter = 0.005;
+  return agitated(insertParticles(std::vector<double>(2500, r), 900.0, 0.022, 0.12, pc));
+}
+
 TEST(Restart, CheckpointedRunReproducesTheUninterruptedRunBitForBit) {
   const SmallBed& b = smallBed();
   for (Integrator integrator : {Integrator::ab3, Integrator::velocityVerlet}) {
@@ -139,6 +150,7 @@ TEST(Restart, CheckpointedRunReproducesTheUninterruptedRunBitForBit) {
     writeState(path.string(), first.state(), scene, Provenance{}, &first);
     DemSystem resumed(c, readCheckpointState(path.string(), 900.0), DemSystem::Ordering::keepOrder);
     restoreCheckpoint(path.string(), resumed);
+    EXPECT_EQ(resumed.state().pairBlockRows, first.state().pairBlockRows) << "the checkpoint keeps the blocks";
     resumed.run(1500);
     std::filesystem::remove(path);
     expectIdentical(straight.state(), resumed.state());
@@ -146,12 +158,9 @@ TEST(Restart, CheckpointedRunReproducesTheUninterruptedRunBitForBit) {
 }
 
 TEST(Threads, OneThreadAndTwoThreadsGiveIdenticalResults) {
-  // Above the parallel threshold: 2500 particles inserted on a lattice, agitated, falling.
+  // Above the parallel threshold.
   DemConfig c = testing::paperConfig(1.25e-6, 0.02, true);
-  PackingConfig pc;
-  pc.latticeSpacing = 1.02;
-  pc.jitter = 0.005;
-  const ParticleState start = agitated(insertParticles(std::vector<double>(2500, r), 900.0, 0.022, 0.12, pc));
+  const ParticleState start = fallingLattice();
   ParticleState result[2];
   for (int threads = 1; threads <= 2; ++threads) {
     omp_set_num_threads(threads);
@@ -162,6 +171,90 @@ TEST(Threads, OneThreadAndTwoThreadsGiveIdenticalResults) {
   }
   omp_set_num_threads(2);
   expectIdentical(result[0], result[1]);
+}
+
+TEST(PairBlocks, FarPairsGiveTheSameBitsOnOneAndTwoThreads) {
+  // Blocks of 64 rows: most touching pairs reach beyond the rows their block may write and take
+  // the serial far-pair path; the bits must still not depend on the thread count.
+  DemConfig c = testing::paperConfig(1.25e-6, 0.02, true);
+  const ParticleState start = fallingLattice(0.999);
+  ParticleState result[2];
+  for (int threads = 1; threads <= 2; ++threads) {
+    omp_set_num_threads(threads);
+    DemSystem sys(c, start);
+    sys.mutableState().pairBlockRows = 64;
+    std::uint64_t far = 0;
+    for (int k = 0; k < 400; ++k) {
+      sys.step();
+      far += sys.lastContacts().farPairContacts;
+    }
+    result[threads - 1] = sys.state();
+    EXPECT_GT(far, 10000u) << "the test needs far pairs to mean anything";
+  }
+  omp_set_num_threads(2);
+  expectIdentical(result[0], result[1]);
+}
+
+TEST(PairBlocks, TheBlockSizeChangesOnlyTheRoundingOfTheSums) {
+  // One step from the same state with one block (no far pairs), the chosen blocks, and blocks of
+  // 64 rows (mostly far pairs): the sums run in other orders, so velocities agree to round-off.
+  DemConfig c = testing::paperConfig(1.25e-6, 0.02, true);
+  const ParticleState start = fallingLattice(0.999);
+  DemSystem chosen(c, start);
+  const std::uint32_t rows = chosen.state().pairBlockRows;
+  EXPECT_GT(rows, 0u);
+  EXPECT_LT(rows, start.size()) << "a sorted bed should get more than one block";
+  chosen.step();
+  for (std::uint32_t blockRows : {static_cast<std::uint32_t>(start.size()), 64u}) {
+    DemSystem other(c, start);
+    other.mutableState().pairBlockRows = blockRows;
+    other.step();
+    ASSERT_GT(other.lastContacts().pairContacts, 500u);
+    if (blockRows == 64) EXPECT_GT(other.lastContacts().farPairContacts, 200u);
+    else EXPECT_EQ(other.lastContacts().farPairContacts, 0u);
+    const double h = c.timeStep_s;
+    for (std::size_t i = 0; i < start.size(); ++i) {
+      ASSERT_EQ(other.state().id[i], chosen.state().id[i]);
+      // Contact accelerations are at most ~1e3 m/s^2 here; round-off of a sum of ~10 terms ~1e-13 of that.
+      ASSERT_NEAR(other.state().velocity.z[i], chosen.state().velocity.z[i], 1e-10 * h * 1e3 + 1e-15)
+          << "row " << i << ", blocks of " << blockRows;
+      ASSERT_NEAR(other.state().velocity.x[i], chosen.state().velocity.x[i], 1e-10 * h * 1e3 + 1e-15);
+    }
+  }
+}
+
+TEST(Hazards, ANonFiniteVelocityStopsTheRunNamingTheParticle) {
+  DemConfig c = testing::paperConfig(1.25e-6, 0.02, true);
+  for (std::size_t n : {std::size_t{2}, std::size_t{2500}}) {  // the serial and the parallel pass
+    ParticleState start = n == 2 ? testing::makeState({{0, 0, 0.01, 0, 0, 0}, {0.005, 0, 0.01, 0, 0, 0}})
+                                 : fallingLattice();
+    const std::uint32_t victim = static_cast<std::uint32_t>(n - 1);
+    for (std::size_t i = 0; i < n; ++i)
+      if (start.id[i] == victim) start.velocity.y[i] = std::numeric_limits<double>::quiet_NaN();
+    DemSystem sys(c, start);
+    try {
+      sys.step();
+      FAIL() << "a NaN velocity must be an InstabilityError (" << n << " particles)";
+    } catch (const InstabilityError& e) {
+      EXPECT_NE(std::string(e.what()).find("particle " + std::to_string(victim) + " has a non-finite"),
+                std::string::npos)
+          << e.what();
+    }
+  }
+}
+
+TEST(Hazards, AParticleThatLeavesTheTopStopsTheRun) {
+  DemConfig c = testing::paperConfig(1.25e-6, 0.02, false);
+  c.domainHeight_m = 0.02;
+  c.lid = false;
+  DemSystem sys(c, testing::makeState({{0, 0, 0.01, 0, 0, 0}, {0.005, 0.002, 0.02 + 0.6e-3 - 1e-6, 0, 0, 5.0}}));
+  try {
+    for (int k = 0; k < 10; ++k) sys.step();
+    FAIL() << "a particle above the domain must be an InstabilityError";
+  } catch (const InstabilityError& e) {
+    EXPECT_NE(std::string(e.what()).find("particle 1 left the domain"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("step 1 "), std::string::npos) << e.what();
+  }
 }
 
 }  // namespace

@@ -1,0 +1,76 @@
+// The particle-wall contacts of one particle (physics.md 3): the cylinder wall, the distributor
+// plate and the optional lid, each with its own tangential spring per particle (m* = m_i,
+// R* = R_i, the wall at rest). One function per particle, so that a loop over particles can do
+// the walls and the integration in one pass (dem_system.cpp); ContactForces::walls is the plain
+// loop. Made by ContactForces::wallKernel(), which owns the springs.
+#pragma once
+
+#include <cmath>
+#include <cstdint>
+
+#include "simulate/dem/contact/evaluate_contact.h"
+#include "simulate/dem/particle_state.h"
+
+namespace fbmr::dem {
+
+// Wall identifiers, also the index of each wall's tangential spring per particle.
+enum Wall : int { wallCylinder = 0, wallPlate = 1, wallLid = 2, wallCount = 3 };
+
+// Wall contacts counted and the largest overlap / diameter, per thread, reduced by the caller.
+struct WallTally {
+  std::uint64_t contacts = 0;
+  double worstOverlapFraction = 0.0;
+};
+
+struct WallKernel {
+  ContactMaterial material;   // of the wall contact
+  PairConstants monoK;        // the pair constants when every particle is alike
+  double Estar_pa, Gstar_pa;  // of the particle-wall pair
+  double bedRadius_m, height_m, dt_s;
+  bool lid, mono;
+  const double* mass;                      // kg, per particle (polydisperse only)
+  double *sx[wallCount], *sy[wallCount], *sz[wallCount];  // springs (m), per wall and particle
+  std::uint8_t* touching;                  // per particle: bit w set while touching wall w
+
+  // Adds particle i's wall forces (N) to f and n x F_t R_i (N m) to t, updating its springs.
+  // Most particles touch no wall and had no wall spring: then nothing would happen, so that case
+  // is skipped before the root. Clear of the cylinder is tested on rc^2 with a 1 % margin, far
+  // beyond rounding.
+  [[gnu::always_inline]] inline void add(std::size_t i, const Vec& x, const Vec& v, const Vec& w, double Ri, Vec& f,
+                                         Vec& t, WallTally& tally) const {
+    const double inner = bedRadius_m - Ri;
+    const bool clear = touching[i] == 0 && inner > 0.0 && x.x * x.x + x.y * x.y < 0.98 * inner * inner &&
+                       Ri - x.z <= 0.0 && (!lid || x.z + Ri - height_m <= 0.0);
+    if (clear) return;
+    const double rc = std::sqrt(x.x * x.x + x.y * x.y);
+    const double deltaWall[wallCount] = {rc + Ri - bedRadius_m, Ri - x.z, lid ? x.z + Ri - height_m : -1.0};
+    for (int wall = 0; wall < wallCount; ++wall) {
+      const double delta = deltaWall[wall];
+      const auto bit = static_cast<std::uint8_t>(1u << wall);
+      if (delta <= 0.0 || (wall == wallCylinder && rc < 1e-12)) {
+        if (touching[i] & bit) {  // the contact just opened: forget its spring
+          touching[i] &= static_cast<std::uint8_t>(~bit);
+          sx[wall][i] = sy[wall][i] = sz[wall][i] = 0.0;
+        }
+        continue;
+      }
+      touching[i] |= bit;
+      ++tally.contacts;
+      tally.worstOverlapFraction = std::max(tally.worstOverlapFraction, delta / (2.0 * Ri));
+      const Vec nrm = wall == wallCylinder ? Vec{x.x / rc, x.y / rc, 0.0}
+                      : wall == wallPlate  ? Vec{0.0, 0.0, -1.0}
+                                           : Vec{0.0, 0.0, 1.0};
+      const Vec spin = cross(Vec{Ri * w.x, Ri * w.y, Ri * w.z}, nrm);
+      const Vec vc{v.x + spin.x, v.y + spin.y, v.z + spin.z};
+      Vec spring{sx[wall][i], sy[wall][i], sz[wall][i]};
+      const ContactResult r =
+          evaluateContact(material, mono ? monoK : pairConstants(Estar_pa, Gstar_pa, Ri, mass[i]), delta, nrm, vc, spring,
+                          dt_s);
+      sx[wall][i] = spring.x; sy[wall][i] = spring.y; sz[wall][i] = spring.z;
+      f.x += r.force.x; f.y += r.force.y; f.z += r.force.z;
+      t.x += Ri * r.nCrossFt.x; t.y += Ri * r.nCrossFt.y; t.z += Ri * r.nCrossFt.z;
+    }
+  }
+};
+
+}  // namespace fbmr::dem

@@ -72,6 +72,9 @@ std::vector<KeySpec> buildSchema() {
       real("contact.tangential_damping", 1e-4, nonNegative(), "tangential damping coefficient"),
 
       real("contact.neighbour_skin_m", 1.2e-4, positive(), "Verlet neighbour-list skin, m (0.1 d)"),
+      integer("contact.sort_interval_steps", 1000, closed(0, 1e9),
+              "re-sort the particles' rows by position every this many steps (locality and parallel "
+              "pair blocks as the bed mixes; 0: sort once at start)"),
       real("contact.max_overlap_fraction", 0.05, {0.0, 1.0, false, true},
            "an overlap beyond this fraction of the smaller diameter stops the run (InstabilityError)"),
 

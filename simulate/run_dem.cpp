@@ -235,10 +235,12 @@ void runDem(StageEnv& env, const Scene& scene) {
   const DemDiagnostics d = sys.diagnostics();
   const double particleSteps = static_cast<double>(sys.state().step - firstStep) * sys.state().size();
   std::printf("simulate: %s: %zu particles, %llu steps to t = %.6g s in %.2f s wall (%.3g particle-steps/s); "
-              "kinetic energy %.4g J, max overlap %.3g %% d, %.2f contacts/particle, %llu neighbour builds\n",
+              "kinetic energy %.4g J, max overlap %.3g %% d, %.2f contacts/particle, %llu neighbour builds, "
+              "%llu row sorts (%llu far pairs in the last step)\n",
               scene.source().c_str(), sys.state().size(), static_cast<unsigned long long>(sys.state().step - firstStep),
               sys.state().time_s, wall, particleSteps / wall, d.kineticEnergy_j, 100 * d.maxOverlapFraction,
-              d.contactsPerParticle, static_cast<unsigned long long>(d.neighbourBuilds));
+              d.contactsPerParticle, static_cast<unsigned long long>(d.neighbourBuilds),
+              static_cast<unsigned long long>(d.rowSorts), static_cast<unsigned long long>(d.farPairContacts));
   if (gas) {
     const auto& cd = gas->diagnostics();
     const auto& gd = gas->gas().diagnostics();

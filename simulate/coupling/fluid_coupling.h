@@ -58,6 +58,10 @@ class FluidCoupling : public dem::ExternalForce {
   FluidCoupling(const Scene& scene, double particleTimeStep_s);
 
   void addForces(const dem::ParticleState& state, dem::Vec3Array& force) override;
+  // Only when the next call refreshes: then every per-particle array is rebuilt from the state.
+  bool rowsMayBeReordered() const override {
+    return calls_ % static_cast<std::uint64_t>(refreshInterval_) == 0;
+  }
 
   const fluid::CylindricalGrid& grid() const noexcept { return *grid_; }
   const fluid::GasSolver& gas() const noexcept { return *gas_; }

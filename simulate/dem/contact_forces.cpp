@@ -46,6 +46,16 @@ void ContactForces::wallSpringsChanged() {
 // passes, in block and pair order. So each particle's sum runs in one fixed order for any
 // thread count. (C blocks of reach, not two, so that each pass has many small blocks to share
 // out evenly between the threads.)
+void ContactForces::permuteRows(const std::vector<std::uint32_t>& order) {
+  for (auto& w : wallSpring)
+    for (std::vector<double>* a : {&w.x, &w.y, &w.z}) {
+      std::vector<double> out(order.size());
+      for (std::size_t k = 0; k < order.size(); ++k) out[k] = (*a)[order[k]];
+      a->swap(out);
+    }
+  wallSpringsChanged();
+}
+
 void ContactForces::pairLoop(const ParticleState& s, NeighbourList& list, double dt, Vec3Array& force,
                              Vec3Array& torque, ContactStats& stats) {
   const std::size_t n = s.size();

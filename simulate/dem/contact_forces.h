@@ -52,6 +52,8 @@ class ContactForces {
   // setting them from outside (a restart) call wallSpringsChanged().
   Vec3Array wallSpring[wallCount];
   void wallSpringsChanged();
+  // The rows were reordered (new row k is old row order[k]): the wall springs follow.
+  void permuteRows(const std::vector<std::uint32_t>& order);
   void resize(std::size_t n);
 
  private:

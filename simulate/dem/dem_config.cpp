@@ -27,6 +27,7 @@ DemConfig DemConfig::fromScene(const Scene& scene) {
   c.bedRadius_m = 0.5 * scene.getDouble("bed.diameter_m");
   c.domainHeight_m = scene.getDouble("bed.height_m");
   c.skin_m = scene.getDouble("contact.neighbour_skin_m");
+  c.sortInterval_steps = static_cast<std::uint64_t>(scene.getInt("contact.sort_interval_steps"));
   c.maxOverlapFraction = scene.getDouble("contact.max_overlap_fraction");
   c.density_kg_m3 = scene.getDouble("particles.density_kg_m3");
   const double d = scene.getDouble("particles.diameter_m");

@@ -1,6 +1,7 @@
 // Everything the DEM needs from a scene, validated once (style.md practice 5).
 #pragma once
 
+#include <cstdint>
 #include <string>
 
 namespace fbmr {
@@ -31,6 +32,7 @@ struct DemConfig {
   double domainHeight_m = 0.12;
   bool lid = true;
   double skin_m = 1.2e-4;
+  std::uint64_t sortInterval_steps = 1000;  // rows re-sorted by position every this many steps (0: never)
   double maxOverlapFraction = 0.05;
   double density_kg_m3 = 900.0;
 

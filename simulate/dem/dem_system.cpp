@@ -85,7 +85,39 @@ DemSystem::DemSystem(const DemConfig& config, ParticleState state, Ordering orde
   contacts_.resize(state_.size());
   list_.build(state_);
   if (sort || state_.pairBlockRows == 0) state_.pairBlockRows = pairBlockRowsFor(list_, state_.size());
+  if (sort) state_.sortedAtStep = state_.step;
   verletPrimed_ = config_.integrator == Integrator::velocityVerlet && state_.historyDepth > 0;
+}
+
+void DemSystem::sortRowsIfDue() {
+  const std::uint64_t every = config_.sortInterval_steps;
+  if (every == 0 || state_.step < state_.sortedAtStep + every) return;
+  for (const ExternalForce* f : external_)
+    if (!f->rowsMayBeReordered()) return;
+  const std::size_t n = state_.size();
+  const bool finite = std::all_of(state_.position.x.begin(), state_.position.x.end(), [](double v) { return std::isfinite(v); });
+  if (!finite) return;
+  // The tangential springs by particle, to carry over: a pair whose rows swap order keeps the
+  // same contact with the spring negated (it is the displacement of i relative to j).
+  const auto springs = list_.activeSprings();
+  const std::vector<std::uint32_t> order = spatialOrder(state_, config_.skin_m);
+  std::vector<std::uint32_t> rowOf(n);
+  for (std::size_t k = 0; k < n; ++k) rowOf[order[k]] = static_cast<std::uint32_t>(k);
+  state_.permute(order);
+  contacts_.permuteRows(order);
+  list_.build(state_);
+  std::vector<NeighbourList::SavedPair> moved;
+  moved.reserve(springs.size());
+  for (const auto& p : springs) {
+    const std::uint32_t i = rowOf[p.i], j = rowOf[p.j];
+    moved.push_back(i < j ? NeighbourList::SavedPair{i, j, p.sx, p.sy, p.sz}
+                          : NeighbourList::SavedPair{j, i, -p.sx, -p.sy, -p.sz});
+  }
+  list_.restoreSprings(moved);
+  state_.pairBlockRows = pairBlockRowsFor(list_, n);
+  state_.sortedAtStep = state_.step;
+  ++rowSorts_;
+  rebuildKnown_ = false;  // (force_ and torque_ hold zeros or are cleared before use)
 }
 
 void DemSystem::computeForces() {
@@ -273,6 +305,9 @@ void DemSystem::storeAccelerations() {
 }
 
 void DemSystem::step() {
+  const auto ts = Clock::now();
+  sortRowsIfDue();
+  timings_.neighbour_s += seconds(ts, Clock::now());
   std::size_t escaped = state_.size();
   if (config_.integrator == Integrator::ab3) {
     computeForces();
@@ -387,6 +422,8 @@ DemDiagnostics DemSystem::diagnostics() const {
   d.maxOverlapFraction = lastStats_.maxOverlapFraction;
   d.contactsPerParticle = n ? (2.0 * lastStats_.pairContacts + lastStats_.wallContacts) / n : 0.0;
   d.neighbourBuilds = list_.builds();
+  d.rowSorts = rowSorts_;
+  d.farPairContacts = lastStats_.farPairContacts;
   return d;
 }
 

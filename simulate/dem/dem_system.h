@@ -20,6 +20,8 @@ struct DemDiagnostics {
   double contactsPerParticle = 0.0; // 2 * pair contacts / N  (+ wall contacts / N)
   double maxSpeed_m_s = 0.0;
   std::uint64_t neighbourBuilds = 0;
+  std::uint64_t rowSorts = 0;       // re-sorts of the rows by position (contact.sort_interval_steps)
+  std::uint64_t farPairContacts = 0;  // touching pairs beyond their block's reach this step (serial)
 };
 
 // Where the wall time goes (the benchmark's profile: pair, neighbour, integrate).
@@ -76,6 +78,8 @@ class DemSystem {
   std::size_t firstEscapedParticle() const;
   // Throws the InstabilityError for row `bad` (< size()) or for an overlap beyond the limit.
   void checkStability(std::size_t bad) const;
+  // Re-sorts the rows by position (contact.sort_interval_steps) where every external force agrees.
+  void sortRowsIfDue();
 
   DemConfig config_;
   ParticleState state_;
@@ -90,6 +94,7 @@ class DemSystem {
   // whether the list must be rebuilt before the next forces (valid while rebuildKnown_), whether
   // force_ and torque_ already hold zeros, and the first escaped row (size() if none).
   bool rebuildKnown_ = false, rebuildDue_ = false, forcesZero_ = false;
+  std::uint64_t rowSorts_ = 0;
   std::size_t escapedRow_ = 0;
 };
 

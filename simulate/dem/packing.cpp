@@ -99,6 +99,7 @@ namespace {
 class ViscousDamping final : public ExternalForce {
  public:
   explicit ViscousDamping(double c_1_s) : c_(c_1_s) {}
+  bool rowsMayBeReordered() const override { return true; }  // (no per-particle data)
   void addForces(const ParticleState& s, Vec3Array& f) override {
     for (std::size_t i = 0; i < s.size(); ++i) {
       const double k = c_ * s.mass[i];

@@ -49,6 +49,9 @@ struct ParticleState {
   // restart keeps the order and so must keep the blocks, or its sums would run in another order.
   // 0: not chosen.
   std::uint32_t pairBlockRows = 0;
+  // The step at which the rows were last sorted by position (contact.sort_interval_steps counts
+  // from it; checkpointed for the same reason).
+  std::uint64_t sortedAtStep = 0;
 
   std::size_t size() const noexcept { return radius.size(); }
   // Sets radii, masses and inertias (solid spheres, I = 2/5 m r^2), ids 0..N-1, sizes every array.

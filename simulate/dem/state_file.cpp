@@ -117,6 +117,7 @@ void writeState(const std::string& path, const ParticleState& s, const Scene& sc
     h5::writeAttribute(g, "step", static_cast<std::int64_t>(s.step));
     h5::writeAttribute(g, "history_depth", static_cast<std::int64_t>(s.historyDepth));
     h5::writeAttribute(g, "pair_block_rows", static_cast<std::int64_t>(s.pairBlockRows));
+    h5::writeAttribute(g, "sorted_at_step", static_cast<std::int64_t>(s.sortedAtStep));
     h5::writeAttribute(g, "integrator",
                        std::string(system->config().integrator == Integrator::ab3 ? "ab3" : "velocity_verlet"));
     h5::writeAttribute(g, "time_step_s", system->config().timeStep_s);
@@ -168,6 +169,14 @@ ParticleState readCheckpointState(const std::string& path, double density) {
       throw IoError(path + ": /checkpoint pair_block_rows = " + std::to_string(rows) + " is not in 0.." +
                     std::to_string(n));
     s.pairBlockRows = static_cast<std::uint32_t>(rows);
+  }
+  s.sortedAtStep = s.step;
+  if (h5::hasAttribute(g.get(), "sorted_at_step")) {
+    const std::int64_t at = h5::readIntAttribute(g.get(), "sorted_at_step", path);
+    if (at < 0 || static_cast<std::uint64_t>(at) > s.step)
+      throw IoError(path + ": /checkpoint sorted_at_step = " + std::to_string(at) + " is not in 0.." +
+                    std::to_string(s.step));
+    s.sortedAtStep = static_cast<std::uint64_t>(at);
   }
   s.accel1 = readVec(g.get(), "accel1", n, path);
   s.accel2 = readVec(g.get(), "accel2", n, path);

@@ -12,6 +12,9 @@ BED=(--set particles.from_file="$WORK/bed.h5")
 
 "$BIN/simulate" --scene "$SCENE" "${BED[@]}" --record "$WORK/rec.h5" --checkpoint "$WORK/full.h5" | tee "$WORK/run.out"
 grep -q "mean bed pressure drop" "$WORK/run.out" || fail "no gas summary line"
+# 3200 steps: the rows are re-sorted by position at steps 1000, 2000 and 3000 (coupling refreshes
+# every step, so every due sort may go ahead).
+grep -q " 3 row sorts" "$WORK/run.out" || fail "expected 3 row sorts in 3200 steps: $(grep -o '[0-9]* row sorts' "$WORK/run.out")"
 # Restart half-way (step 1600), with the paper's interval and with a 7-step coupling interval
 # (1600 = 7 x 228 + 4: the restart lands inside an interval, on the voidage ramp).
 for k in 1 7; do

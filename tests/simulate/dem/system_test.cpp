@@ -223,6 +223,59 @@ TEST(PairBlocks, TheBlockSizeChangesOnlyTheRoundingOfTheSums) {
   }
 }
 
+// The same particles by id: positions of `a` and `b` within tol (m).
+void expectSameParticles(const ParticleState& a, const ParticleState& b, double tol) {
+  ASSERT_EQ(a.size(), b.size());
+  std::vector<std::size_t> rowB(b.size());
+  for (std::size_t k = 0; k < b.size(); ++k) rowB[b.id[k]] = k;
+  double worst = 0.0;
+  for (std::size_t k = 0; k < a.size(); ++k) {
+    const std::size_t m = rowB[a.id[k]];
+    worst = std::max({worst, std::abs(a.position.x[k] - b.position.x[m]), std::abs(a.position.y[k] - b.position.y[m]),
+                      std::abs(a.position.z[k] - b.position.z[m])});
+  }
+  EXPECT_LT(worst, tol) << "largest position difference " << worst << " m";
+}
+
+TEST(Sorting, ReSortingTheRowsCarriesSpringsAndHistoryAndChangesOnlyRounding) {
+  // An agitated settled bed, re-sorted every 100 steps against never: the same particles (by id)
+  // end within round-off of each other. A spring dropped or carried with the wrong sign would
+  // move particles by ~1e-7 m in this time.
+  const SmallBed& b = smallBed();
+  DemConfig sorted = b.config, never = b.config;
+  sorted.sortInterval_steps = 100;
+  never.sortInterval_steps = 0;
+  ParticleState start = agitated(b.state);
+  DemSystem one(sorted, start), other(never, start);
+  std::uint64_t contacts = 0;
+  for (int k = 0; k < 450; ++k) {
+    one.step();
+    other.step();
+    contacts += one.lastContacts().pairContacts;
+  }
+  EXPECT_GT(contacts, 100000u);
+  expectSameParticles(one.state(), other.state(), 1e-11);
+}
+
+TEST(Sorting, ReSortingRestoresParallelBlocksInAMixedBed) {
+  // Rows in a scrambled order (a bed that has mixed since its sort), kept as they are, with
+  // small blocks: most touching pairs take the serial far path until the re-sort at step 50.
+  DemConfig c = testing::paperConfig(1.25e-6, 0.02, true);
+  c.sortInterval_steps = 50;
+  ParticleState start = fallingLattice(0.999);
+  std::vector<std::uint32_t> scramble(start.size());
+  for (std::size_t k = 0; k < scramble.size(); ++k) scramble[k] = static_cast<std::uint32_t>((k * 7919) % scramble.size());
+  start.permute(scramble);
+  DemSystem sys(c, start, DemSystem::Ordering::keepOrder);
+  sys.mutableState().pairBlockRows = 256;
+  sys.step();
+  EXPECT_GT(sys.lastContacts().farPairContacts, 500u);
+  for (int k = 1; k < 51; ++k) sys.step();
+  EXPECT_GT(sys.lastContacts().pairContacts, 0u);
+  EXPECT_EQ(sys.lastContacts().farPairContacts, 0u) << "after the re-sort every pair is within its block's reach";
+  EXPECT_LT(sys.state().pairBlockRows, sys.state().size() / 4);
+}
+
 TEST(Hazards, ANonFiniteVelocityStopsTheRunNamingTheParticle) {
   DemConfig c = testing::paperConfig(1.25e-6, 0.02, true);
   for (std::size_t n : {std::size_t{2}, std::size_t{2500}}) {  // the serial and the parallel pass

@@ -95,39 +95,68 @@ void FluidCoupling::applyVoidage(int stepsSinceRefresh) {
     for (std::size_t c = 0; c < epsRamp_.size(); ++c) epsRamp_[c] = epsPrevious_[c] + f * (epsNext_[c] - epsPrevious_[c]);
     gas_->setVoidage(epsRamp_);
   }
-  gas_->updateFields();
+  // The fields the particles see (face-flux velocity, pressure gradient) are read at refreshes
+  // only; between them the gas step updates its own primitives.
+  if (stepsSinceRefresh == 0) gas_->updateFields();
 }
 
-void FluidCoupling::spreadDrag() {
-  // sum_i w_ic F_d,i per cell, in fixed blocks of particles summed in block order: the same bits
-  // for any thread count (hazard 12 and the project's determinism rule).
-  const std::size_t n = drag_.size(), cells = cellFx_.size();
+void FluidCoupling::addForcesAndSpread(const dem::ParticleState& s, dem::Vec3Array& force) {
+  // One pass per fixed block of particles: F_d,i = k_i (u_i - v_i) and -V_i grad p_i onto the
+  // particle, and sum_i w_ic F_d,i into the block's cell sums with the same weights (hazard 12).
+  // The blocks' cell sums are then added in block order: the same bits for any thread count.
+  const std::size_t n = s.size(), cells = cellFx_.size();
   const std::size_t blocks = (n + c_spreadBlock - 1) / c_spreadBlock;
-  blockSums_.assign(blocks * 3 * cells, 0.0);
-#pragma omp parallel for schedule(static) if (blocks > 1)
+  blockSums_.resize(blocks * 3 * cells);
+  blockTotals_.assign(4 * blocks, 0.0);
+  const auto& v = s.velocity;
+#pragma omp parallel for schedule(dynamic, 1) if (n >= dem::c_minParallelParticles)
   for (std::size_t b = 0; b < blocks; ++b) {
     double* fx = blockSums_.data() + b * 3 * cells;
     double* fy = fx + cells;
     double* fz = fy + cells;
+    std::fill(fx, fx + 3 * cells, 0.0);
+    double sumX = 0.0, sumY = 0.0, sumZ = 0.0, pressureZ = 0.0;
     const std::size_t end = std::min(n, (b + 1) * c_spreadBlock);
-    for (std::size_t i = b * c_spreadBlock; i < end; ++i)
+    for (std::size_t i = b * c_spreadBlock; i < end; ++i) {
+      const double k = factor_[i];
+      const double dx = k * (gasUx_[i] - v.x[i]), dy = k * (gasUy_[i] - v.y[i]), dz = k * (gasUz_[i] - v.z[i]);
+      force.x[i] += dx + pressureForce_.x[i];
+      force.y[i] += dy + pressureForce_.y[i];
+      force.z[i] += dz + pressureForce_.z[i];
+      sumX += dx, sumY += dy, sumZ += dz, pressureZ += pressureForce_.z[i];
       for (const fluid::CellWeight& w : voidage_.weights(i)) {
-        fx[w.cell] += w.weight * drag_.x[i];
-        fy[w.cell] += w.weight * drag_.y[i];
-        fz[w.cell] += w.weight * drag_.z[i];
+        fx[w.cell] += w.weight * dx;
+        fy[w.cell] += w.weight * dy;
+        fz[w.cell] += w.weight * dz;
       }
-  }
-  std::fill(cellFx_.begin(), cellFx_.end(), 0.0);
-  std::fill(cellFy_.begin(), cellFy_.end(), 0.0);
-  std::fill(cellFz_.begin(), cellFz_.end(), 0.0);
-  for (std::size_t b = 0; b < blocks; ++b) {
-    const double* fx = blockSums_.data() + b * 3 * cells;
-    for (std::size_t c = 0; c < cells; ++c) {
-      cellFx_[c] += fx[c];
-      cellFy_[c] += fx[cells + c];
-      cellFz_[c] += fx[2 * cells + c];
     }
+    double* t = blockTotals_.data() + 4 * b;
+    t[0] = sumX, t[1] = sumY, t[2] = sumZ, t[3] = pressureZ;
   }
+#pragma omp parallel for schedule(static) if (n >= dem::c_minParallelParticles)
+  for (std::size_t c = 0; c < cells; ++c) {
+    double x = 0.0, y = 0.0, z = 0.0;
+    for (std::size_t b = 0; b < blocks; ++b) {
+      const double* f = blockSums_.data() + b * 3 * cells;
+      x += f[c], y += f[cells + c], z += f[2 * cells + c];
+    }
+    cellFx_[c] = x, cellFy_[c] = y, cellFz_[c] = z;
+  }
+  double particleSumX = 0.0, particleSumY = 0.0, particleSum = 0.0, pressureSum = 0.0;
+  for (std::size_t b = 0; b < blocks; ++b) {
+    particleSumX += blockTotals_[4 * b], particleSumY += blockTotals_[4 * b + 1];
+    particleSum += blockTotals_[4 * b + 2], pressureSum += blockTotals_[4 * b + 3];
+  }
+  double cellSum = 0.0, cellSumX = 0.0, cellSumY = 0.0;
+  for (std::size_t c = 0; c < cells; ++c) {
+    cellSum += cellFz_[c];
+    cellSumX += cellFx_[c];
+    cellSumY += cellFy_[c];
+  }
+  diag_.dragForceZ_N = particleSum;
+  diag_.pressureForceZ_N = pressureSum;
+  diag_.momentumExchangeResidual_N =
+      std::max({std::abs(cellSum - particleSum), std::abs(cellSumX - particleSumX), std::abs(cellSumY - particleSumY)});
 }
 
 void FluidCoupling::refresh(const dem::ParticleState& s) {
@@ -216,22 +245,7 @@ void FluidCoupling::addForces(const dem::ParticleState& s, dem::Vec3Array& force
   ++calls_;
   auto t0 = Clock::now();
   const std::size_t n = s.size();
-  if (drag_.size() != n) drag_.resize(n);
-  // F_d = k (u - v) with this step's v; -V grad p was formed at the refresh. The drag per
-  // particle is stored only when the gas needs it (gas steps): one pass over fewer arrays.
-  if (gasStep) {
-#pragma omp parallel for schedule(static) if (n >= dem::c_minParallelParticles)
-    for (std::size_t i = 0; i < n; ++i) {
-      const double k = factor_[i];
-      const double fx = k * (gasUx_[i] - s.velocity.x[i]);
-      const double fy = k * (gasUy_[i] - s.velocity.y[i]);
-      const double fz = k * (gasUz_[i] - s.velocity.z[i]);
-      drag_.x[i] = fx, drag_.y[i] = fy, drag_.z[i] = fz;
-      force.x[i] += fx + pressureForce_.x[i];
-      force.y[i] += fy + pressureForce_.y[i];
-      force.z[i] += fz + pressureForce_.z[i];
-    }
-  } else {
+  if (!gasStep) {  // F_d = k (u - v) with this step's v; -V grad p was formed at the refresh
 #pragma omp parallel for schedule(static) if (n >= dem::c_minParallelParticles)
     for (std::size_t i = 0; i < n; ++i) {
       const double k = factor_[i];
@@ -239,32 +253,13 @@ void FluidCoupling::addForces(const dem::ParticleState& s, dem::Vec3Array& force
       force.y[i] += k * (gasUy_[i] - s.velocity.y[i]) + pressureForce_.y[i];
       force.z[i] += k * (gasUz_[i] - s.velocity.z[i]) + pressureForce_.z[i];
     }
+    timings_.forces_s += since(t0);
+    return;
   }
-  timings_.forces_s += since(t0);
-  if (!gasStep) return;
-  t0 = Clock::now();
-  // Back-coupling with the same weights (hazard 12).
-  spreadDrag();
-  double particleSum = 0.0, particleSumX = 0.0, particleSumY = 0.0, pressureSum = 0.0;
-  for (std::size_t i = 0; i < n; ++i) {
-    particleSum += drag_.z[i];
-    particleSumX += drag_.x[i];
-    particleSumY += drag_.y[i];
-    pressureSum += pressureForce_.z[i];
-  }
-  double cellSum = 0.0, cellSumX = 0.0, cellSumY = 0.0;
-  for (std::size_t c = 0; c < cellFz_.size(); ++c) {
-    cellSum += cellFz_[c];
-    cellSumX += cellFx_[c];
-    cellSumY += cellFy_[c];
-  }
-  diag_.dragForceZ_N = particleSum;
-  diag_.pressureForceZ_N = pressureSum;
-  diag_.momentumExchangeResidual_N =
-      std::max({std::abs(cellSum - particleSum), std::abs(cellSumX - particleSumX), std::abs(cellSumY - particleSumY)});
-  gas_->setParticleForce(cellFx_, cellFy_, cellFz_);
+  addForcesAndSpread(s, force);  // and the back-coupling with the same weights (hazard 12)
   timings_.spread_s += since(t0);
   t0 = Clock::now();
+  gas_->setParticleForce(cellFx_, cellFy_, cellFz_);
   gas_->step();
   timings_.gas_s += since(t0);
   ++diag_.gasSteps;

@@ -46,7 +46,8 @@ struct CouplingDiagnostics {
   double bedPressureDrop_pa = 0.0;        // p(distributor) - p(outlet) - gas head (physics.md 9)
 };
 
-// Where the coupling's wall time goes (benchmarks).
+// Where the coupling's wall time goes (benchmarks): forces_s on particle steps between gas steps,
+// spread_s the particle forces and their spread onto the cells (one pass) on gas steps.
 struct CouplingTimings {
   double voidage_s = 0, interpolateDrag_s = 0, forces_s = 0, spread_s = 0, gas_s = 0;
   double total() const noexcept { return voidage_s + interpolateDrag_s + forces_s + spread_s + gas_s; }
@@ -72,9 +73,7 @@ class FluidCoupling : public dem::ExternalForce {
   int particleStepsPerGasStep() const noexcept { return stepsPerGasStep_; }
   const fluid::DragLaw& dragLaw() const noexcept { return *law_; }
 
-  // Per-particle drag (of the last gas step) and pressure-gradient (of the last refresh) forces (N),
-  // rows as in the state.
-  const dem::Vec3Array& dragForce() const noexcept { return drag_; }
+  // Per-particle pressure-gradient force of the last refresh (N), rows as in the state.
   const dem::Vec3Array& pressureForce() const noexcept { return pressureForce_; }
   // The per-cell force sum_i w_ic F_d,i given to the gas at the last gas step (N).
   const std::vector<double>& cellForceZ() const noexcept { return cellFz_; }
@@ -86,7 +85,8 @@ class FluidCoupling : public dem::ExternalForce {
  private:
   void refresh(const dem::ParticleState& state);  // steps 1-3 above
   void applyVoidage(int stepsSinceRefresh);        // the gas's voidage at this step (ramp)
-  void spreadDrag();                               // cellF* = sum_i w_ic F_d,i
+  // Gas steps: the particle forces and, in the same pass, cellF* = sum_i w_ic F_d,i.
+  void addForcesAndSpread(const dem::ParticleState& state, dem::Vec3Array& force);
   void checkStartUp(const Scene& scene, double particleTimeStep_s) const;
 
   std::unique_ptr<fluid::CylindricalGrid> grid_;
@@ -96,16 +96,17 @@ class FluidCoupling : public dem::ExternalForce {
   double viscosity_pa_s_ = 0.0, dragVoidageMin_ = 0.3, voidageErrorBelow_ = 0.2;
   int stepsPerGasStep_ = 1;
   int refreshInterval_ = 1;  // fluid.coupling_interval_steps
-  static constexpr std::size_t c_spreadBlock = 8192;  // particles per block of the deterministic spread
+  static constexpr std::size_t c_spreadBlock = 4096;  // particles per block of the deterministic spread
   std::vector<double> epsPrevious_, epsNext_, epsRamp_;  // cell voidage at the last two refreshes
-  std::vector<double> blockSums_;
+  std::vector<double> blockSums_;    // [block][x, y, z][cell] (N)
+  std::vector<double> blockTotals_;  // [block][sum F_d x, y, z, sum F_p z] (N)
   dem::Vec3Array refreshPosition_;     // particle positions at the last refresh (checkpoints)
   bool weightsFromCheckpoint_ = false;  // restored: rebuild the weights from refreshPosition_
   std::uint64_t calls_ = 0;
   // Frozen between refreshes, per particle row: drag factor k_i (kg/s), gas velocity u_i (m/s) at
   // the particle; the pressure-gradient force -V_i (grad p)_i (N) is pressureForce_.
   std::vector<double> factor_, gasUx_, gasUy_, gasUz_;
-  dem::Vec3Array drag_, pressureForce_;
+  dem::Vec3Array pressureForce_;
   std::vector<double> cellFx_, cellFy_, cellFz_;
   CouplingDiagnostics diag_;
   CouplingTimings timings_;

@@ -35,6 +35,24 @@ GasSolver::GasSolver(const CylindricalGrid& grid, GasConfig config) : faces_(gri
   for (auto* v : {&recUx_, &recUy_, &recUz_}) v->assign(n, 0.0);
   for (auto& h : outletRhs_)
     for (auto& f : h) f.assign(nTop, 0.0);
+  const auto& interior = faces_.interior();
+  cellFaceOffset_.assign(n + 1, 0);
+  for (const InteriorFace& f : interior) ++cellFaceOffset_[f.left + 1], ++cellFaceOffset_[f.right + 1];
+  for (std::size_t c = 0; c < n; ++c) cellFaceOffset_[c + 1] += cellFaceOffset_[c];
+  cellFace_.resize(cellFaceOffset_[n]);
+  cellIsLeft_.resize(cellFaceOffset_[n]);
+  {
+    std::vector<std::uint32_t> fill(cellFaceOffset_.begin(), cellFaceOffset_.end() - 1);
+    for (std::uint32_t k = 0; k < interior.size(); ++k) {
+      const InteriorFace& f = interior[k];
+      cellFace_[fill[f.left]] = k, cellIsLeft_[fill[f.left]++] = 1;
+      cellFace_[fill[f.right]] = k, cellIsLeft_[fill[f.right]++] = 0;
+    }
+  }
+  const std::size_t topLayerStart = grid.cellsPerLayer() * (grid.layers() - 1);
+  for (std::uint32_t k = 0; k < interior.size(); ++k)
+    if (interior[k].left >= topLayerStart && interior[k].right >= topLayerStart) topInPlaneFaces_.push_back(k);
+  for (auto* v : {&faceA_, &faceB_, &faceC_, &faceD_}) v->assign(interior.size(), 0.0);
 
   // Hydrostatic rest state: dp/dz = -rho g = -p g / c^2, p(H) = p_infinity, so
   // p(z) = p_inf exp(g (H - z) / c^2) (isothermal atmosphere).
@@ -47,7 +65,10 @@ GasSolver::GasSolver(const CylindricalGrid& grid, GasConfig config) : faces_(gri
   updatePrimitives();  // the outlet pressure enters the top cells' gradient
 }
 
-void GasSolver::setVoidage(std::span<const double> voidage) { std::copy(voidage.begin(), voidage.end(), eps_.begin()); }
+void GasSolver::setVoidage(std::span<const double> voidage) {
+  std::copy(voidage.begin(), voidage.end(), eps_.begin());
+  primitivesCurrent_ = false;
+}
 
 void GasSolver::setVoidageAtConstantPressure(std::span<const double> voidage) {
   updatePrimitives();
@@ -64,6 +85,7 @@ void GasSolver::setParticleForce(std::span<const double> fx, std::span<const dou
 
 void GasSolver::setState(std::span<const double> pressure, std::span<const double> ux, std::span<const double> uy,
                          std::span<const double> uz) {
+  primitivesCurrent_ = false;
   for (std::size_t c = 0; c < alpha_.size(); ++c) {
     alpha_[c] = eps_[c] * pressure[c] / soundSpeed2_;
     mx_[c] = alpha_[c] * ux[c];
@@ -92,7 +114,10 @@ void GasSolver::setState(std::span<const double> pressure, std::span<const doubl
 }
 
 void GasSolver::updatePrimitives() {
+  primitivesCurrent_ = true;
   const std::size_t n = alpha_.size();
+  const bool parallel = n >= c_minParallelCells;
+#pragma omp parallel for schedule(static) if (parallel)
   for (std::size_t c = 0; c < n; ++c) {
     p_[c] = soundSpeed2_ * alpha_[c] / eps_[c];
     const double inv = 1.0 / alpha_[c];
@@ -110,17 +135,24 @@ void GasSolver::updatePrimitives() {
       wB_[f] = uz_[c];
     }
   // Green-Gauss: (grad p)_c = (1/V) sum_f p_f S_f over the closed cell (exact area vectors, hazard 13).
-  std::fill(gradX_.begin(), gradX_.end(), 0.0);
-  std::fill(gradY_.begin(), gradY_.end(), 0.0);
-  std::fill(gradZ_.begin(), gradZ_.end(), 0.0);
-  for (const InteriorFace& f : faces_.interior()) {
+  const auto& interior = faces_.interior();
+#pragma omp parallel for schedule(static) if (parallel)
+  for (std::size_t k = 0; k < interior.size(); ++k) {
+    const InteriorFace& f = interior[k];
     const double pf = 0.5 * (p_[f.left] + p_[f.right]);
-    gradX_[f.left] += pf * f.area_m2.x;
-    gradY_[f.left] += pf * f.area_m2.y;
-    gradZ_[f.left] += pf * f.area_m2.z;
-    gradX_[f.right] -= pf * f.area_m2.x;
-    gradY_[f.right] -= pf * f.area_m2.y;
-    gradZ_[f.right] -= pf * f.area_m2.z;
+    faceA_[k] = pf * f.area_m2.x;
+    faceB_[k] = pf * f.area_m2.y;
+    faceC_[k] = pf * f.area_m2.z;
+  }
+#pragma omp parallel for schedule(static) if (parallel)
+  for (std::size_t c = 0; c < n; ++c) {
+    double gx = 0.0, gy = 0.0, gz = 0.0;
+    for (std::uint32_t e = cellFaceOffset_[c]; e < cellFaceOffset_[c + 1]; ++e) {
+      const std::uint32_t k = cellFace_[e];
+      if (cellIsLeft_[e]) gx += faceA_[k], gy += faceB_[k], gz += faceC_[k];
+      else gx -= faceA_[k], gy -= faceB_[k], gz -= faceC_[k];
+    }
+    gradX_[c] = gx, gradY_[c] = gy, gradZ_[c] = gz;
   }
   for (const BoundaryFace& f : faces_.wall()) {
     gradX_[f.cell] += p_[f.cell] * f.area_m2.x;
@@ -163,17 +195,29 @@ void GasSolver::reconstructVelocity() {
   // m_rec,c = (1/V) sum_f mdot_f (x_f - x_c), mdot_f outward: exact for a uniform m (the cell's
   // sum_f (x_f - x_c) S_f^T = V I), and equal to the face fluxes' mean in a steady flow, where the
   // cell-centred m may carry an odd-even mode.
-  for (auto* v : {&recUx_, &recUy_, &recUz_}) std::fill(v->begin(), v->end(), 0.0);
   const auto& centroid = faces_.centroids();
   auto add = [&](std::size_t c, double mdotOut, const Vec3d& xf) {
     recUx_[c] += mdotOut * (xf.x - centroid[c].x);
     recUy_[c] += mdotOut * (xf.y - centroid[c].y);
     recUz_[c] += mdotOut * (xf.z - centroid[c].z);
   };
-  for (const InteriorFace& f : faces_.interior()) {
-    const double mdot = interiorMassFlux(f);
-    add(f.left, mdot, f.centroid_m);
-    add(f.right, -mdot, f.centroid_m);
+  const auto& interior = faces_.interior();
+  const std::size_t n = recUx_.size();
+  const bool parallel = n >= c_minParallelCells;
+#pragma omp parallel for schedule(static) if (parallel)
+  for (std::size_t k = 0; k < interior.size(); ++k) faceA_[k] = interiorMassFlux(interior[k]);
+#pragma omp parallel for schedule(static) if (parallel)
+  for (std::size_t c = 0; c < n; ++c) {
+    double x = 0.0, y = 0.0, z = 0.0;
+    for (std::uint32_t e = cellFaceOffset_[c]; e < cellFaceOffset_[c + 1]; ++e) {
+      const std::uint32_t k = cellFace_[e];
+      const double mdotOut = cellIsLeft_[e] ? faceA_[k] : -faceA_[k];
+      const Vec3d& xf = interior[k].centroid_m;
+      x += mdotOut * (xf.x - centroid[c].x);
+      y += mdotOut * (xf.y - centroid[c].y);
+      z += mdotOut * (xf.z - centroid[c].z);
+    }
+    recUx_[c] = x, recUy_[c] = y, recUz_[c] = z;
   }
   for (const BoundaryFace& f : faces_.bottom()) add(f.cell, -inletMassFlux(f) * f.areaMagnitude_m2, f.centroid_m);
   const auto& top = faces_.top();
@@ -192,8 +236,6 @@ void GasSolver::reconstructVelocity() {
 void GasSolver::updateMomentumGradient() {
   // Green-Gauss gradient of m (G_ab = dm_a/dx_b), face value the mean of the two cells; boundary
   // faces take the cell's own m (wall, top) or the inflow's (bottom). Only for the dissipation below.
-  for (auto& g : momGrad_) std::fill(g.begin(), g.end(), 0.0);
-  const std::array<const std::vector<double>*, 3> m{&mx_, &my_, &mz_};
   auto add = [&](std::size_t c, const double mf[3], const Vec3d& S, double sign) {
     for (int a = 0; a < 3; ++a) {
       momGrad_[3 * a + 0][c] += sign * mf[a] * S.x;
@@ -201,11 +243,31 @@ void GasSolver::updateMomentumGradient() {
       momGrad_[3 * a + 2][c] += sign * mf[a] * S.z;
     }
   };
-  for (const InteriorFace& f : faces_.interior()) {
-    double mf[3];
-    for (int a = 0; a < 3; ++a) mf[a] = 0.5 * ((*m[a])[f.left] + (*m[a])[f.right]);
-    add(f.left, mf, f.area_m2, 1.0);
-    add(f.right, mf, f.area_m2, -1.0);
+  const auto& interior = faces_.interior();
+  const std::size_t n = mx_.size();
+  const bool parallel = n >= c_minParallelCells;
+#pragma omp parallel for schedule(static) if (parallel)
+  for (std::size_t k = 0; k < interior.size(); ++k) {
+    const InteriorFace& f = interior[k];
+    faceA_[k] = 0.5 * (mx_[f.left] + mx_[f.right]);
+    faceB_[k] = 0.5 * (my_[f.left] + my_[f.right]);
+    faceC_[k] = 0.5 * (mz_[f.left] + mz_[f.right]);
+  }
+#pragma omp parallel for schedule(static) if (parallel)
+  for (std::size_t c = 0; c < n; ++c) {
+    double G[9] = {};
+    for (std::uint32_t e = cellFaceOffset_[c]; e < cellFaceOffset_[c + 1]; ++e) {
+      const std::uint32_t k = cellFace_[e];
+      const double sign = cellIsLeft_[e] ? 1.0 : -1.0;
+      const double mf[3] = {faceA_[k], faceB_[k], faceC_[k]};
+      const Vec3d& S = interior[k].area_m2;
+      for (int a = 0; a < 3; ++a) {
+        G[3 * a + 0] += sign * mf[a] * S.x;
+        G[3 * a + 1] += sign * mf[a] * S.y;
+        G[3 * a + 2] += sign * mf[a] * S.z;
+      }
+    }
+    for (int q = 0; q < 9; ++q) momGrad_[q][c] = G[q];
   }
   for (const auto* list : {&faces_.wall(), &faces_.top()})
     for (const BoundaryFace& f : *list) {
@@ -224,7 +286,6 @@ void GasSolver::updateMomentumGradient() {
 void GasSolver::computeRhs() {
   updateMomentumGradient();
   auto& [mass, momX, momY, momZ] = rhs_[0];
-  for (auto* v : {&mass, &momX, &momY, &momZ}) std::fill(v->begin(), v->end(), 0.0);
   std::fill(latMass_.begin(), latMass_.end(), 0.0);
   std::fill(latMx_.begin(), latMx_.end(), 0.0);
   std::fill(latMy_.begin(), latMy_.end(), 0.0);
@@ -241,7 +302,14 @@ void GasSolver::computeRhs() {
   std::fill(latPressX.begin(), latPressX.end(), 0.0);
   std::fill(latPressY.begin(), latPressY.end(), 0.0);
 
-  for (const InteriorFace& f : faces_.interior()) {
+  // Interior faces: each face's mass and momentum fluxes (in parallel), then each cell's sum
+  // over its faces in face order, then the top layer's in-plane sums (serial, face order).
+  const auto& interior = faces_.interior();
+  const std::size_t n = mass.size();
+  const bool parallel = n >= c_minParallelCells;
+#pragma omp parallel for schedule(static) if (parallel)
+  for (std::size_t k = 0; k < interior.size(); ++k) {
+    const InteriorFace& f = interior[k];
     const std::size_t L = f.left, R = f.right;
     const Vec3d& S = f.area_m2;
     const double epsF = 0.5 * (eps_[L] + eps_[R]);
@@ -263,33 +331,39 @@ void GasSolver::computeRhs() {
     const double pressureFlux = epsF * dissipativePressure;                        // times S: N
     const std::size_t up = mdot >= 0.0 ? L : R;
     const double viscous = mu * epsF * f.areaMagnitude_m2 / f.distance_m;  // kg/s: times (u_R - u_L)
-    const double fx = mdot * ux_[up] - viscous * (ux_[R] - ux_[L]) + pressureFlux * S.x;
-    const double fy = mdot * uy_[up] - viscous * (uy_[R] - uy_[L]) + pressureFlux * S.y;
-    const double fz = mdot * uz_[up] - viscous * (uz_[R] - uz_[L]) + pressureFlux * S.z;
-    mass[L] -= mdot;
-    mass[R] += mdot;
-    momX[L] -= fx;
-    momY[L] -= fy;
-    momZ[L] -= fz;
-    momX[R] += fx;
-    momY[R] += fy;
-    momZ[R] += fz;
-    if (L >= topLayerStart && R >= topLayerStart) {  // an in-plane face of the top layer
-      const std::size_t a = L - topLayerStart, b = R - topLayerStart;
-      const double pf = 0.5 * (p_[L] + p_[R]);
-      latMass_[a] -= mdot;
-      latMass_[b] += mdot;
-      latMx_[a] -= fx;
-      latMy_[a] -= fy;
-      latMz_[a] -= fz;
-      latMx_[b] += fx;
-      latMy_[b] += fy;
-      latMz_[b] += fz;
-      latPressX[a] += pf * S.x;
-      latPressY[a] += pf * S.y;
-      latPressX[b] -= pf * S.x;
-      latPressY[b] -= pf * S.y;
+    faceA_[k] = mdot;
+    faceB_[k] = mdot * ux_[up] - viscous * (ux_[R] - ux_[L]) + pressureFlux * S.x;
+    faceC_[k] = mdot * uy_[up] - viscous * (uy_[R] - uy_[L]) + pressureFlux * S.y;
+    faceD_[k] = mdot * uz_[up] - viscous * (uz_[R] - uz_[L]) + pressureFlux * S.z;
+  }
+#pragma omp parallel for schedule(static) if (parallel)
+  for (std::size_t c = 0; c < n; ++c) {
+    double dm = 0.0, fx = 0.0, fy = 0.0, fz = 0.0;
+    for (std::uint32_t e = cellFaceOffset_[c]; e < cellFaceOffset_[c + 1]; ++e) {
+      const std::uint32_t k = cellFace_[e];
+      if (cellIsLeft_[e]) dm -= faceA_[k], fx -= faceB_[k], fy -= faceC_[k], fz -= faceD_[k];
+      else dm += faceA_[k], fx += faceB_[k], fy += faceC_[k], fz += faceD_[k];
     }
+    mass[c] = dm, momX[c] = fx, momY[c] = fy, momZ[c] = fz;
+  }
+  for (const std::uint32_t k : topInPlaneFaces_) {  // the in-plane faces of the top layer
+    const InteriorFace& f = interior[k];
+    const std::size_t L = f.left, R = f.right, a = L - topLayerStart, b = R - topLayerStart;
+    const double mdot = faceA_[k], fx = faceB_[k], fy = faceC_[k], fz = faceD_[k];
+    const Vec3d& S = f.area_m2;
+    const double pf = 0.5 * (p_[L] + p_[R]);
+    latMass_[a] -= mdot;
+    latMass_[b] += mdot;
+    latMx_[a] -= fx;
+    latMy_[a] -= fy;
+    latMz_[a] -= fz;
+    latMx_[b] += fx;
+    latMy_[b] += fy;
+    latMz_[b] += fz;
+    latPressX[a] += pf * S.x;
+    latPressY[a] += pf * S.y;
+    latPressX[b] -= pf * S.x;
+    latPressY[b] -= pf * S.y;
   }
   for (const BoundaryFace& f : faces_.wall())
     if (f.cell >= topLayerStart) {
@@ -398,7 +472,7 @@ GasSolver::Residual GasSolver::residual() {
 }
 
 void GasSolver::step() {
-  updatePrimitives();
+  if (!primitivesCurrent_) updatePrimitives();
   computeRhs();
   computeOutletRhs();
   updateDiagnostics();
@@ -431,6 +505,7 @@ void GasSolver::step() {
   std::swap(outletRhs_[2], outletRhs_[1]);
   std::swap(outletRhs_[1], outletRhs_[0]);
   historyDepth_ = std::min(historyDepth_ + 1, 2);
+  primitivesCurrent_ = false;  // (the state has moved on)
   ++steps_;
   double massNow = 0.0;
   for (double a : alpha_) massNow += a * cellVolume_;

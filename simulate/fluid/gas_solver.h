@@ -106,7 +106,7 @@ class GasSolver {
   void step();
   // Recomputes p, u and the pressure gradient after setVoidage (step() does this itself).
   void updateFields() {
-    updatePrimitives();
+    if (!primitivesCurrent_) updatePrimitives();
     reconstructVelocity();
   }
   // The gas velocity reconstructed from the face mass fluxes (m/s), per cell, as of the last
@@ -154,6 +154,9 @@ class GasSolver {
   void updatePrimitives();      // p, u and the Green-Gauss gradient from alpha, m, eps and the outlet state
   void computeRhs();            // into rhs_[0]
   void updateMomentumGradient();  // momGrad_ from m
+  // Whether p, u and grad p (updatePrimitives) belong to the current state and voidage: the
+  // coupling's updateFields and the step that follows it would otherwise compute them twice.
+  bool primitivesCurrent_ = false;
   void reconstructVelocity();     // recU*_ from the face mass fluxes
   double interiorMassFlux(const InteriorFace& f) const noexcept;  // kg/s, left -> right
   // Superficial mass flux rho_c eps_in u_in through a distributor face (kg m^-2 s^-1, physics.md 8.2).
@@ -167,6 +170,15 @@ class GasSolver {
   static constexpr int c_outletFields = 4;  // rho_b, u_x,b, u_y,b, w_b
 
   GasFaces faces_;
+  // The interior faces of each cell, ascending, so that face loops can run in parallel in two
+  // passes: the faces' values (face*_), then each cell's sum over its faces in face order, the
+  // same order (and so the same bits) as one serial loop over the faces.
+  std::vector<std::uint32_t> cellFaceOffset_, cellFace_;
+  std::vector<std::uint8_t> cellIsLeft_;  // per entry: the cell is the face's left cell
+  std::vector<std::uint32_t> topInPlaneFaces_;  // interior faces with both cells in the top layer
+  std::vector<double> faceA_, faceB_, faceC_, faceD_;  // per interior face, meaning per loop
+  // (Worth a parallel region only on grids this large; the paper's has 2300 cells.)
+  static constexpr std::size_t c_minParallelCells = 1024;
   GasConfig config_;
   double soundSpeed_, soundSpeed2_, cellVolume_;
   std::vector<double> alpha_, mx_, my_, mz_, eps_;

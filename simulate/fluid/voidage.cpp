@@ -62,6 +62,30 @@ void sectorFactors(int sectors, double rc, double thetaC, double radius, double 
   }
 }
 
+// The one slab of slabFactors when it would return a single factor of exactly 1 (the sphere does
+// not reach a slab boundary), else -1: the same expressions, so the same decision and weight.
+int wholeSlab(double centre, double radius, double width, int n) noexcept {
+  const auto clampSlab = [n](double x) { return x <= 0.0 ? 0 : std::min(static_cast<int>(x), n - 1); };
+  const int k = clampSlab((centre - radius) / width);
+  if (clampSlab((centre + radius) / width) != k) return -1;
+  const double lo = k == 0 ? 0.0 : capBelow(k * width - centre, radius);
+  const double hi = k == n - 1 ? 1.0 : capBelow((k + 1) * width - centre, radius);
+  return lo == 0.0 && hi == 1.0 ? k : -1;
+}
+
+// The one sector of sectorFactors (no even share) when it would return a single factor of exactly
+// 1, else -1.
+int wholeSector(int sectors, double rc, double thetaC, double radius) noexcept {
+  const double dTheta = 2.0 * c_pi / sectors;
+  const double rho = std::max(rc, 2.0 * radius / c_pi), halfWidth = radius / rho;
+  const auto first = static_cast<long>(std::floor((thetaC - halfWidth) / dTheta));
+  if (static_cast<long>(std::floor((thetaC + halfWidth) / dTheta)) != first) return -1;
+  const double lo = capBelow(rho * (first * dTheta - thetaC), radius);
+  const double hi = capBelow(rho * ((first + 1) * dTheta - thetaC), radius);
+  if (!(lo == 0.0 && hi == 1.0)) return -1;
+  return static_cast<int>(((first % sectors) + sectors) % sectors);
+}
+
 }  // namespace
 
 double particleCellWeights(const CylindricalGrid& grid, double x_m, double y_m, double z_m, double radius_m,
@@ -71,12 +95,23 @@ double particleCellWeights(const CylindricalGrid& grid, double x_m, double y_m, 
   layers.clear();
   annuli.clear();
   const double rc = std::sqrt(x_m * x_m + y_m * y_m);  // not hypot: 5x slower, and |x| < 1 m here
-  slabFactors(z_m, radius_m, grid.layerHeight_m(), grid.layers(), layers);
-  slabFactors(rc, radius_m, grid.annulusWidth_m(), grid.annuli(), annuli);
   // Even split near the axis; no angle at all on it (hazard 22).
   const bool onAxis = rc < c_axisRadius_m;
   const double evenShare = onAxis ? 1.0 : (rc < radius_m ? (1.0 - rc / radius_m) * (1.0 - rc / radius_m) : 0.0);
   const double thetaC = onAxis ? 0.0 : std::atan2(y_m, x_m);
+  // Most spheres lie inside one cell (cells are several diameters wide): one weight of 1, exactly
+  // what the general path below gives them, without its factor lists.
+  if (evenShare == 0.0) {
+    const int k = wholeSlab(z_m, radius_m, grid.layerHeight_m(), grid.layers());
+    const int a = k < 0 ? -1 : wholeSlab(rc, radius_m, grid.annulusWidth_m(), grid.annuli());
+    const int j = a < 0 ? -1 : wholeSector(grid.sectors(a), rc, thetaC, radius_m);
+    if (j >= 0) {
+      out.push_back({static_cast<std::uint32_t>(grid.flatIndex({a, j, k})), 1.0});
+      return sphereFractionOutside(grid.radius_m(), grid.height_m(), x_m, y_m, z_m, radius_m);
+    }
+  }
+  slabFactors(z_m, radius_m, grid.layerHeight_m(), grid.layers(), layers);
+  slabFactors(rc, radius_m, grid.annulusWidth_m(), grid.annuli(), annuli);
   double sum = 0.0;
   for (const Factor& a : annuli) {
     sectors.clear();
@@ -164,9 +199,23 @@ void VoidageField::update(const ParticleSpheres& spheres) {
     const std::size_t begin = n * t / threads;
     std::copy(chunkEntries_[t].begin(), chunkEntries_[t].end(), entries_.begin() + static_cast<std::ptrdiff_t>(offsets_[begin]));
   }
-  std::fill(solid_.begin(), solid_.end(), 0.0);
-  for (std::size_t p = 0; p < n; ++p)
-    for (const CellWeight& e : weights(p)) solid_[e.cell] += e.weight * particleVolume_[p];
+  // Solid volume per cell: sums over fixed blocks of particles, added in block order (the same
+  // bits for any thread count).
+  const std::size_t cells = solid_.size(), blocks = (n + c_solidBlock - 1) / c_solidBlock;
+  blockSolid_.resize(blocks * cells);
+#pragma omp parallel for schedule(dynamic, 1) num_threads(threads)
+  for (std::size_t b = 0; b < blocks; ++b) {
+    double* sum = blockSolid_.data() + b * cells;
+    std::fill(sum, sum + cells, 0.0);
+    for (std::size_t p = b * c_solidBlock; p < std::min(n, (b + 1) * c_solidBlock); ++p)
+      for (const CellWeight& e : weights(p)) sum[e.cell] += e.weight * particleVolume_[p];
+  }
+#pragma omp parallel for schedule(static) num_threads(threads)
+  for (std::size_t c = 0; c < cells; ++c) {
+    double v = 0.0;
+    for (std::size_t b = 0; b < blocks; ++b) v += blockSolid_[b * cells + c];
+    solid_[c] = v;
+  }
 }
 
 std::vector<double> VoidageField::voidages() const {

@@ -134,6 +134,8 @@ class VoidageField {
   std::vector<std::size_t> offsets_;
   std::vector<CellWeight> entries_;
   std::vector<double> solid_;
+  static constexpr std::size_t c_solidBlock = 4096;  // particles per block of the solid-volume sums
+  std::vector<double> blockSolid_;                   // [block][cell] (m^3)
   std::vector<double> outsideFraction_;  // per particle
   std::vector<std::vector<CellWeight>> chunkEntries_;  // per thread, reused across updates
   std::vector<std::size_t> counts_;

@@ -67,7 +67,6 @@ void ContactForces::pairLoop(const ParticleState& s, NeighbourList& list, double
   a.radius = s.radius.data(); a.mass = s.mass.data();
   a.row = list.rows().data(); a.partner = list.partners().data();
   a.sx = list.spring.x.data(); a.sy = list.spring.y.data(); a.sz = list.spring.z.data();
-  a.touching = list.touching.data();
   a.fx = force.x.data(); a.fy = force.y.data(); a.fz = force.z.data();
   a.tx = torque.x.data(); a.ty = torque.y.data(); a.tz = torque.z.data();
   a.material = mat;

@@ -47,7 +47,6 @@ void NeighbourList::restoreSprings(const std::vector<SavedPair>& saved) {
     spring.x[k] = p.sx;
     spring.y[k] = p.sy;
     spring.z[k] = p.sz;
-    touching[k] = 1;
   }
 }
 
@@ -132,7 +131,6 @@ void NeighbourList::build(const ParticleState& s) {
   // Carry tangential springs over by (i, j); pairs that are new start unloaded.
   Vec3Array newSpring;
   newSpring.resize(newPartner.size());
-  std::vector<std::uint8_t> newTouching(newPartner.size(), 0);
 #pragma omp parallel for if (n >= c_minParallelParticles) schedule(dynamic, 256)
   for (std::size_t i = 0; i < n; ++i)
     for (std::uint32_t k = newOffset[i]; k < newOffset[i + 1]; ++k) {
@@ -141,12 +139,10 @@ void NeighbourList::build(const ParticleState& s) {
       newSpring.x[k] = spring.x[old];
       newSpring.y[k] = spring.y[old];
       newSpring.z[k] = spring.z[old];
-      newTouching[k] = touching[old];  // so that the contact loop forgets the spring when it opens
     }
   offset_.swap(newOffset);
   partner_.swap(newPartner);
   spring.swap(newSpring);
-  touching.swap(newTouching);
 
   row_.resize(partner_.size());
   for (std::size_t i = 0; i < n; ++i) std::fill(row_.begin() + offset_[i], row_.begin() + offset_[i + 1], static_cast<std::uint32_t>(i));

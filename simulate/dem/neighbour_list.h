@@ -40,9 +40,8 @@ class NeighbourList {
   const std::vector<std::uint32_t>& reverseOffsets() const noexcept { return revOffset_; }
   const std::vector<std::uint32_t>& reversePairs() const noexcept { return revPair_; }
 
-  // Tangential spring displacement of each pair (m), and whether the pair touched this step.
+  // Tangential spring displacement of each pair (m); zero while the pair does not touch.
   Vec3Array spring;
-  std::vector<std::uint8_t> touching;
 
   // Pairs as (i, j) with their springs, for checkpoints; restore() after build() puts them back.
   struct SavedPair {

@@ -69,9 +69,9 @@ template <class T, bool mono>
        gather<T>(a.pz, j) - gather<T>(a.pz, i)};
 }
 
-// Screening of pairs k .. k + lanes - 1: a pair that does not touch gets the exact zeros of the
-// contact law's selects (spring, flag) and adds nothing; the touching ones are appended to list
-// (pair indices, ascending) for the contact law, their flags zero until then.
+// Screening of pairs k .. k + lanes - 1: a pair that does not touch forgets its spring and adds
+// nothing; the touching ones are appended to list (pair indices, ascending) for the contact law.
+// (Storing the springs only where one is stale was measured: no faster.)
 template <class T, bool mono>
 [[gnu::always_inline]] inline void screenLanes(const PairKernelArgs& a, std::size_t k, std::uint32_t* list,
                                                std::size_t& count) noexcept {
@@ -84,7 +84,6 @@ template <class T, bool mono>
   storeAt(a.sx + k, select(touch, loadAt<T>(a.sx + k), zero));
   storeAt(a.sy + k, select(touch, loadAt<T>(a.sy + k), zero));
   storeAt(a.sz + k, select(touch, loadAt<T>(a.sz + k), zero));
-  std::memset(a.touching + k, 0, sizeof(T) / sizeof(double));
   if constexpr (sizeof(T) == sizeof(double)) {
     list[count] = static_cast<std::uint32_t>(k);
     count += touch ? 1 : 0;
@@ -143,7 +142,6 @@ template <class T, bool mono>
     } else {
       a.sx[ks[l]] = spring.x[l]; a.sy[ks[l]] = spring.y[l]; a.sz[ks[l]] = spring.z[l];
     }
-    a.touching[ks[l]] = 1;
   }
   addResults<T>(a, i, j, r.force, r.nCrossFt, jLimit, far);
 }

@@ -26,10 +26,9 @@ struct FarPair {
 struct PairKernelArgs {
   // Particles (SoA): position (m), velocity (m/s), angular velocity (rad/s), radius (m), mass (kg).
   const double *px, *py, *pz, *vx, *vy, *vz, *wx, *wy, *wz, *radius, *mass;
-  // Pairs: row i and partner j (i < j), the tangential spring (m, updated) and whether it touched.
+  // Pairs: row i and partner j (i < j) and the tangential spring (m, updated).
   const std::uint32_t *row, *partner;
   double *sx, *sy, *sz;
-  std::uint8_t* touching;
   // Out, added per particle: force (N) and n x F_t (N; torque over the particle's radius). A pair
   // adds F to i and -F to j, and n x F_t to both, in pair order.
   double *fx, *fy, *fz, *tx, *ty, *tz;

@@ -5,8 +5,9 @@
 #
 # 1. Cost, on the paper's 30,250-particle bed (--bed, default /tmp/fbref/e2e/state.h5 from
 #    bench-dem-reference.sh, or any simulate --pack output of scenes/paper.toml): coupled_bench
-#    runs the same bed DEM-only and coupled in one process, for the paper's steps (gas every
-#    particle step, refresh every step) and the fast setting (gas every 2 steps, refresh every 10).
+#    runs the same bed DEM-only and coupled in one process, alternately (--repeat 3: the machine's
+#    speed drifts), for the paper's steps (gas every particle step, refresh every step) and two
+#    fast settings (gas every 2 steps, refresh every 10 or 20).
 # 2. Accuracy, on the tiny coupled bed (tests/pipelines/scenes/coupled_tiny.toml, packed here): the
 #    first 20 ms of fluidisation at 2 U_mf from rest (deterministic: the gas lifts the bed before
 #    chaos sets in) for several (gas step, refresh interval) settings against the paper's (1, 1):
@@ -30,13 +31,18 @@ while [[ $# -gt 0 ]]; do
 done
 [[ -n $work ]] || work=$(mktemp -d /tmp/fbmr-bench-coupling.XXXXXX)
 mkdir -p "$work"
-export OMP_WAIT_POLICY=passive
+# Threads spin between parallel regions (as MPI ranks poll), unless the caller says otherwise.
+export OMP_WAIT_POLICY=${OMP_WAIT_POLICY:-active}
 echo "== cost on the paper bed ($bed), load $(cut -d' ' -f1 /proc/loadavg)"
-fast=$work/paper_fast.toml
-sed 's/^coupling_interval_steps = 1/coupling_interval_steps = 10/; s/^steps_per_particle_step = 1 /steps_per_particle_step = 2 /' \
-  "$here/scenes/paper.toml" >"$fast"
-grep -q "^coupling_interval_steps = 10" "$fast" && grep -q "^steps_per_particle_step = 2" "$fast" \
-  || { echo "bench-coupling.sh: could not derive the fast scene from scenes/paper.toml" >&2; exit 1; }
+fast=()
+for k in 10 20; do
+  f=$work/paper_gas2_refresh$k.toml
+  sed "s/^coupling_interval_steps = 1\$/coupling_interval_steps = $k/; s/^steps_per_particle_step = 1 /steps_per_particle_step = 2 /" \
+    "$here/scenes/paper.toml" >"$f"
+  grep -q "^coupling_interval_steps = $k\$" "$f" && grep -q "^steps_per_particle_step = 2 " "$f" \
+    || { echo "bench-coupling.sh: could not derive the fast scenes from scenes/paper.toml" >&2; exit 1; }
+  fast+=("$f")
+done
 # The settled bed and, if present next to it, the same bed agitated to 0.3 m/s rms (a stand-in
 # for a bubbling bed's neighbour-list traffic; bench-dem-reference.sh makes both).
 beds=("$bed")
@@ -44,9 +50,9 @@ agitated=${bed%.h5}_agitated.h5
 [[ -s $agitated ]] && beds+=("$agitated")
 for b in "${beds[@]}"; do
   for t in $threads; do
-    for s in "$here/scenes/paper.toml" "$fast"; do
+    for s in "$here/scenes/paper.toml" "${fast[@]}"; do
       echo "-- $(basename "$b"), $(basename "$s")"
-      "$bin/coupled_bench" "$b" --scene "$s" --steps "$steps" --threads "$t" --repeat 2 | grep -v '^run '
+      "$bin/coupled_bench" "$b" --scene "$s" --steps "$steps" --threads "$t" --repeat 3 | grep -v '^run '
     done
   done
 done

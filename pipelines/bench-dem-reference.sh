@@ -5,7 +5,7 @@
 # and the same bed agitated (rms 0.3 m/s); 1 and 2 MPI processes. See bench/lammps/in.bed_timed
 # and bench/liggghts/in.bed_timed for the parameter mapping.
 #
-#   pipelines/bench-dem-reference.sh [--work DIR] [--steps N] [--np "1 2"] [--reuse-bed]
+#   pipelines/bench-dem-reference.sh [--work DIR] [--steps N] [--np "1 2"] [--repeat R] [--reuse-bed]
 #                                    [--skip-fluidbed] [--no-install]
 #
 # Steps: install the packages if missing (apt-get, needs root); insert 30,250 spheres at random
@@ -13,12 +13,18 @@
 # minutes on an idle 2-core machine); export bed.txt, bed.data, bed_agitated.data, state.h5,
 # state_agitated.h5 (bench/export_state.py, /usr/bin/python3 + h5py); run the timed cases; print
 # a table. Generated files stay in the work directory (default: a new mktemp dir, kept, printed).
-# --reuse-bed skips insertion and settling when WORK/bed.dump exists.
+# --reuse-bed skips insertion and settling when WORK/bed.dump exists. --repeat R (default 2) runs
+# the whole set of cases R times, round-robin, and tabulates each case's fastest run: the machines
+# here share memory bandwidth with other tenants, and their speed drifts by ~20 % over minutes,
+# so cases timed minutes apart are only comparable as best-of-R.
+# Ours runs with OMP_WAIT_POLICY=active (threads spin between parallel regions, as MPI ranks
+# poll while they wait); set OMP_WAIT_POLICY to override.
 set -euo pipefail
 here=$(cd "$(dirname "$0")/.." && pwd)
 work=${WORK_DIR:-}
 steps=2000
 nps="1 2"
+repeat=2
 reuse=0
 skipfb=()
 install=1
@@ -27,10 +33,11 @@ while [[ $# -gt 0 ]]; do
     --work) work=$2; shift 2 ;;
     --steps) steps=$2; shift 2 ;;
     --np) nps=$2; shift 2 ;;
+    --repeat) repeat=$2; shift 2 ;;
     --reuse-bed) reuse=1; shift ;;
     --skip-fluidbed) skipfb=(--skip-fluidbed); shift ;;
     --no-install) install=0; shift ;;
-    -h|--help) sed -n '2,17p' "$0"; exit 0 ;;
+    -h|--help) sed -n '2,22p' "$0"; exit 0 ;;
     *) echo "unknown argument $1" >&2; exit 2 ;;
   esac
 done
@@ -70,6 +77,7 @@ fi
 
 # ---- timed runs ------------------------------------------------------------------------------
 runs=()
+for rep in $(seq "$repeat"); do
 for bed in settled agitated; do
   data=bed.data; [[ $bed == agitated ]] && data=bed_agitated.data
   state=state.h5; [[ $bed == agitated ]] && state=state_agitated.h5
@@ -79,10 +87,10 @@ for bed in settled agitated; do
     for np in $nps; do
       exe=lmp; in=$here/bench/lammps/in.bed_timed
       [[ $code == liggghts ]] && { exe=liggghts; in=$here/bench/liggghts/in.bed_timed; }
-      log=$work/timed_${code}_${bed}_np${np}.log
+      log=$work/timed_${code}_${bed}_np${np}_r${rep}.log
       load=$(cut -d' ' -f1 /proc/loadavg)
       if [[ $code == fluidbed ]]; then  # ours: same bed, same steps; np = OpenMP threads
-        OMP_WAIT_POLICY=passive "$here/build/bin/dem_bench" "$work/$state" --steps "$steps" --threads "$np" \
+        OMP_WAIT_POLICY=${OMP_WAIT_POLICY:-active} "$here/build/bin/dem_bench" "$work/$state" --steps "$steps" --threads "$np" \
           --scene "$here/scenes/paper.toml" >"$log"
       else
       (cd "$work" && "${mpi[@]}" -np "$np" "$exe" -in "$in" -log "$log" -screen none \
@@ -90,17 +98,24 @@ for bed in settled agitated; do
       fi
       echo "load1=$load" >>"$log"
       runs+=("$code $np $bed $log")
-      echo "done: $code np=$np $bed (load before $load)"
+      echo "done: $code np=$np $bed run $rep (load before $load)"
     done
   done
+done
 done
 
 # ---- table -----------------------------------------------------------------------------------
 printf '%s\n' "${runs[@]}" | /usr/bin/python3 -c '
 import re, sys
 rows = []
+best = {}  # (code, np, bed) -> the log of its fastest run
 for line in sys.stdin:
     code, np_, bed, log = line.split()
+    m = re.search(r"Loop time of ([0-9.eE+-]+)", open(log).read())
+    t = float(m.group(1)) if m else float("inf")
+    key = (code, np_, bed)
+    if key not in best or t < best[key][0]: best[key] = (t, log)
+for (code, np_, bed), (_, log) in best.items():
     text = open(log).read()
     m = re.search(r"Loop time of ([0-9.eE+-]+) on (\d+) procs for (\d+) steps with (\d+) atoms", text)
     if not m:
@@ -124,6 +139,6 @@ hdr = ("code", "procs", "bed", "particle-steps/s", "loop s", "pair", "neigh", "c
 w = [max(len(str(r[i])) for r in rows + [hdr]) for i in range(len(hdr))]
 for r in [hdr] + rows:
     print("  ".join(str(x).ljust(w[i]) for i, x in enumerate(r)))
-print("(other = modify (walls, gravity, integration) + output + other; load1 = 1-min load average before the run)")
+print("(best of the repeats; other = modify (walls, gravity, integration) + output + other; load1 = 1-min load average before that run)")
 ' | tee "$work/table.txt"
 echo "logs and table in $work"

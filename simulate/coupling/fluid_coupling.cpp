@@ -194,6 +194,16 @@ void FluidCoupling::refresh(const dem::ParticleState& s) {
   for (auto* v : {&factor_, &gasUx_, &gasUy_, &gasUz_, &pressureForce_.x, &pressureForce_.y, &pressureForce_.z}) v->resize(n);
   const auto ux = gas_->reconstructedVelocityX(), uy = gas_->reconstructedVelocityY(), uz = gas_->reconstructedVelocityZ();
   const auto gx = gas_->pressureGradientX(), gy = gas_->pressureGradientY(), gz = gas_->pressureGradientZ();
+  // The cell fields the particles read, one 64-byte row per cell (one cache line per weight
+  // instead of eight), the density divided out once per cell rather than once per weight.
+  const std::size_t cells = eps.size();
+  cellFields_.resize(c_cellFieldCount * cells);
+  for (std::size_t c = 0; c < cells; ++c) {
+    double* f = cellFields_.data() + c_cellFieldCount * c;
+    f[0] = eps[c], f[1] = ux[c], f[2] = uy[c], f[3] = uz[c];
+    f[4] = gx[c], f[5] = gy[c], f[6] = gz[c], f[7] = gas_->density(c);
+  }
+  const double* fields = cellFields_.data();
   std::uint64_t clips = 0;
   const fluid::DragCoefficientFn law = law_->coefficient;
   const double mu = viscosity_pa_s_, epsMin = dragVoidageMin_;
@@ -201,14 +211,15 @@ void FluidCoupling::refresh(const dem::ParticleState& s) {
   for (std::size_t i = 0; i < n; ++i) {
     double e = 0, vx = 0, vy = 0, vz = 0, px = 0, py = 0, pz = 0, rho = 0;
     for (const fluid::CellWeight& w : voidage_.weights(i)) {
-      e += w.weight * eps[w.cell];
-      vx += w.weight * ux[w.cell];
-      vy += w.weight * uy[w.cell];
-      vz += w.weight * uz[w.cell];
-      px += w.weight * gx[w.cell];
-      py += w.weight * gy[w.cell];
-      pz += w.weight * gz[w.cell];
-      rho += w.weight * gas_->density(w.cell);
+      const double* f = fields + c_cellFieldCount * w.cell;
+      e += w.weight * f[0];
+      vx += w.weight * f[1];
+      vy += w.weight * f[2];
+      vz += w.weight * f[3];
+      px += w.weight * f[4];
+      py += w.weight * f[5];
+      pz += w.weight * f[6];
+      rho += w.weight * f[7];
     }
     gasUx_[i] = vx, gasUy_[i] = vy, gasUz_[i] = vz;
     // F_gradp = -V_i (grad p)_i (physics.md 5.6), fixed until the next refresh.

@@ -99,6 +99,9 @@ class FluidCoupling : public dem::ExternalForce {
   static constexpr std::size_t c_spreadBlock = 4096;  // particles per block of the deterministic spread
   std::vector<double> epsPrevious_, epsNext_, epsRamp_;  // cell voidage at the last two refreshes
   std::vector<double> blockSums_;    // [block][x, y, z][cell] (N)
+  // At a refresh, per cell: eps, u (3, m/s), grad p (3, Pa/m), rho_g (kg/m^3), interleaved.
+  static constexpr std::size_t c_cellFieldCount = 8;
+  std::vector<double> cellFields_;
   std::vector<double> blockTotals_;  // [block][sum F_d x, y, z, sum F_p z] (N)
   dem::Vec3Array refreshPosition_;     // particle positions at the last refresh (checkpoints)
   bool weightsFromCheckpoint_ = false;  // restored: rebuild the weights from refreshPosition_

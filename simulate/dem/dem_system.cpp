@@ -44,7 +44,8 @@ std::vector<std::uint32_t> spatialOrder(const ParticleState& s, double skin_m) {
 
 // Rows per pair-loop block (contact_forces.cpp): the smallest multiple of 64 rows such that
 // c_pairBlockColours - 1 blocks hold the farthest neighbour of the list (j - i), so that no pair
-// reaches beyond the rows its block may write.
+// reaches beyond the rows its block may write; at least 256 rows, so that a bed that starts
+// apart (few or no pairs) does not get blocks so small that every later contact is a far pair.
 std::uint32_t pairBlockRowsFor(const NeighbourList& list, std::size_t n) {
   std::uint32_t span = 0;
   const auto& off = list.offsets();
@@ -52,7 +53,7 @@ std::uint32_t pairBlockRowsFor(const NeighbourList& list, std::size_t n) {
   for (std::size_t i = 0; i + 1 < off.size(); ++i)
     if (off[i + 1] > off[i]) span = std::max(span, static_cast<std::uint32_t>(partner[off[i + 1] - 1] - i));
   const std::size_t reach = c_pairBlockColours - 1;
-  const std::size_t rows = ((span + reach - 1) / reach + 63) / 64 * 64;
+  const std::size_t rows = std::max<std::size_t>(256, ((span + reach - 1) / reach + 63) / 64 * 64);
   return static_cast<std::uint32_t>(std::max<std::size_t>(1, std::min(rows, n)));
 }
 

@@ -40,13 +40,13 @@ GasSolver::GasSolver(const CylindricalGrid& grid, GasConfig config) : faces_(gri
   for (const InteriorFace& f : interior) ++cellFaceOffset_[f.left + 1], ++cellFaceOffset_[f.right + 1];
   for (std::size_t c = 0; c < n; ++c) cellFaceOffset_[c + 1] += cellFaceOffset_[c];
   cellFace_.resize(cellFaceOffset_[n]);
-  cellIsLeft_.resize(cellFaceOffset_[n]);
+  cellSign_.resize(cellFaceOffset_[n]);
   {
     std::vector<std::uint32_t> fill(cellFaceOffset_.begin(), cellFaceOffset_.end() - 1);
     for (std::uint32_t k = 0; k < interior.size(); ++k) {
       const InteriorFace& f = interior[k];
-      cellFace_[fill[f.left]] = k, cellIsLeft_[fill[f.left]++] = 1;
-      cellFace_[fill[f.right]] = k, cellIsLeft_[fill[f.right]++] = 0;
+      cellFace_[fill[f.left]] = k, cellSign_[fill[f.left]++] = 1.0;
+      cellFace_[fill[f.right]] = k, cellSign_[fill[f.right]++] = -1.0;
     }
   }
   const std::size_t topLayerStart = grid.cellsPerLayer() * (grid.layers() - 1);
@@ -149,8 +149,8 @@ void GasSolver::updatePrimitives() {
     double gx = 0.0, gy = 0.0, gz = 0.0;
     for (std::uint32_t e = cellFaceOffset_[c]; e < cellFaceOffset_[c + 1]; ++e) {
       const std::uint32_t k = cellFace_[e];
-      if (cellIsLeft_[e]) gx += faceA_[k], gy += faceB_[k], gz += faceC_[k];
-      else gx -= faceA_[k], gy -= faceB_[k], gz -= faceC_[k];
+      const double sign = cellSign_[e];
+      gx += sign * faceA_[k], gy += sign * faceB_[k], gz += sign * faceC_[k];
     }
     gradX_[c] = gx, gradY_[c] = gy, gradZ_[c] = gz;
   }
@@ -211,7 +211,7 @@ void GasSolver::reconstructVelocity() {
     double x = 0.0, y = 0.0, z = 0.0;
     for (std::uint32_t e = cellFaceOffset_[c]; e < cellFaceOffset_[c + 1]; ++e) {
       const std::uint32_t k = cellFace_[e];
-      const double mdotOut = cellIsLeft_[e] ? faceA_[k] : -faceA_[k];
+      const double mdotOut = cellSign_[e] * faceA_[k];
       const Vec3d& xf = interior[k].centroid_m;
       x += mdotOut * (xf.x - centroid[c].x);
       y += mdotOut * (xf.y - centroid[c].y);
@@ -258,7 +258,7 @@ void GasSolver::updateMomentumGradient() {
     double G[9] = {};
     for (std::uint32_t e = cellFaceOffset_[c]; e < cellFaceOffset_[c + 1]; ++e) {
       const std::uint32_t k = cellFace_[e];
-      const double sign = cellIsLeft_[e] ? 1.0 : -1.0;
+      const double sign = cellSign_[e];
       const double mf[3] = {faceA_[k], faceB_[k], faceC_[k]};
       const Vec3d& S = interior[k].area_m2;
       for (int a = 0; a < 3; ++a) {
@@ -341,8 +341,8 @@ void GasSolver::computeRhs() {
     double dm = 0.0, fx = 0.0, fy = 0.0, fz = 0.0;
     for (std::uint32_t e = cellFaceOffset_[c]; e < cellFaceOffset_[c + 1]; ++e) {
       const std::uint32_t k = cellFace_[e];
-      if (cellIsLeft_[e]) dm -= faceA_[k], fx -= faceB_[k], fy -= faceC_[k], fz -= faceD_[k];
-      else dm += faceA_[k], fx += faceB_[k], fy += faceC_[k], fz += faceD_[k];
+      const double sign = cellSign_[e];  // out of the left cell, into the right one
+      dm -= sign * faceA_[k], fx -= sign * faceB_[k], fy -= sign * faceC_[k], fz -= sign * faceD_[k];
     }
     mass[c] = dm, momX[c] = fx, momY[c] = fy, momZ[c] = fz;
   }

@@ -174,7 +174,8 @@ class GasSolver {
   // passes: the faces' values (face*_), then each cell's sum over its faces in face order, the
   // same order (and so the same bits) as one serial loop over the faces.
   std::vector<std::uint32_t> cellFaceOffset_, cellFace_;
-  std::vector<std::uint8_t> cellIsLeft_;  // per entry: the cell is the face's left cell
+  std::vector<double> cellSign_;  // per entry: +1 if the cell is the face's left cell, -1 if its right
+                                 // (a multiply, not a branch: x + (-1) y is x - y exactly)
   std::vector<std::uint32_t> topInPlaneFaces_;  // interior faces with both cells in the top layer
   std::vector<double> faceA_, faceB_, faceC_, faceD_;  // per interior face, meaning per loop
   // (Worth a parallel region only on grids this large; the paper's has 2300 cells.)

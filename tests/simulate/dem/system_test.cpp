@@ -157,6 +157,30 @@ TEST(Restart, CheckpointedRunReproducesTheUninterruptedRunBitForBit) {
   }
 }
 
+TEST(Restart, AParallelRunRestartedAcrossARowSortIsBitIdentical) {
+  // 2500 particles (the parallel paths: pair blocks, the chunked AB3 pass), rows re-sorted every
+  // 100 steps: the restart at step 150 must sort at 200 and 300 exactly as the straight run.
+  DemConfig c = testing::paperConfig(1.25e-6, 0.02, true);
+  c.sortInterval_steps = 100;
+  const ParticleState start = fallingLattice(0.999);
+  DemSystem straight(c, start);
+  straight.run(350);
+  DemSystem first(c, start);
+  first.run(150);
+  const auto path = std::filesystem::temp_directory_path() / ("fbmr_restart_sort_" + std::to_string(getpid()) + ".h5");
+  const Scene scene = Scene::fromString("[particles]\ncount = 2500\n", "test");
+  writeState(path.string(), first.state(), scene, Provenance{}, &first);
+  DemSystem resumed(c, readCheckpointState(path.string(), 900.0), DemSystem::Ordering::keepOrder);
+  restoreCheckpoint(path.string(), resumed);
+  EXPECT_EQ(resumed.state().sortedAtStep, 100u);
+  resumed.run(200);
+  std::filesystem::remove(path);
+  EXPECT_EQ(straight.diagnostics().rowSorts, 3u);
+  EXPECT_EQ(resumed.diagnostics().rowSorts, 2u);
+  ASSERT_EQ(straight.state().id, resumed.state().id) << "the rows must be in the same order";
+  expectIdentical(straight.state(), resumed.state());
+}
+
 TEST(Threads, OneThreadAndTwoThreadsGiveIdenticalResults) {
   // Above the parallel threshold.
   DemConfig c = testing::paperConfig(1.25e-6, 0.02, true);

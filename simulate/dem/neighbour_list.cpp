@@ -147,15 +147,6 @@ void NeighbourList::build(const ParticleState& s) {
   row_.resize(partner_.size());
   for (std::size_t i = 0; i < n; ++i) std::fill(row_.begin() + offset_[i], row_.begin() + offset_[i + 1], static_cast<std::uint32_t>(i));
 
-  // Transposed index: for each j, the pairs (ascending) in which it is the partner.
-  revOffset_.assign(n + 1, 0);
-  for (std::uint32_t j : partner_) ++revOffset_[j + 1];
-  for (std::size_t j = 0; j < n; ++j) revOffset_[j + 1] += revOffset_[j];
-  revPair_.resize(partner_.size());
-  {
-    std::vector<std::uint32_t> fill(revOffset_.begin(), revOffset_.end() - 1);
-    for (std::uint32_t k = 0; k < partner_.size(); ++k) revPair_[fill[partner_[k]]++] = k;
-  }
   refX_ = p.x;
   refY_ = p.y;
   refZ_ = p.z;

@@ -1,9 +1,9 @@
 // Cell lists plus a Verlet half list with a skin (issue 4, item 2).
 //
 // Pairs (i, j) with i < j and |x_j - x_i| < R_i + R_j + skin are stored in CSR form, each row
-// sorted by j; a transposed index lists, for each particle, the pairs where it is j. The list is
-// rebuilt when the largest displacement since the last build exceeds skin / 2. The tangential
-// spring of every pair (physics.md 2.4) lives here and is carried across rebuilds by (i, j).
+// sorted by j, with the row of each pair beside it. The list is rebuilt when the largest
+// displacement since the last build exceeds skin / 2. The tangential spring of every pair
+// (physics.md 2.4) lives here and is carried across rebuilds by (i, j).
 // Building is deterministic and does not depend on the thread count.
 #pragma once
 
@@ -36,9 +36,6 @@ class NeighbourList {
   const std::vector<std::uint32_t>& partners() const noexcept { return partner_; }
   // The row (particle i) of each pair, so that the pair kernel can run over all pairs in one loop.
   const std::vector<std::uint32_t>& rows() const noexcept { return row_; }
-  // Pairs in which particle j is the partner: reverseOffsets / reversePairs (pair indices, ascending).
-  const std::vector<std::uint32_t>& reverseOffsets() const noexcept { return revOffset_; }
-  const std::vector<std::uint32_t>& reversePairs() const noexcept { return revPair_; }
 
   // Tangential spring displacement of each pair (m); zero while the pair does not touch.
   Vec3Array spring;
@@ -56,7 +53,7 @@ class NeighbourList {
 
   double skin_m_;
   std::uint64_t builds_ = 0;
-  std::vector<std::uint32_t> offset_, partner_, row_, revOffset_, revPair_;
+  std::vector<std::uint32_t> offset_, partner_, row_;
   std::vector<double> refX_, refY_, refZ_;  // positions at the last build
   // cell-list scratch
   std::vector<std::uint32_t> cellStart_, cellParticles_;

@@ -132,26 +132,21 @@ WallKernel ContactForces::wallKernel(const ParticleState& s, double dt) {
   return k;
 }
 
-// Per particle: the pair torques scaled by the radius, then the walls.
+// Per particle: the pair torques scaled by the radius, then the walls (WallKernel::addRows), in
+// chunks of rows.
 void ContactForces::walls(const ParticleState& s, double dt, Vec3Array& force, Vec3Array& torque,
                           ContactStats& stats) {
   const std::size_t n = s.size();
   const WallKernel kernel = wallKernel(s, dt);
-  const auto& p = s.position;
-  const auto& v = s.velocity;
-  const auto& w = s.angularVelocity;
+  constexpr std::size_t chunk = 256;
   std::uint64_t wallContacts = 0;
   double worst = 0.0;
 #pragma omp parallel for if (n >= c_minParallelParticles) schedule(static) reduction(+ : wallContacts) reduction(max : worst)
-  for (std::size_t i = 0; i < n; ++i) {
-    const double Ri = s.radius[i];
-    Vec f{0.0, 0.0, 0.0}, t{Ri * torque.x[i], Ri * torque.y[i], Ri * torque.z[i]};  // T = R n x F_t (physics.md 2.4)
+  for (std::size_t begin = 0; begin < n; begin += chunk) {
     WallTally tally;
-    kernel.add(i, Vec{p.x[i], p.y[i], p.z[i]}, Vec{v.x[i], v.y[i], v.z[i]}, Vec{w.x[i], w.y[i], w.z[i]}, Ri, f, t, tally);
+    kernel.addRows(s, begin, std::min(n, begin + chunk), force, torque, tally);
     wallContacts += tally.contacts;
     worst = std::max(worst, tally.worstOverlapFraction);
-    force.x[i] += f.x; force.y[i] += f.y; force.z[i] += f.z;
-    torque.x[i] = t.x; torque.y[i] = t.y; torque.z[i] = t.z;
   }
   stats.wallContacts = wallContacts;
   stats.maxOverlapFraction = std::max(stats.maxOverlapFraction, worst);

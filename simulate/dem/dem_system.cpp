@@ -163,13 +163,10 @@ void DemSystem::integrateAb3() {
   const bool walls = config_.contacts;
   const WallKernel wall = contacts_.wallKernel(s, h);
   const double Rw = config_.bedRadius_m, H = config_.domainHeight_m;
-  // (The list is built with the system, so it has its positions; if not, it is rebuilt anyway.)
-  const bool listChecked = list_.builtX().size() == n;
-  const std::vector<double> none(listChecked ? 0 : n, 0.0);
+  // The positions of the list's last build (the list is built with the system, for these rows).
   const double limit2 = list_.rebuildDisplacement2_m2();
-  const double *__restrict refX = listChecked ? list_.builtX().data() : none.data(),
-                           *__restrict refY = listChecked ? list_.builtY().data() : none.data(),
-                           *__restrict refZ = listChecked ? list_.builtZ().data() : none.data();
+  const double *__restrict refX = list_.builtX().data(), *__restrict refY = list_.builtY().data(),
+               *__restrict refZ = list_.builtZ().data();
   // Raw pointers (no aliasing between the arrays). The history rotates: the new derivative goes
   // into slot 2's storage once slot 2 has been read, then slots 1 and 2 swap (no copies).
   double *__restrict px = s.position.x.data(), *__restrict py = s.position.y.data(), *__restrict pz = s.position.z.data();
@@ -188,7 +185,7 @@ void DemSystem::integrateAb3() {
   std::uint64_t wallContacts = 0;
   double worst = 0.0;
   std::size_t escaped = n;
-  int rebuild = listChecked ? 0 : 1;
+  int rebuild = 0;
   // Chunks of rows, small enough to stay in cache between the two loops: the walls (scalar, on the
   // few particles near one) and then the update (SIMD).
   constexpr std::size_t chunk = 256;
@@ -198,17 +195,9 @@ void DemSystem::integrateAb3() {
     reduction(max : worst) reduction(min : escaped) reduction(| : rebuild)
   for (std::size_t c = 0; c < chunks; ++c) {
     const std::size_t begin = c * chunk, end = std::min(n, begin + chunk);
-    for (std::size_t i = begin; i < end; ++i) {  // T = R n x F_t (physics.md 2.4)
-      tx[i] *= rad[i]; ty[i] *= rad[i]; tz[i] *= rad[i];
-    }
-    if (walls) {
+    if (walls) {  // (without contacts there are no pair torques to scale either)
       WallTally tally;
-      for (std::size_t i = begin; i < end; ++i) {
-        Vec f{fx[i], fy[i], fz[i]}, t{tx[i], ty[i], tz[i]};
-        wall.add(i, Vec{px[i], py[i], pz[i]}, Vec{vx[i], vy[i], vz[i]}, Vec{wx[i], wy[i], wz[i]}, rad[i], f, t, tally);
-        fx[i] = f.x; fy[i] = f.y; fz[i] = f.z;
-        tx[i] = t.x; ty[i] = t.y; tz[i] = t.z;
-      }
+      wall.addRows(s, begin, end, force_, torque_, tally);
       wallContacts += tally.contacts;
       worst = std::max(worst, tally.worstOverlapFraction);
     }

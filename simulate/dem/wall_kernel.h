@@ -71,6 +71,22 @@ struct WallKernel {
       t.x += Ri * r.nCrossFt.x; t.y += Ri * r.nCrossFt.y; t.z += Ri * r.nCrossFt.z;
     }
   }
+
+  // Rows [begin, end): `torque` holds the pair sums of n x F_t, which become torques (times R_i,
+  // physics.md 2.4); then each row's walls are added to its force and torque.
+  void addRows(const ParticleState& s, std::size_t begin, std::size_t end, Vec3Array& force, Vec3Array& torque,
+               WallTally& tally) const {
+    const auto& p = s.position;
+    const auto& v = s.velocity;
+    const auto& w = s.angularVelocity;
+    for (std::size_t i = begin; i < end; ++i) {
+      const double Ri = s.radius[i];
+      Vec f{force.x[i], force.y[i], force.z[i]}, t{Ri * torque.x[i], Ri * torque.y[i], Ri * torque.z[i]};
+      add(i, Vec{p.x[i], p.y[i], p.z[i]}, Vec{v.x[i], v.y[i], v.z[i]}, Vec{w.x[i], w.y[i], w.z[i]}, Ri, f, t, tally);
+      force.x[i] = f.x; force.y[i] = f.y; force.z[i] = f.z;
+      torque.x[i] = t.x; torque.y[i] = t.y; torque.z[i] = t.z;
+    }
+  }
 };
 
 }  // namespace fbmr::dem

@@ -6,7 +6,6 @@
 #include <cstdio>
 #include <string>
 
-#include "common/constants.h"
 #include "common/errors.h"
 #include "common/scene.h"
 #include "simulate/fluid/drag/drag_laws.h"
@@ -223,7 +222,7 @@ void FluidCoupling::refresh(const dem::ParticleState& s) {
     }
     gasUx_[i] = vx, gasUy_[i] = vy, gasUz_[i] = vz;
     // F_gradp = -V_i (grad p)_i (physics.md 5.6), fixed until the next refresh.
-    const double volume = (4.0 / 3.0) * c_pi * s.radius[i] * s.radius[i] * s.radius[i];
+    const double volume = voidage_.particleVolume_m3(i);
     pressureForce_.x[i] = -volume * px, pressureForce_.y[i] = -volume * py, pressureForce_.z[i] = -volume * pz;
     const double dx = vx - s.velocity.x[i], dy = vy - s.velocity.y[i], dz = vz - s.velocity.z[i];
     const double slip = std::sqrt(dx * dx + dy * dy + dz * dz);

@@ -50,7 +50,6 @@ struct CouplingDiagnostics {
 // spread_s the particle forces and their spread onto the cells (one pass) on gas steps.
 struct CouplingTimings {
   double voidage_s = 0, interpolateDrag_s = 0, forces_s = 0, spread_s = 0, gas_s = 0;
-  double total() const noexcept { return voidage_s + interpolateDrag_s + forces_s + spread_s + gas_s; }
 };
 
 class FluidCoupling : public dem::ExternalForce {

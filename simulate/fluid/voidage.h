@@ -108,6 +108,8 @@ class VoidageField {
   void update(const ParticleSpheres& spheres);
 
   std::size_t particleCount() const noexcept { return offsets_.empty() ? 0 : offsets_.size() - 1; }
+  // The volume of particle p as of the last update (m^3).
+  double particleVolume_m3(std::size_t particle) const noexcept { return particleVolume_[particle]; }
   std::span<const CellWeight> weights(std::size_t particle) const noexcept {
     return std::span<const CellWeight>(entries_).subspan(offsets_[particle], offsets_[particle + 1] - offsets_[particle]);
   }

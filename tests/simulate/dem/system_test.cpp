@@ -7,6 +7,7 @@
 #include <cmath>
 #include <filesystem>
 #include <limits>
+#include <memory>
 
 #include "common/errors.h"
 #include "common/provenance.h"
@@ -136,6 +137,17 @@ ParticleState fallingLattice(double spacing = 1.02) {
   return agitated(insertParticles(std::vector<double>(2500, r), 900.0, 0.022, 0.12, pc));
 }
 
+// `first` written to a checkpoint file and read back into a new system, rows kept as they were.
+std::unique_ptr<DemSystem> resumedFromCheckpoint(const DemConfig& c, const DemSystem& first) {
+  const auto path = std::filesystem::temp_directory_path() / ("fbmr_restart_" + std::to_string(getpid()) + ".h5");
+  const Scene scene = Scene::fromString("[particles]\ncount = " + std::to_string(first.state().size()) + "\n", "test");
+  writeState(path.string(), first.state(), scene, Provenance{}, &first);
+  auto resumed = std::make_unique<DemSystem>(c, readCheckpointState(path.string(), 900.0), DemSystem::Ordering::keepOrder);
+  restoreCheckpoint(path.string(), *resumed);
+  std::filesystem::remove(path);
+  return resumed;
+}
+
 TEST(Restart, CheckpointedRunReproducesTheUninterruptedRunBitForBit) {
   const SmallBed& b = smallBed();
   for (Integrator integrator : {Integrator::ab3, Integrator::velocityVerlet}) {
@@ -145,15 +157,10 @@ TEST(Restart, CheckpointedRunReproducesTheUninterruptedRunBitForBit) {
     straight.run(3000);
     DemSystem first(c, agitated(b.state));
     first.run(1500);
-    const auto path = std::filesystem::temp_directory_path() / ("fbmr_restart_" + std::to_string(getpid()) + ".h5");
-    const Scene scene = Scene::fromString("[particles]\ncount = 300\n", "test");
-    writeState(path.string(), first.state(), scene, Provenance{}, &first);
-    DemSystem resumed(c, readCheckpointState(path.string(), 900.0), DemSystem::Ordering::keepOrder);
-    restoreCheckpoint(path.string(), resumed);
-    EXPECT_EQ(resumed.state().pairBlockRows, first.state().pairBlockRows) << "the checkpoint keeps the blocks";
-    resumed.run(1500);
-    std::filesystem::remove(path);
-    expectIdentical(straight.state(), resumed.state());
+    const auto resumed = resumedFromCheckpoint(c, first);
+    EXPECT_EQ(resumed->state().pairBlockRows, first.state().pairBlockRows) << "the checkpoint keeps the blocks";
+    resumed->run(1500);
+    expectIdentical(straight.state(), resumed->state());
   }
 }
 
@@ -167,18 +174,13 @@ TEST(Restart, AParallelRunRestartedAcrossARowSortIsBitIdentical) {
   straight.run(350);
   DemSystem first(c, start);
   first.run(150);
-  const auto path = std::filesystem::temp_directory_path() / ("fbmr_restart_sort_" + std::to_string(getpid()) + ".h5");
-  const Scene scene = Scene::fromString("[particles]\ncount = 2500\n", "test");
-  writeState(path.string(), first.state(), scene, Provenance{}, &first);
-  DemSystem resumed(c, readCheckpointState(path.string(), 900.0), DemSystem::Ordering::keepOrder);
-  restoreCheckpoint(path.string(), resumed);
-  EXPECT_EQ(resumed.state().sortedAtStep, 100u);
-  resumed.run(200);
-  std::filesystem::remove(path);
+  const auto resumed = resumedFromCheckpoint(c, first);
+  EXPECT_EQ(resumed->state().sortedAtStep, 100u);
+  resumed->run(200);
   EXPECT_EQ(straight.diagnostics().rowSorts, 3u);
-  EXPECT_EQ(resumed.diagnostics().rowSorts, 2u);
-  ASSERT_EQ(straight.state().id, resumed.state().id) << "the rows must be in the same order";
-  expectIdentical(straight.state(), resumed.state());
+  EXPECT_EQ(resumed->diagnostics().rowSorts, 2u);
+  ASSERT_EQ(straight.state().id, resumed->state().id) << "the rows must be in the same order";
+  expectIdentical(straight.state(), resumed->state());
 }
 
 TEST(Threads, OneThreadAndTwoThreadsGiveIdenticalResults) {

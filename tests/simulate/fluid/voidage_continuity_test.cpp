@@ -9,7 +9,6 @@
 #include <cstdio>
 #include <vector>
 
-#include "common/rng.h"
 #include "common/scene.h"
 #include "simulate/fluid/voidage.h"
 #include "tests/simulate/fluid/voidage_test_support.h"
@@ -110,14 +109,8 @@ TEST(VoidageAccuracy, WeightsMatchASampledSphere) {
 
 TEST(VoidageField, ResultDoesNotDependOnTheThreadCount) {
   const CylindricalGrid g = paperGrid();
-  std::vector<double> x, y, z, r;
-  for (std::uint64_t k = 0; k < 6000; ++k) {
-    const double rr = 0.0214 * std::sqrt(uniform01(5, RngStream::initialPositionX, k));
-    const double t = 2 * c_pi * uniform01(5, RngStream::initialPositionY, k);
-    x.push_back(rr * std::cos(t)), y.push_back(rr * std::sin(t));
-    z.push_back(0.0006 + 0.04 * uniform01(5, RngStream::initialPositionZ, k)), r.push_back(c_radius);
-  }
-  const ParticleSpheres spheres{x, y, z, r};
+  std::vector<double> store[4];
+  const ParticleSpheres spheres = randomSpheres(6000, 5, 0.0006, 0.0406, 0.0214, store);
   const int saved = omp_get_max_threads();
   VoidageField one(g), two(g);
   omp_set_num_threads(1);
@@ -125,35 +118,16 @@ TEST(VoidageField, ResultDoesNotDependOnTheThreadCount) {
   omp_set_num_threads(2);
   two.update(spheres);
   omp_set_num_threads(saved);
-  for (std::size_t c = 0; c < g.cellCount(); ++c) ASSERT_EQ(one.solidVolume_m3()[c], two.solidVolume_m3()[c]);
-  for (std::size_t p = 0; p < spheres.size(); ++p) {
-    const auto a = one.weights(p), b = two.weights(p);
-    ASSERT_EQ(a.size(), b.size());
-    for (std::size_t k = 0; k < a.size(); ++k) ASSERT_TRUE(a[k].cell == b[k].cell && a[k].weight == b[k].weight);
-  }
+  expectSameField(g, spheres, one, two);
 }
 
 TEST(VoidageCoupling, SpreadingConservesForceAndInterpolationKeepsConstants) {
   // Hazard 12: sum_c S_p,c V_c = sum_i F_i to round-off with the voidage weights.
   const CylindricalGrid g = paperGrid();
-  std::vector<double> x, y, z, r, force;
-  for (std::uint64_t k = 0; k < 3000; ++k) {
-    const double rr = 0.0216 * std::sqrt(uniform01(9, RngStream::initialPositionX, k));
-    const double t = 2 * c_pi * uniform01(9, RngStream::initialPositionY, k);
-    x.push_back(rr * std::cos(t)), y.push_back(rr * std::sin(t));
-    z.push_back(0.11 * uniform01(9, RngStream::initialPositionZ, k)), r.push_back(c_radius);
-    force.push_back(3e-6 * (uniform01(9, RngStream::velocityJitter, k) - 0.3));
-  }
+  std::vector<double> store[4];
   VoidageField field(g);
-  field.update({x, y, z, r});
-  std::vector<double> cellSums(g.cellCount(), 0.0);
-  field.spread(force, cellSums);
-  double given = 0.0, received = 0.0, scale = 0.0;
-  for (double f : force) given += f, scale += std::fabs(f);
-  for (double s : cellSums) received += s;
-  EXPECT_NEAR(received, given, 1e-14 * scale);
-  const std::vector<double> constant(g.cellCount(), 7.25);
-  for (std::size_t p = 0; p < field.particleCount(); ++p) ASSERT_NEAR(field.interpolate(p, constant), 7.25, 1e-14);
+  field.update(randomSpheres(3000, 9, 0.0, 0.11, 0.0216, store));
+  expectSpreadingConserves(g, field, 9);
   // Interpolating the voidage field gives each particle a value inside the cells' range.
   const std::vector<double> eps = field.voidages();
   const VoidageStats s = field.stats();

@@ -188,21 +188,6 @@ TEST(VoidageGridWeights, OutsideFractionIsMeasuredAgainstTheFluidDomain) {
   for (const CellWeight& e : w) EXPECT_EQ(g.cellIndex(e.cell).layer, 22);
 }
 
-// Random particles over the whole domain, some touching the wall, the plate and the top.
-ParticleSpheres randomSpheres(std::size_t n, std::uint64_t seed, double zMin, double zMax, double rMax,
-                              std::vector<double> (&store)[4]) {
-  for (auto& v : store) v.clear();
-  for (std::uint64_t k = 0; k < n; ++k) {
-    const double rr = rMax * std::sqrt(uniform01(seed, RngStream::initialPositionX, k));
-    const double t = 2 * c_pi * uniform01(seed, RngStream::initialPositionY, k);
-    store[0].push_back(rr * std::cos(t));
-    store[1].push_back(rr * std::sin(t));
-    store[2].push_back(zMin + (zMax - zMin) * uniform01(seed, RngStream::initialPositionZ, k));
-    store[3].push_back(c_radius);
-  }
-  return {store[0], store[1], store[2], store[3]};
-}
-
 TEST(VoidageGridField, SolidVolumeIsConserved) {
   const CylindricalGrid g = paperGrid();
   std::vector<double> store[4];
@@ -251,12 +236,7 @@ TEST(VoidageGridField, ResultDoesNotDependOnTheThreadCount) {
   omp_set_num_threads(2);
   two.update(spheres);
   omp_set_num_threads(saved);
-  for (std::size_t c = 0; c < g.cellCount(); ++c) ASSERT_EQ(one.solidVolume_m3()[c], two.solidVolume_m3()[c]);
-  for (std::size_t p = 0; p < spheres.size(); ++p) {
-    const auto a = one.weights(p), b = two.weights(p);
-    ASSERT_EQ(a.size(), b.size());
-    for (std::size_t k = 0; k < a.size(); ++k) ASSERT_TRUE(a[k].cell == b[k].cell && a[k].weight == b[k].weight);
-  }
+  expectSameField(g, spheres, one, two);
   // A copy shares the table and gives the same field.
   VoidageField copy = one;
   copy.update(spheres);
@@ -269,17 +249,7 @@ TEST(VoidageGridField, SpreadingConservesForce) {
   const ParticleSpheres spheres = randomSpheres(3000, 9, 0.0, 0.11, 0.0216, store);
   VoidageField field(g, gridOptions());
   field.update(spheres);
-  std::vector<double> force, cellSums(g.cellCount(), 0.0);
-  double given = 0.0, scale = 0.0, received = 0.0;
-  for (std::uint64_t k = 0; k < spheres.size(); ++k) {
-    force.push_back(3e-6 * (uniform01(9, RngStream::velocityJitter, k) - 0.3));
-    given += force.back(), scale += std::fabs(force.back());
-  }
-  field.spread(force, cellSums);
-  for (double s : cellSums) received += s;
-  EXPECT_NEAR(received, given, 1e-14 * scale);
-  const std::vector<double> constant(g.cellCount(), 7.25);
-  for (std::size_t p = 0; p < field.particleCount(); ++p) ASSERT_NEAR(field.interpolate(p, constant), 7.25, 1e-14);
+  expectSpreadingConserves(g, field, 9);
 }
 
 // ---------------------------------------------------------------------------------------------

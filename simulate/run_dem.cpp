@@ -1,16 +1,17 @@
 #include "simulate/run_dem.h"
 
 #include <cmath>
-#include <memory>
 #include <cstdio>
+#include <memory>
 #include <vector>
 
 #include "common/errors.h"
+#include "common/format.h"
 #include "common/progress.h"
+#include "simulate/coupling/fluid_coupling.h"
 #include "simulate/dem/contact/hertz_tsuji.h"
 #include "simulate/dem/dem_system.h"
 #include "simulate/dem/packing.h"
-#include "simulate/coupling/fluid_coupling.h"
 #include "simulate/dem/state_file.h"
 #include "simulate/output/output_schedule.h"
 #include "simulate/particle_sizes.h"
@@ -31,12 +32,6 @@ void addDemOptions(cxxopts::Options& o) {
 }
 
 namespace {
-
-std::string fmt(const char* f, double v) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, f, v);
-  return buf;
-}
 
 // Interleaves the SoA state into message arrays (N x 3, N) in particle-id order, so that every
 // message of a run (and of its restarts) lists the particles in the same order.
@@ -63,9 +58,10 @@ void logContactModel(const StageEnv& env, const DemConfig& c, const ParticleStat
   const double Es = contact::effectiveYoungs(c.particle.youngs_pa, c.particle.poisson, c.particle.youngs_pa,
                                              c.particle.poisson);
   const double tc = contact::hertzContactTime(0.5 * m, Es, 0.5 * r, 0.5);
-  env.log("contact: Hertz + Tsuji, alpha_n = " + fmt("%g", c.particle.alphaN) + " (restitution ~" +
-          fmt("%.3f", c.impliedRestitution()) + "), Hertz contact time at 0.5 m/s " + fmt("%.3g", tc * 1e6) +
-          " us = " + fmt("%.1f", tc / c.timeStep_s) + " steps of " + fmt("%.3g", c.timeStep_s * 1e6) + " us");
+  env.log("contact: Hertz + Tsuji, alpha_n = " + formatted("%g", c.particle.alphaN) + " (restitution ~" +
+          formatted("%.3f", c.impliedRestitution()) + "), Hertz contact time at 0.5 m/s " +
+          formatted("%.3g", tc * 1e6) + " us = " + formatted("%.1f", tc / c.timeStep_s) + " steps of " +
+          formatted("%.3g", c.timeStep_s * 1e6) + " us");
   if (tc / c.timeStep_s < 10)
     env.log("warning: fewer than 10 steps per collision; expect lost energy or an InstabilityError");
 }
@@ -88,17 +84,18 @@ ParticleState initialState(const StageEnv& env, const Scene& scene, const DemCon
 void logGasModel(const StageEnv& env, const coupling::FluidCoupling& c) {
   const fluid::GasConfig& g = c.gas().config();
   std::string inlet;
-  for (double u : g.inletInterstitial_m_s) inlet += (inlet.empty() ? "" : ", ") + fmt("%.4g", u);
+  for (double u : g.inletInterstitial_m_s) inlet += (inlet.empty() ? "" : ", ") + formatted("%.4g", u);
   const fluid::CylindricalGrid& grid = c.grid();
-  env.log("gas: model A, isothermal (c_T = " + fmt("%.1f", g.gas.isothermalSoundSpeed_m_s()) + " m/s), grid " +
+  env.log("gas: model A, isothermal (c_T = " + formatted("%.1f", g.gas.isothermalSoundSpeed_m_s()) + " m/s), grid " +
           std::to_string(grid.annuli()) + " annuli x " + std::to_string(grid.layers()) + " layers = " +
-          std::to_string(grid.cellCount()) + " cells; gas step " + fmt("%.3g", g.timeStep_s * 1e6) + " us (every " +
-          std::to_string(c.particleStepsPerGasStep()) + " particle steps), acoustic Courant " +
-          fmt("%.3f", (g.gas.isothermalSoundSpeed_m_s()) * g.timeStep_s / c.gas().faces().shortestDistance_m()) +
+          std::to_string(grid.cellCount()) + " cells; gas step " + formatted("%.3g", g.timeStep_s * 1e6) +
+          " us (every " + std::to_string(c.particleStepsPerGasStep()) + " particle steps), acoustic Courant " +
+          formatted("%.3f", (g.gas.isothermalSoundSpeed_m_s()) * g.timeStep_s / c.gas().faces().shortestDistance_m()) +
           "; drag " + std::string(c.dragLaw().name) + "; inlet interstitial velocity by annulus [" + inlet +
-          "] m/s at voidage " + fmt("%.3g", g.inletVoidage) + "; outlet " +
-          (g.outlet == fluid::OutletKind::characteristic ? "characteristic (sigma " + fmt("%.3g", g.outletRelaxation) + ")"
-                                                          : std::string("fixed pressure")));
+          "] m/s at voidage " + formatted("%.3g", g.inletVoidage) + "; outlet " +
+          (g.outlet == fluid::OutletKind::characteristic
+               ? "characteristic (sigma " + formatted("%.3g", g.outletRelaxation) + ")"
+               : std::string("fixed pressure")));
 }
 
 // Running means of the gas diagnostics over the output period (for the end-of-run summary).
@@ -148,7 +145,7 @@ void runDem(StageEnv& env, const Scene& scene) {
   if (checkpointEvery > 0 && checkpointPath.empty()) throw InputError("--checkpoint-interval-s needs --checkpoint FILE.h5");
   const std::uint64_t checkpointSteps = checkpointEvery > 0 ? std::max<std::uint64_t>(1, std::llround(checkpointEvery / dt)) : 0;
   if (firstStep > lastStep)
-    throw InputError("--restart: the checkpoint is at t = " + fmt("%g", sys.state().time_s) +
+    throw InputError("--restart: the checkpoint is at t = " + formatted("%g", sys.state().time_s) +
                      " s, beyond run.duration_s");
 
   ProgressReporter progress(env.name(), "t [s]", lastStep * dt);
@@ -168,12 +165,13 @@ void runDem(StageEnv& env, const Scene& scene) {
         std::string gasPart;
         if (gas) {
           const auto& cd = gas->diagnostics();
-          gasPart = ", dP " + fmt("%.1f", cd.bedPressureDrop_pa) + " Pa, eps " + fmt("%.2f", cd.voidage.minVoidage) +
-                    "-" + fmt("%.2f", cd.voidage.maxVoidage);
+          gasPart = ", dP " + formatted("%.1f", cd.bedPressureDrop_pa) + " Pa, eps " +
+                    formatted("%.2f", cd.voidage.minVoidage) + "-" + formatted("%.2f", cd.voidage.maxVoidage);
         }
         progress.update(sys.state().time_s, static_cast<double>(k - firstStep),
-                        "steps, max overlap " + fmt("%.3g", 100 * st.maxOverlapFraction) + " % d, " +
-                            fmt("%.2f", 2.0 * st.pairContacts / sys.state().size()) + " contacts/particle" + gasPart);
+                        "steps, max overlap " + formatted("%.3g", 100 * st.maxOverlapFraction) + " % d, " +
+                            formatted("%.2f", 2.0 * st.pairContacts / sys.state().size()) + " contacts/particle" +
+                            gasPart);
       }
     }
   };
@@ -264,11 +262,11 @@ void runPacking(StageEnv& env, const Scene& scene, const std::string& outPath) {
                                    scene.getDouble("particles.diameter_spread"), pc.seed);
   ParticleState state = insertParticles(radii, config.density_kg_m3, config.bedRadius_m, config.domainHeight_m, pc);
   env.log("inserted " + std::to_string(count) + " particles on a lattice up to z = " +
-          fmt("%.4g", measureBed(state, config.bedRadius_m).height_m * 1e3) + " mm; settling");
+          formatted("%.4g", measureBed(state, config.bedRadius_m).height_m * 1e3) + " mm; settling");
   ProgressReporter progress(env.name(), "settling t [s]", pc.maxDuration_s);
   const PackingReport r = settleBed(state, config, pc, [&](double t, double speed) {
     throwIfStopRequested(env.name());
-    progress.update(t, t, "rms speed " + fmt("%.3g", speed) + " m/s");
+    progress.update(t, t, "rms speed " + formatted("%.3g", speed) + " m/s");
   });
   writeState(outPath, state, scene, env.provenance());
   std::printf("simulate --pack: %zu particles settled in %.3g s simulated (%llu steps, %.1f s wall): bed height "

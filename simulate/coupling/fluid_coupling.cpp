@@ -7,6 +7,7 @@
 #include <string>
 
 #include "common/errors.h"
+#include "common/format.h"
 #include "common/scene.h"
 #include "simulate/fluid/drag/drag_laws.h"
 
@@ -19,12 +20,6 @@ constexpr double c_maxDragRelaxation = 0.54;  // dt beta / (eps rho_g): AB3 real
 
 using Clock = std::chrono::steady_clock;
 double since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
-
-std::string fmt(const char* f, double v) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, f, v);
-  return buf;
-}
 
 }  // namespace
 
@@ -58,13 +53,15 @@ void FluidCoupling::checkStartUp(const Scene& scene, double particleTimeStep_s) 
   const double uMax = *std::max_element(g.inletInterstitial_m_s.begin(), g.inletInterstitial_m_s.end());
   const double dMin = gas_->faces().shortestDistance_m();
   const double courant = (c + uMax) * g.timeStep_s / dMin;
-  const std::string steps = "integration.time_step_s x fluid.steps_per_particle_step = " +
-                            fmt("%.4g", particleTimeStep_s) + " s x " + std::to_string(stepsPerGasStep_);
+  const std::string steps =
+      "integration.time_step_s x fluid.steps_per_particle_step = " + formatted("%.4g", particleTimeStep_s) + " s x " +
+      std::to_string(stepsPerGasStep_);
   if (courant > c_maxAcousticCourant)
     throw InputError(scene.where("fluid.steps_per_particle_step") + ": gas step " + steps +
-                     " gives an acoustic Courant number (c_T + |u|) dt / d_min = " + fmt("%.3g", courant) + " > " +
-                     fmt("%.2g", c_maxAcousticCourant) + " (c_T = " + fmt("%.1f", c) + " m/s, d_min = " +
-                     fmt("%.3g", dMin * 1e3) + " mm; physics.md 6.3, hazard 16): use a smaller gas step");
+                     " gives an acoustic Courant number (c_T + |u|) dt / d_min = " + formatted("%.3g", courant) +
+                     " > " + formatted("%.2g", c_maxAcousticCourant) + " (c_T = " + formatted("%.1f", c) +
+                     " m/s, d_min = " + formatted("%.3g", dMin * 1e3) +
+                     " mm; physics.md 6.3, hazard 16): use a smaller gas step");
   // Drag stiffness at the densest voidage the drag law sees (hazard 17), at the inlet velocity.
   const double d = scene.getDouble("particles.diameter_m");
   const double rho = g.gas.initialDensity_kg_m3();
@@ -76,10 +73,11 @@ void FluidCoupling::checkStartUp(const Scene& scene, double particleTimeStep_s) 
   const double frozen_s = std::max(g.timeStep_s, refreshInterval_ * particleTimeStep_s);
   const double relaxation = frozen_s * beta / (eps * rho);
   if (relaxation > c_maxDragRelaxation)
-    throw InputError(scene.where(refreshInterval_ * particleTimeStep_s > g.timeStep_s ? "fluid.coupling_interval_steps"
-                                                                                     : "fluid.steps_per_particle_step") +
-                     ": drag frozen for " + fmt("%.3g", frozen_s) + " s gives dt beta / (eps rho_g) = " +
-                     fmt("%.3g", relaxation) + " > 0.54 at eps = " + fmt("%.2f", eps) +
+    throw InputError(scene.where(refreshInterval_ * particleTimeStep_s > g.timeStep_s
+                                     ? "fluid.coupling_interval_steps"
+                                     : "fluid.steps_per_particle_step") +
+                     ": drag frozen for " + formatted("%.3g", frozen_s) + " s gives dt beta / (eps rho_g) = " +
+                     formatted("%.3g", relaxation) + " > 0.54 at eps = " + formatted("%.2f", eps) +
                      " (physics.md 6.3, hazard 17): the dense-bed cells would diverge");
 }
 
@@ -170,8 +168,8 @@ void FluidCoupling::refresh(const dem::ParticleState& s) {
       const fluid::CellIndex ci = grid_->cellIndex(c);
       throw InstabilityError("gas cell (annulus " + std::to_string(ci.annulus) + ", sector " +
                              std::to_string(ci.sector) + ", layer " + std::to_string(ci.layer) + ") has voidage " +
-                             fmt("%.4g", eps[c]) + " < fluid.voidage_error_below = " + fmt("%.3g", voidageErrorBelow_) +
-                             " at step " + std::to_string(s.step) +
+                             formatted("%.4g", eps[c]) + " < fluid.voidage_error_below = " +
+                             formatted("%.3g", voidageErrorBelow_) + " at step " + std::to_string(s.step) +
                              ": particles overlap far more than a packing allows (contact time step or stiffness?)");
     }
     eps[c] = std::min(eps[c], 1.0);  // > 1 only by rounding (physics.md 7.4)

@@ -8,6 +8,7 @@
 #include <string>
 
 #include "common/errors.h"
+#include "common/format.h"
 #include "simulate/dem/contact/hertz_tsuji.h"
 
 namespace fbmr::dem {
@@ -330,14 +331,6 @@ void DemSystem::step() {
   timings_.check_s += seconds(t0, Clock::now());
 }
 
-namespace {
-std::string fmt(const char* f, double v) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, f, v);
-  return buf;
-}
-}  // namespace
-
 std::size_t DemSystem::firstEscapedParticle() const {
   const std::size_t n = state_.size();
   constexpr std::size_t block = 4096;
@@ -351,23 +344,23 @@ void DemSystem::checkStability(std::size_t bad) const {
   const ParticleState& s = state_;
   const std::size_t n = s.size();
   if (bad >= n && lastStats_.maxOverlapFraction <= config_.maxOverlapFraction) return;
-  const std::string where = "step " + std::to_string(s.step) + " (t = " + fmt("%.6g", s.time_s) + " s)";
+  const std::string where = "step " + std::to_string(s.step) + " (t = " + formatted("%.6g", s.time_s) + " s)";
   const double dt = config_.timeStep_s;
   // Hertz contact time of the particle pair at 2 m/s: the resolution the step must give.
   const double r0 = n ? s.radius[0] : 0.0, m0 = n ? s.mass[0] : 0.0;
   const double Estar = contact::effectiveYoungs(config_.particle.youngs_pa, config_.particle.poisson,
                                                 config_.particle.youngs_pa, config_.particle.poisson);
   const double tc = contact::hertzContactTime(0.5 * m0, Estar, 0.5 * r0, 2.0);
-  const std::string cause = "likely cause: integration.time_step_s = " + fmt("%.3g", dt) +
+  const std::string cause = "likely cause: integration.time_step_s = " + formatted("%.3g", dt) +
                             " s too large for the contact stiffness (Hertz contact time at 2 m/s is " +
-                            fmt("%.3g", tc) + " s = " + fmt("%.0f", tc / dt) +
+                            formatted("%.3g", tc) + " s = " + formatted("%.0f", tc / dt) +
                             " steps; keep at least ~20), or an initial packing that overlaps";
   if (bad < n) {
     const double x = s.position.x[bad], y = s.position.y[bad], z = s.position.z[bad];
     const bool finite = std::isfinite(x) && std::isfinite(y) && std::isfinite(z);
     throw InstabilityError(where + ": particle " + std::to_string(s.id[bad]) +
-                           (finite ? " left the domain at (" + fmt("%.4g", x) + ", " + fmt("%.4g", y) + ", " +
-                                         fmt("%.4g", z) + ") m"
+                           (finite ? " left the domain at (" + formatted("%.4g", x) + ", " + formatted("%.4g", y) +
+                                         ", " + formatted("%.4g", z) + ") m"
                                    : " has a non-finite position or velocity") +
                            "; " + cause);
   }
@@ -376,9 +369,9 @@ void DemSystem::checkStability(std::size_t bad) const {
     static const char* wallNames[] = {"the cylinder wall", "the distributor plate", "the lid"};
     const std::string other = wc.j >= 0 ? "particle " + std::to_string(s.id[wc.j]) : wallNames[-1 - wc.j];
     throw InstabilityError(where + ": particle " + std::to_string(s.id[wc.i]) + " overlaps " + other + " by " +
-                           fmt("%.3g", 100 * wc.overlapFraction) + " % of its diameter (limit " +
-                           fmt("%.3g", 100 * config_.maxOverlapFraction) +
-                           " %, contact.max_overlap_fraction); " + cause);
+                           formatted("%.3g", 100 * wc.overlapFraction) + " % of its diameter (limit " +
+                           formatted("%.3g", 100 * config_.maxOverlapFraction) + " %, contact.max_overlap_fraction); " +
+                           cause);
   }
 }
 

@@ -8,6 +8,7 @@
 
 #include "common/constants.h"
 #include "common/errors.h"
+#include "common/format.h"
 #include "common/scene.h"
 
 namespace fbmr::fluid {
@@ -15,12 +16,6 @@ namespace {
 
 // Relative mismatch allowed between N_r dr and the tube radius (a typed-in 3.6666667e-3 passes).
 constexpr double c_wallMatchTolerance = 1e-6;
-
-std::string formatNumber(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.6g", v);
-  return buf;
-}
 
 // floor(x) as an index clamped to [0, n - 1]; NaN gives 0.
 int clampedIndex(double x, int n) noexcept {

@@ -8,6 +8,7 @@
 
 #include "common/constants.h"
 #include "common/errors.h"
+#include "common/format.h"
 
 namespace fbmr::fluid {
 namespace {
@@ -17,12 +18,6 @@ namespace {
 constexpr double c_integerTolerance = 1e-6;
 // Fine planes closer than this fraction of the smaller cell size to a fluid plane are moved onto it.
 constexpr double c_snapFraction = 1e-6;
-
-std::string formatNumber(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.6g", v);
-  return buf;
-}
 
 std::string prefixed(const std::string& origin, const std::string& message) {
   return origin.empty() ? message : origin + ": " + message;

@@ -4,25 +4,18 @@
 #include <string>
 
 #include "common/errors.h"
+#include "common/format.h"
 #include "common/scene.h"
 
 namespace fbmr {
-
-namespace {
-std::string num(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.6g", v);
-  return buf;
-}
-}  // namespace
 
 OutputSchedule OutputSchedule::fromScene(const Scene& scene) {
   OutputSchedule s;
   const double duration = scene.getDouble("run.duration_s");
   s.settle_s_ = scene.getDouble("run.settle_s");
   if (s.settle_s_ > duration)
-    throw InputError(scene.where("run.settle_s") + " = " + num(s.settle_s_) + ": must not exceed run.duration_s = " +
-                     num(duration));
+    throw InputError(scene.where("run.settle_s") + " = " + formatNumber(s.settle_s_) +
+                     ": must not exceed run.duration_s = " + formatNumber(duration));
   s.frameInterval_s_ = scene.getDouble("output.frames.interval_s");
   // A small tolerance so that duration = settle + k * interval includes frame k.
   s.frames_ = static_cast<std::uint64_t>(std::floor((duration - s.settle_s_) / s.frameInterval_s_ + 1e-9)) + 1;
@@ -34,19 +27,19 @@ OutputSchedule OutputSchedule::fromScene(const Scene& scene) {
     const double window = scene.getDouble("mr.window_s");
     const double samples = window / m.sampleInterval_s;
     if (std::abs(samples - std::round(samples)) > 1e-6 * samples)
-      throw InputError(scene.where("mr.window_s") + " = " + num(window) +
-                       ": must be a whole number of mr.sample_interval_s = " + num(m.sampleInterval_s));
+      throw InputError(scene.where("mr.window_s") + " = " + formatNumber(window) +
+                       ": must be a whole number of mr.sample_interval_s = " + formatNumber(m.sampleInterval_s));
     m.samplesPerWindow = static_cast<std::uint32_t>(std::llround(samples)) + 1;
     if (window >= m.excitationInterval_s)
-      throw InputError(scene.where("mr.window_s") + " = " + num(window) +
-                       ": must be shorter than mr.excitation_interval_s = " + num(m.excitationInterval_s));
+      throw InputError(scene.where("mr.window_s") + " = " + formatNumber(window) +
+                       ": must be shorter than mr.excitation_interval_s = " + formatNumber(m.excitationInterval_s));
     m.windows = static_cast<std::uint32_t>(scene.getInt("mr.averages") * scene.getInt("map.nz"));
     m.firstExcitation_s = s.settle_s_;
     const double needed = m.windowStart_s(m.windows - 1) + window;
     if (needed > duration * (1 + 1e-12))
-      throw InputError(scene.where("run.duration_s") + " = " + num(duration) + ": too short for " +
+      throw InputError(scene.where("run.duration_s") + " = " + formatNumber(duration) + ": too short for " +
                        std::to_string(m.windows) + " excitations (mr.averages x map.nz); needs at least " +
-                       num(needed) + " s");
+                       formatNumber(needed) + " s");
     s.mr_ = m;
   }
   return s;

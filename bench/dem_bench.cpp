@@ -83,8 +83,8 @@ int main(int argc, char** argv) {
     std::printf("Loop time of %.6g on %d procs for %d steps with %zu atoms\n", s, threads, steps, start.size());
     std::printf("Pair   | | %.6g   (pair loop)\n", pair);
     std::printf("Neigh  | | %.6g   (list checks and builds)\n", neigh);
-    std::printf("Modify | | %.6g   (walls %.6g, integrate %.6g)\n", modify, t.walls_s - before.walls_s,
-                t.integrate_s - before.integrate_s);
+    // (AB3 does the walls inside its update pass, so only velocity Verlet times them apart.)
+    std::printf("Modify | | %.6g   (walls and integrate; walls timed apart %.6g)\n", modify, t.walls_s - before.walls_s);
     std::printf("Other  | | %.6g   (stability checks and the rest)\n", s - pair - neigh - modify);
     std::printf("particle-steps/s %.4g; %.2f contacts/particle; %llu list builds; peak RSS %.1f MiB\n",
                 static_cast<double>(steps) * start.size() / s, d.contactsPerParticle,

@@ -59,11 +59,17 @@ int main(int argc, char** argv) {
         }
         sys.run(20);  // warm-up: first list build, AB3 start-up, first voidage
         const coupling::CouplingTimings before = gas ? gas->timings() : coupling::CouplingTimings{};
+        const DemTimings demBefore = sys.timings();
         const auto t0 = std::chrono::steady_clock::now();
         sys.run(static_cast<std::uint64_t>(steps));
         const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
         const double rate = static_cast<double>(steps) * start.size() / s;
-        std::printf("run %d %-8s %.4g particle-steps/s (%.3f s)\n", r, coupled ? "coupled" : "dem-only", rate, s);
+        const DemTimings d = sys.timings();
+        const double ms = 1e3 / steps;
+        // The DEM's own parts: a coupled run also slows them (the coupling's arrays share the caches).
+        std::printf("run %d %-8s %.4g particle-steps/s (%.3f s); DEM ms/step: pairs %.3f, neighbours %.3f, integrate %.3f\n",
+                    r, coupled ? "coupled" : "dem-only", rate, s, (d.pair_s - demBefore.pair_s) * ms,
+                    (d.neighbour_s - demBefore.neighbour_s) * ms, (d.integrate_s - demBefore.integrate_s) * ms);
         if (!coupled) bestDem = std::max(bestDem, rate);
         if (coupled && rate > bestCoupled) {
           bestCoupled = rate;

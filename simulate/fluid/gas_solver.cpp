@@ -31,7 +31,7 @@ GasSolver::GasSolver(const CylindricalGrid& grid, GasConfig config) : faces_(gri
   for (auto* v : {&rhoB_, &uxB_, &uyB_, &wB_, &latMass_, &latMx_, &latMy_, &latMz_, &latPx_, &latPy_}) v->assign(nTop, 0.0);
   for (auto& h : rhs_)
     for (auto& f : h) f.assign(n, 0.0);
-  for (auto& g : momGrad_) g.assign(n, 0.0);
+  cellPack_.assign(c_packStride * n, 0.0);
   for (auto* v : {&recUx_, &recUy_, &recUz_}) v->assign(n, 0.0);
   for (auto& h : outletRhs_)
     for (auto& f : h) f.assign(nTop, 0.0);
@@ -52,7 +52,7 @@ GasSolver::GasSolver(const CylindricalGrid& grid, GasConfig config) : faces_(gri
   const std::size_t topLayerStart = grid.cellsPerLayer() * (grid.layers() - 1);
   for (std::uint32_t k = 0; k < interior.size(); ++k)
     if (interior[k].left >= topLayerStart && interior[k].right >= topLayerStart) topInPlaneFaces_.push_back(k);
-  for (auto* v : {&faceA_, &faceB_, &faceC_, &faceD_}) v->assign(interior.size(), 0.0);
+  faceValues_.assign(c_faceValues * interior.size(), 0.0);
 
   // Hydrostatic rest state: dp/dz = -rho g = -p g / c^2, p(H) = p_infinity, so
   // p(z) = p_inf exp(g (H - z) / c^2) (isothermal atmosphere).
@@ -140,17 +140,18 @@ void GasSolver::updatePrimitives() {
   for (std::size_t k = 0; k < interior.size(); ++k) {
     const InteriorFace& f = interior[k];
     const double pf = 0.5 * (p_[f.left] + p_[f.right]);
-    faceA_[k] = pf * f.area_m2.x;
-    faceB_[k] = pf * f.area_m2.y;
-    faceC_[k] = pf * f.area_m2.z;
+    double* v = faceValues_.data() + c_faceValues * k;
+    v[0] = pf * f.area_m2.x;
+    v[1] = pf * f.area_m2.y;
+    v[2] = pf * f.area_m2.z;
   }
 #pragma omp parallel for schedule(static) if (parallel)
   for (std::size_t c = 0; c < n; ++c) {
     double gx = 0.0, gy = 0.0, gz = 0.0;
     for (std::uint32_t e = cellFaceOffset_[c]; e < cellFaceOffset_[c + 1]; ++e) {
-      const std::uint32_t k = cellFace_[e];
+      const double* v = faceValues_.data() + c_faceValues * cellFace_[e];
       const double sign = cellSign_[e];
-      gx += sign * faceA_[k], gy += sign * faceB_[k], gz += sign * faceC_[k];
+      gx += sign * v[0], gy += sign * v[1], gz += sign * v[2];
     }
     gradX_[c] = gx, gradY_[c] = gy, gradZ_[c] = gz;
   }
@@ -161,10 +162,23 @@ void GasSolver::updatePrimitives() {
   for (const BoundaryFace& f : faces_.bottom()) gradZ_[f.cell] += bottomFacePressure(f) * f.area_m2.z;
   for (std::size_t f = 0; f < top.size(); ++f) gradZ_[top[f].cell] += soundSpeed2_ * rhoB_[f] * top[f].area_m2.z;
   const double invV = 1.0 / cellVolume_;
+#pragma omp parallel for schedule(static) if (parallel)
   for (std::size_t c = 0; c < n; ++c) {
     gradX_[c] *= invV;
     gradY_[c] *= invV;
     gradZ_[c] *= invV;
+  }
+}
+
+void GasSolver::packCells() {
+  const std::size_t n = alpha_.size();
+#pragma omp parallel for schedule(static) if (n >= c_minParallelCells)
+  for (std::size_t c = 0; c < n; ++c) {
+    double* r = cellPack_.data() + c_packStride * c;
+    r[c_packM] = mx_[c], r[c_packM + 1] = my_[c], r[c_packM + 2] = mz_[c];
+    r[c_packEps] = eps_[c], r[c_packP] = p_[c];
+    r[c_packU] = ux_[c], r[c_packU + 1] = uy_[c], r[c_packU + 2] = uz_[c];
+    r[c_packGradP] = gradX_[c], r[c_packGradP + 1] = gradY_[c], r[c_packGradP + 2] = gradZ_[c];
   }
 }
 
@@ -180,14 +194,17 @@ double GasSolver::bottomFacePressure(const BoundaryFace& f) const noexcept {
   return 1.5 * p_[f.cell] - 0.5 * p_[f.cell + faces_.grid().cellsPerLayer()];
 }
 
-double GasSolver::interiorMassFlux(const InteriorFace& f) const noexcept {
-  const std::size_t L = f.left, R = f.right;
+double GasSolver::interiorMassFlux(const InteriorFace& f, const double* L, const double* R) const noexcept {
   const Vec3d& S = f.area_m2;
-  const double central = 0.5 * ((mx_[L] + mx_[R]) * S.x + (my_[L] + my_[R]) * S.y + (mz_[L] + mz_[R]) * S.z);
-  const double epsF = 0.5 * (eps_[L] + eps_[R]);
+  const double* mL = L + c_packM;
+  const double* mR = R + c_packM;
+  const double central = 0.5 * ((mL[0] + mR[0]) * S.x + (mL[1] + mR[1]) * S.y + (mL[2] + mR[2]) * S.z);
+  const double epsF = 0.5 * (L[c_packEps] + R[c_packEps]);
   const Vec3d& d = f.leftToRight_m;
+  const double* gL = L + c_packGradP;
+  const double* gR = R + c_packGradP;
   const double thirdDifference =
-      (p_[R] - p_[L]) - 0.5 * ((gradX_[L] + gradX_[R]) * d.x + (gradY_[L] + gradY_[R]) * d.y + (gradZ_[L] + gradZ_[R]) * d.z);
+      (R[c_packP] - L[c_packP]) - 0.5 * ((gL[0] + gR[0]) * d.x + (gL[1] + gR[1]) * d.y + (gL[2] + gR[2]) * d.z);
   return central - (config_.pressureDissipation / soundSpeed_) * epsF * f.areaMagnitude_m2 * thirdDifference;
 }
 
@@ -204,14 +221,19 @@ void GasSolver::reconstructVelocity() {
   const auto& interior = faces_.interior();
   const std::size_t n = recUx_.size();
   const bool parallel = n >= c_minParallelCells;
+  packCells();
+  const double* pack = cellPack_.data();
 #pragma omp parallel for schedule(static) if (parallel)
-  for (std::size_t k = 0; k < interior.size(); ++k) faceA_[k] = interiorMassFlux(interior[k]);
+  for (std::size_t k = 0; k < interior.size(); ++k) {
+    const InteriorFace& f = interior[k];
+    faceValues_[c_faceValues * k] = interiorMassFlux(f, pack + c_packStride * f.left, pack + c_packStride * f.right);
+  }
 #pragma omp parallel for schedule(static) if (parallel)
   for (std::size_t c = 0; c < n; ++c) {
     double x = 0.0, y = 0.0, z = 0.0;
     for (std::uint32_t e = cellFaceOffset_[c]; e < cellFaceOffset_[c + 1]; ++e) {
       const std::uint32_t k = cellFace_[e];
-      const double mdotOut = cellSign_[e] * faceA_[k];
+      const double mdotOut = cellSign_[e] * faceValues_[c_faceValues * k];
       const Vec3d& xf = interior[k].centroid_m;
       x += mdotOut * (xf.x - centroid[c].x);
       y += mdotOut * (xf.y - centroid[c].y);
@@ -236,11 +258,14 @@ void GasSolver::reconstructVelocity() {
 void GasSolver::updateMomentumGradient() {
   // Green-Gauss gradient of m (G_ab = dm_a/dx_b), face value the mean of the two cells; boundary
   // faces take the cell's own m (wall, top) or the inflow's (bottom). Only for the dissipation below.
+  // Written into each cell's row of cellPack_ (packCells() first: the face values read m there).
+  double* pack = cellPack_.data();
   auto add = [&](std::size_t c, const double mf[3], const Vec3d& S, double sign) {
+    double* G = pack + c_packStride * c + c_packGradM;
     for (int a = 0; a < 3; ++a) {
-      momGrad_[3 * a + 0][c] += sign * mf[a] * S.x;
-      momGrad_[3 * a + 1][c] += sign * mf[a] * S.y;
-      momGrad_[3 * a + 2][c] += sign * mf[a] * S.z;
+      G[3 * a + 0] += sign * mf[a] * S.x;
+      G[3 * a + 1] += sign * mf[a] * S.y;
+      G[3 * a + 2] += sign * mf[a] * S.z;
     }
   };
   const auto& interior = faces_.interior();
@@ -249,9 +274,12 @@ void GasSolver::updateMomentumGradient() {
 #pragma omp parallel for schedule(static) if (parallel)
   for (std::size_t k = 0; k < interior.size(); ++k) {
     const InteriorFace& f = interior[k];
-    faceA_[k] = 0.5 * (mx_[f.left] + mx_[f.right]);
-    faceB_[k] = 0.5 * (my_[f.left] + my_[f.right]);
-    faceC_[k] = 0.5 * (mz_[f.left] + mz_[f.right]);
+    const double* mL = pack + c_packStride * f.left + c_packM;
+    const double* mR = pack + c_packStride * f.right + c_packM;
+    double* v = faceValues_.data() + c_faceValues * k;
+    v[0] = 0.5 * (mL[0] + mR[0]);
+    v[1] = 0.5 * (mL[1] + mR[1]);
+    v[2] = 0.5 * (mL[2] + mR[2]);
   }
 #pragma omp parallel for schedule(static) if (parallel)
   for (std::size_t c = 0; c < n; ++c) {
@@ -259,7 +287,7 @@ void GasSolver::updateMomentumGradient() {
     for (std::uint32_t e = cellFaceOffset_[c]; e < cellFaceOffset_[c + 1]; ++e) {
       const std::uint32_t k = cellFace_[e];
       const double sign = cellSign_[e];
-      const double mf[3] = {faceA_[k], faceB_[k], faceC_[k]};
+      const double* mf = faceValues_.data() + c_faceValues * k;
       const Vec3d& S = interior[k].area_m2;
       for (int a = 0; a < 3; ++a) {
         G[3 * a + 0] += sign * mf[a] * S.x;
@@ -267,7 +295,8 @@ void GasSolver::updateMomentumGradient() {
         G[3 * a + 2] += sign * mf[a] * S.z;
       }
     }
-    for (int q = 0; q < 9; ++q) momGrad_[q][c] = G[q];
+    double* out = pack + c_packStride * c + c_packGradM;
+    for (int q = 0; q < 9; ++q) out[q] = G[q];
   }
   for (const auto* list : {&faces_.wall(), &faces_.top()})
     for (const BoundaryFace& f : *list) {
@@ -279,11 +308,15 @@ void GasSolver::updateMomentumGradient() {
     add(f.cell, mf, f.area_m2, 1.0);
   }
   const double invV = 1.0 / cellVolume_;
-  for (auto& g : momGrad_)
-    for (double& v : g) v *= invV;
+#pragma omp parallel for schedule(static) if (parallel)
+  for (std::size_t c = 0; c < n; ++c) {
+    double* G = pack + c_packStride * c + c_packGradM;
+    for (int q = 0; q < 9; ++q) G[q] *= invV;
+  }
 }
 
 void GasSolver::computeRhs() {
+  packCells();
   updateMomentumGradient();
   auto& [mass, momX, momY, momZ] = rhs_[0];
   std::fill(latMass_.begin(), latMass_.end(), 0.0);
@@ -310,11 +343,12 @@ void GasSolver::computeRhs() {
 #pragma omp parallel for schedule(static) if (parallel)
   for (std::size_t k = 0; k < interior.size(); ++k) {
     const InteriorFace& f = interior[k];
-    const std::size_t L = f.left, R = f.right;
+    const double* L = cellPack_.data() + c_packStride * f.left;
+    const double* R = cellPack_.data() + c_packStride * f.right;
     const Vec3d& S = f.area_m2;
-    const double epsF = 0.5 * (eps_[L] + eps_[R]);
+    const double epsF = 0.5 * (L[c_packEps] + R[c_packEps]);
     const Vec3d& d = f.leftToRight_m;
-    const double mdot = interiorMassFlux(f);  // kg/s, L -> R
+    const double mdot = interiorMassFlux(f, L, R);  // kg/s, L -> R
     // Momentum dissipation: a face pressure -xi_m c_T / 2 times the third difference of the normal
     // mass flux m . n, which damps the odd-even mode of m that the central mass flux cannot see.
     const double invA = 1.0 / f.areaMagnitude_m2;
@@ -322,34 +356,42 @@ void GasSolver::computeRhs() {
     double averagedSlope = 0.0;  // n . ((G_L + G_R) / 2) d
     {
       const double n3[3] = {nx, ny, nz}, d3[3] = {d.x, d.y, d.z};
+      const double* GL = L + c_packGradM;
+      const double* GR = R + c_packGradM;
       for (int a = 0; a < 3; ++a)
-        for (int b = 0; b < 3; ++b) averagedSlope += n3[a] * 0.5 * (momGrad_[3 * a + b][L] + momGrad_[3 * a + b][R]) * d3[b];
+        for (int b = 0; b < 3; ++b) averagedSlope += n3[a] * 0.5 * (GL[3 * a + b] + GR[3 * a + b]) * d3[b];
     }
+    const double* mL = L + c_packM;
+    const double* mR = R + c_packM;
     const double fluxThirdDifference =
-        nx * (mx_[R] - mx_[L]) + ny * (my_[R] - my_[L]) + nz * (mz_[R] - mz_[L]) - averagedSlope;
+        nx * (mR[0] - mL[0]) + ny * (mR[1] - mL[1]) + nz * (mR[2] - mL[2]) - averagedSlope;
     const double dissipativePressure = -momentumDissipation * fluxThirdDifference;  // Pa
     const double pressureFlux = epsF * dissipativePressure;                        // times S: N
-    const std::size_t up = mdot >= 0.0 ? L : R;
+    const double* uUp = (mdot >= 0.0 ? L : R) + c_packU;
+    const double* uL = L + c_packU;
+    const double* uR = R + c_packU;
     const double viscous = mu * epsF * f.areaMagnitude_m2 / f.distance_m;  // kg/s: times (u_R - u_L)
-    faceA_[k] = mdot;
-    faceB_[k] = mdot * ux_[up] - viscous * (ux_[R] - ux_[L]) + pressureFlux * S.x;
-    faceC_[k] = mdot * uy_[up] - viscous * (uy_[R] - uy_[L]) + pressureFlux * S.y;
-    faceD_[k] = mdot * uz_[up] - viscous * (uz_[R] - uz_[L]) + pressureFlux * S.z;
+    double* v = faceValues_.data() + c_faceValues * k;
+    v[0] = mdot;
+    v[1] = mdot * uUp[0] - viscous * (uR[0] - uL[0]) + pressureFlux * S.x;
+    v[2] = mdot * uUp[1] - viscous * (uR[1] - uL[1]) + pressureFlux * S.y;
+    v[3] = mdot * uUp[2] - viscous * (uR[2] - uL[2]) + pressureFlux * S.z;
   }
 #pragma omp parallel for schedule(static) if (parallel)
   for (std::size_t c = 0; c < n; ++c) {
     double dm = 0.0, fx = 0.0, fy = 0.0, fz = 0.0;
     for (std::uint32_t e = cellFaceOffset_[c]; e < cellFaceOffset_[c + 1]; ++e) {
-      const std::uint32_t k = cellFace_[e];
+      const double* v = faceValues_.data() + c_faceValues * cellFace_[e];
       const double sign = cellSign_[e];  // out of the left cell, into the right one
-      dm -= sign * faceA_[k], fx -= sign * faceB_[k], fy -= sign * faceC_[k], fz -= sign * faceD_[k];
+      dm -= sign * v[0], fx -= sign * v[1], fy -= sign * v[2], fz -= sign * v[3];
     }
     mass[c] = dm, momX[c] = fx, momY[c] = fy, momZ[c] = fz;
   }
   for (const std::uint32_t k : topInPlaneFaces_) {  // the in-plane faces of the top layer
     const InteriorFace& f = interior[k];
     const std::size_t L = f.left, R = f.right, a = L - topLayerStart, b = R - topLayerStart;
-    const double mdot = faceA_[k], fx = faceB_[k], fy = faceC_[k], fz = faceD_[k];
+    const double* v = faceValues_.data() + c_faceValues * k;
+    const double mdot = v[0], fx = v[1], fy = v[2], fz = v[3];
     const Vec3d& S = f.area_m2;
     const double pf = 0.5 * (p_[L] + p_[R]);
     latMass_[a] -= mdot;
@@ -394,7 +436,8 @@ void GasSolver::computeRhs() {
   }
   // Cell sources: -eps V grad p (model A), -F_particles (drag reaction), alpha g V along -z.
   const double invV = 1.0 / cellVolume_, g = config_.gravity_m_s2;
-  for (std::size_t c = 0; c < mass.size(); ++c) {
+#pragma omp parallel for schedule(static) if (parallel)
+  for (std::size_t c = 0; c < n; ++c) {
     momX[c] = (momX[c] - particleFx_[c]) * invV - eps_[c] * gradX_[c];
     momY[c] = (momY[c] - particleFy_[c]) * invV - eps_[c] * gradY_[c];
     momZ[c] = (momZ[c] - particleFz_[c]) * invV - eps_[c] * gradZ_[c] - alpha_[c] * g;
@@ -484,7 +527,9 @@ void GasSolver::step() {
     const auto& f0 = rhs_[0][q];
     const auto& f1 = rhs_[1][q];
     const auto& f2 = rhs_[2][q];
-    for (std::size_t c = 0; c < y.size(); ++c) y[c] += ab3Increment(depth, h, f0[c], f1[c], f2[c]);
+    const std::size_t n = y.size();
+#pragma omp parallel for schedule(static) if (n >= c_minParallelCells)
+    for (std::size_t c = 0; c < n; ++c) y[c] += ab3Increment(depth, h, f0[c], f1[c], f2[c]);
   }
   if (config_.outlet == OutletKind::characteristic) {
     std::array<std::vector<double>*, c_outletFields> outlet{&rhoB_, &uxB_, &uyB_, &wB_};

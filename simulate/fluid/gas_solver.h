@@ -153,12 +153,14 @@ class GasSolver {
  private:
   void updatePrimitives();      // p, u and the Green-Gauss gradient from alpha, m, eps and the outlet state
   void computeRhs();            // into rhs_[0]
-  void updateMomentumGradient();  // momGrad_ from m
+  void packCells();              // cellPack_'s state part from m, eps, p, u and grad p
+  void updateMomentumGradient();  // cellPack_'s grad m part from m
   // Whether p, u and grad p (updatePrimitives) belong to the current state and voidage: the
   // coupling's updateFields and the step that follows it would otherwise compute them twice.
   bool primitivesCurrent_ = false;
   void reconstructVelocity();     // recU*_ from the face mass fluxes
-  double interiorMassFlux(const InteriorFace& f) const noexcept;  // kg/s, left -> right
+  // kg/s, left -> right; L and R are the two cells' rows of cellPack_.
+  double interiorMassFlux(const InteriorFace& f, const double* L, const double* R) const noexcept;
   // Superficial mass flux rho_c eps_in u_in through a distributor face (kg m^-2 s^-1, physics.md 8.2).
   double inletMassFlux(const BoundaryFace& f) const noexcept;
   double bottomFacePressure(const BoundaryFace& f) const noexcept;  // Pa, at z = 0
@@ -177,7 +179,10 @@ class GasSolver {
   std::vector<double> cellSign_;  // per entry: +1 if the cell is the face's left cell, -1 if its right
                                  // (a multiply, not a branch: x + (-1) y is x - y exactly)
   std::vector<std::uint32_t> topInPlaneFaces_;  // interior faces with both cells in the top layer
-  std::vector<double> faceA_, faceB_, faceC_, faceD_;  // per interior face, meaning per loop
+  // Per interior face, c_faceValues interleaved values whose meaning depends on the loop (one
+  // cache line per face in the per-cell sums instead of four).
+  static constexpr std::size_t c_faceValues = 4;
+  std::vector<double> faceValues_;
   // (Worth a parallel region only on grids this large; the paper's has 2300 cells.)
   static constexpr std::size_t c_minParallelCells = 1024;
   GasConfig config_;
@@ -185,8 +190,13 @@ class GasSolver {
   std::vector<double> alpha_, mx_, my_, mz_, eps_;
   std::vector<double> p_, ux_, uy_, uz_, gradX_, gradY_, gradZ_;
   std::vector<double> particleFx_, particleFy_, particleFz_;
-  std::array<std::vector<double>, 9> momGrad_;
-  std::vector<double> recUx_, recUy_, recUz_;  // G_ab = dm_a / dx_b at index 3 a + b
+  // What the face loops read of each cell, one row per cell (three cache lines for the two cells
+  // of a face instead of one per field and cell): m, eps, p, u, grad p at the c_pack* offsets, and
+  // the Green-Gauss gradient of m, G_ab = dm_a / dx_b at c_packGradM + 3 a + b.
+  static constexpr std::size_t c_packM = 0, c_packEps = 3, c_packP = 4, c_packU = 5, c_packGradP = 8,
+                               c_packGradM = 12, c_packStride = 24;
+  std::vector<double> cellPack_;
+  std::vector<double> recUx_, recUy_, recUz_;
   // Outlet boundary state per top face.
   std::vector<double> rhoB_, uxB_, uyB_, wB_;
   // Transverse (in-plane) parts of the top cells' right-hand sides, for the 3D outlet condition.

@@ -1,6 +1,7 @@
 #include "simulate/coupling/fluid_coupling.h"
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -19,6 +20,57 @@ constexpr double c_maxAcousticCourant = 0.3;
 constexpr double c_maxDragRelaxation = 0.54;  // dt beta / (eps rho_g): AB3 real-axis limit 6/11
 
 using Clock = std::chrono::steady_clock;
+
+// cell[c] = sum_i w_ic q_i for a per-particle 3-vector q_i = value(i) (N), over fixed blocks of
+// particles whose cell sums are added in block order: the same bits for any thread count. Returns
+// sum_i q_i, summed the same way. blockSums and blockTotals are scratch.
+template <class Value>
+std::array<double, 3> spreadInBlocks(const fluid::VoidageField& weights, std::size_t n, std::size_t cells,
+                                     const Value& value, std::vector<double>& blockSums,
+                                     std::vector<double>& blockTotals, std::vector<double>& cellX,
+                                     std::vector<double>& cellY, std::vector<double>& cellZ) {
+  constexpr std::size_t block = 4096;  // particles
+  const std::size_t blocks = (n + block - 1) / block;
+  blockSums.resize(blocks * 3 * cells);  // [block][cell][x, y, z]: one cache line per weight
+  blockTotals.assign(3 * blocks, 0.0);
+#pragma omp parallel for schedule(dynamic, 1) if (n >= dem::c_minParallelParticles)
+  for (std::size_t b = 0; b < blocks; ++b) {
+    double* sums = blockSums.data() + b * 3 * cells;
+    std::fill(sums, sums + 3 * cells, 0.0);
+    double sumX = 0.0, sumY = 0.0, sumZ = 0.0;
+    const std::size_t end = std::min(n, (b + 1) * block);
+    for (std::size_t i = b * block; i < end; ++i) {
+      const std::array<double, 3> q = value(i);
+      sumX += q[0], sumY += q[1], sumZ += q[2];
+      for (const fluid::CellWeight& w : weights.weights(i)) {
+        double* cell = sums + 3 * w.cell;
+        cell[0] += w.weight * q[0];
+        cell[1] += w.weight * q[1];
+        cell[2] += w.weight * q[2];
+      }
+    }
+    double* t = blockTotals.data() + 3 * b;
+    t[0] = sumX, t[1] = sumY, t[2] = sumZ;
+  }
+  // Per range of cells, the blocks' sums added block after block (streaming through each block's
+  // rows rather than striding across the blocks for every cell).
+  constexpr std::size_t range = 256;  // cells
+#pragma omp parallel for schedule(static) if (n >= dem::c_minParallelParticles)
+  for (std::size_t c0 = 0; c0 < cells; c0 += range) {
+    const std::size_t count = 3 * (std::min(cells, c0 + range) - c0);
+    double sum[3 * range] = {};
+    for (std::size_t b = 0; b < blocks; ++b) {
+      const double* f = blockSums.data() + b * 3 * cells + 3 * c0;
+      for (std::size_t j = 0; j < count; ++j) sum[j] += f[j];
+    }
+    for (std::size_t j = 0; j < count / 3; ++j)
+      cellX[c0 + j] = sum[3 * j], cellY[c0 + j] = sum[3 * j + 1], cellZ[c0 + j] = sum[3 * j + 2];
+  }
+  std::array<double, 3> total{};
+  for (std::size_t b = 0; b < blocks; ++b)
+    for (int q = 0; q < 3; ++q) total[q] += blockTotals[3 * b + q];
+  return total;
+}
 double since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
 
 }  // namespace
@@ -97,63 +149,51 @@ void FluidCoupling::applyVoidage(int stepsSinceRefresh) {
   if (stepsSinceRefresh == 0) gas_->updateFields();
 }
 
-void FluidCoupling::addForcesAndSpread(const dem::ParticleState& s, dem::Vec3Array& force) {
-  // One pass per fixed block of particles: F_d,i = k_i (u_i - v_i) and -V_i grad p_i onto the
-  // particle, and sum_i w_ic F_d,i into the block's cell sums with the same weights (hazard 12).
-  // The blocks' cell sums are then added in block order: the same bits for any thread count.
-  const std::size_t n = s.size(), cells = cellFx_.size();
-  const std::size_t blocks = (n + c_spreadBlock - 1) / c_spreadBlock;
-  blockSums_.resize(blocks * 3 * cells);
-  blockTotals_.assign(4 * blocks, 0.0);
+void FluidCoupling::spreadParticleForces(const dem::ParticleState& s) {
   const auto& v = s.velocity;
-#pragma omp parallel for schedule(dynamic, 1) if (n >= dem::c_minParallelParticles)
-  for (std::size_t b = 0; b < blocks; ++b) {
-    double* fx = blockSums_.data() + b * 3 * cells;
-    double* fy = fx + cells;
-    double* fz = fy + cells;
-    std::fill(fx, fx + 3 * cells, 0.0);
-    double sumX = 0.0, sumY = 0.0, sumZ = 0.0, pressureZ = 0.0;
-    const std::size_t end = std::min(n, (b + 1) * c_spreadBlock);
-    for (std::size_t i = b * c_spreadBlock; i < end; ++i) {
-      const double k = factor_[i];
-      const double dx = k * (gasUx_[i] - v.x[i]), dy = k * (gasUy_[i] - v.y[i]), dz = k * (gasUz_[i] - v.z[i]);
-      force.x[i] += dx + pressureForce_.x[i];
-      force.y[i] += dy + pressureForce_.y[i];
-      force.z[i] += dz + pressureForce_.z[i];
-      sumX += dx, sumY += dy, sumZ += dz, pressureZ += pressureForce_.z[i];
-      for (const fluid::CellWeight& w : voidage_.weights(i)) {
-        fx[w.cell] += w.weight * dx;
-        fy[w.cell] += w.weight * dy;
-        fz[w.cell] += w.weight * dz;
-      }
-    }
-    double* t = blockTotals_.data() + 4 * b;
-    t[0] = sumX, t[1] = sumY, t[2] = sumZ, t[3] = pressureZ;
+  const double* k = factor_.data();
+  const std::array<double, 3> moving = spreadInBlocks(
+      voidage_, s.size(), cellFx_.size(), [&](std::size_t i) {
+        return std::array<double, 3>{k[i] * v.x[i], k[i] * v.y[i], k[i] * v.z[i]};
+      },
+      blockSums_, blockTotals_, cellFx_, cellFy_, cellFz_);
+  double cellSumX = 0.0, cellSumY = 0.0, cellSum = 0.0;
+  for (std::size_t c = 0; c < cellFx_.size(); ++c) {
+    cellFx_[c] = frozenCellX_[c] - cellFx_[c];
+    cellFy_[c] = frozenCellY_[c] - cellFy_[c];
+    cellFz_[c] = frozenCellZ_[c] - cellFz_[c];
+    cellSumX += cellFx_[c], cellSumY += cellFy_[c], cellSum += cellFz_[c];
   }
-#pragma omp parallel for schedule(static) if (n >= dem::c_minParallelParticles)
-  for (std::size_t c = 0; c < cells; ++c) {
-    double x = 0.0, y = 0.0, z = 0.0;
-    for (std::size_t b = 0; b < blocks; ++b) {
-      const double* f = blockSums_.data() + b * 3 * cells;
-      x += f[c], y += f[cells + c], z += f[2 * cells + c];
-    }
-    cellFx_[c] = x, cellFy_[c] = y, cellFz_[c] = z;
-  }
-  double particleSumX = 0.0, particleSumY = 0.0, particleSum = 0.0, pressureSum = 0.0;
-  for (std::size_t b = 0; b < blocks; ++b) {
-    particleSumX += blockTotals_[4 * b], particleSumY += blockTotals_[4 * b + 1];
-    particleSum += blockTotals_[4 * b + 2], pressureSum += blockTotals_[4 * b + 3];
-  }
-  double cellSum = 0.0, cellSumX = 0.0, cellSumY = 0.0;
-  for (std::size_t c = 0; c < cells; ++c) {
-    cellSum += cellFz_[c];
-    cellSumX += cellFx_[c];
-    cellSumY += cellFy_[c];
-  }
+  const double particleSumX = frozenSumX_ - moving[0], particleSumY = frozenSumY_ - moving[1];
+  const double particleSum = frozenSumZ_ - moving[2];
   diag_.dragForceZ_N = particleSum;
-  diag_.pressureForceZ_N = pressureSum;
+  diag_.pressureForceZ_N = pressureSumZ_;
   diag_.momentumExchangeResidual_N =
       std::max({std::abs(cellSum - particleSum), std::abs(cellSumX - particleSumX), std::abs(cellSumY - particleSumY)});
+}
+
+void FluidCoupling::formFrozenForces() {
+  const std::size_t n = factor_.size();
+  for (auto* c : {&constX_, &constY_, &constZ_}) c->resize(n);
+#pragma omp parallel for schedule(static) if (n >= dem::c_minParallelParticles)
+  for (std::size_t i = 0; i < n; ++i) {
+    constX_[i] = factor_[i] * gasUx_[i] + pressureForce_.x[i];
+    constY_[i] = factor_[i] * gasUy_[i] + pressureForce_.y[i];
+    constZ_[i] = factor_[i] * gasUz_[i] + pressureForce_.z[i];
+  }
+  pressureSumZ_ = 0.0;
+  for (std::size_t i = 0; i < n; ++i) pressureSumZ_ += pressureForce_.z[i];
+  // (Restored into a new coupling: no weights yet; they are rebuilt, and this called again, at the
+  // next addForces.)
+  if (voidage_.particleCount() != n) return;
+  const double* k = factor_.data();
+  for (auto* c : {&frozenCellX_, &frozenCellY_, &frozenCellZ_}) c->resize(cellFx_.size());
+  const std::array<double, 3> sum = spreadInBlocks(
+      voidage_, n, cellFx_.size(), [&](std::size_t i) {
+        return std::array<double, 3>{k[i] * gasUx_[i], k[i] * gasUy_[i], k[i] * gasUz_[i]};
+      },
+      blockSums_, blockTotals_, frozenCellX_, frozenCellY_, frozenCellZ_);
+  frozenSumX_ = sum[0], frozenSumY_ = sum[1], frozenSumZ_ = sum[2];
 }
 
 void FluidCoupling::refresh(const dem::ParticleState& s) {
@@ -234,6 +274,7 @@ void FluidCoupling::refresh(const dem::ParticleState& s) {
     factor_[i] = fluid::dragFactor_kg_s(law, in);
   }
   diag_.dragVoidageClips += clips;
+  formFrozenForces();
   timings_.interpolateDrag_s += since(t0);
 }
 
@@ -244,6 +285,7 @@ void FluidCoupling::addForces(const dem::ParticleState& s, dem::Vec3Array& force
     // Restarted inside a coupling interval: the weights of the last refresh, from its positions.
     voidage_.update({refreshPosition_.x, refreshPosition_.y, refreshPosition_.z, s.radius});
     diag_.voidage = voidage_.stats(dragVoidageMin_);
+    formFrozenForces();
   }
   weightsFromCheckpoint_ = false;
   if (sinceRefresh == 0 || factor_.size() != s.size())
@@ -253,18 +295,18 @@ void FluidCoupling::addForces(const dem::ParticleState& s, dem::Vec3Array& force
   ++calls_;
   auto t0 = Clock::now();
   const std::size_t n = s.size();
-  if (!gasStep) {  // F_d = k (u - v) with this step's v; -V grad p was formed at the refresh
+  if (!deferred_) {  // F = c - k v with this step's v (inside a DemSystem its integrator adds it)
 #pragma omp parallel for schedule(static) if (n >= dem::c_minParallelParticles)
     for (std::size_t i = 0; i < n; ++i) {
-      const double k = factor_[i];
-      force.x[i] += k * (gasUx_[i] - s.velocity.x[i]) + pressureForce_.x[i];
-      force.y[i] += k * (gasUy_[i] - s.velocity.y[i]) + pressureForce_.y[i];
-      force.z[i] += k * (gasUz_[i] - s.velocity.z[i]) + pressureForce_.z[i];
+      force.x[i] += constX_[i] - factor_[i] * s.velocity.x[i];
+      force.y[i] += constY_[i] - factor_[i] * s.velocity.y[i];
+      force.z[i] += constZ_[i] - factor_[i] * s.velocity.z[i];
     }
     timings_.forces_s += since(t0);
-    return;
   }
-  addForcesAndSpread(s, force);  // and the back-coupling with the same weights (hazard 12)
+  if (!gasStep) return;
+  t0 = Clock::now();
+  spreadParticleForces(s);  // the back-coupling with the same weights (hazard 12)
   timings_.spread_s += since(t0);
   t0 = Clock::now();
   gas_->setParticleForce(cellFx_, cellFy_, cellFz_);
@@ -321,6 +363,7 @@ void FluidCoupling::restoreState(std::span<const double> saved) {
     pos += n;
   }
   weightsFromCheckpoint_ = true;
+  formFrozenForces();  // c_i now; A_c once the weights are rebuilt
   // The voidage weights are recomputed from the restored positions at the next gas step; between
   // gas steps only the frozen per-particle fields above are used.
 }

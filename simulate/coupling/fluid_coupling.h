@@ -8,9 +8,13 @@
 //     2. eps_i, u_i, (grad p)_i interpolated to each particle with the same weights w_ic;
 //     3. the drag factor k_i = 3 pi mu d eps_i F(eps_i*, Re_i) (eps_i* = max(eps_i, fluid.drag_voidage_min),
 //        each clip counted) - kept until the next gas step;
-//   every particle step: F_d,i = k_i (u_i - v_i) with the current v_i, F_gradp,i = -V_i (grad p)_i;
+//   every particle step: F_d,i = k_i (u_i - v_i) with the current v_i, F_gradp,i = -V_i (grad p)_i,
+//     i.e. F_i = c_i - k_i v_i with c_i = k_i u_i + F_gradp,i fixed at the refresh;
 //   on a gas step: S_p,c V_c = sum_i w_ic F_d,i spread with the same weights (so sum_c = sum_i to
-//     round-off, hazard 12), then one gas AB3 step of fluid.steps_per_particle_step x dt.
+//     round-off, hazard 12), as A_c - sum_i w_ic k_i v_i with A_c = sum_i w_ic k_i u_i spread at the
+//     refresh; then one gas AB3 step of fluid.steps_per_particle_step x dt.
+// Inside a DemSystem the particle force c_i - k_i v_i is added by the DEM's integrator in its own
+// pass (ExternalForce::deferLinearForce); called on its own, addForces adds it to `force`.
 // Particles see gas fields that are frozen between gas steps; with one gas step per particle
 // step (the paper's, the default) every quantity is current.
 //
@@ -46,8 +50,9 @@ struct CouplingDiagnostics {
   double bedPressureDrop_pa = 0.0;        // p(distributor) - p(outlet) - gas head (physics.md 9)
 };
 
-// Where the coupling's wall time goes (benchmarks): forces_s on particle steps between gas steps,
-// spread_s the particle forces and their spread onto the cells (one pass) on gas steps.
+// Where the coupling's wall time goes (benchmarks): forces_s the particle forces when addForces adds
+// them itself (not inside a DemSystem, whose integrator adds them), spread_s the spread of the
+// particle forces onto the cells on gas steps.
 struct CouplingTimings {
   double voidage_s = 0, interpolateDrag_s = 0, forces_s = 0, spread_s = 0, gas_s = 0;
 };
@@ -58,6 +63,11 @@ class FluidCoupling : public dem::ExternalForce {
   FluidCoupling(const Scene& scene, double particleTimeStep_s);
 
   void addForces(const dem::ParticleState& state, dem::Vec3Array& force) override;
+  bool deferLinearForce() override {
+    deferred_ = true;
+    return true;
+  }
+  dem::LinearVelocityForce linearForce() const override { return {factor_, constX_, constY_, constZ_}; }
   // Only when the next call refreshes: then every per-particle array is rebuilt from the state.
   bool rowsMayBeReordered() const override {
     return calls_ % static_cast<std::uint64_t>(refreshInterval_) == 0;
@@ -84,8 +94,10 @@ class FluidCoupling : public dem::ExternalForce {
  private:
   void refresh(const dem::ParticleState& state);  // steps 1-3 above
   void applyVoidage(int stepsSinceRefresh);        // the gas's voidage at this step (ramp)
-  // Gas steps: the particle forces and, in the same pass, cellF* = sum_i w_ic F_d,i.
-  void addForcesAndSpread(const dem::ParticleState& state, dem::Vec3Array& force);
+  // Gas steps: cellF* = sum_i w_ic F_d,i = A_c - sum_i w_ic k_i v_i, and the momentum diagnostics.
+  void spreadParticleForces(const dem::ParticleState& state);
+  // At a refresh (and after a restart): c_i = k_i u_i + F_gradp,i, and A_c = sum_i w_ic k_i u_i.
+  void formFrozenForces();
   void checkStartUp(const Scene& scene, double particleTimeStep_s) const;
 
   std::unique_ptr<fluid::CylindricalGrid> grid_;
@@ -95,13 +107,12 @@ class FluidCoupling : public dem::ExternalForce {
   double viscosity_pa_s_ = 0.0, dragVoidageMin_ = 0.3, voidageErrorBelow_ = 0.2;
   int stepsPerGasStep_ = 1;
   int refreshInterval_ = 1;  // fluid.coupling_interval_steps
-  static constexpr std::size_t c_spreadBlock = 4096;  // particles per block of the deterministic spread
   std::vector<double> epsPrevious_, epsNext_, epsRamp_;  // cell voidage at the last two refreshes
-  std::vector<double> blockSums_;    // [block][x, y, z][cell] (N)
+  std::vector<double> blockSums_;    // [block][cell][x, y, z] (N)
   // At a refresh, per cell: eps, u (3, m/s), grad p (3, Pa/m), rho_g (kg/m^3), interleaved.
   static constexpr std::size_t c_cellFieldCount = 8;
   std::vector<double> cellFields_;
-  std::vector<double> blockTotals_;  // [block][sum F_d x, y, z, sum F_p z] (N)
+  std::vector<double> blockTotals_;  // [block][x, y, z]: the particle sums of what was spread (N)
   dem::Vec3Array refreshPosition_;     // particle positions at the last refresh (checkpoints)
   bool weightsFromCheckpoint_ = false;  // restored: rebuild the weights from refreshPosition_
   std::uint64_t calls_ = 0;
@@ -109,6 +120,11 @@ class FluidCoupling : public dem::ExternalForce {
   // the particle; the pressure-gradient force -V_i (grad p)_i (N) is pressureForce_.
   std::vector<double> factor_, gasUx_, gasUy_, gasUz_;
   dem::Vec3Array pressureForce_;
+  std::vector<double> constX_, constY_, constZ_;           // c_i = k_i u_i + F_gradp,i (N)
+  std::vector<double> frozenCellX_, frozenCellY_, frozenCellZ_;  // A_c = sum_i w_ic k_i u_i (N)
+  double frozenSumX_ = 0, frozenSumY_ = 0, frozenSumZ_ = 0;  // sum_i k_i u_i (N)
+  double pressureSumZ_ = 0;                                // sum_i F_gradp,i . e_z (N)
+  bool deferred_ = false;            // a DemSystem's integrator adds c_i - k_i v_i
   std::vector<double> cellFx_, cellFy_, cellFz_;
   CouplingDiagnostics diag_;
   CouplingTimings timings_;

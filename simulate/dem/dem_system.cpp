@@ -134,6 +134,10 @@ void DemSystem::computeForces() {
   forcesZero_ = false;
   auto t0 = Clock::now();
   for (ExternalForce* f : external_) f->addForces(state_, force_);
+  linear_ = linearModel_ ? linearModel_->linearForce() : LinearVelocityForce{};
+  if (!linear_.empty() && (linear_.k_kg_s.size() != state_.size() || linear_.cx_N.size() != state_.size() ||
+                           linear_.cy_N.size() != state_.size() || linear_.cz_N.size() != state_.size()))
+    throw std::logic_error("ExternalForce::linearForce: one value per particle is needed");
   auto t1 = Clock::now();
   const bool rebuild = rebuildKnown_ ? rebuildDue_ : list_.needsRebuild(state_);
   rebuildKnown_ = false;
@@ -183,6 +187,10 @@ void DemSystem::integrateAb3() {
   double *__restrict fx = force_.x.data(), *__restrict fy = force_.y.data(), *__restrict fz = force_.z.data();
   double *__restrict tx = torque_.x.data(), *__restrict ty = torque_.y.data(), *__restrict tz = torque_.z.data();
   const double *__restrict im = s.invMass.data(), *__restrict ii = s.invInertia.data(), *__restrict rad = s.radius.data();
+  // An external force's part c - k v with this step's velocity (ExternalForce::linearForce).
+  const bool linear = !linear_.empty();
+  const double *__restrict lk = linear_.k_kg_s.data(), *__restrict lcx = linear_.cx_N.data(),
+               *__restrict lcy = linear_.cy_N.data(), *__restrict lcz = linear_.cz_N.data();
   std::uint64_t wallContacts = 0;
   double worst = 0.0;
   std::size_t escaped = n;
@@ -205,11 +213,13 @@ void DemSystem::integrateAb3() {
     int bad = 0, moved = 0;
 #pragma omp simd reduction(| : bad, moved)
     for (std::size_t i = begin; i < end; ++i) {
-      const double ax = fx[i] * im[i], ay = fy[i] * im[i], az = fz[i] * im[i] - g;
+      const double ux = vx[i], uy = vy[i], uz = vz[i];
+      double Fx = fx[i], Fy = fy[i], Fz = fz[i];
+      if (linear) Fx += lcx[i] - lk[i] * ux, Fy += lcy[i] - lk[i] * uy, Fz += lcz[i] - lk[i] * uz;
+      const double ax = Fx * im[i], ay = Fy * im[i], az = Fz * im[i] - g;
       const double bx = tx[i] * ii[i], by = ty[i] * ii[i], bz = tz[i] * ii[i];
       fx[i] = 0.0; fy[i] = 0.0; fz[i] = 0.0;
       tx[i] = 0.0; ty[i] = 0.0; tz[i] = 0.0;
-      const double ux = vx[i], uy = vy[i], uz = vz[i];
       const double x = px[i] + h * (c0 * ux + c1 * v1x[i] + c2 * v2x[i]);
       const double y = py[i] + h * (c0 * uy + c1 * v1y[i] + c2 * v2y[i]);
       const double z = pz[i] + h * (c0 * uz + c1 * v1z[i] + c2 * v2z[i]);
@@ -284,6 +294,15 @@ void DemSystem::storeAccelerations() {
   ParticleState& s = state_;
   const double g = config_.gravity_m_s2;
   const std::size_t n = s.size();
+  if (!linear_.empty()) {  // the external part c - k v, with the velocity it was formed for
+    const LinearVelocityForce& l = linear_;
+#pragma omp parallel for if (n >= c_minParallelParticles) schedule(static)
+    for (std::size_t i = 0; i < n; ++i) {
+      force_.x[i] += l.cx_N[i] - l.k_kg_s[i] * s.velocity.x[i];
+      force_.y[i] += l.cy_N[i] - l.k_kg_s[i] * s.velocity.y[i];
+      force_.z[i] += l.cz_N[i] - l.k_kg_s[i] * s.velocity.z[i];
+    }
+  }
 #pragma omp parallel for if (n >= c_minParallelParticles) schedule(static)
   for (std::size_t i = 0; i < n; ++i) {
     s.accel1.x[i] = force_.x[i] * s.invMass[i];

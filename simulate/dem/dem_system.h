@@ -36,7 +36,13 @@ class DemSystem {
   enum class Ordering { sortSpatially, keepOrder };
   DemSystem(const DemConfig& config, ParticleState state, Ordering ordering = Ordering::sortSpatially);
 
-  void addExternalForce(ExternalForce* f) { external_.push_back(f); }
+  // A model with a part linear in the particle velocity (ExternalForce::deferLinearForce) has
+  // that part added by the integrator, in its pass over the particles; one such model at most
+  // (later ones keep adding it themselves).
+  void addExternalForce(ExternalForce* f) {
+    external_.push_back(f);
+    if (!linearModel_ && f->deferLinearForce()) linearModel_ = f;
+  }
   void step();
   void run(std::uint64_t steps) {
     for (std::uint64_t k = 0; k < steps; ++k) step();
@@ -86,6 +92,8 @@ class DemSystem {
   NeighbourList list_;
   ContactForces contacts_;
   std::vector<ExternalForce*> external_;
+  ExternalForce* linearModel_ = nullptr;  // the one whose linear part the integrator adds
+  LinearVelocityForce linear_;            // its part for this step (empty without one)
   Vec3Array force_, torque_;
   ContactStats lastStats_;
   DemTimings timings_;

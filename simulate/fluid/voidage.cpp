@@ -15,11 +15,18 @@ namespace {
 
 // Fraction of a sphere of radius R whose coordinate relative to the centre is below s
 // (physics.md 7.4: one minus the cap fraction f(s)); exactly 0 / 1 beyond -R / +R.
-double capBelow(double s, double radius) noexcept {
-  const double u = s / radius;
+// invRadius = 1 / R, formed once per sphere (a multiply here instead of a division).
+double capBelow(double s, double invRadius) noexcept {
+  const double u = s * invRadius;
   if (u <= -1.0) return 0.0;
   if (u >= 1.0) return 1.0;
   return 0.25 * (1.0 + u) * (1.0 + u) * (2.0 - u);
+}
+
+// floor(x) as an integer for |x| < 2^62 (std::floor is a library call without SSE4.1).
+long floorToLong(double x) noexcept {
+  const auto t = static_cast<long>(x);
+  return t - (static_cast<double>(t) > x);
 }
 
 struct Factor {
@@ -29,30 +36,30 @@ struct Factor {
 
 // Split of a sphere at `centre` (radius R) over the slabs [k w, (k+1) w), k = 0 .. n-1, the first
 // and last slab extended to -inf / +inf. Appends the non-zero factors to `out`.
-void slabFactors(double centre, double radius, double width, int n, std::vector<Factor>& out) {
+void slabFactors(double centre, double radius, double invRadius, double width, int n, std::vector<Factor>& out) {
   const auto clampSlab = [n](double x) { return x <= 0.0 ? 0 : std::min(static_cast<int>(x), n - 1); };
   const int first = clampSlab((centre - radius) / width), last = clampSlab((centre + radius) / width);
   for (int k = first; k <= last; ++k) {
-    const double lo = k == 0 ? 0.0 : capBelow(k * width - centre, radius);
-    const double hi = k == n - 1 ? 1.0 : capBelow((k + 1) * width - centre, radius);
+    const double lo = k == 0 ? 0.0 : capBelow(k * width - centre, invRadius);
+    const double hi = k == n - 1 ? 1.0 : capBelow((k + 1) * width - centre, invRadius);
     if (hi > lo) out.push_back({k, hi - lo});
   }
 }
 
 // f_theta(j | annulus) of voidage.h: arc-coordinate cap fractions mixed with an even split.
-void sectorFactors(int sectors, double rc, double thetaC, double radius, double evenShare,
+void sectorFactors(int sectors, double rc, double thetaC, double radius, double invRadius, double evenShare,
                    std::vector<Factor>& out) {
-  const double dTheta = 2.0 * c_pi / sectors;
+  const double dTheta = 2.0 * c_pi / sectors, perRadian = sectors / (2.0 * c_pi);
   const double kernelShare = 1.0 - evenShare;
   if (evenShare > 0.0)
     for (int j = 0; j < sectors; ++j) out.push_back({j, evenShare / sectors});
   if (kernelShare <= 0.0) return;
   const double rho = std::max(rc, 2.0 * radius / c_pi), halfWidth = radius / rho;  // halfWidth <= pi / 2
-  const auto first = static_cast<long>(std::floor((thetaC - halfWidth) / dTheta));
-  const auto last = static_cast<long>(std::floor((thetaC + halfWidth) / dTheta));
+  const long first = floorToLong((thetaC - halfWidth) * perRadian);
+  const long last = floorToLong((thetaC + halfWidth) * perRadian);
   for (long jj = first; jj <= last; ++jj) {
-    const double lo = capBelow(rho * (jj * dTheta - thetaC), radius);
-    const double hi = capBelow(rho * ((jj + 1) * dTheta - thetaC), radius);
+    const double lo = capBelow(rho * (jj * dTheta - thetaC), invRadius);
+    const double hi = capBelow(rho * ((jj + 1) * dTheta - thetaC), invRadius);
     if (!(hi > lo)) continue;
     const int j = static_cast<int>(((jj % sectors) + sectors) % sectors);
     if (evenShare > 0.0)
@@ -64,26 +71,36 @@ void sectorFactors(int sectors, double rc, double thetaC, double radius, double 
 
 // The one slab of slabFactors when it would return a single factor of exactly 1 (the sphere does
 // not reach a slab boundary), else -1: the same expressions, so the same decision and weight.
-int wholeSlab(double centre, double radius, double width, int n) noexcept {
+int wholeSlab(double centre, double radius, double invRadius, double width, int n) noexcept {
   const auto clampSlab = [n](double x) { return x <= 0.0 ? 0 : std::min(static_cast<int>(x), n - 1); };
   const int k = clampSlab((centre - radius) / width);
   if (clampSlab((centre + radius) / width) != k) return -1;
-  const double lo = k == 0 ? 0.0 : capBelow(k * width - centre, radius);
-  const double hi = k == n - 1 ? 1.0 : capBelow((k + 1) * width - centre, radius);
+  const double lo = k == 0 ? 0.0 : capBelow(k * width - centre, invRadius);
+  const double hi = k == n - 1 ? 1.0 : capBelow((k + 1) * width - centre, invRadius);
   return lo == 0.0 && hi == 1.0 ? k : -1;
 }
 
 // The one sector of sectorFactors (no even share) when it would return a single factor of exactly
 // 1, else -1.
-int wholeSector(int sectors, double rc, double thetaC, double radius) noexcept {
-  const double dTheta = 2.0 * c_pi / sectors;
+int wholeSector(int sectors, double rc, double thetaC, double radius, double invRadius) noexcept {
+  const double dTheta = 2.0 * c_pi / sectors, perRadian = sectors / (2.0 * c_pi);
   const double rho = std::max(rc, 2.0 * radius / c_pi), halfWidth = radius / rho;
-  const auto first = static_cast<long>(std::floor((thetaC - halfWidth) / dTheta));
-  if (static_cast<long>(std::floor((thetaC + halfWidth) / dTheta)) != first) return -1;
-  const double lo = capBelow(rho * (first * dTheta - thetaC), radius);
-  const double hi = capBelow(rho * ((first + 1) * dTheta - thetaC), radius);
+  const long first = floorToLong((thetaC - halfWidth) * perRadian);
+  if (floorToLong((thetaC + halfWidth) * perRadian) != first) return -1;
+  const double lo = capBelow(rho * (first * dTheta - thetaC), invRadius);
+  const double hi = capBelow(rho * ((first + 1) * dTheta - thetaC), invRadius);
   if (!(lo == 0.0 && hi == 1.0)) return -1;
   return static_cast<int>(((first % sectors) + sectors) % sectors);
+}
+
+// sphereFractionOutside with the centre's distance from the axis, rc, already in hand.
+double fractionOutside(double domainRadius_m, double domainHeight_m, double rc, double z_m, double radius_m) noexcept {
+  // Well inside (most spheres): every cap below is exactly 0.
+  if (z_m > radius_m && z_m + radius_m < domainHeight_m && rc + radius_m < domainRadius_m) return 0.0;
+  const double invRadius = 1.0 / radius_m;
+  const double outside = capBelow(-z_m, invRadius) + (1.0 - capBelow(domainHeight_m - z_m, invRadius)) +
+                         (1.0 - capBelow(domainRadius_m - rc, invRadius));
+  return std::min(outside, 1.0);
 }
 
 }  // namespace
@@ -101,21 +118,22 @@ double particleCellWeights(const CylindricalGrid& grid, double x_m, double y_m, 
   const double thetaC = onAxis ? 0.0 : std::atan2(y_m, x_m);
   // Most spheres lie inside one cell (cells are several diameters wide): one weight of 1, exactly
   // what the general path below gives them, without its factor lists.
+  const double invRadius = 1.0 / radius_m;
   if (evenShare == 0.0) {
-    const int k = wholeSlab(z_m, radius_m, grid.layerHeight_m(), grid.layers());
-    const int a = k < 0 ? -1 : wholeSlab(rc, radius_m, grid.annulusWidth_m(), grid.annuli());
-    const int j = a < 0 ? -1 : wholeSector(grid.sectors(a), rc, thetaC, radius_m);
+    const int k = wholeSlab(z_m, radius_m, invRadius, grid.layerHeight_m(), grid.layers());
+    const int a = k < 0 ? -1 : wholeSlab(rc, radius_m, invRadius, grid.annulusWidth_m(), grid.annuli());
+    const int j = a < 0 ? -1 : wholeSector(grid.sectors(a), rc, thetaC, radius_m, invRadius);
     if (j >= 0) {
       out.push_back({static_cast<std::uint32_t>(grid.flatIndex({a, j, k})), 1.0});
-      return sphereFractionOutside(grid.radius_m(), grid.height_m(), x_m, y_m, z_m, radius_m);
+      return fractionOutside(grid.radius_m(), grid.height_m(), rc, z_m, radius_m);
     }
   }
-  slabFactors(z_m, radius_m, grid.layerHeight_m(), grid.layers(), layers);
-  slabFactors(rc, radius_m, grid.annulusWidth_m(), grid.annuli(), annuli);
+  slabFactors(z_m, radius_m, invRadius, grid.layerHeight_m(), grid.layers(), layers);
+  slabFactors(rc, radius_m, invRadius, grid.annulusWidth_m(), grid.annuli(), annuli);
   double sum = 0.0;
   for (const Factor& a : annuli) {
     sectors.clear();
-    sectorFactors(grid.sectors(a.index), rc, thetaC, radius_m, evenShare, sectors);
+    sectorFactors(grid.sectors(a.index), rc, thetaC, radius_m, invRadius, evenShare, sectors);
     for (const Factor& k : layers)
       for (const Factor& s : sectors) {
         const double w = k.weight * a.weight * s.weight;
@@ -126,15 +144,13 @@ double particleCellWeights(const CylindricalGrid& grid, double x_m, double y_m, 
       }
   }
   for (CellWeight& e : out) e.weight /= sum;
-  return sphereFractionOutside(grid.radius_m(), grid.height_m(), x_m, y_m, z_m, radius_m);
+  return fractionOutside(grid.radius_m(), grid.height_m(), rc, z_m, radius_m);
 }
 
 double sphereFractionOutside(double domainRadius_m, double domainHeight_m, double x_m, double y_m, double z_m,
                              double radius_m) noexcept {
   const double rc = std::sqrt(x_m * x_m + y_m * y_m);  // not hypot: 5x slower, and |x| < 1 m here
-  const double outside = capBelow(-z_m, radius_m) + (1.0 - capBelow(domainHeight_m - z_m, radius_m)) +
-                         (1.0 - capBelow(domainRadius_m - rc, radius_m));
-  return std::min(outside, 1.0);
+  return fractionOutside(domainRadius_m, domainHeight_m, rc, z_m, radius_m);
 }
 
 VoidageOptions VoidageOptions::fromScene(const Scene& scene) {

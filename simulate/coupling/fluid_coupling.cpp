@@ -20,58 +20,75 @@ constexpr double c_maxAcousticCourant = 0.3;
 constexpr double c_maxDragRelaxation = 0.54;  // dt beta / (eps rho_g): AB3 real-axis limit 6/11
 
 using Clock = std::chrono::steady_clock;
+double since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
 
 // cell[c] = sum_i w_ic q_i for a per-particle 3-vector q_i = value(i) (N), over fixed blocks of
 // particles whose cell sums are added in block order: the same bits for any thread count. Returns
-// sum_i q_i, summed the same way. blockSums and blockTotals are scratch.
+// sum_i q_i, summed the same way. blockSums ([block][cell][x, y, z]) must hold zeros, and is left
+// holding zeros: each block's sums are cleared where they are read, over the range of cells the
+// block touched (rows are sorted in space, so a block of particles touches a few layers of cells,
+// and the other layers are neither cleared nor read). blockTotals and blockCells are scratch.
 template <class Value>
 std::array<double, 3> spreadInBlocks(const fluid::VoidageField& weights, std::size_t n, std::size_t cells,
                                      const Value& value, std::vector<double>& blockSums,
-                                     std::vector<double>& blockTotals, std::vector<double>& cellX,
-                                     std::vector<double>& cellY, std::vector<double>& cellZ) {
+                                     std::vector<double>& blockTotals, std::vector<std::size_t>& blockCells,
+                                     std::vector<double>& cellX, std::vector<double>& cellY,
+                                     std::vector<double>& cellZ) {
   constexpr std::size_t block = 4096;  // particles
   const std::size_t blocks = (n + block - 1) / block;
-  blockSums.resize(blocks * 3 * cells);  // [block][cell][x, y, z]: one cache line per weight
+  if (blockSums.size() < blocks * 3 * cells) blockSums.resize(blocks * 3 * cells, 0.0);
   blockTotals.assign(3 * blocks, 0.0);
+  blockCells.assign(2 * blocks, 0);  // [block][first, end) of the cells it touched
 #pragma omp parallel for schedule(dynamic, 1) if (n >= dem::c_minParallelParticles)
   for (std::size_t b = 0; b < blocks; ++b) {
     double* sums = blockSums.data() + b * 3 * cells;
-    std::fill(sums, sums + 3 * cells, 0.0);
     double sumX = 0.0, sumY = 0.0, sumZ = 0.0;
+    std::size_t first = cells, last = 0;
     const std::size_t end = std::min(n, (b + 1) * block);
     for (std::size_t i = b * block; i < end; ++i) {
       const std::array<double, 3> q = value(i);
       sumX += q[0], sumY += q[1], sumZ += q[2];
-      for (const fluid::CellWeight& w : weights.weights(i)) {
-        double* cell = sums + 3 * w.cell;
-        cell[0] += w.weight * q[0];
-        cell[1] += w.weight * q[1];
-        cell[2] += w.weight * q[2];
-      }
+    }
+    // One loop over the block's weights (each knows its particle), not one per particle.
+    const fluid::CellWeight* w = weights.allWeights().data();
+    for (std::size_t e = weights.firstWeight(b * block); e < weights.firstWeight(end); ++e) {
+      const std::array<double, 3> q = value(w[e].particle);
+      double* cell = sums + 3 * w[e].cell;
+      cell[0] += w[e].weight * q[0];
+      cell[1] += w[e].weight * q[1];
+      cell[2] += w[e].weight * q[2];
+      first = std::min<std::size_t>(first, w[e].cell);
+      last = std::max<std::size_t>(last, w[e].cell);
     }
     double* t = blockTotals.data() + 3 * b;
     t[0] = sumX, t[1] = sumY, t[2] = sumZ;
+    blockCells[2 * b] = first, blockCells[2 * b + 1] = first < cells ? last + 1 : first;
   }
-  // Per range of cells, the blocks' sums added block after block (streaming through each block's
-  // rows rather than striding across the blocks for every cell).
+  // Per range of cells, the blocks' sums added block after block (a block that did not touch a
+  // cell holds 0 there, and x + 0 = x: skipping it changes no bit).
   constexpr std::size_t range = 256;  // cells
 #pragma omp parallel for schedule(static) if (n >= dem::c_minParallelParticles)
   for (std::size_t c0 = 0; c0 < cells; c0 += range) {
-    const std::size_t count = 3 * (std::min(cells, c0 + range) - c0);
+    const std::size_t c1 = std::min(cells, c0 + range);
     double sum[3 * range] = {};
     for (std::size_t b = 0; b < blocks; ++b) {
-      const double* f = blockSums.data() + b * 3 * cells + 3 * c0;
-      for (std::size_t j = 0; j < count; ++j) sum[j] += f[j];
+      const std::size_t from = std::max(c0, blockCells[2 * b]), to = std::min(c1, blockCells[2 * b + 1]);
+      double* f = blockSums.data() + b * 3 * cells;
+      for (std::size_t j = 3 * from; j < 3 * to; ++j) {
+        sum[j - 3 * c0] += f[j];
+        f[j] = 0.0;
+      }
     }
-    for (std::size_t j = 0; j < count / 3; ++j)
-      cellX[c0 + j] = sum[3 * j], cellY[c0 + j] = sum[3 * j + 1], cellZ[c0 + j] = sum[3 * j + 2];
+    for (std::size_t c = c0; c < c1; ++c) {
+      const double* q = sum + 3 * (c - c0);
+      cellX[c] = q[0], cellY[c] = q[1], cellZ[c] = q[2];
+    }
   }
   std::array<double, 3> total{};
   for (std::size_t b = 0; b < blocks; ++b)
     for (int q = 0; q < 3; ++q) total[q] += blockTotals[3 * b + q];
   return total;
 }
-double since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
 
 }  // namespace
 
@@ -156,7 +173,7 @@ void FluidCoupling::spreadParticleForces(const dem::ParticleState& s) {
       voidage_, s.size(), cellFx_.size(), [&](std::size_t i) {
         return std::array<double, 3>{k[i] * v.x[i], k[i] * v.y[i], k[i] * v.z[i]};
       },
-      blockSums_, blockTotals_, cellFx_, cellFy_, cellFz_);
+      blockSums_, blockTotals_, blockCells_, cellFx_, cellFy_, cellFz_);
   double cellSumX = 0.0, cellSumY = 0.0, cellSum = 0.0;
   for (std::size_t c = 0; c < cellFx_.size(); ++c) {
     cellFx_[c] = frozenCellX_[c] - cellFx_[c];
@@ -192,7 +209,7 @@ void FluidCoupling::formFrozenForces() {
       voidage_, n, cellFx_.size(), [&](std::size_t i) {
         return std::array<double, 3>{k[i] * gasUx_[i], k[i] * gasUy_[i], k[i] * gasUz_[i]};
       },
-      blockSums_, blockTotals_, frozenCellX_, frozenCellY_, frozenCellZ_);
+      blockSums_, blockTotals_, blockCells_, frozenCellX_, frozenCellY_, frozenCellZ_);
   frozenSumX_ = sum[0], frozenSumY_ = sum[1], frozenSumZ_ = sum[2];
 }
 

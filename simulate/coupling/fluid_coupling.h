@@ -108,7 +108,8 @@ class FluidCoupling : public dem::ExternalForce {
   int stepsPerGasStep_ = 1;
   int refreshInterval_ = 1;  // fluid.coupling_interval_steps
   std::vector<double> epsPrevious_, epsNext_, epsRamp_;  // cell voidage at the last two refreshes
-  std::vector<double> blockSums_;    // [block][cell][x, y, z] (N)
+  std::vector<double> blockSums_;    // [block][cell][x, y, z] (N); zeros between spreads
+  std::vector<std::size_t> blockCells_;  // [block][first, end): the cells each block touched
   // At a refresh, per cell: eps, u (3, m/s), grad p (3, Pa/m), rho_g (kg/m^3), interleaved.
   static constexpr std::size_t c_cellFieldCount = 8;
   std::vector<double> cellFields_;

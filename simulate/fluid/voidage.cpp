@@ -124,7 +124,7 @@ double particleCellWeights(const CylindricalGrid& grid, double x_m, double y_m, 
     const int a = k < 0 ? -1 : wholeSlab(rc, radius_m, invRadius, grid.annulusWidth_m(), grid.annuli());
     const int j = a < 0 ? -1 : wholeSector(grid.sectors(a), rc, thetaC, radius_m, invRadius);
     if (j >= 0) {
-      out.push_back({static_cast<std::uint32_t>(grid.flatIndex({a, j, k})), 1.0});
+      out.push_back({static_cast<std::uint32_t>(grid.flatIndex({a, j, k})), 0, 1.0});
       return fractionOutside(grid.radius_m(), grid.height_m(), rc, z_m, radius_m);
     }
   }
@@ -139,7 +139,7 @@ double particleCellWeights(const CylindricalGrid& grid, double x_m, double y_m, 
         const double w = k.weight * a.weight * s.weight;
         if (!(w > 0.0)) continue;
         const std::size_t cell = grid.flatIndex({a.index, s.index, k.index});
-        out.push_back({static_cast<std::uint32_t>(cell), w});
+        out.push_back({static_cast<std::uint32_t>(cell), 0, w});
         sum += w;
       }
   }
@@ -202,6 +202,7 @@ void VoidageField::update(const ParticleSpheres& spheres) {
                        : particleCellWeights(*grid_, spheres.x_m[p], spheres.y_m[p], spheres.z_m[p], r, one);
       particleVolume_[p] = 4.0 / 3.0 * c_pi * r * r * r;
       counts_[p] = one.size();
+      for (CellWeight& w : one) w.particle = static_cast<std::uint32_t>(p);
       mine.insert(mine.end(), one.begin(), one.end());
     }
     chunkEntries_[t].swap(mine);

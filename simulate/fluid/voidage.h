@@ -65,8 +65,9 @@ struct VoidageOptions {
 };
 
 struct CellWeight {
-  std::uint32_t cell = 0;  // flat cell index
-  double weight = 0.0;     // fraction of the particle's volume in that cell, (0, 1]
+  std::uint32_t cell = 0;      // flat cell index
+  std::uint32_t particle = 0;  // the particle's row (set by VoidageField; 0 from particleCellWeights)
+  double weight = 0.0;         // fraction of the particle's volume in that cell, (0, 1]
 };
 
 // The weights of one particle (centre x, y, z and radius in m), replacing the contents of `out`.
@@ -113,6 +114,11 @@ class VoidageField {
   std::span<const CellWeight> weights(std::size_t particle) const noexcept {
     return std::span<const CellWeight>(entries_).subspan(offsets_[particle], offsets_[particle + 1] - offsets_[particle]);
   }
+  // Every particle's weights, particle after particle, and where particle p's begin (p <= count):
+  // for loops over the weights of a range of particles without a loop per particle (whose varying
+  // trip count costs a mispredicted branch per particle).
+  std::span<const CellWeight> allWeights() const noexcept { return entries_; }
+  std::size_t firstWeight(std::size_t particle) const noexcept { return offsets_[particle]; }
   // Solid volume sum_i w_ic V_i per cell (m^3), flat cell order.
   std::span<const double> solidVolume_m3() const noexcept { return solid_; }
   // eps_c = 1 - solid_c / V_c (physics.md 7.4); not clipped (it can only exceed 1 by round-off).

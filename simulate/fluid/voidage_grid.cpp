@@ -143,7 +143,7 @@ double VoidageGrid::fluidCellWeights(double x_m, double y_m, double z_m, double 
       if (!(w > 0.0)) continue;
       const auto same = std::find_if(out.begin(), out.end(), [&](const CellWeight& e) { return e.cell == o.fluidCell; });
       if (same == out.end())
-        out.push_back({o.fluidCell, w});
+        out.push_back({o.fluidCell, 0, w});
       else
         same->weight += w;
     }

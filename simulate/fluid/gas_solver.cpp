@@ -117,6 +117,8 @@ void GasSolver::updatePrimitives() {
   primitivesCurrent_ = true;
   const std::size_t n = alpha_.size();
   const bool parallel = n >= c_minParallelCells;
+  double* pack = cellPack_.data();
+  // p and u, and each cell's row of cellPack_ (the gradients are added to it below).
 #pragma omp parallel for schedule(static) if (parallel)
   for (std::size_t c = 0; c < n; ++c) {
     p_[c] = soundSpeed2_ * alpha_[c] / eps_[c];
@@ -124,6 +126,10 @@ void GasSolver::updatePrimitives() {
     ux_[c] = mx_[c] * inv;
     uy_[c] = my_[c] * inv;
     uz_[c] = mz_[c] * inv;
+    double* r = pack + c_packStride * c;
+    r[c_packM] = mx_[c], r[c_packM + 1] = my_[c], r[c_packM + 2] = mz_[c];
+    r[c_packEps] = eps_[c], r[c_packP] = p_[c];
+    r[c_packU] = ux_[c], r[c_packU + 1] = uy_[c], r[c_packU + 2] = uz_[c];
   }
   const auto& top = faces_.top();
   if (config_.outlet == OutletKind::fixedPressure)
@@ -134,26 +140,46 @@ void GasSolver::updatePrimitives() {
       uyB_[f] = uy_[c];
       wB_[f] = uz_[c];
     }
-  // Green-Gauss: (grad p)_c = (1/V) sum_f p_f S_f over the closed cell (exact area vectors, hazard 13).
+  // Green-Gauss, in one face loop and one cell loop for both:
+  //   (grad p)_c = (1/V) sum_f p_f S_f with p_f = (p_L + p_R)/2 (exact area vectors, hazard 13);
+  //   G_c = (1/V) sum_f m_f S_f^T, G_ab = dm_a/dx_b, m_f = (m_L + m_R)/2 (for the momentum
+  //   dissipation only; boundary faces take the cell's own m at the wall and top, the inflow's at
+  //   the bottom).
   const auto& interior = faces_.interior();
 #pragma omp parallel for schedule(static) if (parallel)
   for (std::size_t k = 0; k < interior.size(); ++k) {
     const InteriorFace& f = interior[k];
     const double pf = 0.5 * (p_[f.left] + p_[f.right]);
+    const double* mL = pack + c_packStride * f.left + c_packM;
+    const double* mR = pack + c_packStride * f.right + c_packM;
     double* v = faceValues_.data() + c_faceValues * k;
     v[0] = pf * f.area_m2.x;
     v[1] = pf * f.area_m2.y;
     v[2] = pf * f.area_m2.z;
+    v[3] = 0.5 * (mL[0] + mR[0]);
+    v[4] = 0.5 * (mL[1] + mR[1]);
+    v[5] = 0.5 * (mL[2] + mR[2]);
   }
 #pragma omp parallel for schedule(static) if (parallel)
   for (std::size_t c = 0; c < n; ++c) {
     double gx = 0.0, gy = 0.0, gz = 0.0;
+    double G[9] = {};
     for (std::uint32_t e = cellFaceOffset_[c]; e < cellFaceOffset_[c + 1]; ++e) {
-      const double* v = faceValues_.data() + c_faceValues * cellFace_[e];
+      const std::uint32_t k = cellFace_[e];
+      const double* v = faceValues_.data() + c_faceValues * k;
       const double sign = cellSign_[e];
       gx += sign * v[0], gy += sign * v[1], gz += sign * v[2];
+      const double* mf = v + 3;
+      const Vec3d& S = interior[k].area_m2;
+      for (int a = 0; a < 3; ++a) {
+        G[3 * a + 0] += sign * mf[a] * S.x;
+        G[3 * a + 1] += sign * mf[a] * S.y;
+        G[3 * a + 2] += sign * mf[a] * S.z;
+      }
     }
     gradX_[c] = gx, gradY_[c] = gy, gradZ_[c] = gz;
+    double* out = pack + c_packStride * c + c_packGradM;
+    for (int q = 0; q < 9; ++q) out[q] = G[q];
   }
   for (const BoundaryFace& f : faces_.wall()) {
     gradX_[f.cell] += p_[f.cell] * f.area_m2.x;
@@ -161,24 +187,32 @@ void GasSolver::updatePrimitives() {
   }
   for (const BoundaryFace& f : faces_.bottom()) gradZ_[f.cell] += bottomFacePressure(f) * f.area_m2.z;
   for (std::size_t f = 0; f < top.size(); ++f) gradZ_[top[f].cell] += soundSpeed2_ * rhoB_[f] * top[f].area_m2.z;
+  auto addMomentum = [&](std::size_t c, const double mf[3], const Vec3d& S) {
+    double* G = pack + c_packStride * c + c_packGradM;
+    for (int a = 0; a < 3; ++a) {
+      G[3 * a + 0] += mf[a] * S.x;
+      G[3 * a + 1] += mf[a] * S.y;
+      G[3 * a + 2] += mf[a] * S.z;
+    }
+  };
+  for (const auto* list : {&faces_.wall(), &faces_.top()})
+    for (const BoundaryFace& f : *list) {
+      const double mf[3] = {mx_[f.cell], my_[f.cell], mz_[f.cell]};
+      addMomentum(f.cell, mf, f.area_m2);
+    }
+  for (const BoundaryFace& f : faces_.bottom()) {
+    const double mf[3] = {0.0, 0.0, inletMassFlux(f)};
+    addMomentum(f.cell, mf, f.area_m2);
+  }
   const double invV = 1.0 / cellVolume_;
 #pragma omp parallel for schedule(static) if (parallel)
   for (std::size_t c = 0; c < n; ++c) {
     gradX_[c] *= invV;
     gradY_[c] *= invV;
     gradZ_[c] *= invV;
-  }
-}
-
-void GasSolver::packCells() {
-  const std::size_t n = alpha_.size();
-#pragma omp parallel for schedule(static) if (n >= c_minParallelCells)
-  for (std::size_t c = 0; c < n; ++c) {
-    double* r = cellPack_.data() + c_packStride * c;
-    r[c_packM] = mx_[c], r[c_packM + 1] = my_[c], r[c_packM + 2] = mz_[c];
-    r[c_packEps] = eps_[c], r[c_packP] = p_[c];
-    r[c_packU] = ux_[c], r[c_packU + 1] = uy_[c], r[c_packU + 2] = uz_[c];
+    double* r = pack + c_packStride * c;
     r[c_packGradP] = gradX_[c], r[c_packGradP + 1] = gradY_[c], r[c_packGradP + 2] = gradZ_[c];
+    for (int q = 0; q < 9; ++q) r[c_packGradM + q] *= invV;
   }
 }
 
@@ -221,8 +255,7 @@ void GasSolver::reconstructVelocity() {
   const auto& interior = faces_.interior();
   const std::size_t n = recUx_.size();
   const bool parallel = n >= c_minParallelCells;
-  packCells();
-  const double* pack = cellPack_.data();
+  const double* pack = cellPack_.data();  // (filled by updatePrimitives for this state)
 #pragma omp parallel for schedule(static) if (parallel)
   for (std::size_t k = 0; k < interior.size(); ++k) {
     const InteriorFace& f = interior[k];
@@ -255,69 +288,7 @@ void GasSolver::reconstructVelocity() {
   }
 }
 
-void GasSolver::updateMomentumGradient() {
-  // Green-Gauss gradient of m (G_ab = dm_a/dx_b), face value the mean of the two cells; boundary
-  // faces take the cell's own m (wall, top) or the inflow's (bottom). Only for the dissipation below.
-  // Written into each cell's row of cellPack_ (packCells() first: the face values read m there).
-  double* pack = cellPack_.data();
-  auto add = [&](std::size_t c, const double mf[3], const Vec3d& S, double sign) {
-    double* G = pack + c_packStride * c + c_packGradM;
-    for (int a = 0; a < 3; ++a) {
-      G[3 * a + 0] += sign * mf[a] * S.x;
-      G[3 * a + 1] += sign * mf[a] * S.y;
-      G[3 * a + 2] += sign * mf[a] * S.z;
-    }
-  };
-  const auto& interior = faces_.interior();
-  const std::size_t n = mx_.size();
-  const bool parallel = n >= c_minParallelCells;
-#pragma omp parallel for schedule(static) if (parallel)
-  for (std::size_t k = 0; k < interior.size(); ++k) {
-    const InteriorFace& f = interior[k];
-    const double* mL = pack + c_packStride * f.left + c_packM;
-    const double* mR = pack + c_packStride * f.right + c_packM;
-    double* v = faceValues_.data() + c_faceValues * k;
-    v[0] = 0.5 * (mL[0] + mR[0]);
-    v[1] = 0.5 * (mL[1] + mR[1]);
-    v[2] = 0.5 * (mL[2] + mR[2]);
-  }
-#pragma omp parallel for schedule(static) if (parallel)
-  for (std::size_t c = 0; c < n; ++c) {
-    double G[9] = {};
-    for (std::uint32_t e = cellFaceOffset_[c]; e < cellFaceOffset_[c + 1]; ++e) {
-      const std::uint32_t k = cellFace_[e];
-      const double sign = cellSign_[e];
-      const double* mf = faceValues_.data() + c_faceValues * k;
-      const Vec3d& S = interior[k].area_m2;
-      for (int a = 0; a < 3; ++a) {
-        G[3 * a + 0] += sign * mf[a] * S.x;
-        G[3 * a + 1] += sign * mf[a] * S.y;
-        G[3 * a + 2] += sign * mf[a] * S.z;
-      }
-    }
-    double* out = pack + c_packStride * c + c_packGradM;
-    for (int q = 0; q < 9; ++q) out[q] = G[q];
-  }
-  for (const auto* list : {&faces_.wall(), &faces_.top()})
-    for (const BoundaryFace& f : *list) {
-      const double mf[3] = {mx_[f.cell], my_[f.cell], mz_[f.cell]};
-      add(f.cell, mf, f.area_m2, 1.0);
-    }
-  for (const BoundaryFace& f : faces_.bottom()) {
-    const double mf[3] = {0.0, 0.0, inletMassFlux(f)};
-    add(f.cell, mf, f.area_m2, 1.0);
-  }
-  const double invV = 1.0 / cellVolume_;
-#pragma omp parallel for schedule(static) if (parallel)
-  for (std::size_t c = 0; c < n; ++c) {
-    double* G = pack + c_packStride * c + c_packGradM;
-    for (int q = 0; q < 9; ++q) G[q] *= invV;
-  }
-}
-
-void GasSolver::computeRhs() {
-  packCells();
-  updateMomentumGradient();
+void GasSolver::computeRhs() {  // (updatePrimitives has filled cellPack_ for this state)
   auto& [mass, momX, momY, momZ] = rhs_[0];
   std::fill(latMass_.begin(), latMass_.end(), 0.0);
   std::fill(latMx_.begin(), latMx_.end(), 0.0);

@@ -151,10 +151,9 @@ class GasSolver {
   void restoreState(std::span<const double> saved);
 
  private:
-  void updatePrimitives();      // p, u and the Green-Gauss gradient from alpha, m, eps and the outlet state
+  // p, u, the Green-Gauss gradients of p and m, and cellPack_, from alpha, m, eps and the outlet state.
+  void updatePrimitives();
   void computeRhs();            // into rhs_[0]
-  void packCells();              // cellPack_'s state part from m, eps, p, u and grad p
-  void updateMomentumGradient();  // cellPack_'s grad m part from m
   // Whether p, u and grad p (updatePrimitives) belong to the current state and voidage: the
   // coupling's updateFields and the step that follows it would otherwise compute them twice.
   bool primitivesCurrent_ = false;
@@ -181,7 +180,7 @@ class GasSolver {
   std::vector<std::uint32_t> topInPlaneFaces_;  // interior faces with both cells in the top layer
   // Per interior face, c_faceValues interleaved values whose meaning depends on the loop (one
   // cache line per face in the per-cell sums instead of four).
-  static constexpr std::size_t c_faceValues = 4;
+  static constexpr std::size_t c_faceValues = 8;
   std::vector<double> faceValues_;
   // (Worth a parallel region only on grids this large; the paper's has 2300 cells.)
   static constexpr std::size_t c_minParallelCells = 1024;

@@ -1,6 +1,7 @@
 // Whole-system DEM checks (issue 4 tests; physics.md 11, hazards 5 and 23): tangential history,
 // coincident particles, escapes and NaN, a packed bed at rest, bit-identical restart, 1 thread ==
-// 2 threads, and the pair loop's blocks (far pairs, block size).
+// 2 threads, the pair loop's blocks (far pairs, block size), and an external force whose linear part
+// the integrator adds.
 #include <gtest/gtest.h>
 #include <omp.h>
 
@@ -319,6 +320,56 @@ TEST(Hazards, ANonFiniteVelocityStopsTheRunNamingTheParticle) {
                 std::string::npos)
           << e.what();
     }
+  }
+}
+
+// A drag F = k (u - v) toward a gas velocity u, with one k for every particle: as c - k v, added
+// by the DEM's integrator (deferred) or by addForces itself.
+class UniformDrag final : public ExternalForce {
+ public:
+  UniformDrag(std::size_t n, double k_kg_s, double ux, double uz, bool defer)
+      : k_(n, k_kg_s), cx_(n, k_kg_s * ux), cy_(n, 0.0), cz_(n, k_kg_s * uz), defer_(defer) {}
+  void addForces(const ParticleState& s, Vec3Array& f) override {
+    if (deferred_) return;
+    for (std::size_t i = 0; i < s.size(); ++i) {
+      f.x[i] += cx_[i] - k_[i] * s.velocity.x[i];
+      f.y[i] += cy_[i] - k_[i] * s.velocity.y[i];
+      f.z[i] += cz_[i] - k_[i] * s.velocity.z[i];
+    }
+  }
+  bool rowsMayBeReordered() const override { return true; }
+  bool deferLinearForce() override { return deferred_ = defer_; }
+  LinearVelocityForce linearForce() const override { return {k_, cx_, cy_, cz_}; }
+
+ private:
+  std::vector<double> k_, cx_, cy_, cz_;
+  bool defer_, deferred_ = false;
+};
+
+TEST(ExternalForce, ALinearForceAddedByTheIntegratorGivesTheTerminalVelocityAndMatchesAddForces) {
+  // One particle in a drag of relaxation time m/k = 1 ms under gravity, from rest, for 20 ms:
+  // v -> u - (m g / k) e_z (known answer), and the deferred path (c - k v in the integrate pass)
+  // follows the same trajectory as the model adding it itself, to rounding, for both integrators.
+  for (const Integrator scheme : {Integrator::ab3, Integrator::velocityVerlet}) {
+    double z[2] = {}, vz[2] = {}, vx[2] = {};
+    double mass = 0.0;
+    for (int defer = 0; defer < 2; ++defer) {
+      DemConfig c = testing::paperConfig(1.25e-6, 0.02, true);
+      c.integrator = scheme;
+      c.domainHeight_m = 1.0;
+      DemSystem sys(c, testing::makeState({{0, 0, 0.5, 0, 0, 0}}));
+      mass = sys.state().mass[0];
+      UniformDrag drag(1, mass / 1e-3, 0.05, 0.3, defer == 1);
+      sys.addExternalForce(&drag);
+      sys.run(16000);
+      z[defer] = sys.state().position.z[0], vz[defer] = sys.state().velocity.z[0], vx[defer] = sys.state().velocity.x[0];
+    }
+    const double terminalZ = 0.3 - 9.81 * 1e-3;  // u_z - g m / k
+    EXPECT_NEAR(vz[1], terminalZ, 1e-6) << "integrator " << static_cast<int>(scheme);
+    EXPECT_NEAR(vx[1], 0.05, 1e-6);
+    EXPECT_NEAR(vz[1], vz[0], 1e-12);
+    EXPECT_NEAR(vx[1], vx[0], 1e-12);
+    EXPECT_NEAR(z[1], z[0], 1e-12);
   }
 }
 

@@ -38,7 +38,7 @@ void run(StageEnv& env) {
 
   h5::OutputFile out(outPath);  // opened first so an unwritable path fails before the stream
   auto source = openSource(from, {{Topic::frame}, env.args()["timeout-s"].as<double>()});
-  ProgressReporter progress(env.name(), "frames", NAN);
+  ProgressReporter progress(env.name(), "frames", NAN, "frames/s");
   Snapshot s;
   std::uint64_t particleFrames = 0;
   while (source->next(s)) {

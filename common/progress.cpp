@@ -15,8 +15,10 @@ std::string formatDuration(double s) {
   return buf;
 }
 
-ProgressReporter::ProgressReporter(std::string stage, std::string unit, double total, double interval_s)
-    : stage_(std::move(stage)), unit_(std::move(unit)), total_(total), interval_s_(interval_s),
+ProgressReporter::ProgressReporter(std::string stage, std::string unit, double total, std::string rateUnit,
+                                   double interval_s)
+    : stage_(std::move(stage)), unit_(std::move(unit)), rateUnit_(std::move(rateUnit)), total_(total),
+      interval_s_(interval_s),
       start_(std::chrono::steady_clock::now()), last_(start_) {}
 
 double ProgressReporter::elapsed_s() const {
@@ -29,12 +31,12 @@ std::string ProgressReporter::line(double done, double steps, const std::string&
   const double eta = done > 0 ? t * (total_ - done) / done : NAN;
   char buf[256];
   if (!std::isfinite(total_)) {  // open-ended work (a stream of unknown length)
-    std::snprintf(buf, sizeof buf, "%s: %s %.6g, %.3g /s, elapsed %s", stage_.c_str(), unit_.c_str(), done, rate,
-                  formatDuration(t).c_str());
+    std::snprintf(buf, sizeof buf, "%s: %s %.6g, %.3g %s, elapsed %s", stage_.c_str(), unit_.c_str(), done, rate,
+                  rateUnit_.c_str(), formatDuration(t).c_str());
     return std::string(buf) + (extra.empty() ? "" : ", " + extra);
   }
-  std::snprintf(buf, sizeof buf, "%s: %s %.4g / %.4g (%.1f %%), %.3g /s, elapsed %s, ETA %s", stage_.c_str(),
-                unit_.c_str(), done, total_, total_ > 0 ? 100.0 * done / total_ : 0.0, rate,
+  std::snprintf(buf, sizeof buf, "%s: %s %.4g / %.4g (%.1f %%), %.3g %s, elapsed %s, ETA %s", stage_.c_str(),
+                unit_.c_str(), done, total_, total_ > 0 ? 100.0 * done / total_ : 0.0, rate, rateUnit_.c_str(),
                 formatDuration(t).c_str(), formatDuration(eta).c_str());
   return std::string(buf) + (extra.empty() ? "" : ", " + extra);
 }

@@ -10,8 +10,10 @@ namespace fbmr {
 class ProgressReporter {
  public:
   // total: the amount of work (simulated seconds, messages, ...) that makes 100 %; NaN when
-  // unknown (a stream): then no percentage or ETA is shown.
-  ProgressReporter(std::string stage, std::string unit, double total, double interval_s = 2.0);
+  // unknown (a stream): then no percentage or ETA is shown. rateUnit labels the rate of the
+  // `steps` count given to update ("steps/s", "messages/s").
+  ProgressReporter(std::string stage, std::string unit, double total, std::string rateUnit,
+                   double interval_s = 2.0);
   // done: work done so far; steps: count behind the rate (steps, messages); extra: appended text.
   void update(double done, double steps, const std::string& extra = "");
   // Final line (always printed if any progress line was printed, or if forced).
@@ -20,7 +22,7 @@ class ProgressReporter {
 
  private:
   std::string line(double done, double steps, const std::string& extra) const;
-  std::string stage_, unit_;
+  std::string stage_, unit_, rateUnit_;
   double total_, interval_s_;
   std::chrono::steady_clock::time_point start_, last_;
   bool printed_ = false;

@@ -70,7 +70,7 @@ void acquire(StageEnv& env) {
   if (env.args().count("timeout-s")) options.timeout_s = env.args()["timeout-s"].as<double>();
   auto source = openSource(from, options);
   Acquisition acquisition(params, source->describe());
-  ProgressReporter progress("mrsim", "excitations", static_cast<double>(acquisition.required()));
+  ProgressReporter progress("mrsim", "excitations", static_cast<double>(acquisition.required()), "excitations/s");
   Snapshot message;
   while (source->next(message)) {
     throwIfStopRequested("mrsim");

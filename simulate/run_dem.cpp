@@ -148,7 +148,7 @@ void runDem(StageEnv& env, const Scene& scene) {
     throw InputError("--restart: the checkpoint is at t = " + formatted("%g", sys.state().time_s) +
                      " s, beyond run.duration_s");
 
-  ProgressReporter progress(env.name(), "t [s]", lastStep * dt);
+  ProgressReporter progress(env.name(), "t [s]", lastStep * dt, "steps/s");
   const double settle_s = scene.getDouble("run.settle_s");
   GasAverages averages;
   std::vector<double> position, velocity, radius;
@@ -169,7 +169,7 @@ void runDem(StageEnv& env, const Scene& scene) {
                     formatted("%.2f", cd.voidage.minVoidage) + "-" + formatted("%.2f", cd.voidage.maxVoidage);
         }
         progress.update(sys.state().time_s, static_cast<double>(k - firstStep),
-                        "steps, max overlap " + formatted("%.3g", 100 * st.maxOverlapFraction) + " % d, " +
+                        "max overlap " + formatted("%.3g", 100 * st.maxOverlapFraction) + " % d, " +
                             formatted("%.2f", 2.0 * st.pairContacts / sys.state().size()) + " contacts/particle" +
                             gasPart);
       }
@@ -263,7 +263,7 @@ void runPacking(StageEnv& env, const Scene& scene, const std::string& outPath) {
   ParticleState state = insertParticles(radii, config.density_kg_m3, config.bedRadius_m, config.domainHeight_m, pc);
   env.log("inserted " + std::to_string(count) + " particles on a lattice up to z = " +
           formatted("%.4g", measureBed(state, config.bedRadius_m).height_m * 1e3) + " mm; settling");
-  ProgressReporter progress(env.name(), "settling t [s]", pc.maxDuration_s);
+  ProgressReporter progress(env.name(), "settling t [s]", pc.maxDuration_s, "simulated s/s");
   const PackingReport r = settleBed(state, config, pc, [&](double t, double speed) {
     throwIfStopRequested(env.name());
     progress.update(t, t, "rms speed " + formatted("%.3g", speed) + " m/s");

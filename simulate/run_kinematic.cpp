@@ -16,7 +16,7 @@ void runKinematic(StageEnv& env, const Scene& scene) {
   auto out = openStageOutputs(env, scene);
   const std::size_t n = motion.count();
   std::vector<double> position(3 * n), velocity(3 * n);
-  ProgressReporter progress(env.name(), "t [s]", schedule.lastEventTime_s());
+  ProgressReporter progress(env.name(), "t [s]", schedule.lastEventTime_s(), "messages/s");
   std::uint64_t events = 0;
   try {
     // Positions are analytic in t, so each output event is evaluated directly.
@@ -25,7 +25,7 @@ void runKinematic(StageEnv& env, const Scene& scene) {
       motion.evaluate(e->time_s, position, velocity);
       emitEvent(out->stream, *e, schedule, e->time_s, position, velocity, motion.radius());
       ++events;
-      progress.update(e->time_s, static_cast<double>(events), "messages");
+      progress.update(e->time_s, static_cast<double>(events));
     }
   } catch (const std::exception& e) {
     out->abort(e.what());

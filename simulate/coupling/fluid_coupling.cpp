@@ -36,12 +36,13 @@ std::array<double, 3> spreadInBlocks(const fluid::VoidageField& weights, std::si
                                      std::vector<double>& cellZ) {
   constexpr std::size_t block = 4096;  // particles
   const std::size_t blocks = (n + block - 1) / block;
-  if (blockSums.size() < blocks * 3 * cells) blockSums.resize(blocks * 3 * cells, 0.0);
+  const std::size_t perBlock = 3 * cells;
+  if (blockSums.size() < blocks * perBlock) blockSums.resize(blocks * perBlock, 0.0);
   blockTotals.assign(3 * blocks, 0.0);
   blockCells.assign(2 * blocks, 0);  // [block][first, end) of the cells it touched
 #pragma omp parallel for schedule(dynamic, 1) if (n >= dem::c_minParallelParticles)
   for (std::size_t b = 0; b < blocks; ++b) {
-    double* sums = blockSums.data() + b * 3 * cells;
+    double* sums = blockSums.data() + b * perBlock;
     double sumX = 0.0, sumY = 0.0, sumZ = 0.0;
     std::size_t first = cells, last = 0;
     const std::size_t end = std::min(n, (b + 1) * block);
@@ -73,7 +74,7 @@ std::array<double, 3> spreadInBlocks(const fluid::VoidageField& weights, std::si
     double sum[3 * range] = {};
     for (std::size_t b = 0; b < blocks; ++b) {
       const std::size_t from = std::max(c0, blockCells[2 * b]), to = std::min(c1, blockCells[2 * b + 1]);
-      double* f = blockSums.data() + b * 3 * cells;
+      double* f = blockSums.data() + b * perBlock;
       for (std::size_t j = 3 * from; j < 3 * to; ++j) {
         sum[j - 3 * c0] += f[j];
         f[j] = 0.0;
@@ -261,34 +262,39 @@ void FluidCoupling::refresh(const dem::ParticleState& s) {
   std::uint64_t clips = 0;
   const fluid::DragCoefficientFn law = law_->coefficient;
   const double mu = viscosity_pa_s_, epsMin = dragVoidageMin_;
+  // Per chunk of particles: one loop over the chunk's weights into per-particle sums (each weight
+  // knows its particle; the sums run in the same order as a loop per particle, without its
+  // mispredicted exits), then the drag per particle.
+  constexpr std::size_t chunk = 256;  // particles: the sums are 16 KiB
+  const fluid::CellWeight* weights = voidage_.allWeights().data();
 #pragma omp parallel for schedule(static) reduction(+ : clips) if (n >= dem::c_minParallelParticles)
-  for (std::size_t i = 0; i < n; ++i) {
-    double e = 0, vx = 0, vy = 0, vz = 0, px = 0, py = 0, pz = 0, rho = 0;
-    for (const fluid::CellWeight& w : voidage_.weights(i)) {
+  for (std::size_t c0 = 0; c0 < n; c0 += chunk) {
+    const std::size_t c1 = std::min(n, c0 + chunk);
+    double sums[chunk][c_cellFieldCount] = {};  // eps, u (3), grad p (3), rho_g at each particle
+    for (std::size_t k = voidage_.firstWeight(c0); k < voidage_.firstWeight(c1); ++k) {
+      const fluid::CellWeight& w = weights[k];
       const double* f = fields + c_cellFieldCount * w.cell;
-      e += w.weight * f[0];
-      vx += w.weight * f[1];
-      vy += w.weight * f[2];
-      vz += w.weight * f[3];
-      px += w.weight * f[4];
-      py += w.weight * f[5];
-      pz += w.weight * f[6];
-      rho += w.weight * f[7];
+      double* q = sums[w.particle - c0];
+      for (std::size_t m = 0; m < c_cellFieldCount; ++m) q[m] += w.weight * f[m];
     }
-    gasUx_[i] = vx, gasUy_[i] = vy, gasUz_[i] = vz;
-    // F_gradp = -V_i (grad p)_i (physics.md 5.6), fixed until the next refresh.
-    const double volume = voidage_.particleVolume_m3(i);
-    pressureForce_.x[i] = -volume * px, pressureForce_.y[i] = -volume * py, pressureForce_.z[i] = -volume * pz;
-    const double dx = vx - s.velocity.x[i], dy = vy - s.velocity.y[i], dz = vz - s.velocity.z[i];
-    const double slip = std::sqrt(dx * dx + dy * dy + dz * dz);
-    double eDrag = std::min(e, 1.0);
-    if (eDrag < epsMin) {
-      eDrag = epsMin;
-      ++clips;
+    for (std::size_t i = c0; i < c1; ++i) {
+      const double* q = sums[i - c0];
+      const double e = q[0], vx = q[1], vy = q[2], vz = q[3], px = q[4], py = q[5], pz = q[6], rho = q[7];
+      gasUx_[i] = vx, gasUy_[i] = vy, gasUz_[i] = vz;
+      // F_gradp = -V_i (grad p)_i (physics.md 5.6), fixed until the next refresh.
+      const double volume = voidage_.particleVolume_m3(i);
+      pressureForce_.x[i] = -volume * px, pressureForce_.y[i] = -volume * py, pressureForce_.z[i] = -volume * pz;
+      const double dx = vx - s.velocity.x[i], dy = vy - s.velocity.y[i], dz = vz - s.velocity.z[i];
+      const double slip = std::sqrt(dx * dx + dy * dy + dz * dz);
+      double eDrag = std::min(e, 1.0);
+      if (eDrag < epsMin) {
+        eDrag = epsMin;
+        ++clips;
+      }
+      // Physics.md 5.6: Re_i = eps_i rho_g |u_i - v_i| d / mu, k_i = 3 pi mu d eps_i F.
+      const fluid::DragInput in{2.0 * s.radius[i], eDrag, eDrag * slip, rho, mu};
+      factor_[i] = fluid::dragFactor_kg_s(law, in);
     }
-    // Physics.md 5.6: Re_i = eps_i rho_g |u_i - v_i| d / mu, k_i = 3 pi mu d eps_i F.
-    const fluid::DragInput in{2.0 * s.radius[i], eDrag, eDrag * slip, rho, mu};
-    factor_[i] = fluid::dragFactor_kg_s(law, in);
   }
   diag_.dragVoidageClips += clips;
   formFrozenForces();

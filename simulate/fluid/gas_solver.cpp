@@ -53,6 +53,23 @@ GasSolver::GasSolver(const CylindricalGrid& grid, GasConfig config) : faces_(gri
   for (std::uint32_t k = 0; k < interior.size(); ++k)
     if (interior[k].left >= topLayerStart && interior[k].right >= topLayerStart) topInPlaneFaces_.push_back(k);
   faceValues_.assign(c_faceValues * interior.size(), 0.0);
+  // The unit normals, and whether the grid's faces have the structure that lets the momentum
+  // dissipation read only G_xx, G_xy, G_yx, G_yy and G_zz (so that only those are computed).
+  faceNormal_.resize(interior.size());
+  faceShape_.resize(interior.size());
+  planarFaces_ = true;
+  for (std::size_t k = 0; k < interior.size(); ++k) {
+    const InteriorFace& f = interior[k];
+    const double invA = 1.0 / f.areaMagnitude_m2;
+    faceNormal_[k] = {f.area_m2.x * invA, f.area_m2.y * invA, f.area_m2.z * invA};
+    const Vec3d &S = f.area_m2, &d = f.leftToRight_m;
+    if (S.z == 0.0 && d.z == 0.0)
+      faceShape_[k] = FaceShape::inPlane;
+    else if (S.x == 0.0 && S.y == 0.0 && d.x == 0.0 && d.y == 0.0)
+      faceShape_[k] = FaceShape::axial;
+    else
+      faceShape_[k] = FaceShape::general, planarFaces_ = false;
+  }
 
   // Hydrostatic rest state: dp/dz = -rho g = -p g / c^2, p(H) = p_infinity, so
   // p(z) = p_inf exp(g (H - z) / c^2) (isothermal atmosphere).
@@ -171,6 +188,12 @@ void GasSolver::updatePrimitives() {
       gx += sign * v[0], gy += sign * v[1], gz += sign * v[2];
       const double* mf = v + 3;
       const Vec3d& S = interior[k].area_m2;
+      if (planarFaces_) {  // only what the momentum dissipation reads (see faceShape_)
+        G[0] += sign * mf[0] * S.x, G[1] += sign * mf[0] * S.y;
+        G[3] += sign * mf[1] * S.x, G[4] += sign * mf[1] * S.y;
+        G[8] += sign * mf[2] * S.z;
+        continue;
+      }
       for (int a = 0; a < 3; ++a) {
         G[3 * a + 0] += sign * mf[a] * S.x;
         G[3 * a + 1] += sign * mf[a] * S.y;
@@ -322,15 +345,26 @@ void GasSolver::computeRhs() {  // (updatePrimitives has filled cellPack_ for th
     const double mdot = interiorMassFlux(f, L, R);  // kg/s, L -> R
     // Momentum dissipation: a face pressure -xi_m c_T / 2 times the third difference of the normal
     // mass flux m . n, which damps the odd-even mode of m that the central mass flux cannot see.
-    const double invA = 1.0 / f.areaMagnitude_m2;
-    const double nx = S.x * invA, ny = S.y * invA, nz = S.z * invA;
-    double averagedSlope = 0.0;  // n . ((G_L + G_R) / 2) d
+    const double nx = faceNormal_[k].x, ny = faceNormal_[k].y, nz = faceNormal_[k].z;
+    double averagedSlope = 0.0;  // n . ((G_L + G_R) / 2) d = sum_ab n_a (G_L + G_R)_ab / 2 d_b
     {
-      const double n3[3] = {nx, ny, nz}, d3[3] = {d.x, d.y, d.z};
       const double* GL = L + c_packGradM;
       const double* GR = R + c_packGradM;
-      for (int a = 0; a < 3; ++a)
-        for (int b = 0; b < 3; ++b) averagedSlope += n3[a] * 0.5 * (GL[3 * a + b] + GR[3 * a + b]) * d3[b];
+      auto term = [&](double na, int a, int b, double db) { return na * 0.5 * (GL[3 * a + b] + GR[3 * a + b]) * db; };
+      // The terms that are not zero, in the order of the full sum (the same bits as that sum).
+      switch (faceShape_[k]) {
+        case FaceShape::inPlane:
+          averagedSlope = ((term(nx, 0, 0, d.x) + term(nx, 0, 1, d.y)) + term(ny, 1, 0, d.x)) + term(ny, 1, 1, d.y);
+          break;
+        case FaceShape::axial:
+          averagedSlope = term(nz, 2, 2, d.z);
+          break;
+        case FaceShape::general: {
+          const double n3[3] = {nx, ny, nz}, d3[3] = {d.x, d.y, d.z};
+          for (int a = 0; a < 3; ++a)
+            for (int b = 0; b < 3; ++b) averagedSlope += term(n3[a], a, b, d3[b]);
+        }
+      }
     }
     const double* mL = L + c_packM;
     const double* mR = R + c_packM;

@@ -182,6 +182,13 @@ class GasSolver {
   // cache line per face in the per-cell sums instead of four).
   static constexpr std::size_t c_faceValues = 8;
   std::vector<double> faceValues_;
+  std::vector<Vec3d> faceNormal_;  // per interior face, S / |S|
+  // Per interior face: in-plane (S_z = d_z = 0: n . G d needs only G_xx, G_xy, G_yx, G_yy), axial
+  // (S and d along z: only G_zz), or general (all nine); planarFaces_ when none is general, as on
+  // the cylindrical grid, so that the other four components of G are never computed.
+  enum class FaceShape : std::uint8_t { inPlane, axial, general };
+  std::vector<FaceShape> faceShape_;
+  bool planarFaces_ = false;
   // (Worth a parallel region only on grids this large; the paper's has 2300 cells.)
   static constexpr std::size_t c_minParallelCells = 1024;
   GasConfig config_;

@@ -29,6 +29,15 @@ long floorToLong(double x) noexcept {
   return t - (static_cast<double>(t) > x);
 }
 
+// jj mod sectors for the sector indices below: thetaC in [-pi, pi] and a support of at most
+// +-pi/2 keep jj within one turn of [0, sectors), so one correction replaces two integer divisions.
+int wrapSector(long jj, int sectors) noexcept {
+  if (jj < 0) jj += sectors;
+  else if (jj >= sectors) jj -= sectors;
+  if (jj < 0 || jj >= sectors) jj = ((jj % sectors) + sectors) % sectors;  // (not reached on [-pi, pi])
+  return static_cast<int>(jj);
+}
+
 struct Factor {
   int index;
   double weight;
@@ -61,7 +70,7 @@ void sectorFactors(int sectors, double rc, double thetaC, double radius, double 
     const double lo = capBelow(rho * (jj * dTheta - thetaC), invRadius);
     const double hi = capBelow(rho * ((jj + 1) * dTheta - thetaC), invRadius);
     if (!(hi > lo)) continue;
-    const int j = static_cast<int>(((jj % sectors) + sectors) % sectors);
+    const int j = wrapSector(jj, sectors);
     if (evenShare > 0.0)
       out[out.size() - sectors + j].weight += kernelShare * (hi - lo);
     else
@@ -90,7 +99,7 @@ int wholeSector(int sectors, double rc, double thetaC, double radius, double inv
   const double lo = capBelow(rho * (first * dTheta - thetaC), invRadius);
   const double hi = capBelow(rho * ((first + 1) * dTheta - thetaC), invRadius);
   if (!(lo == 0.0 && hi == 1.0)) return -1;
-  return static_cast<int>(((first % sectors) + sectors) % sectors);
+  return wrapSector(first, sectors);
 }
 
 // sphereFractionOutside with the centre's distance from the axis, rc, already in hand.
@@ -143,7 +152,8 @@ double particleCellWeights(const CylindricalGrid& grid, double x_m, double y_m, 
         sum += w;
       }
   }
-  for (CellWeight& e : out) e.weight /= sum;
+  const double invSum = 1.0 / sum;
+  for (CellWeight& e : out) e.weight *= invSum;
   return fractionOutside(grid.radius_m(), grid.height_m(), rc, z_m, radius_m);
 }
 

@@ -3,7 +3,9 @@
 // the overhead and where the coupling's time goes.
 //
 //   build/bin/coupled_bench STATE.h5 --scene scenes/paper.toml [--steps 400] [--threads N] [--repeat 2]
-// The scene must have [fluid]; the DEM-only run uses the same scene without it.
+// The scene must have [fluid]; the DEM-only run uses the same scene without it. STATE.h5 may be a
+// coupled run's checkpoint (a fluidised bed): then both runs resume its particle state and
+// histories, and the coupled run its gas state too.
 #include <omp.h>
 #include <sys/resource.h>
 
@@ -45,17 +47,26 @@ int main(int argc, char** argv) {
     const Scene scene = Scene::load(scenePath);
     if (!scene.hasTable("fluid")) throw InputError(scenePath + ": coupled_bench needs a scene with [fluid]");
     const DemConfig config = DemConfig::fromScene(scene);
-    const ParticleState start = readInitialState(bed, config.density_kg_m3);
+    std::vector<double> fluidState;
+    try {
+      fluidState = readCheckpointFluidState(bed);
+    } catch (const IoError&) {  // a state file or recording, not a checkpoint
+    }
+    const bool resume = !fluidState.empty();
+    const ParticleState start =
+        resume ? readCheckpointState(bed, config.density_kg_m3) : readInitialState(bed, config.density_kg_m3);
     omp_set_num_threads(threads);
     double bestDem = 0.0, bestCoupled = 0.0;
     coupling::CouplingTimings split;
     for (int r = 0; r < repeat; ++r) {
       for (int coupled = 0; coupled < 2; ++coupled) {
-        DemSystem sys(config, start);
+        DemSystem sys(config, start, resume ? DemSystem::Ordering::keepOrder : DemSystem::Ordering::sortSpatially);
+        if (resume) restoreCheckpoint(bed, sys);
         std::unique_ptr<coupling::FluidCoupling> gas;
         if (coupled) {
           gas = std::make_unique<coupling::FluidCoupling>(scene, config.timeStep_s);
           sys.addExternalForce(gas.get());
+          if (resume) gas->restoreState(fluidState);
         }
         sys.run(20);  // warm-up: first list build, AB3 start-up, first voidage
         const coupling::CouplingTimings before = gas ? gas->timings() : coupling::CouplingTimings{};
@@ -82,8 +93,8 @@ int main(int argc, char** argv) {
     rusage usage{};
     getrusage(RUSAGE_SELF, &usage);
     const double perStep = 1e3 / steps;
-    std::printf("coupled_bench %s: %zu particles, %d steps, %d thread(s), gas every %lld particle step(s)\n",
-                bed.c_str(), start.size(), steps, threads,
+    std::printf("coupled_bench %s%s: %zu particles, %d steps, %d thread(s), gas every %lld particle step(s)\n",
+                bed.c_str(), resume ? " (resumed checkpoint)" : "", start.size(), steps, threads,
                 static_cast<long long>(scene.getInt("fluid.steps_per_particle_step")));
     std::printf("best: dem-only %.4g, coupled %.4g particle-steps/s: CFD + coupling adds %.1f %% to the DEM step\n",
                 bestDem, bestCoupled, 100.0 * (bestDem / bestCoupled - 1.0));

@@ -1,13 +1,15 @@
 #!/usr/bin/env bash
 # Benchmark (not a test): what the gas costs and what the faster coupling settings cost in accuracy.
 #
-#   pipelines/bench-coupling.sh [--bed STATE.h5] [--steps 400] [--threads "1 2"] [--work DIR]
+#   pipelines/bench-coupling.sh [--bed STATE.h5] [--steps 400] [--threads "1 2"] [--work DIR] [--make-bubbling]
 #
 # 1. Cost, on the paper's 30,250-particle bed (--bed, default /tmp/fbref/e2e/state.h5 from
 #    bench-dem-reference.sh, or any simulate --pack output of scenes/paper.toml): coupled_bench
 #    runs the same bed DEM-only and coupled in one process, alternately (--repeat 3: the machine's
 #    speed drifts), for the paper's steps (gas every particle step, refresh every step) and two
-#    fast settings (gas every 2 steps, refresh every 10 or 20).
+#    fast settings (gas every 2 steps, refresh every 10 or 20). Also on the same bed agitated
+#    (STATE_agitated.h5, from bench-dem-reference.sh) and fluidised (STATE_bubbling.h5: the
+#    paper's run at 2 U_mf, 0.2 s from the settled bed; --make-bubbling makes it, ~10 min on 2 cores).
 # 2. Accuracy, on the tiny coupled bed (tests/pipelines/scenes/coupled_tiny.toml, packed here): the
 #    first 20 ms of fluidisation at 2 U_mf from rest (deterministic: the gas lifts the bed before
 #    chaos sets in) for several (gas step, refresh interval) settings against the paper's (1, 1):
@@ -19,13 +21,15 @@ bed=/tmp/fbref/e2e/state.h5
 steps=400
 threads="1 2"
 work=""
+make_bubbling=0
 while [[ $# -gt 0 ]]; do
   case $1 in
     --bed) bed=$2; shift 2 ;;
     --steps) steps=$2; shift 2 ;;
     --threads) threads=$2; shift 2 ;;
     --work) work=$2; shift 2 ;;
-    -h|--help) sed -n '2,13p' "$0"; exit 0 ;;
+    --make-bubbling) make_bubbling=1; shift ;;
+    -h|--help) sed -n '2,16p' "$0"; exit 0 ;;
     *) echo "bench-coupling.sh: unknown argument $1" >&2; exit 2 ;;
   esac
 done
@@ -48,6 +52,17 @@ done
 beds=("$bed")
 agitated=${bed%.h5}_agitated.h5
 [[ -s $agitated ]] && beds+=("$agitated")
+# The bed fluidised by the paper's run itself: 0.2 s at 2 U_mf from the settled bed (gas every 2
+# steps, refresh every 20), without the MR acquisition; its checkpoint is the benchmark state.
+bubbling=${bed%.h5}_bubbling.h5
+if [[ $make_bubbling == 1 && ! -s $bubbling ]]; then
+  sed '/^\[mr\]/,$d' "$here/scenes/paper.toml" >"$work/paper_no_mr.toml"
+  echo "-- making $bubbling (0.2 s of the paper's run)"
+  "$bin/simulate" --scene "$work/paper_no_mr.toml" --set particles.from_file="$bed" \
+    --set fluid.steps_per_particle_step=2 --set fluid.coupling_interval_steps=20 --set run.duration_s=0.2 \
+    --set run.settle_s=0 --checkpoint "$bubbling" 2>&1 | tail -1
+fi
+[[ -s $bubbling ]] && beds+=("$bubbling")
 for b in "${beds[@]}"; do
   for t in $threads; do
     for s in "$here/scenes/paper.toml" "${fast[@]}"; do

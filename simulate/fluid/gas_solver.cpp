@@ -251,7 +251,7 @@ double GasSolver::bottomFacePressure(const BoundaryFace& f) const noexcept {
   return 1.5 * p_[f.cell] - 0.5 * p_[f.cell + faces_.grid().cellsPerLayer()];
 }
 
-double GasSolver::interiorMassFlux(const InteriorFace& f, const double* L, const double* R) const noexcept {
+inline double GasSolver::interiorMassFlux(const InteriorFace& f, const double* L, const double* R) const noexcept {
   const Vec3d& S = f.area_m2;
   const double* mL = L + c_packM;
   const double* mR = R + c_packM;

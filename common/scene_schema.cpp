@@ -123,7 +123,7 @@ std::vector<KeySpec> buildSchema() {
       integer("fluid.steps_per_particle_step", 1, closed(1, 1000),
               "gas sub-cycling: one gas step every N particle steps"),
       integer("fluid.coupling_interval_steps", 1, closed(1, 1000),
-              "voidage, gas interpolation and drag factors refreshed every N particle steps (fluid_coupling.h)"),
+              "voidage, gas interpolation and the particle-gas forces refreshed every N particle steps and held between (fluid_coupling.h)"),
       choice("fluid.inlet_profile", "table3", {"table3", "uniform"},
              "inlet: Table 3's inner/outer annulus velocities scaled to superficial_velocity_m_s, or uniform"),
       choice("fluid.outlet", "characteristic", {"characteristic", "fixed_pressure"},

@@ -167,51 +167,22 @@ void FluidCoupling::applyVoidage(int stepsSinceRefresh) {
   if (stepsSinceRefresh == 0) gas_->updateFields();
 }
 
-void FluidCoupling::spreadParticleForces(const dem::ParticleState& s) {
-  const auto& v = s.velocity;
-  const double* k = factor_.data();
-  const std::array<double, 3> moving = spreadInBlocks(
-      voidage_, s.size(), cellFx_.size(), [&](std::size_t i) {
-        return std::array<double, 3>{k[i] * v.x[i], k[i] * v.y[i], k[i] * v.z[i]};
-      },
+void FluidCoupling::spreadDrag() {
+  // S_p,c V_c = sum_i w_ic F_d,i with the weights that gave the voidage and the interpolation, so
+  // that sum_c = sum_i to round-off (hazard 12); held, with the particles' forces, to the next refresh.
+  const std::size_t n = dragForce_.size(), cells = cellFx_.size();
+  const auto& d = dragForce_;
+  const std::array<double, 3> particleSum = spreadInBlocks(
+      voidage_, n, cells, [&](std::size_t i) { return std::array<double, 3>{d.x[i], d.y[i], d.z[i]}; },
       blockSums_, blockTotals_, blockCells_, cellFx_, cellFy_, cellFz_);
-  double cellSumX = 0.0, cellSumY = 0.0, cellSum = 0.0;
-  for (std::size_t c = 0; c < cellFx_.size(); ++c) {
-    cellFx_[c] = frozenCellX_[c] - cellFx_[c];
-    cellFy_[c] = frozenCellY_[c] - cellFy_[c];
-    cellFz_[c] = frozenCellZ_[c] - cellFz_[c];
-    cellSumX += cellFx_[c], cellSumY += cellFy_[c], cellSum += cellFz_[c];
-  }
-  const double particleSumX = frozenSumX_ - moving[0], particleSumY = frozenSumY_ - moving[1];
-  const double particleSum = frozenSumZ_ - moving[2];
-  diag_.dragForceZ_N = particleSum;
-  diag_.pressureForceZ_N = pressureSumZ_;
-  diag_.momentumExchangeResidual_N =
-      std::max({std::abs(cellSum - particleSum), std::abs(cellSumX - particleSumX), std::abs(cellSumY - particleSumY)});
-}
-
-void FluidCoupling::formFrozenForces() {
-  const std::size_t n = factor_.size();
-  for (auto* c : {&constX_, &constY_, &constZ_}) c->resize(n);
-#pragma omp parallel for schedule(static) if (n >= dem::c_minParallelParticles)
-  for (std::size_t i = 0; i < n; ++i) {
-    constX_[i] = factor_[i] * gasUx_[i] + pressureForce_.x[i];
-    constY_[i] = factor_[i] * gasUy_[i] + pressureForce_.y[i];
-    constZ_[i] = factor_[i] * gasUz_[i] + pressureForce_.z[i];
-  }
-  pressureSumZ_ = 0.0;
-  for (std::size_t i = 0; i < n; ++i) pressureSumZ_ += pressureForce_.z[i];
-  // (Restored into a new coupling: no weights yet; they are rebuilt, and this called again, at the
-  // next addForces.)
-  if (voidage_.particleCount() != n) return;
-  const double* k = factor_.data();
-  for (auto* c : {&frozenCellX_, &frozenCellY_, &frozenCellZ_}) c->resize(cellFx_.size());
-  const std::array<double, 3> sum = spreadInBlocks(
-      voidage_, n, cellFx_.size(), [&](std::size_t i) {
-        return std::array<double, 3>{k[i] * gasUx_[i], k[i] * gasUy_[i], k[i] * gasUz_[i]};
-      },
-      blockSums_, blockTotals_, blockCells_, frozenCellX_, frozenCellY_, frozenCellZ_);
-  frozenSumX_ = sum[0], frozenSumY_ = sum[1], frozenSumZ_ = sum[2];
+  double cellSumX = 0.0, cellSumY = 0.0, cellSumZ = 0.0, pressureSum = 0.0;
+  for (std::size_t c = 0; c < cells; ++c) cellSumX += cellFx_[c], cellSumY += cellFy_[c], cellSumZ += cellFz_[c];
+  for (std::size_t i = 0; i < n; ++i) pressureSum += pressureForce_.z[i];
+  gas_->setParticleForce(cellFx_, cellFy_, cellFz_);
+  diag_.dragForceZ_N = particleSum[2];
+  diag_.pressureForceZ_N = pressureSum;
+  diag_.momentumExchangeResidual_N = std::max({std::abs(cellSumZ - particleSum[2]), std::abs(cellSumX - particleSum[0]),
+                                               std::abs(cellSumY - particleSum[1])});
 }
 
 void FluidCoupling::refresh(const dem::ParticleState& s) {
@@ -246,7 +217,9 @@ void FluidCoupling::refresh(const dem::ParticleState& s) {
   applyVoidage(0);
   timings_.voidage_s += since(t0);
   t0 = Clock::now();
-  for (auto* v : {&factor_, &gasUx_, &gasUy_, &gasUz_, &pressureForce_.x, &pressureForce_.y, &pressureForce_.z}) v->resize(n);
+  dragForce_.resize(n);
+  pressureForce_.resize(n);
+  heldForce_.resize(n);
   const auto ux = gas_->reconstructedVelocityX(), uy = gas_->reconstructedVelocityY(), uz = gas_->reconstructedVelocityZ();
   const auto gx = gas_->pressureGradientX(), gy = gas_->pressureGradientY(), gz = gas_->pressureGradientZ();
   // The cell fields the particles read, one 64-byte row per cell (one cache line per weight
@@ -280,10 +253,9 @@ void FluidCoupling::refresh(const dem::ParticleState& s) {
     for (std::size_t i = c0; i < c1; ++i) {
       const double* q = sums[i - c0];
       const double e = q[0], vx = q[1], vy = q[2], vz = q[3], px = q[4], py = q[5], pz = q[6], rho = q[7];
-      gasUx_[i] = vx, gasUy_[i] = vy, gasUz_[i] = vz;
-      // F_gradp = -V_i (grad p)_i (physics.md 5.6), fixed until the next refresh.
+      // F_gradp = -V_i (grad p)_i (physics.md 5.6).
       const double volume = voidage_.particleVolume_m3(i);
-      pressureForce_.x[i] = -volume * px, pressureForce_.y[i] = -volume * py, pressureForce_.z[i] = -volume * pz;
+      const double fpx = -volume * px, fpy = -volume * py, fpz = -volume * pz;
       const double dx = vx - s.velocity.x[i], dy = vy - s.velocity.y[i], dz = vz - s.velocity.z[i];
       const double slip = std::sqrt(dx * dx + dy * dy + dz * dz);
       double eDrag = std::min(e, 1.0);
@@ -293,11 +265,16 @@ void FluidCoupling::refresh(const dem::ParticleState& s) {
       }
       // Physics.md 5.6: Re_i = eps_i rho_g |u_i - v_i| d / mu, k_i = 3 pi mu d eps_i F.
       const fluid::DragInput in{2.0 * s.radius[i], eDrag, eDrag * slip, rho, mu};
-      factor_[i] = fluid::dragFactor_kg_s(law, in);
+      const double k = fluid::dragFactor_kg_s(law, in);
+      // F_d = k_i (u_i - v_i) (physics.md 5.6), and the particle's whole fluid force.
+      const double fdx = k * dx, fdy = k * dy, fdz = k * dz;
+      dragForce_.x[i] = fdx, dragForce_.y[i] = fdy, dragForce_.z[i] = fdz;
+      pressureForce_.x[i] = fpx, pressureForce_.y[i] = fpy, pressureForce_.z[i] = fpz;
+      heldForce_.x[i] = fdx + fpx, heldForce_.y[i] = fdy + fpy, heldForce_.z[i] = fdz + fpz;
     }
   }
   diag_.dragVoidageClips += clips;
-  formFrozenForces();
+  spreadDrag();
   timings_.interpolateDrag_s += since(t0);
 }
 
@@ -305,35 +282,32 @@ void FluidCoupling::addForces(const dem::ParticleState& s, dem::Vec3Array& force
   const bool gasStep = calls_ % static_cast<std::uint64_t>(stepsPerGasStep_) == 0;
   const auto sinceRefresh = static_cast<int>(calls_ % static_cast<std::uint64_t>(refreshInterval_));
   if (weightsFromCheckpoint_ && sinceRefresh != 0) {
-    // Restarted inside a coupling interval: the weights of the last refresh, from its positions.
+    // Restarted inside a coupling interval: the weights of the last refresh, from its positions,
+    // and the gas's share of the held drag with them.
     voidage_.update({refreshPosition_.x, refreshPosition_.y, refreshPosition_.z, s.radius});
     diag_.voidage = voidage_.stats(dragVoidageMin_);
-    formFrozenForces();
+    spreadDrag();
   }
   weightsFromCheckpoint_ = false;
-  if (sinceRefresh == 0 || factor_.size() != s.size())
+  if (sinceRefresh == 0 || heldForce_.size() != s.size())
     refresh(s);
   else if (gasStep)
     applyVoidage(sinceRefresh);
   ++calls_;
-  auto t0 = Clock::now();
-  const std::size_t n = s.size();
-  if (!deferred_) {  // F = c - k v with this step's v (inside a DemSystem its integrator adds it)
+  if (!deferred_) {  // (inside a DemSystem its integrator adds the held force)
+    const auto t0 = Clock::now();
+    const std::size_t n = s.size();
 #pragma omp parallel for schedule(static) if (n >= dem::c_minParallelParticles)
     for (std::size_t i = 0; i < n; ++i) {
-      force.x[i] += constX_[i] - factor_[i] * s.velocity.x[i];
-      force.y[i] += constY_[i] - factor_[i] * s.velocity.y[i];
-      force.z[i] += constZ_[i] - factor_[i] * s.velocity.z[i];
+      force.x[i] += heldForce_.x[i];
+      force.y[i] += heldForce_.y[i];
+      force.z[i] += heldForce_.z[i];
     }
     timings_.forces_s += since(t0);
   }
   if (!gasStep) return;
-  t0 = Clock::now();
-  spreadParticleForces(s);  // the back-coupling with the same weights (hazard 12)
-  timings_.spread_s += since(t0);
-  t0 = Clock::now();
-  gas_->setParticleForce(cellFx_, cellFy_, cellFz_);
-  gas_->step();
+  const auto t0 = Clock::now();
+  gas_->step();  // with the held source S_p,c (spreadDrag)
   timings_.gas_s += since(t0);
   ++diag_.gasSteps;
   const fluid::GasDiagnostics& g = gas_->diagnostics();
@@ -346,8 +320,8 @@ std::vector<double> FluidCoupling::saveState() const {
   std::vector<double> out = gas_->saveState();
   out.push_back(static_cast<double>(calls_));
   out.push_back(static_cast<double>(diag_.dragVoidageClips));
-  out.push_back(static_cast<double>(factor_.size()));
-  for (const auto* v : {&factor_, &gasUx_, &gasUy_, &gasUz_, &pressureForce_.x, &pressureForce_.y, &pressureForce_.z})
+  out.push_back(static_cast<double>(heldForce_.size()));
+  for (const auto* v : {&dragForce_.x, &dragForce_.y, &dragForce_.z, &pressureForce_.x, &pressureForce_.y, &pressureForce_.z})
     out.insert(out.end(), v->begin(), v->end());
   out.push_back(static_cast<double>(epsNext_.size()));
   out.insert(out.end(), epsPrevious_.begin(), epsPrevious_.end());
@@ -357,8 +331,9 @@ std::vector<double> FluidCoupling::saveState() const {
 }
 
 void FluidCoupling::restoreState(std::span<const double> saved) {
-  // Layout: gas state, calls, clips, n, then 7 arrays of n.
-  // The gas part's length is fixed by the grid.
+  // Layout: gas state, calls, clips, n, the held drag and pressure-gradient forces (6 arrays of n),
+  // the voidage ramp (cells, then 2 x cells), the refresh positions (3 arrays of n). The gas
+  // part's length is fixed by the grid.
   const std::size_t gasSize = gas_->saveState().size();
   if (saved.size() < gasSize + 3) throw IoError("fluid checkpoint: " + std::to_string(saved.size()) +
                                                 " values, fewer than the gas state of this grid needs");
@@ -368,11 +343,15 @@ void FluidCoupling::restoreState(std::span<const double> saved) {
   diag_.dragVoidageClips = static_cast<std::uint64_t>(saved[pos++]);
   const auto n = static_cast<std::size_t>(saved[pos++]);
   const std::size_t cells = grid_->cellCount();
-  const std::size_t rampCells = saved.size() > pos + 7 * n ? static_cast<std::size_t>(saved[pos + 7 * n]) : 0;
-  if (saved.size() != pos + 10 * n + 1 + 2 * rampCells || (rampCells != 0 && rampCells != cells))
+  const std::size_t rampCells = saved.size() > pos + 6 * n ? static_cast<std::size_t>(saved[pos + 6 * n]) : 0;
+  if (saved.size() != pos + 9 * n + 1 + 2 * rampCells || (rampCells != 0 && rampCells != cells))
     throw IoError("fluid checkpoint: per-particle part has " + std::to_string(saved.size() - pos) +
-                  " values, expected 10 x " + std::to_string(n) + " + 1 + 2 x " + std::to_string(cells));
-  for (auto* v : {&factor_, &gasUx_, &gasUy_, &gasUz_, &pressureForce_.x, &pressureForce_.y, &pressureForce_.z}) {
+                  " values, expected 9 x " + std::to_string(n) + " + 1 + 2 x " + std::to_string(cells) +
+                  " (a checkpoint of another version of the coupling?)");
+  dragForce_.resize(n);
+  pressureForce_.resize(n);
+  heldForce_.resize(n);
+  for (auto* v : {&dragForce_.x, &dragForce_.y, &dragForce_.z, &pressureForce_.x, &pressureForce_.y, &pressureForce_.z}) {
     v->assign(saved.begin() + static_cast<std::ptrdiff_t>(pos), saved.begin() + static_cast<std::ptrdiff_t>(pos + n));
     pos += n;
   }
@@ -385,10 +364,14 @@ void FluidCoupling::restoreState(std::span<const double> saved) {
     v->assign(saved.begin() + static_cast<std::ptrdiff_t>(pos), saved.begin() + static_cast<std::ptrdiff_t>(pos + n));
     pos += n;
   }
+  for (std::size_t i = 0; i < n; ++i) {  // (the same sums as at the refresh: the same bits)
+    heldForce_.x[i] = dragForce_.x[i] + pressureForce_.x[i];
+    heldForce_.y[i] = dragForce_.y[i] + pressureForce_.y[i];
+    heldForce_.z[i] = dragForce_.z[i] + pressureForce_.z[i];
+  }
+  // The weights, and the gas's share of the drag, are rebuilt from the refresh positions at the
+  // next addForces.
   weightsFromCheckpoint_ = true;
-  formFrozenForces();  // c_i now; A_c once the weights are rebuilt
-  // The voidage weights are recomputed from the restored positions at the next gas step; between
-  // gas steps only the frozen per-particle fields above are used.
 }
 
 }  // namespace fbmr::coupling

@@ -2,27 +2,25 @@
 // (physics.md 5.1, 5.6, 5.7). Plugs into the DEM as an ExternalForce, so the contact code does not
 // know about the gas.
 //
-// Each particle step n (called by the DEM with the state at n, before it integrates):
-//   on a gas step (every fluid.steps_per_particle_step particle steps):
-//     1. voidage eps_c from the particle positions (volume split, physics.md 7.4);
-//     2. eps_i, u_i, (grad p)_i interpolated to each particle with the same weights w_ic;
-//     3. the drag factor k_i = 3 pi mu d eps_i F(eps_i*, Re_i) (eps_i* = max(eps_i, fluid.drag_voidage_min),
-//        each clip counted) - kept until the next gas step;
-//   every particle step: F_d,i = k_i (u_i - v_i) with the current v_i, F_gradp,i = -V_i (grad p)_i,
-//     i.e. F_i = c_i - k_i v_i with c_i = k_i u_i + F_gradp,i fixed at the refresh;
-//   on a gas step: S_p,c V_c = sum_i w_ic F_d,i spread with the same weights (so sum_c = sum_i to
-//     round-off, hazard 12), as A_c - sum_i w_ic k_i v_i with A_c = sum_i w_ic k_i u_i spread at the
-//     refresh; then one gas AB3 step of fluid.steps_per_particle_step x dt.
-// Inside a DemSystem the particle force c_i - k_i v_i is added by the DEM's integrator in its own
-// pass (ExternalForce::deferLinearForce); called on its own, addForces adds it to `force`.
-// Particles see gas fields that are frozen between gas steps; with one gas step per particle
-// step (the paper's, the default) every quantity is current.
+// At each refresh (every K = fluid.coupling_interval_steps particle steps, a multiple of the gas
+// step; K = 1, the default and the paper's, is every step), with the state at that step:
+//   1. voidage eps_c from the particle positions (volume split, physics.md 7.4);
+//   2. eps_i, u_i, (grad p)_i interpolated to each particle with the same weights w_ic;
+//   3. F_d,i = k_i (u_i - v_i), k_i = 3 pi mu d eps_i F(eps_i*, Re_i) (eps_i* = max(eps_i,
+//      fluid.drag_voidage_min), each clip counted), and F_gradp,i = -V_i (grad p)_i (physics.md 5.6);
+//   4. S_p,c V_c = sum_i w_ic F_d,i with the same weights (so sum_c = sum_i to round-off, hazard 12).
+// The particle forces F_d,i + F_gradp,i and the gas's source S_p,c are then held until the next
+// refresh: the particles and the gas exchange the same impulse over each interval, exactly. Every
+// fluid.steps_per_particle_step particle steps the gas takes one AB3 step.
+// Inside a DemSystem the held force is added by the DEM's integrator in its own pass
+// (ExternalForce::deferForce); called on its own, addForces adds it to `force`.
 //
-// fluid.coupling_interval_steps = K > 1 trades accuracy for time: steps 1-3 run every K particle
-// steps only (the weights, the interpolated gas fields and the drag factors are kept for K steps,
-// particles move ~K um), and the gas sees the voidage linearly interpolated in time between the
-// last two refreshes (continuous, one interval late). The drag force still uses each step's
-// particle velocity, and the back-coupling uses the same weights, so momentum stays exact.
+// K > 1 trades accuracy for time (measured: pipelines/bench-coupling.sh): the forces lag the
+// particle and gas velocities by up to K steps (K x 1.25 us against a particle drag relaxation
+// time of ~0.2 s and a gas one of ~0.2 ms: the start-up check bounds K by the latter, hazard 17),
+// and the gas sees the voidage linearly interpolated in time between the last two refreshes
+// (continuous, one interval late: a jump would be a pressure jump, hazard 19). As in CFD-DEM codes
+// with a coupling interval (CFDEM's), the fluid forces are constant over it.
 #pragma once
 
 #include <cstdint>
@@ -50,11 +48,12 @@ struct CouplingDiagnostics {
   double bedPressureDrop_pa = 0.0;        // p(distributor) - p(outlet) - gas head (physics.md 9)
 };
 
-// Where the coupling's wall time goes (benchmarks): forces_s the particle forces when addForces adds
-// them itself (not inside a DemSystem, whose integrator adds them), spread_s the spread of the
-// particle forces onto the cells on gas steps.
+// Where the coupling's wall time goes (benchmarks): at refreshes the voidage (with the gas fields
+// the particles read), the interpolation and drag (with the spread of the drag onto the cells);
+// forces_s the held forces when addForces adds them itself (not inside a DemSystem, whose
+// integrator adds them); gas_s the gas steps.
 struct CouplingTimings {
-  double voidage_s = 0, interpolateDrag_s = 0, forces_s = 0, spread_s = 0, gas_s = 0;
+  double voidage_s = 0, interpolateDrag_s = 0, forces_s = 0, gas_s = 0;
 };
 
 class FluidCoupling : public dem::ExternalForce {
@@ -63,11 +62,11 @@ class FluidCoupling : public dem::ExternalForce {
   FluidCoupling(const Scene& scene, double particleTimeStep_s);
 
   void addForces(const dem::ParticleState& state, dem::Vec3Array& force) override;
-  bool deferLinearForce() override {
+  bool deferForce() override {
     deferred_ = true;
     return true;
   }
-  dem::LinearVelocityForce linearForce() const override { return {factor_, constX_, constY_, constZ_}; }
+  dem::DeferredForce deferredForce() const override { return {heldForce_.x, heldForce_.y, heldForce_.z}; }
   // Only when the next call refreshes: then every per-particle array is rebuilt from the state.
   bool rowsMayBeReordered() const override {
     return calls_ % static_cast<std::uint64_t>(refreshInterval_) == 0;
@@ -84,20 +83,18 @@ class FluidCoupling : public dem::ExternalForce {
 
   // Per-particle pressure-gradient force of the last refresh (N), rows as in the state.
   const dem::Vec3Array& pressureForce() const noexcept { return pressureForce_; }
-  // The per-cell force sum_i w_ic F_d,i given to the gas at the last gas step (N).
+  // The per-cell force sum_i w_ic F_d,i given to the gas at the last refresh (N).
   const std::vector<double>& cellForceZ() const noexcept { return cellFz_; }
 
-  // Checkpoint contents: the gas state and the per-particle fields frozen between gas steps.
+  // Checkpoint contents: the gas state and the forces held between refreshes.
   std::vector<double> saveState() const;
   void restoreState(std::span<const double> saved);
 
  private:
   void refresh(const dem::ParticleState& state);  // steps 1-3 above
   void applyVoidage(int stepsSinceRefresh);        // the gas's voidage at this step (ramp)
-  // Gas steps: cellF* = sum_i w_ic F_d,i = A_c - sum_i w_ic k_i v_i, and the momentum diagnostics.
-  void spreadParticleForces(const dem::ParticleState& state);
-  // At a refresh (and after a restart): c_i = k_i u_i + F_gradp,i, and A_c = sum_i w_ic k_i u_i.
-  void formFrozenForces();
+  // cellF* = sum_i w_ic F_d,i of the held drag, given to the gas, and the momentum diagnostics.
+  void spreadDrag();
   void checkStartUp(const Scene& scene, double particleTimeStep_s) const;
 
   std::unique_ptr<fluid::CylindricalGrid> grid_;
@@ -117,16 +114,11 @@ class FluidCoupling : public dem::ExternalForce {
   dem::Vec3Array refreshPosition_;     // particle positions at the last refresh (checkpoints)
   bool weightsFromCheckpoint_ = false;  // restored: rebuild the weights from refreshPosition_
   std::uint64_t calls_ = 0;
-  // Frozen between refreshes, per particle row: drag factor k_i (kg/s), gas velocity u_i (m/s) at
-  // the particle; the pressure-gradient force -V_i (grad p)_i (N) is pressureForce_.
-  std::vector<double> factor_, gasUx_, gasUy_, gasUz_;
-  dem::Vec3Array pressureForce_;
-  std::vector<double> constX_, constY_, constZ_;           // c_i = k_i u_i + F_gradp,i (N)
-  std::vector<double> frozenCellX_, frozenCellY_, frozenCellZ_;  // A_c = sum_i w_ic k_i u_i (N)
-  double frozenSumX_ = 0, frozenSumY_ = 0, frozenSumZ_ = 0;  // sum_i k_i u_i (N)
-  double pressureSumZ_ = 0;                                // sum_i F_gradp,i . e_z (N)
-  bool deferred_ = false;            // a DemSystem's integrator adds c_i - k_i v_i
-  std::vector<double> cellFx_, cellFy_, cellFz_;
+  // Held between refreshes, per particle row (N): the drag F_d,i, the pressure-gradient force
+  // -V_i (grad p)_i and their sum, the particle's fluid force.
+  dem::Vec3Array dragForce_, pressureForce_, heldForce_;
+  bool deferred_ = false;  // a DemSystem's integrator adds heldForce_
+  std::vector<double> cellFx_, cellFy_, cellFz_;  // sum_i w_ic F_d,i, held for the gas (N)
   CouplingDiagnostics diag_;
   CouplingTimings timings_;
 };

@@ -134,10 +134,10 @@ void DemSystem::computeForces() {
   forcesZero_ = false;
   auto t0 = Clock::now();
   for (ExternalForce* f : external_) f->addForces(state_, force_);
-  linear_ = linearModel_ ? linearModel_->linearForce() : LinearVelocityForce{};
-  if (!linear_.empty() && (linear_.k_kg_s.size() != state_.size() || linear_.cx_N.size() != state_.size() ||
-                           linear_.cy_N.size() != state_.size() || linear_.cz_N.size() != state_.size()))
-    throw std::logic_error("ExternalForce::linearForce: one value per particle is needed");
+  deferred_ = deferringModel_ ? deferringModel_->deferredForce() : DeferredForce{};
+  if (!deferred_.empty() && (deferred_.x_N.size() != state_.size() || deferred_.y_N.size() != state_.size() ||
+                             deferred_.z_N.size() != state_.size()))
+    throw std::logic_error("ExternalForce::deferredForce: one value per particle is needed");
   auto t1 = Clock::now();
   const bool rebuild = rebuildKnown_ ? rebuildDue_ : list_.needsRebuild(state_);
   rebuildKnown_ = false;
@@ -187,10 +187,10 @@ void DemSystem::integrateAb3() {
   double *__restrict fx = force_.x.data(), *__restrict fy = force_.y.data(), *__restrict fz = force_.z.data();
   double *__restrict tx = torque_.x.data(), *__restrict ty = torque_.y.data(), *__restrict tz = torque_.z.data();
   const double *__restrict im = s.invMass.data(), *__restrict ii = s.invInertia.data(), *__restrict rad = s.radius.data();
-  // An external force's part c - k v with this step's velocity (ExternalForce::linearForce).
-  const bool linear = !linear_.empty();
-  const double *__restrict lk = linear_.k_kg_s.data(), *__restrict lcx = linear_.cx_N.data(),
-               *__restrict lcy = linear_.cy_N.data(), *__restrict lcz = linear_.cz_N.data();
+  // An external model's force, if it left it to this pass (ExternalForce::deferredForce).
+  const bool external = !deferred_.empty();
+  const double *__restrict ex = deferred_.x_N.data(), *__restrict ey = deferred_.y_N.data(),
+               *__restrict ez = deferred_.z_N.data();
   std::uint64_t wallContacts = 0;
   double worst = 0.0;
   std::size_t escaped = n;
@@ -215,7 +215,7 @@ void DemSystem::integrateAb3() {
     for (std::size_t i = begin; i < end; ++i) {
       const double ux = vx[i], uy = vy[i], uz = vz[i];
       double Fx = fx[i], Fy = fy[i], Fz = fz[i];
-      if (linear) Fx += lcx[i] - lk[i] * ux, Fy += lcy[i] - lk[i] * uy, Fz += lcz[i] - lk[i] * uz;
+      if (external) Fx += ex[i], Fy += ey[i], Fz += ez[i];
       const double ax = Fx * im[i], ay = Fy * im[i], az = Fz * im[i] - g;
       const double bx = tx[i] * ii[i], by = ty[i] * ii[i], bz = tz[i] * ii[i];
       fx[i] = 0.0; fy[i] = 0.0; fz[i] = 0.0;
@@ -294,13 +294,13 @@ void DemSystem::storeAccelerations() {
   ParticleState& s = state_;
   const double g = config_.gravity_m_s2;
   const std::size_t n = s.size();
-  if (!linear_.empty()) {  // the external part c - k v, with the velocity it was formed for
-    const LinearVelocityForce& l = linear_;
+  if (!deferred_.empty()) {  // an external model's force (ExternalForce::deferredForce)
+    const DeferredForce& e = deferred_;
 #pragma omp parallel for if (n >= c_minParallelParticles) schedule(static)
     for (std::size_t i = 0; i < n; ++i) {
-      force_.x[i] += l.cx_N[i] - l.k_kg_s[i] * s.velocity.x[i];
-      force_.y[i] += l.cy_N[i] - l.k_kg_s[i] * s.velocity.y[i];
-      force_.z[i] += l.cz_N[i] - l.k_kg_s[i] * s.velocity.z[i];
+      force_.x[i] += e.x_N[i];
+      force_.y[i] += e.y_N[i];
+      force_.z[i] += e.z_N[i];
     }
   }
 #pragma omp parallel for if (n >= c_minParallelParticles) schedule(static)

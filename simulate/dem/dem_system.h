@@ -36,12 +36,11 @@ class DemSystem {
   enum class Ordering { sortSpatially, keepOrder };
   DemSystem(const DemConfig& config, ParticleState state, Ordering ordering = Ordering::sortSpatially);
 
-  // A model with a part linear in the particle velocity (ExternalForce::deferLinearForce) has
-  // that part added by the integrator, in its pass over the particles; one such model at most
-  // (later ones keep adding it themselves).
+  // A model that defers its force (ExternalForce::deferForce) has it added by the integrator, in
+  // its pass over the particles; one such model at most (later ones keep adding it themselves).
   void addExternalForce(ExternalForce* f) {
     external_.push_back(f);
-    if (!linearModel_ && f->deferLinearForce()) linearModel_ = f;
+    if (!deferringModel_ && f->deferForce()) deferringModel_ = f;
   }
   void step();
   void run(std::uint64_t steps) {
@@ -92,8 +91,8 @@ class DemSystem {
   NeighbourList list_;
   ContactForces contacts_;
   std::vector<ExternalForce*> external_;
-  ExternalForce* linearModel_ = nullptr;  // the one whose linear part the integrator adds
-  LinearVelocityForce linear_;            // its part for this step (empty without one)
+  ExternalForce* deferringModel_ = nullptr;  // the one whose force the integrator adds
+  DeferredForce deferred_;                  // its force for this step (empty without one)
   Vec3Array force_, torque_;
   ContactStats lastStats_;
   DemTimings timings_;

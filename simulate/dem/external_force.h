@@ -8,11 +8,10 @@
 
 namespace fbmr::dem {
 
-// A per-particle force linear in the particle's own velocity, F_i = c_i - k_i v_i (N), with
-// c_i in N and k_i in kg/s: a drag with a frozen drag factor and gas velocity, plus any frozen part.
-struct LinearVelocityForce {
-  std::span<const double> k_kg_s, cx_N, cy_N, cz_N;
-  bool empty() const noexcept { return k_kg_s.empty(); }
+// A force per particle (N), one value per row, that the integrator adds itself.
+struct DeferredForce {
+  std::span<const double> x_N, y_N, z_N;
+  bool empty() const noexcept { return x_N.empty(); }
 };
 
 class ExternalForce {
@@ -24,13 +23,13 @@ class ExternalForce {
   // model carries no per-row data from this call to the next (or rebuilds it on the next call).
   // The DEM re-sorts rows for locality every contact.sort_interval_steps steps where all agree.
   virtual bool rowsMayBeReordered() const = 0;
-  // Optional: a model whose force is (or has a part) F_i = c_i - k_i v_i may let the integrator add
-  // that part in its own pass over the particles, where the velocities and forces are in hand
-  // anyway (one stream of the arrays per step instead of two). The DEM asks once, when the model
-  // is added: a model that agrees (returns true) leaves the part out of addForces from then on,
-  // and linearForce() returns it, for the velocities of the state given to the last addForces.
-  virtual bool deferLinearForce() { return false; }
-  virtual LinearVelocityForce linearForce() const { return {}; }
+  // Optional: a model that forms its per-particle force in addForces may let the integrator add
+  // it in the pass over the particles that it makes anyway (where the forces are in hand: one
+  // stream of the arrays per step instead of two). The DEM asks once, when the model is added; a
+  // model that agrees (returns true) leaves its force out of addForces from then on, and
+  // deferredForce() returns it, valid from each addForces until the next.
+  virtual bool deferForce() { return false; }
+  virtual DeferredForce deferredForce() const { return {}; }
 };
 
 }  // namespace fbmr::dem

@@ -323,53 +323,57 @@ TEST(Hazards, ANonFiniteVelocityStopsTheRunNamingTheParticle) {
   }
 }
 
-// A drag F = k (u - v) toward a gas velocity u, with one k for every particle: as c - k v, added
-// by the DEM's integrator (deferred) or by addForces itself.
-class UniformDrag final : public ExternalForce {
+// A force held per particle (as the gas coupling holds its forces between refreshes), added by the
+// DEM's integrator (deferred) or by addForces itself.
+class HeldForce final : public ExternalForce {
  public:
-  UniformDrag(std::size_t n, double k_kg_s, double ux, double uz, bool defer)
-      : k_(n, k_kg_s), cx_(n, k_kg_s * ux), cy_(n, 0.0), cz_(n, k_kg_s * uz), defer_(defer) {}
+  HeldForce(std::vector<double> fx, std::vector<double> fz, bool defer)
+      : fx_(std::move(fx)), fy_(fx_.size(), 0.0), fz_(std::move(fz)), defer_(defer) {}
   void addForces(const ParticleState& s, Vec3Array& f) override {
     if (deferred_) return;
-    for (std::size_t i = 0; i < s.size(); ++i) {
-      f.x[i] += cx_[i] - k_[i] * s.velocity.x[i];
-      f.y[i] += cy_[i] - k_[i] * s.velocity.y[i];
-      f.z[i] += cz_[i] - k_[i] * s.velocity.z[i];
-    }
+    for (std::size_t i = 0; i < s.size(); ++i) f.x[i] += fx_[i], f.y[i] += fy_[i], f.z[i] += fz_[i];
   }
   bool rowsMayBeReordered() const override { return true; }
-  bool deferLinearForce() override { return deferred_ = defer_; }
-  LinearVelocityForce linearForce() const override { return {k_, cx_, cy_, cz_}; }
+  bool deferForce() override { return deferred_ = defer_; }
+  DeferredForce deferredForce() const override { return {fx_, fy_, fz_}; }
 
  private:
-  std::vector<double> k_, cx_, cy_, cz_;
+  std::vector<double> fx_, fy_, fz_;
   bool defer_, deferred_ = false;
 };
 
-TEST(ExternalForce, ALinearForceAddedByTheIntegratorGivesTheTerminalVelocityAndMatchesAddForces) {
-  // One particle in a drag of relaxation time m/k = 1 ms under gravity, from rest, for 20 ms:
-  // v -> u - (m g / k) e_z (known answer), and the deferred path (c - k v in the integrate pass)
-  // follows the same trajectory as the model adding it itself, to rounding, for both integrators.
+TEST(ExternalForce, AForceTheIntegratorAddsGivesTheAnalyticTrajectoryAndMatchesAddForces) {
+  // Two particles apart under gravity and a held force: particle 0 lifted by 1.5 m g and pushed by
+  // 0.2 m g sideways (a = (1.962, 0, 4.905) m/s^2), particle 1 by 0.5 m g (a_z = -4.905 m/s^2);
+  // 20 ms from rest. Both integrators are exact for a constant acceleration (AB3's forward-Euler
+  // start offsets x by -a h^2 / 2), and the deferred path (the force added in the integrate pass)
+  // follows the model adding it itself to rounding.
   for (const Integrator scheme : {Integrator::ab3, Integrator::velocityVerlet}) {
-    double z[2] = {}, vz[2] = {}, vx[2] = {};
-    double mass = 0.0;
+    double pos[2][2] = {}, vel[2][2] = {};
     for (int defer = 0; defer < 2; ++defer) {
       DemConfig c = testing::paperConfig(1.25e-6, 0.02, true);
       c.integrator = scheme;
       c.domainHeight_m = 1.0;
-      DemSystem sys(c, testing::makeState({{0, 0, 0.5, 0, 0, 0}}));
-      mass = sys.state().mass[0];
-      UniformDrag drag(1, mass / 1e-3, 0.05, 0.3, defer == 1);
-      sys.addExternalForce(&drag);
+      DemSystem sys(c, testing::makeState({{0, 0, 0.3, 0, 0, 0}, {0.01, 0, 0.6, 0, 0, 0}}));
+      const double mg = sys.state().mass[0] * 9.81;
+      HeldForce held({0.2 * mg, 0.0}, {1.5 * mg, 0.5 * mg}, defer == 1);
+      sys.addExternalForce(&held);
       sys.run(16000);
-      z[defer] = sys.state().position.z[0], vz[defer] = sys.state().velocity.z[0], vx[defer] = sys.state().velocity.x[0];
+      const auto& s = sys.state();
+      const std::size_t lifted = s.position.z[0] < s.position.z[1] ? 0 : 1;  // (rows may be sorted)
+      pos[defer][0] = s.position.z[lifted], pos[defer][1] = s.position.x[lifted];
+      vel[defer][0] = s.velocity.z[lifted], vel[defer][1] = s.velocity.z[1 - lifted];
     }
-    const double terminalZ = 0.3 - 9.81 * 1e-3;  // u_z - g m / k
-    EXPECT_NEAR(vz[1], terminalZ, 1e-6) << "integrator " << static_cast<int>(scheme);
-    EXPECT_NEAR(vx[1], 0.05, 1e-6);
-    EXPECT_NEAR(vz[1], vz[0], 1e-12);
-    EXPECT_NEAR(vx[1], vx[0], 1e-12);
-    EXPECT_NEAR(z[1], z[0], 1e-12);
+    const double t = 0.02, h = 1.25e-6, az = 0.5 * 9.81, ax = 0.2 * 9.81;
+    const double startOffset = scheme == Integrator::ab3 ? 0.5 * h * h : 0.0;
+    EXPECT_NEAR(vel[1][0], az * t, 1e-9) << "integrator " << static_cast<int>(scheme);
+    EXPECT_NEAR(vel[1][1], -az * t, 1e-9);
+    EXPECT_NEAR(pos[1][0], 0.3 + 0.5 * az * t * t - startOffset * az, 1e-10);
+    EXPECT_NEAR(pos[1][1], 0.5 * ax * t * t - startOffset * ax, 1e-10);
+    for (int q = 0; q < 2; ++q) {
+      EXPECT_NEAR(pos[1][q], pos[0][q], 1e-13);
+      EXPECT_NEAR(vel[1][q], vel[0][q], 1e-13);
+    }
   }
 }
 

@@ -526,16 +526,13 @@ void GasSolver::step() {
   updateDiagnostics();
   const double h = config_.timeStep_s;
   const int depth = std::min(historyDepth_, 2);
-  std::array<std::vector<double>*, c_fields> state{&alpha_, &mx_, &my_, &mz_};
-  for (int q = 0; q < c_fields; ++q) {
-    std::vector<double>& y = *state[q];
-    const auto& f0 = rhs_[0][q];
-    const auto& f1 = rhs_[1][q];
-    const auto& f2 = rhs_[2][q];
-    const std::size_t n = y.size();
+  std::array<double*, c_fields> y{alpha_.data(), mx_.data(), my_.data(), mz_.data()};
+  std::array<const double*, c_fields> f0, f1, f2;
+  for (int q = 0; q < c_fields; ++q) f0[q] = rhs_[0][q].data(), f1[q] = rhs_[1][q].data(), f2[q] = rhs_[2][q].data();
+  const std::size_t n = alpha_.size();
 #pragma omp parallel for schedule(static) if (n >= c_minParallelCells)
-    for (std::size_t c = 0; c < n; ++c) y[c] += ab3Increment(depth, h, f0[c], f1[c], f2[c]);
-  }
+  for (std::size_t c = 0; c < n; ++c)
+    for (int q = 0; q < c_fields; ++q) y[q][c] += ab3Increment(depth, h, f0[q][c], f1[q][c], f2[q][c]);
   if (config_.outlet == OutletKind::characteristic) {
     std::array<std::vector<double>*, c_outletFields> outlet{&rhoB_, &uxB_, &uyB_, &wB_};
     for (int q = 0; q < c_outletFields; ++q) {

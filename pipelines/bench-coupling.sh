@@ -6,10 +6,11 @@
 # 1. Cost, on the paper's 30,250-particle bed (--bed, default /tmp/fbref/e2e/state.h5 from
 #    bench-dem-reference.sh, or any simulate --pack output of scenes/paper.toml): coupled_bench
 #    runs the same bed DEM-only and coupled in one process, alternately (--repeat 3: the machine's
-#    speed drifts), for the paper's steps (gas every particle step, refresh every step) and two
-#    fast settings (gas every 2 steps, refresh every 10 or 20). Also on the same bed agitated
-#    (STATE_agitated.h5, from bench-dem-reference.sh) and fluidised (STATE_bubbling.h5: the
-#    paper's run at 2 U_mf, 0.2 s from the settled bed; --make-bubbling makes it, ~10 min on 2 cores).
+#    speed drifts), for the paper's steps (gas every particle step, refresh every step) and three
+#    fast settings (gas every 2 steps, refresh every 10, 20 or 24: 24 is the largest the start-up
+#    check of hazard 17 accepts on this scene). Also on the same bed agitated (STATE_agitated.h5,
+#    from bench-dem-reference.sh) and fluidised (STATE_bubbling.h5: the paper's run at 2 U_mf,
+#    0.2 s from the settled bed; --make-bubbling makes it, ~7 min on 2 cores).
 # 2. Accuracy, on the tiny coupled bed (tests/pipelines/scenes/coupled_tiny.toml, packed here): the
 #    first 20 ms of fluidisation at 2 U_mf from rest (deterministic: the gas lifts the bed before
 #    chaos sets in) for several (gas step, refresh interval) settings against the paper's (1, 1):
@@ -29,7 +30,7 @@ while [[ $# -gt 0 ]]; do
     --threads) threads=$2; shift 2 ;;
     --work) work=$2; shift 2 ;;
     --make-bubbling) make_bubbling=1; shift ;;
-    -h|--help) sed -n '2,16p' "$0"; exit 0 ;;
+    -h|--help) sed -n '2,17p' "$0"; exit 0 ;;
     *) echo "bench-coupling.sh: unknown argument $1" >&2; exit 2 ;;
   esac
 done
@@ -39,7 +40,7 @@ mkdir -p "$work"
 export OMP_WAIT_POLICY=${OMP_WAIT_POLICY:-active}
 echo "== cost on the paper bed ($bed), load $(cut -d' ' -f1 /proc/loadavg)"
 fast=()
-for k in 10 20; do
+for k in 10 20 24; do
   f=$work/paper_gas2_refresh$k.toml
   sed "s/^coupling_interval_steps = 1\$/coupling_interval_steps = $k/; s/^steps_per_particle_step = 1 /steps_per_particle_step = 2 /" \
     "$here/scenes/paper.toml" >"$f"
@@ -75,7 +76,7 @@ done
 echo "== accuracy on the tiny bed (first 20 ms at 2 U_mf), load $(cut -d' ' -f1 /proc/loadavg)"
 tiny=$here/tests/pipelines/scenes/coupled_tiny.toml
 [[ -s $work/tiny_bed.h5 ]] || "$bin/simulate" --scene "$tiny" --pack "$work/tiny_bed.h5" >/dev/null 2>&1
-for cfg in "1 1" "1 10" "2 2" "2 10" "2 20"; do
+for cfg in "1 1" "1 10" "2 2" "2 10" "2 20" "2 24"; do
   set -- $cfg
   start=$(date +%s.%N)
   OMP_NUM_THREADS=1 "$bin/simulate" --scene "$tiny" --set particles.from_file="$work/tiny_bed.h5" \
@@ -92,7 +93,7 @@ def ids_sorted(f):
     return f["frames/position"][-1]
 pref, dpref = ids_sorted(ref), ref["diagnostics/pressure_drop"][()]
 print(f"{'gas every':>9} {'refresh':>8} {'wall s':>7} {'speed-up':>8} {'rms dP dev [Pa]':>16} {'rms position dev at 20 ms [um]':>31}")
-for key in [("1", "1"), ("1", "10"), ("2", "2"), ("2", "10"), ("2", "20")]:
+for key in [("1", "1"), ("1", "10"), ("2", "2"), ("2", "10"), ("2", "20"), ("2", "24")]:
     f = h5py.File(f"{w}/tiny_{key[0]}_{key[1]}.h5", "r")
     dp = f["diagnostics/pressure_drop"][()]
     dev = np.sqrt(np.mean((dp - dpref) ** 2))

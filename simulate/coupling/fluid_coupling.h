@@ -39,11 +39,11 @@ class Scene;
 namespace fbmr::coupling {
 
 struct CouplingDiagnostics {
-  fluid::VoidageStats voidage;            // of the last gas step
-  std::uint64_t dragVoidageClips = 0;     // particle-steps whose drag voidage was clipped (cumulative)
+  fluid::VoidageStats voidage;            // of the last refresh
+  std::uint64_t dragVoidageClips = 0;     // drag evaluations (particle x refresh) whose voidage was clipped
   std::uint64_t gasSteps = 0;
-  double dragForceZ_N = 0.0;              // sum_i F_d,i . e_z at the last gas step
-  double pressureForceZ_N = 0.0;          // sum_i F_gradp,i . e_z at the last gas step
+  double dragForceZ_N = 0.0;              // sum_i F_d,i . e_z held since the last refresh
+  double pressureForceZ_N = 0.0;          // sum_i F_gradp,i . e_z held since the last refresh
   double momentumExchangeResidual_N = 0.0;  // |sum_c S_p,c V_c - sum_i F_d,i| (hazard 12)
   double bedPressureDrop_pa = 0.0;        // p(distributor) - p(outlet) - gas head (physics.md 9)
 };

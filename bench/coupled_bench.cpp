@@ -86,7 +86,7 @@ int main(int argc, char** argv) {
           bestCoupled = rate;
           const auto& t = gas->timings();
           split = {t.voidage_s - before.voidage_s, t.interpolateDrag_s - before.interpolateDrag_s,
-                   t.forces_s - before.forces_s, t.gas_s - before.gas_s};
+                   t.gas_s - before.gas_s};
         }
       }
     }
@@ -99,11 +99,11 @@ int main(int argc, char** argv) {
     std::printf("best: dem-only %.4g, coupled %.4g particle-steps/s: CFD + coupling adds %.1f %% to the DEM step\n",
                 bestDem, bestCoupled, 100.0 * (bestDem / bestCoupled - 1.0));
     // Inside the DemSystem the held particle force is added by the DEM's integrate pass (its cost is
-    // in the coupled runs' "integrate" above); "forces" is the coupling's own pass, unused there.
-    std::printf("coupling per particle step (ms): voidage %.3f, interpolate+drag+spread %.3f, forces %.3f, "
-                "gas %.3f (the held particle force: in the DEM's integrate); peak RSS %.1f MiB\n",
-                split.voidage_s * perStep, split.interpolateDrag_s * perStep, split.forces_s * perStep,
-                split.gas_s * perStep, usage.ru_maxrss / 1024.0);
+    // in the coupled runs' "integrate" above).
+    std::printf("coupling per particle step (ms): voidage %.3f, interpolate+drag+spread %.3f, gas %.3f "
+                "(the held particle force: in the DEM's integrate); peak RSS %.1f MiB\n",
+                split.voidage_s * perStep, split.interpolateDrag_s * perStep, split.gas_s * perStep,
+                usage.ru_maxrss / 1024.0);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "coupled_bench: error: %s\n", e.what());
     return 1;

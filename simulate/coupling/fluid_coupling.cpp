@@ -11,6 +11,7 @@
 #include "common/format.h"
 #include "common/scene.h"
 #include "simulate/fluid/drag/drag_laws.h"
+#include "simulate/fluid/weight_spread.h"
 
 namespace fbmr::coupling {
 namespace {
@@ -21,75 +22,6 @@ constexpr double c_maxDragRelaxation = 0.54;  // dt beta / (eps rho_g): AB3 real
 
 using Clock = std::chrono::steady_clock;
 double since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
-
-// cell[c] = sum_i w_ic q_i for a per-particle 3-vector q_i = value(i) (N), over fixed blocks of
-// particles whose cell sums are added in block order: the same bits for any thread count. Returns
-// sum_i q_i, summed the same way. blockSums ([block][cell][x, y, z]) must hold zeros, and is left
-// holding zeros: each block's sums are cleared where they are read, over the range of cells the
-// block touched (rows are sorted in space, so a block of particles touches a few layers of cells,
-// and the other layers are neither cleared nor read). blockTotals and blockCells are scratch.
-template <class Value>
-std::array<double, 3> spreadInBlocks(const fluid::VoidageField& weights, std::size_t n, std::size_t cells,
-                                     const Value& value, std::vector<double>& blockSums,
-                                     std::vector<double>& blockTotals, std::vector<std::size_t>& blockCells,
-                                     std::vector<double>& cellX, std::vector<double>& cellY,
-                                     std::vector<double>& cellZ) {
-  constexpr std::size_t block = 4096;  // particles
-  const std::size_t blocks = (n + block - 1) / block;
-  const std::size_t perBlock = 3 * cells;
-  if (blockSums.size() < blocks * perBlock) blockSums.resize(blocks * perBlock, 0.0);
-  blockTotals.assign(3 * blocks, 0.0);
-  blockCells.assign(2 * blocks, 0);  // [block][first, end) of the cells it touched
-#pragma omp parallel for schedule(dynamic, 1) if (n >= dem::c_minParallelParticles)
-  for (std::size_t b = 0; b < blocks; ++b) {
-    double* sums = blockSums.data() + b * perBlock;
-    double sumX = 0.0, sumY = 0.0, sumZ = 0.0;
-    std::size_t first = cells, last = 0;
-    const std::size_t end = std::min(n, (b + 1) * block);
-    for (std::size_t i = b * block; i < end; ++i) {
-      const std::array<double, 3> q = value(i);
-      sumX += q[0], sumY += q[1], sumZ += q[2];
-    }
-    // One loop over the block's weights (each knows its particle), not one per particle.
-    const fluid::CellWeight* w = weights.allWeights().data();
-    for (std::size_t e = weights.firstWeight(b * block); e < weights.firstWeight(end); ++e) {
-      const std::array<double, 3> q = value(w[e].particle);
-      double* cell = sums + 3 * w[e].cell;
-      cell[0] += w[e].weight * q[0];
-      cell[1] += w[e].weight * q[1];
-      cell[2] += w[e].weight * q[2];
-      first = std::min<std::size_t>(first, w[e].cell);
-      last = std::max<std::size_t>(last, w[e].cell);
-    }
-    double* t = blockTotals.data() + 3 * b;
-    t[0] = sumX, t[1] = sumY, t[2] = sumZ;
-    blockCells[2 * b] = first, blockCells[2 * b + 1] = first < cells ? last + 1 : first;
-  }
-  // Per range of cells, the blocks' sums added block after block (a block that did not touch a
-  // cell holds 0 there, and x + 0 = x: skipping it changes no bit).
-  constexpr std::size_t range = 256;  // cells
-#pragma omp parallel for schedule(static) if (n >= dem::c_minParallelParticles)
-  for (std::size_t c0 = 0; c0 < cells; c0 += range) {
-    const std::size_t c1 = std::min(cells, c0 + range);
-    double sum[3 * range] = {};
-    for (std::size_t b = 0; b < blocks; ++b) {
-      const std::size_t from = std::max(c0, blockCells[2 * b]), to = std::min(c1, blockCells[2 * b + 1]);
-      double* f = blockSums.data() + b * perBlock;
-      for (std::size_t j = 3 * from; j < 3 * to; ++j) {
-        sum[j - 3 * c0] += f[j];
-        f[j] = 0.0;
-      }
-    }
-    for (std::size_t c = c0; c < c1; ++c) {
-      const double* q = sum + 3 * (c - c0);
-      cellX[c] = q[0], cellY[c] = q[1], cellZ[c] = q[2];
-    }
-  }
-  std::array<double, 3> total{};
-  for (std::size_t b = 0; b < blocks; ++b)
-    for (int q = 0; q < 3; ++q) total[q] += blockTotals[3 * b + q];
-  return total;
-}
 
 }  // namespace
 
@@ -172,9 +104,9 @@ void FluidCoupling::spreadDrag() {
   // that sum_c = sum_i to round-off (hazard 12); held, with the particles' forces, to the next refresh.
   const std::size_t n = dragForce_.size(), cells = cellFx_.size();
   const auto& d = dragForce_;
-  const std::array<double, 3> particleSum = spreadInBlocks(
-      voidage_, n, cells, [&](std::size_t i) { return std::array<double, 3>{d.x[i], d.y[i], d.z[i]}; },
-      blockSums_, blockTotals_, blockCells_, cellFx_, cellFy_, cellFz_);
+  const std::array<double, 3> particleSum = fluid::spreadInBlocks<3>(
+      voidage_, cells, [&](std::size_t i) { return std::array<double, 3>{d.x[i], d.y[i], d.z[i]}; },
+      {cellFx_.data(), cellFy_.data(), cellFz_.data()}, spreadScratch_);
   double cellSumX = 0.0, cellSumY = 0.0, cellSumZ = 0.0, pressureSum = 0.0;
   for (std::size_t c = 0; c < cells; ++c) cellSumX += cellFx_[c], cellSumY += cellFy_[c], cellSumZ += cellFz_[c];
   for (std::size_t i = 0; i < n; ++i) pressureSum += pressureForce_.z[i];
@@ -295,7 +227,6 @@ void FluidCoupling::addForces(const dem::ParticleState& s, dem::Vec3Array& force
     applyVoidage(sinceRefresh);
   ++calls_;
   if (!deferred_) {  // (inside a DemSystem its integrator adds the held force)
-    const auto t0 = Clock::now();
     const std::size_t n = s.size();
 #pragma omp parallel for schedule(static) if (n >= dem::c_minParallelParticles)
     for (std::size_t i = 0; i < n; ++i) {
@@ -303,7 +234,6 @@ void FluidCoupling::addForces(const dem::ParticleState& s, dem::Vec3Array& force
       force.y[i] += heldForce_.y[i];
       force.z[i] += heldForce_.z[i];
     }
-    timings_.forces_s += since(t0);
   }
   if (!gasStep) return;
   const auto t0 = Clock::now();

@@ -50,10 +50,9 @@ struct CouplingDiagnostics {
 
 // Where the coupling's wall time goes (benchmarks): at refreshes the voidage (with the gas fields
 // the particles read), the interpolation and drag (with the spread of the drag onto the cells);
-// forces_s the held forces when addForces adds them itself (not inside a DemSystem, whose
-// integrator adds them); gas_s the gas steps.
+// gas_s the gas steps. (Inside a DemSystem the held forces are added by its integrator.)
 struct CouplingTimings {
-  double voidage_s = 0, interpolateDrag_s = 0, forces_s = 0, gas_s = 0;
+  double voidage_s = 0, interpolateDrag_s = 0, gas_s = 0;
 };
 
 class FluidCoupling : public dem::ExternalForce {
@@ -105,12 +104,10 @@ class FluidCoupling : public dem::ExternalForce {
   int stepsPerGasStep_ = 1;
   int refreshInterval_ = 1;  // fluid.coupling_interval_steps
   std::vector<double> epsPrevious_, epsNext_, epsRamp_;  // cell voidage at the last two refreshes
-  std::vector<double> blockSums_;    // [block][cell][x, y, z] (N); zeros between spreads
-  std::vector<std::size_t> blockCells_;  // [block][first, end): the cells each block touched
   // At a refresh, per cell: eps, u (3, m/s), grad p (3, Pa/m), rho_g (kg/m^3), interleaved.
   static constexpr std::size_t c_cellFieldCount = 8;
   std::vector<double> cellFields_;
-  std::vector<double> blockTotals_;  // [block][x, y, z]: the particle sums of what was spread (N)
+  fluid::SpreadScratch spreadScratch_;  // the drag's spread onto the cells
   dem::Vec3Array refreshPosition_;     // particle positions at the last refresh (checkpoints)
   bool weightsFromCheckpoint_ = false;  // restored: rebuild the weights from refreshPosition_
   std::uint64_t calls_ = 0;

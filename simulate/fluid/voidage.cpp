@@ -9,6 +9,7 @@
 #include "common/errors.h"
 #include "common/scene.h"
 #include "simulate/fluid/voidage_grid.h"
+#include "simulate/fluid/weight_spread.h"
 
 namespace fbmr::fluid {
 namespace {
@@ -226,23 +227,9 @@ void VoidageField::update(const ParticleSpheres& spheres) {
     const std::size_t begin = n * t / threads;
     std::copy(chunkEntries_[t].begin(), chunkEntries_[t].end(), entries_.begin() + static_cast<std::ptrdiff_t>(offsets_[begin]));
   }
-  // Solid volume per cell: sums over fixed blocks of particles, added in block order (the same
-  // bits for any thread count).
-  const std::size_t cells = solid_.size(), blocks = (n + c_solidBlock - 1) / c_solidBlock;
-  blockSolid_.resize(blocks * cells);
-#pragma omp parallel for schedule(dynamic, 1) num_threads(threads)
-  for (std::size_t b = 0; b < blocks; ++b) {
-    double* sum = blockSolid_.data() + b * cells;
-    std::fill(sum, sum + cells, 0.0);
-    for (std::size_t p = b * c_solidBlock; p < std::min(n, (b + 1) * c_solidBlock); ++p)
-      for (const CellWeight& e : weights(p)) sum[e.cell] += e.weight * particleVolume_[p];
-  }
-#pragma omp parallel for schedule(static) num_threads(threads)
-  for (std::size_t c = 0; c < cells; ++c) {
-    double v = 0.0;
-    for (std::size_t b = 0; b < blocks; ++b) v += blockSolid_[b * cells + c];
-    solid_[c] = v;
-  }
+  // Solid volume per cell, the same bits for any thread count.
+  spreadInBlocks<1>(*this, solid_.size(), [&](std::size_t p) { return std::array<double, 1>{particleVolume_[p]}; },
+                    {solid_.data()}, solidScratch_);
 }
 
 std::vector<double> VoidageField::voidages() const {
@@ -255,11 +242,6 @@ double VoidageField::interpolate(std::size_t particle, std::span<const double> c
   double q = 0.0;
   for (const CellWeight& e : weights(particle)) q += e.weight * cellField[e.cell];
   return q;
-}
-
-void VoidageField::spread(std::span<const double> particleValues, std::span<double> cellSums) const noexcept {
-  for (std::size_t p = 0; p < particleCount(); ++p)
-    for (const CellWeight& e : weights(p)) cellSums[e.cell] += e.weight * particleValues[p];
 }
 
 VoidageStats VoidageField::stats(double flagBelow) const {

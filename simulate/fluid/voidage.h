@@ -86,6 +86,14 @@ struct ParticleSpheres {
   std::size_t size() const noexcept { return radius_m.size(); }
 };
 
+// Scratch of spreadInBlocks (weight_spread.h), kept from call to call (no allocation per step).
+// `sums` holds zeros between calls.
+struct SpreadScratch {
+  std::vector<double> sums;          // [block][cell][component]
+  std::vector<double> totals;        // [block][component]: the particle sums of what was spread
+  std::vector<std::size_t> touched;  // [block][first, end): the cells each block touched
+};
+
 struct VoidageStats {
   double minVoidage = 1.0, meanVoidage = 1.0, maxVoidage = 1.0;  // over all cells
   std::size_t cellsBelowMinimum = 0;   // cells with eps below the threshold given to stats()
@@ -104,8 +112,8 @@ class VoidageField {
   const VoidageGrid* voidageGrid() const noexcept { return voidageGrid_.get(); }
 
   // Recomputes every particle's weights and the per-cell solid volume. Weights are computed in
-  // parallel (OpenMP, above c_minParallelSpheres) and summed into cells in particle order, so the
-  // result does not depend on the thread count.
+  // parallel (OpenMP, above c_minParallelSpheres) and summed into cells over fixed blocks of particles
+  // (weight_spread.h), so the result does not depend on the thread count.
   void update(const ParticleSpheres& spheres);
 
   std::size_t particleCount() const noexcept { return offsets_.empty() ? 0 : offsets_.size() - 1; }
@@ -127,9 +135,6 @@ class VoidageField {
 
   // q_i = sum_c w_ic q_c for a per-cell field (physics.md 5.6).
   double interpolate(std::size_t particle, std::span<const double> cellField) const noexcept;
-  // cellSums[c] += sum_i w_ic q_i for a per-particle quantity, in particle order (physics.md 5.6; for the
-  // drag source divide by V_c afterwards).
-  void spread(std::span<const double> particleValues, std::span<double> cellSums) const noexcept;
 
   // Cell voidage extremes and what was put into boundary cells; cells with eps below
   // `flagBelow` are counted (hazard 20 flags eps < 0.3).
@@ -142,8 +147,7 @@ class VoidageField {
   std::vector<std::size_t> offsets_;
   std::vector<CellWeight> entries_;
   std::vector<double> solid_;
-  static constexpr std::size_t c_solidBlock = 4096;  // particles per block of the solid-volume sums
-  std::vector<double> blockSolid_;                   // [block][cell] (m^3)
+  SpreadScratch solidScratch_;           // the solid volume's spread (weight_spread.h)
   std::vector<double> outsideFraction_;  // per particle
   std::vector<std::vector<CellWeight>> chunkEntries_;  // per thread, reused across updates
   std::vector<std::size_t> counts_;

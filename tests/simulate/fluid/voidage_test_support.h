@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
@@ -15,6 +16,7 @@
 #include "common/scene.h"
 #include "simulate/fluid/cylindrical_grid.h"
 #include "simulate/fluid/voidage.h"
+#include "simulate/fluid/weight_spread.h"
 
 namespace fbmr::fluid::testing {
 
@@ -104,7 +106,9 @@ inline void expectSpreadingConserves(const CylindricalGrid& g, const VoidageFiel
     force.push_back(3e-6 * (uniform01(seed, RngStream::velocityJitter, k) - 0.3));
     given += force.back(), scale += std::fabs(force.back());
   }
-  field.spread(force, cellSums);
+  SpreadScratch scratch;
+  spreadInBlocks<1>(field, g.cellCount(), [&](std::size_t i) { return std::array<double, 1>{force[i]}; },
+                    {cellSums.data()}, scratch);
   for (double s : cellSums) received += s;
   EXPECT_NEAR(received, given, 1e-14 * scale);
   const std::vector<double> constant(g.cellCount(), 7.25);

@@ -35,6 +35,12 @@ CylindricalGrid::CylindricalGrid(int annuli, double annulusWidth_m, int layers, 
     throw InputError("cylindrical grid: annulus width " + formatNumber(annulusWidth_m) + " m and layer height " +
                      formatNumber(layerHeight_m) + " m: both must be positive");
   buildInterfaces();
+  sectorPlanes_.resize(annuli_);
+  for (int i = 0; i < annuli_; ++i)
+    for (int j = 0; j < sectors(i); ++j) {
+      const double theta = j * sectorAngle_rad(i);
+      sectorPlanes_[i].push_back({std::cos(theta), std::sin(theta)});
+    }
 }
 
 CylindricalGrid CylindricalGrid::fromScene(const Scene& scene) {

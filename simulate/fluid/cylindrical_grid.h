@@ -50,6 +50,17 @@ struct RadialSubFace {
   double areaX_m2 = 0.0, areaY_m2 = 0.0;
 };
 
+// The plane through the axis at the start of a sector, theta_j = j 2 pi / N_theta: its direction
+// (cos theta_j, sin theta_j). For a point (x, y) at radius r and angle theta,
+//   x sin theta_j - y cos theta_j = r sin(theta_j - theta)  (signed distance from the plane, > 0 where
+//   the plane lies counter-clockwise ahead of the point),
+//   x cos theta_j + y sin theta_j = r cos(theta_j - theta).
+struct SectorPlane {
+  double cos = 1.0, sin = 0.0;
+  double distanceAhead(double x_m, double y_m) const noexcept { return x_m * sin - y_m * cos; }
+  double alongPlane(double x_m, double y_m) const noexcept { return x_m * cos + y_m * sin; }
+};
+
 class CylindricalGrid {
  public:
   // Throws InputError for a non-positive count or size.
@@ -67,6 +78,9 @@ class CylindricalGrid {
 
   int sectors(int annulus) const noexcept { return 4 * (2 * annulus + 1); }
   double sectorAngle_rad(int annulus) const noexcept;
+  // The starting planes of the sectors of an annulus, j = 0 .. N_theta - 1 (sector j lies between
+  // planes j and j + 1 mod N_theta).
+  std::span<const SectorPlane> sectorPlanes(int annulus) const noexcept { return sectorPlanes_[annulus]; }
   int firstCellOfAnnulus(int annulus) const noexcept { return 4 * annulus * annulus; }
   int cellsPerLayer() const noexcept { return 4 * annuli_ * annuli_; }
   std::size_t cellCount() const noexcept { return static_cast<std::size_t>(cellsPerLayer()) * layers_; }
@@ -102,6 +116,7 @@ class CylindricalGrid {
   int annuli_, layers_;
   double dr_, dz_;
   std::vector<std::vector<RadialSubFace>> interfaces_;  // [innerAnnulus]
+  std::vector<std::vector<SectorPlane>> sectorPlanes_;   // [annulus][sector]
   std::vector<std::vector<Range>> outerRanges_;          // [annulus][sector] into interfaces_[annulus]
   std::vector<std::vector<Range>> innerRanges_;          // [annulus][sector] into interfaces_[annulus - 1]
 };

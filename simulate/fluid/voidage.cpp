@@ -24,21 +24,6 @@ double capBelow(double s, double invRadius) noexcept {
   return 0.25 * (1.0 + u) * (1.0 + u) * (2.0 - u);
 }
 
-// floor(x) as an integer for |x| < 2^62 (std::floor is a library call without SSE4.1).
-long floorToLong(double x) noexcept {
-  const auto t = static_cast<long>(x);
-  return t - (static_cast<double>(t) > x);
-}
-
-// jj mod sectors for the sector indices below: thetaC in [-pi, pi] and a support of at most
-// +-pi/2 keep jj within one turn of [0, sectors), so one correction replaces two integer divisions.
-int wrapSector(long jj, int sectors) noexcept {
-  if (jj < 0) jj += sectors;
-  else if (jj >= sectors) jj -= sectors;
-  if (jj < 0 || jj >= sectors) jj = ((jj % sectors) + sectors) % sectors;  // (not reached on [-pi, pi])
-  return static_cast<int>(jj);
-}
-
 struct Factor {
   int index;
   double weight;
@@ -56,26 +41,93 @@ void slabFactors(double centre, double radius, double invRadius, double width, i
   }
 }
 
-// f_theta(j | annulus) of voidage.h: arc-coordinate cap fractions mixed with an even split.
-void sectorFactors(int sectors, double rc, double thetaC, double radius, double invRadius, double evenShare,
-                   std::vector<Factor>& out) {
-  const double dTheta = 2.0 * c_pi / sectors, perRadian = sectors / (2.0 * c_pi);
+// atan2(y, x) / (2 pi) in [0, 1], to within 3e-4 of a turn (atan t = t (pi/4 + (1 - t) (0.2447 + 0.0663 t))
+// on [0, 1], 1.5e-3 rad): only a first guess of the sector, which the planes' own test then settles.
+double roughTurn(double x_m, double y_m) noexcept {
+  const double ax = std::fabs(x_m), ay = std::fabs(y_m);
+  const double t = std::min(ax, ay) / std::max(ax, ay);  // (off the axis: the larger is > 0)
+  double a = t * (0.25 * c_pi + (1.0 - t) * (0.2447 + 0.0663 * t));
+  if (ay > ax) a = 0.5 * c_pi - a;
+  if (x_m < 0.0) a = c_pi - a;
+  if (y_m < 0.0) a = 2.0 * c_pi - a;
+  return a * (0.5 / c_pi);
+}
+
+// f_theta(j | annulus) of voidage.h for a centre (x, y) off the axis: cap fractions of the
+// distances to the sectors' bounding half-planes, stretched near the axis.
+class SectorSplit {
+ public:
+  SectorSplit(std::span<const SectorPlane> planes, double x_m, double y_m, double rc, double radius, double invRadius) noexcept
+      : planes_(planes), n_(static_cast<int>(planes.size())), x_(x_m), y_(y_m), invRadius_(invRadius),
+        stretch_(rc < radius ? (radius - rc) / (rc * rc * rc) : 0.0) {
+    // The sector holding the centre: the j with u_j <= 0 < u_{j+1} (u below), from a rough angle.
+    int j = std::min(static_cast<int>(roughTurn(x_m, y_m) * n_), n_ - 1);
+    for (int step = 0; step < n_; ++step) {  // (one step at most: the rough angle is within 3e-4 turn)
+      if (planes_[j].distanceAhead(x_, y_) > 0.0)
+        j = previous(j);
+      else if (planes_[next(j)].distanceAhead(x_, y_) <= 0.0)
+        j = next(j);
+      else
+        break;
+    }
+    centre_ = j;
+  }
+
+  int centre() const noexcept { return centre_; }
+  int next(int j) const noexcept { return j + 1 == n_ ? 0 : j + 1; }
+  int previous(int j) const noexcept { return j == 0 ? n_ - 1 : j - 1; }
+  int sectors() const noexcept { return n_; }
+
+  // Fraction of the sphere behind (clockwise of) plane j, capBelow(u_j), where
+  //   d_j = x sin theta_j - y cos theta_j = r_c sin(theta_j - theta_c)
+  // is the signed distance from the plane (> 0 ahead) and u_j = d_j + (R - r_c) (d_j / r_c)^3 stretches
+  // it near the axis (r_c < R only) so that u_j = +-R where the plane passes to the far side of the
+  // axis. A half-plane on the far side (cos(theta_j - theta_c) <= 0) lies wholly ahead (`ahead`:
+  // fraction 1) or behind (0); for r_c >= R the caps reach 0 or 1 before that side. So every
+  // fraction is continuous in the centre, and monotone along the planes counter-clockwise.
+  double behind(int j, bool ahead) const noexcept {
+    const SectorPlane& p = planes_[j];
+    if (!(p.alongPlane(x_, y_) > 0.0)) return ahead ? 1.0 : 0.0;
+    const double d = p.distanceAhead(x_, y_);
+    return capBelow(d + stretch_ * d * d * d, invRadius_);
+  }
+
+ private:
+  std::span<const SectorPlane> planes_;
+  int n_;
+  double x_, y_, invRadius_;
+  double stretch_;  // (R - r_c) / r_c^3 for r_c < R, else 0 (m^-2)
+  int centre_ = 0;
+};
+
+// Appends f_theta(j | annulus) of voidage.h: the sector split above mixed with an even split.
+void sectorFactors(const SectorSplit& split, double evenShare, std::vector<Factor>& out) {
+  const int sectors = split.sectors();
   const double kernelShare = 1.0 - evenShare;
   if (evenShare > 0.0)
     for (int j = 0; j < sectors; ++j) out.push_back({j, evenShare / sectors});
   if (kernelShare <= 0.0) return;
-  const double rho = std::max(rc, 2.0 * radius / c_pi), halfWidth = radius / rho;  // halfWidth <= pi / 2
-  const long first = floorToLong((thetaC - halfWidth) * perRadian);
-  const long last = floorToLong((thetaC + halfWidth) * perRadian);
-  for (long jj = first; jj <= last; ++jj) {
-    const double lo = capBelow(rho * (jj * dTheta - thetaC), invRadius);
-    const double hi = capBelow(rho * ((jj + 1) * dTheta - thetaC), invRadius);
-    if (!(hi > lo)) continue;
-    const int j = wrapSector(jj, sectors);
+  const auto add = [&](int j, double w) {
+    if (!(w > 0.0)) return;
     if (evenShare > 0.0)
-      out[out.size() - sectors + j].weight += kernelShare * (hi - lo);
+      out[out.size() - sectors + j].weight += kernelShare * w;
     else
-      out.push_back({j, kernelShare * (hi - lo)});
+      out.push_back({j, kernelShare * w});
+  };
+  // The centre's sector, then counter-clockwise until the caps reach 1, then clockwise until 0
+  // (the half-planes within +-90 degrees of the centre: fewer than all sectors).
+  const int j0 = split.centre();
+  double lo = split.behind(j0, false), hi = split.behind(split.next(j0), true);
+  add(j0, hi - lo);
+  for (int j = split.next(j0), k = 1; hi < 1.0 && k < sectors; ++k, j = split.next(j)) {
+    const double h = split.behind(split.next(j), true);
+    add(j, h - hi);
+    hi = h;
+  }
+  for (int j = split.previous(j0), k = 1; lo > 0.0 && k < sectors; ++k, j = split.previous(j)) {
+    const double l = split.behind(j, false);
+    add(j, lo - l);
+    lo = l;
   }
 }
 
@@ -92,15 +144,9 @@ int wholeSlab(double centre, double radius, double invRadius, double width, int 
 
 // The one sector of sectorFactors (no even share) when it would return a single factor of exactly
 // 1, else -1.
-int wholeSector(int sectors, double rc, double thetaC, double radius, double invRadius) noexcept {
-  const double dTheta = 2.0 * c_pi / sectors, perRadian = sectors / (2.0 * c_pi);
-  const double rho = std::max(rc, 2.0 * radius / c_pi), halfWidth = radius / rho;
-  const long first = floorToLong((thetaC - halfWidth) * perRadian);
-  if (floorToLong((thetaC + halfWidth) * perRadian) != first) return -1;
-  const double lo = capBelow(rho * (first * dTheta - thetaC), invRadius);
-  const double hi = capBelow(rho * ((first + 1) * dTheta - thetaC), invRadius);
-  if (!(lo == 0.0 && hi == 1.0)) return -1;
-  return wrapSector(first, sectors);
+int wholeSector(const SectorSplit& split) noexcept {
+  const int j0 = split.centre();
+  return split.behind(j0, false) == 0.0 && split.behind(split.next(j0), true) == 1.0 ? j0 : -1;
 }
 
 // sphereFractionOutside with the centre's distance from the axis, rc, already in hand.
@@ -124,15 +170,15 @@ double particleCellWeights(const CylindricalGrid& grid, double x_m, double y_m, 
   const double rc = std::sqrt(x_m * x_m + y_m * y_m);  // not hypot: 5x slower, and |x| < 1 m here
   // Even split near the axis; no angle at all on it (hazard 22).
   const bool onAxis = rc < c_axisRadius_m;
-  const double evenShare = onAxis ? 1.0 : (rc < radius_m ? (1.0 - rc / radius_m) * (1.0 - rc / radius_m) : 0.0);
-  const double thetaC = onAxis ? 0.0 : std::atan2(y_m, x_m);
+  const double offAxis = rc < radius_m ? 1.0 - rc / radius_m : 0.0;
+  const double evenShare = onAxis ? 1.0 : offAxis * std::sqrt(offAxis);  // (1 - r_c / R)^(3/2)
   // Most spheres lie inside one cell (cells are several diameters wide): one weight of 1, exactly
   // what the general path below gives them, without its factor lists.
   const double invRadius = 1.0 / radius_m;
   if (evenShare == 0.0) {
     const int k = wholeSlab(z_m, radius_m, invRadius, grid.layerHeight_m(), grid.layers());
     const int a = k < 0 ? -1 : wholeSlab(rc, radius_m, invRadius, grid.annulusWidth_m(), grid.annuli());
-    const int j = a < 0 ? -1 : wholeSector(grid.sectors(a), rc, thetaC, radius_m, invRadius);
+    const int j = a < 0 ? -1 : wholeSector(SectorSplit(grid.sectorPlanes(a), x_m, y_m, rc, radius_m, invRadius));
     if (j >= 0) {
       out.push_back({static_cast<std::uint32_t>(grid.flatIndex({a, j, k})), 0, 1.0});
       return fractionOutside(grid.radius_m(), grid.height_m(), rc, z_m, radius_m);
@@ -143,7 +189,10 @@ double particleCellWeights(const CylindricalGrid& grid, double x_m, double y_m, 
   double sum = 0.0;
   for (const Factor& a : annuli) {
     sectors.clear();
-    sectorFactors(grid.sectors(a.index), rc, thetaC, radius_m, invRadius, evenShare, sectors);
+    if (onAxis)  // no angle at all on the axis (hazard 22)
+      for (int j = 0; j < grid.sectors(a.index); ++j) sectors.push_back({j, 1.0 / grid.sectors(a.index)});
+    else
+      sectorFactors(SectorSplit(grid.sectorPlanes(a.index), x_m, y_m, rc, radius_m, invRadius), evenShare, sectors);
     for (const Factor& k : layers)
       for (const Factor& s : sectors) {
         const double w = k.weight * a.weight * s.weight;

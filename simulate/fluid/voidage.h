@@ -11,10 +11,13 @@
 //   capBelow(s) = fraction of the sphere with (coordinate - centre) < s = (1 + s/R)^2 (2 - s/R) / 4 on |s| <= R.
 //   f_z: exact cap fractions between the layer planes.
 //   f_r: the circles r = i dr treated as planes at s = i dr - r_c (physics.md 7.4; error O(R/r_b)).
-//   f_theta: cap fractions along the arc coordinate rho (theta - theta_c) between the annulus' own sector
-//     boundaries, rho = max(r_c, 2R/pi) so the angular support never exceeds +-90 degrees, mixed with an
-//     even split over the annulus' sectors, lambda = (1 - r_c/R)^2 for r_c < R, else 0:
-//     f_theta = lambda / N_theta + (1 - lambda) arc-fraction. At the axis (r_c = 0) this is the even split
+//   f_theta: cap fractions of the signed distance d_j = r_c sin(theta_j - theta_c) from the annulus' own
+//     sector planes (the half-planes theta = theta_j through the axis: exact for one plane away from the
+//     axis, physics.md 7.4; no atan2, cylindrical_grid.h SectorPlane), for the planes within +-90
+//     degrees of the centre. Within R of the axis d_j is stretched to d_j + (R - r_c) (d_j / r_c)^3, so
+//     that it reaches +-R where a plane passes to the far side, and mixed with an even split over the
+//     annulus' sectors, lambda = (1 - r_c/R)^(3/2) for r_c < R, else 0:
+//     f_theta = lambda / N_theta + (1 - lambda) plane fraction. At the axis (r_c = 0) this is the even split
 //     physics.md 7.4 asks for, and the angle theta_c (undefined there) drops out continuously (hazard 22).
 // Every factor sums to 1 over its index, so sum_c w_ic = 1 (weights are renormalised to remove the
 // last round-off); every factor is continuous in the particle position, so the voidage changes
@@ -22,8 +25,8 @@
 // 1.6e-5 per 1 um of travel, against 0.0119 per crossing for centroid binning.
 // Accuracy against a finely sampled sphere (tests/simulate/fluid/voidage_continuity_test.cpp): exact
 // at single layer and sector planes and at the wall; 0.3-0.6 % of the particle volume misplaced
-// in corners (the product form), 1 % at the 4.4 mm circle (planar circles), 3 % within 0.3 mm of
-// the axis (the even-split blend). Conservation does not depend on it. Volume beyond the wall, below
+// in corners (the product form), 1 % at the 4.4 mm circle (planar circles), at most 3.5 % within
+// R of the axis (the stretch and the even-split blend; 0.5 % at 0.9 mm). Conservation does not depend on it. Volume beyond the wall, below
 // z = 0 or above the top goes into the boundary cells (the doc's renormalisation over cells inside
 // the domain) and is counted in VoidageStats, never silently.
 //

@@ -80,7 +80,7 @@ double maxWeightError(const CylindricalGrid& g, double x, double y, double z) {
 }
 
 TEST(VoidageAccuracy, WeightsMatchASampledSphere) {
-  // physics.md 7.4: exact for layers, near-exact for sectors away from the axis, O(R/r_b) for the
+  // physics.md 7.4: exact for layers and for sectors away from the axis, O(R/r_b) for the
   // annulus circles; corners carry the error of the product form (the volume beyond two planes is
   // not the product of the two fractions); the axis region is an approximation (even split
   // blended in). The lattice reference itself is good to about 1e-3.
@@ -97,8 +97,10 @@ TEST(VoidageAccuracy, WeightsMatchASampledSphere) {
       {"annulus circle at 4.4 mm", 0.0046, 0.3, 0.012, 0.02},
       {"annulus circle at 17.6 mm", 0.0174, 0.05, 0.012, 0.01},
       {"wall contact", 0.0214, 0.0, 0.012, 0.01},
-      {"0.9 mm from the axis", 0.0009, 0.4, 0.012, 0.05},
-      {"0.3 mm from the axis", 0.0003, 0.4, 0.012, 0.05},
+      {"0.9 mm from the axis", 0.0009, 0.4, 0.012, 0.01},
+      {"0.5 mm from the axis", 0.0005, 0.4, 0.012, 0.04},
+      {"0.3 mm from the axis", 0.0003, 0.4, 0.012, 0.04},
+      {"0.1 mm from the axis", 0.0001, 1.2, 0.012, 0.04},
   };
   for (const Case& c : cases) {
     const double err = maxWeightError(g, c.r * std::cos(c.theta), c.r * std::sin(c.theta), c.z);

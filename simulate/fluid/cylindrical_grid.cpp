@@ -27,7 +27,8 @@ int clampedIndex(double x, int n) noexcept {
 }  // namespace
 
 CylindricalGrid::CylindricalGrid(int annuli, double annulusWidth_m, int layers, double layerHeight_m)
-    : annuli_(annuli), layers_(layers), dr_(annulusWidth_m), dz_(layerHeight_m) {
+    : annuli_(annuli), layers_(layers), dr_(annulusWidth_m), dz_(layerHeight_m), invDr_(1.0 / annulusWidth_m),
+      invDz_(1.0 / layerHeight_m) {
   if (annuli < 1 || layers < 1)
     throw InputError("cylindrical grid: " + std::to_string(annuli) + " annuli and " + std::to_string(layers) +
                      " layers: both must be at least 1");

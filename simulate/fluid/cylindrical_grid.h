@@ -73,6 +73,8 @@ class CylindricalGrid {
   int layers() const noexcept { return layers_; }
   double annulusWidth_m() const noexcept { return dr_; }
   double layerHeight_m() const noexcept { return dz_; }
+  double inverseAnnulusWidth_m() const noexcept { return invDr_; }  // 1 / dr (1/m)
+  double inverseLayerHeight_m() const noexcept { return invDz_; }   // 1 / dz (1/m)
   double radius_m() const noexcept { return annuli_ * dr_; }
   double height_m() const noexcept { return layers_ * dz_; }
 
@@ -114,7 +116,7 @@ class CylindricalGrid {
   void buildInterfaces();
 
   int annuli_, layers_;
-  double dr_, dz_;
+  double dr_, dz_, invDr_, invDz_;
   std::vector<std::vector<RadialSubFace>> interfaces_;  // [innerAnnulus]
   std::vector<std::vector<SectorPlane>> sectorPlanes_;   // [annulus][sector]
   std::vector<std::vector<Range>> outerRanges_;          // [annulus][sector] into interfaces_[annulus]

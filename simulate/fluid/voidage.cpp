@@ -30,10 +30,12 @@ struct Factor {
 };
 
 // Split of a sphere at `centre` (radius R) over the slabs [k w, (k+1) w), k = 0 .. n-1, the first
-// and last slab extended to -inf / +inf. Appends the non-zero factors to `out`.
-void slabFactors(double centre, double radius, double invRadius, double width, int n, std::vector<Factor>& out) {
+// and last slab extended to -inf / +inf (invWidth = 1 / w). Appends the non-zero factors to `out`.
+void slabFactors(double centre, double radius, double invRadius, double width, double invWidth, int n,
+                 std::vector<Factor>& out) {
   const auto clampSlab = [n](double x) { return x <= 0.0 ? 0 : std::min(static_cast<int>(x), n - 1); };
-  const int first = clampSlab((centre - radius) / width), last = clampSlab((centre + radius) / width);
+  // (A first or last slab one off by rounding only adds or drops a factor of 0.)
+  const int first = clampSlab((centre - radius) * invWidth), last = clampSlab((centre + radius) * invWidth);
   for (int k = first; k <= last; ++k) {
     const double lo = k == 0 ? 0.0 : capBelow(k * width - centre, invRadius);
     const double hi = k == n - 1 ? 1.0 : capBelow((k + 1) * width - centre, invRadius);
@@ -77,6 +79,7 @@ class SectorSplit {
   int next(int j) const noexcept { return j + 1 == n_ ? 0 : j + 1; }
   int previous(int j) const noexcept { return j == 0 ? n_ - 1 : j - 1; }
   int sectors() const noexcept { return n_; }
+  double distanceAhead(int j) const noexcept { return planes_[j].distanceAhead(x_, y_); }  // d_j (m)
 
   // Fraction of the sphere behind (clockwise of) plane j, capBelow(u_j), where
   //   d_j = x sin theta_j - y cos theta_j = r_c sin(theta_j - theta_c)
@@ -131,24 +134,6 @@ void sectorFactors(const SectorSplit& split, double evenShare, std::vector<Facto
   }
 }
 
-// The one slab of slabFactors when it would return a single factor of exactly 1 (the sphere does
-// not reach a slab boundary), else -1: the same expressions, so the same decision and weight.
-int wholeSlab(double centre, double radius, double invRadius, double width, int n) noexcept {
-  const auto clampSlab = [n](double x) { return x <= 0.0 ? 0 : std::min(static_cast<int>(x), n - 1); };
-  const int k = clampSlab((centre - radius) / width);
-  if (clampSlab((centre + radius) / width) != k) return -1;
-  const double lo = k == 0 ? 0.0 : capBelow(k * width - centre, invRadius);
-  const double hi = k == n - 1 ? 1.0 : capBelow((k + 1) * width - centre, invRadius);
-  return lo == 0.0 && hi == 1.0 ? k : -1;
-}
-
-// The one sector of sectorFactors (no even share) when it would return a single factor of exactly
-// 1, else -1.
-int wholeSector(const SectorSplit& split) noexcept {
-  const int j0 = split.centre();
-  return split.behind(j0, false) == 0.0 && split.behind(split.next(j0), true) == 1.0 ? j0 : -1;
-}
-
 // sphereFractionOutside with the centre's distance from the axis, rc, already in hand.
 double fractionOutside(double domainRadius_m, double domainHeight_m, double rc, double z_m, double radius_m) noexcept {
   // Well inside (most spheres): every cap below is exactly 0.
@@ -159,33 +144,48 @@ double fractionOutside(double domainRadius_m, double domainHeight_m, double rc, 
   return std::min(outside, 1.0);
 }
 
-}  // namespace
-
-double particleCellWeights(const CylindricalGrid& grid, double x_m, double y_m, double z_m, double radius_m,
-                           std::vector<CellWeight>& out) {
+// particleCellWeights, appending to `out` with the weights tagged by `particle`. For a sphere wholly
+// inside one cell and the domain, *wholeSlack_m (if given) is set to how far its centre can move and
+// still give exactly this one weight of 1 and nothing outside (the distance to the cell's nearest
+// face, less R and a margin for rounding); else to -1.
+double appendCellWeights(const CylindricalGrid& grid, double x_m, double y_m, double z_m, double radius_m,
+                         std::uint32_t particle, std::vector<CellWeight>& out, double* wholeSlack_m = nullptr) {
+  if (wholeSlack_m) *wholeSlack_m = -1.0;
   thread_local std::vector<Factor> layers, annuli, sectors;
-  out.clear();
   layers.clear();
   annuli.clear();
+  const double invRadius = 1.0 / radius_m;
   const double rc = std::sqrt(x_m * x_m + y_m * y_m);  // not hypot: 5x slower, and |x| < 1 m here
   // Even split near the axis; no angle at all on it (hazard 22).
   const bool onAxis = rc < c_axisRadius_m;
-  const double offAxis = rc < radius_m ? 1.0 - rc / radius_m : 0.0;
+  const double offAxis = rc < radius_m ? 1.0 - rc * invRadius : 0.0;
   const double evenShare = onAxis ? 1.0 : offAxis * std::sqrt(offAxis);  // (1 - r_c / R)^(3/2)
-  // Most spheres lie inside one cell (cells are several diameters wide): one weight of 1, exactly
-  // what the general path below gives them, without its factor lists.
-  const double invRadius = 1.0 / radius_m;
-  if (evenShare == 0.0) {
-    const int k = wholeSlab(z_m, radius_m, invRadius, grid.layerHeight_m(), grid.layers());
-    const int a = k < 0 ? -1 : wholeSlab(rc, radius_m, invRadius, grid.annulusWidth_m(), grid.annuli());
-    const int j = a < 0 ? -1 : wholeSector(SectorSplit(grid.sectorPlanes(a), x_m, y_m, rc, radius_m, invRadius));
-    if (j >= 0) {
-      out.push_back({static_cast<std::uint32_t>(grid.flatIndex({a, j, k})), 0, 1.0});
-      return fractionOutside(grid.radius_m(), grid.height_m(), rc, z_m, radius_m);
+  slabFactors(z_m, radius_m, invRadius, grid.layerHeight_m(), grid.inverseLayerHeight_m(), grid.layers(), layers);
+  slabFactors(rc, radius_m, invRadius, grid.annulusWidth_m(), grid.inverseAnnulusWidth_m(), grid.annuli(), annuli);
+  const double outside = fractionOutside(grid.radius_m(), grid.height_m(), rc, z_m, radius_m);
+  // Most spheres lie inside one layer and one annulus (cells are several diameters wide), and then
+  // most inside one sector: one weight of exactly 1, what the products below would give.
+  if (evenShare == 0.0 && layers.size() == 1 && annuli.size() == 1) {
+    const int a = annuli[0].index;
+    const SectorSplit split(grid.sectorPlanes(a), x_m, y_m, rc, radius_m, invRadius);
+    const int j = split.centre();
+    if (split.behind(j, false) == 0.0 && split.behind(split.next(j), true) == 1.0) {
+      const int k = layers[0].index;
+      out.push_back({static_cast<std::uint32_t>(grid.flatIndex({a, j, k})), particle, 1.0});
+      if (wholeSlack_m && outside == 0.0) {
+        // Every split above is a cap of a distance that changes by at most |dx| when the centre
+        // moves by dx (the planes z = k dz, the circles r = a dr as planes, the sector planes; the
+        // domain's bounds among them): the sphere stays whole while |dx| < the nearest less R.
+        // The margin covers rounding in those distances and in s / R (~1e-16 relative).
+        const double dz = grid.layerHeight_m(), dr = grid.annulusWidth_m();
+        const double nearest = std::min({z_m - k * dz, (k + 1) * dz - z_m, rc - a * dr, (a + 1) * dr - rc,
+                                         -split.distanceAhead(j), split.distanceAhead(split.next(j))});
+        *wholeSlack_m = nearest - radius_m * (1.0 + 1e-9);
+      }
+      return outside;
     }
   }
-  slabFactors(z_m, radius_m, invRadius, grid.layerHeight_m(), grid.layers(), layers);
-  slabFactors(rc, radius_m, invRadius, grid.annulusWidth_m(), grid.annuli(), annuli);
+  const std::size_t begin = out.size();
   double sum = 0.0;
   for (const Factor& a : annuli) {
     sectors.clear();
@@ -198,13 +198,21 @@ double particleCellWeights(const CylindricalGrid& grid, double x_m, double y_m, 
         const double w = k.weight * a.weight * s.weight;
         if (!(w > 0.0)) continue;
         const std::size_t cell = grid.flatIndex({a.index, s.index, k.index});
-        out.push_back({static_cast<std::uint32_t>(cell), 0, w});
+        out.push_back({static_cast<std::uint32_t>(cell), particle, w});
         sum += w;
       }
   }
   const double invSum = 1.0 / sum;
-  for (CellWeight& e : out) e.weight *= invSum;
-  return fractionOutside(grid.radius_m(), grid.height_m(), rc, z_m, radius_m);
+  for (std::size_t e = begin; e < out.size(); ++e) out[e].weight *= invSum;
+  return outside;
+}
+
+}  // namespace
+
+double particleCellWeights(const CylindricalGrid& grid, double x_m, double y_m, double z_m, double radius_m,
+                           std::vector<CellWeight>& out) {
+  out.clear();
+  return appendCellWeights(grid, x_m, y_m, z_m, radius_m, 0, out);
 }
 
 double sphereFractionOutside(double domainRadius_m, double domainHeight_m, double x_m, double y_m, double z_m,
@@ -243,6 +251,7 @@ void VoidageField::update(const ParticleSpheres& spheres) {
   counts_.resize(n);
   outsideFraction_.resize(n);
   particleVolume_.resize(n);
+  if (!voidageGrid_) wholeCell_.resize(n);
   offsets_.resize(n + 1);
 #pragma omp parallel num_threads(threads)
   {
@@ -257,13 +266,28 @@ void VoidageField::update(const ParticleSpheres& spheres) {
     mine.clear();
     for (std::size_t p = begin; p < end; ++p) {
       const double r = spheres.radius_m[p];
-      outsideFraction_[p] =
-          voidageGrid_ ? voidageGrid_->fluidCellWeights(spheres.x_m[p], spheres.y_m[p], spheres.z_m[p], r, one)
-                       : particleCellWeights(*grid_, spheres.x_m[p], spheres.y_m[p], spheres.z_m[p], r, one);
+      const std::size_t before = mine.size();
+      if (voidageGrid_) {
+        outsideFraction_[p] = voidageGrid_->fluidCellWeights(spheres.x_m[p], spheres.y_m[p], spheres.z_m[p], r, one);
+        for (CellWeight& w : one) w.particle = static_cast<std::uint32_t>(p);
+        mine.insert(mine.end(), one.begin(), one.end());
+      } else {
+        const double x = spheres.x_m[p], y = spheres.y_m[p], z = spheres.z_m[p];
+        WholeCell& whole = wholeCell_[p];
+        const double dx = x - whole.x_m, dy = y - whole.y_m, dz = z - whole.z_m;
+        if (r == whole.radius_m && dx * dx + dy * dy + dz * dz < whole.slack2_m2) {
+          // Still well inside the cell it was wholly in: the weight and outside fraction that
+          // appendCellWeights would give (the same bits), without the splits.
+          mine.push_back({whole.cell, static_cast<std::uint32_t>(p), 1.0});
+          outsideFraction_[p] = 0.0;
+        } else {
+          double slack = -1.0;
+          outsideFraction_[p] = appendCellWeights(*grid_, x, y, z, r, static_cast<std::uint32_t>(p), mine, &slack);
+          whole = slack > 0.0 ? WholeCell{x, y, z, r, slack * slack, mine.back().cell} : WholeCell{};
+        }
+      }
       particleVolume_[p] = 4.0 / 3.0 * c_pi * r * r * r;
-      counts_[p] = one.size();
-      for (CellWeight& w : one) w.particle = static_cast<std::uint32_t>(p);
-      mine.insert(mine.end(), one.begin(), one.end());
+      counts_[p] = mine.size() - before;
     }
     chunkEntries_[t].swap(mine);
   }

@@ -155,6 +155,15 @@ class VoidageField {
   std::vector<std::vector<CellWeight>> chunkEntries_;  // per thread, reused across updates
   std::vector<std::size_t> counts_;
   std::vector<double> particleVolume_;   // per particle
+  // Per particle row (analytic method): where its sphere last lay wholly inside one cell and the
+  // domain, and how far its centre may move from there (squared) with the weights unchanged. A
+  // cache that checks itself: it is used only for a sphere of the same radius within that distance,
+  // whatever particle the row now holds, so it gives the same bits as recomputing.
+  struct WholeCell {
+    double x_m = 0.0, y_m = 0.0, z_m = 0.0, radius_m = -1.0, slack2_m2 = -1.0;
+    std::uint32_t cell = 0;
+  };
+  std::vector<WholeCell> wholeCell_;
 };
 
 // Below this many particles update() runs on one thread.

@@ -141,5 +141,46 @@ TEST(VoidageField, VolumeBeyondTheWallIsCountedAndKeptInTheWallCell) {
   EXPECT_NEAR(solid, 2.0 * c_volume, 1e-13 * c_volume);
 }
 
+TEST(VoidageField, RepeatedUpdatesGiveTheWeightsOfAFreshFieldWhateverTheParticlesDid) {
+  // update() reuses the weight of a sphere that stays well inside the cell it was wholly in (a cache
+  // per row that checks position and radius). Moving spheres (some across boundaries, some barely),
+  // rows reordered, radii changed, particles removed: every update must give the bits of a field
+  // that computes everything afresh, outside fractions included.
+  const CylindricalGrid g = paperGrid();
+  std::vector<double> store[4];
+  const ParticleSpheres start = randomSpheres(6000, 11, 0.0, 0.1150, 0.0216, store);
+  std::vector<double> x(start.x_m.begin(), start.x_m.end()), y(start.y_m.begin(), start.y_m.end()),
+      z(start.z_m.begin(), start.z_m.end()), r(start.radius_m.begin(), start.radius_m.end());
+  VoidageField cached(g);
+  std::size_t wholeFirst = 0;
+  for (int round = 0; round < 8; ++round) {
+    if (round > 0) {
+      const double step = round % 2 ? 2e-6 : 4e-4;  // much less than the typical slack, and more
+      for (std::size_t p = 0; p < x.size(); ++p) {
+        x[p] += step * (uniform01(round, RngStream::initialPositionX, p) - 0.5);
+        y[p] += step * (uniform01(round, RngStream::initialPositionY, p) - 0.5);
+        z[p] += step * (uniform01(round, RngStream::initialPositionZ, p) - 0.5);
+      }
+    }
+    if (round == 3)
+      for (auto* v : {&x, &y, &z, &r}) std::reverse(v->begin(), v->end());
+    if (round == 5)
+      for (std::size_t p = 0; p < r.size(); p += 7) r[p] *= 1.01;
+    if (round == 6)
+      for (auto* v : {&x, &y, &z, &r}) v->resize(v->size() - 1000);
+    const ParticleSpheres spheres{x, y, z, r};
+    cached.update(spheres);
+    VoidageField fresh(g);
+    fresh.update(spheres);
+    expectSameField(g, spheres, cached, fresh);
+    const VoidageStats a = cached.stats(), b = fresh.stats();
+    EXPECT_EQ(a.particlesOutsideGrid, b.particlesOutsideGrid);
+    EXPECT_EQ(a.volumeOutsideGrid_m3, b.volumeOutsideGrid_m3);
+    if (round == 0)
+      for (std::size_t p = 0; p < spheres.size(); ++p) wholeFirst += cached.weights(p).size() == 1;
+  }
+  EXPECT_GT(wholeFirst, 1000u);  // the cache has something to do
+}
+
 }  // namespace
 }  // namespace fbmr::fluid

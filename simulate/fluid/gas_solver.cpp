@@ -19,6 +19,7 @@ inline double ab3Increment(int depth, double h, double f0, double f1, double f2)
 GasSolver::GasSolver(const CylindricalGrid& grid, GasConfig config) : faces_(grid), config_(std::move(config)) {
   soundSpeed_ = config_.gas.isothermalSoundSpeed_m_s();
   soundSpeed2_ = soundSpeed_ * soundSpeed_;
+  pressureDissipationPerSpeed_ = config_.pressureDissipation / soundSpeed_;
   cellVolume_ = grid.cellVolume_m3();
   if (static_cast<int>(config_.inletInterstitial_m_s.size()) != grid.annuli())
     throw std::invalid_argument("GasSolver: one inlet velocity per annulus is needed");
@@ -41,12 +42,15 @@ GasSolver::GasSolver(const CylindricalGrid& grid, GasConfig config) : faces_(gri
   for (std::size_t c = 0; c < n; ++c) cellFaceOffset_[c + 1] += cellFaceOffset_[c];
   cellFace_.resize(cellFaceOffset_[n]);
   cellSign_.resize(cellFaceOffset_[n]);
+  cellFaceArea_.resize(cellFaceOffset_[n]);
   {
     std::vector<std::uint32_t> fill(cellFaceOffset_.begin(), cellFaceOffset_.end() - 1);
     for (std::uint32_t k = 0; k < interior.size(); ++k) {
       const InteriorFace& f = interior[k];
-      cellFace_[fill[f.left]] = k, cellSign_[fill[f.left]++] = 1.0;
-      cellFace_[fill[f.right]] = k, cellSign_[fill[f.right]++] = -1.0;
+      cellFace_[fill[f.left]] = k, cellSign_[fill[f.left]] = 1.0;
+      cellFaceArea_[fill[f.left]++] = f.area_m2;
+      cellFace_[fill[f.right]] = k, cellSign_[fill[f.right]] = -1.0;
+      cellFaceArea_[fill[f.right]++] = {-f.area_m2.x, -f.area_m2.y, -f.area_m2.z};
     }
   }
   const std::size_t topLayerStart = grid.cellsPerLayer() * (grid.layers() - 1);
@@ -187,17 +191,17 @@ void GasSolver::updatePrimitives() {
       const double sign = cellSign_[e];
       gx += sign * v[0], gy += sign * v[1], gz += sign * v[2];
       const double* mf = v + 3;
-      const Vec3d& S = interior[k].area_m2;
+      const Vec3d& S = cellFaceArea_[e];  // sign S_f: (sign m) S = m (sign S), the same bits
       if (planarFaces_) {  // only what the momentum dissipation reads (see faceShape_)
-        G[0] += sign * mf[0] * S.x, G[1] += sign * mf[0] * S.y;
-        G[3] += sign * mf[1] * S.x, G[4] += sign * mf[1] * S.y;
-        G[8] += sign * mf[2] * S.z;
+        G[0] += mf[0] * S.x, G[1] += mf[0] * S.y;
+        G[3] += mf[1] * S.x, G[4] += mf[1] * S.y;
+        G[8] += mf[2] * S.z;
         continue;
       }
       for (int a = 0; a < 3; ++a) {
-        G[3 * a + 0] += sign * mf[a] * S.x;
-        G[3 * a + 1] += sign * mf[a] * S.y;
-        G[3 * a + 2] += sign * mf[a] * S.z;
+        G[3 * a + 0] += mf[a] * S.x;
+        G[3 * a + 1] += mf[a] * S.y;
+        G[3 * a + 2] += mf[a] * S.z;
       }
     }
     gradX_[c] = gx, gradY_[c] = gy, gradZ_[c] = gz;
@@ -262,7 +266,7 @@ inline double GasSolver::interiorMassFlux(const InteriorFace& f, const double* L
   const double* gR = R + c_packGradP;
   const double thirdDifference =
       (R[c_packP] - L[c_packP]) - 0.5 * ((gL[0] + gR[0]) * d.x + (gL[1] + gR[1]) * d.y + (gL[2] + gR[2]) * d.z);
-  return central - (config_.pressureDissipation / soundSpeed_) * epsF * f.areaMagnitude_m2 * thirdDifference;
+  return central - pressureDissipationPerSpeed_ * epsF * f.areaMagnitude_m2 * thirdDifference;
 }
 
 void GasSolver::reconstructVelocity() {
@@ -372,15 +376,18 @@ void GasSolver::computeRhs() {  // (updatePrimitives has filled cellPack_ for th
         nx * (mR[0] - mL[0]) + ny * (mR[1] - mL[1]) + nz * (mR[2] - mL[2]) - averagedSlope;
     const double dissipativePressure = -momentumDissipation * fluxThirdDifference;  // Pa
     const double pressureFlux = epsF * dissipativePressure;                        // times S: N
-    const double* uUp = (mdot >= 0.0 ? L : R) + c_packU;
     const double* uL = L + c_packU;
     const double* uR = R + c_packU;
+    // The upwind velocity as selects of values already loaded (not a load from a selected row,
+    // which waits for mdot).
+    const bool fromLeft = mdot >= 0.0;
+    const double upX = fromLeft ? uL[0] : uR[0], upY = fromLeft ? uL[1] : uR[1], upZ = fromLeft ? uL[2] : uR[2];
     const double viscous = mu * epsF * f.areaMagnitude_m2 / f.distance_m;  // kg/s: times (u_R - u_L)
     double* v = faceValues_.data() + c_faceValues * k;
     v[0] = mdot;
-    v[1] = mdot * uUp[0] - viscous * (uR[0] - uL[0]) + pressureFlux * S.x;
-    v[2] = mdot * uUp[1] - viscous * (uR[1] - uL[1]) + pressureFlux * S.y;
-    v[3] = mdot * uUp[2] - viscous * (uR[2] - uL[2]) + pressureFlux * S.z;
+    v[1] = mdot * upX - viscous * (uR[0] - uL[0]) + pressureFlux * S.x;
+    v[2] = mdot * upY - viscous * (uR[1] - uL[1]) + pressureFlux * S.y;
+    v[3] = mdot * upZ - viscous * (uR[2] - uL[2]) + pressureFlux * S.z;
   }
 #pragma omp parallel for schedule(static) if (parallel)
   for (std::size_t c = 0; c < n; ++c) {

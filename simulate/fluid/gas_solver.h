@@ -177,6 +177,7 @@ class GasSolver {
   std::vector<std::uint32_t> cellFaceOffset_, cellFace_;
   std::vector<double> cellSign_;  // per entry: +1 if the cell is the face's left cell, -1 if its right
                                  // (a multiply, not a branch: x + (-1) y is x - y exactly)
+  std::vector<Vec3d> cellFaceArea_;  // per entry: cellSign_ times the face's area vector (outward, m^2)
   std::vector<std::uint32_t> topInPlaneFaces_;  // interior faces with both cells in the top layer
   // Per interior face, c_faceValues interleaved values whose meaning depends on the loop (one
   // cache line per face in the per-cell sums instead of four).
@@ -193,6 +194,7 @@ class GasSolver {
   static constexpr std::size_t c_minParallelCells = 1024;
   GasConfig config_;
   double soundSpeed_, soundSpeed2_, cellVolume_;
+  double pressureDissipationPerSpeed_;  // xi / c_T (s/m), once rather than per face
   std::vector<double> alpha_, mx_, my_, mz_, eps_;
   std::vector<double> p_, ux_, uy_, uz_, gradX_, gradY_, gradZ_;
   std::vector<double> particleFx_, particleFy_, particleFz_;

@@ -6,9 +6,9 @@
 # 1. Cost, on the paper's 30,250-particle bed (--bed, default /tmp/fbref/e2e/state.h5 from
 #    bench-dem-reference.sh, or any simulate --pack output of scenes/paper.toml): coupled_bench
 #    runs the same bed DEM-only and coupled in one process, alternately (--repeat 3: the machine's
-#    speed drifts), for the paper's steps (gas every particle step, refresh every step) and three
-#    fast settings (gas every 2 steps, refresh every 10, 20 or 24: 24 is the largest the start-up
-#    check of hazard 17 accepts on this scene). Also on the same bed agitated (STATE_agitated.h5,
+#    speed drifts), for the paper's steps (gas every particle step, refresh every step) and four
+#    fast settings (gas every 2 steps, the acoustic limit; refresh every 10, 20, 40 or 80 steps:
+#    only accuracy bounds the refresh interval). Also on the same bed agitated (STATE_agitated.h5,
 #    from bench-dem-reference.sh) and fluidised (STATE_bubbling.h5: the paper's run at 2 U_mf,
 #    0.2 s from the settled bed; --make-bubbling makes it, ~7 min on 2 cores).
 # 2. Accuracy, on the tiny coupled bed (tests/pipelines/scenes/coupled_tiny.toml, packed here): the
@@ -40,7 +40,7 @@ mkdir -p "$work"
 export OMP_WAIT_POLICY=${OMP_WAIT_POLICY:-active}
 echo "== cost on the paper bed ($bed), load $(cut -d' ' -f1 /proc/loadavg)"
 fast=()
-for k in 10 20 24; do
+for k in 10 20 40 80; do
   f=$work/paper_gas2_refresh$k.toml
   sed "s/^coupling_interval_steps = 1\$/coupling_interval_steps = $k/; s/^steps_per_particle_step = 1 /steps_per_particle_step = 2 /" \
     "$here/scenes/paper.toml" >"$f"
@@ -76,7 +76,7 @@ done
 echo "== accuracy on the tiny bed (first 20 ms at 2 U_mf), load $(cut -d' ' -f1 /proc/loadavg)"
 tiny=$here/tests/pipelines/scenes/coupled_tiny.toml
 [[ -s $work/tiny_bed.h5 ]] || "$bin/simulate" --scene "$tiny" --pack "$work/tiny_bed.h5" >/dev/null 2>&1
-for cfg in "1 1" "1 10" "2 2" "2 10" "2 20" "2 24"; do
+for cfg in "1 1" "1 10" "2 2" "2 10" "2 20" "2 40" "2 80" "2 160"; do
   set -- $cfg
   start=$(date +%s.%N)
   OMP_NUM_THREADS=1 "$bin/simulate" --scene "$tiny" --set particles.from_file="$work/tiny_bed.h5" \
@@ -93,7 +93,7 @@ def ids_sorted(f):
     return f["frames/position"][-1]
 pref, dpref = ids_sorted(ref), ref["diagnostics/pressure_drop"][()]
 print(f"{'gas every':>9} {'refresh':>8} {'wall s':>7} {'speed-up':>8} {'rms dP dev [Pa]':>16} {'rms position dev at 20 ms [um]':>31}")
-for key in [("1", "1"), ("1", "10"), ("2", "2"), ("2", "10"), ("2", "20"), ("2", "24")]:
+for key in [("1", "1"), ("1", "10"), ("2", "2"), ("2", "10"), ("2", "20"), ("2", "40"), ("2", "80"), ("2", "160")]:
     f = h5py.File(f"{w}/tiny_{key[0]}_{key[1]}.h5", "r")
     dp = f["diagnostics/pressure_drop"][()]
     dev = np.sqrt(np.mean((dp - dpref) ** 2))

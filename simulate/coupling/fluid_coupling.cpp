@@ -46,6 +46,8 @@ FluidCoupling::FluidCoupling(const Scene& scene, double particleTimeStep_s)
   cellFy_.assign(cells, 0.0);
   cellFz_.assign(cells, 0.0);
   epsRamp_.assign(cells, 1.0);
+  particleTimeStep_s_ = particleTimeStep_s;
+  if (dragResponds()) cellFactor_.assign(cells, 0.0), cellReturn_.assign(3 * cells, 0.0);
   checkStartUp(scene, particleTimeStep_s);
 }
 
@@ -70,15 +72,16 @@ void FluidCoupling::checkStartUp(const Scene& scene, double particleTimeStep_s) 
   const double eps = dragVoidageMin_;
   fluid::DragInput in{d, eps, eps * uMax, rho, viscosity_pa_s_};
   const double beta = fluid::momentumExchange_kg_m3_s(law_->coefficient, in);
-  // The drag factor and the gas velocity it multiplies are frozen over the coupling interval, so
-  // the gas's drag relaxation is explicit over that interval too.
-  const double frozen_s = std::max(g.timeStep_s, refreshInterval_ * particleTimeStep_s);
+  // The gas's drag is explicit over each gas step: the held force's linear response to the gas
+  // velocity (GasSolver::startDragResponse) follows it from step to step however long the coupling
+  // interval. (Without that response a force held over the interval made the relaxation explicit
+  // over the whole interval: measured on a dense held bed, eps = 0.27, the gas diverged from
+  // 0.55 on, K = 34 at gas every 2 steps, as this bound says.)
+  const double frozen_s = g.timeStep_s;
   const double relaxation = frozen_s * beta / (eps * rho);
   if (relaxation > c_maxDragRelaxation)
-    throw InputError(scene.where(refreshInterval_ * particleTimeStep_s > g.timeStep_s
-                                     ? "fluid.coupling_interval_steps"
-                                     : "fluid.steps_per_particle_step") +
-                     ": drag frozen for " + formatted("%.3g", frozen_s) + " s gives dt beta / (eps rho_g) = " +
+    throw InputError(scene.where("fluid.steps_per_particle_step") + ": gas step " + formatted("%.3g", frozen_s) +
+                     " s gives dt beta / (eps rho_g) = " +
                      formatted("%.3g", relaxation) + " > 0.54 at eps = " + formatted("%.2f", eps) +
                      " (physics.md 6.3, hazard 17): the dense-bed cells would diverge");
 }
@@ -99,14 +102,23 @@ void FluidCoupling::applyVoidage(int stepsSinceRefresh) {
   if (stepsSinceRefresh == 0) gas_->updateFields();
 }
 
-void FluidCoupling::spreadDrag() {
+void FluidCoupling::spreadDrag(bool withFactor) {
   // S_p,c V_c = sum_i w_ic F_d,i with the weights that gave the voidage and the interpolation, so
-  // that sum_c = sum_i to round-off (hazard 12); held, with the particles' forces, to the next refresh.
+  // that sum_c = sum_i to round-off (hazard 12); held, with the particles' forces, to the next
+  // refresh. With the drag's response (withFactor), K_c = sum_i w_ic k_i in the same pass.
   const std::size_t n = dragForce_.size(), cells = cellFx_.size();
   const auto& d = dragForce_;
-  const std::array<double, 3> particleSum = fluid::spreadInBlocks<3>(
-      voidage_, cells, [&](std::size_t i) { return std::array<double, 3>{d.x[i], d.y[i], d.z[i]}; },
-      {cellFx_.data(), cellFy_.data(), cellFz_.data()}, spreadScratch_);
+  std::array<double, 3> particleSum{};
+  if (withFactor) {
+    const std::array<double, 4> sum = fluid::spreadInBlocks<4>(
+        voidage_, cells, [&](std::size_t i) { return std::array<double, 4>{d.x[i], d.y[i], d.z[i], dragFactor_[i]}; },
+        {cellFx_.data(), cellFy_.data(), cellFz_.data(), cellFactor_.data()}, spreadScratch_);
+    particleSum = {sum[0], sum[1], sum[2]};
+  } else {
+    particleSum = fluid::spreadInBlocks<3>(
+        voidage_, cells, [&](std::size_t i) { return std::array<double, 3>{d.x[i], d.y[i], d.z[i]}; },
+        {cellFx_.data(), cellFy_.data(), cellFz_.data()}, spreadScratch_);
+  }
   double cellSumX = 0.0, cellSumY = 0.0, cellSumZ = 0.0, pressureSum = 0.0;
   for (std::size_t c = 0; c < cells; ++c) cellSumX += cellFx_[c], cellSumY += cellFy_[c], cellSumZ += cellFz_[c];
   for (std::size_t i = 0; i < n; ++i) pressureSum += pressureForce_.z[i];
@@ -115,6 +127,40 @@ void FluidCoupling::spreadDrag() {
   diag_.pressureForceZ_N = pressureSum;
   diag_.momentumExchangeResidual_N = std::max({std::abs(cellSumZ - particleSum[2]), std::abs(cellSumX - particleSum[0]),
                                                std::abs(cellSumY - particleSum[1])});
+}
+
+void FluidCoupling::returnResponseImpulse(std::size_t n) {
+  // What the gas's drag response gave over the last interval, J_c, goes to the particles of each
+  // cell now in proportion to their drag factors, as a force held over this interval:
+  // C_i = k_i sum_c w_ic J_c / (K_c T), so that sum_i C_i T = sum_c J_c over the cells with K_c > 0
+  // (the others keep theirs until particles arrive, startDragResponse).
+  const auto& J = gas_->responseImpulse();  // (empty before the first response)
+  const double interval_s = refreshInterval_ * particleTimeStep_s_;
+  const std::size_t cells = cellFactor_.size();
+  double returnedZ = 0.0;
+  for (std::size_t c = 0; c < cells; ++c) {
+    const double k = cellFactor_[c];
+    const double scale = k > 0.0 && !J[0].empty() ? 1.0 / (k * interval_s) : 0.0;
+    for (int q = 0; q < 3; ++q) cellReturn_[3 * c + q] = scale > 0.0 ? J[q][c] * scale : 0.0;
+    if (scale > 0.0) returnedZ += J[2][c];
+  }
+  correctionForce_.resize(n);
+  const fluid::CellWeight* weights = voidage_.allWeights().data();
+#pragma omp parallel for schedule(static) if (n >= dem::c_minParallelParticles)
+  for (std::size_t i = 0; i < n; ++i) {
+    double cx = 0.0, cy = 0.0, cz = 0.0;
+    for (std::size_t e = voidage_.firstWeight(i); e < voidage_.firstWeight(i + 1); ++e) {
+      const double* r = cellReturn_.data() + 3 * weights[e].cell;
+      cx += weights[e].weight * r[0], cy += weights[e].weight * r[1], cz += weights[e].weight * r[2];
+    }
+    const double k = dragFactor_[i];
+    correctionForce_.x[i] = k * cx, correctionForce_.y[i] = k * cy, correctionForce_.z[i] = k * cz;
+    heldForce_.x[i] += correctionForce_.x[i];
+    heldForce_.y[i] += correctionForce_.y[i];
+    heldForce_.z[i] += correctionForce_.z[i];
+  }
+  diag_.returnedImpulseZ_Ns = returnedZ;
+  gas_->startDragResponse(cellFactor_);
 }
 
 void FluidCoupling::refresh(const dem::ParticleState& s) {
@@ -152,6 +198,8 @@ void FluidCoupling::refresh(const dem::ParticleState& s) {
   dragForce_.resize(n);
   pressureForce_.resize(n);
   heldForce_.resize(n);
+  const bool respond = dragResponds();
+  if (respond) dragFactor_.resize(n);
   const auto ux = gas_->reconstructedVelocityX(), uy = gas_->reconstructedVelocityY(), uz = gas_->reconstructedVelocityZ();
   const auto gx = gas_->pressureGradientX(), gy = gas_->pressureGradientY(), gz = gas_->pressureGradientZ();
   // The cell fields the particles read, one 64-byte row per cell (one cache line per weight
@@ -200,13 +248,15 @@ void FluidCoupling::refresh(const dem::ParticleState& s) {
       const double k = fluid::dragFactor_kg_s(law, in);
       // F_d = k_i (u_i - v_i) (physics.md 5.6), and the particle's whole fluid force.
       const double fdx = k * dx, fdy = k * dy, fdz = k * dz;
+      if (respond) dragFactor_[i] = k;
       dragForce_.x[i] = fdx, dragForce_.y[i] = fdy, dragForce_.z[i] = fdz;
       pressureForce_.x[i] = fpx, pressureForce_.y[i] = fpy, pressureForce_.z[i] = fpz;
       heldForce_.x[i] = fdx + fpx, heldForce_.y[i] = fdy + fpy, heldForce_.z[i] = fdz + fpz;
     }
   }
   diag_.dragVoidageClips += clips;
-  spreadDrag();
+  spreadDrag(respond);
+  if (respond) returnResponseImpulse(n);
   timings_.interpolateDrag_s += since(t0);
 }
 
@@ -218,7 +268,7 @@ void FluidCoupling::addForces(const dem::ParticleState& s, dem::Vec3Array& force
     // and the gas's share of the held drag with them.
     voidage_.update({refreshPosition_.x, refreshPosition_.y, refreshPosition_.z, s.radius});
     diag_.voidage = voidage_.stats(dragVoidageMin_);
-    spreadDrag();
+    spreadDrag(false);  // (the response's K_c, u_c,0 and impulse come with the gas state)
   }
   weightsFromCheckpoint_ = false;
   if (sinceRefresh == 0 || heldForce_.size() != s.size())
@@ -253,6 +303,11 @@ std::vector<double> FluidCoupling::saveState() const {
   out.push_back(static_cast<double>(heldForce_.size()));
   for (const auto* v : {&dragForce_.x, &dragForce_.y, &dragForce_.z, &pressureForce_.x, &pressureForce_.y, &pressureForce_.z})
     out.insert(out.end(), v->begin(), v->end());
+  // The force handing on the drag response's impulse (zeros without the response).
+  for (const auto* v : {&correctionForce_.x, &correctionForce_.y, &correctionForce_.z}) {
+    out.insert(out.end(), v->begin(), v->end());
+    out.insert(out.end(), heldForce_.size() - v->size(), 0.0);
+  }
   out.push_back(static_cast<double>(epsNext_.size()));
   out.insert(out.end(), epsPrevious_.begin(), epsPrevious_.end());
   out.insert(out.end(), epsNext_.begin(), epsNext_.end());
@@ -261,9 +316,9 @@ std::vector<double> FluidCoupling::saveState() const {
 }
 
 void FluidCoupling::restoreState(std::span<const double> saved) {
-  // Layout: gas state, calls, clips, n, the held drag and pressure-gradient forces (6 arrays of n),
-  // the voidage ramp (cells, then 2 x cells), the refresh positions (3 arrays of n). The gas
-  // part's length is fixed by the grid.
+  // Layout: gas state, calls, clips, n, the held drag, pressure-gradient and response-return
+  // forces (9 arrays of n), the voidage ramp (cells, then 2 x cells), the refresh positions (3 arrays
+  // of n). The gas part's length is fixed by the grid.
   const std::size_t gasSize = gas_->saveState().size();
   if (saved.size() < gasSize + 3) throw IoError("fluid checkpoint: " + std::to_string(saved.size()) +
                                                 " values, fewer than the gas state of this grid needs");
@@ -273,15 +328,17 @@ void FluidCoupling::restoreState(std::span<const double> saved) {
   diag_.dragVoidageClips = static_cast<std::uint64_t>(saved[pos++]);
   const auto n = static_cast<std::size_t>(saved[pos++]);
   const std::size_t cells = grid_->cellCount();
-  const std::size_t rampCells = saved.size() > pos + 6 * n ? static_cast<std::size_t>(saved[pos + 6 * n]) : 0;
-  if (saved.size() != pos + 9 * n + 1 + 2 * rampCells || (rampCells != 0 && rampCells != cells))
+  const std::size_t rampCells = saved.size() > pos + 9 * n ? static_cast<std::size_t>(saved[pos + 9 * n]) : 0;
+  if (saved.size() != pos + 12 * n + 1 + 2 * rampCells || (rampCells != 0 && rampCells != cells))
     throw IoError("fluid checkpoint: per-particle part has " + std::to_string(saved.size() - pos) +
-                  " values, expected 9 x " + std::to_string(n) + " + 1 + 2 x " + std::to_string(cells) +
+                  " values, expected 12 x " + std::to_string(n) + " + 1 + 2 x " + std::to_string(cells) +
                   " (a checkpoint of another version of the coupling?)");
   dragForce_.resize(n);
   pressureForce_.resize(n);
   heldForce_.resize(n);
-  for (auto* v : {&dragForce_.x, &dragForce_.y, &dragForce_.z, &pressureForce_.x, &pressureForce_.y, &pressureForce_.z}) {
+  correctionForce_.resize(n);
+  for (auto* v : {&dragForce_.x, &dragForce_.y, &dragForce_.z, &pressureForce_.x, &pressureForce_.y, &pressureForce_.z,
+                  &correctionForce_.x, &correctionForce_.y, &correctionForce_.z}) {
     v->assign(saved.begin() + static_cast<std::ptrdiff_t>(pos), saved.begin() + static_cast<std::ptrdiff_t>(pos + n));
     pos += n;
   }
@@ -298,7 +355,12 @@ void FluidCoupling::restoreState(std::span<const double> saved) {
     heldForce_.x[i] = dragForce_.x[i] + pressureForce_.x[i];
     heldForce_.y[i] = dragForce_.y[i] + pressureForce_.y[i];
     heldForce_.z[i] = dragForce_.z[i] + pressureForce_.z[i];
+    if (!dragResponds()) continue;
+    heldForce_.x[i] += correctionForce_.x[i];
+    heldForce_.y[i] += correctionForce_.y[i];
+    heldForce_.z[i] += correctionForce_.z[i];
   }
+  if (!dragResponds()) correctionForce_ = {};
   // The weights, and the gas's share of the drag, are rebuilt from the refresh positions at the
   // next addForces.
   weightsFromCheckpoint_ = true;

@@ -10,17 +10,25 @@
 //      fluid.drag_voidage_min), each clip counted), and F_gradp,i = -V_i (grad p)_i (physics.md 5.6);
 //   4. S_p,c V_c = sum_i w_ic F_d,i with the same weights (so sum_c = sum_i to round-off, hazard 12).
 // The particle forces F_d,i + F_gradp,i and the gas's source S_p,c are then held until the next
-// refresh: the particles and the gas exchange the same impulse over each interval, exactly. Every
-// fluid.steps_per_particle_step particle steps the gas takes one AB3 step.
+// refresh. Every fluid.steps_per_particle_step particle steps the gas takes one AB3 step.
 // Inside a DemSystem the held force is added by the DEM's integrator in its own pass
 // (ExternalForce::deferForce); called on its own, addForces adds it to `force`.
 //
-// K > 1 trades accuracy for time (measured: pipelines/bench-coupling.sh): the forces lag the
-// particle and gas velocities by up to K steps (K x 1.25 us against a particle drag relaxation
-// time of ~0.2 s and a gas one of ~0.2 ms: the start-up check bounds K by the latter, hazard 17),
-// and the gas sees the voidage linearly interpolated in time between the last two refreshes
-// (continuous, one interval late: a jump would be a pressure jump, hazard 19). As in CFD-DEM codes
-// with a coupling interval (CFDEM's), the fluid forces are constant over it.
+// When the interval spans several gas steps, the gas's source is not quite constant: it follows
+// the gas's own velocity, S_p,c(t) = S_p,c + K_c (u_c(t) - u_c(t_refresh)) with K_c = sum_i w_ic k_i
+// (GasSolver::startDragResponse), so that the gas's drag relaxation (~0.1 ms in a dense bed) stays
+// explicit over one gas step and not over the whole interval (hazard 17: a constant source over
+// the interval diverged on a dense bed from dt beta / (eps rho_g) = 0.55 over the interval on, K = 34
+// here). The impulse this response gives, J_c, goes to the particles over the next interval as a
+// held force k_i sum_c w_ic J_c / (K_c T) (a cell left without particles keeps its J_c until some
+// arrive): the particles and the gas exchange the same impulse, one interval late.
+//
+// K > 1 trades accuracy for time (measured: pipelines/bench-coupling.sh): the particles' forces lag
+// their and the gas's velocities by up to K steps (K x 1.25 us against a particle drag relaxation
+// time of ~0.2 s), the response's impulse reaches them one interval late, and the gas sees the
+// voidage linearly interpolated in time between the last two refreshes (continuous, one interval
+// late: a jump would be a pressure jump, hazard 19). As in CFD-DEM codes with a coupling interval
+// (CFDEM's), the particles' fluid forces are constant over it.
 #pragma once
 
 #include <cstdint>
@@ -45,6 +53,9 @@ struct CouplingDiagnostics {
   double dragForceZ_N = 0.0;              // sum_i F_d,i . e_z held since the last refresh
   double pressureForceZ_N = 0.0;          // sum_i F_gradp,i . e_z held since the last refresh
   double momentumExchangeResidual_N = 0.0;  // |sum_c S_p,c V_c - sum_i F_d,i| (hazard 12)
+  // The z impulse the gas's drag response gave over the last interval and handed to the particles
+  // at the last refresh (N s; 0 without the response, see FluidCoupling).
+  double returnedImpulseZ_Ns = 0.0;
   double bedPressureDrop_pa = 0.0;        // p(distributor) - p(outlet) - gas head (physics.md 9)
 };
 
@@ -92,8 +103,15 @@ class FluidCoupling : public dem::ExternalForce {
  private:
   void refresh(const dem::ParticleState& state);  // steps 1-3 above
   void applyVoidage(int stepsSinceRefresh);        // the gas's voidage at this step (ramp)
-  // cellF* = sum_i w_ic F_d,i of the held drag, given to the gas, and the momentum diagnostics.
-  void spreadDrag();
+  // cellF* = sum_i w_ic F_d,i of the held drag, given to the gas, and the momentum diagnostics;
+  // withFactor: also cellFactor_ = K_c = sum_i w_ic k_i.
+  void spreadDrag(bool withFactor);
+  // The gas's drag response of the last interval to the particles (correctionForce_, added to
+  // heldForce_), and the response restarted from this refresh (GasSolver::startDragResponse).
+  void returnResponseImpulse(std::size_t particles);
+  // Whether the gas's drag follows its own velocity between refreshes: only when it takes more than
+  // one step per refresh (otherwise every gas step refreshes, and the response would be zero).
+  bool dragResponds() const noexcept { return refreshInterval_ > stepsPerGasStep_; }
   void checkStartUp(const Scene& scene, double particleTimeStep_s) const;
 
   std::unique_ptr<fluid::CylindricalGrid> grid_;
@@ -114,6 +132,12 @@ class FluidCoupling : public dem::ExternalForce {
   // Held between refreshes, per particle row (N): the drag F_d,i, the pressure-gradient force
   // -V_i (grad p)_i and their sum, the particle's fluid force.
   dem::Vec3Array dragForce_, pressureForce_, heldForce_;
+  // With the drag's response (dragResponds): k_i of the last refresh (kg/s), the force that hands the
+  // gas's response impulse of the previous interval to the particles (N, part of heldForce_), and per
+  // cell K_c (kg/s) and J_c / (K_c T) (N s / (kg/s) / s = m/s, interleaved x, y, z).
+  std::vector<double> dragFactor_, cellFactor_, cellReturn_;
+  dem::Vec3Array correctionForce_;
+  double particleTimeStep_s_ = 0.0;
   bool deferred_ = false;  // a DemSystem's integrator adds heldForce_
   std::vector<double> cellFx_, cellFy_, cellFz_;  // sum_i w_ic F_d,i, held for the gas (N)
   CouplingDiagnostics diag_;

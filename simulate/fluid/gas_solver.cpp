@@ -16,6 +16,17 @@ inline double ab3Increment(int depth, double h, double f0, double f1, double f2)
 
 }  // namespace
 
+template <class Kernel>
+void GasSolver::forEachFace(const Kernel& kernel, bool parallel) const {
+#pragma omp parallel if (parallel)
+  {
+#pragma omp for schedule(static) nowait
+    for (std::size_t i = 0; i < planeFaces_.size(); ++i) kernel(geometry(planeFaces_[i]));
+#pragma omp for schedule(static)
+    for (std::size_t i = 0; i < axialFaces_.size(); ++i) kernel(geometry(axialFaces_[i]));
+  }
+}
+
 GasSolver::GasSolver(const CylindricalGrid& grid, GasConfig config) : faces_(grid), config_(std::move(config)) {
   soundSpeed_ = config_.gas.isothermalSoundSpeed_m_s();
   soundSpeed2_ = soundSpeed_ * soundSpeed_;
@@ -57,22 +68,20 @@ GasSolver::GasSolver(const CylindricalGrid& grid, GasConfig config) : faces_(gri
   for (std::uint32_t k = 0; k < interior.size(); ++k)
     if (interior[k].left >= topLayerStart && interior[k].right >= topLayerStart) topInPlaneFaces_.push_back(k);
   faceValues_.assign(c_faceValues * interior.size(), 0.0);
-  // The unit normals, and whether the grid's faces have the structure that lets the momentum
-  // dissipation read only G_xx, G_xy, G_yx, G_yy and G_zz (so that only those are computed).
-  faceNormal_.resize(interior.size());
-  faceShape_.resize(interior.size());
-  planarFaces_ = true;
-  for (std::size_t k = 0; k < interior.size(); ++k) {
+  // The faces by shape (see PlaneFace, AxialFace), with their unit normals S / |S|. The momentum
+  // dissipation then needs only G_xx, G_xy, G_yx, G_yy (in-plane faces) and G_zz (axial faces).
+  for (std::uint32_t k = 0; k < interior.size(); ++k) {
     const InteriorFace& f = interior[k];
     const double invA = 1.0 / f.areaMagnitude_m2;
-    faceNormal_[k] = {f.area_m2.x * invA, f.area_m2.y * invA, f.area_m2.z * invA};
     const Vec3d &S = f.area_m2, &d = f.leftToRight_m;
     if (S.z == 0.0 && d.z == 0.0)
-      faceShape_[k] = FaceShape::inPlane;
+      planeFaces_.push_back({f.left, f.right, k, S.x, S.y, f.areaMagnitude_m2, d.x, d.y, f.distance_m, S.x * invA,
+                             S.y * invA});
     else if (S.x == 0.0 && S.y == 0.0 && d.x == 0.0 && d.y == 0.0)
-      faceShape_[k] = FaceShape::axial;
+      axialFaces_.push_back({f.left, f.right, k, S.z, f.areaMagnitude_m2, d.z, f.distance_m, S.z * invA});
     else
-      faceShape_[k] = FaceShape::general, planarFaces_ = false;
+      throw std::logic_error("GasSolver: interior face " + std::to_string(k) +
+                             " is neither in a layer plane nor between layers");
   }
 
   // Hydrostatic rest state: dp/dz = -rho g = -p g / c^2, p(H) = p_infinity, so
@@ -102,6 +111,24 @@ void GasSolver::setParticleForce(std::span<const double> fx, std::span<const dou
   std::copy(fx.begin(), fx.end(), particleFx_.begin());
   std::copy(fy.begin(), fy.end(), particleFy_.begin());
   std::copy(fz.begin(), fz.end(), particleFz_.begin());
+}
+
+void GasSolver::startDragResponse(std::span<const double> factor_kg_s) {
+  if (!primitivesCurrent_) updatePrimitives();  // u_c,0: the velocity of this state
+  const std::size_t n = alpha_.size();
+  if (responseFactor_.empty()) {
+    responseFactor_.assign(n, 0.0);
+    for (int q = 0; q < 3; ++q) responseVelocity_[q].assign(n, 0.0), responseImpulse_[q].assign(n, 0.0);
+  }
+  const std::vector<double>* u[3] = {&ux_, &uy_, &uz_};
+  for (std::size_t c = 0; c < n; ++c) {
+    const double k = factor_kg_s[c];
+    responseFactor_[c] = k;
+    for (int q = 0; q < 3; ++q) {
+      responseVelocity_[q][c] = (*u[q])[c];
+      if (k > 0.0) responseImpulse_[q][c] = 0.0;
+    }
+  }
 }
 
 void GasSolver::setState(std::span<const double> pressure, std::span<const double> ux, std::span<const double> uy,
@@ -166,21 +193,22 @@ void GasSolver::updatePrimitives() {
   //   G_c = (1/V) sum_f m_f S_f^T, G_ab = dm_a/dx_b, m_f = (m_L + m_R)/2 (for the momentum
   //   dissipation only; boundary faces take the cell's own m at the wall and top, the inflow's at
   //   the bottom).
-  const auto& interior = faces_.interior();
-#pragma omp parallel for schedule(static) if (parallel)
-  for (std::size_t k = 0; k < interior.size(); ++k) {
-    const InteriorFace& f = interior[k];
-    const double pf = 0.5 * (p_[f.left] + p_[f.right]);
-    const double* mL = pack + c_packStride * f.left + c_packM;
-    const double* mR = pack + c_packStride * f.right + c_packM;
-    double* v = faceValues_.data() + c_faceValues * k;
-    v[0] = pf * f.area_m2.x;
-    v[1] = pf * f.area_m2.y;
-    v[2] = pf * f.area_m2.z;
-    v[3] = 0.5 * (mL[0] + mR[0]);
-    v[4] = 0.5 * (mL[1] + mR[1]);
-    v[5] = 0.5 * (mL[2] + mR[2]);
-  }
+  forEachFace(
+      [&](const FaceGeometry& f) {
+        const double* L = pack + c_packStride * f.left;
+        const double* R = pack + c_packStride * f.right;
+        const double pf = 0.5 * (L[c_packP] + R[c_packP]);
+        const double* mL = L + c_packM;
+        const double* mR = R + c_packM;
+        double* v = faceValues_.data() + c_faceValues * f.face;
+        v[0] = pf * f.area_m2.x;
+        v[1] = pf * f.area_m2.y;
+        v[2] = pf * f.area_m2.z;
+        v[3] = 0.5 * (mL[0] + mR[0]);
+        v[4] = 0.5 * (mL[1] + mR[1]);
+        v[5] = 0.5 * (mL[2] + mR[2]);
+      },
+      parallel);
 #pragma omp parallel for schedule(static) if (parallel)
   for (std::size_t c = 0; c < n; ++c) {
     double gx = 0.0, gy = 0.0, gz = 0.0;
@@ -192,17 +220,10 @@ void GasSolver::updatePrimitives() {
       gx += sign * v[0], gy += sign * v[1], gz += sign * v[2];
       const double* mf = v + 3;
       const Vec3d& S = cellFaceArea_[e];  // sign S_f: (sign m) S = m (sign S), the same bits
-      if (planarFaces_) {  // only what the momentum dissipation reads (see faceShape_)
-        G[0] += mf[0] * S.x, G[1] += mf[0] * S.y;
-        G[3] += mf[1] * S.x, G[4] += mf[1] * S.y;
-        G[8] += mf[2] * S.z;
-        continue;
-      }
-      for (int a = 0; a < 3; ++a) {
-        G[3 * a + 0] += mf[a] * S.x;
-        G[3 * a + 1] += mf[a] * S.y;
-        G[3 * a + 2] += mf[a] * S.z;
-      }
+      // Only what the momentum dissipation reads (see PlaneFace, AxialFace).
+      G[0] += mf[0] * S.x, G[1] += mf[0] * S.y;
+      G[3] += mf[1] * S.x, G[4] += mf[1] * S.y;
+      G[8] += mf[2] * S.z;
     }
     gradX_[c] = gx, gradY_[c] = gy, gradZ_[c] = gz;
     double* out = pack + c_packStride * c + c_packGradM;
@@ -255,7 +276,7 @@ double GasSolver::bottomFacePressure(const BoundaryFace& f) const noexcept {
   return 1.5 * p_[f.cell] - 0.5 * p_[f.cell + faces_.grid().cellsPerLayer()];
 }
 
-inline double GasSolver::interiorMassFlux(const InteriorFace& f, const double* L, const double* R) const noexcept {
+inline double GasSolver::interiorMassFlux(const FaceGeometry& f, const double* L, const double* R) const noexcept {
   const Vec3d& S = f.area_m2;
   const double* mL = L + c_packM;
   const double* mR = R + c_packM;
@@ -283,11 +304,11 @@ void GasSolver::reconstructVelocity() {
   const std::size_t n = recUx_.size();
   const bool parallel = n >= c_minParallelCells;
   const double* pack = cellPack_.data();  // (filled by updatePrimitives for this state)
-#pragma omp parallel for schedule(static) if (parallel)
-  for (std::size_t k = 0; k < interior.size(); ++k) {
-    const InteriorFace& f = interior[k];
-    faceValues_[c_faceValues * k] = interiorMassFlux(f, pack + c_packStride * f.left, pack + c_packStride * f.right);
-  }
+  forEachFace(
+      [&](const FaceGeometry& f) {
+        faceValues_[c_faceValues * f.face] = interiorMassFlux(f, pack + c_packStride * f.left, pack + c_packStride * f.right);
+      },
+      parallel);
 #pragma omp parallel for schedule(static) if (parallel)
   for (std::size_t c = 0; c < n; ++c) {
     double x = 0.0, y = 0.0, z = 0.0;
@@ -338,9 +359,7 @@ void GasSolver::computeRhs() {  // (updatePrimitives has filled cellPack_ for th
   const auto& interior = faces_.interior();
   const std::size_t n = mass.size();
   const bool parallel = n >= c_minParallelCells;
-#pragma omp parallel for schedule(static) if (parallel)
-  for (std::size_t k = 0; k < interior.size(); ++k) {
-    const InteriorFace& f = interior[k];
+  forEachFace([&](const FaceGeometry& f) {
     const double* L = cellPack_.data() + c_packStride * f.left;
     const double* R = cellPack_.data() + c_packStride * f.right;
     const Vec3d& S = f.area_m2;
@@ -349,26 +368,17 @@ void GasSolver::computeRhs() {  // (updatePrimitives has filled cellPack_ for th
     const double mdot = interiorMassFlux(f, L, R);  // kg/s, L -> R
     // Momentum dissipation: a face pressure -xi_m c_T / 2 times the third difference of the normal
     // mass flux m . n, which damps the odd-even mode of m that the central mass flux cannot see.
-    const double nx = faceNormal_[k].x, ny = faceNormal_[k].y, nz = faceNormal_[k].z;
+    const double nx = f.normal.x, ny = f.normal.y, nz = f.normal.z;
     double averagedSlope = 0.0;  // n . ((G_L + G_R) / 2) d = sum_ab n_a (G_L + G_R)_ab / 2 d_b
     {
       const double* GL = L + c_packGradM;
       const double* GR = R + c_packGradM;
       auto term = [&](double na, int a, int b, double db) { return na * 0.5 * (GL[3 * a + b] + GR[3 * a + b]) * db; };
       // The terms that are not zero, in the order of the full sum (the same bits as that sum).
-      switch (faceShape_[k]) {
-        case FaceShape::inPlane:
-          averagedSlope = ((term(nx, 0, 0, d.x) + term(nx, 0, 1, d.y)) + term(ny, 1, 0, d.x)) + term(ny, 1, 1, d.y);
-          break;
-        case FaceShape::axial:
-          averagedSlope = term(nz, 2, 2, d.z);
-          break;
-        case FaceShape::general: {
-          const double n3[3] = {nx, ny, nz}, d3[3] = {d.x, d.y, d.z};
-          for (int a = 0; a < 3; ++a)
-            for (int b = 0; b < 3; ++b) averagedSlope += term(n3[a], a, b, d3[b]);
-        }
-      }
+      if (f.inPlane)
+        averagedSlope = ((term(nx, 0, 0, d.x) + term(nx, 0, 1, d.y)) + term(ny, 1, 0, d.x)) + term(ny, 1, 1, d.y);
+      else
+        averagedSlope = term(nz, 2, 2, d.z);
     }
     const double* mL = L + c_packM;
     const double* mR = R + c_packM;
@@ -383,12 +393,12 @@ void GasSolver::computeRhs() {  // (updatePrimitives has filled cellPack_ for th
     const bool fromLeft = mdot >= 0.0;
     const double upX = fromLeft ? uL[0] : uR[0], upY = fromLeft ? uL[1] : uR[1], upZ = fromLeft ? uL[2] : uR[2];
     const double viscous = mu * epsF * f.areaMagnitude_m2 / f.distance_m;  // kg/s: times (u_R - u_L)
-    double* v = faceValues_.data() + c_faceValues * k;
+    double* v = faceValues_.data() + c_faceValues * f.face;
     v[0] = mdot;
     v[1] = mdot * upX - viscous * (uR[0] - uL[0]) + pressureFlux * S.x;
     v[2] = mdot * upY - viscous * (uR[1] - uL[1]) + pressureFlux * S.y;
     v[3] = mdot * upZ - viscous * (uR[2] - uL[2]) + pressureFlux * S.z;
-  }
+  }, parallel);
 #pragma omp parallel for schedule(static) if (parallel)
   for (std::size_t c = 0; c < n; ++c) {
     double dm = 0.0, fx = 0.0, fy = 0.0, fz = 0.0;
@@ -446,14 +456,29 @@ void GasSolver::computeRhs() {  // (updatePrimitives has filled cellPack_ for th
     momZ[c] -= mdot * wB_[t];
     outflow += mdot;
   }
-  // Cell sources: -eps V grad p (model A), -F_particles (drag reaction), alpha g V along -z.
+  // Cell sources: -eps V grad p (model A), -F_particles (drag reaction, with its linear response
+  // if set), alpha g V along -z.
   const double invV = 1.0 / cellVolume_, g = config_.gravity_m_s2;
+  if (responseFactor_.empty()) {
 #pragma omp parallel for schedule(static) if (parallel)
-  for (std::size_t c = 0; c < n; ++c) {
-    momX[c] = (momX[c] - particleFx_[c]) * invV - eps_[c] * gradX_[c];
-    momY[c] = (momY[c] - particleFy_[c]) * invV - eps_[c] * gradY_[c];
-    momZ[c] = (momZ[c] - particleFz_[c]) * invV - eps_[c] * gradZ_[c] - alpha_[c] * g;
-    mass[c] *= invV;
+    for (std::size_t c = 0; c < n; ++c) {
+      momX[c] = (momX[c] - particleFx_[c]) * invV - eps_[c] * gradX_[c];
+      momY[c] = (momY[c] - particleFy_[c]) * invV - eps_[c] * gradY_[c];
+      momZ[c] = (momZ[c] - particleFz_[c]) * invV - eps_[c] * gradZ_[c] - alpha_[c] * g;
+      mass[c] *= invV;
+    }
+  } else {
+    const auto &[u0x, u0y, u0z] = responseVelocity_;
+#pragma omp parallel for schedule(static) if (parallel)
+    for (std::size_t c = 0; c < n; ++c) {
+      const double k = responseFactor_[c];
+      const double fx = particleFx_[c] + k * (ux_[c] - u0x[c]), fy = particleFy_[c] + k * (uy_[c] - u0y[c]),
+                   fz = particleFz_[c] + k * (uz_[c] - u0z[c]);
+      momX[c] = (momX[c] - fx) * invV - eps_[c] * gradX_[c];
+      momY[c] = (momY[c] - fy) * invV - eps_[c] * gradY_[c];
+      momZ[c] = (momZ[c] - fz) * invV - eps_[c] * gradZ_[c] - alpha_[c] * g;
+      mass[c] *= invV;
+    }
   }
   for (std::size_t t = 0; t < latMass_.size(); ++t) {
     const std::size_t c = topLayerStart + t;
@@ -532,6 +557,14 @@ void GasSolver::step() {
   computeOutletRhs();
   updateDiagnostics();
   const double h = config_.timeStep_s;
+  // The response's part of this step's source: the impulse h K_c (u_c - u_c,0) it adds (the AB3
+  // weights of each source value sum to 1, so over the run this is what the gas receives).
+  if (!responseFactor_.empty()) {
+    const std::vector<double>* u[3] = {&ux_, &uy_, &uz_};
+    for (int q = 0; q < 3; ++q)
+      for (std::size_t c = 0; c < responseFactor_.size(); ++c)
+        responseImpulse_[q][c] += h * responseFactor_[c] * ((*u[q])[c] - responseVelocity_[q][c]);
+  }
   const int depth = std::min(historyDepth_, 2);
   std::array<double*, c_fields> y{alpha_.data(), mx_.data(), my_.data(), mz_.data()};
   std::array<const double*, c_fields> f0, f1, f2;
@@ -583,13 +616,23 @@ std::vector<double> GasSolver::saveState() const {
   out.push_back(netInflowHistory_[2]);
   out.push_back(initialMass_);
   out.push_back(integratedInflow_);
+  // The drag response (setParticleForce): a flag, then K_c, u_c,0 and the impulse (zeros if none).
+  out.push_back(responseFactor_.empty() ? 0.0 : 1.0);
+  const std::size_t n = alpha_.size();
+  if (responseFactor_.empty()) {
+    out.insert(out.end(), 7 * n, 0.0);
+  } else {
+    append(responseFactor_);
+    for (const auto& v : responseVelocity_) append(v);
+    for (const auto& v : responseImpulse_) append(v);
+  }
   return out;
 }
 
 void GasSolver::restoreState(std::span<const double> saved) {
   std::size_t pos = 0;
   const std::size_t n = alpha_.size(), nTop = rhoB_.size();
-  const std::size_t expected = 5 * n + 4 * nTop + 2 * (c_fields * n + c_outletFields * nTop) + 7;
+  const std::size_t expected = 5 * n + 4 * nTop + 2 * (c_fields * n + c_outletFields * nTop) + 7 + 1 + 7 * n;
   if (saved.size() != expected)
     throw std::invalid_argument("gas state has " + std::to_string(saved.size()) + " values, expected " +
                                 std::to_string(expected) + " for this grid");
@@ -610,6 +653,14 @@ void GasSolver::restoreState(std::span<const double> saved) {
   netInflowHistory_[2] = saved[pos++];
   initialMass_ = saved[pos++];
   integratedInflow_ = saved[pos++];
+  if (saved[pos++] != 0.0) {
+    responseFactor_.resize(n);
+    take(responseFactor_);
+    for (auto& v : responseVelocity_) v.resize(n), take(v);
+    for (auto& v : responseImpulse_) v.resize(n), take(v);
+  } else {
+    responseFactor_.clear();
+  }
   updatePrimitives();
 }
 

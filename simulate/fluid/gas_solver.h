@@ -98,6 +98,16 @@ class GasSolver {
   // Total force on the particles of each cell from the drag (sum_i w_ic F_d,i, N); the gas receives
   // minus this (physics.md 5.6; the -V grad p part is not returned, model A).
   void setParticleForce(std::span<const double> fx_N, std::span<const double> fy_N, std::span<const double> fz_N);
+  // From now on the particle force of each cell follows the gas's own velocity:
+  // F_c(t) = F_c + K_c (u_c(t) - u_c,0), with K_c = sum_i w_ic k_i the cell's drag factor (kg/s) and
+  // u_c,0 the cell velocity now: the drag's linear response, so that a force held over many gas steps
+  // does not leave the gas's drag relaxation explicit over all of them (hazard 17). Each step adds
+  // the response's impulse h K_c (u_c - u_c,0) to responseImpulse (N s): what the gas gave beyond
+  // the held force, for the coupling to hand to the particles. This call clears it in the cells with
+  // K_c > 0 (those the caller hands on) and keeps it where K_c = 0 (no particles to take it yet).
+  void startDragResponse(std::span<const double> factor_kg_s);
+  // The response's impulse per cell since it was last handed on (N s), components x, y, z.
+  const std::array<std::vector<double>, 3>& responseImpulse() const noexcept { return responseImpulse_; }
   // Overwrites the state (tests: uniform flow, pulses); keeps the voidage. Resets the AB3 history.
   void setState(std::span<const double> pressure_pa, std::span<const double> ux, std::span<const double> uy,
                 std::span<const double> uz);
@@ -151,6 +161,43 @@ class GasSolver {
   void restoreState(std::span<const double> saved);
 
  private:
+  // The interior faces by shape, with only what the face loops read: in the layer plane
+  // (S_z = d_z = n_z = 0) and between layers (S, d and n along z); the cylindrical grid has no
+  // other shape (checked at construction). `face` is the index in GasFaces::interior (the order of
+  // faceValues_ and of each cell's sums). 56-80 bytes a face instead of the 129 of InteriorFace
+  // and its unit normal: the face loops read them from memory at every gas step, since the DEM
+  // step in between evicts them from the caches.
+  struct PlaneFace {
+    std::uint32_t left, right, face;
+    double areaX_m2, areaY_m2, area_m2, toRightX_m, toRightY_m, distance_m, normalX, normalY;
+  };
+  struct AxialFace {
+    std::uint32_t left, right, face;
+    double areaZ_m2, area_m2, toRightZ_m, distance_m, normalZ;
+  };
+  // One face's geometry in full (zeros where the shape has none), what the face kernels take.
+  struct FaceGeometry {
+    std::uint32_t left, right, face;
+    Vec3d area_m2;
+    double areaMagnitude_m2;
+    Vec3d leftToRight_m;
+    double distance_m;
+    Vec3d normal;
+    bool inPlane;
+  };
+  static FaceGeometry geometry(const PlaneFace& f) noexcept {
+    return {f.left, f.right, f.face, {f.areaX_m2, f.areaY_m2, 0.0}, f.area_m2, {f.toRightX_m, f.toRightY_m, 0.0},
+            f.distance_m, {f.normalX, f.normalY, 0.0}, true};
+  }
+  static FaceGeometry geometry(const AxialFace& f) noexcept {
+    return {f.left, f.right, f.face, {0.0, 0.0, f.areaZ_m2}, f.area_m2, {0.0, 0.0, f.toRightZ_m},
+            f.distance_m, {0.0, 0.0, f.normalZ}, false};
+  }
+  std::vector<PlaneFace> planeFaces_;
+  std::vector<AxialFace> axialFaces_;
+  // Runs kernel(FaceGeometry) over every interior face, in parallel on large grids.
+  template <class Kernel>
+  void forEachFace(const Kernel& kernel, bool parallel) const;
   // p, u, the Green-Gauss gradients of p and m, and cellPack_, from alpha, m, eps and the outlet state.
   void updatePrimitives();
   void computeRhs();            // into rhs_[0]
@@ -159,7 +206,7 @@ class GasSolver {
   bool primitivesCurrent_ = false;
   void reconstructVelocity();     // recU*_ from the face mass fluxes
   // kg/s, left -> right; L and R are the two cells' rows of cellPack_.
-  double interiorMassFlux(const InteriorFace& f, const double* L, const double* R) const noexcept;
+  double interiorMassFlux(const FaceGeometry& f, const double* L, const double* R) const noexcept;
   // Superficial mass flux rho_c eps_in u_in through a distributor face (kg m^-2 s^-1, physics.md 8.2).
   double inletMassFlux(const BoundaryFace& f) const noexcept;
   double bottomFacePressure(const BoundaryFace& f) const noexcept;  // Pa, at z = 0
@@ -183,13 +230,6 @@ class GasSolver {
   // cache line per face in the per-cell sums instead of four).
   static constexpr std::size_t c_faceValues = 8;
   std::vector<double> faceValues_;
-  std::vector<Vec3d> faceNormal_;  // per interior face, S / |S|
-  // Per interior face: in-plane (S_z = d_z = 0: n . G d needs only G_xx, G_xy, G_yx, G_yy), axial
-  // (S and d along z: only G_zz), or general (all nine); planarFaces_ when none is general, as on
-  // the cylindrical grid, so that the other four components of G are never computed.
-  enum class FaceShape : std::uint8_t { inPlane, axial, general };
-  std::vector<FaceShape> faceShape_;
-  bool planarFaces_ = false;
   // (Worth a parallel region only on grids this large; the paper's has 2300 cells.)
   static constexpr std::size_t c_minParallelCells = 1024;
   GasConfig config_;
@@ -198,6 +238,10 @@ class GasSolver {
   std::vector<double> alpha_, mx_, my_, mz_, eps_;
   std::vector<double> p_, ux_, uy_, uz_, gradX_, gradY_, gradZ_;
   std::vector<double> particleFx_, particleFy_, particleFz_;
+  // The drag's linear response (setParticleForce): K_c (kg/s; empty: none), u_c,0 (m/s) and the
+  // impulse it has given (N s).
+  std::vector<double> responseFactor_;
+  std::array<std::vector<double>, 3> responseVelocity_, responseImpulse_;
   // What the face loops read of each cell, one row per cell (three cache lines for the two cells
   // of a face instead of one per field and cell): m, eps, p, u, grad p at the c_pack* offsets, and
   // the Green-Gauss gradient of m, G_ab = dm_a / dx_b at c_packGradM + 3 a + b.

@@ -217,6 +217,103 @@ TEST(FluidCoupling, StartUpRejectsAGasStepBeyondTheAcousticLimit) {
   }
 }
 
+// A held bed denser than a packing (eps down to 0.27, the drag's voidage clipped at 0.3) through
+// which gas flows at 0.3 m/s for 15 ms, gas every 2 particle steps, refreshed every K steps: its
+// pressure drop, and the range of it over the last 5 ms.
+struct DenseBedRun {
+  double pressureDrop_pa, low_pa, high_pa;
+};
+DenseBedRun denseBed(int interval) {
+  dem::ParticleState s = stratifiedBed(2, 6, 58);
+  std::string scene = bedScene(0.3, 2, 2);
+  scene.replace(scene.find("[bed]"), 5, "coupling_interval_steps = " + std::to_string(interval) + "\n[bed]");
+  FluidCoupling coupling(Scene::fromString(scene, "dense.toml"), 1.25e-6);
+  DenseBedRun run{0.0, 1e300, -1e300};
+  dem::Vec3Array force;
+  for (int k = 0; k < 12000; ++k) {
+    force.resize(s.size());
+    coupling.addForces(s, force);
+    ++s.step;
+    const double dp = coupling.diagnostics().bedPressureDrop_pa;
+    if (k >= 8000) run.low_pa = std::min(run.low_pa, dp), run.high_pa = std::max(run.high_pa, dp);
+    run.pressureDrop_pa = dp;
+  }
+  return run;
+}
+
+TEST(FluidCoupling, LongCouplingIntervalsStayStableInADenseBedWithTheSamePressureDrop) {
+  // Hazard 17: a force held over the interval leaves the gas's drag relaxation explicit over all
+  // of it unless the held force follows the gas velocity (GasSolver::startDragResponse). Without
+  // that, this bed diverged from K = 34 on (dt beta / (eps rho_g) = 0.55 over the interval).
+  const DenseBedRun every = denseBed(2), long1 = denseBed(80), long2 = denseBed(200);
+  for (const auto& [name, r] : {std::pair{"K = 2", every}, std::pair{"K = 80", long1}, std::pair{"K = 200", long2}})
+    std::printf("%-8s Delta P = %.4f Pa, over the last 5 ms %.4f - %.4f Pa\n", name, r.pressureDrop_pa, r.low_pa, r.high_pa);
+  EXPECT_GT(every.pressureDrop_pa, 300.0);  // a dense bed: several times the fluidised bed's
+  for (const DenseBedRun& r : {long1, long2}) {
+    EXPECT_NEAR(r.pressureDrop_pa / every.pressureDrop_pa, 1.0, 1e-4);
+    EXPECT_LT(r.high_pa - r.low_pa, 0.01);
+  }
+}
+
+TEST(FluidCoupling, TheImpulseOfTheGasDragResponseReachesTheParticlesWhole) {
+  // Moving particles, gas every 2 steps, refreshed every 10: at each refresh the impulse the gas's
+  // drag response gave (sum_c J_c) goes to the particles as a force held over the next interval,
+  // except in cells left empty, which keep it. Nothing is lost or made.
+  dem::ParticleState s = stratifiedBed(2, 12, 30);
+  for (std::size_t i = 0; i < s.size(); ++i) {
+    s.velocity.x[i] = 0.2 * std::sin(1.3 * i);
+    s.velocity.z[i] = 0.3 * std::cos(0.7 * i);
+  }
+  const int interval = 10;
+  std::string scene = bedScene(0.5, 2, 2);
+  scene.replace(scene.find("[bed]"), 5, "coupling_interval_steps = " + std::to_string(interval) + "\n[bed]");
+  FluidCoupling coupling(Scene::fromString(scene, "response.toml"), 1.25e-6);
+  auto impulseZ = [&] {
+    const auto& J = coupling.gas().responseImpulse();
+    double sum = 0.0;
+    for (double v : J[2]) sum += v;
+    return sum;
+  };
+  dem::Vec3Array force;
+  double largest = 0.0;
+  for (int k = 0; k < 400; ++k) {
+    const bool refresh = k % interval == 0;
+    const double before = refresh && k > 0 ? impulseZ() : 0.0;
+    force.resize(s.size());
+    coupling.addForces(s, force);
+    for (std::size_t i = 0; i < s.size(); ++i) s.position.z[i] += 1.25e-6 * s.velocity.z[i];
+    ++s.step;
+    if (!refresh || k == 0) continue;
+    const CouplingDiagnostics& d = coupling.diagnostics();
+    const double kept = impulseZ(), returned = d.returnedImpulseZ_Ns;
+    ASSERT_NEAR(returned + kept, before, 1e-12 * std::abs(before) + 1e-25) << "refresh at step " << k;
+    // ... handed on by the held forces: sum_i (F_held - F_d - F_gradp) over the interval.
+    double held = 0.0;
+    for (double f : coupling.deferredForce().z_N) held += f;
+    const double handed = (held - d.dragForceZ_N - d.pressureForceZ_N) * interval * 1.25e-6;
+    ASSERT_NEAR(handed, returned, 1e-9 * std::abs(d.dragForceZ_N) * interval * 1.25e-6) << "refresh at step " << k;
+    largest = std::max(largest, std::abs(returned));
+  }
+  std::printf("largest impulse handed on at a refresh: %.3g N s\n", largest);
+  EXPECT_GT(largest, 0.0);
+}
+
+TEST(FluidCoupling, StartUpRejectsAGasStepBeyondTheDragLimit) {
+  // Hazard 17: with the drag's voidage allowed down to 0.06 the gas's drag relaxation over a gas
+  // step of 2.5 us exceeds 0.54 (the acoustic limit is still met).
+  std::string scene = bedScene(0.3, 5, 2);
+  scene.replace(scene.find("[bed]"), 5, "drag_voidage_min = 0.06\n[bed]");
+  try {
+    FluidCoupling coupling(Scene::fromString(scene, "stiff.toml"), 1.25e-6);
+    FAIL() << "no error";
+  } catch (const InputError& e) {
+    const std::string what = e.what();
+    std::printf("%s\n", what.c_str());
+    EXPECT_NE(what.find("fluid.steps_per_particle_step"), std::string::npos) << what;
+    EXPECT_NE(what.find("hazard 17"), std::string::npos) << what;
+  }
+}
+
 TEST(FluidCoupling, OverlappingParticlesStopTheRunWithAnInstabilityError) {
   // physics.md 7.4: eps < 0.2 is not a packing; it must stop, not be clipped.
   dem::ParticleState s = latticeBed(4.4e-3, 0.7e-3, 4);

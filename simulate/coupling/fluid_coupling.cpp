@@ -16,6 +16,10 @@
 namespace fbmr::coupling {
 namespace {
 
+// The first value of a saved coupling state: its layout (negative, so no older checkpoint, which
+// began with a gas density, has it). 2: the gas's drag response and the force handing it on.
+constexpr double c_checkpointLayout = -2.0;
+
 // Explicit-step limits of physics.md 6.3 (hazards 16, 17).
 constexpr double c_maxAcousticCourant = 0.3;
 constexpr double c_maxDragRelaxation = 0.54;  // dt beta / (eps rho_g): AB3 real-axis limit 6/11
@@ -297,7 +301,9 @@ void FluidCoupling::addForces(const dem::ParticleState& s, dem::Vec3Array& force
 }
 
 std::vector<double> FluidCoupling::saveState() const {
-  std::vector<double> out = gas_->saveState();
+  std::vector<double> out{c_checkpointLayout};
+  const std::vector<double> gas = gas_->saveState();
+  out.insert(out.end(), gas.begin(), gas.end());
   out.push_back(static_cast<double>(calls_));
   out.push_back(static_cast<double>(diag_.dragVoidageClips));
   out.push_back(static_cast<double>(heldForce_.size()));
@@ -316,14 +322,20 @@ std::vector<double> FluidCoupling::saveState() const {
 }
 
 void FluidCoupling::restoreState(std::span<const double> saved) {
-  // Layout: gas state, calls, clips, n, the held drag, pressure-gradient and response-return
+  // Layout: tag, gas state, calls, clips, n, the held drag, pressure-gradient and response-return
   // forces (9 arrays of n), the voidage ramp (cells, then 2 x cells), the refresh positions (3 arrays
   // of n). The gas part's length is fixed by the grid.
+  // The first value names the layout: the parts' lengths follow from the grid and the particle
+  // count, so a checkpoint of another layout would otherwise be read as garbage of the right size.
+  if (saved.empty() || saved[0] != c_checkpointLayout)
+    throw IoError("fluid checkpoint: layout tag " + (saved.empty() ? std::string("missing") : formatted("%g", saved[0])) +
+                  ", this version reads layout " + formatted("%g", c_checkpointLayout) +
+                  " (a checkpoint of another version of the coupling: rerun from its particle state)");
   const std::size_t gasSize = gas_->saveState().size();
-  if (saved.size() < gasSize + 3) throw IoError("fluid checkpoint: " + std::to_string(saved.size()) +
-                                                " values, fewer than the gas state of this grid needs");
-  gas_->restoreState(saved.subspan(0, gasSize));
-  std::size_t pos = gasSize;
+  if (saved.size() < 1 + gasSize + 3) throw IoError("fluid checkpoint: " + std::to_string(saved.size()) +
+                                                    " values, fewer than the gas state of this grid needs");
+  gas_->restoreState(saved.subspan(1, gasSize));
+  std::size_t pos = 1 + gasSize;
   calls_ = static_cast<std::uint64_t>(saved[pos++]);
   diag_.dragVoidageClips = static_cast<std::uint64_t>(saved[pos++]);
   const auto n = static_cast<std::size_t>(saved[pos++]);
@@ -332,7 +344,7 @@ void FluidCoupling::restoreState(std::span<const double> saved) {
   if (saved.size() != pos + 12 * n + 1 + 2 * rampCells || (rampCells != 0 && rampCells != cells))
     throw IoError("fluid checkpoint: per-particle part has " + std::to_string(saved.size() - pos) +
                   " values, expected 12 x " + std::to_string(n) + " + 1 + 2 x " + std::to_string(cells) +
-                  " (a checkpoint of another version of the coupling?)");
+                  " (cut short, or written by another version?)");
   dragForce_.resize(n);
   pressureForce_.resize(n);
   heldForce_.resize(n);

@@ -314,6 +314,34 @@ TEST(FluidCoupling, StartUpRejectsAGasStepBeyondTheDragLimit) {
   }
 }
 
+TEST(FluidCoupling, ACheckpointOfAnotherLayoutOrCutShortIsRefused) {
+  // A coupled checkpoint of another version (here: without the layout tag, as before the drag
+  // response) or a truncated one must be refused with one clear error, never read as garbage.
+  dem::ParticleState s = stratifiedBed(2, 2, 10);
+  std::string scene = bedScene(0.3, 2, 2);
+  scene.replace(scene.find("[bed]"), 5, "coupling_interval_steps = 10\n[bed]");
+  FluidCoupling coupling(Scene::fromString(scene, "layout.toml"), 1.25e-6);
+  advance(coupling, s, 25);
+  const std::vector<double> saved = coupling.saveState();
+  FluidCoupling again(Scene::fromString(scene, "layout.toml"), 1.25e-6);
+  again.restoreState(saved);
+  EXPECT_TRUE(again.saveState() == saved);
+  const std::vector<std::vector<double>> broken = {
+      std::vector<double>(saved.begin() + 1, saved.end()),  // no tag: the layout before it
+      std::vector<double>(saved.begin(), saved.end() - 1),  // one value short
+      std::vector<double>(saved.begin(), saved.begin() + 100)};
+  for (const auto& b : broken) {
+    FluidCoupling fresh(Scene::fromString(scene, "layout.toml"), 1.25e-6);
+    try {
+      fresh.restoreState(b);
+      FAIL() << "a checkpoint of " << b.size() << " values was accepted";
+    } catch (const IoError& e) {
+      std::printf("%zu values: %s\n", b.size(), e.what());
+      EXPECT_NE(std::string(e.what()).find("fluid checkpoint"), std::string::npos);
+    }
+  }
+}
+
 TEST(FluidCoupling, OverlappingParticlesStopTheRunWithAnInstabilityError) {
   // physics.md 7.4: eps < 0.2 is not a packing; it must stop, not be clipped.
   dem::ParticleState s = latticeBed(4.4e-3, 0.7e-3, 4);

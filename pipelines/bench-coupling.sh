@@ -1,13 +1,13 @@
 #!/usr/bin/env bash
 # Benchmark (not a test): what the gas costs and what the faster coupling settings cost in accuracy.
 #
-#   pipelines/bench-coupling.sh [--bed STATE.h5] [--steps 400] [--threads "1 2"] [--work DIR] [--make-bubbling]
+#   pipelines/bench-coupling.sh [--bed STATE.h5] [--steps 480] [--threads "1 2"] [--work DIR] [--make-bubbling]
 #
 # 1. Cost, on the paper's 30,250-particle bed (--bed, default /tmp/fbref/e2e/state.h5 from
 #    bench-dem-reference.sh, or any simulate --pack output of scenes/paper.toml): coupled_bench
 #    runs the same bed DEM-only and coupled in one process, alternately (--repeat 3: the machine's
-#    speed drifts), for the paper's steps (gas every particle step, refresh every step) and four
-#    fast settings (gas every 2 steps, the acoustic limit; refresh every 10, 20, 40 or 80 steps:
+#    speed drifts), for the paper's steps (gas every particle step, refresh every step) and five
+#    fast settings (gas every 2 steps, the acoustic limit; refresh every 10, 20, 40, 80 or 160 steps:
 #    only accuracy bounds the refresh interval). Also on the same bed agitated (STATE_agitated.h5,
 #    from bench-dem-reference.sh) and fluidised (STATE_bubbling.h5: the paper's run at 2 U_mf,
 #    0.2 s from the settled bed; --make-bubbling makes it, ~7 min on 2 cores).
@@ -19,7 +19,7 @@ set -euo pipefail
 here=$(cd "$(dirname "$0")/.." && pwd)
 bin=$here/build/bin
 bed=/tmp/fbref/e2e/state.h5
-steps=400
+steps=480  # a multiple of every refresh interval below: each run pays its share of refreshes exactly
 threads="1 2"
 work=""
 make_bubbling=0
@@ -40,7 +40,7 @@ mkdir -p "$work"
 export OMP_WAIT_POLICY=${OMP_WAIT_POLICY:-active}
 echo "== cost on the paper bed ($bed), load $(cut -d' ' -f1 /proc/loadavg)"
 fast=()
-for k in 10 20 40 80; do
+for k in 10 20 40 80 160; do
   f=$work/paper_gas2_refresh$k.toml
   sed "s/^coupling_interval_steps = 1\$/coupling_interval_steps = $k/; s/^steps_per_particle_step = 1 /steps_per_particle_step = 2 /" \
     "$here/scenes/paper.toml" >"$f"

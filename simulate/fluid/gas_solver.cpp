@@ -54,13 +54,14 @@ GasSolver::GasSolver(const CylindricalGrid& grid, GasConfig config) : faces_(gri
   cellFace_.resize(cellFaceOffset_[n]);
   cellSign_.resize(cellFaceOffset_[n]);
   cellFaceArea_.resize(cellFaceOffset_[n]);
+  cellNeighbour_.resize(cellFaceOffset_[n]);
   {
     std::vector<std::uint32_t> fill(cellFaceOffset_.begin(), cellFaceOffset_.end() - 1);
     for (std::uint32_t k = 0; k < interior.size(); ++k) {
       const InteriorFace& f = interior[k];
-      cellFace_[fill[f.left]] = k, cellSign_[fill[f.left]] = 1.0;
+      cellFace_[fill[f.left]] = k, cellSign_[fill[f.left]] = 1.0, cellNeighbour_[fill[f.left]] = f.right;
       cellFaceArea_[fill[f.left]++] = f.area_m2;
-      cellFace_[fill[f.right]] = k, cellSign_[fill[f.right]] = -1.0;
+      cellFace_[fill[f.right]] = k, cellSign_[fill[f.right]] = -1.0, cellNeighbour_[fill[f.right]] = f.left;
       cellFaceArea_[fill[f.right]++] = {-f.area_m2.x, -f.area_m2.y, -f.area_m2.z};
     }
   }
@@ -193,33 +194,22 @@ void GasSolver::updatePrimitives() {
   //   G_c = (1/V) sum_f m_f S_f^T, G_ab = dm_a/dx_b, m_f = (m_L + m_R)/2 (for the momentum
   //   dissipation only; boundary faces take the cell's own m at the wall and top, the inflow's at
   //   the bottom).
-  forEachFace(
-      [&](const FaceGeometry& f) {
-        const double* L = pack + c_packStride * f.left;
-        const double* R = pack + c_packStride * f.right;
-        const double pf = 0.5 * (L[c_packP] + R[c_packP]);
-        const double* mL = L + c_packM;
-        const double* mR = R + c_packM;
-        double* v = faceValues_.data() + c_faceValues * f.face;
-        v[0] = pf * f.area_m2.x;
-        v[1] = pf * f.area_m2.y;
-        v[2] = pf * f.area_m2.z;
-        v[3] = 0.5 * (mL[0] + mR[0]);
-        v[4] = 0.5 * (mL[1] + mR[1]);
-        v[5] = 0.5 * (mL[2] + mR[2]);
-      },
-      parallel);
+  // One cell loop over each cell's faces, the face values formed from the cell's and its
+  // neighbour's rows (each face twice, but no face loop writing them out and reading them back: on
+  // the coupled bed that pass cost as much as the flux loop, memory-bound). p_f = (p_c + p_nb) / 2
+  // is (p_L + p_R) / 2 exactly (addition commutes), and p_f (sign S) = sign (p_f S): the same bits.
 #pragma omp parallel for schedule(static) if (parallel)
   for (std::size_t c = 0; c < n; ++c) {
     double gx = 0.0, gy = 0.0, gz = 0.0;
     double G[9] = {};
+    const double* C = pack + c_packStride * c;
     for (std::uint32_t e = cellFaceOffset_[c]; e < cellFaceOffset_[c + 1]; ++e) {
-      const std::uint32_t k = cellFace_[e];
-      const double* v = faceValues_.data() + c_faceValues * k;
-      const double sign = cellSign_[e];
-      gx += sign * v[0], gy += sign * v[1], gz += sign * v[2];
-      const double* mf = v + 3;
-      const Vec3d& S = cellFaceArea_[e];  // sign S_f: (sign m) S = m (sign S), the same bits
+      const double* N = pack + c_packStride * cellNeighbour_[e];
+      const Vec3d& S = cellFaceArea_[e];  // sign S_f, out of this cell
+      const double pf = 0.5 * (C[c_packP] + N[c_packP]);
+      gx += pf * S.x, gy += pf * S.y, gz += pf * S.z;
+      const double mf[3] = {0.5 * (C[c_packM] + N[c_packM]), 0.5 * (C[c_packM + 1] + N[c_packM + 1]),
+                            0.5 * (C[c_packM + 2] + N[c_packM + 2])};
       // Only what the momentum dissipation reads (see PlaneFace, AxialFace).
       G[0] += mf[0] * S.x, G[1] += mf[0] * S.y;
       G[3] += mf[1] * S.x, G[4] += mf[1] * S.y;

@@ -225,6 +225,7 @@ class GasSolver {
   std::vector<double> cellSign_;  // per entry: +1 if the cell is the face's left cell, -1 if its right
                                  // (a multiply, not a branch: x + (-1) y is x - y exactly)
   std::vector<Vec3d> cellFaceArea_;  // per entry: cellSign_ times the face's area vector (outward, m^2)
+  std::vector<std::uint32_t> cellNeighbour_;  // per entry: the cell on the face's other side
   std::vector<std::uint32_t> topInPlaneFaces_;  // interior faces with both cells in the top layer
   // Per interior face, c_faceValues interleaved values whose meaning depends on the loop (one
   // cache line per face in the per-cell sums instead of four).

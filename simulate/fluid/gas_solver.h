@@ -227,9 +227,9 @@ class GasSolver {
   std::vector<Vec3d> cellFaceArea_;  // per entry: cellSign_ times the face's area vector (outward, m^2)
   std::vector<std::uint32_t> cellNeighbour_;  // per entry: the cell on the face's other side
   std::vector<std::uint32_t> topInPlaneFaces_;  // interior faces with both cells in the top layer
-  // Per interior face, c_faceValues interleaved values whose meaning depends on the loop (one
-  // cache line per face in the per-cell sums instead of four).
-  static constexpr std::size_t c_faceValues = 8;
+  // Per interior face, c_faceValues interleaved values (the flux loop's mass and momentum fluxes;
+  // the reconstruction's mass flux): one 32-byte row per face in the per-cell sums, not four arrays.
+  static constexpr std::size_t c_faceValues = 4;
   std::vector<double> faceValues_;
   // (Worth a parallel region only on grids this large; the paper's has 2300 cells.)
   static constexpr std::size_t c_minParallelCells = 1024;

@@ -81,10 +81,9 @@ void FluidCoupling::checkStartUp(const Scene& scene, double particleTimeStep_s) 
   // interval. (Without that response a force held over the interval made the relaxation explicit
   // over the whole interval: measured on a dense held bed, eps = 0.27, the gas diverged from
   // 0.55 on, K = 34 at gas every 2 steps, as this bound says.)
-  const double frozen_s = g.timeStep_s;
-  const double relaxation = frozen_s * beta / (eps * rho);
+  const double relaxation = g.timeStep_s * beta / (eps * rho);
   if (relaxation > c_maxDragRelaxation)
-    throw InputError(scene.where("fluid.steps_per_particle_step") + ": gas step " + formatted("%.3g", frozen_s) +
+    throw InputError(scene.where("fluid.steps_per_particle_step") + ": gas step " + formatted("%.3g", g.timeStep_s) +
                      " s gives dt beta / (eps rho_g) = " +
                      formatted("%.3g", relaxation) + " > 0.54 at eps = " + formatted("%.2f", eps) +
                      " (physics.md 6.3, hazard 17): the dense-bed cells would diverge");
@@ -138,13 +137,14 @@ void FluidCoupling::returnResponseImpulse(std::size_t n) {
   // cell now in proportion to their drag factors, as a force held over this interval:
   // C_i = k_i sum_c w_ic J_c / (K_c T), so that sum_i C_i T = sum_c J_c over the cells with K_c > 0
   // (the others keep theirs until particles arrive, startDragResponse).
-  const auto& J = gas_->responseImpulse();  // (empty before the first response)
+  const auto& J = gas_->responseImpulse();
+  const bool anyImpulse = !J[0].empty();  // (none before the first response)
   const double interval_s = refreshInterval_ * particleTimeStep_s_;
   const std::size_t cells = cellFactor_.size();
   double returnedZ = 0.0;
   for (std::size_t c = 0; c < cells; ++c) {
     const double k = cellFactor_[c];
-    const double scale = k > 0.0 && !J[0].empty() ? 1.0 / (k * interval_s) : 0.0;
+    const double scale = k > 0.0 && anyImpulse ? 1.0 / (k * interval_s) : 0.0;
     for (int q = 0; q < 3; ++q) cellReturn_[3 * c + q] = scale > 0.0 ? J[q][c] * scale : 0.0;
     if (scale > 0.0) returnedZ += J[2][c];
   }

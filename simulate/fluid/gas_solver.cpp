@@ -189,15 +189,15 @@ void GasSolver::updatePrimitives() {
       uyB_[f] = uy_[c];
       wB_[f] = uz_[c];
     }
-  // Green-Gauss, in one face loop and one cell loop for both:
+  // Green-Gauss, both in one cell loop:
   //   (grad p)_c = (1/V) sum_f p_f S_f with p_f = (p_L + p_R)/2 (exact area vectors, hazard 13);
   //   G_c = (1/V) sum_f m_f S_f^T, G_ab = dm_a/dx_b, m_f = (m_L + m_R)/2 (for the momentum
   //   dissipation only; boundary faces take the cell's own m at the wall and top, the inflow's at
   //   the bottom).
-  // One cell loop over each cell's faces, the face values formed from the cell's and its
-  // neighbour's rows (each face twice, but no face loop writing them out and reading them back: on
-  // the coupled bed that pass cost as much as the flux loop, memory-bound). p_f = (p_c + p_nb) / 2
-  // is (p_L + p_R) / 2 exactly (addition commutes), and p_f (sign S) = sign (p_f S): the same bits.
+  // Each face's values are formed from the cell's and its neighbour's rows (each face twice, but no
+  // face loop writing them out and reading them back: on the coupled bed that pass cost as much as
+  // the flux loop, memory-bound). p_f = (p_c + p_nb) / 2 is (p_L + p_R) / 2 exactly (addition
+  // commutes), and p_f (sign S) = sign (p_f S): the same bits.
 #pragma omp parallel for schedule(static) if (parallel)
   for (std::size_t c = 0; c < n; ++c) {
     double gx = 0.0, gy = 0.0, gz = 0.0;
@@ -449,26 +449,19 @@ void GasSolver::computeRhs() {  // (updatePrimitives has filled cellPack_ for th
   // Cell sources: -eps V grad p (model A), -F_particles (drag reaction, with its linear response
   // if set), alpha g V along -z.
   const double invV = 1.0 / cellVolume_, g = config_.gravity_m_s2;
-  if (responseFactor_.empty()) {
+  const bool respond = !responseFactor_.empty();
+  const auto &[u0x, u0y, u0z] = responseVelocity_;
 #pragma omp parallel for schedule(static) if (parallel)
-    for (std::size_t c = 0; c < n; ++c) {
-      momX[c] = (momX[c] - particleFx_[c]) * invV - eps_[c] * gradX_[c];
-      momY[c] = (momY[c] - particleFy_[c]) * invV - eps_[c] * gradY_[c];
-      momZ[c] = (momZ[c] - particleFz_[c]) * invV - eps_[c] * gradZ_[c] - alpha_[c] * g;
-      mass[c] *= invV;
-    }
-  } else {
-    const auto &[u0x, u0y, u0z] = responseVelocity_;
-#pragma omp parallel for schedule(static) if (parallel)
-    for (std::size_t c = 0; c < n; ++c) {
+  for (std::size_t c = 0; c < n; ++c) {
+    double fx = particleFx_[c], fy = particleFy_[c], fz = particleFz_[c];
+    if (respond) {  // (the same for every cell: the compiler hoists it)
       const double k = responseFactor_[c];
-      const double fx = particleFx_[c] + k * (ux_[c] - u0x[c]), fy = particleFy_[c] + k * (uy_[c] - u0y[c]),
-                   fz = particleFz_[c] + k * (uz_[c] - u0z[c]);
-      momX[c] = (momX[c] - fx) * invV - eps_[c] * gradX_[c];
-      momY[c] = (momY[c] - fy) * invV - eps_[c] * gradY_[c];
-      momZ[c] = (momZ[c] - fz) * invV - eps_[c] * gradZ_[c] - alpha_[c] * g;
-      mass[c] *= invV;
+      fx += k * (ux_[c] - u0x[c]), fy += k * (uy_[c] - u0y[c]), fz += k * (uz_[c] - u0z[c]);
     }
+    momX[c] = (momX[c] - fx) * invV - eps_[c] * gradX_[c];
+    momY[c] = (momY[c] - fy) * invV - eps_[c] * gradY_[c];
+    momZ[c] = (momZ[c] - fz) * invV - eps_[c] * gradZ_[c] - alpha_[c] * g;
+    mass[c] *= invV;
   }
   for (std::size_t t = 0; t < latMass_.size(); ++t) {
     const std::size_t c = topLayerStart + t;
@@ -606,7 +599,7 @@ std::vector<double> GasSolver::saveState() const {
   out.push_back(netInflowHistory_[2]);
   out.push_back(initialMass_);
   out.push_back(integratedInflow_);
-  // The drag response (setParticleForce): a flag, then K_c, u_c,0 and the impulse (zeros if none).
+  // The drag response (startDragResponse): a flag, then K_c, u_c,0 and the impulse (zeros if none).
   out.push_back(responseFactor_.empty() ? 0.0 : 1.0);
   const std::size_t n = alpha_.size();
   if (responseFactor_.empty()) {

@@ -239,7 +239,7 @@ class GasSolver {
   std::vector<double> alpha_, mx_, my_, mz_, eps_;
   std::vector<double> p_, ux_, uy_, uz_, gradX_, gradY_, gradZ_;
   std::vector<double> particleFx_, particleFy_, particleFz_;
-  // The drag's linear response (setParticleForce): K_c (kg/s; empty: none), u_c,0 (m/s) and the
+  // The drag's linear response (startDragResponse): K_c (kg/s; empty: none), u_c,0 (m/s) and the
   // impulse it has given (N s).
   std::vector<double> responseFactor_;
   std::array<std::vector<double>, 3> responseVelocity_, responseImpulse_;

@@ -103,9 +103,9 @@ class SectorSplit {
   int centre_ = 0;
 };
 
-// Appends f_theta(j | annulus) of voidage.h: the sector split above mixed with an even split.
-void sectorFactors(const SectorSplit& split, double evenShare, std::vector<Factor>& out) {
-  const int sectors = split.sectors();
+// Appends f_theta(j | annulus) of voidage.h over `sectors` sectors: the sector split above mixed
+// with an even split (split may be null only for evenShare = 1, on the axis).
+void sectorFactors(int sectors, const SectorSplit* split, double evenShare, std::vector<Factor>& out) {
   const double kernelShare = 1.0 - evenShare;
   if (evenShare > 0.0)
     for (int j = 0; j < sectors; ++j) out.push_back({j, evenShare / sectors});
@@ -119,16 +119,16 @@ void sectorFactors(const SectorSplit& split, double evenShare, std::vector<Facto
   };
   // The centre's sector, then counter-clockwise until the caps reach 1, then clockwise until 0
   // (the half-planes within +-90 degrees of the centre: fewer than all sectors).
-  const int j0 = split.centre();
-  double lo = split.behind(j0, false), hi = split.behind(split.next(j0), true);
+  const int j0 = split->centre();
+  double lo = split->behind(j0, false), hi = split->behind(split->next(j0), true);
   add(j0, hi - lo);
-  for (int j = split.next(j0), k = 1; hi < 1.0 && k < sectors; ++k, j = split.next(j)) {
-    const double h = split.behind(split.next(j), true);
+  for (int j = split->next(j0), k = 1; hi < 1.0 && k < sectors; ++k, j = split->next(j)) {
+    const double h = split->behind(split->next(j), true);
     add(j, h - hi);
     hi = h;
   }
-  for (int j = split.previous(j0), k = 1; lo > 0.0 && k < sectors; ++k, j = split.previous(j)) {
-    const double l = split.behind(j, false);
+  for (int j = split->previous(j0), k = 1; lo > 0.0 && k < sectors; ++k, j = split->previous(j)) {
+    const double l = split->behind(j, false);
     add(j, lo - l);
     lo = l;
   }
@@ -189,10 +189,12 @@ double appendCellWeights(const CylindricalGrid& grid, double x_m, double y_m, do
   double sum = 0.0;
   for (const Factor& a : annuli) {
     sectors.clear();
-    if (onAxis)  // no angle at all on the axis (hazard 22)
-      for (int j = 0; j < grid.sectors(a.index); ++j) sectors.push_back({j, 1.0 / grid.sectors(a.index)});
-    else
-      sectorFactors(SectorSplit(grid.sectorPlanes(a.index), x_m, y_m, rc, radius_m, invRadius), evenShare, sectors);
+    if (onAxis) {  // the even split alone: no angle at all on the axis (hazard 22)
+      sectorFactors(grid.sectors(a.index), nullptr, evenShare, sectors);
+    } else {
+      const SectorSplit split(grid.sectorPlanes(a.index), x_m, y_m, rc, radius_m, invRadius);
+      sectorFactors(grid.sectors(a.index), &split, evenShare, sectors);
+    }
     for (const Factor& k : layers)
       for (const Factor& s : sectors) {
         const double w = k.weight * a.weight * s.weight;

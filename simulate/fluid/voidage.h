@@ -26,9 +26,10 @@
 // Accuracy against a finely sampled sphere (tests/simulate/fluid/voidage_continuity_test.cpp): exact
 // at single layer and sector planes and at the wall; 0.3-0.6 % of the particle volume misplaced
 // in corners (the product form), 1 % at the 4.4 mm circle (planar circles), at most 3.5 % within
-// R of the axis (the stretch and the even-split blend; 0.5 % at 0.9 mm). Conservation does not depend on it. Volume beyond the wall, below
-// z = 0 or above the top goes into the boundary cells (the doc's renormalisation over cells inside
-// the domain) and is counted in VoidageStats, never silently.
+// R of the axis (the stretch and the even-split blend; 0.5 % at 0.9 mm). Conservation does not
+// depend on it. Volume beyond the wall, below z = 0 or above the top goes into the boundary cells
+// (the doc's renormalisation over cells inside the domain) and is counted in VoidageStats, never
+// silently.
 //
 // VoidageOptions picks the method (fluid.voidage_method): "analytic", the split above straight onto
 // the fluid cells (the default), or "voidage_grid", the same split onto a finer grid first, carried

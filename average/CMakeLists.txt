@@ -1,5 +1,7 @@
 add_library(fbmr_average
   averaging_methods.cpp
+  average_file.cpp
+  average_merge.cpp
   average_stage.cpp
 )
 target_link_libraries(fbmr_average PUBLIC fbmr_common PRIVATE OpenMP::OpenMP_CXX)

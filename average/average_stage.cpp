@@ -2,13 +2,16 @@
 
 #include <omp.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 
+#include "average/average_file.h"
+#include "average/average_merge.h"
 #include "average/averaging_methods.h"
 #include "common/errors.h"
+#include "common/format.h"
 #include "common/h5.h"
-#include "common/map_file.h"
 #include "common/message_io.h"
 #include "common/progress.h"
 
@@ -23,18 +26,60 @@ void addOptions(cxxopts::Options& o) {
       cxxopts::value<std::string>()->default_value(
           "frame1,frame2,particle_tophat,particle_gaussian,particle_volume_gaussian"))(
       "timeout-s", "longest silence on a live stream before giving up", cxxopts::value<double>()->default_value("600"))(
-      "threads", "OpenMP threads (default: all cores)", cxxopts::value<int>()->default_value("0"));
+      "threads", "OpenMP threads (default: all cores)", cxxopts::value<int>()->default_value("0"))(
+      "merge", "members' average outputs to sum into one set of maps: --merge A.h5 B.h5 ...",
+      cxxopts::value<std::vector<std::string>>())(
+      "accept-partial", "with --merge: write the maps even if members of the study are missing");
+  o.parse_positional({"merge"});
 }
 
-void run(StageEnv& env) {
+void printMaps(const std::vector<VelocityMap>& maps) {
+  for (const auto& m : maps) {
+    std::size_t defined = 0;
+    for (double v : m.velocity_m_s) defined += std::isfinite(v);
+    std::printf("  %-26s %zu of %zu pixels defined\n", m.method.c_str(), defined, m.velocity_m_s.size());
+  }
+}
+
+void merge(StageEnv& env) {
+  const auto paths = env.args()["merge"].as<std::vector<std::string>>();
+  const std::string outPath = env.required("out");
+  for (const char* flag : {"scene", "set", "from"})
+    if (env.args().count(flag))
+      throw InputError("--merge " + joined(paths) + ": a merge takes the scenes stored in its member files; drop --" +
+                       flag);
+  if (!isHdf5Path(outPath)) throw InputError("--out " + outPath + ": the file name must end in .h5");
+  if (std::find(paths.begin(), paths.end(), outPath) != paths.end())
+    throw InputError("--out " + outPath + " is one of the --merge inputs");
+  const MergedAverages merged = mergeAverages(paths);
+  const StoredAverages& sum = merged.averages;
+  if (!merged.missing.empty()) {
+    const std::string what = merged.missingText + " missing: the merge holds " + std::to_string(sum.sums.frames) +
+                             " frames of members " + sum.study.describeHeld();
+    if (!env.args().count("accept-partial"))
+      throw InputError("--merge: " + what + " (pass --accept-partial to merge a partial study)");
+    env.log("warning: partial study: " + what);
+  }
+  const Scene scene = Scene::fromString(sum.sceneToml, merged.scenePath + ":/scene");
+  h5::OutputFile out(outPath);
+  writeAverages(out, scene, env.provenance(), sum.grid, sum.slice, sum.sums, sum.study);
+  out.commit();
+  std::printf("average: merged members %s of %d (%zu files), %llu frames -> %s\n", sum.study.describeHeld().c_str(),
+              sum.study.members, paths.size(), static_cast<unsigned long long>(sum.sums.frames), outPath.c_str());
+  printMaps(mapsFromSums(sum.grid, sum.slice, sum.sums));
+}
+
+void average(StageEnv& env) {
   const Scene scene = env.loadScene();
+  const StudyMember member = StudyMember::fromScene(scene);
   const std::string from = env.required("from");
   const std::string outPath = env.required("out");
   if (!isHdf5Path(outPath)) throw InputError("--out " + outPath + ": the file name must end in .h5");
   if (const int threads = env.args()["threads"].as<int>(); threads > 0) omp_set_num_threads(threads);
   const auto methods = parseAveragingMethods(env.args()["methods"].as<std::string>());
   const MapGrid grid = MapGrid::fromScene(scene);
-  Averager averager(grid, SliceConfig::fromScene(scene), methods);
+  const SliceConfig slice = SliceConfig::fromScene(scene);
+  Averager averager(grid, slice, methods);
 
   h5::OutputFile out(outPath);  // opened first so an unwritable path fails before the stream
   auto source = openSource(from, {{Topic::frame}, env.args()["timeout-s"].as<double>()});
@@ -54,24 +99,20 @@ void run(StageEnv& env) {
   }
   if (averager.frames() == 0) throw ProtocolError(source->describe() + ": the stream ended without any frame");
 
-  writeMapFileHeader(out.root());
-  writeSceneAndProvenance(out.root(), scene, env.provenance());
-  MapWriter writer(out.root(), grid);
-  const auto maps = averager.maps();
-  for (const auto& m : maps) writer.write(m);
-  h5::writeAttribute(writer.group(), "frames", static_cast<std::int64_t>(averager.frames()));
-  h5::writeAttribute(writer.group(), "particle_frames_outside_grid", static_cast<std::int64_t>(averager.outsideGrid()));
+  const AverageSums sums = averager.sums();
+  writeAverages(out, scene, env.provenance(), grid, slice, sums, StudyRecord::ofMember(member));
   out.commit();
 
   progress.finish(static_cast<double>(averager.frames()));
   std::printf("average: %llu frames, %llu particle-frames (%llu outside the map grid), %.2f s -> %s\n",
               static_cast<unsigned long long>(averager.frames()), static_cast<unsigned long long>(particleFrames),
               static_cast<unsigned long long>(averager.outsideGrid()), progress.elapsed_s(), outPath.c_str());
-  for (const auto& m : maps) {
-    std::size_t defined = 0;
-    for (double v : m.velocity_m_s) defined += std::isfinite(v);
-    std::printf("  %-26s %zu of %zu pixels defined\n", m.method.c_str(), defined, m.velocity_m_s.size());
-  }
+  printMaps(mapsFromSums(grid, slice, sums));
+}
+
+void run(StageEnv& env) {
+  if (env.args().count("merge")) merge(env);
+  else average(env);
 }
 
 }  // namespace

@@ -68,7 +68,7 @@ Averager::Averager(const MapGrid& grid, const SliceConfig& slice, std::vector<Av
   tophat_ = has(AveragingMethod::particleTophat);
   gaussian_ = has(AveragingMethod::particleGaussian);
   volume_ = has(AveragingMethod::particleVolumeGaussian);
-  for (auto* v : {&f1Sum_, &f2Sum_, &occupied_}) v->assign(grid.pixelCount(), 0.0);
+  for (auto* v : {&frameMeanSum_, &occupied_}) v->assign(grid.pixelCount(), 0.0);
 }
 
 // One block of particles of one frame: pixel, slice weights (eq 3, 5, 6), and the sums of eq 2
@@ -134,8 +134,7 @@ void Averager::addFrame(const FrameData& f) {
         wv += blocks_[k].frameWv[p];
       }
       if (w == 0.0) continue;
-      f1Sum_[p] += wv / w;
-      f2Sum_[p] += wv / w;
+      frameMeanSum_[p] += wv / w;
       occupied_[p] += 1.0;
     }
   }
@@ -155,56 +154,99 @@ std::vector<double> Averager::summed(std::vector<double> BlockSums::*field) cons
   return total;
 }
 
-std::vector<VelocityMap> Averager::maps() const {
-  const double nan = std::numeric_limits<double>::quiet_NaN();
-  const std::size_t p = grid_.pixelCount();
-  std::vector<VelocityMap> out;
+AverageSums Averager::sums() const {
+  AverageSums out;
+  out.frames = frames_;
+  out.outsideGrid = outsideGrid();
   for (AveragingMethod m : methods_) {
-    VelocityMap map;
-    map.method = methodName(m);
-    map.grid = grid_;
-    map.velocity_m_s.assign(p, nan);
-    map.weight.assign(p, 0.0);
-    map.parameters["frames"] = static_cast<double>(frames_);
-    map.parameters["slice_centre_y_m"] = slice_.centreY_m;
-    auto ratio = [&](const std::vector<double>& num, const std::vector<double>& den) {
-      for (std::size_t i = 0; i < p; ++i) {
-        map.weight[i] = den[i];
-        if (den[i] > 0.0) map.velocity_m_s[i] = num[i] / den[i];
-      }
-    };
     switch (m) {
       case AveragingMethod::frame1:
-      case AveragingMethod::frame2:
-        map.parameters["tophat_halfwidth_m"] = slice_.tophatHalfwidth_m;
-        map.weightMeaning = "frames in which the voxel held a particle of the top-hat slice";
-        map.weightUnits = "frames";
-        for (std::size_t i = 0; i < p; ++i) {
-          map.weight[i] = occupied_[i];
-          if (occupied_[i] > 0.0)
-            map.velocity_m_s[i] = m == AveragingMethod::frame1 ? f1Sum_[i] / occupied_[i]
-                                                               : f2Sum_[i] / static_cast<double>(frames_);
-        }
-        break;
+      case AveragingMethod::frame2: out.methods.push_back({m, frameMeanSum_, occupied_}); break;
       case AveragingMethod::particleTophat:
-        map.parameters["tophat_halfwidth_m"] = slice_.tophatHalfwidth_m;
-        map.weightMeaning = "particle-frames in the top-hat slice (sum of eq 3 weights)";
-        map.weightUnits = c_dimensionless;
-        ratio(summed(&BlockSums::tophatWv), summed(&BlockSums::tophatW));
+        out.methods.push_back({m, summed(&BlockSums::tophatWv), summed(&BlockSums::tophatW)});
         break;
       case AveragingMethod::particleGaussian:
-        map.parameters["gaussian_sigma_m"] = slice_.gaussianSigma_m;
-        map.weightMeaning = "sum of Gaussian slice weights (eq 5) over particle-frames";
-        map.weightUnits = c_dimensionless;
-        ratio(summed(&BlockSums::gaussWv), summed(&BlockSums::gaussW));
+        out.methods.push_back({m, summed(&BlockSums::gaussWv), summed(&BlockSums::gaussW)});
         break;
       case AveragingMethod::particleVolumeGaussian:
-        map.parameters["gaussian_sigma_m"] = slice_.gaussianSigma_m;
-        map.weightMeaning = "sum of volume-weighted Gaussian slice weights (eq 6) over particle-frames";
-        map.weightUnits = "m^3";
-        ratio(summed(&BlockSums::volWv), summed(&BlockSums::volW));
+        out.methods.push_back({m, summed(&BlockSums::volWv), summed(&BlockSums::volW)});
         break;
     }
+  }
+  return out;
+}
+
+void addSums(AverageSums& total, const AverageSums& part) {
+  if (total.methods.size() != part.methods.size()) throw std::logic_error("addSums: different methods");
+  total.frames += part.frames;
+  total.outsideGrid += part.outsideGrid;
+  for (std::size_t m = 0; m < total.methods.size(); ++m) {
+    MethodSums& t = total.methods[m];
+    const MethodSums& p = part.methods[m];
+    for (std::size_t i = 0; i < t.weight.size(); ++i) {
+      t.weightedSum[i] += p.weightedSum[i];
+      t.weight[i] += p.weight[i];
+    }
+  }
+}
+
+namespace {
+
+// Meaning and units of a method's weight and weighted sum, and its slice parameter.
+void describeSums(AveragingMethod m, const SliceConfig& slice, VelocityMap& map) {
+  switch (m) {
+    case AveragingMethod::frame1:
+    case AveragingMethod::frame2:
+      map.parameters["tophat_halfwidth_m"] = slice.tophatHalfwidth_m;
+      map.weightMeaning = "frames in which the voxel held a particle of the top-hat slice";
+      map.weightUnits = "frames";
+      map.weightedSumMeaning = "sum over frames of the voxel's top-hat-weighted mean velocity (eq 2)";
+      map.weightedSumUnits = "m/s frames";
+      return;
+    case AveragingMethod::particleTophat:
+      map.parameters["tophat_halfwidth_m"] = slice.tophatHalfwidth_m;
+      map.weightMeaning = "particle-frames in the top-hat slice (sum of eq 3 weights)";
+      map.weightUnits = c_dimensionless;
+      map.weightedSumMeaning = "sum of eq 3 weight times v_z over particle-frames";
+      map.weightedSumUnits = "m/s";
+      return;
+    case AveragingMethod::particleGaussian:
+      map.parameters["gaussian_sigma_m"] = slice.gaussianSigma_m;
+      map.weightMeaning = "sum of Gaussian slice weights (eq 5) over particle-frames";
+      map.weightUnits = c_dimensionless;
+      map.weightedSumMeaning = "sum of eq 5 weight times v_z over particle-frames";
+      map.weightedSumUnits = "m/s";
+      return;
+    case AveragingMethod::particleVolumeGaussian:
+      map.parameters["gaussian_sigma_m"] = slice.gaussianSigma_m;
+      map.weightMeaning = "sum of volume-weighted Gaussian slice weights (eq 6) over particle-frames";
+      map.weightUnits = "m^3";
+      map.weightedSumMeaning = "sum of eq 6 weight times v_z over particle-frames";
+      map.weightedSumUnits = "m^4/s";
+      return;
+  }
+}
+
+}  // namespace
+
+std::vector<VelocityMap> mapsFromSums(const MapGrid& grid, const SliceConfig& slice, const AverageSums& sums) {
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  const std::size_t p = grid.pixelCount();
+  std::vector<VelocityMap> out;
+  for (const MethodSums& m : sums.methods) {
+    VelocityMap map;
+    map.method = methodName(m.method);
+    map.grid = grid;
+    map.parameters["frames"] = static_cast<double>(sums.frames);
+    map.parameters["slice_centre_y_m"] = slice.centreY_m;
+    describeSums(m.method, slice, map);
+    map.weight = m.weight;
+    map.weightedSum = m.weightedSum;
+    map.velocity_m_s.assign(p, nan);
+    const bool perFrame = m.method == AveragingMethod::frame2;  // an empty voxel's frame counts as 0
+    for (std::size_t i = 0; i < p; ++i)
+      if (m.weight[i] > 0.0)
+        map.velocity_m_s[i] = m.weightedSum[i] / (perFrame ? static_cast<double>(sums.frames) : m.weight[i]);
     out.push_back(std::move(map));
   }
   return out;

@@ -46,6 +46,29 @@ struct FrameData {
   std::span<const double> radius;    // N, m
 };
 
+// The sums behind one method's map, over all frames: velocity = weightedSum / denominator per
+// voxel, the denominator being `weight` for frame1 and the particle methods (eq 1 over occupied
+// frames, eq 4) and the frame count for frame2. Being sums over frames, the sums of two sets of
+// frames add to the sums of their union (average --merge), which their maps do not.
+//   frame1, frame2: weightedSum = sum over frames of the voxel's eq 2 mean (m/s frames),
+//                   weight = frames in which the voxel held a particle of the slice;
+//   particle_*:     weightedSum = sum of w v_z, weight = sum of w (eq 3, 5, 6).
+struct MethodSums {
+  AveragingMethod method;
+  std::vector<double> weightedSum, weight;  // nz * nx, [n][m]
+};
+struct AverageSums {
+  std::vector<MethodSums> methods;
+  std::uint64_t frames = 0;
+  std::uint64_t outsideGrid = 0;  // particle-frames whose centre lay outside the map grid
+};
+
+// Adds part's sums to total's (the same methods, in the same order, on the same grid).
+void addSums(AverageSums& total, const AverageSums& part);
+
+// The maps of the sums (NaN where the denominator is 0), with their parameters.
+std::vector<VelocityMap> mapsFromSums(const MapGrid& grid, const SliceConfig& slice, const AverageSums& sums);
+
 class Averager {
  public:
   Averager(const MapGrid& grid, const SliceConfig& slice, std::vector<AveragingMethod> methods);
@@ -54,7 +77,8 @@ class Averager {
   std::uint64_t frames() const noexcept { return frames_; }
   // Particle-frames whose centre lay outside the map grid (counted, not silently dropped).
   std::uint64_t outsideGrid() const noexcept;
-  std::vector<VelocityMap> maps() const;
+  AverageSums sums() const;
+  std::vector<VelocityMap> maps() const { return mapsFromSums(grid_, slice_, sums()); }
 
  private:
   // Particles are split into fixed blocks of c_blockParticles (independent of the thread count);
@@ -76,8 +100,8 @@ class Averager {
   bool frameMethods_ = false, tophat_ = false, gaussian_ = false, volume_ = false;
   std::uint64_t frames_ = 0;
   std::vector<BlockSums> blocks_;
-  // frame1/frame2 accumulators over all frames.
-  std::vector<double> f1Sum_, f2Sum_, occupied_;
+  // frame1/frame2 accumulators over all frames: the sum of the voxel means, the occupied frames.
+  std::vector<double> frameMeanSum_, occupied_;
 };
 
 }  // namespace fbmr

@@ -12,6 +12,7 @@ add_library(fbmr_common
   scene_schema.cpp
   snapshot_file.cpp
   stage.cpp
+  study.cpp
   transport.cpp
 )
 target_include_directories(fbmr_common

@@ -1,8 +1,9 @@
-// A number through a printf format, for error messages and log lines.
+// Numbers and lists as text, for error messages and log lines.
 #pragma once
 
 #include <cstdio>
 #include <string>
+#include <vector>
 
 namespace fbmr {
 
@@ -15,5 +16,12 @@ inline std::string formatted(const char* format, double value) {
 
 // Six significant digits: how messages quote a scene or grid value.
 inline std::string formatNumber(double value) { return formatted("%.6g", value); }
+
+// The items with `separator` between them: "a.h5 b.h5".
+inline std::string joined(const std::vector<std::string>& items, const std::string& separator = " ") {
+  std::string s;
+  for (const auto& item : items) s += (s.empty() ? "" : separator) + item;
+  return s;
+}
 
 }  // namespace fbmr

@@ -25,6 +25,10 @@ void MapWriter::write(const VelocityMap& map) {
   h5::writeDoubles(g.get(), "weight", dims, map.weight.data(), map.weightUnits);
   h5::writeAttribute(g.get(), "weight_meaning", map.weightMeaning);
   h5::writeAttribute(g.get(), "weight_units", map.weightUnits);
+  if (!map.weightedSum.empty()) {
+    h5::writeDoubles(g.get(), "weighted_sum", dims, map.weightedSum.data(), map.weightedSumUnits);
+    h5::writeAttribute(g.get(), "weighted_sum_meaning", map.weightedSumMeaning);
+  }
   for (const auto& [k, v] : map.parameters) h5::writeAttribute(g.get(), k, v);
   for (const auto& [k, v] : map.textParameters) h5::writeAttribute(g.get(), k, v);
 }
@@ -58,13 +62,20 @@ VelocityMap readMap(const std::string& path, const std::string& method) {
   }
   h5::Handle g = h5::openGroup(maps.get(), method, path);
   const std::vector<hsize_t> expected{static_cast<hsize_t>(map.grid.nz), static_cast<hsize_t>(map.grid.nx)};
-  for (const char* name : {"velocity_z", "weight"}) {
+  const bool ratioOfSums = h5::exists(g.get(), "weighted_sum");
+  std::vector<const char*> datasets{"velocity_z", "weight"};
+  if (ratioOfSums) datasets.push_back("weighted_sum");
+  for (const char* name : datasets) {
     const auto shape = h5::shapeOf(g.get(), name, path);
     if (shape != expected)
       throw IoError(path + ": /maps/" + method + "/" + name + " does not match the grid " + map.grid.describe());
   }
   map.velocity_m_s = h5::readDoubles(g.get(), "velocity_z", path);
   map.weight = h5::readDoubles(g.get(), "weight", path);
+  if (ratioOfSums) {
+    map.weightedSum = h5::readDoubles(g.get(), "weighted_sum", path);
+    map.weightedSumMeaning = h5::readStringAttribute(g.get(), "weighted_sum_meaning", path + ": /maps/" + method);
+  }
   map.weightMeaning = h5::readStringAttribute(g.get(), "weight_meaning", path + ": /maps/" + method);
   map.weightUnits = h5::readStringAttribute(g.get(), "weight_units", path + ": /maps/" + method);
   return map;

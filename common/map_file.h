@@ -2,6 +2,9 @@
 //   /maps                      attributes: grid (nx, nz, pixel_x_m, pixel_z_m, origin_x_m, origin_z_m)
 //   /maps/<method>/velocity_z  (nz, nx)  m/s, NaN where undefined
 //   /maps/<method>/weight      (nz, nx)  what stands behind each pixel (see weight_meaning)
+//   /maps/<method>/weighted_sum (nz, nx) where a map is a ratio of sums (average's): its numerator,
+//                                        so that maps of several runs merge exactly (see
+//                                        weighted_sum_meaning; average/averaging_methods.h)
 //   /maps/<method>             attributes: weight_meaning, weight_units, and method parameters
 // Root attributes: format = "fluidbed-mr maps", format_version, complete; plus /scene, /provenance.
 #pragma once
@@ -24,6 +27,8 @@ struct VelocityMap {
   std::vector<double> weight;         // nz * nx
   std::string weightMeaning;          // e.g. "sum of slice weights"
   std::string weightUnits;            // e.g. "1", "m^3"
+  std::vector<double> weightedSum;    // nz * nx, or empty: a map that is not a ratio of sums
+  std::string weightedSumMeaning, weightedSumUnits;
   std::map<std::string, double> parameters;  // method parameters, stored as attributes
   std::map<std::string, std::string> textParameters;
 };

@@ -155,6 +155,11 @@ std::vector<KeySpec> buildSchema() {
       real("map.pixel_x_m", 0.94e-3, positive(), "pixel width along x, m"),
       real("map.pixel_z_m", 1.04e-3, positive(), "pixel height along z, m"),
 
+      // --- [study]: one acquisition split into members, merged later (common/study.h) ---------
+      integer("study.members", 1, closed(1, 1e6), "members the acquisition's excitation schedule is split into"),
+      integer("study.member", 0, closed(0, 1e6),
+              "this member's index, below study.members: it acquires block k of the schedule"),
+
       // --- [average]: particle- and frame-based maps (paper section 3.1-3.2) --------------------
       real("average.tophat_halfwidth_m", 2.5e-3, positive(), "top-hat slice: |y| < halfwidth, m (eq 3)"),
       real("average.gaussian_sigma_m", 1.165e-3, positive(), "Gaussian slice sigma, m (eq 5)"),

@@ -2,6 +2,7 @@
 add_library(fbmr_mrsim
   acquisition.cpp
   kspace.cpp
+  merge.cpp
   mr_file.cpp
   phase_order.cpp
   reconstruct.cpp

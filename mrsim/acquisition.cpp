@@ -14,7 +14,7 @@ Acquisition::Acquisition(const SequenceParams& params, std::string origin)
       order_(params.order, params.grid.nz, params.seed),
       integrator_(params, layout_),
       kspace_(params.grid.nx, params.grid.nz, params.flowGradient_T_m),
-      required_(static_cast<std::uint64_t>(params.averages) * static_cast<std::uint64_t>(params.grid.nz)) {}
+      share_(params.share()) {}
 
 void Acquisition::checkLayout(const MessageHeader& h) const {
   if (h.samplesPerWindow != static_cast<std::uint32_t>(layout_.samples)) {
@@ -48,7 +48,7 @@ void Acquisition::add(const SnapshotView& m) {
     started_ = true;
     window_ = h.windowIndex;
     inWindow_ = true;
-    ignoring_ = complete();
+    ignoring_ = !share_.contains(window_);
     if (ignoring_) ++ignoredWindows_;
   } else if (!inWindow_ || h.windowIndex != window_ || h.sampleIndex != nextSample_) {
     throw ProtocolError(origin_ + ": got sample " + std::to_string(h.sampleIndex) + " of window " +
@@ -60,14 +60,20 @@ void Acquisition::add(const SnapshotView& m) {
   if (nextSample_ == static_cast<std::uint32_t>(layout_.samples)) {
     inWindow_ = false;
     nextSample_ = 0;
-    if (!ignoring_) integrator_.finishWindow(order_.line(stats_.excitations), kspace_, stats_);
+    if (!ignoring_) integrator_.finishWindow(order_.line(window_), kspace_, stats_);
   }
 }
 
 void Acquisition::checkComplete() const {
-  if (!complete())
-    throw InputError(origin_ + ": the stream ended after " + std::to_string(done()) + " complete excitations; the scene needs " +
-                     std::to_string(required_) + " (mr.averages x map.nz)");
+  if (complete()) return;
+  std::string need = std::to_string(share_.count) + " (mr.averages x map.nz)";
+  if (p_.study.members > 1)
+    need = std::to_string(share_.count) + ": windows " + std::to_string(share_.first) + " to " +
+           std::to_string(share_.end() - 1) + " of the " + std::to_string(p_.scheduledExcitations()) +
+           " (mr.averages x map.nz) are member " + std::to_string(p_.study.member) + "'s of study.members = " +
+           std::to_string(p_.study.members);
+  throw InputError(origin_ + ": the stream ended after " + std::to_string(done()) +
+                   " complete excitations; the scene needs " + need);
 }
 
 }  // namespace fbmr::mr

@@ -1,8 +1,9 @@
 // The whole acquisition from a stream of `mr` samples (mr-sequence.md; paper section 3.3):
 // checks each message against the scene (samples per window, sample interval, window and
 // sample order, particle count), feeds the window integrator, and at the end of every window
-// adds its line (chosen by the phase-encode order) to the three flow accumulators. Windows
-// after the averages * nz the scene asks for are counted and ignored.
+// adds its line (chosen by the phase-encode order) to the three flow accumulators. A window's
+// index is its excitation in the study's schedule of averages * nz (common/study.h): the member
+// acquires the windows of its block, and windows outside it are counted and ignored.
 #pragma once
 
 #include <cstdint>
@@ -23,12 +24,13 @@ class Acquisition {
   // One `mr` message. InputError if the stream's layout does not match the scene, ProtocolError
   // if windows or samples arrive out of order.
   void add(const SnapshotView& message);
-  // The excitations the scene asks for: averages * nz.
-  std::uint64_t required() const noexcept { return required_; }
+  // The excitations this member acquires: its block of the averages * nz schedule.
+  std::uint64_t required() const noexcept { return share_.count; }
+  const ScheduleShare& share() const noexcept { return share_; }
   std::uint64_t done() const noexcept { return stats_.excitations; }
-  bool complete() const noexcept { return done() >= required_; }
+  bool complete() const noexcept { return done() >= share_.count; }
   std::uint64_t ignoredWindows() const noexcept { return ignoredWindows_; }
-  // InputError naming the stream if fewer than required() excitations arrived.
+  // InputError naming the stream if not every window of the block arrived.
   void checkComplete() const;
 
   const KSpace& kspace() const noexcept { return kspace_; }
@@ -45,7 +47,7 @@ class Acquisition {
   WindowIntegrator integrator_;
   KSpace kspace_;
   AcquisitionStats stats_;
-  std::uint64_t required_ = 0;
+  ScheduleShare share_;
   std::uint64_t ignoredWindows_ = 0;
   bool inWindow_ = false;
   bool ignoring_ = false;

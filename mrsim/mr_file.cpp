@@ -1,60 +1,71 @@
 #include "mrsim/mr_file.h"
 
+#include <variant>
+
 #include "common/errors.h"
 #include "common/h5.h"
 #include "common/map_file.h"
 
 namespace fbmr::mr {
 
+std::vector<SequenceAttribute> sequenceAttributes(const SequenceParams& p) {
+  const auto i64 = [](auto v) { return static_cast<std::int64_t>(v); };
+  // acquired: fixed by the acquisition (false: the reconstruction's, see --reconstruct).
+  return {
+      {"gamma_rad_s_t", p.gamma_rad_s_T, true},
+      {"window_s", p.window_s, true},
+      {"sample_interval_s", p.sampleInterval_s, true},
+      {"samples_per_window", i64(p.samplesPerWindow()), true},
+      {"excitation_interval_s", p.excitationInterval_s, true},
+      {"averages", i64(p.averages), true},
+      {"phase_order", phaseOrderName(p.order), true},
+      {"seed", i64(p.seed), true},
+      {"slice", sliceShapeName(p.slice), true},
+      {"slice_sigma_m", p.sliceSigma_m, true},
+      {"slice_halfwidth_m", p.sliceHalfwidth_m, true},
+      {"slice_centre_y_m", p.sliceCentreY_m, true},
+      {"slice_pulse_s", p.slicePulse_s, true},
+      {"motion_during_sequence", i64(p.motion == Motion::integrated), true},
+      {"t2star", i64(p.t2star), false},
+      {"t2star_s", p.t2star_s, false},
+      {"flow_gradient_t_m", p.flowGradient_T_m, true},
+      {"flow_lobe1_start_s", p.flowLobe1Start_s, true},
+      {"flow_lobe_duration_s", p.flowLobeDuration_s, true},
+      {"flow_separation_s", p.flowSeparation_s, true},
+      {"phase_encode_start_s", p.phaseEncodeStart_s, true},
+      {"phase_encode_duration_s", p.phaseEncodeDuration_s, true},
+      {"phase_encode_step_t_m", p.phaseEncodeStep_T_m(), true},
+      {"read_gradient_t_m", p.readGradient_T_m(), true},
+      {"prephase_gradient_t_m", p.prephaseGradient_T_m(), true},
+      {"readout_start_s", p.readoutStart_s, true},
+      {"echo_time_s", p.echoTime_s, true},
+      {"dwell_s", p.dwell_s, true},
+      {"fov_x_m", p.fovX_m(), true},
+      {"fov_z_m", p.fovZ_m(), true},
+      {"mask_threshold", p.maskThreshold, false},
+      {"encoding_warn_fraction", p.encodingWarnFraction, false},
+      {"encoding_limit_m_s", p.encodingLimit_m_s(), true},
+      {"isocentre_x_m", p.isocentreX_m, true},
+      {"isocentre_z_m", p.isocentreZ_m, true},
+      {"coil_z_min_m", p.coilZMin_m, true},
+      {"coil_z_max_m", p.coilZMax_m, true},
+      {"jump_speed_m_s", p.jumpSpeed_m_s, true},
+      {"study_members", i64(p.study.members), true},
+  };
+}
+
 namespace {
 
 using Dims = std::vector<hsize_t>;
 
 void writeParameters(hid_t g, const SequenceParams& p) {
-  const auto i64 = [](auto v) { return static_cast<std::int64_t>(v); };
-  h5::writeAttribute(g, "gamma_rad_s_t", p.gamma_rad_s_T);
-  h5::writeAttribute(g, "window_s", p.window_s);
-  h5::writeAttribute(g, "sample_interval_s", p.sampleInterval_s);
-  h5::writeAttribute(g, "samples_per_window", i64(p.samplesPerWindow()));
-  h5::writeAttribute(g, "excitation_interval_s", p.excitationInterval_s);
-  h5::writeAttribute(g, "averages", i64(p.averages));
-  h5::writeAttribute(g, "phase_order", phaseOrderName(p.order));
-  h5::writeAttribute(g, "seed", i64(p.seed));
-  h5::writeAttribute(g, "slice", sliceShapeName(p.slice));
-  h5::writeAttribute(g, "slice_sigma_m", p.sliceSigma_m);
-  h5::writeAttribute(g, "slice_halfwidth_m", p.sliceHalfwidth_m);
-  h5::writeAttribute(g, "slice_centre_y_m", p.sliceCentreY_m);
-  h5::writeAttribute(g, "slice_pulse_s", p.slicePulse_s);
-  h5::writeAttribute(g, "motion_during_sequence", i64(p.motion == Motion::integrated));
-  h5::writeAttribute(g, "t2star", i64(p.t2star));
-  h5::writeAttribute(g, "t2star_s", p.t2star_s);
-  h5::writeAttribute(g, "flow_gradient_t_m", p.flowGradient_T_m);
-  h5::writeAttribute(g, "flow_lobe1_start_s", p.flowLobe1Start_s);
-  h5::writeAttribute(g, "flow_lobe_duration_s", p.flowLobeDuration_s);
-  h5::writeAttribute(g, "flow_separation_s", p.flowSeparation_s);
-  h5::writeAttribute(g, "phase_encode_start_s", p.phaseEncodeStart_s);
-  h5::writeAttribute(g, "phase_encode_duration_s", p.phaseEncodeDuration_s);
-  h5::writeAttribute(g, "phase_encode_step_t_m", p.phaseEncodeStep_T_m());
-  h5::writeAttribute(g, "read_gradient_t_m", p.readGradient_T_m());
-  h5::writeAttribute(g, "prephase_gradient_t_m", p.prephaseGradient_T_m());
-  h5::writeAttribute(g, "readout_start_s", p.readoutStart_s);
-  h5::writeAttribute(g, "echo_time_s", p.echoTime_s);
-  h5::writeAttribute(g, "dwell_s", p.dwell_s);
-  h5::writeAttribute(g, "fov_x_m", p.fovX_m());
-  h5::writeAttribute(g, "fov_z_m", p.fovZ_m());
-  h5::writeAttribute(g, "mask_threshold", p.maskThreshold);
-  h5::writeAttribute(g, "encoding_warn_fraction", p.encodingWarnFraction);
-  h5::writeAttribute(g, "encoding_limit_m_s", p.encodingLimit_m_s());
-  h5::writeAttribute(g, "isocentre_x_m", p.isocentreX_m);
-  h5::writeAttribute(g, "isocentre_z_m", p.isocentreZ_m);
-  h5::writeAttribute(g, "coil_z_min_m", p.coilZMin_m);
-  h5::writeAttribute(g, "coil_z_max_m", p.coilZMax_m);
-  h5::writeAttribute(g, "jump_speed_m_s", p.jumpSpeed_m_s);
+  for (const auto& a : sequenceAttributes(p)) std::visit([&](const auto& v) { h5::writeAttribute(g, a.name, v); }, a.value);
 }
 
-void writeCounts(hid_t g, const AcquisitionStats& s, const Reconstruction& r) {
+void writeCounts(hid_t g, std::uint64_t scheduled, const AcquisitionStats& s, const Reconstruction& r) {
   const auto i64 = [](auto v) { return static_cast<std::int64_t>(v); };
   h5::writeAttribute(g, "excitations", i64(s.excitations));
+  h5::writeAttribute(g, "scheduled_excitations", i64(scheduled));
   h5::writeAttribute(g, "particle_excitations", i64(s.particleExcitations));
   h5::writeAttribute(g, "contributing", i64(s.contributing));
   h5::writeAttribute(g, "dropped_jump", i64(s.droppedJump));
@@ -88,16 +99,17 @@ VelocityMap velocityMap(const SequenceParams& p, const Reconstruction& r) {
 }  // namespace
 
 void writeResult(const std::string& path, const Scene& scene, const Provenance& provenance,
-                 const SequenceParams& params, const KSpace& k, const AcquisitionStats& stats,
-                 const Reconstruction& r) {
+                 const SequenceParams& params, const StudyRecord& study, const KSpace& k,
+                 const AcquisitionStats& stats, const Reconstruction& r) {
   h5::OutputFile file(path);
   const hid_t root = file.root();
   writeMapFileHeader(root);
   writeSceneAndProvenance(root, scene, provenance);
+  writeStudyRecord(root, study);
   MapWriter(root, params.grid).write(velocityMap(params, r));
   h5::Handle g = h5::createGroup(root, "mr");
   writeParameters(g.get(), params);
-  writeCounts(g.get(), stats, r);
+  writeCounts(g.get(), params.scheduledExcitations(), stats, r);
   const Dims cube{c_flowCount, static_cast<hsize_t>(k.nz), static_cast<hsize_t>(k.nx)};
   const Dims image{static_cast<hsize_t>(params.grid.nz), static_cast<hsize_t>(params.grid.nx)};
   h5::writeDoubles(g.get(), "kspace_re", cube, k.re.data(), "m^3");
@@ -123,6 +135,7 @@ StoredAcquisition readAcquisition(const std::string& path) {
   if (!h5::exists(root, "mr")) throw IoError(path + ": no /mr group (not an mrsim output file)");
   StoredAcquisition s;
   s.sceneToml = readSceneToml(root, path);
+  s.study = readStudyRecord(root, path);
   h5::Handle g = h5::openGroup(root, "mr", path);
   const auto shape = h5::shapeOf(g.get(), "kspace_re", path);
   if (shape.size() != 3 || shape[0] != c_flowCount || h5::shapeOf(g.get(), "kspace_im", path) != shape)

@@ -7,9 +7,11 @@
 #include <iostream>
 
 #include "common/errors.h"
+#include "common/format.h"
 #include "common/message_io.h"
 #include "common/progress.h"
 #include "mrsim/acquisition.h"
+#include "mrsim/merge.h"
 #include "mrsim/mr_file.h"
 #include "mrsim/reconstruct.h"
 
@@ -82,35 +84,79 @@ void acquire(StageEnv& env) {
     }
   }
   acquisition.checkComplete();
+  if (params.study.members > 1)
+    env.log("member " + std::to_string(params.study.member) + " of " + std::to_string(params.study.members) +
+            ": acquired excitations " + std::to_string(acquisition.share().first) + " to " +
+            std::to_string(acquisition.share().end() - 1) + " of the " + std::to_string(params.scheduledExcitations()) +
+            " scheduled");
   progress.finish(static_cast<double>(acquisition.done()));
   if (acquisition.ignoredWindows() > 0)
-    env.log(fmt("ignored %.0f windows after the %.0f the scene asks for", static_cast<double>(acquisition.ignoredWindows()),
+    env.log(fmt("ignored %.0f windows outside the %.0f the scene asks for", static_cast<double>(acquisition.ignoredWindows()),
                 static_cast<double>(acquisition.required())));
   Reconstructor reconstructor(params);
   const Reconstruction result = reconstructor.run(acquisition.kspace(), acquisition.stats());
-  writeResult(out, scene, env.provenance(), params, acquisition.kspace(), acquisition.stats(), result);
+  writeResult(out, scene, env.provenance(), params, StudyRecord::ofMember(params.study), acquisition.kspace(),
+              acquisition.stats(), result);
   report(env, params, acquisition.stats(), result, out);
 }
 
-void reconstructOnly(StageEnv& env) {
-  const std::string in = env.args()["reconstruct"].as<std::string>(), out = env.required("out");
-  if (env.args().count("scene")) throw InputError("--reconstruct takes the scene stored in " + in + "; drop --scene");
+// The --set overrides of a run that reconstructs stored k-space: reconstruction keys only.
+std::vector<std::string> reconstructionOverrides(const StageEnv& env, const std::string& mode) {
   std::vector<std::string> overrides;
   if (env.args().count("set")) overrides = env.args()["set"].as<std::vector<std::string>>();
   for (const auto& o : overrides) {
     const std::string key = o.substr(0, o.find('='));
     if (std::find(c_reconstructionKeys.begin(), c_reconstructionKeys.end(), key) == c_reconstructionKeys.end())
-      throw InputError("--set " + o + ": --reconstruct can change only mr.t2star, mr.t2star_s, mr.mask_threshold and "
+      throw InputError("--set " + o + ": " + mode + " can change only mr.t2star, mr.t2star_s, mr.mask_threshold and "
                        "mr.encoding_warn_fraction (the rest was fixed by the acquisition)");
   }
+  return overrides;
+}
+
+void reconstructOnly(StageEnv& env) {
+  const std::string in = env.args()["reconstruct"].as<std::string>(), out = env.required("out");
+  if (env.args().count("scene")) throw InputError("--reconstruct takes the scene stored in " + in + "; drop --scene");
+  const auto overrides = reconstructionOverrides(env, "--reconstruct");
   StoredAcquisition stored = readAcquisition(in);
   const Scene scene = Scene::fromString(stored.sceneToml, in + ":/scene", overrides);
   const SequenceParams params = SequenceParams::fromScene(scene);
   checkAcquisition(stored, params, in);
   Reconstructor reconstructor(params);
   const Reconstruction result = reconstructor.run(stored.kspace, stored.stats);
-  writeResult(out, scene, env.provenance(), params, stored.kspace, stored.stats, result);
+  writeResult(out, scene, env.provenance(), params, stored.study, stored.kspace, stored.stats, result);
   report(env, params, stored.stats, result, out);
+}
+
+void mergeMembers(StageEnv& env) {
+  const auto paths = env.args()["merge"].as<std::vector<std::string>>();
+  const std::string out = env.required("out");
+  for (const char* flag : {"scene", "from", "reconstruct"})
+    if (env.args().count(flag))
+      throw InputError("--merge " + joined(paths) + ": a merge takes the scenes stored in its member files; drop --" +
+                       flag);
+  if (std::find(paths.begin(), paths.end(), out) != paths.end())
+    throw InputError("--out " + out + " is one of the --merge inputs");
+  const auto overrides = reconstructionOverrides(env, "--merge");
+  const MergedAcquisition merged = mergeAcquisitions(paths);
+  const StoredAcquisition& sum = merged.acquisition;
+  const Scene scene = Scene::fromString(sum.sceneToml, merged.scenePath + ":/scene", overrides);
+  const SequenceParams params = SequenceParams::fromScene(scene);
+  if (!merged.missing.empty()) {
+    const auto unvisited = std::count(sum.kspace.visits.begin(), sum.kspace.visits.end(), 0);
+    const std::string what = merged.missingText + " missing: the merge holds " + std::to_string(sum.stats.excitations) +
+                             " of the " + std::to_string(params.scheduledExcitations()) +
+                             " excitations scheduled; " + std::to_string(unvisited) + " of " +
+                             std::to_string(sum.kspace.nz) + " k-space lines never visited";
+    if (!env.args().count("accept-partial"))
+      throw InputError("--merge: " + what + " (pass --accept-partial to reconstruct a partial acquisition)");
+    env.log("warning: partial acquisition: " + what);
+  }
+  env.log("merged members " + sum.study.describeHeld() + " of " + std::to_string(sum.study.members) + " from " +
+          std::to_string(paths.size()) + " files");
+  Reconstructor reconstructor(params);
+  const Reconstruction result = reconstructor.run(sum.kspace, sum.stats);
+  writeResult(out, scene, env.provenance(), params, sum.study, sum.kspace, sum.stats, result);
+  report(env, params, sum.stats, result, out);
 }
 
 }  // namespace
@@ -123,11 +169,16 @@ StageDefinition mrsimStage() {
     o.add_options()("from", "mr stream endpoint (tcp://, ipc://) or recording (.h5)", cxxopts::value<std::string>())(
         "out", "output file (.h5)", cxxopts::value<std::string>())(
         "reconstruct", "rerun only the reconstruction from this mrsim output", cxxopts::value<std::string>())(
+        "merge", "members' mrsim outputs to sum into one acquisition: --merge A.h5 B.h5 ...",
+        cxxopts::value<std::vector<std::string>>())(
+        "accept-partial", "with --merge: reconstruct even if members of the study are missing")(
         "threads", "OpenMP threads", cxxopts::value<int>())(
         "timeout-s", "longest silence of a live stream, s", cxxopts::value<double>());
+    o.parse_positional({"merge"});
   };
   d.run = [](StageEnv& env) {
-    if (env.args().count("reconstruct")) reconstructOnly(env);
+    if (env.args().count("merge")) mergeMembers(env);
+    else if (env.args().count("reconstruct")) reconstructOnly(env);
     else acquire(env);
   };
   return d;

@@ -67,6 +67,7 @@ SequenceParams SequenceParams::fromScene(const Scene& scene) {
   p.averages = static_cast<int>(scene.getInt("mr.averages"));
   p.order = parseOrder(scene.getString("mr.phase_order"));
   p.seed = static_cast<std::uint64_t>(scene.getInt("mr.seed"));
+  p.study = StudyMember::fromScene(scene);
   p.slice = scene.getString("mr.slice") == "tophat" ? SliceShape::tophat : SliceShape::gaussian;
   p.sliceSigma_m = scene.getDouble("mr.slice_sigma_m");
   p.sliceHalfwidth_m = scene.getDouble("mr.slice_halfwidth_m");

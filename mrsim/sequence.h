@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "common/map_grid.h"
+#include "common/study.h"
 
 namespace fbmr {
 class Scene;
@@ -34,6 +35,7 @@ struct SequenceParams {
   int averages = 0;
   PhaseOrder order = PhaseOrder::randomPermutation;
   std::uint64_t seed = 0;
+  StudyMember study;                  // which block of the averages * nz schedule is acquired
   SliceShape slice = SliceShape::gaussian;
   double sliceSigma_m = 0.0, sliceHalfwidth_m = 0.0, sliceCentreY_m = 0.0, slicePulse_s = 0.0;
   Motion motion = Motion::integrated;
@@ -50,10 +52,15 @@ struct SequenceParams {
   double coilZMin_m = 0.0, coilZMax_m = 0.0;
   double jumpSpeed_m_s = 0.0;
 
-  // Reads every mr.* key (and map.*); InputError naming the key for inconsistent timings.
+  // Reads every mr.* key (and map.*, study.*); InputError naming the key for inconsistent timings.
   static SequenceParams fromScene(const Scene& scene);
 
   int samplesPerWindow() const noexcept;          // round(window / h) + 1
+  // The study's whole schedule, averages * nz excitations, and this member's block of it.
+  std::uint64_t scheduledExcitations() const noexcept {
+    return static_cast<std::uint64_t>(averages) * static_cast<std::uint64_t>(grid.nz);
+  }
+  ScheduleShare share() const { return shareOf(scheduledExcitations(), study); }
   int echoIndex() const noexcept { return grid.nx / 2; }
   double fovX_m() const noexcept { return grid.nx * grid.pixelX_m; }
   double fovZ_m() const noexcept { return grid.nz * grid.pixelZ_m; }

@@ -246,6 +246,40 @@ TEST(Averager, IdenticalWithOneAndTwoThreads) {
   EXPECT_GT(defined, 3000u) << "x in +-25 mm covers 54 of the 64 columns";
 }
 
+// Sums over two sets of frames add to the sums over their union (average --merge), where the
+// maps of the two sets would not: one voxel, set A holds v = 1 then nothing, set B v = 2, 3 and
+// nothing. frame1 = (1 + 2 + 3) / 3 occupied frames (the maps' mean would be (1 + 2.5) / 2),
+// frame2 = 6 / 5 frames, the particle methods (one particle per frame at y = 0) 6 / 3.
+TEST(AveragingMethods, SumsOfFrameSetsAddToTheSumsOfTheirUnion) {
+  const double x = cx(30), z = cz(20);
+  auto frame = [&](double vz) { return Frame({{x, 0.0, z, vz, 0.6e-3}}); };
+  const Frame empty({{x, 0.0, 0.2, 0.0, 0.6e-3}});  // above the grid: counted outside
+  Averager a(MapGrid{}, SliceConfig{}, c_all), b(MapGrid{}, SliceConfig{}, c_all);
+  for (const Frame& f : {frame(1.0), empty}) a.addFrame(f.data());
+  for (const Frame& f : {frame(2.0), frame(3.0), empty}) b.addFrame(f.data());
+  AverageSums sums = a.sums();
+  addSums(sums, b.sums());
+  EXPECT_EQ(sums.frames, 5u);
+  EXPECT_EQ(sums.outsideGrid, 2u);
+  const auto maps = mapsFromSums(MapGrid{}, SliceConfig{}, sums);
+  const std::size_t p = at(30, 20);
+  EXPECT_NEAR(byName(maps, "frame1").velocity_m_s[p], 2.0, c_tol);
+  EXPECT_EQ(byName(maps, "frame1").weight[p], 3.0);
+  EXPECT_NEAR(byName(maps, "frame2").velocity_m_s[p], 1.2, c_tol);
+  for (const char* m : {"particle_tophat", "particle_gaussian", "particle_volume_gaussian"})
+    EXPECT_NEAR(byName(maps, m).velocity_m_s[p], 2.0, c_tol) << m;
+  EXPECT_NEAR(byName(maps, "particle_tophat").weight[p], 3.0, c_tol);
+  EXPECT_NEAR(byName(maps, "particle_tophat").weightedSum[p], 6.0, c_tol);
+  // The maps of the union from the sums are those of one averager over all five frames.
+  Averager all(MapGrid{}, SliceConfig{}, c_all);
+  for (const Frame& f : {frame(1.0), empty, frame(2.0), frame(3.0), empty}) all.addFrame(f.data());
+  const auto single = all.maps();
+  for (std::size_t k = 0; k < single.size(); ++k) {
+    EXPECT_NEAR(maps[k].velocity_m_s[p], single[k].velocity_m_s[p], c_tol) << single[k].method;
+    EXPECT_EQ(maps[k].weight[p], single[k].weight[p]) << single[k].method;
+  }
+}
+
 TEST(AveragingMethods, ParseNamesAndRejectUnknown) {
   EXPECT_EQ(parseAveragingMethods("frame1,particle_gaussian"),
             (std::vector<AveragingMethod>{AveragingMethod::frame1, AveragingMethod::particleGaussian}));

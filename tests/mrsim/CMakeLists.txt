@@ -9,6 +9,6 @@ fbmr_add_gtest(NAME mrsim_reconstruct_test SOURCES reconstruct_test.cpp LIBS ${m
 fbmr_add_gtest(NAME mrsim_acquisition_test SOURCES acquisition_test.cpp LIBS ${mr_test_libs})
 
 # Pipeline tests: simulate + mrsim (+ average, compare) linked over ipc on small kinematic scenes.
-foreach(t rest_plug gulf_stream phase_order replay)
+foreach(t rest_plug gulf_stream phase_order replay merge)
   fbmr_add_script_test(NAME mrsim_pipeline_${t} SCRIPT tests/mrsim/${t}_test.sh TIMEOUT 240)
 endforeach()

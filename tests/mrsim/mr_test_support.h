@@ -53,9 +53,9 @@ inline void feedWindow(Acquisition& acq, const SequenceParams& p, std::uint32_t 
   }
 }
 
-// Runs every excitation the scene asks for.
+// Runs every excitation of the study's schedule (a member acquires its block of them).
 inline void feedAll(Acquisition& acq, const SequenceParams& p, std::size_t n, const MotionFn& motion) {
-  for (std::uint32_t w = 0; w < acq.required(); ++w) feedWindow(acq, p, w, n, motion);
+  for (std::uint32_t w = 0; w < p.scheduledExcitations(); ++w) feedWindow(acq, p, w, n, motion);
 }
 
 }  // namespace fbmr::mr::test

@@ -1,0 +1,64 @@
+#include "average/average_merge.h"
+
+#include <algorithm>
+
+#include "common/errors.h"
+#include "common/format.h"
+
+namespace fbmr {
+
+namespace {
+
+struct Member {
+  std::string path;
+  StoredAverages stored;
+};
+
+std::string methodList(const AverageSums& sums) {
+  std::vector<std::string> names;
+  for (const auto& m : sums.methods) names.push_back(methodName(m.method));
+  return joined(names, ",");
+}
+
+// InputError naming b's file if its maps cannot be summed with a's.
+void checkSameAverages(const Member& a, const Member& b) {
+  const auto mismatch = [&](const std::string& what, const std::string& valueB, const std::string& valueA) {
+    throw InputError(b.path + ": " + what + " " + valueB + ", " + a.path + " has " + valueA +
+                     " (members of one study are averaged alike)");
+  };
+  if (!(a.stored.grid == b.stored.grid)) mismatch("map grid", b.stored.grid.describe(), a.stored.grid.describe());
+  if (methodList(a.stored.sums) != methodList(b.stored.sums))
+    mismatch("methods", methodList(b.stored.sums), methodList(a.stored.sums));
+  const SliceConfig &sa = a.stored.slice, &sb = b.stored.slice;
+  if (sa.tophatHalfwidth_m != sb.tophatHalfwidth_m)
+    mismatch("average.tophat_halfwidth_m =", formatNumber(sb.tophatHalfwidth_m), formatNumber(sa.tophatHalfwidth_m));
+  if (sa.gaussianSigma_m != sb.gaussianSigma_m)
+    mismatch("average.gaussian_sigma_m =", formatNumber(sb.gaussianSigma_m), formatNumber(sa.gaussianSigma_m));
+  if (sa.centreY_m != sb.centreY_m)
+    mismatch("average.slice_centre_y_m =", formatNumber(sb.centreY_m), formatNumber(sa.centreY_m));
+}
+
+}  // namespace
+
+MergedAverages mergeAverages(const std::vector<std::string>& paths) {
+  if (paths.empty()) throw InputError("--merge: no member files given");
+  std::vector<Member> members;
+  MemberSet set;
+  for (const auto& path : paths) {
+    members.push_back({path, readAverages(path)});
+    if (members.size() > 1) checkSameAverages(members.front(), members.back());
+    set.add(members.back().stored.study, path);
+  }
+  std::sort(members.begin(), members.end(),
+            [](const Member& a, const Member& b) { return a.stored.study.held.front() < b.stored.study.held.front(); });
+  MergedAverages merged;
+  merged.averages = members.front().stored;
+  merged.scenePath = members.front().path;
+  for (std::size_t i = 1; i < members.size(); ++i) addSums(merged.averages.sums, members[i].stored.sums);
+  merged.averages.study = set.record();
+  merged.missing = set.missing();
+  if (!merged.missing.empty()) merged.missingText = set.describeMissing();
+  return merged;
+}
+
+}  // namespace fbmr

@@ -37,7 +37,8 @@ void run(StageEnv& env) {
   Averager averager(grid, SliceConfig::fromScene(scene), methods);
 
   h5::OutputFile out(outPath);  // opened first so an unwritable path fails before the stream
-  auto source = openSource(from, {{Topic::frame}, env.args()["timeout-s"].as<double>()});
+  auto source = openSource(from, {{Topic::frame}, env.args()["timeout-s"].as<double>(),
+                                  [&env](const std::string& line) { env.log(line); }});
   ProgressReporter progress(env.name(), "frames", NAN, "frames/s");
   Snapshot s;
   std::uint64_t particleFrames = 0;

@@ -2,6 +2,7 @@
 // (common/transport.h) or an HDF5 recording (common/snapshot_file.h). Stages see only these.
 #pragma once
 
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -47,6 +48,9 @@ struct SourceOptions {
   std::vector<Topic> topics;      // topics wanted (end is always added)
   double timeout_s = 600.0;       // live streams: longest silence before giving up (a dead
                                   // publisher is reported at once, see Subscriber)
+  // Live streams: receives one line once the subscription is made (the stage is then ready
+  // for the stream, and stops cleanly on a signal), so users and tests can follow it.
+  std::function<void(const std::string&)> log;
 };
 
 // Opens FROM: a file ending in .h5 / .hdf5 is replayed; anything else (tcp://, ipc://) is a

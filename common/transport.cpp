@@ -77,14 +77,25 @@ void Publisher::drainSubscriptions() {
     if (msg.size() < 1) continue;
     const std::string_view topic(reinterpret_cast<const char*>(b + 1), msg.size() - 1);
     if (topic != "end") continue;
-    subscribers_ += (b[0] == 1) ? 1 : -1;
+    const bool joined = b[0] == 1;
+    subscribers_ += joined ? 1 : -1;
+    const std::string count = std::to_string(subscribers_) +
+                              (options_.waitForSubscribers > 0 ? "/" + std::to_string(options_.waitForSubscribers) : "");
+    log(joined ? "subscriber " + count + " connected on " + options_.endpoint
+               : "a subscriber left " + options_.endpoint + " (" + count + " remain)");
   }
+}
+
+void Publisher::log(const std::string& line) const {
+  if (options_.log) options_.log(line);
 }
 
 void Publisher::sendPart(const void* data, std::size_t bytes, bool more) {
   const auto flags = (more ? zmq::send_flags::sndmore : zmq::send_flags::none) | zmq::send_flags::dontwait;
+  constexpr double reportBlockedAfter_s = 1.0;
   Clock::time_point blockedSince{};
   bool blocked = false;
+  bool reported = false;
   for (;;) {
     zmq::message_t part(data, bytes);
     if (zmq_->socket.send(part, flags)) break;
@@ -93,6 +104,10 @@ void Publisher::sendPart(const void* data, std::size_t bytes, bool more) {
     if (!blocked) {
       blocked = true;
       blockedSince = Clock::now();
+    }
+    if (!reported && secondsSince(blockedSince) >= reportBlockedAfter_s) {
+      reported = true;
+      log("held back by a slow subscriber on " + options_.endpoint + " for 1 s");
     }
     drainSubscriptions();
     throwIfStopRequested("publisher on " + options_.endpoint);
@@ -156,7 +171,12 @@ Subscriber::Subscriber(const std::string& endpoint, const SourceOptions& options
   } catch (const zmq::error_t& e) {
     throw InputError("--from " + endpoint + ": cannot connect: " + e.what());
   }
-  for (Topic t : withEnd(options.topics)) s.set(zmq::sockopt::subscribe, topicName(t));
+  std::string topics;
+  for (Topic t : withEnd(options.topics)) {
+    s.set(zmq::sockopt::subscribe, topicName(t));
+    topics += (topics.empty() ? "" : ", ") + std::string(topicName(t));
+  }
+  if (options.log) options.log("subscribed to " + endpoint + " (" + topics + ")");
 }
 
 Subscriber::~Subscriber() {

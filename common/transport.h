@@ -3,6 +3,7 @@
 #pragma once
 
 #include <chrono>
+#include <functional>
 #include <memory>
 #include <string>
 
@@ -16,6 +17,9 @@ struct PublisherOptions {
   double waitTimeout_s = 120.0;  // ... but no longer than this
   int highWaterMark = 32;        // messages queued per subscriber before back-pressure
   double linger_s = 120.0;       // how long close() waits for queued messages to leave
+  // Receives one line per stream event (a subscriber joining or leaving, a slow subscriber
+  // holding the publisher back), so that users and tests can follow the stream.
+  std::function<void(const std::string&)> log;
 };
 
 // Binds an XPUB socket with ZMQ_XPUB_NODROP: a slow subscriber applies back-pressure instead of
@@ -33,6 +37,7 @@ class Publisher final : public MessageSink {
  private:
   void drainSubscriptions();
   void sendPart(const void* data, std::size_t bytes, bool more);
+  void log(const std::string& line) const;
   struct Zmq;
   std::unique_ptr<Zmq> zmq_;
   PublisherOptions options_;

@@ -68,6 +68,7 @@ void acquire(StageEnv& env) {
   SourceOptions options;
   options.topics = {Topic::mr};
   if (env.args().count("timeout-s")) options.timeout_s = env.args()["timeout-s"].as<double>();
+  options.log = [&env](const std::string& line) { env.log(line); };
   auto source = openSource(from, options);
   Acquisition acquisition(params, source->describe());
   ProgressReporter progress("mrsim", "excitations", static_cast<double>(acquisition.required()), "excitations/s");

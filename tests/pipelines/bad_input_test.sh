@@ -30,11 +30,15 @@ expect_stderr "text.h5: not an HDF5 file"
 expect_fail "unknown method" "$BIN/average" --scene "$SCENE" --from "$WORK/rec.h5" --out "$WORK/a.h5" --methods frame9
 expect_stderr "unknown method 'frame9'"
 
-# A subscriber that joins a stream late sees a gap and says so.
+# A subscriber that joins a stream late sees a gap and says so. The stream starts once a first
+# subscriber has joined; the late one starts only after that.
 EP=$(ipc_endpoint late)
-"$BIN/simulate" --scene "$SCENE" --set run.duration_s=100 --publish "$EP" --hwm 4 >/dev/null &
+"$BIN/average" --scene "$SCENE" --from "$EP" --out "$WORK/early.h5" --timeout-s 100 2>/dev/null &
 PIDS+=($!)
-sleep 0.5
+"$BIN/simulate" --scene "$SCENE" --set run.duration_s=100 --publish "$EP" --wait 1 --hwm 4 >/dev/null \
+  2>"$WORK/late_sim.err" &
+PIDS+=($!); LATE_SIM=$!
+wait_for_line "$WORK/late_sim.err" "subscriber 1/1 connected" --pid $LATE_SIM
 expect_fail "late joiner" "$BIN/average" --scene "$SCENE" --from "$EP" --out "$WORK/late.h5" --timeout-s 10
 expect_stderr "gap"
 $CHECK absent "$WORK/late.h5"
@@ -48,7 +52,7 @@ expect_stderr "no map 'mr_type'"
 # SIGTERM stops a waiting subscriber at once with exit 130, one line, and no output.
 "$BIN/average" --scene "$SCENE" --from "$(ipc_endpoint silent)" --out "$WORK/term.h5" 2>"$WORK/last.err" &
 TERM_PID=$!
-sleep 0.5
+wait_for_line "$WORK/last.err" "subscribed to" --pid $TERM_PID
 kill -TERM $TERM_PID
 rc=0
 wait $TERM_PID || rc=$?

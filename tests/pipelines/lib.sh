@@ -36,6 +36,18 @@ expect_fail() {
 }
 expect_stderr() { grep -q -- "$1" "$WORK/last.err" || fail "stderr lacks '$1': $(cat "$WORK/last.err")"; }
 
+# wait_for_line FILE REGEX [--pid PID] [--count N] [--timeout-s T]: waits for an event in a log
+# file (never a fixed sleep: under load a process may take seconds to start); fails the test if
+# PID exits first or T (60) seconds pass. count_lines FILE REGEX: how many lines match now.
+wait_for_line() {
+  $PY "$SRC/tests/pipelines/wait_for_line.py" "$@" || fail "waiting for '$2' in $1"
+}
+count_lines() {
+  local n
+  n=$(grep -c -- "$2" "$1" 2>/dev/null) || true
+  echo "${n:-0}"
+}
+
 # wait_ok PID WHAT: waits for a background process and fails the test if it exited non-zero.
 wait_ok() {
   local rc=0

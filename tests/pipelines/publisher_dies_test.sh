@@ -8,9 +8,10 @@ EP=$(ipc_endpoint)
 
 "$BIN/average" --scene "$SCENE" --from "$EP" --out "$WORK/out.h5" --timeout-s 8 2>"$WORK/avg.err" &
 PIDS+=($!); AVG=$!
-"$BIN/simulate" --scene "$SCENE" --set run.duration_s=1000 --publish "$EP" --wait 1 --hwm 4 >/dev/null &
+"$BIN/simulate" --scene "$SCENE" --set run.duration_s=1000 --publish "$EP" --wait 1 --hwm 4 >/dev/null \
+  2>"$WORK/sim.err" &
 PIDS+=($!); SIM=$!
-sleep 1
+wait_for_line "$WORK/sim.err" "subscriber 1/1 connected" --pid $SIM
 kill -9 $SIM
 start=$(date +%s)
 rc=0

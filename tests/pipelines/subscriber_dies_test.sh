@@ -12,11 +12,14 @@ PIDS+=($!); SURVIVOR=$!
 "$BIN/average" --scene "$SCENE" "${SMALL[@]}" --from "$EP" --out "$WORK/victim.h5" --timeout-s 60 &
 PIDS+=($!); VICTIM=$!
 "$BIN/simulate" --scene "$SCENE" "${SMALL[@]}" --set run.duration_s=60 --publish "$EP" --wait 2 --hwm 4 \
-  --record "$WORK/rec.h5" &
+  --record "$WORK/rec.h5" 2>"$WORK/sim.err" &
 PIDS+=($!); SIM=$!
-sleep 0.3
+# Stop the victim only once the publisher has counted it, then kill it while it holds the
+# publisher back (a hold-back the publisher reports after the victim was stopped).
+wait_for_line "$WORK/sim.err" "subscriber 2/2 connected" --pid $SIM
+held=$(count_lines "$WORK/sim.err" "held back by a slow subscriber")
 kill -STOP $VICTIM
-sleep 1
+wait_for_line "$WORK/sim.err" "held back by a slow subscriber" --pid $SIM --count $((held + 1))
 kill -9 $VICTIM
 wait_ok "$SIM" "simulate failed after a subscriber died"
 wait_ok "$SURVIVOR" "the surviving subscriber failed"

@@ -6,6 +6,7 @@
 #include <charconv>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <map>
 #include <set>
 #include <sstream>
@@ -165,22 +166,46 @@ SceneValue fromText(const std::string& where, const KeySpec& spec, std::string_v
   return fail();
 }
 
-void walk(Scene::Impl& impl, const toml::table& table, const std::string& prefix) {
+// Adds the keys of one TOML document; `source` (the scene or a preset file) names it in errors.
+void walk(Scene::Impl& impl, const toml::table& table, const std::string& prefix, const std::string& source) {
   for (const auto& [k, node] : table) {
     const std::string key = prefix.empty() ? std::string(k.str()) : prefix + "." + std::string(k.str());
     if (const toml::table* sub = node.as_table()) {
-      if (!isDeclaredTable(key)) throw InputError(impl.source + ": unknown table [" + key + "]");
+      if (!isDeclaredTable(key)) throw InputError(source + ": unknown table [" + key + "]");
       addTableWithParents(impl.tables, key);
-      walk(impl, *sub, key);
+      walk(impl, *sub, key, source);
       continue;
     }
     const KeySpec* spec = findKeySpec(key);
-    if (!spec) unknownKey(impl.source, key);
-    SceneValue value = fromToml(impl.source, *spec, node);
-    checkValue(impl.source, *spec, value);
+    if (!spec) unknownKey(source, key);
+    SceneValue value = fromToml(source, *spec, node);
+    checkValue(source, *spec, value);
     impl.given[key] = std::move(value);
     addTableWithParents(impl.tables, tableOf(key));
   }
+}
+
+toml::table parseToml(std::string_view text, const std::string& sourceName) {
+  try {
+    return toml::parse(text, sourceName);
+  } catch (const toml::parse_error& e) {
+    const auto& b = e.source().begin;
+    throw InputError(sourceName + ":" + std::to_string(b.line) + ":" + std::to_string(b.column) +
+                     ": " + std::string(e.description()));
+  }
+}
+
+std::string readSceneText(const std::string& path, const char* what) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) throw InputError(path + ": is a directory, not a " + what);
+  FILE* f = std::fopen(path.c_str(), "rb");
+  if (!f) throw InputError(path + ": cannot open " + what);
+  std::string text;
+  char buf[65536];
+  size_t n;
+  while ((n = std::fread(buf, 1, sizeof buf, f)) > 0) text.append(buf, n);
+  std::fclose(f);
+  return text;
 }
 
 void applyOverride(Scene::Impl& impl, const std::string& assignment) {
@@ -214,33 +239,32 @@ Scene& Scene::operator=(Scene&&) noexcept = default;
 Scene::Scene(const Scene& other) : impl_(std::make_unique<Impl>(*other.impl_)) {}
 Scene::~Scene() = default;
 
-Scene Scene::fromString(std::string_view tomlText, const std::string& sourceName,
-                        const std::vector<std::string>& overrides) {
+std::unique_ptr<Scene::Impl> Scene::parse(std::string_view tomlText, const std::string& sourceName,
+                                          const std::vector<std::string>& overrides,
+                                          const std::vector<std::string>& presetPaths, bool refuseEmpty) {
   auto impl = std::make_unique<Impl>();
   impl->source = sourceName;
-  toml::table root;
-  try {
-    root = toml::parse(tomlText, sourceName);
-  } catch (const toml::parse_error& e) {
-    const auto& b = e.source().begin;
-    throw InputError(sourceName + ":" + std::to_string(b.line) + ":" + std::to_string(b.column) +
-                     ": " + std::string(e.description()));
+  const toml::table root = parseToml(tomlText, sourceName);
+  if (refuseEmpty && root.empty()) throw InputError(sourceName + ": the scene file holds no tables or keys");
+  walk(*impl, root, "", sourceName);
+  for (const auto& preset : presetPaths) {
+    const toml::table overlay = parseToml(readSceneText(preset, "preset file"), preset);
+    if (overlay.empty()) throw InputError(preset + ": the preset file holds no tables or keys");
+    walk(*impl, overlay, "", preset);
   }
-  walk(*impl, root, "");
   for (const auto& o : overrides) applyOverride(*impl, o);
   checkRequired(*impl);
-  return Scene(std::move(impl));
+  return impl;
 }
 
-Scene Scene::load(const std::string& path, const std::vector<std::string>& overrides) {
-  FILE* f = std::fopen(path.c_str(), "rb");
-  if (!f) throw InputError(path + ": cannot open scene file");
-  std::string text;
-  char buf[65536];
-  size_t n;
-  while ((n = std::fread(buf, 1, sizeof buf, f)) > 0) text.append(buf, n);
-  std::fclose(f);
-  return fromString(text, path, overrides);
+Scene Scene::fromString(std::string_view tomlText, const std::string& sourceName,
+                        const std::vector<std::string>& overrides, const std::vector<std::string>& presetPaths) {
+  return Scene(parse(tomlText, sourceName, overrides, presetPaths, false));
+}
+
+Scene Scene::load(const std::string& path, const std::vector<std::string>& overrides,
+                  const std::vector<std::string>& presetPaths) {
+  return Scene(parse(readSceneText(path, "scene file"), path, overrides, presetPaths, true));
 }
 
 bool Scene::hasTable(std::string_view tablePath) const { return impl_->tables.count(tablePath) > 0; }

@@ -19,11 +19,14 @@ namespace fbmr {
 
 class Scene {
  public:
-  // Reads and validates a scene file, then applies `table.key=value` overrides in order.
-  static Scene load(const std::string& path, const std::vector<std::string>& overrides = {});
+  // Reads and validates a scene file, then the preset files in order (TOML overlays of scene
+  // keys: each key given there replaces the scene's), then applies `table.key=value` overrides.
+  static Scene load(const std::string& path, const std::vector<std::string>& overrides = {},
+                    const std::vector<std::string>& presetPaths = {});
   // Same from TOML text; sourceName stands for the file in error messages.
   static Scene fromString(std::string_view tomlText, const std::string& sourceName,
-                          const std::vector<std::string>& overrides = {});
+                          const std::vector<std::string>& overrides = {},
+                          const std::vector<std::string>& presetPaths = {});
 
   Scene(Scene&&) noexcept;
   Scene& operator=(Scene&&) noexcept;
@@ -56,6 +59,10 @@ class Scene {
 
  private:
   explicit Scene(std::unique_ptr<Impl> impl);
+  // A file's scene must hold something: an empty file would silently run on defaults.
+  static std::unique_ptr<Impl> parse(std::string_view tomlText, const std::string& sourceName,
+                                     const std::vector<std::string>& overrides,
+                                     const std::vector<std::string>& presetPaths, bool refuseEmpty);
   std::unique_ptr<Impl> impl_;
 };
 

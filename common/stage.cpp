@@ -31,7 +31,9 @@ Scene StageEnv::loadScene() const {
   const std::string path = required("scene");
   std::vector<std::string> overrides;
   if (args_.count("set")) overrides = args_["set"].as<std::vector<std::string>>();
-  return Scene::load(path, overrides);
+  std::vector<std::string> presets;
+  if (args_.count("preset")) presets = args_["preset"].as<std::vector<std::string>>();
+  return Scene::load(path, overrides, presets);
 }
 
 std::string StageEnv::required(const std::string& flag) const {
@@ -69,7 +71,9 @@ int runStage(int argc, char** argv, const StageDefinition& stage) {
     options.add_options()("h,help", "show this help");
     if (stage.usesScene)
       options.add_options()("scene", "scene file (TOML)", cxxopts::value<std::string>())(
-          "set", "override a scene key: table.key=value (repeatable)", cxxopts::value<std::vector<std::string>>());
+          "set", "override a scene key: table.key=value (repeatable)", cxxopts::value<std::vector<std::string>>())(
+          "preset", "overlay a preset file of scene keys (TOML, e.g. scenes/presets/fast.toml) before --set "
+          "(repeatable)", cxxopts::value<std::vector<std::string>>());
     stage.addOptions(options);
     cxxopts::ParseResult args = [&] {
       try {

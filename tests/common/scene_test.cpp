@@ -5,12 +5,14 @@
 
 #include <gtest/gtest.h>
 
+#include <fstream>
 #include <regex>
 #include <string>
 #include <vector>
 
 #include "common/errors.h"
 #include "common/scene_schema.h"
+#include "tests/common/temp_dir.h"
 
 namespace fbmr {
 namespace {
@@ -227,6 +229,56 @@ TEST(SceneEffectiveToml, RoundTripsAndIncludesSetValues) {
   // A second round trip is a fixed point (apart from the source line).
   const std::string again = b.effectiveToml();
   EXPECT_EQ(effective.substr(effective.find('\n')), again.substr(again.find('\n')));
+}
+
+
+void writeText(const std::string& path, const std::string& text) { std::ofstream(path) << text; }
+
+TEST(ScenePresets, APresetReplacesTheScenesKeysAndSetReplacesThePresets) {
+  testing::TempDir dir;
+  writeText(dir.file("scene.toml"), "[run]\nduration_s = 5.0\nsettle_s = 0.5\n[mr]\naverages = 32\n");
+  writeText(dir.file("fast.toml"), "[run]\nsettle_s = 1.0\n[mr]\naverages = 4\n");
+  const Scene s = Scene::load(dir.file("scene.toml"), {"mr.averages=2"}, {dir.file("fast.toml")});
+  EXPECT_EQ(s.getDouble("run.duration_s"), 5.0);  // the scene's, untouched by the preset
+  EXPECT_EQ(s.getDouble("run.settle_s"), 1.0);    // the preset's
+  EXPECT_EQ(s.getInt("mr.averages"), 2);          // --set comes last
+  // The effective scene records the preset's values.
+  const Scene again = Scene::fromString(s.effectiveToml(), "effective.toml");
+  EXPECT_EQ(again.getDouble("run.settle_s"), 1.0);
+}
+
+TEST(ScenePresets, APresetCanSwitchAnEffectOn) {
+  testing::TempDir dir;
+  writeText(dir.file("scene.toml"), "[run]\nduration_s = 1.0\n");
+  writeText(dir.file("mr.toml"), "[mr]\naverages = 3\n");
+  EXPECT_FALSE(Scene::load(dir.file("scene.toml")).hasTable("mr"));
+  EXPECT_TRUE(Scene::load(dir.file("scene.toml"), {}, {dir.file("mr.toml")}).hasTable("mr"));
+}
+
+TEST(ScenePresets, ErrorsNameThePresetFile) {
+  testing::TempDir dir;
+  writeText(dir.file("scene.toml"), "[run]\nduration_s = 1.0\n");
+  writeText(dir.file("bad.toml"), "[mr]\naverages = 0\n");
+  writeText(dir.file("typo.toml"), "[mr]\naverage = 3\n");
+  writeText(dir.file("empty.toml"), "# nothing\n");
+  auto error = [&](const std::string& preset) {
+    return testing::messageOf<InputError>([&] { (void)Scene::load(dir.file("scene.toml"), {}, {preset}); });
+  };
+  expectContains(error(dir.file("bad.toml")), {"bad.toml", "mr.averages"});
+  expectContains(error(dir.file("typo.toml")), {"typo.toml", "unknown key 'mr.average'"});
+  expectContains(error(dir.file("empty.toml")), {"empty.toml", "holds no tables or keys"});
+  expectContains(error(dir.file("missing.toml")), {"missing.toml", "cannot open preset file"});
+}
+
+TEST(SceneFiles, AnEmptyFileOrADirectoryIsNoScene) {
+  testing::TempDir dir;
+  writeText(dir.file("empty.toml"), "\n# only a comment\n");
+  auto error = [&](const std::string& path) {
+    return testing::messageOf<InputError>([&] { (void)Scene::load(path); });
+  };
+  expectContains(error(dir.file("empty.toml")), {"empty.toml", "holds no tables or keys"});
+  std::filesystem::create_directories(dir.file("scenes"));
+  expectContains(error(dir.file("scenes")), {"scenes", "is a directory"});
 }
 
 }  // namespace

@@ -94,6 +94,59 @@ void writeFigures(const std::string& dir, const std::string& reference, const st
                   std::to_string(WIFEXITED(status) ? WEXITSTATUS(status) : -1) + ")");
 }
 
+struct Row {
+  std::string method, file;
+  std::vector<double> velocity_m_s;  // as compared (comparedVelocity)
+  SquaredDifference d;
+};
+
+// Every map named after --reference, checked against the reference's grid.
+std::vector<Row> loadRows(const std::vector<std::string>& texts, const VelocityMap& ref, const std::string& refFile) {
+  std::vector<Row> rows;
+  for (const auto& text : texts) {
+    const MapRef spec = parseMapRef(text);
+    for (const auto& map : loadMaps(spec)) {
+      if (!(map.grid == ref.grid))
+        throw InputError(spec.file + ":" + map.method + " is on a " + map.grid.describe() + " grid, the reference " +
+                         refFile + " on " + ref.grid.describe());
+      rows.push_back({map.method, spec.file, comparedVelocity(map), {}});
+    }
+  }
+  return rows;
+}
+
+// Names the maps defined at no pixel of the region, so that the user sees which one empties the set.
+std::string undefinedMaps(const std::vector<Row>& rows, const std::vector<double>& ref_m_s,
+                          const std::vector<bool>& region) {
+  auto definedNowhere = [&](const std::vector<double>& v) {
+    for (std::size_t i = 0; i < v.size(); ++i)
+      if (region[i] && std::isfinite(v[i])) return false;
+    return true;
+  };
+  std::string names;
+  if (definedNowhere(ref_m_s)) names += " the reference";
+  for (const auto& r : rows)
+    if (definedNowhere(r.velocity_m_s)) names += " " + r.file + ":" + r.method;
+  return names.empty() ? " (each is defined somewhere there, but not all at one pixel)"
+                       : ";" + names + " defined nowhere there";
+}
+
+void writeCsv(const std::string& path, const std::vector<Row>& rows, const std::string& reference, double zMax,
+              double bedRadius) {
+  const std::string partial = path + ".partial";
+  {
+    std::ofstream csv(partial);
+    if (!csv) throw IoError(path + ": cannot write CSV");
+    csv.precision(17);
+    csv << "method,file,squared_difference_m2_s2,pixels,reference,zmax_m,bed_radius_m\n";
+    for (const auto& r : rows)
+      csv << r.method << "," << r.file << "," << r.d.meanSquare_m2_s2 << "," << r.d.pixels << "," << reference << ","
+          << zMax << "," << bedRadius << "\n";
+    if (!csv) throw IoError(path + ": writing the CSV failed");
+  }
+  std::filesystem::rename(partial, path);
+}
+
 void run(StageEnv& env) {
   const auto& a = env.args();
   const MapRef refSpec = parseMapRef(env.required("reference"));
@@ -103,61 +156,46 @@ void run(StageEnv& env) {
     throw InputError("--reference " + refSpec.file + " holds " + std::to_string(refMaps.size()) +
                      " maps: name one as FILE.h5:METHOD");
   const VelocityMap& ref = refMaps.front();
+  const std::vector<double> ref_m_s = comparedVelocity(ref);
   const double zMax = a["zmax-m"].as<double>();
   const double bedRadius = a.count("bed-radius-m") ? a["bed-radius-m"].as<double>() : bedRadiusOf(refSpec.file);
   const auto region = comparisonRegion(ref.grid, bedRadius, zMax);
 
-  struct Row {
-    std::string method, file;
-    SquaredDifference d;
-  };
-  std::vector<Row> rows;
-  std::vector<std::string> figureArgs;
-  for (const auto& text : a["maps"].as<std::vector<std::string>>()) {
-    const MapRef spec = parseMapRef(text);
-    for (const auto& map : loadMaps(spec)) {
-      if (!(map.grid == ref.grid))
-        throw InputError(spec.file + ":" + map.method + " is on a " + map.grid.describe() + " grid, the reference " +
-                         refSpec.file + " on " + ref.grid.describe());
-      const SquaredDifference d = squaredDifference(map.velocity_m_s, ref.velocity_m_s, region);
-      if (d.pixels == 0)
-        throw InputError(spec.file + ":" + map.method + ": no pixel inside the bed below z = " + std::to_string(zMax) +
-                         " m is defined in both it and the reference");
-      rows.push_back({map.method, spec.file, d});
-      figureArgs.push_back(spec.file + ":" + map.method);
-    }
-  }
+  std::vector<Row> rows = loadRows(a["maps"].as<std::vector<std::string>>(), ref, refSpec.file);
+  std::vector<std::vector<double>> all{ref_m_s};
+  for (const auto& r : rows) all.push_back(r.velocity_m_s);
+  const auto pixels = commonPixels(region, all);
+  for (auto& r : rows) r.d = squaredDifference(r.velocity_m_s, ref_m_s, pixels);
+  const std::size_t n = rows.front().d.pixels;
+  if (n == 0)
+    throw InputError("no pixel inside the bed below z = " + std::to_string(zMax) +
+                     " m is defined in every compared map and the reference" + undefinedMaps(rows, ref_m_s, region));
 
-  std::printf("Squared velocity difference from %s:%s (paper eq 11-12), pixels with |x| < %.4g mm, z <= %.4g mm\n",
-              refSpec.file.c_str(), ref.method.c_str(), bedRadius * 1e3, zMax * 1e3);
-  std::printf("%-28s %22s %8s  %s\n", "averaging procedure", "dv^2 (1e-3 m^2/s^2)", "pixels", "file");
+  const std::string reference = refSpec.file + ":" + ref.method;
+  std::printf("Squared velocity difference from %s (paper eq 11-12), pixels with |x| < %.4g mm, z <= %.4g mm\n",
+              reference.c_str(), bedRadius * 1e3, zMax * 1e3);
+  std::printf("N = %zu pixels for every row (where all maps and the reference are defined; frame2: never occupied "
+              "= 0, eq 1)\n", n);
+  std::printf("%-28s %22s  %s\n", "averaging procedure", "dv^2 (1e-3 m^2/s^2)", "file");
   for (const auto& r : rows)
-    std::printf("%-28s %22.4g %8zu  %s\n", r.method.c_str(), r.d.meanSquare_m2_s2 * 1e3, r.d.pixels, r.file.c_str());
+    std::printf("%-28s %22.4g  %s\n", r.method.c_str(), r.d.meanSquare_m2_s2 * 1e3, r.file.c_str());
 
-  if (a.count("csv")) {
-    const std::string path = a["csv"].as<std::string>();
-    const std::string partial = path + ".partial";
-    {
-      std::ofstream csv(partial);
-      if (!csv) throw IoError(path + ": cannot write CSV");
-      csv.precision(17);
-      csv << "method,file,squared_difference_m2_s2,pixels,reference,zmax_m,bed_radius_m\n";
-      for (const auto& r : rows)
-        csv << r.method << "," << r.file << "," << r.d.meanSquare_m2_s2 << "," << r.d.pixels << "," << refSpec.file
-            << ":" << ref.method << "," << zMax << "," << bedRadius << "\n";
-      if (!csv) throw IoError(path + ": writing the CSV failed");
-    }
-    std::filesystem::rename(partial, path);
+  if (a.count("csv")) writeCsv(a["csv"].as<std::string>(), rows, reference, zMax, bedRadius);
+  if (a.count("figures")) {
+    std::vector<std::string> figureArgs;
+    for (const auto& r : rows) figureArgs.push_back(r.file + ":" + r.method);
+    writeFigures(a["figures"].as<std::string>(), reference, figureArgs, zMax, bedRadius);
   }
-  if (a.count("figures"))
-    writeFigures(a["figures"].as<std::string>(), refSpec.file + ":" + ref.method, figureArgs, zMax, bedRadius);
 }
 
 }  // namespace
 
 StageDefinition compareStage() {
-  return {"compare", "squared-difference table (paper Table 5), CSV and figures of velocity maps", false, addOptions,
-          run};
+  return {"compare",
+          "squared-difference table (paper Table 5), CSV and figures of velocity maps. Every row uses one pixel set "
+          "(eq 11-12's N): the pixels where all compared maps and the reference are defined; a frame2 voxel that no "
+          "frame occupied counts as 0 velocity, as eq 1 counts each frame whose voxel is empty",
+          false, addOptions, run};
 }
 
 }  // namespace fbmr

@@ -12,12 +12,27 @@ std::vector<bool> comparisonRegion(const MapGrid& grid, double bedRadius_m, doub
   return region;
 }
 
+std::vector<double> comparedVelocity(const VelocityMap& map) {
+  std::vector<double> v = map.velocity_m_s;
+  if (map.method != "frame2") return v;
+  for (std::size_t i = 0; i < v.size(); ++i)
+    if (map.weight[i] == 0.0) v[i] = 0.0;  // never occupied: zero in all N_frames frames
+  return v;
+}
+
+std::vector<bool> commonPixels(const std::vector<bool>& region, const std::vector<std::vector<double>>& maps) {
+  std::vector<bool> pixels = region;
+  for (const auto& v : maps)
+    for (std::size_t i = 0; i < pixels.size(); ++i) pixels[i] = pixels[i] && std::isfinite(v[i]);
+  return pixels;
+}
+
 SquaredDifference squaredDifference(const std::vector<double>& v, const std::vector<double>& ref,
-                                    const std::vector<bool>& region) {
+                                    const std::vector<bool>& pixels) {
   SquaredDifference d;
   double sum = 0.0;
   for (std::size_t i = 0; i < v.size(); ++i) {
-    if (!region[i] || !std::isfinite(v[i]) || !std::isfinite(ref[i])) continue;
+    if (!pixels[i] || !std::isfinite(v[i]) || !std::isfinite(ref[i])) continue;
     const double diff = v[i] - ref[i];
     sum += diff * diff;
     ++d.pixels;

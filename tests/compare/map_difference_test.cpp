@@ -1,10 +1,12 @@
-// Unit tests of compare/map_difference.cpp: the paper's eq 11-12 over the comparison region.
+// Unit tests of compare/map_difference.cpp: the paper's eq 11-12 over one pixel set, and frame 2's
+// never-occupied voxels read as eq 1's zero.
 #include "compare/map_difference.h"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <limits>
+#include <string>
 
 namespace fbmr {
 namespace {
@@ -94,6 +96,85 @@ TEST(SquaredDifference, EmptyOverlapHasNoPixels) {
   EXPECT_TRUE(std::isnan(d.meanSquare_m2_s2)) << "no pixels: undefined, not 0; got " << d.meanSquare_m2_s2;
   const SquaredDifference none = squaredDifference(ref, ref, std::vector<bool>(g.pixelCount(), false));
   EXPECT_EQ(none.pixels, 0u);
+}
+
+// A 4 x 3 grid of 1 mm pixels: centres x = -1.5, -0.5, 0.5, 1.5 mm, z = 0.5, 1.5, 2.5 mm. With a bed
+// radius of 1.6 mm and zmax = 2 mm the region is rows 0 and 1: 8 pixels.
+MapGrid smallGrid() {
+  MapGrid g;
+  g.nx = 4;
+  g.nz = 3;
+  g.pixelX_m = g.pixelZ_m = 1e-3;
+  return g;
+}
+
+VelocityMap uniformMap(const std::string& method, double v_m_s) {
+  const MapGrid g = smallGrid();
+  VelocityMap map;
+  map.method = method;
+  map.grid = g;
+  map.velocity_m_s.assign(g.pixelCount(), v_m_s);
+  map.weight.assign(g.pixelCount(), 3.0);
+  return map;
+}
+
+TEST(ComparedVelocity, Frame2NeverOccupiedIsZeroOthersStayUndefined) {
+  const MapGrid g = smallGrid();
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  for (const std::string method : {"frame2", "frame1", "particle_tophat"}) {
+    VelocityMap map = uniformMap(method, 0.125);
+    map.velocity_m_s[g.flatIndex(2, 1)] = nan;  // no frame held a particle of the slice here
+    map.weight[g.flatIndex(2, 1)] = 0.0;
+    const auto v = comparedVelocity(map);
+    if (method == "frame2")
+      EXPECT_EQ(v[g.flatIndex(2, 1)], 0.0) << "eq 1: zero in each of the N_frames frames";
+    else
+      EXPECT_TRUE(std::isnan(v[g.flatIndex(2, 1)])) << method << ": no data, not zero";
+    EXPECT_EQ(v[g.flatIndex(1, 1)], 0.125) << method << ": an occupied voxel as written";
+  }
+}
+
+TEST(CommonPixels, EveryMapAndTheReferenceMustBeDefined) {
+  const MapGrid g = smallGrid();
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  const auto region = comparisonRegion(g, 1.6e-3, 2e-3);
+  EXPECT_EQ(count(region), 8u);
+  std::vector<double> ref(g.pixelCount(), 0.0), a(g.pixelCount(), 0.5), b(g.pixelCount(), 0.25);
+  ref[g.flatIndex(0, 0)] = nan;
+  b[g.flatIndex(3, 1)] = nan;
+  a[g.flatIndex(1, 2)] = nan;  // above zmax: outside the region anyway
+  const auto pixels = commonPixels(region, {ref, a, b});
+  EXPECT_EQ(count(pixels), 6u);
+  EXPECT_FALSE(pixels[g.flatIndex(0, 0)]);
+  EXPECT_FALSE(pixels[g.flatIndex(3, 1)]);
+  EXPECT_TRUE(pixels[g.flatIndex(2, 1)]);
+  EXPECT_EQ(commonPixels(region, {}), region);
+}
+
+TEST(CommonPixels, OneNForEveryRowOfATable) {
+  // The reference 0 (undefined at (0,0)), particle_gaussian 0.5 everywhere, particle_tophat 0.25
+  // (undefined at (3,1)), frame2 0.125 where occupied and never occupied at (2,1) and (3,1).
+  // Set: 8 - 2 = 6 pixels. By hand: 0.5^2 = 0.25; 0.25^2 = 0.0625; frame2 5 x 0.125^2 / 6 (its
+  // never-occupied pixel (2,1) counts as 0 against 0).
+  const MapGrid g = smallGrid();
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  VelocityMap ref = uniformMap("mr_type", 0.0), gauss = uniformMap("particle_gaussian", 0.5),
+              tophat = uniformMap("particle_tophat", 0.25), frame2 = uniformMap("frame2", 0.125);
+  ref.velocity_m_s[g.flatIndex(0, 0)] = nan;
+  tophat.velocity_m_s[g.flatIndex(3, 1)] = nan;
+  for (int m : {2, 3}) {
+    frame2.velocity_m_s[g.flatIndex(m, 1)] = nan;
+    frame2.weight[g.flatIndex(m, 1)] = 0.0;
+  }
+  std::vector<std::vector<double>> maps;
+  for (const auto* m : {&ref, &gauss, &tophat, &frame2}) maps.push_back(comparedVelocity(*m));
+  const auto pixels = commonPixels(comparisonRegion(g, 1.6e-3, 2e-3), maps);
+  const double expected[] = {0.25, 0.0625, 5.0 * 0.015625 / 6.0};
+  for (std::size_t k = 1; k < maps.size(); ++k) {
+    const SquaredDifference d = squaredDifference(maps[k], maps[0], pixels);
+    EXPECT_EQ(d.pixels, 6u) << "row " << k;
+    EXPECT_DOUBLE_EQ(d.meanSquare_m2_s2, expected[k - 1]) << "row " << k;
+  }
 }
 
 }  // namespace

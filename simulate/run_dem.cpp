@@ -98,16 +98,49 @@ void logGasModel(const StageEnv& env, const coupling::FluidCoupling& c) {
                : std::string("fixed pressure")));
 }
 
+// The axial forces on the particles summed over steps (DemSystem::lastForceTotals), for their
+// means over an interval: each frame's, recorded in /diagnostics, and the run's after the settling.
+struct AxialForceSums {
+  double wall_N[wallCount] = {}, external_N = 0.0;
+  std::uint64_t steps = 0;
+  void add(const ParticleForceTotals& t) {
+    for (int w = 0; w < wallCount; ++w) wall_N[w] += t.wall_N[w].z;
+    external_N += t.external_N.z;
+    ++steps;
+  }
+  double mean(double sum_N) const { return steps ? sum_N / static_cast<double>(steps) : std::nan(""); }
+};
+
 // Running means of the gas diagnostics over the output period (for the end-of-run summary).
 struct GasAverages {
   double pressureDrop_pa = 0.0, inletMassFlow_kg_s = 0.0;
   std::uint64_t samples = 0;
-  void add(const coupling::FluidCoupling& c) {
+  AxialForceSums forces;
+  void add(const coupling::FluidCoupling& c, const ParticleForceTotals& f) {
     pressureDrop_pa += c.diagnostics().bedPressureDrop_pa;
     inletMassFlow_kg_s += c.gas().diagnostics().inletMassFlow_kg_s;
+    forces.add(f);
     ++samples;
   }
 };
+
+// The frame's /diagnostics columns of the particles' axial momentum balance: sum_i m_i v_z,i, the
+// weight W and the mean axial force of each wall and of the gas (drag + pressure gradient) over the
+// steps since the previous frame (since the start or restart for the first; NaN at a frame that no
+// step precedes), so that
+// (P_z(frame) - P_z(previous)) / interval = gas + cylinder + plate + lid - W (physics.md 3, 5.6).
+void addForceBalance(std::vector<std::pair<std::string, double>>& values, std::vector<std::string>& units,
+                     const DemDiagnostics& d, const AxialForceSums& f, bool gas) {
+  values.insert(values.end(), {{"momentum_z", d.momentum_kg_m_s.z},
+                               {"weight", d.weight_N},
+                               {"cylinder_force_z", f.mean(f.wall_N[wallCylinder])},
+                               {"plate_force_z", f.mean(f.wall_N[wallPlate])},
+                               {"lid_force_z", f.mean(f.wall_N[wallLid])}});
+  units.insert(units.end(), {"kg m/s", "N", "N", "N", "N"});
+  if (!gas) return;
+  values.emplace_back("gas_force_z", f.mean(f.external_N));
+  units.emplace_back("N");
+}
 
 }  // namespace
 
@@ -151,15 +184,17 @@ void runDem(StageEnv& env, const Scene& scene) {
   ProgressReporter progress(env.name(), "t [s]", lastStep * dt, "steps/s");
   const double settle_s = scene.getDouble("run.settle_s");
   GasAverages averages;
+  AxialForceSums frameForces;  // since the previous frame
   std::vector<double> position, velocity, radius;
   auto advanceTo = [&](std::uint64_t target) {
     while (sys.state().step < target) {
       throwIfStopRequested(env.name());
       sys.step();
+      frameForces.add(sys.lastForceTotals());
       const std::uint64_t k = sys.state().step;
       if (checkpointSteps && k % checkpointSteps == 0)
         writeState(checkpointPath, sys.state(), scene, env.provenance(), &sys, fluidState());
-      if (gas && sys.state().time_s >= settle_s) averages.add(*gas);
+      if (gas && sys.state().time_s >= settle_s) averages.add(*gas, sys.lastForceTotals());
       if ((k & 63) == 0) {
         const auto& st = sys.lastContacts();
         std::string gasPart;
@@ -193,6 +228,7 @@ void runDem(StageEnv& env, const Scene& scene) {
             {"max_speed", d.maxSpeed_m_s},
             {"steps_per_second", (sys.state().step - firstStep) / progress.elapsed_s()}};
         std::vector<std::string> units{"s", "J", "1", "1", "m/s", "1/s"};
+        addForceBalance(values, units, d, frameForces, gas != nullptr);
         if (gas) {
           const auto& cd = gas->diagnostics();
           const auto& gd = gas->gas().diagnostics();
@@ -220,6 +256,7 @@ void runDem(StageEnv& env, const Scene& scene) {
         }
         out->recorder->appendDiagnostics(values, units);
       }
+      if (e->kind == OutputEvent::Kind::frame) frameForces = {};
     }
     advanceTo(lastStep);
   } catch (const std::exception& e) {
@@ -250,6 +287,13 @@ void runDem(StageEnv& env, const Scene& scene) {
                 cd.bedPressureDrop_pa, averages.inletMassFlow_kg_s / n, gd.massBalanceError, cd.voidage.minVoidage,
                 cd.voidage.maxVoidage, cd.voidage.meanVoidage, static_cast<unsigned long long>(cd.dragVoidageClips),
                 cd.momentumExchangeResidual_N);
+    const AxialForceSums& f = averages.forces;
+    const double w = d.weight_N;
+    std::printf("simulate: axial force on the particles, mean over t >= %.3g s: gas %.5g N (%.4f W), plate %.5g N "
+                "(%.4f W), cylinder wall %.5g N (%.4f W), lid %.5g N; weight W = %.5g N\n",
+                settle_s, f.mean(f.external_N), f.mean(f.external_N) / w, f.mean(f.wall_N[wallPlate]),
+                f.mean(f.wall_N[wallPlate]) / w, f.mean(f.wall_N[wallCylinder]), f.mean(f.wall_N[wallCylinder]) / w,
+                f.mean(f.wall_N[wallLid]), w);
   }
 }
 

@@ -3,7 +3,9 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <iterator>
 #include <limits>
+#include <vector>
 
 #include "simulate/dem/contact/evaluate_contact.h"
 #include "simulate/dem/pair_kernel.h"
@@ -139,17 +141,15 @@ void ContactForces::walls(const ParticleState& s, double dt, Vec3Array& force, V
   const std::size_t n = s.size();
   const WallKernel kernel = wallKernel(s, dt);
   constexpr std::size_t chunk = 256;
-  std::uint64_t wallContacts = 0;
-  double worst = 0.0;
-#pragma omp parallel for if (n >= c_minParallelParticles) schedule(static) reduction(+ : wallContacts) reduction(max : worst)
-  for (std::size_t begin = 0; begin < n; begin += chunk) {
-    WallTally tally;
-    kernel.addRows(s, begin, std::min(n, begin + chunk), force, torque, tally);
-    wallContacts += tally.contacts;
-    worst = std::max(worst, tally.worstOverlapFraction);
-  }
-  stats.wallContacts = wallContacts;
-  stats.maxOverlapFraction = std::max(stats.maxOverlapFraction, worst);
+  std::vector<WallTally> tallies((n + chunk - 1) / chunk);
+#pragma omp parallel for if (n >= c_minParallelParticles) schedule(static)
+  for (std::size_t c = 0; c < tallies.size(); ++c)
+    kernel.addRows(s, c * chunk, std::min(n, (c + 1) * chunk), force, torque, tallies[c]);
+  WallTally total;
+  for (const WallTally& t : tallies) total.merge(t);
+  stats.wallContacts = total.contacts;
+  stats.maxOverlapFraction = std::max(stats.maxOverlapFraction, total.worstOverlapFraction);
+  std::copy(std::begin(total.force_N), std::end(total.force_N), std::begin(stats.wallForce_N));
 }
 
 ContactStats ContactForces::computePairs(const ParticleState& s, NeighbourList& list, double dt, Vec3Array& force,

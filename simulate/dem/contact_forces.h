@@ -19,6 +19,8 @@ struct ContactStats {
   std::uint64_t wallContacts = 0;
   std::uint64_t farPairContacts = 0;  // touching pairs added after the block passes (pair_kernel.h)
   double maxOverlapFraction = 0.0;  // largest overlap / smaller diameter
+  // Each wall's total force on the particles this step (N; the sum of the chunks in row order).
+  Vec wallForce_N[wallCount] = {};
 };
 
 // The contact with the largest overlap fraction, for error messages (serial; used on failure).

@@ -4,7 +4,9 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <iterator>
 #include <limits>
+#include <span>
 #include <string>
 
 #include "common/errors.h"
@@ -74,6 +76,29 @@ std::size_t firstEscapedRow(const ParticleState& s, const DemConfig& config, std
   }
   return s.size();
 }
+
+// Rows per chunk of the per-particle passes (the AB3 pass's walls and update, the force sums).
+constexpr std::size_t c_rowChunk = 256;
+
+// sum_i (x_i, y_i, z_i) over chunks of c_rowChunk rows, added in chunk order (any thread count:
+// the same bits).
+Vec chunkedSum(std::span<const double> x, std::span<const double> y, std::span<const double> z) {
+  const std::size_t n = x.size(), chunks = (n + c_rowChunk - 1) / c_rowChunk;
+  std::vector<Vec> partial(chunks, Vec{0.0, 0.0, 0.0});
+#pragma omp parallel for if (n >= c_minParallelParticles) schedule(static)
+  for (std::size_t c = 0; c < chunks; ++c) {
+    Vec p{0.0, 0.0, 0.0};
+    for (std::size_t i = c * c_rowChunk; i < std::min(n, (c + 1) * c_rowChunk); ++i) {
+      p.x += x[i];
+      p.y += y[i];
+      p.z += z[i];
+    }
+    partial[c] = p;
+  }
+  Vec total{0.0, 0.0, 0.0};
+  for (const Vec& p : partial) total = {total.x + p.x, total.y + p.y, total.z + p.z};
+  return total;
+}
 }  // namespace
 
 DemSystem::DemSystem(const DemConfig& config, ParticleState state, Ordering ordering)
@@ -134,6 +159,9 @@ void DemSystem::computeForces() {
   forcesZero_ = false;
   auto t0 = Clock::now();
   for (ExternalForce* f : external_) f->addForces(state_, force_);
+  // force_ held zeros before the models added to it: it holds their forces alone now.
+  const bool modelsAdded = external_.size() > (deferringModel_ ? 1u : 0u);
+  lastExternalForce_N_ = modelsAdded ? chunkedSum(force_.x, force_.y, force_.z) : Vec{0.0, 0.0, 0.0};
   deferred_ = deferringModel_ ? deferringModel_->deferredForce() : DeferredForce{};
   if (!deferred_.empty() && (deferred_.x_N.size() != state_.size() || deferred_.y_N.size() != state_.size() ||
                              deferred_.z_N.size() != state_.size()))
@@ -191,24 +219,29 @@ void DemSystem::integrateAb3() {
   const bool external = !deferred_.empty();
   const double *__restrict ex = deferred_.x_N.data(), *__restrict ey = deferred_.y_N.data(),
                *__restrict ez = deferred_.z_N.data();
-  std::uint64_t wallContacts = 0;
-  double worst = 0.0;
   std::size_t escaped = n;
   int rebuild = 0;
-  // Chunks of rows, small enough to stay in cache between the two loops: the walls (scalar, on the
-  // few particles near one) and then the update (SIMD).
-  constexpr std::size_t chunk = 256;
+  // Chunks of rows, small enough to stay in cache between the loops: the walls (scalar, on the
+  // few particles near one), the update (SIMD) and the sum of the external force (the force
+  // totals, added in chunk order after the pass).
+  constexpr std::size_t chunk = c_rowChunk;
   const std::size_t chunks = (n + chunk - 1) / chunk;
+  chunkWalls_.assign(chunks, WallTally{});
+  chunkExternal_.assign(chunks, Vec{0.0, 0.0, 0.0});
   const double big = std::numeric_limits<double>::max();
-#pragma omp parallel for if (n >= c_minParallelParticles) schedule(static) reduction(+ : wallContacts) \
-    reduction(max : worst) reduction(min : escaped) reduction(| : rebuild)
+#pragma omp parallel for if (n >= c_minParallelParticles) schedule(static) reduction(min : escaped) \
+    reduction(| : rebuild)
   for (std::size_t c = 0; c < chunks; ++c) {
     const std::size_t begin = c * chunk, end = std::min(n, begin + chunk);
     if (walls) {  // (without contacts there are no pair torques to scale either)
       WallTally tally;
       wall.addRows(s, begin, end, force_, torque_, tally);
-      wallContacts += tally.contacts;
-      worst = std::max(worst, tally.worstOverlapFraction);
+      chunkWalls_[c] = tally;
+    }
+    if (external) {
+      Vec sum{0.0, 0.0, 0.0};
+      for (std::size_t i = begin; i < end; ++i) sum = {sum.x + ex[i], sum.y + ey[i], sum.z + ez[i]};
+      chunkExternal_[c] = sum;
     }
     int bad = 0, moved = 0;
 #pragma omp simd reduction(| : bad, moved)
@@ -253,8 +286,13 @@ void DemSystem::integrateAb3() {
   s.accel1.swap(s.accel2);
   s.alpha1.swap(s.alpha2);
   s.historyDepth = std::min(s.historyDepth + 1, 2);
-  lastStats_.wallContacts = wallContacts;
-  lastStats_.maxOverlapFraction = std::max(lastStats_.maxOverlapFraction, worst);
+  WallTally wallTotal;
+  for (const WallTally& t : chunkWalls_) wallTotal.merge(t);
+  for (const Vec& e : chunkExternal_)
+    lastExternalForce_N_ = {lastExternalForce_N_.x + e.x, lastExternalForce_N_.y + e.y, lastExternalForce_N_.z + e.z};
+  lastStats_.wallContacts = wallTotal.contacts;
+  lastStats_.maxOverlapFraction = std::max(lastStats_.maxOverlapFraction, wallTotal.worstOverlapFraction);
+  std::copy(std::begin(wallTotal.force_N), std::end(wallTotal.force_N), std::begin(lastStats_.wallForce_N));
   forcesZero_ = true;
   rebuildKnown_ = true;
   rebuildDue_ = rebuild != 0;
@@ -296,6 +334,9 @@ void DemSystem::storeAccelerations() {
   const std::size_t n = s.size();
   if (!deferred_.empty()) {  // an external model's force (ExternalForce::deferredForce)
     const DeferredForce& e = deferred_;
+    const Vec sum = chunkedSum(e.x_N, e.y_N, e.z_N);
+    lastExternalForce_N_ = {lastExternalForce_N_.x + sum.x, lastExternalForce_N_.y + sum.y,
+                            lastExternalForce_N_.z + sum.z};
 #pragma omp parallel for if (n >= c_minParallelParticles) schedule(static)
     for (std::size_t i = 0; i < n; ++i) {
       force_.x[i] += e.x_N[i];
@@ -400,10 +441,12 @@ DemDiagnostics DemSystem::diagnostics() const {
   // Fixed blocks summed in order: independent of the thread count.
   constexpr std::size_t block = 4096;
   const std::size_t n = s.size(), blocks = (n + block - 1) / block;
-  std::vector<double> ke(blocks, 0.0), vmax(blocks, 0.0);
+  std::vector<double> ke(blocks, 0.0), vmax(blocks, 0.0), mass(blocks, 0.0);
+  std::vector<Vec> momentum(blocks, Vec{0.0, 0.0, 0.0});
 #pragma omp parallel for if (n >= c_minParallelParticles) schedule(static)
   for (std::size_t b = 0; b < blocks; ++b) {
-    double e = 0.0, m = 0.0;
+    double e = 0.0, m = 0.0, mb = 0.0;
+    Vec p{0.0, 0.0, 0.0};
     for (std::size_t i = b * block; i < std::min(n, (b + 1) * block); ++i) {
       const double v2 = s.velocity.x[i] * s.velocity.x[i] + s.velocity.y[i] * s.velocity.y[i] +
                         s.velocity.z[i] * s.velocity.z[i];
@@ -412,14 +455,23 @@ DemDiagnostics DemSystem::diagnostics() const {
                         s.angularVelocity.z[i] * s.angularVelocity.z[i];
       e += 0.5 * s.mass[i] * v2 + 0.5 * w2 / s.invInertia[i];
       m = std::max(m, v2);
+      mb += s.mass[i];
+      p = {p.x + s.mass[i] * s.velocity.x[i], p.y + s.mass[i] * s.velocity.y[i], p.z + s.mass[i] * s.velocity.z[i]};
     }
     ke[b] = e;
     vmax[b] = m;
+    mass[b] = mb;
+    momentum[b] = p;
   }
+  double totalMass_kg = 0.0;
   for (std::size_t b = 0; b < blocks; ++b) {
     d.kineticEnergy_j += ke[b];
     d.maxSpeed_m_s = std::max(d.maxSpeed_m_s, vmax[b]);
+    totalMass_kg += mass[b];
+    d.momentum_kg_m_s = {d.momentum_kg_m_s.x + momentum[b].x, d.momentum_kg_m_s.y + momentum[b].y,
+                         d.momentum_kg_m_s.z + momentum[b].z};
   }
+  d.weight_N = totalMass_kg * config_.gravity_m_s2;
   d.maxSpeed_m_s = std::sqrt(d.maxSpeed_m_s);
   d.maxOverlapFraction = lastStats_.maxOverlapFraction;
   d.contactsPerParticle = n ? (2.0 * lastStats_.pairContacts + lastStats_.wallContacts) / n : 0.0;

@@ -3,6 +3,8 @@
 // every step and stops with an InstabilityError that names the particle, the step and the cause.
 #pragma once
 
+#include <algorithm>
+#include <iterator>
 #include <memory>
 #include <vector>
 
@@ -19,9 +21,23 @@ struct DemDiagnostics {
   double maxOverlapFraction = 0.0;  // largest overlap / diameter this step
   double contactsPerParticle = 0.0; // 2 * pair contacts / N  (+ wall contacts / N)
   double maxSpeed_m_s = 0.0;
+  Vec momentum_kg_m_s = {0.0, 0.0, 0.0};  // sum_i m_i v_i
+  double weight_N = 0.0;                  // sum_i m_i g
   std::uint64_t neighbourBuilds = 0;
   std::uint64_t rowSorts = 0;       // re-sorts of the rows by position (contact.sort_interval_steps)
   std::uint64_t farPairContacts = 0;  // touching pairs beyond their block's reach this step (serial)
+};
+
+// The total forces on the particles of one step (N), the ones that advanced the state that step:
+// each wall's contact force (physics.md 3) and the external models' force (the gas: drag +
+// pressure gradient + the drag response handed on, physics.md 5.6). The pair forces cancel in
+// pairs and gravity is -W e_z, so with F_k = external + sum of walls at step k, over the steps
+// k0..k1-1 of an interval h sum_k (F_k - W e_z) = P(k1) - P(k0) up to the integrator's end terms
+// (AB3, physics.md 6.1: sum_i m_i h [11 (a_k1-1 - a_k0-1) - 5 (a_k1-2 - a_k0-2)] / 12). Each sum
+// runs over fixed chunks of rows added in chunk order: the same bits for any thread count.
+struct ParticleForceTotals {
+  Vec wall_N[wallCount] = {};
+  Vec external_N = {0.0, 0.0, 0.0};
 };
 
 // Where the wall time goes (the benchmark's profile: pair, neighbour, integrate).
@@ -59,6 +75,13 @@ class DemSystem {
   ContactForces& contacts() noexcept { return contacts_; }
   const ContactForces& contacts() const noexcept { return contacts_; }
   const ContactStats& lastContacts() const noexcept { return lastStats_; }
+  // The forces of the last step (zeros before the first).
+  ParticleForceTotals lastForceTotals() const noexcept {
+    ParticleForceTotals t;
+    std::copy(std::begin(lastStats_.wallForce_N), std::end(lastStats_.wallForce_N), std::begin(t.wall_N));
+    t.external_N = lastExternalForce_N_;
+    return t;
+  }
   DemTimings timings() const noexcept {
     DemTimings t = timings_;
     t.pair_s = contacts_.pairSeconds;
@@ -95,6 +118,10 @@ class DemSystem {
   DeferredForce deferred_;                  // its force for this step (empty without one)
   Vec3Array force_, torque_;
   ContactStats lastStats_;
+  Vec lastExternalForce_N_ = {0.0, 0.0, 0.0};
+  // Per chunk of rows of the AB3 pass: its wall tally and its sum of the deferred external force.
+  std::vector<WallTally> chunkWalls_;
+  std::vector<Vec> chunkExternal_;
   DemTimings timings_;
   bool verletPrimed_ = false;
   // Set by the AB3 pass, which also checks each particle's displacement and escape on the way:

@@ -5,6 +5,7 @@
 // loop. Made by ContactForces::wallKernel(), which owns the springs.
 #pragma once
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 
@@ -16,10 +17,23 @@ namespace fbmr::dem {
 // Wall identifiers, also the index of each wall's tangential spring per particle.
 enum Wall : int { wallCylinder = 0, wallPlate = 1, wallLid = 2, wallCount = 3 };
 
-// Wall contacts counted and the largest overlap / diameter, per thread, reduced by the caller.
+// Wall contacts counted, the largest overlap / diameter and each wall's total force on the
+// particles (N), per chunk of rows; the caller adds the chunks' tallies in chunk order (merge), so
+// that the totals do not depend on the thread count.
 struct WallTally {
   std::uint64_t contacts = 0;
   double worstOverlapFraction = 0.0;
+  Vec force_N[wallCount] = {};
+
+  void merge(const WallTally& o) noexcept {
+    contacts += o.contacts;
+    worstOverlapFraction = std::max(worstOverlapFraction, o.worstOverlapFraction);
+    for (int w = 0; w < wallCount; ++w) {
+      force_N[w].x += o.force_N[w].x;
+      force_N[w].y += o.force_N[w].y;
+      force_N[w].z += o.force_N[w].z;
+    }
+  }
 };
 
 struct WallKernel {
@@ -68,6 +82,7 @@ struct WallKernel {
                           dt_s);
       sx[wall][i] = spring.x; sy[wall][i] = spring.y; sz[wall][i] = spring.z;
       f.x += r.force.x; f.y += r.force.y; f.z += r.force.z;
+      tally.force_N[wall].x += r.force.x; tally.force_N[wall].y += r.force.y; tally.force_N[wall].z += r.force.z;
       t.x += Ri * r.nCrossFt.x; t.y += Ri * r.nCrossFt.y; t.z += Ri * r.nCrossFt.z;
     }
   }

@@ -1,10 +1,12 @@
 // Small builders for DEM tests: a few particles, the paper's material, no scene file needed.
 #pragma once
 
+#include <utility>
 #include <vector>
 
 #include "simulate/dem/dem_config.h"
 #include "simulate/dem/dem_system.h"
+#include "simulate/dem/external_force.h"
 
 namespace fbmr::dem::testing {
 
@@ -36,5 +38,24 @@ inline ParticleState makeState(const std::vector<P>& ps, double density = 900.0)
   }
   return s;
 }
+
+// A force held per particle (as the gas coupling holds its forces between refreshes), added by the
+// DEM's integrator (deferred) or by addForces itself.
+class HeldForce final : public ExternalForce {
+ public:
+  HeldForce(std::vector<double> fx, std::vector<double> fz, bool defer)
+      : fx_(std::move(fx)), fy_(fx_.size(), 0.0), fz_(std::move(fz)), defer_(defer) {}
+  void addForces(const ParticleState& s, Vec3Array& f) override {
+    if (deferred_) return;
+    for (std::size_t i = 0; i < s.size(); ++i) f.x[i] += fx_[i], f.y[i] += fy_[i], f.z[i] += fz_[i];
+  }
+  bool rowsMayBeReordered() const override { return true; }
+  bool deferForce() override { return deferred_ = defer_; }
+  DeferredForce deferredForce() const override { return {fx_, fy_, fz_}; }
+
+ private:
+  std::vector<double> fx_, fy_, fz_;
+  bool defer_, deferred_ = false;
+};
 
 }  // namespace fbmr::dem::testing

@@ -323,25 +323,6 @@ TEST(Hazards, ANonFiniteVelocityStopsTheRunNamingTheParticle) {
   }
 }
 
-// A force held per particle (as the gas coupling holds its forces between refreshes), added by the
-// DEM's integrator (deferred) or by addForces itself.
-class HeldForce final : public ExternalForce {
- public:
-  HeldForce(std::vector<double> fx, std::vector<double> fz, bool defer)
-      : fx_(std::move(fx)), fy_(fx_.size(), 0.0), fz_(std::move(fz)), defer_(defer) {}
-  void addForces(const ParticleState& s, Vec3Array& f) override {
-    if (deferred_) return;
-    for (std::size_t i = 0; i < s.size(); ++i) f.x[i] += fx_[i], f.y[i] += fy_[i], f.z[i] += fz_[i];
-  }
-  bool rowsMayBeReordered() const override { return true; }
-  bool deferForce() override { return deferred_ = defer_; }
-  DeferredForce deferredForce() const override { return {fx_, fy_, fz_}; }
-
- private:
-  std::vector<double> fx_, fy_, fz_;
-  bool defer_, deferred_ = false;
-};
-
 TEST(ExternalForce, AForceTheIntegratorAddsGivesTheAnalyticTrajectoryAndMatchesAddForces) {
   // Two particles apart under gravity and a held force: particle 0 lifted by 1.5 m g and pushed by
   // 0.2 m g sideways (a = (1.962, 0, 4.905) m/s^2), particle 1 by 0.5 m g (a_z = -4.905 m/s^2);
@@ -356,7 +337,7 @@ TEST(ExternalForce, AForceTheIntegratorAddsGivesTheAnalyticTrajectoryAndMatchesA
       c.domainHeight_m = 1.0;
       DemSystem sys(c, testing::makeState({{0, 0, 0.3, 0, 0, 0}, {0.01, 0, 0.6, 0, 0, 0}}));
       const double mg = sys.state().mass[0] * 9.81;
-      HeldForce held({0.2 * mg, 0.0}, {1.5 * mg, 0.5 * mg}, defer == 1);
+      testing::HeldForce held({0.2 * mg, 0.0}, {1.5 * mg, 0.5 * mg}, defer == 1);
       sys.addExternalForce(&held);
       sys.run(16000);
       const auto& s = sys.state();

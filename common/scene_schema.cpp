@@ -145,6 +145,8 @@ std::vector<KeySpec> buildSchema() {
       // --- [run] ----------------------------------------------------------------------------------
       real("run.duration_s", 1.0, positive(), "simulated time, s (output starts at settle_s)"),
       real("run.settle_s", 0.0, nonNegative(), "start-up time discarded before any output, s"),
+      boolean("run.stop_after_mr", false,
+              "end the run with the last MR window of the member's block instead of at run.duration_s"),
 
       // --- [output.frames]: coarse snapshots for time averaging -------------------------------
       real("output.frames.interval_s", 0.01, positive(), "time between frames, s"),

@@ -171,7 +171,7 @@ void runDem(StageEnv& env, const Scene& scene) {
   OutputSchedule schedule = OutputSchedule::fromScene(scene);
   auto out = openStageOutputs(env, scene);
   const double dt = config.timeStep_s;
-  const auto lastStep = static_cast<std::uint64_t>(std::llround(scene.getDouble("run.duration_s") / dt));
+  const auto lastStep = static_cast<std::uint64_t>(std::llround(schedule.duration_s() / dt));
   const std::uint64_t firstStep = sys.state().step;
   const std::string checkpointPath = a.count("checkpoint") ? a["checkpoint"].as<std::string>() : "";
   const double checkpointEvery = a.count("checkpoint-interval-s") ? a["checkpoint-interval-s"].as<double>() : 0.0;

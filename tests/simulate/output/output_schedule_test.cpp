@@ -132,6 +132,51 @@ TEST(OutputSchedule, DurationTooShortForTheWindows) {
                  {"run.duration_s = 0.573", "too short for 8 excitations", "needs at least 0.57338 s"});
 }
 
+TEST(OutputSchedule, AMemberPublishesItsBlockOfTheScheduleNumberedGlobally) {
+  // 8 excitations in 3 members: blocks [0, 2), [2, 5), [5, 8) (floor(k N / M), common/study.h).
+  const std::vector<std::pair<std::uint32_t, std::uint32_t>> blocks{{0, 2}, {2, 5}, {5, 8}};
+  std::vector<std::uint32_t> seen;
+  for (std::uint32_t k = 0; k < 3; ++k) {
+    OutputSchedule s = schedule(c_mrScene, {"study.members=3", "study.member=" + std::to_string(k)});
+    ASSERT_TRUE(s.mr().has_value());
+    EXPECT_EQ(s.mr()->firstWindow, blocks[k].first);
+    EXPECT_EQ(s.mr()->endWindow(), blocks[k].second);
+    std::uint32_t window = blocks[k].first;
+    for (const OutputEvent& e : drain(s)) {
+      if (e.kind != OutputEvent::Kind::mrSample) continue;
+      if (e.sample == 0) {
+        ASSERT_EQ(e.window, window) << "member " << k;
+        seen.push_back(e.window);
+        ++window;
+      }
+      // The member's own run: its first window starts at settle_s.
+      ASSERT_NEAR(e.time_s, 0.5 + 0.01 * (e.window - blocks[k].first) + 1e-5 * e.sample, 1e-12);
+    }
+    EXPECT_EQ(window, blocks[k].second);
+  }
+  EXPECT_EQ(seen, (std::vector<std::uint32_t>{0, 1, 2, 3, 4, 5, 6, 7})) << "the blocks partition the schedule";
+}
+
+TEST(OutputSchedule, StopAfterMrEndsTheRunWithTheLastWindow) {
+  // Member 1 of 2 of 8 excitations: windows 4-7 from t = 0.5, the last ending at
+  // 0.5 + 3 x 0.01 + 0.00338 = 0.53338 s, whatever run.duration_s says.
+  OutputSchedule s = schedule(c_mrScene, {"run.stop_after_mr=true", "run.duration_s=100", "study.members=2",
+                                          "study.member=1"});
+  EXPECT_NEAR(s.duration_s(), 0.53338, 1e-12);
+  EXPECT_EQ(s.frameCount(), 4u) << "frames at 0.50, 0.51, 0.52, 0.53";
+  EXPECT_NEAR(s.lastEventTime_s(), 0.53338, 1e-12);
+  EXPECT_EQ(schedule(c_mrScene).duration_s(), 0.6) << "without it the run ends at run.duration_s";
+  expectContains(scheduleError("[run]\nstop_after_mr = true\n"),
+                 {"s.toml: run.stop_after_mr = true", "no [mr] table"});
+  expectContains(scheduleError(c_mrScene, {"study.members=9"}),
+                 {"study.members = 9", "more members than the 8 excitations"});
+}
+
+TEST(OutputSchedule, AFrameIntervalTooSmallToCountIsRefused) {
+  expectContains(scheduleError("[run]\nduration_s = 1e30\n[output.frames]\ninterval_s = 1e-300\n"),
+                 {"output.frames.interval_s = 1e-300", "more than can be counted"});
+}
+
 TEST(OutputSchedule, WindowMustBeShorterThanTheExcitationInterval) {
   const std::string equal = scheduleError("[run]\nduration_s = 100.0\n[mr]\nwindow_s = 0.01\n");
   expectContains(equal, {"s.toml: mr.window_s = 0.01", "must be shorter than mr.excitation_interval_s = 0.01"});

@@ -15,6 +15,7 @@ packages=(
   libgtest-dev
   libtomlplusplus-dev
   python3 python3-matplotlib python3-h5py python3-numpy
+  snakemake
 )
 
 missing=()

@@ -10,7 +10,8 @@ foreach(t
     quick_pipeline
     dem_pipeline
     coupled_pipeline
-    coupled_force_balance)
+    coupled_force_balance
+    study_workflow)
   fbmr_add_script_test(NAME pipeline_${t} SCRIPT tests/pipelines/${t}_test.sh TIMEOUT 180)
 endforeach()
 

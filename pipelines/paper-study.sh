@@ -1,0 +1,54 @@
+#!/usr/bin/env bash
+# The paper's study in one command (docs/study.md): M members, each its own packed bed acquiring
+# its block of one phase-encode schedule, merged, compared (Table 5), with a noise floor and a
+# report, as a Snakemake workflow (pipelines/study/Snakefile). Rerunning the same command after
+# an interruption redoes only what is missing.
+#
+#   pipelines/paper-study.sh --preset fast --members 4 --out DIR [--cores N] [--scene S]
+#                            [--set table.key=value ...] [--seed K] [--slurm] [-- SNAKEMAKE-ARGS]
+#   --preset NAME|FILE   scenes/presets/NAME.toml (paper, fast, preview) or a preset file
+#   --slurm              run each pack and member as a Slurm job (profile pipelines/study/slurm)
+set -euo pipefail
+here=$(cd "$(dirname "$0")/.." && pwd)
+die() { echo "paper-study.sh: $*" >&2; exit 2; }
+
+preset="" members=1 out="" cores=$(nproc) scene="$here/scenes/paper.toml" seed=1 slurm=0 sets=() extra=()
+while (($#)); do
+  case $1 in
+    --preset) preset=${2:?--preset needs a name or file}; shift 2 ;;
+    --members) members=${2:?--members needs a number}; shift 2 ;;
+    --out) out=${2:?--out needs a folder}; shift 2 ;;
+    --cores) cores=${2:?--cores needs a number}; shift 2 ;;
+    --scene) scene=${2:?--scene needs a file}; shift 2 ;;
+    --seed) seed=${2:?--seed needs a number}; shift 2 ;;
+    --set) sets+=("${2:?--set needs table.key=value}"); shift 2 ;;
+    --slurm) slurm=1; shift ;;
+    --) shift; extra=("$@"); break ;;
+    *) die "unknown option '$1' (see the comment at the top of $0)" ;;
+  esac
+done
+[[ -n $out ]] || die "--out DIR is required"
+[[ $members =~ ^[1-9][0-9]*$ ]] || die "--members $members: must be a whole number >= 1"
+[[ $cores =~ ^[1-9][0-9]*$ ]] || die "--cores $cores: must be a whole number >= 1"
+[[ $seed =~ ^[0-9]+$ ]] || die "--seed $seed: must be a whole number"
+[[ -f $scene ]] || die "--scene $scene: no such file"
+if [[ -n $preset && ! -f $preset ]]; then
+  [[ -f $here/scenes/presets/$preset.toml ]] || die "--preset $preset: neither a file nor one of: $(ls "$here/scenes/presets" | sed 's/\.toml$//' | tr '\n' ' ')"
+  preset=$here/scenes/presets/$preset.toml
+fi
+for s in "${sets[@]:-}"; do [[ -z $s || $s == *=* ]] || die "--set $s: expected table.key=value"; done
+bin=$(realpath -m "${BUILD_DIR:-$here/build}")/bin
+for exe in simulate mrsim average compare; do
+  [[ -x $bin/$exe ]] || die "$bin/$exe not found: run scripts/setup.sh first"
+done
+command -v snakemake >/dev/null || die "snakemake not found: run scripts/setup.sh first"
+mkdir -p "$out"
+threads=$(( cores < 2 ? 1 : 2 ))
+profile=()
+((slurm)) && profile=(--profile "$here/pipelines/study/slurm")
+# Config values go to Snakemake as one argv word each (never through a shell or program text).
+config=(scene="$(realpath "$scene")" members="$members" seed="$seed" threads="$threads" bin="$bin")
+[[ -n $preset ]] && config+=(preset="$(realpath "$preset")")
+((${#sets[@]})) && config+=(set="${sets[*]}")
+exec snakemake -s "$here/pipelines/study/Snakefile" --directory "$out" --cores "$cores" \
+  --rerun-incomplete --config "${config[@]}" "${profile[@]}" "${extra[@]}"

@@ -6,7 +6,7 @@
 #
 #   run-member.sh BIN DIR MEMBERS MEMBER THREADS --scene S [--preset P] [--set k=v ...]
 # Reads DIR/bed.h5; writes DIR/mr.h5, DIR/average.h5 and DIR/timing.txt (wall and simulated
-# time), each only when complete.
+# time), each only when complete; with RECORD=1 also the frames, DIR/recording.h5.
 set -euo pipefail
 bin=${1:?usage: run-member.sh BIN DIR MEMBERS MEMBER THREADS SCENE-ARGS...}
 dir=${2:?} members=${3:?} member=${4:?} threads=${5:?}
@@ -30,7 +30,9 @@ start=$(date +%s.%N)
 pids+=($!)
 "$bin/average" "${scene_args[@]}" "${study[@]}" --from "$endpoint" --out "$dir/average.h5" --timeout-s 600 &
 pids+=($!)
-"$bin/simulate" "${scene_args[@]}" "${study[@]}" --set "particles.from_file=$dir/bed.h5" \
+record=()
+[[ ${RECORD:-0} == 1 ]] && record=(--record "$dir/recording.h5")
+"$bin/simulate" "${scene_args[@]}" "${study[@]}" --set "particles.from_file=$dir/bed.h5" "${record[@]}" \
   --set run.stop_after_mr=true --threads "$threads" --publish "$endpoint" --wait 2 | tee "$dir/simulate.out"
 for p in "${pids[@]}"; do wait "$p"; done
 pids=()

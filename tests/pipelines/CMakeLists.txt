@@ -11,7 +11,8 @@ foreach(t
     dem_pipeline
     coupled_pipeline
     coupled_force_balance
-    study_workflow)
+    study_workflow
+    accuracy_cost)
   fbmr_add_script_test(NAME pipeline_${t} SCRIPT tests/pipelines/${t}_test.sh TIMEOUT 180)
 endforeach()
 

@@ -1,0 +1,48 @@
+#!/usr/bin/env bash
+# What accuracy costs in time (docs/accuracy-cost.md): the reference (scene + preset) on two
+# packings and one run per fidelity knob (pipelines/accuracy/knobs.toml) on the first, all with
+# the same phase-encode schedule, as a Snakemake workflow (pipelines/accuracy/Snakefile); writes
+# OUT/accuracy.csv and OUT/accuracy.png. Rerunning after an interruption redoes what is missing.
+#
+#   pipelines/accuracy-cost.sh --preset paper --out DIR [--scene S] [--knobs FILE]
+#                              [--only "NAME ..."] [--cores N] [--seed K] [-- SNAKEMAKE-ARGS]
+set -euo pipefail
+here=$(cd "$(dirname "$0")/.." && pwd)
+die() { echo "accuracy-cost.sh: $*" >&2; exit 2; }
+
+preset="" out="" cores=$(nproc) scene="$here/scenes/paper.toml" seed=1 knobs="$here/pipelines/accuracy/knobs.toml"
+only="" extra=()
+while (($#)); do
+  case $1 in
+    --preset) preset=${2:?--preset needs a name or file}; shift 2 ;;
+    --out) out=${2:?--out needs a folder}; shift 2 ;;
+    --scene) scene=${2:?--scene needs a file}; shift 2 ;;
+    --knobs) knobs=${2:?--knobs needs a file}; shift 2 ;;
+    --only) only=${2:?--only needs knob names}; shift 2 ;;
+    --cores) cores=${2:?--cores needs a number}; shift 2 ;;
+    --seed) seed=${2:?--seed needs a number}; shift 2 ;;
+    --) shift; extra=("$@"); break ;;
+    *) die "unknown option '$1' (see the comment at the top of $0)" ;;
+  esac
+done
+[[ -n $out ]] || die "--out DIR is required"
+[[ $cores =~ ^[1-9][0-9]*$ ]] || die "--cores $cores: must be a whole number >= 1"
+[[ $seed =~ ^[0-9]+$ ]] || die "--seed $seed: must be a whole number"
+[[ -f $scene ]] || die "--scene $scene: no such file"
+[[ -f $knobs ]] || die "--knobs $knobs: no such file"
+if [[ -n $preset && ! -f $preset ]]; then
+  [[ -f $here/scenes/presets/$preset.toml ]] || die "--preset $preset: neither a file nor one of: $(ls "$here/scenes/presets" | sed 's/\.toml$//' | tr '\n' ' ')"
+  preset=$here/scenes/presets/$preset.toml
+fi
+bin=$(realpath -m "${BUILD_DIR:-$here/build}")/bin
+for exe in simulate mrsim average compare; do
+  [[ -x $bin/$exe ]] || die "$bin/$exe not found: run scripts/setup.sh first"
+done
+command -v snakemake >/dev/null || die "snakemake not found: run scripts/setup.sh first"
+mkdir -p "$out"
+threads=$(( cores < 2 ? 1 : 2 ))
+config=(scene="$(realpath "$scene")" seed="$seed" threads="$threads" bin="$bin" knobs="$(realpath "$knobs")")
+[[ -n $preset ]] && config+=(preset="$(realpath "$preset")")
+[[ -n $only ]] && config+=(only="$only")
+exec snakemake -s "$here/pipelines/accuracy/Snakefile" --directory "$out" --cores "$cores" \
+  --rerun-incomplete --config "${config[@]}" "${extra[@]}"

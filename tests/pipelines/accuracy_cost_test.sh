@@ -1,0 +1,35 @@
+#!/usr/bin/env bash
+# The accuracy-cost workflow end to end (pipelines/accuracy-cost.sh -> Snakemake) on the tiny
+# coupled bed with two knob settings: the CSV has every column and a row per run, the reference
+# against itself deviates by exactly zero, a knob that changes only the MR model (T2* off)
+# changes only the MR-type map, and the plot is written.
+set -euo pipefail
+source "$(dirname "$0")/lib.sh" "$@"
+export BUILD_DIR="$BUILD"
+"$SRC/pipelines/accuracy-cost.sh" --scene "$SRC/tests/pipelines/scenes/coupled_tiny.toml" \
+  --preset "$SRC/tests/pipelines/scenes/accuracy_tiny_preset.toml" --only "gas2_refresh10 mr_no_t2star" \
+  --cores 2 --out "$WORK/acc" >"$WORK/acc.log" 2>&1 || { cat "$WORK/acc.log"; fail "accuracy-cost.sh failed"; }
+[[ -s $WORK/acc/accuracy.png ]] || fail "no accuracy.png"
+$PY - "$WORK/acc/accuracy.csv" <<'PYEOF'
+import csv, math, sys
+rows = {(r["run"], r["bed"]): r for r in csv.DictReader(open(sys.argv[1]))}
+assert set(rows) == {("reference", "bed0"), ("reference", "bed1"), ("gas2_refresh10", "bed0"),
+                     ("mr_no_t2star", "bed0")}, sorted(rows)
+maps = ["mr_type", "frame1", "frame2", "particle_tophat", "particle_gaussian", "particle_volume_gaussian"]
+columns = (["run", "bed", "wall_h_per_simulated_s", "simulated_s", "pressure_drop_mean_pa", "pressure_drop_std_pa",
+            "bed_height_mean_m", "table5_pixels"] + [f"d2_{m}_m2_s2" for m in maps] + [f"pixels_{m}" for m in maps]
+           + [f"table5_{m}_m2_s2" for m in maps[1:]])
+for key, r in rows.items():
+    missing = [c for c in columns if c not in r or r[c] == ""]
+    assert not missing, f"{key}: columns missing {missing}"
+    assert float(r["wall_h_per_simulated_s"]) > 0 and math.isfinite(float(r["pressure_drop_mean_pa"])), r
+ref = rows[("reference", "bed0")]
+assert all(float(ref[f"d2_{m}_m2_s2"]) == 0.0 for m in maps), "the reference against itself is not exactly zero"
+noise = rows[("reference", "bed1")]
+assert all(float(noise[f"d2_{m}_m2_s2"]) > 0 for m in maps), "a second packing gave the same maps"
+t2 = rows[("mr_no_t2star", "bed0")]
+assert float(t2["d2_mr_type_m2_s2"]) > 0, "T2* off did not change the MR-type map"
+assert all(float(t2[f"d2_{m}_m2_s2"]) == 0.0 for m in maps[1:]), "T2* off changed a particle or frame map"
+print("accuracy.csv ok:", {k[0] + "/" + k[1]: float(r["d2_mr_type_m2_s2"]) for k, r in rows.items()})
+PYEOF
+echo "PASS accuracy_cost"

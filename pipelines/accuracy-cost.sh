@@ -44,5 +44,6 @@ threads=$(( cores < 2 ? 1 : 2 ))
 config=(scene="$(realpath "$scene")" seed="$seed" threads="$threads" bin="$bin" knobs="$(realpath "$knobs")")
 [[ -n $preset ]] && config+=(preset="$(realpath "$preset")")
 [[ -n $only ]] && config+=(only="$only")
-exec snakemake -s "$here/pipelines/accuracy/Snakefile" --directory "$out" --cores "$cores" \
+source "$here/pipelines/study/run-snakemake.sh"
+run_snakemake -s "$here/pipelines/accuracy/Snakefile" --directory "$out" --cores "$cores" \
   --rerun-incomplete --config "${config[@]}" "${extra[@]}"

@@ -50,5 +50,6 @@ profile=()
 config=(scene="$(realpath "$scene")" members="$members" seed="$seed" threads="$threads" bin="$bin")
 [[ -n $preset ]] && config+=(preset="$(realpath "$preset")")
 ((${#sets[@]})) && config+=(set="${sets[*]}")
-exec snakemake -s "$here/pipelines/study/Snakefile" --directory "$out" --cores "$cores" \
+source "$here/pipelines/study/run-snakemake.sh"
+run_snakemake -s "$here/pipelines/study/Snakefile" --directory "$out" --cores "$cores" \
   --rerun-incomplete --config "${config[@]}" "${profile[@]}" "${extra[@]}"

@@ -10,10 +10,14 @@ foreach(t
     quick_pipeline
     dem_pipeline
     coupled_pipeline
-    coupled_force_balance
+    coupled_force_balance)
+  fbmr_add_script_test(NAME pipeline_${t} SCRIPT tests/pipelines/${t}_test.sh TIMEOUT 180)
+endforeach()
+# Workflows of several coupled runs each: about a minute on an idle machine, several when loaded.
+foreach(t
     study_workflow
     accuracy_cost)
-  fbmr_add_script_test(NAME pipeline_${t} SCRIPT tests/pipelines/${t}_test.sh TIMEOUT 180)
+  fbmr_add_script_test(NAME pipeline_${t} SCRIPT tests/pipelines/${t}_test.sh TIMEOUT 900)
 endforeach()
 
 # Validation tier: minutes each, out of the default run (scripts/test.sh -L long runs them).

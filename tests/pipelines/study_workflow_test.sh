@@ -40,13 +40,20 @@ PYEOF
 "${STUDY[@]}" --out "$WORK/study" >"$WORK/again.log" 2>&1 || { cat "$WORK/again.log"; fail "the rerun failed"; }
 grep -q "Nothing to be done" "$WORK/again.log" || { cat "$WORK/again.log"; fail "the rerun of a finished study did work"; }
 
-# Interrupted while a member runs, then finished by the same command.
+# Interrupted while a member runs, then finished by the same command (on the same beds, so the
+# study starts at its members).
+mkdir -p "$WORK/cut/member0" "$WORK/cut/member1"
+cp "$WORK/study/member0/bed.h5" "$WORK/cut/member0/"
+cp "$WORK/study/member1/bed.h5" "$WORK/cut/member1/"
 "${STUDY[@]}" --out "$WORK/cut" >"$WORK/cut.log" 2>&1 &
 PIDS+=($!); CUT=$!
 wait_for_line "$WORK/cut.log" "rule member:" --pid $CUT --timeout-s 120
 kill -TERM $CUT
 rc=0; wait $CUT || rc=$?
 ((rc != 0)) || fail "the interrupted study exited 0"
+# Nothing outlives the command: no stage of the cut member still runs (their streams live in
+# the member folders, so their command lines name the study folder).
+if pgrep -f "$WORK/cut/" >/dev/null; then pgrep -fa "$WORK/cut/" >&2; fail "stages outlived the stopped study"; fi
 [[ ! -e $WORK/cut/report.md ]] || fail "an interrupted study left a report"
 "${STUDY[@]}" --out "$WORK/cut" >"$WORK/resume.log" 2>&1 || { cat "$WORK/resume.log"; fail "the resumed study failed"; }
 [[ -s $WORK/cut/report.md ]] || fail "the resumed study wrote no report"

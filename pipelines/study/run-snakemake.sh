@@ -1,0 +1,25 @@
+# Sourced by paper-study.sh and accuracy-cost.sh: run_snakemake ARGS... runs Snakemake in a
+# process group of its own and, on SIGINT or SIGTERM (Ctrl-C, a cluster's time limit, kill),
+# stops that whole group, Snakemake and the stages of its running jobs together, so that nothing
+# outlives the command. Snakemake then removes the running jobs' incomplete outputs, and the same
+# command later redoes only what is missing. Returns Snakemake's exit status (non-zero if stopped).
+run_snakemake() {
+  setsid snakemake "$@" &
+  local child=$! rc=0
+  trap 'kill -TERM -- "-'"$child"'" 2>/dev/null || true' INT TERM
+  while :; do
+    rc=0
+    wait "$child" || rc=$?
+    kill -0 "$child" 2>/dev/null || break
+  done
+  trap - INT TERM
+  # Snakemake may exit before the stages of its jobs have: wait for the whole group, for at most
+  # a minute, then kill what is left.
+  local waited=0
+  while kill -0 -- "-$child" 2>/dev/null; do
+    if ((waited >= 300)); then kill -KILL -- "-$child" 2>/dev/null || true; break; fi
+    sleep 0.2
+    waited=$((waited + 1))
+  done
+  return "$rc"
+}

@@ -1,5 +1,6 @@
 # DEM tests (physics.md 11): analytic collisions, walls, rolling, packing, restart, threads, SIMD lanes.
 fbmr_add_gtest(NAME dem_collision_test SOURCES collision_test.cpp LIBS fbmr_dem)
+fbmr_add_gtest(NAME dem_impact_test SOURCES impact_test.cpp LIBS fbmr_dem)
 fbmr_add_gtest(NAME dem_wall_test SOURCES wall_test.cpp LIBS fbmr_dem)
 fbmr_add_gtest(NAME dem_system_test SOURCES system_test.cpp LIBS fbmr_dem fbmr_simulate)
 fbmr_add_gtest(NAME dem_lanes_test SOURCES lanes_test.cpp LIBS fbmr_dem)

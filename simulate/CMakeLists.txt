@@ -40,10 +40,11 @@ add_library(fbmr_fluid
   fluid/gas_faces.cpp
   fluid/gas_properties.cpp
   fluid/gas_solver.cpp
+  fluid/least_squares_stencils.cpp
   fluid/voidage.cpp
   fluid/voidage_grid.cpp
 )
-target_link_libraries(fbmr_fluid PUBLIC fbmr_common PRIVATE OpenMP::OpenMP_CXX)
+target_link_libraries(fbmr_fluid PUBLIC fbmr_common PRIVATE OpenMP::OpenMP_CXX Eigen3::Eigen)
 fbmr_warnings(fbmr_fluid)
 
 # Two-way gas-particle coupling (issue 5): the gas solver as a DEM external force.

@@ -4,6 +4,8 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "common/errors.h"
+
 namespace fbmr::fluid {
 namespace {
 
@@ -40,7 +42,7 @@ GasSolver::GasSolver(const CylindricalGrid& grid, GasConfig config) : faces_(gri
     v->assign(n, 0.0);
   eps_.assign(n, 1.0);
   const std::size_t nTop = faces_.top().size();
-  for (auto* v : {&rhoB_, &uxB_, &uyB_, &wB_, &latMass_, &latMx_, &latMy_, &latMz_, &latPx_, &latPy_}) v->assign(nTop, 0.0);
+  for (auto* v : {&rhoB_, &uxB_, &uyB_, &wB_, &latMass_, &latMx_, &latMy_, &latMz_}) v->assign(nTop, 0.0);
   for (auto& h : rhs_)
     for (auto& f : h) f.assign(n, 0.0);
   cellPack_.assign(c_packStride * n, 0.0);
@@ -53,18 +55,19 @@ GasSolver::GasSolver(const CylindricalGrid& grid, GasConfig config) : faces_(gri
   for (std::size_t c = 0; c < n; ++c) cellFaceOffset_[c + 1] += cellFaceOffset_[c];
   cellFace_.resize(cellFaceOffset_[n]);
   cellSign_.resize(cellFaceOffset_[n]);
-  cellFaceArea_.resize(cellFaceOffset_[n]);
   cellNeighbour_.resize(cellFaceOffset_[n]);
   {
     std::vector<std::uint32_t> fill(cellFaceOffset_.begin(), cellFaceOffset_.end() - 1);
     for (std::uint32_t k = 0; k < interior.size(); ++k) {
       const InteriorFace& f = interior[k];
-      cellFace_[fill[f.left]] = k, cellSign_[fill[f.left]] = 1.0, cellNeighbour_[fill[f.left]] = f.right;
-      cellFaceArea_[fill[f.left]++] = f.area_m2;
-      cellFace_[fill[f.right]] = k, cellSign_[fill[f.right]] = -1.0, cellNeighbour_[fill[f.right]] = f.left;
-      cellFaceArea_[fill[f.right]++] = {-f.area_m2.x, -f.area_m2.y, -f.area_m2.z};
+      cellFace_[fill[f.left]] = k, cellSign_[fill[f.left]] = 1.0, cellNeighbour_[fill[f.left]++] = f.right;
+      cellFace_[fill[f.right]] = k, cellSign_[fill[f.right]] = -1.0, cellNeighbour_[fill[f.right]++] = f.left;
     }
   }
+  if (grid.layers() < 2)
+    throw InputError("fluid.layers = " + std::to_string(grid.layers()) +
+                     ": the gas solver needs at least 2 layers (its least-squares gradients need an axial neighbour)");
+  stencils_ = buildLeastSquaresStencils(faces_, cellFaceOffset_, cellFace_);
   const std::size_t topLayerStart = grid.cellsPerLayer() * (grid.layers() - 1);
   for (std::uint32_t k = 0; k < interior.size(); ++k)
     if (interior[k].left >= topLayerStart && interior[k].right >= topLayerStart) topInPlaneFaces_.push_back(k);
@@ -93,7 +96,7 @@ GasSolver::GasSolver(const CylindricalGrid& grid, GasConfig config) : faces_(gri
     pressure[c] = config_.outletPressure_pa * std::exp(g * (height - faces_.centroids()[c].z) / soundSpeed2_);
   setState(pressure, zero, zero, zero);
   for (std::size_t f = 0; f < nTop; ++f) rhoB_[f] = config_.outletPressure_pa / soundSpeed2_;
-  updatePrimitives();  // the outlet pressure enters the top cells' gradient
+  updatePrimitives();
 }
 
 void GasSolver::setVoidage(std::span<const double> voidage) {
@@ -142,9 +145,10 @@ void GasSolver::setState(std::span<const double> pressure, std::span<const doubl
     mz_[c] = alpha_[c] * uz[c];
   }
   const auto& top = faces_.top();
+  const std::size_t perLayer = faces_.grid().cellsPerLayer();
   for (std::size_t f = 0; f < top.size(); ++f) {
     const std::size_t c = top[f].cell;
-    rhoB_[f] = pressure[c] / soundSpeed2_;
+    rhoB_[f] = (1.5 * pressure[c] - 0.5 * pressure[c - perLayer]) / soundSpeed2_;  // p at z = H, linearly
     uxB_[f] = ux[c];
     uyB_[f] = uy[c];
     wB_[f] = uz[c];
@@ -189,68 +193,45 @@ void GasSolver::updatePrimitives() {
       uyB_[f] = uy_[c];
       wB_[f] = uz_[c];
     }
-  // Green-Gauss, both in one cell loop:
-  //   (grad p)_c = (1/V) sum_f p_f S_f with p_f = (p_L + p_R)/2 (exact area vectors, hazard 13);
-  //   G_c = (1/V) sum_f m_f S_f^T, G_ab = dm_a/dx_b, m_f = (m_L + m_R)/2 (for the momentum
-  //   dissipation only; boundary faces take the cell's own m at the wall and top, the inflow's at
-  //   the bottom).
-  // Each face's values are formed from the cell's and its neighbour's rows (each face twice, but no
-  // face loop writing them out and reading them back: on the coupled bed that pass cost as much as
-  // the flux loop, memory-bound). p_f = (p_c + p_nb) / 2 is (p_L + p_R) / 2 exactly (addition
-  // commutes), and p_f (sign S) = sign (p_f S): the same bits.
+  // The least-squares gradients (least_squares_stencils.h), both in one cell loop:
+  //   (grad p)_c = sum_e a_e (p_nb - p_c),  G_ab = dm_a/dx_b = sum_e (a_e)_b (m_a,nb - m_a,c),
+  // each entry's neighbour read from its row (G only where the momentum dissipation reads it, see
+  // PlaneFace, AxialFace). Each cell's sum runs over its entries in order: the bits of a serial loop.
+  const Vec3d* weight = stencils_.gradient.data();
 #pragma omp parallel for schedule(static) if (parallel)
   for (std::size_t c = 0; c < n; ++c) {
     double gx = 0.0, gy = 0.0, gz = 0.0;
     double G[9] = {};
-    const double* C = pack + c_packStride * c;
+    double* C = pack + c_packStride * c;
     for (std::uint32_t e = cellFaceOffset_[c]; e < cellFaceOffset_[c + 1]; ++e) {
       const double* N = pack + c_packStride * cellNeighbour_[e];
-      const Vec3d& S = cellFaceArea_[e];  // sign S_f, out of this cell
-      const double pf = 0.5 * (C[c_packP] + N[c_packP]);
-      gx += pf * S.x, gy += pf * S.y, gz += pf * S.z;
-      const double mf[3] = {0.5 * (C[c_packM] + N[c_packM]), 0.5 * (C[c_packM + 1] + N[c_packM + 1]),
-                            0.5 * (C[c_packM + 2] + N[c_packM + 2])};
-      // Only what the momentum dissipation reads (see PlaneFace, AxialFace).
-      G[0] += mf[0] * S.x, G[1] += mf[0] * S.y;
-      G[3] += mf[1] * S.x, G[4] += mf[1] * S.y;
-      G[8] += mf[2] * S.z;
+      const Vec3d& a = weight[e];
+      const double dp = N[c_packP] - C[c_packP];
+      gx += a.x * dp, gy += a.y * dp, gz += a.z * dp;
+      const double dm[3] = {N[c_packM] - C[c_packM], N[c_packM + 1] - C[c_packM + 1], N[c_packM + 2] - C[c_packM + 2]};
+      G[0] += dm[0] * a.x, G[1] += dm[0] * a.y;
+      G[3] += dm[1] * a.x, G[4] += dm[1] * a.y;
+      G[8] += dm[2] * a.z;
     }
     gradX_[c] = gx, gradY_[c] = gy, gradZ_[c] = gz;
-    double* out = pack + c_packStride * c + c_packGradM;
-    for (int q = 0; q < 9; ++q) out[q] = G[q];
+    C[c_packGradP] = gx, C[c_packGradP + 1] = gy, C[c_packGradP + 2] = gz;
+    for (int q = 0; q < 9; ++q) C[c_packGradM + q] = G[q];
   }
-  for (const BoundaryFace& f : faces_.wall()) {
-    gradX_[f.cell] += p_[f.cell] * f.area_m2.x;
-    gradY_[f.cell] += p_[f.cell] * f.area_m2.y;
-  }
-  for (const BoundaryFace& f : faces_.bottom()) gradZ_[f.cell] += bottomFacePressure(f) * f.area_m2.z;
-  for (std::size_t f = 0; f < top.size(); ++f) gradZ_[top[f].cell] += soundSpeed2_ * rhoB_[f] * top[f].area_m2.z;
-  auto addMomentum = [&](std::size_t c, const double mf[3], const Vec3d& S) {
-    double* G = pack + c_packStride * c + c_packGradM;
-    for (int a = 0; a < 3; ++a) {
-      G[3 * a + 0] += mf[a] * S.x;
-      G[3 * a + 1] += mf[a] * S.y;
-      G[3 * a + 2] += mf[a] * S.z;
-    }
-  };
-  for (const auto* list : {&faces_.wall(), &faces_.top()})
-    for (const BoundaryFace& f : *list) {
-      const double mf[3] = {mx_[f.cell], my_[f.cell], mz_[f.cell]};
-      addMomentum(f.cell, mf, f.area_m2);
-    }
-  for (const BoundaryFace& f : faces_.bottom()) {
-    const double mf[3] = {0.0, 0.0, inletMassFlux(f)};
-    addMomentum(f.cell, mf, f.area_m2);
-  }
-  const double invV = 1.0 / cellVolume_;
-#pragma omp parallel for schedule(static) if (parallel)
-  for (std::size_t c = 0; c < n; ++c) {
-    gradX_[c] *= invV;
-    gradY_[c] *= invV;
-    gradZ_[c] *= invV;
-    double* r = pack + c_packStride * c;
-    r[c_packGradP] = gradX_[c], r[c_packGradP + 1] = gradY_[c], r[c_packGradP + 2] = gradZ_[c];
-    for (int q = 0; q < 9; ++q) r[c_packGradM + q] *= invV;
+  // The outlet face of each top cell, with the outlet state p_b and m_b = eps_c rho_b u_b (serial:
+  // one face per cell, a fixed order).
+  for (std::size_t t = 0; t < top.size(); ++t) {
+    const std::size_t c = top[t].cell;
+    const Vec3d& a = stencils_.topGradient[t];
+    double* C = pack + c_packStride * c;
+    const double dp = soundSpeed2_ * rhoB_[t] - C[c_packP];
+    gradX_[c] += a.x * dp, gradY_[c] += a.y * dp, gradZ_[c] += a.z * dp;
+    C[c_packGradP] = gradX_[c], C[c_packGradP + 1] = gradY_[c], C[c_packGradP + 2] = gradZ_[c];
+    const double mB = eps_[c] * rhoB_[t];
+    const double dm[3] = {mB * uxB_[t] - C[c_packM], mB * uyB_[t] - C[c_packM + 1], mB * wB_[t] - C[c_packM + 2]};
+    double* G = C + c_packGradM;
+    G[0] += dm[0] * a.x, G[1] += dm[0] * a.y;
+    G[3] += dm[1] * a.x, G[4] += dm[1] * a.y;
+    G[8] += dm[2] * a.z;
   }
 }
 
@@ -281,16 +262,9 @@ inline double GasSolver::interiorMassFlux(const FaceGeometry& f, const double* L
 }
 
 void GasSolver::reconstructVelocity() {
-  // m_rec,c = (1/V) sum_f mdot_f (x_f - x_c), mdot_f outward: exact for a uniform m (the cell's
-  // sum_f (x_f - x_c) S_f^T = V I), and equal to the face fluxes' mean in a steady flow, where the
+  // m_rec,c = sum_f b_f mdot_f,out over the faces that carry a flux (least_squares_stencils.h):
+  // exact for a uniform m, and the mean of the face fluxes in a steady flow, where the
   // cell-centred m may carry an odd-even mode.
-  const auto& centroid = faces_.centroids();
-  auto add = [&](std::size_t c, double mdotOut, const Vec3d& xf) {
-    recUx_[c] += mdotOut * (xf.x - centroid[c].x);
-    recUy_[c] += mdotOut * (xf.y - centroid[c].y);
-    recUz_[c] += mdotOut * (xf.z - centroid[c].z);
-  };
-  const auto& interior = faces_.interior();
   const std::size_t n = recUx_.size();
   const bool parallel = n >= c_minParallelCells;
   const double* pack = cellPack_.data();  // (filled by updatePrimitives for this state)
@@ -299,27 +273,29 @@ void GasSolver::reconstructVelocity() {
         faceValues_[c_faceValues * f.face] = interiorMassFlux(f, pack + c_packStride * f.left, pack + c_packStride * f.right);
       },
       parallel);
+  const Vec3d* weight = stencils_.flux.data();
 #pragma omp parallel for schedule(static) if (parallel)
   for (std::size_t c = 0; c < n; ++c) {
     double x = 0.0, y = 0.0, z = 0.0;
     for (std::uint32_t e = cellFaceOffset_[c]; e < cellFaceOffset_[c + 1]; ++e) {
-      const std::uint32_t k = cellFace_[e];
-      const double mdotOut = cellSign_[e] * faceValues_[c_faceValues * k];
-      const Vec3d& xf = interior[k].centroid_m;
-      x += mdotOut * (xf.x - centroid[c].x);
-      y += mdotOut * (xf.y - centroid[c].y);
-      z += mdotOut * (xf.z - centroid[c].z);
+      const double mdotOut = cellSign_[e] * faceValues_[c_faceValues * cellFace_[e]];
+      x += mdotOut * weight[e].x, y += mdotOut * weight[e].y, z += mdotOut * weight[e].z;
     }
     recUx_[c] = x, recUy_[c] = y, recUz_[c] = z;
   }
-  for (const BoundaryFace& f : faces_.bottom()) add(f.cell, -inletMassFlux(f) * f.areaMagnitude_m2, f.centroid_m);
+  auto add = [&](std::size_t c, double mdotOut, const Vec3d& b) {
+    recUx_[c] += mdotOut * b.x, recUy_[c] += mdotOut * b.y, recUz_[c] += mdotOut * b.z;
+  };
+  const auto& bottom = faces_.bottom();
+  for (std::size_t f = 0; f < bottom.size(); ++f)
+    add(bottom[f].cell, -inletMassFlux(bottom[f]) * bottom[f].areaMagnitude_m2, stencils_.bottomFlux[f]);
   const auto& top = faces_.top();
   for (std::size_t t = 0; t < top.size(); ++t) {
     const std::size_t c = top[t].cell;
-    add(c, eps_[c] * rhoB_[t] * wB_[t] * top[t].areaMagnitude_m2, top[t].centroid_m);
+    add(c, eps_[c] * rhoB_[t] * wB_[t] * top[t].areaMagnitude_m2, stencils_.topFlux[t]);
   }
-  for (std::size_t c = 0; c < recUx_.size(); ++c) {
-    const double inv = 1.0 / (alpha_[c] * cellVolume_);
+  for (std::size_t c = 0; c < n; ++c) {
+    const double inv = 1.0 / alpha_[c];
     recUx_[c] *= inv;
     recUy_[c] *= inv;
     recUz_[c] *= inv;
@@ -337,12 +313,6 @@ void GasSolver::computeRhs() {  // (updatePrimitives has filled cellPack_ for th
   const std::size_t topLayerStart = perLayer * (grid.layers() - 1);
   const double mu = config_.gas.viscosity_pa_s;
   const double momentumDissipation = 0.5 * config_.momentumDissipation * soundSpeed_;  // m/s
-  // Lateral pressure force on top cells (sum over in-plane faces of p_f S_f), for the outlet's
-  // transverse terms.
-  std::vector<double>& latPressX = latPx_;
-  std::vector<double>& latPressY = latPy_;
-  std::fill(latPressX.begin(), latPressX.end(), 0.0);
-  std::fill(latPressY.begin(), latPressY.end(), 0.0);
 
   // Interior faces: each face's mass and momentum fluxes (in parallel), then each cell's sum
   // over its faces in face order, then the top layer's in-plane sums (serial, face order).
@@ -404,8 +374,6 @@ void GasSolver::computeRhs() {  // (updatePrimitives has filled cellPack_ for th
     const std::size_t L = f.left, R = f.right, a = L - topLayerStart, b = R - topLayerStart;
     const double* v = faceValues_.data() + c_faceValues * k;
     const double mdot = v[0], fx = v[1], fy = v[2], fz = v[3];
-    const Vec3d& S = f.area_m2;
-    const double pf = 0.5 * (p_[L] + p_[R]);
     latMass_[a] -= mdot;
     latMass_[b] += mdot;
     latMx_[a] -= fx;
@@ -414,16 +382,7 @@ void GasSolver::computeRhs() {  // (updatePrimitives has filled cellPack_ for th
     latMx_[b] += fx;
     latMy_[b] += fy;
     latMz_[b] += fz;
-    latPressX[a] += pf * S.x;
-    latPressY[a] += pf * S.y;
-    latPressX[b] -= pf * S.x;
-    latPressY[b] -= pf * S.y;
   }
-  for (const BoundaryFace& f : faces_.wall())
-    if (f.cell >= topLayerStart) {
-      latPressX[f.cell - topLayerStart] += p_[f.cell] * f.area_m2.x;
-      latPressY[f.cell - topLayerStart] += p_[f.cell] * f.area_m2.y;
-    }
 
   // Inlet: superficial mass flux rho_c eps_in u_in through each distributor face (physics.md 8.2;
   // eps_in at the face, not the first cell's eps, hazard 21), axial momentum mdot u_in.
@@ -466,8 +425,10 @@ void GasSolver::computeRhs() {  // (updatePrimitives has filled cellPack_ for th
   for (std::size_t t = 0; t < latMass_.size(); ++t) {
     const std::size_t c = topLayerStart + t;
     latMass_[t] *= invV;
-    latMx_[t] = latMx_[t] * invV - eps_[c] * latPressX[t] * invV;
-    latMy_[t] = latMy_[t] * invV - eps_[c] * latPressY[t] * invV;
+    // (The in-plane pressure gradient is the in-layer part of the least squares: the axial
+    // neighbours' offsets have no x, y component, so they do not enter grad_x p, grad_y p.)
+    latMx_[t] = latMx_[t] * invV - eps_[c] * gradX_[c];
+    latMy_[t] = latMy_[t] * invV - eps_[c] * gradY_[c];
     latMz_[t] *= invV;
   }
   netInflow_ = inflow - outflow;

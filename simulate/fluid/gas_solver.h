@@ -16,18 +16,21 @@
 //     a third-difference term that vanishes for any linear pressure (the hydrostatic column is exact);
 //   * momentum dissipation: the central mass flux cannot see an odd-even mode of m either (it
 //     appears behind a layered bed: cell eps u alternated 0.046 / 0.052 between layers); a face pressure
-//       p_diss = - (xi_m c_T / 2) [ (m_R - m_L) . n - n . (G_L + G_R)/2 d_LR ],  G = grad m (Green-Gauss),
+//       p_diss = - (xi_m c_T / 2) [ (m_R - m_L) . n - n . (G_L + G_R)/2 d_LR ],  G = grad m (least squares),
 //     applied as a conservative momentum flux eps_f p_diss S_f, damps it at 2 xi_m c_T / dz and
 //     vanishes for linear m (a uniform superficial flow through a layered bed is untouched);
 //   * momentum advection: first-order upwind in the sign of mdot_f (robust at cell Reynolds numbers
 //     of ~450; its numerical viscosity |u| d / 2 is far below the drag relaxation in the bed);
-//   * pressure: Green-Gauss gradient with face pressure (p_L + p_R)/2, exact area vectors (hazard 13);
+//   * pressure and momentum gradients: weighted least squares over the interior-face neighbours
+//     (least_squares_stencils.h), exact for linear fields in every cell, so the third differences
+//     above vanish for a linear p or m also in the axis sectors and at the annulus interfaces;
 //   * viscous stress: the Laplacian part div(eps mu grad u) of div(eps tau) (physics.md 5.1 lets the
 //     code choose the eps placement; the transpose and dilatation terms are dropped, they vanish for
 //     uniform eps and incompressible flow and are O(1e-3) of the drag here).
 // Boundaries (physics.md 8): full-slip wall (no mass or momentum flux, p_w = p_c); velocity inlet per
 // annulus with the superficial mass flux rho_c eps_in u_in (8.2), face pressure extrapolated linearly
-// from the two bottom cells; characteristic outlet (8.1) with one boundary state (rho_b, u_b) per top
+// from the two bottom cells (the bottom cells' gradients are one-sided, the top cells' include the
+// outlet state); characteristic outlet (8.1) with one boundary state (rho_b, u_b) per top
 // face advanced by the same AB3 step, or a fixed-pressure outlet for comparison (hazard 15).
 #pragma once
 
@@ -38,6 +41,7 @@
 
 #include "simulate/fluid/gas_faces.h"
 #include "simulate/fluid/gas_properties.h"
+#include "simulate/fluid/least_squares_stencils.h"
 
 namespace fbmr {
 class Scene;
@@ -109,6 +113,8 @@ class GasSolver {
   // The response's impulse per cell since it was last handed on (N s), components x, y, z.
   const std::array<std::vector<double>, 3>& responseImpulse() const noexcept { return responseImpulse_; }
   // Overwrites the state (tests: uniform flow, pulses); keeps the voidage. Resets the AB3 history.
+  // The outlet state takes the pressure extrapolated linearly to z = H from the top two cells and
+  // the top cell's velocity.
   void setState(std::span<const double> pressure_pa, std::span<const double> ux, std::span<const double> uy,
                 std::span<const double> uz);
 
@@ -120,7 +126,8 @@ class GasSolver {
     reconstructVelocity();
   }
   // The gas velocity reconstructed from the face mass fluxes (m/s), per cell, as of the last
-  // updateFields(): what the particles' drag uses. On this collocated grid a bed whose voidage
+  // updateFields() (the least-squares fit of least_squares_stencils.h, exact for uniform flow in
+  // every cell): what the particles' drag uses. On this collocated grid a bed whose voidage
   // varies from layer to layer drives an odd-even mode in the cell-centred m (the cell pressure
   // gradient cannot follow a drag that changes from cell to cell; measured on a layered lattice
   // bed: cell eps u alternated 0.046 / 0.052 between layers, the face fluxes gave 0.0500 in every
@@ -137,7 +144,7 @@ class GasSolver {
     const double inv = 1.0 / alpha_[c];
     return {mx_[c] * inv, my_[c] * inv, mz_[c] * inv};
   }
-  // Green-Gauss pressure gradient of the current state (Pa/m), per cell; also what the particles feel.
+  // Least-squares pressure gradient of the current state (Pa/m), per cell; also what the particles feel.
   std::span<const double> pressureGradientX() const noexcept { return gradX_; }
   std::span<const double> pressureGradientY() const noexcept { return gradY_; }
   std::span<const double> pressureGradientZ() const noexcept { return gradZ_; }
@@ -198,7 +205,7 @@ class GasSolver {
   // Runs kernel(FaceGeometry) over every interior face, in parallel on large grids.
   template <class Kernel>
   void forEachFace(const Kernel& kernel, bool parallel) const;
-  // p, u, the Green-Gauss gradients of p and m, and cellPack_, from alpha, m, eps and the outlet state.
+  // p, u, the least-squares gradients of p and m, and cellPack_, from alpha, m and eps.
   void updatePrimitives();
   void computeRhs();            // into rhs_[0]
   // Whether p, u and grad p (updatePrimitives) belong to the current state and voidage: the
@@ -224,8 +231,8 @@ class GasSolver {
   std::vector<std::uint32_t> cellFaceOffset_, cellFace_;
   std::vector<double> cellSign_;  // per entry: +1 if the cell is the face's left cell, -1 if its right
                                  // (a multiply, not a branch: x + (-1) y is x - y exactly)
-  std::vector<Vec3d> cellFaceArea_;  // per entry: cellSign_ times the face's area vector (outward, m^2)
   std::vector<std::uint32_t> cellNeighbour_;  // per entry: the cell on the face's other side
+  LeastSquaresStencils stencils_;  // per entry: gradient and face-flux coefficients
   std::vector<std::uint32_t> topInPlaneFaces_;  // interior faces with both cells in the top layer
   // Per interior face, c_faceValues interleaved values (the flux loop's mass and momentum fluxes;
   // the reconstruction's mass flux): one 32-byte row per face in the per-cell sums, not four arrays.
@@ -245,7 +252,7 @@ class GasSolver {
   std::array<std::vector<double>, 3> responseVelocity_, responseImpulse_;
   // What the face loops read of each cell, one row per cell (three cache lines for the two cells
   // of a face instead of one per field and cell): m, eps, p, u, grad p at the c_pack* offsets, and
-  // the Green-Gauss gradient of m, G_ab = dm_a / dx_b at c_packGradM + 3 a + b.
+  // the least-squares gradient of m, G_ab = dm_a / dx_b at c_packGradM + 3 a + b.
   static constexpr std::size_t c_packM = 0, c_packEps = 3, c_packP = 4, c_packU = 5, c_packGradP = 8,
                                c_packGradM = 12, c_packStride = 24;
   std::vector<double> cellPack_;
@@ -253,7 +260,7 @@ class GasSolver {
   // Outlet boundary state per top face.
   std::vector<double> rhoB_, uxB_, uyB_, wB_;
   // Transverse (in-plane) parts of the top cells' right-hand sides, for the 3D outlet condition.
-  std::vector<double> latMass_, latMx_, latMy_, latMz_, latPx_, latPy_;
+  std::vector<double> latMass_, latMx_, latMy_, latMz_;
   // rhs_[h][field][cell]: h = 0 current, 1 previous, 2 the one before.
   std::array<std::array<std::vector<double>, c_fields>, 3> rhs_;
   std::array<std::array<std::vector<double>, c_outletFields>, 3> outletRhs_;

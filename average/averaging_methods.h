@@ -26,7 +26,7 @@ class Scene;
 
 enum class AveragingMethod { frame1, frame2, particleTophat, particleGaussian, particleVolumeGaussian };
 
-// The registry of method names (one visible list, style.md practice 4).
+// The registry of method names (one visible list, docs/style.md practice 4).
 const std::vector<std::pair<std::string, AveragingMethod>>& averagingMethodRegistry();
 // Parses "frame1,particle_gaussian" (InputError naming an unknown method and listing the known).
 std::vector<AveragingMethod> parseAveragingMethods(const std::string& list);

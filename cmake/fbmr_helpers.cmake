@@ -1,4 +1,4 @@
-# Shared build helpers: one place for warnings and for adding tests (style.md practice 14).
+# Shared build helpers: one place for warnings and for adding tests (docs/style.md practice 14).
 
 # fbmr_warnings(target): the project's warning set, applied per target, never globally.
 # -Wno-restrict: GCC 12 reports false -Wrestrict overlaps inside libstdc++'s std::string code when

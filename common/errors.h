@@ -1,4 +1,4 @@
-// One error policy for the whole project (style.md practice 10).
+// One error policy for the whole project (docs/style.md practice 10).
 // Libraries throw these; only runStage (common/stage.h) prints them and chooses the exit code.
 // Each message is one line that names the input (file, key, endpoint, message) and what is wrong.
 #pragma once

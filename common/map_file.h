@@ -1,4 +1,4 @@
-// Velocity maps in HDF5 (design.md, "HDF5 files"), written by average and mrsim, read by compare:
+// Velocity maps in HDF5 (docs/formats.md), written by average and mrsim, read by compare:
 //   /maps                      attributes: grid (nx, nz, pixel_x_m, pixel_z_m, origin_x_m, origin_z_m)
 //   /maps/<method>/velocity_z  (nz, nx)  m/s, NaN where undefined
 //   /maps/<method>/weight      (nz, nx)  what stands behind each pixel (see weight_meaning)

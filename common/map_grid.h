@@ -1,4 +1,4 @@
-// The one map grid shared by mrsim, average and compare (mr-sequence.md, "Grid").
+// The one map grid shared by mrsim, average and compare (docs/mr-sequence.md, "Grid").
 //
 // Pixel (m, n), m = 0..nx-1 along x, n = 0..nz-1 along z, has its centre at
 //   x_m = (m - (nx-1)/2) * dx,   z_n = (n + 1/2) * dz,

@@ -1,4 +1,4 @@
-// Stream messages (design.md, "Stream protocol"): one header layout, defined once, checked
+// Stream messages (docs/stream.md): one header layout, defined once, checked
 // for size and layout at compile time, decoded in one function that rejects unknown versions.
 //
 // A message is multipart: [topic text][MessageHeader][one contiguous array per field], fields

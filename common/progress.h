@@ -1,4 +1,4 @@
-// Progress lines on stderr for long runs: simulated time, rate, ETA (design.md).
+// Progress lines on stderr for long runs: simulated time, rate, ETA (docs/README.md).
 // Prints at most every interval_s of wall time, and nothing for runs shorter than that.
 #pragma once
 

@@ -1,4 +1,4 @@
-// What produced a file: stored in /provenance of every output (design.md, "HDF5 files").
+// What produced a file: stored in /provenance of every output (docs/formats.md).
 #pragma once
 
 #include <hdf5.h>

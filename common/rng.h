@@ -1,4 +1,4 @@
-// Counter-based random numbers keyed by (seed, stream, index) (style.md practice 13):
+// Counter-based random numbers keyed by (seed, stream, index) (docs/style.md practice 13):
 // the value for one particle never depends on how many threads drew the others.
 #pragma once
 

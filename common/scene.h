@@ -1,4 +1,4 @@
-// Scene files: one TOML file says what to simulate and which effects to include (design.md).
+// Scene files: one TOML file says what to simulate and which effects to include (docs/scenes.md).
 //
 // Every key a scene may hold is declared once, with its type, default and allowed range, in the
 // registry of common/scene_schema.cpp. Loading a scene checks every key against it: an unknown

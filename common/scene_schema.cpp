@@ -1,5 +1,5 @@
 // Every scene key, its type, default, range and unit. Defaults are the paper's values
-// (Tables 1-4, section 3.3) and mr-sequence.md's timeline unless a comment says otherwise.
+// (Tables 1-4, section 3.3) and docs/mr-sequence.md's timeline unless a comment says otherwise.
 #include "common/scene_schema.h"
 
 #include <algorithm>
@@ -63,7 +63,7 @@ std::vector<KeySpec> buildSchema() {
       real("motion.bed_height_m", 0.03, positive(),
            "kinematic: particles fill z in [0, bed_height) and wrap periodically, m"),
 
-      // --- [contact] (paper Table 2; meaning of the damping values: physics.md 2.3) -----------
+      // --- [contact] (paper Table 2; meaning of the damping values: docs/physics.md 2.3) -----------
       choice("contact.model", "hertz_tsuji", {"hertz_tsuji"}, "normal + tangential contact model"),
       real("contact.youngs_modulus_pa", 1.2e8, positive(), "Young's modulus, Pa"),
       real("contact.poisson_ratio", 0.33, halfOpen(0.0, 0.5), "Poisson's ratio"),
@@ -78,7 +78,7 @@ std::vector<KeySpec> buildSchema() {
       real("contact.max_overlap_fraction", 0.05, {0.0, 1.0, false, true},
            "an overlap beyond this fraction of the smaller diameter stops the run (InstabilityError)"),
 
-      // --- [walls]: cylinder wall, distributor plate, optional lid (physics.md 3) ---------------
+      // --- [walls]: cylinder wall, distributor plate, optional lid (docs/physics.md 3) ---------------
       real("walls.youngs_modulus_pa", 1.2e8, positive(), "wall Young's modulus, Pa (default: the particles')"),
       real("walls.poisson_ratio", 0.33, halfOpen(0.0, 0.5), "wall Poisson's ratio"),
       real("walls.friction", 0.1, nonNegative(), "particle-wall Coulomb friction coefficient"),
@@ -99,7 +99,7 @@ std::vector<KeySpec> buildSchema() {
       // --- [gravity]: present => gravity on ------------------------------------------------------
       real("gravity.acceleration_m_s2", 9.81, nonNegative(), "magnitude of g, along -z, m/s^2"),
 
-      // --- [fluid] (paper Tables 3 and 4; physics.md sections 4-8) --------------------------------
+      // --- [fluid] (paper Tables 3 and 4; docs/physics.md sections 4-8) --------------------------------
       choice("fluid.drag", "beetstra", {"beetstra", "wen_yu", "ergun_wen_yu"}, "drag law"),
       real("fluid.superficial_velocity_m_s", 0.6, nonNegative(), "mean superficial inlet velocity, m/s"),
       real("fluid.inlet_velocity_inner_m_s", 1.83, nonNegative(),
@@ -117,9 +117,9 @@ std::vector<KeySpec> buildSchema() {
       integer("fluid.layers", 23, closed(1, 10000), "number of axial layers"),
       real("fluid.layer_height_m", 5e-3, positive(), "height of each layer, m"),
       choice("fluid.voidage_method", "analytic", {"analytic", "voidage_grid"},
-             "particle volume split straight onto the fluid cells, or onto a finer voidage grid first (physics.md 7.4)"),
-      real("fluid.voidage_grid_radial_m", 2.2e-3, positive(), "voidage grid annulus width (physics.md 7.1), m"),
-      real("fluid.voidage_grid_axial_m", 4e-3, positive(), "voidage grid layer height (physics.md 7.1), m"),
+             "particle volume split straight onto the fluid cells, or onto a finer voidage grid first (docs/physics.md 7.4)"),
+      real("fluid.voidage_grid_radial_m", 2.2e-3, positive(), "voidage grid annulus width (docs/physics.md 7.1), m"),
+      real("fluid.voidage_grid_axial_m", 4e-3, positive(), "voidage grid layer height (docs/physics.md 7.1), m"),
       integer("fluid.steps_per_particle_step", 1, closed(1, 1000),
               "gas sub-cycling: one gas step every N particle steps"),
       integer("fluid.coupling_interval_steps", 1, closed(1, 1000),
@@ -127,16 +127,16 @@ std::vector<KeySpec> buildSchema() {
       choice("fluid.inlet_profile", "table3", {"table3", "uniform"},
              "inlet: Table 3's inner/outer annulus velocities scaled to superficial_velocity_m_s, or uniform"),
       choice("fluid.outlet", "characteristic", {"characteristic", "fixed_pressure"},
-             "outlet condition: NSCBC (physics.md 8.1) or fixed pressure (reflecting; comparison only)"),
-      real("fluid.outlet_relaxation", 0.25, closed(0.0, 2.0), "NSCBC relaxation sigma (physics.md 8.1)"),
+             "outlet condition: NSCBC (docs/physics.md 8.1) or fixed pressure (reflecting; comparison only)"),
+      real("fluid.outlet_relaxation", 0.25, closed(0.0, 2.0), "NSCBC relaxation sigma (docs/physics.md 8.1)"),
       real("fluid.pressure_dissipation", 0.1, closed(0.0, 0.15),
            "mass-flux pressure dissipation xi against checkerboard modes (gas_solver.h)"),
       real("fluid.momentum_dissipation", 0.05, closed(0.0, 0.5),
            "momentum-flux dissipation xi_m against odd-even modes of eps rho u (gas_solver.h)"),
       real("fluid.drag_voidage_min", 0.3, halfOpen(0.05, 1.0),
-           "drag-law voidage argument clipped (and counted) below this (physics.md 7.4)"),
+           "drag-law voidage argument clipped (and counted) below this (docs/physics.md 7.4)"),
       real("fluid.voidage_error_below", 0.2, halfOpen(0.0, 1.0),
-           "a cell voidage below this stops the run (InstabilityError, physics.md 7.4)"),
+           "a cell voidage below this stops the run (InstabilityError, docs/physics.md 7.4)"),
 
       // --- [integration] ------------------------------------------------------------------------
       real("integration.time_step_s", 1.25e-6, positive(), "particle time step, s"),
@@ -149,7 +149,7 @@ std::vector<KeySpec> buildSchema() {
       // --- [output.frames]: coarse snapshots for time averaging -------------------------------
       real("output.frames.interval_s", 0.01, positive(), "time between frames, s"),
 
-      // --- [map]: the one map grid of mr-sequence.md (pixel edges meet the axis and plate) -------
+      // --- [map]: the one map grid of docs/mr-sequence.md (pixel edges meet the axis and plate) -------
       integer("map.nx", 64, closed(2, 4096), "pixels along x (read direction)"),
       integer("map.nz", 64, closed(2, 4096), "pixels along z (phase-encode direction)"),
       real("map.pixel_x_m", 0.94e-3, positive(), "pixel width along x, m"),
@@ -160,7 +160,7 @@ std::vector<KeySpec> buildSchema() {
       real("average.gaussian_sigma_m", 1.165e-3, positive(), "Gaussian slice sigma, m (eq 5)"),
       real("average.slice_centre_y_m", 0.0, {-inf, inf, false, false}, "slice centre along y, m"),
 
-      // --- [mr]: MR acquisition (mr-sequence.md; times from excitation, effective gradients) ------
+      // --- [mr]: MR acquisition (docs/mr-sequence.md; times from excitation, effective gradients) ------
       real("mr.excitation_interval_s", 0.01, positive(), "time between excitations, s"),
       real("mr.sample_interval_s", 1e-5, positive(), "position sampling interval in a window, s"),
       real("mr.window_s", 3.38e-3, positive(), "duration of one excitation window, s"),

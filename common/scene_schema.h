@@ -1,4 +1,4 @@
-// The registry of every scene key (style.md practices 4, 5 and 9; AMReX ParmParse-like).
+// The registry of every scene key (docs/style.md practices 4, 5 and 9; AMReX ParmParse-like).
 // To add a key: add one KeySpec line to common/scene_schema.cpp; Scene checks the rest.
 #pragma once
 

@@ -1,4 +1,4 @@
-// Recordings of the stream in HDF5 (design.md, "HDF5 files"):
+// Recordings of the stream in HDF5 (docs/formats.md):
 //   /scene, /provenance                 what produced it
 //   /particles/radius      (N)          m
 //   /frames/time           (F)          s

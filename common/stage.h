@@ -1,4 +1,4 @@
-// The skeleton every executable shares (style.md practice 6): runStage parses the command line
+// The skeleton every executable shares (docs/style.md practice 6): runStage parses the command line
 // (with --scene and --set), installs the stop handler, runs the stage, and turns every error
 // into one line on stderr and its exit code (common/errors.h). main.cpp files are a few lines.
 #pragma once

@@ -1,5 +1,5 @@
-// The ZeroMQ transport (design.md, "Stream protocol"). This header and transport.cpp are the
-// only places that know about ZeroMQ (style.md practice 7); stages use MessageSink/MessageSource.
+// The ZeroMQ transport (docs/stream.md). This header and transport.cpp are the
+// only places that know about ZeroMQ (docs/style.md practice 7); stages use MessageSink/MessageSource.
 #pragma once
 
 #include <chrono>

@@ -1,4 +1,4 @@
-# The MR acquisition model and reconstruction (mr-sequence.md).
+# The MR acquisition model and reconstruction (docs/mr-sequence.md).
 add_library(fbmr_mrsim
   acquisition.cpp
   kspace.cpp

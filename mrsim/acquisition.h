@@ -1,4 +1,4 @@
-// The whole acquisition from a stream of `mr` samples (mr-sequence.md; paper section 3.3):
+// The whole acquisition from a stream of `mr` samples (docs/mr-sequence.md; paper section 3.3):
 // checks each message against the scene (samples per window, sample interval, window and
 // sample order, particle count), feeds the window integrator, and at the end of every window
 // adds its line (chosen by the phase-encode order) to the three flow accumulators. Windows

@@ -1,5 +1,5 @@
 // The raw acquisition: three k-space accumulators (G_flow = -G, 0, +G), the visits per line, and
-// the counts of what each excitation saw (mr-sequence.md, "Flow encoding", "Particles that jump").
+// the counts of what each excitation saw (docs/mr-sequence.md, "Flow encoding", "Particles that jump").
 #pragma once
 
 #include <array>

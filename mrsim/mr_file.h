@@ -1,4 +1,4 @@
-// mrsim's output file (design.md, "HDF5 files"):
+// mrsim's output file (docs/formats.md):
 //   /maps/mr_type/velocity_z, weight (= |I_0|)  the velocity map on the shared grid (map_file.h)
 //   /mr                                        attributes: every sequence parameter and count
 //   /mr/kspace_re, kspace_im    (3, nz, nx)    raw accumulators, flow index 0,1,2 = -G, 0, +G

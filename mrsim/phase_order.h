@@ -1,4 +1,4 @@
-// Phase-encode order (mr-sequence.md, "Phase-encode order"; paper section 3.3, approach 3):
+// Phase-encode order (docs/mr-sequence.md, "Phase-encode order"; paper section 3.3, approach 3):
 // which of the nz k-space lines excitation e acquires.
 //   random_permutation: average a = e / nz visits all nz lines once, in a fresh permutation
 //                       drawn from (seed, RngStream::phaseEncodeOrder, a) (default);

@@ -1,4 +1,4 @@
-// Reconstruction (mr-sequence.md, "Reconstruction"; paper eq 9-10): T2* weighting along k_x,
+// Reconstruction (docs/mr-sequence.md, "Reconstruction"; paper eq 9-10): T2* weighting along k_x,
 // a 2D inverse FFT of each flow accumulator with the shifts that put pixel (m, n) at the shared
 // grid's centres, wrap-safe phase differences against the zero-flow image, the least-squares
 // slope over the three flow values, the velocity, and the magnitude mask.

@@ -1,4 +1,4 @@
-// The MR pulse sequence in effective form (mr-sequence.md, "Default timeline"; paper eq 7-8).
+// The MR pulse sequence in effective form (docs/mr-sequence.md, "Default timeline"; paper eq 7-8).
 //
 // Times run from the excitation (t = 0). Gradients are *effective*: the 180° refocusing pulse is
 // already folded in, so every value here enters the phase integral phi = gamma * int G . r dt
@@ -92,7 +92,7 @@ Moments flowMoments(const SequenceParams& p, double a_s, double b_s) noexcept;
 
 // Phase weights of one interval for one component: for a coordinate linear between the samples,
 // r(t) = r_a + (r_b - r_a)(t - a)/h, the interval adds gamma * (r_a * I0 + (r_b - r_a) * I1/h)
-// = r_a * alpha + r_b * beta (mr-sequence.md, "Integrating the phase"), in rad/m.
+// = r_a * alpha + r_b * beta (docs/mr-sequence.md, "Integrating the phase"), in rad/m.
 struct PhaseWeights {
   double alpha = 0.0;
   double beta = 0.0;

@@ -1,4 +1,4 @@
-// Slice selection and the coil's sensitive region (mr-sequence.md, "Physics of one excitation";
+// Slice selection and the coil's sensitive region (docs/mr-sequence.md, "Physics of one excitation";
 // paper eq 5 and section 3.3: the weight is taken at the slice-selective 180° pulse).
 #pragma once
 

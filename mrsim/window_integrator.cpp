@@ -51,7 +51,7 @@ void WindowIntegrator::begin(std::span<const double> position, std::span<const d
   }
 }
 
-// Frozen motion: r(t) = r0 + v t for the flow phase, r0 for imaging (mr-sequence.md, "Effects").
+// Frozen motion: r(t) = r0 + v t for the flow phase, r0 for imaging (docs/mr-sequence.md, "Effects").
 void WindowIntegrator::freeze(std::span<const double> position) {
   for (std::size_t i = 0; i < n_; ++i) {
     phaseP_[i] = layout_.pePhasePerZ * prevZ_[i];
@@ -144,7 +144,7 @@ void WindowIntegrator::checkInterval(const double* pos, std::size_t i0, std::siz
 }
 
 // One interval [t_k, t_k+1] for particles [i0, i1): jump and coil bookkeeping, then each component
-// adds r_a alpha + r_b beta (exact for linear motion, mr-sequence.md "Integrating the phase").
+// adds r_a alpha + r_b beta (exact for linear motion, docs/mr-sequence.md "Integrating the phase").
 void WindowIntegrator::integrateInterval(int k, const double* pos, std::size_t i0, std::size_t i1) noexcept {
   const auto kk = static_cast<std::size_t>(k);
   const PhaseWeights wx = layout_.x[kk], wp = layout_.pe[kk], wf = layout_.flow[kk];

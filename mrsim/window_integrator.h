@@ -1,4 +1,4 @@
-// One excitation window, particle by particle (mr-sequence.md, "Integrating the phase"; paper
+// One excitation window, particle by particle (docs/mr-sequence.md, "Integrating the phase"; paper
 // eq 7-8): the positions of all N particles arrive one sample at a time; each interval adds its
 // exact phase for piecewise-linear motion to three running phases per particle (read axis x,
 // phase-encode lobe, flow lobes), the readout instants store the read phase, and the 180° pulse

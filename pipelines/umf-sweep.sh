@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # The pressure-drop curve of a free bed and the minimum fluidisation velocity it implies
-# (issue 5; physics.md 4.3 and hazard 10). For each superficial velocity U, the packed bed is run
+# (issue 5; docs/physics.md 4.3 and hazard 10). For each superficial velocity U, the packed bed is run
 # from rest with a uniform inlet at U; the bed pressure drop (distributor - outlet - gas head) is
 # averaged over the second half of each run. Below U_mf the bed is fixed and Delta P grows with U
 # (the drag law's fixed-bed line); above it Delta P levels off at the bed's buoyant weight per

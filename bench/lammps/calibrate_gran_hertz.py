@@ -1,5 +1,5 @@
 #!/usr/bin/python3
-"""Map the paper's contact parameters (physics.md sections 2-3) onto LAMMPS
+"""Map the paper's contact parameters (docs/physics.md sections 2-3) onto LAMMPS
 pair_style gran/hertz/history and fix wall/gran hertz/history.
 
 LAMMPS (pair_gran_hertz_history.cpp, fix_wall_gran.cpp), overlap delta, normal
@@ -10,18 +10,18 @@ relative velocity v_n, tangential slip v_t, accumulated shear displacement s_t:
     particle-particle: R_eff = R_i R_j/(R_i+R_j), m_eff = m_i m_j/(m_i+m_j)
     particle-wall:     R_eff = R_i,               m_eff = m_i
 
-Paper / physics.md (Hertz + Tsuji dashpot + Mindlin tangential):
+Paper / docs/physics.md (Hertz + Tsuji dashpot + Mindlin tangential):
 
     F_n = (4/3) E* sqrt(R*) delta^{3/2} + alpha_n sqrt(m* k_n) delta^{1/4} v_n
     k_t = 8 G* sqrt(R* delta)
 
 Springs map exactly:  kn = (4/3) E*,  kt = 8 G*  (pressure units, Pa), with
 E* = E/(2(1-nu^2)), G* = G/(2(2-nu)), same for the walls (walls = particle material,
-and LAMMPS uses the same E*-like kn against a wall, which is what physics.md section 3 asks).
+and LAMMPS uses the same E*-like kn against a wall, which is what docs/physics.md section 3 asks).
 
 The dashpots do NOT map exactly: LAMMPS damps with sqrt(R delta) ~ delta^{1/2},
 Tsuji with delta^{1/4}, so in LAMMPS e depends on impact speed. We pick gamman so that
-e = 0.972 (alpha_n = 0.02, physics.md 2.2) at the reference impact speed 0.5 m/s, separately
+e = 0.972 (alpha_n = 0.02, docs/physics.md 2.2) at the reference impact speed 0.5 m/s, separately
 for particle-particle and particle-wall (different m_eff, R_eff), and print e(v).
 gammat: matched to alpha_t = 1e-4 at the overlap delta_max of a 0.5 m/s impact
 (negligible either way).

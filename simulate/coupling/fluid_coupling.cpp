@@ -20,7 +20,7 @@ namespace {
 // began with a gas density, has it). 2: the gas's drag response and the force handing it on.
 constexpr double c_checkpointLayout = -2.0;
 
-// Explicit-step limits of physics.md 6.3 (hazards 16, 17).
+// Explicit-step limits of docs/physics.md 6.3 (hazards 16, 17).
 constexpr double c_maxAcousticCourant = 0.3;
 constexpr double c_maxDragRelaxation = 0.54;  // dt beta / (eps rho_g): AB3 real-axis limit 6/11
 
@@ -69,7 +69,7 @@ void FluidCoupling::checkStartUp(const Scene& scene, double particleTimeStep_s) 
                      " gives an acoustic Courant number (c_T + |u|) dt / d_min = " + formatted("%.3g", courant) +
                      " > " + formatted("%.2g", c_maxAcousticCourant) + " (c_T = " + formatted("%.1f", c) +
                      " m/s, d_min = " + formatted("%.3g", dMin * 1e3) +
-                     " mm; physics.md 6.3, hazard 16): use a smaller gas step");
+                     " mm; docs/physics.md 6.3, hazard 16): use a smaller gas step");
   // Drag stiffness at the densest voidage the drag law sees (hazard 17), at the inlet velocity.
   const double d = scene.getDouble("particles.diameter_m");
   const double rho = g.gas.initialDensity_kg_m3();
@@ -86,7 +86,7 @@ void FluidCoupling::checkStartUp(const Scene& scene, double particleTimeStep_s) 
     throw InputError(scene.where("fluid.steps_per_particle_step") + ": gas step " + formatted("%.3g", g.timeStep_s) +
                      " s gives dt beta / (eps rho_g) = " +
                      formatted("%.3g", relaxation) + " > 0.54 at eps = " + formatted("%.2f", eps) +
-                     " (physics.md 6.3, hazard 17): the dense-bed cells would diverge");
+                     " (docs/physics.md 6.3, hazard 17): the dense-bed cells would diverge");
 }
 
 void FluidCoupling::applyVoidage(int stepsSinceRefresh) {
@@ -183,7 +183,7 @@ void FluidCoupling::refresh(const dem::ParticleState& s) {
                              formatted("%.3g", voidageErrorBelow_) + " at step " + std::to_string(s.step) +
                              ": particles overlap far more than a packing allows (contact time step or stiffness?)");
     }
-    eps[c] = std::min(eps[c], 1.0);  // > 1 only by rounding (physics.md 7.4)
+    eps[c] = std::min(eps[c], 1.0);  // > 1 only by rounding (docs/physics.md 7.4)
   }
   if (epsNext_.empty()) {
     epsPrevious_ = eps;
@@ -237,7 +237,7 @@ void FluidCoupling::refresh(const dem::ParticleState& s) {
     for (std::size_t i = c0; i < c1; ++i) {
       const double* q = sums[i - c0];
       const double e = q[0], vx = q[1], vy = q[2], vz = q[3], px = q[4], py = q[5], pz = q[6], rho = q[7];
-      // F_gradp = -V_i (grad p)_i (physics.md 5.6).
+      // F_gradp = -V_i (grad p)_i (docs/physics.md 5.6).
       const double volume = voidage_.particleVolume_m3(i);
       const double fpx = -volume * px, fpy = -volume * py, fpz = -volume * pz;
       const double dx = vx - s.velocity.x[i], dy = vy - s.velocity.y[i], dz = vz - s.velocity.z[i];
@@ -247,10 +247,10 @@ void FluidCoupling::refresh(const dem::ParticleState& s) {
         eDrag = epsMin;
         ++clips;
       }
-      // Physics.md 5.6: Re_i = eps_i rho_g |u_i - v_i| d / mu, k_i = 3 pi mu d eps_i F.
+      // docs/physics.md 5.6: Re_i = eps_i rho_g |u_i - v_i| d / mu, k_i = 3 pi mu d eps_i F.
       const fluid::DragInput in{2.0 * s.radius[i], eDrag, eDrag * slip, rho, mu};
       const double k = fluid::dragFactor_kg_s(law, in);
-      // F_d = k_i (u_i - v_i) (physics.md 5.6), and the particle's whole fluid force.
+      // F_d = k_i (u_i - v_i) (docs/physics.md 5.6), and the particle's whole fluid force.
       const double fdx = k * dx, fdy = k * dy, fdz = k * dz;
       if (respond) dragFactor_[i] = k;
       dragForce_.x[i] = fdx, dragForce_.y[i] = fdy, dragForce_.z[i] = fdz;

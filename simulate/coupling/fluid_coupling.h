@@ -1,13 +1,13 @@
 // Two-way coupling of the gas (fluid::GasSolver) and the particles (dem::DemSystem), model A
-// (physics.md 5.1, 5.6, 5.7). Plugs into the DEM as an ExternalForce, so the contact code does not
+// (docs/physics.md 5.1, 5.6, 5.7). Plugs into the DEM as an ExternalForce, so the contact code does not
 // know about the gas.
 //
 // At each refresh (every K = fluid.coupling_interval_steps particle steps, a multiple of the gas
 // step; K = 1, the default and the paper's, is every step), with the state at that step:
-//   1. voidage eps_c from the particle positions (volume split, physics.md 7.4);
+//   1. voidage eps_c from the particle positions (volume split, docs/physics.md 7.4);
 //   2. eps_i, u_i, (grad p)_i interpolated to each particle with the same weights w_ic;
 //   3. F_d,i = k_i (u_i - v_i), k_i = 3 pi mu d eps_i F(eps_i*, Re_i) (eps_i* = max(eps_i,
-//      fluid.drag_voidage_min), each clip counted), and F_gradp,i = -V_i (grad p)_i (physics.md 5.6);
+//      fluid.drag_voidage_min), each clip counted), and F_gradp,i = -V_i (grad p)_i (docs/physics.md 5.6);
 //   4. S_p,c V_c = sum_i w_ic F_d,i with the same weights (so sum_c = sum_i to round-off, hazard 12).
 // The particle forces F_d,i + F_gradp,i and the gas's source S_p,c are then held until the next
 // refresh. Every fluid.steps_per_particle_step particle steps the gas takes one AB3 step.
@@ -56,7 +56,7 @@ struct CouplingDiagnostics {
   // The z impulse the gas's drag response gave over the last interval and handed to the particles
   // at the last refresh (N s; 0 without the response, see FluidCoupling).
   double returnedImpulseZ_Ns = 0.0;
-  double bedPressureDrop_pa = 0.0;        // p(distributor) - p(outlet) - gas head (physics.md 9)
+  double bedPressureDrop_pa = 0.0;        // p(distributor) - p(outlet) - gas head (docs/physics.md 9)
 };
 
 // Where the coupling's wall time goes (benchmarks): at refreshes the voidage (with the gas fields

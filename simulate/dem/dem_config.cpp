@@ -38,7 +38,7 @@ DemConfig DemConfig::fromScene(const Scene& scene) {
 }
 
 double DemConfig::impliedRestitution() const {
-  // physics.md 2.2: e(alpha) for the Tsuji dashpot (speed-independent), RK4 at dt = t_c/5000.
+  // docs/physics.md 2.2: e(alpha) for the Tsuji dashpot (speed-independent), RK4 at dt = t_c/5000.
   static const double alpha[] = {0, 0.01, 0.02, 0.04, 0.05, 0.075, 0.1, 0.2, 0.3, 0.5};
   static const double e[] = {1.000, 0.986, 0.972, 0.945, 0.932, 0.900, 0.869, 0.754, 0.654, 0.486};
   const double a = particle.alphaN;

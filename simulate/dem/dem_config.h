@@ -1,4 +1,4 @@
-// Everything the DEM needs from a scene, validated once (style.md practice 5).
+// Everything the DEM needs from a scene, validated once (docs/style.md practice 5).
 #pragma once
 
 #include <cstdint>
@@ -17,7 +17,7 @@ struct ContactMaterial {
   double youngs_pa = 1.2e8;
   double poisson = 0.33;
   double friction = 0.1;
-  double alphaN = 0.02;   // Tsuji normal damping (physics.md 2.3)
+  double alphaN = 0.02;   // Tsuji normal damping (docs/physics.md 2.3)
   double alphaT = 1e-4;   // Tsuji tangential damping
 };
 
@@ -37,7 +37,7 @@ struct DemConfig {
   double density_kg_m3 = 900.0;
 
   static DemConfig fromScene(const Scene& scene);
-  // Restitution implied by alpha_n (physics.md 2.2 table, interpolated), for the log.
+  // Restitution implied by alpha_n (docs/physics.md 2.2 table, interpolated), for the log.
   double impliedRestitution() const;
 };
 

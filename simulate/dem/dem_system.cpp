@@ -149,7 +149,7 @@ void DemSystem::computeForces() {
   else lastStats_ = contacts_.compute(state_, list_, config_.timeStep_s, force_, torque_);
 }
 
-// AB3 (physics.md 6.1, 6.4): y_{n+1} = y_n + h (23 f_n - 16 f_{n-1} + 5 f_{n-2}) / 12, with forward
+// AB3 (docs/physics.md 6.1, 6.4): y_{n+1} = y_n + h (23 f_n - 16 f_{n-1} + 5 f_{n-2}) / 12, with forward
 // Euler for the first step and AB2 for the second. v uses the acceleration history, x the
 // velocity history, w the angular-acceleration history.
 //

@@ -1,4 +1,4 @@
-// One DEM time step (physics.md 1, 6): neighbour list, contact and external forces, then the
+// One DEM time step (docs/physics.md 1, 6): neighbour list, contact and external forces, then the
 // integrator (AB3 with Euler and AB2 start-up, or velocity Verlet). Checks for instability after
 // every step and stops with an InstabilityError that names the particle, the step and the cause.
 #pragma once

@@ -3,7 +3,7 @@
 // Pairs (i, j) with i < j and |x_j - x_i| < R_i + R_j + skin are stored in CSR form, each row
 // sorted by j, with the row of each pair beside it. The list is rebuilt when the largest
 // displacement since the last build exceeds skin / 2. The tangential spring of every pair
-// (physics.md 2.4) lives here and is carried across rebuilds by (i, j).
+// (docs/physics.md 2.4) lives here and is carried across rebuilds by (i, j).
 // Building is deterministic and does not depend on the thread count.
 #pragma once
 

@@ -121,7 +121,7 @@ template <class T, bool mono>
   const T delta = rsum - dist;
   const T overlap = mono ? delta : delta / (2.0 * select(ri < rj, ri, rj));
   worst = select(overlap > worst, overlap, worst);
-  // v_ij = v_i - v_j + (R_i w_i + R_j w_j) x n   (physics.md 2.1)
+  // v_ij = v_i - v_j + (R_i w_i + R_j w_j) x n   (docs/physics.md 2.1)
   const Vec3<T> rw{ri * gather<T>(a.wx, i) + rj * gather<T>(a.wx, j), ri * gather<T>(a.wy, i) + rj * gather<T>(a.wy, j),
                    ri * gather<T>(a.wz, i) + rj * gather<T>(a.wz, j)};
   const Vec3<T> spin = cross(rw, nrm);

@@ -1,5 +1,5 @@
 // Particle data of the DEM in structure-of-arrays form, with the Adams-Bashforth history that is
-// part of the state (physics.md 6.1, 6.4: it must be saved in checkpoints).
+// part of the state (docs/physics.md 6.1, 6.4: it must be saved in checkpoints).
 #pragma once
 
 #include <cstdint>

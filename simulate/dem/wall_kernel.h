@@ -1,4 +1,4 @@
-// The particle-wall contacts of one particle (physics.md 3): the cylinder wall, the distributor
+// The particle-wall contacts of one particle (docs/physics.md 3): the cylinder wall, the distributor
 // plate and the optional lid, each with its own tangential spring per particle (m* = m_i,
 // R* = R_i, the wall at rest). One function per particle, so that a loop over particles can do
 // the walls and the integration in one pass (dem_system.cpp); ContactForces::walls is the plain
@@ -73,7 +73,7 @@ struct WallKernel {
   }
 
   // Rows [begin, end): `torque` holds the pair sums of n x F_t, which become torques (times R_i,
-  // physics.md 2.4); then each row's walls are added to its force and torque.
+  // docs/physics.md 2.4); then each row's walls are added to its force and torque.
   void addRows(const ParticleState& s, std::size_t begin, std::size_t end, Vec3Array& force, Vec3Array& torque,
                WallTally& tally) const {
     const auto& p = s.position;

@@ -1,13 +1,13 @@
-// The constant-volume cylindrical fluid grid of the paper's Table 4 (physics.md 7.1-7.3, 5.4).
+// The constant-volume cylindrical fluid grid of the paper's Table 4 (docs/physics.md 7.1-7.3, 5.4).
 //
-// N_r annuli of width dr; annulus i (0-based here, i + 1 in physics.md) spans [i dr, (i+1) dr]
+// N_r annuli of width dr; annulus i (0-based here, i + 1 in docs/physics.md) spans [i dr, (i+1) dr]
 // and has N_theta,i = 4 (2i + 1) sectors of angle 2 pi / N_theta,i, starting at theta = 0 (the +x
 // axis) and running counter-clockwise; N_z layers of height dz from z = 0 (the distributor).
-// Every cell has the volume pi dr^2 dz / 4 (physics.md 7.2) and each layer 4 N_r^2 cells.
+// Every cell has the volume pi dr^2 dz / 4 (docs/physics.md 7.2) and each layer 4 N_r^2 cells.
 // Flat cell index: layer * cellsPerLayer + 4 i^2 + sector (annulus i starts at 4 i^2).
 //
 // Radial faces between annulus i and i + 1 are non-conforming: the face of a cell is split into
-// sub-faces, one per overlap of the two angular partitions (physics.md 5.4), computed exactly in
+// sub-faces, one per overlap of the two angular partitions (docs/physics.md 5.4), computed exactly in
 // integer arithmetic on the common refinement, so coincident boundaries give no sliver faces.
 #pragma once
 
@@ -45,7 +45,7 @@ struct RadialSubFace {
   double thetaBegin_rad = 0.0, thetaEnd_rad = 0.0;
   double arcLength_m = 0.0;  // r_b (thetaEnd - thetaBegin)
   double area_m2 = 0.0;      // arcLength dz
-  // Area vector pointing out of the inner cell (physics.md 5.4):
+  // Area vector pointing out of the inner cell (docs/physics.md 5.4):
   // S = r_b dz (sin thetaEnd - sin thetaBegin, cos thetaBegin - cos thetaEnd, 0).
   double areaX_m2 = 0.0, areaY_m2 = 0.0;
 };
@@ -86,7 +86,7 @@ class CylindricalGrid {
   int firstCellOfAnnulus(int annulus) const noexcept { return 4 * annulus * annulus; }
   int cellsPerLayer() const noexcept { return 4 * annuli_ * annuli_; }
   std::size_t cellCount() const noexcept { return static_cast<std::size_t>(cellsPerLayer()) * layers_; }
-  // pi dr^2 dz / 4, the same for every cell (physics.md 7.2).
+  // pi dr^2 dz / 4, the same for every cell (docs/physics.md 7.2).
   double cellVolume_m3() const noexcept;
 
   std::size_t flatIndex(const CellIndex& c) const noexcept {
@@ -94,7 +94,7 @@ class CylindricalGrid {
   }
   CellIndex cellIndex(std::size_t flat) const noexcept;
 
-  // Cell of a point (physics.md 7.3). theta may be any angle (reduced mod 2 pi). Points with
+  // Cell of a point (docs/physics.md 7.3). theta may be any angle (reduced mod 2 pi). Points with
   // r >= radius are clamped into the outer annulus, z < 0 into layer 0 and z >= height into the top
   // layer (wall and plate overlaps); r < c_axisRadius_m gives sector 0 of annulus 0.
   CellIndex locate(double r_m, double theta_rad, double z_m) const noexcept;

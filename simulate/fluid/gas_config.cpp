@@ -1,4 +1,4 @@
-// GasConfig from the scene's [fluid] and [gravity] tables (physics.md 8, 10).
+// GasConfig from the scene's [fluid] and [gravity] tables (docs/physics.md 8, 10).
 #include <cmath>
 #include <string>
 

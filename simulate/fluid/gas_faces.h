@@ -1,5 +1,5 @@
 // The finite-volume geometry of the gas solver on the constant-volume cylindrical grid
-// (physics.md 5.4): cell centroids and every face of every cell with its exact area vector, so
+// (docs/physics.md 5.4): cell centroids and every face of every cell with its exact area vector, so
 // that each cell's area vectors sum to zero (geometric conservation, hazard 13).
 //
 // Faces are listed once each. An interior face joins cell `left` to cell `right` and its area

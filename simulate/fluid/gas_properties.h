@@ -1,4 +1,4 @@
-// The gas: an isothermal ideal gas of constant viscosity (physics.md 5.1, 5.5), read from the
+// The gas: an isothermal ideal gas of constant viscosity (docs/physics.md 5.1, 5.5), read from the
 // scene keys fluid.temperature_k, fluid.molar_mass_kg_mol, fluid.viscosity_pa_s and
 // fluid.initial_pressure_pa.
 #pragma once
@@ -20,7 +20,7 @@ struct GasProperties {
 
   // R_s = R / M (J kg^-1 K^-1); 287.10 for M = 28.96 g/mol.
   double specificGasConstant_J_kg_K() const noexcept { return c_molarGasConstant_J_mol_K / molarMass_kg_mol; }
-  // Ideal gas, physics.md 5.1: rho = p M / (R T) (kg/m^3).
+  // Ideal gas, docs/physics.md 5.1: rho = p M / (R T) (kg/m^3).
   double density_kg_m3(double pressure_pa) const noexcept {
     return pressure_pa / (specificGasConstant_J_kg_K() * temperature_K);
   }
@@ -30,7 +30,7 @@ struct GasProperties {
   }
   // Density at the initial (and outlet) pressure: 1.168 kg/m^3 for air at 298.15 K, 1e5 Pa.
   double initialDensity_kg_m3() const noexcept { return density_kg_m3(initialPressure_pa); }
-  // Isothermal sound speed c_T = sqrt(R_s T) = sqrt(dp/drho at constant T) (m/s), physics.md 5.1:
+  // Isothermal sound speed c_T = sqrt(R_s T) = sqrt(dp/drho at constant T) (m/s), docs/physics.md 5.1:
   // 292.5 m/s for air at 298.15 K. It sets the acoustic time step and the outlet condition.
   double isothermalSoundSpeed_m_s() const noexcept;
   // nu = mu / rho at the initial pressure (m^2/s): 1.58e-5 for air.

@@ -7,7 +7,7 @@
 namespace fbmr::fluid {
 namespace {
 
-// AB3 with Euler and AB2 start-up (physics.md 6.1): y += h (23 f0 - 16 f1 + 5 f2) / 12.
+// AB3 with Euler and AB2 start-up (docs/physics.md 6.1): y += h (23 f0 - 16 f1 + 5 f2) / 12.
 inline double ab3Increment(int depth, double h, double f0, double f1, double f2) noexcept {
   if (depth == 0) return h * f0;
   if (depth == 1) return h * (1.5 * f0 - 0.5 * f1);
@@ -425,7 +425,7 @@ void GasSolver::computeRhs() {  // (updatePrimitives has filled cellPack_ for th
       latPressY[f.cell - topLayerStart] += p_[f.cell] * f.area_m2.y;
     }
 
-  // Inlet: superficial mass flux rho_c eps_in u_in through each distributor face (physics.md 8.2;
+  // Inlet: superficial mass flux rho_c eps_in u_in through each distributor face (docs/physics.md 8.2;
   // eps_in at the face, not the first cell's eps, hazard 21), axial momentum mdot u_in.
   double inflow = 0.0, outflow = 0.0;
   for (const BoundaryFace& f : faces_.bottom()) {
@@ -435,7 +435,7 @@ void GasSolver::computeRhs() {  // (updatePrimitives has filled cellPack_ for th
     momZ[f.cell] += mdot * uIn;
     inflow += mdot;
   }
-  // Outlet: fluxes from the boundary state (physics.md 8.1).
+  // Outlet: fluxes from the boundary state (docs/physics.md 8.1).
   const auto& top = faces_.top();
   for (std::size_t t = 0; t < top.size(); ++t) {
     const std::size_t c = top[t].cell;
@@ -488,7 +488,7 @@ void GasSolver::computeOutletRhs() {
     const std::size_t cell = top[t].cell;
     const double h = top[t].halfThickness_m;
     const double rho = rhoB_[t], w = wB_[t], pb = c2 * rho;
-    // One-sided derivatives from the interior (physics.md 8.1).
+    // One-sided derivatives from the interior (docs/physics.md 8.1).
     const double dpdz = (pb - p_[cell]) / h, dwdz = (w - uz_[cell]) / h;
     const double lPlus = (w + c) * (dpdz + rho * c * dwdz);  // outgoing acoustic wave
     const double mach = w / c;

@@ -1,4 +1,4 @@
-// The gas phase: compressible, isothermal, volume-averaged (model A of physics.md 5.1), finite
+// The gas phase: compressible, isothermal, volume-averaged (model A of docs/physics.md 5.1), finite
 // volume on the constant-volume cylindrical grid (5.4) with Cartesian velocity components at cell
 // centres, explicit AB3 in time (6.1) with Euler and AB2 start-up.
 //
@@ -9,7 +9,7 @@
 //   V dm/dt     = - sum_f mdot_f u_upwind - eps_c V (grad p)_c + sum_f mu eps_f (u_R - u_L) A_f / d_f
 //                 - F_particles,c + alpha g V
 //
-// Spatial scheme (physics.md 5.4 leaves it open; chosen here, documented in ARCHITECTURE.md):
+// Spatial scheme (docs/physics.md 5.4 leaves it open; chosen here, documented in ARCHITECTURE.md):
 //   * mass flux: central, mdot_f = (m_L + m_R)/2 . S_f, plus a pressure dissipation of Rhie-Chow type
 //     that removes the odd-even (checkerboard) pressure mode of collocated grids,
 //       - D_f eps_f [ (p_R - p_L) - (grad p_L + grad p_R)/2 . d_LR ] A_f / |d_LR|,  D_f = xi |d_LR| / c_T,
@@ -22,10 +22,10 @@
 //   * momentum advection: first-order upwind in the sign of mdot_f (robust at cell Reynolds numbers
 //     of ~450; its numerical viscosity |u| d / 2 is far below the drag relaxation in the bed);
 //   * pressure: Green-Gauss gradient with face pressure (p_L + p_R)/2, exact area vectors (hazard 13);
-//   * viscous stress: the Laplacian part div(eps mu grad u) of div(eps tau) (physics.md 5.1 lets the
+//   * viscous stress: the Laplacian part div(eps mu grad u) of div(eps tau) (docs/physics.md 5.1 lets the
 //     code choose the eps placement; the transpose and dilatation terms are dropped, they vanish for
 //     uniform eps and incompressible flow and are O(1e-3) of the drag here).
-// Boundaries (physics.md 8): full-slip wall (no mass or momentum flux, p_w = p_c); velocity inlet per
+// Boundaries (docs/physics.md 8): full-slip wall (no mass or momentum flux, p_w = p_c); velocity inlet per
 // annulus with the superficial mass flux rho_c eps_in u_in (8.2), face pressure extrapolated linearly
 // from the two bottom cells; characteristic outlet (8.1) with one boundary state (rho_b, u_b) per top
 // face advanced by the same AB3 step, or a fixed-pressure outlet for comparison (hazard 15).
@@ -46,7 +46,7 @@ class Scene;
 namespace fbmr::fluid {
 
 enum class OutletKind {
-  characteristic,  // NSCBC, partially non-reflecting (physics.md 8.1)
+  characteristic,  // NSCBC, partially non-reflecting (docs/physics.md 8.1)
   fixedPressure,   // p_b = p_infinity, zero-gradient velocity: reflects acoustic waves (comparison only)
 };
 
@@ -54,11 +54,11 @@ struct GasConfig {
   GasProperties gas;
   double gravity_m_s2 = 9.81;             // along -z; 0 without [gravity]
   double timeStep_s = 1.25e-6;            // the gas step
-  std::vector<double> inletInterstitial_m_s;  // per annulus, axial (physics.md 8.2)
+  std::vector<double> inletInterstitial_m_s;  // per annulus, axial (docs/physics.md 8.2)
   double inletVoidage = 0.4;
   OutletKind outlet = OutletKind::characteristic;
   double outletPressure_pa = 1e5;         // p_infinity
-  double outletRelaxation = 0.25;         // sigma of physics.md 8.1
+  double outletRelaxation = 0.25;         // sigma of docs/physics.md 8.1
   double pressureDissipation = 0.1;       // xi of the mass-flux pressure dissipation (see above)
   double momentumDissipation = 0.05;      // xi_m of the momentum-flux dissipation (see above)
 
@@ -96,7 +96,7 @@ class GasSolver {
   // so that particles present at t = 0 start in the hydrostatic rest state. Restarts the mass balance.
   void setVoidageAtConstantPressure(std::span<const double> voidage);
   // Total force on the particles of each cell from the drag (sum_i w_ic F_d,i, N); the gas receives
-  // minus this (physics.md 5.6; the -V grad p part is not returned, model A).
+  // minus this (docs/physics.md 5.6; the -V grad p part is not returned, model A).
   void setParticleForce(std::span<const double> fx_N, std::span<const double> fy_N, std::span<const double> fz_N);
   // From now on the particle force of each cell follows the gas's own velocity:
   // F_c(t) = F_c + K_c (u_c(t) - u_c,0), with K_c = sum_i w_ic k_i the cell's drag factor (kg/s) and
@@ -207,7 +207,7 @@ class GasSolver {
   void reconstructVelocity();     // recU*_ from the face mass fluxes
   // kg/s, left -> right; L and R are the two cells' rows of cellPack_.
   double interiorMassFlux(const FaceGeometry& f, const double* L, const double* R) const noexcept;
-  // Superficial mass flux rho_c eps_in u_in through a distributor face (kg m^-2 s^-1, physics.md 8.2).
+  // Superficial mass flux rho_c eps_in u_in through a distributor face (kg m^-2 s^-1, docs/physics.md 8.2).
   double inletMassFlux(const BoundaryFace& f) const noexcept;
   double bottomFacePressure(const BoundaryFace& f) const noexcept;  // Pa, at z = 0
   void computeOutletRhs();      // boundary-state derivatives into outletRhs_[0]

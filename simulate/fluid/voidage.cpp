@@ -15,7 +15,7 @@ namespace fbmr::fluid {
 namespace {
 
 // Fraction of a sphere of radius R whose coordinate relative to the centre is below s
-// (physics.md 7.4: one minus the cap fraction f(s)); exactly 0 / 1 beyond -R / +R.
+// (docs/physics.md 7.4: one minus the cap fraction f(s)); exactly 0 / 1 beyond -R / +R.
 // invRadius = 1 / R, formed once per sphere (a multiply here instead of a division).
 double capBelow(double s, double invRadius) noexcept {
   const double u = s * invRadius;

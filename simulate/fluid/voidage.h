@@ -1,8 +1,8 @@
 // Voidage from particles by splitting each particle's volume over the cells it overlaps
-// (physics.md 7.4, method 2, the recommended analytic fractional split), and the particle-cell
+// (docs/physics.md 7.4, method 2, the recommended analytic fractional split), and the particle-cell
 // weights w_ic that go with it.
 //
-// THE SAME WEIGHTS serve all three couplings of physics.md 5.6: the voidage
+// THE SAME WEIGHTS serve all three couplings of docs/physics.md 5.6: the voidage
 // eps_c = 1 - (1/V_c) sum_i w_ic V_i, interpolation of gas quantities to a particle
 // q_i = sum_c w_ic q_c, and spreading particle forces back S_p,c V_c = sum_i w_ic F_i. Using one set
 // makes sum_c S_p,c V_c = sum_i F_i hold to round-off (hazard 12).
@@ -10,15 +10,15 @@
 // Weights (particle of radius R at centre (r_c, theta_c, z_c)): w = f_z(layer) f_r(annulus) f_theta(sector | annulus).
 //   capBelow(s) = fraction of the sphere with (coordinate - centre) < s = (1 + s/R)^2 (2 - s/R) / 4 on |s| <= R.
 //   f_z: exact cap fractions between the layer planes.
-//   f_r: the circles r = i dr treated as planes at s = i dr - r_c (physics.md 7.4; error O(R/r_b)).
+//   f_r: the circles r = i dr treated as planes at s = i dr - r_c (docs/physics.md 7.4; error O(R/r_b)).
 //   f_theta: cap fractions of the signed distance d_j = r_c sin(theta_j - theta_c) from the annulus' own
 //     sector planes (the half-planes theta = theta_j through the axis: exact for one plane away from the
-//     axis, physics.md 7.4; no atan2, cylindrical_grid.h SectorPlane), for the planes within +-90
+//     axis, docs/physics.md 7.4; no atan2, cylindrical_grid.h SectorPlane), for the planes within +-90
 //     degrees of the centre. Within R of the axis d_j is stretched to d_j + (R - r_c) (d_j / r_c)^3, so
 //     that it reaches +-R where a plane passes to the far side, and mixed with an even split over the
 //     annulus' sectors, lambda = (1 - r_c/R)^(3/2) for r_c < R, else 0:
 //     f_theta = lambda / N_theta + (1 - lambda) plane fraction. At the axis (r_c = 0) this is the even split
-//     physics.md 7.4 asks for, and the angle theta_c (undefined there) drops out continuously (hazard 22).
+//     docs/physics.md 7.4 asks for, and the angle theta_c (undefined there) drops out continuously (hazard 22).
 // Every factor sums to 1 over its index, so sum_c w_ic = 1 (weights are renormalised to remove the
 // last round-off); every factor is continuous in the particle position, so the voidage changes
 // continuously as a particle crosses a cell boundary (hazard 19): on the paper grid at most
@@ -133,11 +133,11 @@ class VoidageField {
   std::size_t firstWeight(std::size_t particle) const noexcept { return offsets_[particle]; }
   // Solid volume sum_i w_ic V_i per cell (m^3), flat cell order.
   std::span<const double> solidVolume_m3() const noexcept { return solid_; }
-  // eps_c = 1 - solid_c / V_c (physics.md 7.4); not clipped (it can only exceed 1 by round-off).
+  // eps_c = 1 - solid_c / V_c (docs/physics.md 7.4); not clipped (it can only exceed 1 by round-off).
   double voidage(std::size_t cell) const noexcept { return 1.0 - solid_[cell] / cellVolume_m3_; }
   std::vector<double> voidages() const;
 
-  // q_i = sum_c w_ic q_c for a per-cell field (physics.md 5.6).
+  // q_i = sum_c w_ic q_c for a per-cell field (docs/physics.md 5.6).
   double interpolate(std::size_t particle, std::span<const double> cellField) const noexcept;
 
   // Cell voidage extremes and what was put into boundary cells; cells with eps below

@@ -1,9 +1,9 @@
-// The "voidage grid" of the paper's Table 4 (physics.md 7.1, 7.4 method 3; scene key
+// The "voidage grid" of the paper's Table 4 (docs/physics.md 7.1, 7.4 method 3; scene key
 // fluid.voidage_method = "voidage_grid"): each particle's volume is first split over a finer
 // cylindrical grid with the analytic cap split of voidage.h, then carried to the fluid cells by the
 // exact overlap volumes of the fine and the fluid cells.
 //
-// THE FINE GRID is a CylindricalGrid of its own (physics.md 7.1-7.2): annulus width
+// THE FINE GRID is a CylindricalGrid of its own (docs/physics.md 7.1-7.2): annulus width
 // w = fluid.voidage_grid_radial_m (2.2 mm = dr / 2 by default), which must divide the tube radius
 // R (N_r,fine = R / w an integer within 1e-6; the width used is R / N_r,fine so both walls coincide),
 // 4 (2a + 1) sectors in fine annulus a, layers of height fluid.voidage_grid_axial_m (4 mm) from z = 0,

@@ -1,5 +1,5 @@
 // Deterministic spread of per-particle quantities onto the cells with a VoidageField's weights:
-// cell[c] = sum_i w_ic q_i (physics.md 5.6), the same bits for any thread count. Used for the solid
+// cell[c] = sum_i w_ic q_i (docs/physics.md 5.6), the same bits for any thread count. Used for the solid
 // volume (the voidage) and for the gas's share of the drag (the coupling).
 #pragma once
 

@@ -1,5 +1,5 @@
 // Prescribed-motion ("kinematic") scenes: particles placed at random in the tube and moved by an
-// analytic axial velocity field, with no contact mechanics and no fluid (design.md, "Scene files").
+// analytic axial velocity field, with no contact mechanics and no fluid (docs/scenes.md).
 // Their known answers are what the averaging and MR stages are tested against.
 //
 // Fields (V = motion.velocity_m_s, R = bed radius, T = motion.period_s):

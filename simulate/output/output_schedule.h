@@ -1,4 +1,4 @@
-// When output happens (style.md practice 6: a trigger object, not `step % n` in the loop).
+// When output happens (docs/style.md practice 6: a trigger object, not `step % n` in the loop).
 //
 // Frames: at t = settle_s + j * frames.interval_s, j = 0, 1, ... while t <= duration_s.
 // MR windows ([mr] present): exactly mr.averages * map.nz excitations, window k starting at

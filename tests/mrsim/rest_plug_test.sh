@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Known answers on kinematic scenes, simulate -> mrsim live over ipc (mr-sequence.md, "Checks"):
+# Known answers on kinematic scenes, simulate -> mrsim live over ipc (docs/mr-sequence.md, "Checks"):
 # rest reads 0 (|v| < 1e-3 m/s), plug reads V within 1 % in the bed interior, and plug flow
 # above the encoding limit is reported as aliased on stdout/stderr and in the file.
 set -euo pipefail

@@ -51,7 +51,7 @@ TEST(Sequence, DefaultsGiveTheDocumentedGradientsAndLimit) {
   EXPECT_NEAR(p.fovZ_m(), 66.56e-3, 1e-12);
   EXPECT_NEAR(p.readoutTime_s(0), 2.74e-3, 1e-15);
   EXPECT_NEAR(p.readoutTime_s(63), 3.37e-3, 1e-15);
-  // |v| up to about 0.37 m/s is encoded without wrap (mr-sequence.md, step 3).
+  // |v| up to about 0.37 m/s is encoded without wrap (docs/mr-sequence.md, step 3).
   EXPECT_NEAR(p.encodingLimit_m_s(), 0.3662, 5e-4);
 }
 

@@ -7,7 +7,7 @@
 namespace fbmr::mr {
 
 TEST(Slice, GaussianIsOneTenthAtTwoAndAHalfMillimetres) {
-  // mr-sequence.md: sigma = 1.165 mm gives w = 1/10 at |y| = 2.5 mm.
+  // docs/mr-sequence.md: sigma = 1.165 mm gives w = 1/10 at |y| = 2.5 mm.
   EXPECT_NEAR(gaussianSliceWeight(2.5e-3, 0.0, 1.165e-3), 0.1, 1e-3);
   EXPECT_NEAR(gaussianSliceWeight(-2.5e-3, 0.0, 1.165e-3), 0.1, 1e-3);
   EXPECT_DOUBLE_EQ(gaussianSliceWeight(0.3e-3, 0.3e-3, 1.165e-3), 1.0);

@@ -26,7 +26,7 @@ void runWindow(WindowIntegrator& w, const SequenceParams& p, std::size_t n, cons
 }
 }  // namespace
 
-// mr-sequence.md: the flow phase of a particle at constant velocity is gamma v G Delta delta 2/pi
+// docs/mr-sequence.md: the flow phase of a particle at constant velocity is gamma v G Delta delta 2/pi
 // (negative in phi for +G: the image phase exp(-i phi) then reads upward motion as positive).
 TEST(WindowIntegrator, ConstantVelocityFlowPhaseIsExact) {
   for (const char* motion : {"true", "false"}) {
@@ -58,7 +58,7 @@ TEST(WindowIntegrator, ReadPhaseOfAMovingParticleIsExactForLinearMotion) {
   }
 }
 
-// A static particle gives the analytic plane wave in k-space (mr-sequence.md, "Grid").
+// A static particle gives the analytic plane wave in k-space (docs/mr-sequence.md, "Grid").
 TEST(WindowIntegrator, StaticParticleGivesThePlaneWave) {
   const SequenceParams p = SequenceParams::fromScene(test::scene({"mr.t2star=false"}));
   Acquisition acq(p, "test");

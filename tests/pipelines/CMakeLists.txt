@@ -1,4 +1,4 @@
-# Pipeline tests: linked processes on tiny kinematic scenes (style.md practice 8).
+# Pipeline tests: linked processes on tiny kinematic scenes (docs/style.md practice 8).
 foreach(t
     stream_plug
     stream_tcp_two_subscribers

@@ -1,10 +1,10 @@
 #!/usr/bin/env bash
 # Validation (label `long`, ~15 minutes on 2 cores): the small bubbling bed (scenes/bubbling_small.toml:
 # the paper's particles, contact law, gas and 30 mm bed in a 17.6 mm tube) at 2 U_mf.
-# Expected (physics.md 9, hazard 11; the paper's Fig 4):
+# Expected (docs/physics.md 9, hazard 11; the paper's Fig 4):
 #   * time-averaged bed pressure drop = buoyant bed weight per area, 158.7 Pa, within 3 %;
 #   * the gas mass balance holds to round-off; inlet mass flow = rho_g U A;
-#   * the bed expands (physics.md 9: ~40-47 mm) and bubbles (the pressure drop fluctuates);
+#   * the bed expands (docs/physics.md 9: ~40-47 mm) and bubbles (the pressure drop fluctuates);
 #   * gulf stream: the time-averaged particle flux is up near the axis and down near the wall.
 # Run with the faster coupling (gas every 2 steps, refresh every 10) that the issue 5 note
 # measures against the paper's steps.

@@ -57,7 +57,7 @@ PYEOF
 # Bad gas setups: a gas step beyond the acoustic limit, restarting a coupled scene from a DEM-only
 # checkpoint.
 expect_fail "acoustic limit" "$BIN/simulate" --scene "$SCENE" "${BED[@]}" --set fluid.steps_per_particle_step=4
-expect_stderr "hazard 16"
+expect_stderr "docs/physics.md 6.3, hazard 16"
 grep -c . "$WORK/last.err" | grep -qx 1 || fail "expected one error line, got: $(cat "$WORK/last.err")"
 "$BIN/simulate" --scene "$SCENE" "${BED[@]}" --set run.duration_s=0.0005 --set fluid.superficial_velocity_m_s=0 \
   --checkpoint "$WORK/gas0.h5" >/dev/null

@@ -1,4 +1,4 @@
-# Shared helpers for pipeline tests (style.md practice 8). Source after `set -euo pipefail`.
+# Shared helpers for pipeline tests (docs/style.md practice 8). Source after `set -euo pipefail`.
 # Usage in a test: source "$(dirname "$0")/lib.sh" "$@"   (args: BUILD_DIR SOURCE_DIR)
 BUILD=${1:?usage: test.sh BUILD_DIR SOURCE_DIR}
 SRC=${2:?usage: test.sh BUILD_DIR SOURCE_DIR}

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Validation (label `long`, minutes): pack the paper's 30,250 particles with the paper's contact
-# law. Expected (paper Table 1; physics.md 9): a settled bed of about 30 mm, voidage about 0.40.
+# law. Expected (paper Table 1; docs/physics.md 9): a settled bed of about 30 mm, voidage about 0.40.
 set -euo pipefail
 source "$(dirname "$0")/lib.sh" "$@"
 "$BIN/simulate" --scene "$SRC/scenes/paper.toml" --pack "$WORK/bed.h5" 2>/dev/null | tee "$WORK/pack.out"

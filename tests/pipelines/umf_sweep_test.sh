@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Validation (label `long`, ~8 minutes on 2 cores): pipelines/umf-sweep.sh on the small bed
 # (scenes/bubbling_small.toml, packed here: 30 mm, eps ~0.40) from 0.1 to 0.5 m/s.
-# Expected (physics.md 4.3, hazard 10): below U_mf the fixed-bed pressure drop follows Beetstra's
+# Expected (docs/physics.md 4.3, hazard 10): below U_mf the fixed-bed pressure drop follows Beetstra's
 # closed form at eps = 0.40 (the narrow tube's looser wall layer lowers it a few percent);
 # the bed starts to fluidise near U_mf = 0.31 m/s; above it Delta P levels off below the buoyant
 # bed weight per area, 158.7 Pa (wall friction carries part of the bed in a 17.6 mm tube).
@@ -14,7 +14,7 @@ import re, sys, numpy as np
 text = open(sys.argv[1]).read()
 umf = float(re.search(r"U_mf = ([0-9.]+) m/s", text).group(1))
 data = np.loadtxt(sys.argv[2], delimiter=",", skiprows=1)
-closed = {0.1: 41.4, 0.2: 92.3, 0.25: 121.6}  # physics.md 4.3, eps = 0.40, H = 30 mm
+closed = {0.1: 41.4, 0.2: 92.3, 0.25: 121.6}  # docs/physics.md 4.3, eps = 0.40, H = 30 mm
 for u, dp in data[:, :2]:
     if round(u, 3) in closed:
         ratio = dp / closed[round(u, 3)]

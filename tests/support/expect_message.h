@@ -1,4 +1,4 @@
-// Test helpers for error messages (style.md practice 13: failures show expected and actual).
+// Test helpers for error messages (docs/style.md practice 13: failures show expected and actual).
 #pragma once
 
 #include <gtest/gtest.h>

@@ -1,5 +1,5 @@
 // One contact evaluated from its geometry: normal force, tangential spring rotation and update,
-// tangential force with the Coulomb limit (the laws of hertz_tsuji.h; physics.md 2.1 - 2.4).
+// tangential force with the Coulomb limit (the laws of hertz_tsuji.h; docs/physics.md 2.1 - 2.4).
 // Shared by the pair kernel (dem/pair_kernel.cpp, four pairs at a time) and the wall contacts
 // (dem/contact_forces.cpp). T is double or simd::Double4; selects replace branches.
 #pragma once
@@ -24,7 +24,7 @@ inline T dot(Vec3<T> a, Vec3<T> b) noexcept {
   return a.x * b.x + a.y * b.y + a.z * b.z;
 }
 
-// Rotates a stored spring into the current tangent plane, keeping its length (physics.md 2.4).
+// Rotates a stored spring into the current tangent plane, keeping its length (docs/physics.md 2.4).
 // A spring with no component in the plane (or none at all) becomes zero.
 template <class T>
 inline Vec3<T> projectSpring(Vec3<T> s, Vec3<T> n) noexcept {
@@ -39,7 +39,7 @@ inline Vec3<T> projectSpring(Vec3<T> s, Vec3<T> n) noexcept {
   return {select(inPlane, p.x * scale, zero), select(inPlane, p.y * scale, zero), select(inPlane, p.z * scale, zero)};
 }
 
-// Stiffness and damping constants of one contact, from E*, G*, R*, m* (physics.md 2.2, 2.4):
+// Stiffness and damping constants of one contact, from E*, G*, R*, m* (docs/physics.md 2.2, 2.4):
 // k_n [N m^-3/2], sqrt(m* k_n) [kg s^-1 m^-1/4], k_t' [N m^-3/2], sqrt(m* k_t').
 template <class T>
 struct PairConstantsOf {

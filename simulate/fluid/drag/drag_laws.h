@@ -1,6 +1,6 @@
-// Fluid-particle drag laws (physics.md 4.1, 4.2), as small stateless functions of plain inputs.
+// Fluid-particle drag laws (docs/physics.md 4.1, 4.2), as small stateless functions of plain inputs.
 //
-// Normalisation (physics.md 4.1, the same for every law here):
+// Normalisation (docs/physics.md 4.1, the same for every law here):
 //   Re    = eps rho_g |u - v| d / mu         superficial-slip particle Reynolds number
 //   F     = F_d / (3 pi mu d eps |u - v|)    drag made dimensionless by Stokes drag at the
 //                                            superficial slip U_s = eps |u - v|
@@ -11,7 +11,7 @@
 //
 // Each law takes the voidage eps (gas volume fraction, 0 < eps <= 1) and Re (>= 0) and returns
 // F (dimensionless). The laws never clip: a caller that clips the voidage for the drag law
-// (physics.md 7.4: only the drag-law argument, e.g. eps >= 0.3) counts and reports it.
+// (docs/physics.md 7.4: only the drag-law argument, e.g. eps >= 0.3) counts and reports it.
 #pragma once
 
 namespace fbmr::fluid {
@@ -27,19 +27,19 @@ inline constexpr double c_beetstraStokesLimitRe = 1e-10;
 inline constexpr double c_gidaspowBlendCentre = 0.8;
 inline constexpr double c_gidaspowBlendHalfWidth = 0.02;
 
-// Beetstra, van der Hoef & Kuipers (2007), AIChE J. 53(2) 489, monodisperse (physics.md 4.1):
+// Beetstra, van der Hoef & Kuipers (2007), AIChE J. 53(2) 489, monodisperse (docs/physics.md 4.1):
 //   F = 10 phi/eps^2 + eps^2 (1 + 1.5 sqrt(phi))
 //     + 0.413 Re/(24 eps^2) (1/eps + 3 phi eps + 8.4 Re^-0.343) / (1 + 10^(3 phi) Re^-(1+4 phi)/2)
 // with phi = 1 - eps. Fitted for about 0.1 <= phi <= 0.6 and Re <= 1000; outside it, an
 // extrapolation (at phi -> 0 it gives 16-36 % more drag than the single-sphere curve).
 double beetstraDrag(double voidage, double reynolds) noexcept;
 
-// Ergun (1952) in the model-A convention of Gidaspow (1994) (physics.md 4.2):
+// Ergun (1952) in the model-A convention of Gidaspow (1994) (docs/physics.md 4.2):
 //   beta = 150 phi^2 mu/(eps d^2) + 1.75 phi rho_g |u-v|/d   <=>   F = (150/18) phi/eps^2 + (1.75/18) Re/eps^2
 // Valid for dense beds (eps below about 0.8), sphericity 1.
 double ergunDrag(double voidage, double reynolds) noexcept;
 
-// Wen & Yu (1966) in the convention of Gidaspow (1994) (physics.md 4.2):
+// Wen & Yu (1966) in the convention of Gidaspow (1994) (docs/physics.md 4.2):
 //   beta = (3/4) C_D eps phi rho_g |u-v| eps^-2.65 / d,  C_D = 24/Re (1 + 0.15 Re^0.687) (Re < 1000), else 0.44
 //   <=>  F = (C_D Re / 24) eps^-3.65, which at eps = 1 is the Schiller-Naumann single-sphere drag.
 // Intended for dilute suspensions (eps above about 0.8); the C_D switch at Re = 1000 has a 0.4 % step.
@@ -64,13 +64,13 @@ struct DragInput {
   double viscosity_pa_s = 0.0;         // mu
 };
 
-// Re = rho_g U_s d / mu = eps rho_g |u - v| d / mu (physics.md 4.1).
+// Re = rho_g U_s d / mu = eps rho_g |u - v| d / mu (docs/physics.md 4.1).
 double superficialReynolds(const DragInput& in) noexcept;
-// Magnitude of F_d = 3 pi mu d eps F |u - v| = 3 pi mu d F U_s (N), along u - v (physics.md 4.1).
+// Magnitude of F_d = 3 pi mu d eps F |u - v| = 3 pi mu d F U_s (N), along u - v (docs/physics.md 4.1).
 double dragForce_N(DragCoefficientFn law, const DragInput& in) noexcept;
-// The factor 3 pi mu d eps F (kg/s) that multiplies the vector u - v to give F_d (physics.md 5.6).
+// The factor 3 pi mu d eps F (kg/s) that multiplies the vector u - v to give F_d (docs/physics.md 5.6).
 double dragFactor_kg_s(DragCoefficientFn law, const DragInput& in) noexcept;
-// beta = 18 mu eps (1 - eps) F / d^2 (kg m^-3 s^-1) (physics.md 4.1).
+// beta = 18 mu eps (1 - eps) F / d^2 (kg m^-3 s^-1) (docs/physics.md 4.1).
 double momentumExchange_kg_m3_s(DragCoefficientFn law, const DragInput& in) noexcept;
 
 }  // namespace fbmr::fluid

@@ -1,5 +1,5 @@
 // The drag laws a scene can name (fluid.drag), in one visible map filled in
-// register_drag_laws.cpp (style.md practice 4). To add a law: write its F(eps, Re) in
+// register_drag_laws.cpp (docs/style.md practice 4). To add a law: write its F(eps, Re) in
 // drag_laws.h/.cpp, add one line to the map, and add the name to fluid.drag's choices in
 // common/scene_schema.cpp.
 #pragma once
@@ -19,7 +19,7 @@ namespace fbmr::fluid {
 
 struct DragLaw {
   std::string_view name;           // the scene value of fluid.drag
-  DragCoefficientFn coefficient;   // F(eps, Re), physics.md 4.1 normalisation
+  DragCoefficientFn coefficient;   // F(eps, Re), docs/physics.md 4.1 normalisation
   std::string_view reference;      // equation and source, for logs and output attributes
 };
 

@@ -8,11 +8,11 @@ namespace fbmr::fluid {
 const DragLawRegistry& dragLaws() {
   static const DragLawRegistry laws = {
       {"beetstra",
-       {"beetstra", &beetstraDrag, "Beetstra, van der Hoef & Kuipers (2007), monodisperse; physics.md 4.1"}},
-      {"wen_yu", {"wen_yu", &wenYuDrag, "Wen & Yu (1966) as in Gidaspow (1994); physics.md 4.2"}},
+       {"beetstra", &beetstraDrag, "Beetstra, van der Hoef & Kuipers (2007), monodisperse; docs/physics.md 4.1"}},
+      {"wen_yu", {"wen_yu", &wenYuDrag, "Wen & Yu (1966) as in Gidaspow (1994); docs/physics.md 4.2"}},
       {"ergun_wen_yu",
        {"ergun_wen_yu", &gidaspowBlendedDrag,
-        "Gidaspow (1994) Ergun / Wen-Yu, smoothstep blend over eps in [0.78, 0.82]; physics.md 4.2"}},
+        "Gidaspow (1994) Ergun / Wen-Yu, smoothstep blend over eps in [0.78, 0.82]; docs/physics.md 4.2"}},
   };
   return laws;
 }

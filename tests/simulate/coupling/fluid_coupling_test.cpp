@@ -1,6 +1,6 @@
 // The gas-particle coupling with particles held still (no DEM): buoyancy of a bed in gas at
 // rest, momentum exchange to round-off, the fixed-bed pressure drop against the closed form of
-// physics.md 4.3, a particle crossing cells without pressure spikes, and the start-up checks
+// docs/physics.md 4.3, a particle crossing cells without pressure spikes, and the start-up checks
 // (hazards 9, 10, 12, 16, 17, 19).
 #include <gtest/gtest.h>
 #include <omp.h>
@@ -134,13 +134,13 @@ FixedBed fixedBedPressureDrop(double superficial) {
 }
 
 TEST(FluidCoupling, FixedBedPressureDropMatchesTheClosedFormOverAVelocitySweep) {
-  // Hazards 9 and 10: -dp/dz - rho_g g = beta U / eps^2 within 2 % (physics.md 4.3).
+  // Hazards 9 and 10: -dp/dz - rho_g g = beta U / eps^2 within 2 % (docs/physics.md 4.3).
   const fluid::DragLaw& law = fluid::findDragLaw("beetstra");
   const fluid::BedMaterial material;
   for (double u : {0.05, 0.15, 0.30}) {
     const FixedBed bed = fixedBedPressureDrop(u);
     const double expected = fluid::fixedBedPressureDrop_pa(law, material, bed.voidage, u, bed.height_m);
-    // Force balance of the gas (physics.md 5.6): sum_i F_d,i = eps Delta P A.
+    // Force balance of the gas (docs/physics.md 5.6): sum_i F_d,i = eps Delta P A.
     const double balance = bed.dragForce_N / (bed.voidage * c_pi * 8.8e-3 * 8.8e-3);
     std::printf("U = %.2f m/s: eps = %.4f, H = %.1f mm: Delta P = %.3f Pa, closed form %.3f Pa (%+.2f %%); "
                 "sum F_d / (eps A) = %.3f Pa\n",
@@ -213,7 +213,7 @@ TEST(FluidCoupling, StartUpRejectsAGasStepBeyondTheAcousticLimit) {
   } catch (const InputError& e) {
     const std::string what = e.what();
     EXPECT_NE(what.find("fluid.steps_per_particle_step"), std::string::npos) << what;
-    EXPECT_NE(what.find("hazard 16"), std::string::npos) << what;
+    EXPECT_NE(what.find("docs/physics.md 6.3, hazard 16"), std::string::npos) << what;
   }
 }
 
@@ -310,7 +310,7 @@ TEST(FluidCoupling, StartUpRejectsAGasStepBeyondTheDragLimit) {
     const std::string what = e.what();
     std::printf("%s\n", what.c_str());
     EXPECT_NE(what.find("fluid.steps_per_particle_step"), std::string::npos) << what;
-    EXPECT_NE(what.find("hazard 17"), std::string::npos) << what;
+    EXPECT_NE(what.find("docs/physics.md 6.3, hazard 17"), std::string::npos) << what;
   }
 }
 
@@ -343,7 +343,7 @@ TEST(FluidCoupling, ACheckpointOfAnotherLayoutOrCutShortIsRefused) {
 }
 
 TEST(FluidCoupling, OverlappingParticlesStopTheRunWithAnInstabilityError) {
-  // physics.md 7.4: eps < 0.2 is not a packing; it must stop, not be clipped.
+  // docs/physics.md 7.4: eps < 0.2 is not a packing; it must stop, not be clipped.
   dem::ParticleState s = latticeBed(4.4e-3, 0.7e-3, 4);
   FluidCoupling coupling(Scene::fromString(bedScene(0.0, 1), "overlap.toml"), 1.25e-6);
   dem::Vec3Array force;

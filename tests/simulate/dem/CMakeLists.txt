@@ -1,4 +1,4 @@
-# DEM tests (physics.md 11): analytic collisions, walls, rolling, packing, restart, threads, SIMD lanes.
+# DEM tests (docs/physics.md 11): analytic collisions, walls, rolling, packing, restart, threads, SIMD lanes.
 fbmr_add_gtest(NAME dem_collision_test SOURCES collision_test.cpp LIBS fbmr_dem)
 fbmr_add_gtest(NAME dem_wall_test SOURCES wall_test.cpp LIBS fbmr_dem)
 fbmr_add_gtest(NAME dem_system_test SOURCES system_test.cpp LIBS fbmr_dem fbmr_simulate)

@@ -1,4 +1,4 @@
-// Whole-system DEM checks (issue 4 tests; physics.md 11, hazards 5 and 23): tangential history,
+// Whole-system DEM checks (issue 4 tests; docs/physics.md 11, hazards 5 and 23): tangential history,
 // coincident particles, escapes and NaN, a packed bed at rest, bit-identical restart, 1 thread ==
 // 2 threads, the pair loop's blocks (far pairs, block size), and an external force whose linear part
 // the integrator adds.
@@ -98,7 +98,7 @@ TEST(Packing, SettlesToRestInsideTheTubeAtAPhysicalPackingFraction) {
     ASSERT_LE(rc + r, b.config.bedRadius_m + 0.01 * r) << "particle " << i << " escaped radially";
     ASSERT_GE(b.state.position.z[i], r - 0.01 * r) << "particle " << i << " below the plate";
   }
-  // At rest it stays at rest: no energy gain, no runaway spin (physics.md 11.5).
+  // At rest it stays at rest: no energy gain, no runaway spin (docs/physics.md 11.5).
   DemSystem sys(b.config, b.state);
   sys.run(20000);
   const DemDiagnostics d = sys.diagnostics();

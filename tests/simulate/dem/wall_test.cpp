@@ -1,4 +1,4 @@
-// Particle-wall contacts (physics.md 3 and 11, hazards 4-6): plate and cylinder collisions,
+// Particle-wall contacts (docs/physics.md 3 and 11, hazards 4-6): plate and cylinder collisions,
 // sliding to rolling, a resting particle, a particle on the axis.
 #include <gtest/gtest.h>
 
@@ -46,7 +46,7 @@ WallHit hitWall(const P& start, double dx, double dy, double dz, double v, bool 
 }
 
 TEST(Wall, PlateCollisionMatchesHertzTimeAndTheDashpotRestitution) {
-  // physics.md 3: same material, m* = m, R* = R: t_c(0.5 m/s) = 39.4 us; e from alpha only.
+  // docs/physics.md 3: same material, m* = m, R* = R: t_c(0.5 m/s) = 39.4 us; e from alpha only.
   const double v = 0.5;
   const WallHit h = hitWall({0, 0, r + 5.3 * v * dt, 0, 0, 0}, 0, 0, -1, v);
   const double Estar = contact::effectiveYoungs(1.2e8, 0.33, 1.2e8, 0.33);
@@ -67,7 +67,7 @@ TEST(Wall, CurvedWallCollisionGivesTheSameRestitutionAsThePlate) {
 }
 
 TEST(Wall, SlidingSphereStartsRollingAtFiveSeventhsOfItsSpeed) {
-  // physics.md 11.4: v -> 5/7 v0 = 0.357 m/s at t = 2 v0 / (7 mu g) = 0.146 s, independent of k_t.
+  // docs/physics.md 11.4: v -> 5/7 v0 = 0.357 m/s at t = 2 v0 / (7 mu g) = 0.146 s, independent of k_t.
   const double v0 = 0.5, mu = 0.1, g = 9.81;
   const double kn = contact::hertzStiffness(contact::effectiveYoungs(1.2e8, 0.33, 1.2e8, 0.33), r);
   const double rest = std::pow(particleMass() * g / kn, 2.0 / 3.0);
@@ -91,7 +91,7 @@ TEST(Wall, SlidingSphereStartsRollingAtFiveSeventhsOfItsSpeed) {
 }
 
 TEST(Wall, RestingParticleHasTheHertzOverlapAndDoesNotDrift) {
-  // physics.md 11.6: delta = (m g / k_nw)^{2/3} = 2.4e-8 m, no drift.
+  // docs/physics.md 11.6: delta = (m g / k_nw)^{2/3} = 2.4e-8 m, no drift.
   const double g = 9.81;
   const double kn = contact::hertzStiffness(contact::effectiveYoungs(1.2e8, 0.33, 1.2e8, 0.33), r);
   const double expected = std::pow(particleMass() * g / kn, 2.0 / 3.0);
@@ -107,7 +107,7 @@ TEST(Wall, RestingParticleHasTheHertzOverlapAndDoesNotDrift) {
 }
 
 TEST(Wall, ParticleOnTheAxisBouncesWithoutNaN) {
-  // physics.md 11.22: r = 0 must not give NaN from 1/r in the cylinder-wall normal.
+  // docs/physics.md 11.22: r = 0 must not give NaN from 1/r in the cylinder-wall normal.
   DemConfig c = testing::paperConfig(dt, 0.02, true);
   DemSystem sys(c, testing::makeState({{0, 0, 2e-3, 0, 0, -0.3}}));
   sys.run(20000);

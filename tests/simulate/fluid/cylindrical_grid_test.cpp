@@ -1,4 +1,4 @@
-// The Table 4 grid (physics.md 7.1-7.3, 5.4; hazard 22): cell counts and volumes, point location
+// The Table 4 grid (docs/physics.md 7.1-7.3, 5.4; hazard 22): cell counts and volumes, point location
 // including the axis and the wall, the non-conforming annulus interfaces, scene validation.
 #include <gtest/gtest.h>
 
@@ -33,7 +33,7 @@ TEST(CylindricalGrid, PaperGridHas100CellsPerLayerAnd2300CellsOf7603Mm3) {
   EXPECT_NEAR(g.cellVolume_m3(), 76.03e-9, 0.005e-9);
   EXPECT_NEAR(g.radius_m(), 0.022, 1e-15);
   EXPECT_NEAR(g.height_m(), 0.115, 1e-15);
-  // physics.md 7.2: arc at mid-radius 3.456 mm in every annulus.
+  // docs/physics.md 7.2: arc at mid-radius 3.456 mm in every annulus.
   for (int i = 0; i < 5; ++i) EXPECT_NEAR((i + 0.5) * g.annulusWidth_m() * g.sectorAngle_rad(i), 3.456e-3, 0.0005e-3);
 }
 
@@ -147,7 +147,7 @@ TEST(CylindricalGrid, InterfaceSubFacesTileBothSidesExactly) {
 }
 
 TEST(CylindricalGrid, EveryCellIsClosedTheAreaVectorsOfItsFacesSumToZero) {
-  // Geometric conservation (physics.md 5.4, hazard 13): outer and inner sub-faces, the two sector
+  // Geometric conservation (docs/physics.md 5.4, hazard 13): outer and inner sub-faces, the two sector
   // planes S = -+ dr dz (-sin theta_b, cos theta_b), the outer wall; top and bottom cancel in z.
   const CylindricalGrid g = paperGrid();
   const double dr = g.annulusWidth_m(), dz = g.layerHeight_m(), scale = dr * dz;

@@ -1,4 +1,4 @@
-// Gas properties (physics.md 5.1, 5.5): ideal-gas density, isothermal sound speed, scene keys.
+// Gas properties (docs/physics.md 5.1, 5.5): ideal-gas density, isothermal sound speed, scene keys.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -15,11 +15,11 @@ TEST(GasProperties, AirAtThePapersConditions) {
   EXPECT_DOUBLE_EQ(air.molarMass_kg_mol, 0.02896);
   EXPECT_DOUBLE_EQ(air.viscosity_pa_s, 1.85e-5);
   EXPECT_DOUBLE_EQ(air.initialPressure_pa, 1e5);
-  // physics.md 5.5: rho_g = 1.168 kg/m^3, nu = 1.58e-5 m^2/s, c_T = 292.5 m/s.
+  // docs/physics.md 5.5: rho_g = 1.168 kg/m^3, nu = 1.58e-5 m^2/s, c_T = 292.5 m/s.
   EXPECT_NEAR(air.initialDensity_kg_m3(), 1.168, 0.0005);
   EXPECT_NEAR(air.initialKinematicViscosity_m2_s(), 1.58e-5, 0.005e-5);
   EXPECT_NEAR(air.isothermalSoundSpeed_m_s(), 292.5, 0.1);
-  // R_s = R / M = 287.10 J/(kg K) (physics.md 5.1 quotes 287.05, the value for M = 28.965 g/mol).
+  // R_s = R / M = 287.10 J/(kg K) (docs/physics.md 5.1 quotes 287.05, the value for M = 28.965 g/mol).
   EXPECT_NEAR(air.specificGasConstant_J_kg_K(), 287.10, 0.01);
 }
 

@@ -1,6 +1,6 @@
 // The gas solver alone (no particles): geometric conservation, uniform flow, the hydrostatic
 // column, the acoustic pulse at the outlet, the inlet mass flow, gas mass conservation,
-// checkerboard damping and checkpoint round trips (physics.md 5.4, 8; hazards 13-16, 21, 23, 24).
+// checkerboard damping and checkpoint round trips (docs/physics.md 5.4, 8; hazards 13-16, 21, 23, 24).
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -139,7 +139,7 @@ double reflectedFraction(OutletKind outlet) {
 }
 
 TEST(GasSolver, AcousticPulseLeavesThroughTheCharacteristicOutlet) {
-  // Hazard 15: a few percent at most with the NSCBC of physics.md 8.1; nearly total with a fixed
+  // Hazard 15: a few percent at most with the NSCBC of docs/physics.md 8.1; nearly total with a fixed
   // outlet pressure.
   const double nscbc = reflectedFraction(OutletKind::characteristic);
   const double fixed = reflectedFraction(OutletKind::fixedPressure);

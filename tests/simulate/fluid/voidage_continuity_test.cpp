@@ -1,4 +1,4 @@
-// Voidage weights in motion and in use (physics.md 7.4, 5.6; hazards 12, 19, 22): no jumps as a
+// Voidage weights in motion and in use (docs/physics.md 7.4, 5.6; hazards 12, 19, 22): no jumps as a
 // particle crosses cell boundaries or the axis, agreement with a sampled sphere, thread
 // independence, interpolation and spreading with the same weights.
 #include <gtest/gtest.h>
@@ -80,7 +80,7 @@ double maxWeightError(const CylindricalGrid& g, double x, double y, double z) {
 }
 
 TEST(VoidageAccuracy, WeightsMatchASampledSphere) {
-  // physics.md 7.4: exact for layers and for sectors away from the axis, O(R/r_b) for the
+  // docs/physics.md 7.4: exact for layers and for sectors away from the axis, O(R/r_b) for the
   // annulus circles; corners carry the error of the product form (the volume beyond two planes is
   // not the product of the two fractions); the axis region is an approximation (even split
   // blended in). The lattice reference itself is good to about 1e-3.

@@ -1,4 +1,4 @@
-// The voidage-grid method (physics.md 7.1, 7.4 method 3; simulate/fluid/voidage_grid.h): the exact
+// The voidage-grid method (docs/physics.md 7.1, 7.4 method 3; simulate/fluid/voidage_grid.h): the exact
 // fine -> fluid overlap table, partition of unity at fine and fluid boundaries, solid-volume
 // conservation, continuity against a derived bound, agreement with a sampled sphere (both methods,
 // printed), scene options and their errors, thread independence, and update() timings (printed only).

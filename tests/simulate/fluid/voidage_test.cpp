@@ -1,4 +1,4 @@
-// Voidage weights (physics.md 7.4, 5.6; hazards 12, 18, 19, 22): partition of unity at every kind
+// Voidage weights (docs/physics.md 7.4, 5.6; hazards 12, 18, 19, 22): partition of unity at every kind
 // of cell boundary, exact solid-volume conservation, continuity as a particle crosses cells,
 // agreement with a sampled reference, thread independence, interpolation and spreading.
 #include <gtest/gtest.h>
@@ -75,7 +75,7 @@ TEST(VoidageWeights, SymmetricPositionsSplitExactly) {
   m = weightMap(g, polar(0.011, 18 * c_pi / 180, 0.012));
   ASSERT_EQ(m.size(), 2u);
   for (const auto& [cell, w] : m) EXPECT_NEAR(w, 0.5, 1e-14);
-  // On the axis: a quarter in each of the four 90-degree sectors (physics.md 7.4).
+  // On the axis: a quarter in each of the four 90-degree sectors (docs/physics.md 7.4).
   m = weightMap(g, {0.0, 0.0, 0.012});
   ASSERT_EQ(m.size(), 4u);
   for (const auto& [cell, w] : m) EXPECT_NEAR(w, 0.25, 1e-15);

@@ -1,4 +1,4 @@
-// Drag laws (physics.md 4.1, 4.2; hazards 7, 8, 25): tabulated Beetstra values, the Re = 0 limit,
+// Drag laws (docs/physics.md 4.1, 4.2; hazards 7, 8, 25): tabulated Beetstra values, the Re = 0 limit,
 // the normalisation at the reference state, the Gidaspow blend and the registry.
 #include <gtest/gtest.h>
 
@@ -11,7 +11,7 @@
 namespace fbmr::fluid {
 namespace {
 
-// Air at 298.15 K, 1e5 Pa and the paper's particle (physics.md 10).
+// Air at 298.15 K, 1e5 Pa and the paper's particle (docs/physics.md 10).
 constexpr double c_d = 1.2e-3, c_mu = 1.85e-5, c_rhoG = 1.1682;
 constexpr double c_pi_ = 3.14159265358979323846;
 
@@ -45,7 +45,7 @@ TEST(Beetstra, ReturnsF0AtReZeroWithoutNaN) {
 }
 
 TEST(DragNormalisation, ReferenceStateOfHazard8) {
-  // eps = 0.4, U = 0.3 m/s superficial, particle at rest: physics.md 4.1 quotes Re = 22.79,
+  // eps = 0.4, U = 0.3 m/s superficial, particle at rest: docs/physics.md 4.1 quotes Re = 22.79,
   // F = 49.24, beta = 2727, F_d = 3.084e-6 N. Those four are mutually consistent only to
   // ~0.15 % (3 pi mu d F U with F = 49.24 is 3.091e-6 N), so the tolerance is 0.3 %.
   const DragInput in{c_d, 0.4, 0.3, c_rhoG, c_mu};
@@ -55,7 +55,7 @@ TEST(DragNormalisation, ReferenceStateOfHazard8) {
   EXPECT_NEAR(f, 49.24, 0.003 * 49.24);
   EXPECT_NEAR(fd, 3.084e-6, 0.003 * 3.084e-6);
   EXPECT_NEAR(beta, 2727.0, 0.003 * 2727.0);
-  // F_d = beta V_p (u - v)/(1 - eps), with u - v = U/eps (physics.md 4.1).
+  // F_d = beta V_p (u - v)/(1 - eps), with u - v = U/eps (docs/physics.md 4.1).
   const double vp = c_pi_ * c_d * c_d * c_d / 6.0;
   EXPECT_NEAR(fd, beta * vp * (0.3 / 0.4) / 0.6, 1e-12 * fd);
   // The factor multiplying (u - v) is 3 pi mu d eps F.
@@ -79,7 +79,7 @@ TEST(DragNormalisation, CommonErrorsOfHazard8AreFarOutsideTheTolerance) {
 }
 
 TEST(Ergun, ReferenceStateBetaOfPhysicsMd42) {
-  // physics.md 4.2: beta = 2497 (same 0.15 % caveat as the Beetstra reference state).
+  // docs/physics.md 4.2: beta = 2497 (same 0.15 % caveat as the Beetstra reference state).
   const DragInput in{c_d, 0.4, 0.3, c_rhoG, c_mu};
   EXPECT_NEAR(momentumExchange_kg_m3_s(&ergunDrag, in), 2497.0, 0.003 * 2497.0);
   // And it is the Ergun equation in beta form.

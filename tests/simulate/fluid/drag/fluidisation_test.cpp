@@ -1,4 +1,4 @@
-// Closed-form bed balances of the drag laws (physics.md 4.3, 9; hazards 9, 10, 26): minimum
+// Closed-form bed balances of the drag laws (docs/physics.md 4.3, 9; hazards 9, 10, 26): minimum
 // fluidisation velocity, fixed-bed pressure drop, single-particle terminal velocity.
 #include <gtest/gtest.h>
 
@@ -21,10 +21,10 @@ double particleVolume() { return 3.14159265358979323846 * 1.2e-3 * 1.2e-3 * 1.2e
 
 TEST(MinimumFluidisation, BeetstraErgunAndWenYuCorrelationAtVoidage040) {
   const BedMaterial m = paperBed();
-  // physics.md 4.3 table: 0.308 / 0.329 / 0.309 m/s, three significant digits.
+  // docs/physics.md 4.3 table: 0.308 / 0.329 / 0.309 m/s, three significant digits.
   EXPECT_NEAR(minimumFluidisationVelocity_m_s(findDragLaw("beetstra"), m, 0.40), 0.308, 0.0005);
   EXPECT_NEAR(minimumFluidisationVelocity_m_s(findDragLaw("ergun_wen_yu"), m, 0.40), 0.329, 0.0005);
-  // 0.309 is the Wen & Yu (1966) U_mf correlation (Ar = 52 009 here; physics.md quotes 52 243).
+  // 0.309 is the Wen & Yu (1966) U_mf correlation (Ar = 52 009 here; docs/physics.md quotes 52 243).
   EXPECT_NEAR(wenYuCorrelationUmf_m_s(m), 0.309, 0.001);
 }
 
@@ -40,7 +40,7 @@ TEST(MinimumFluidisation, WenYuDragLawBalanceIsNotTheCorrelation) {
 }
 
 TEST(MinimumFluidisation, BeetstraSensitivityToThePacking) {
-  // physics.md 4.3: 0.230, 0.267, 0.308, 0.352, 0.425 m/s at eps = 0.36 .. 0.45.
+  // docs/physics.md 4.3: 0.230, 0.267, 0.308, 0.352, 0.425 m/s at eps = 0.36 .. 0.45.
   const BedMaterial m = paperBed();
   const double eps[] = {0.36, 0.38, 0.40, 0.42, 0.45}, expected[] = {0.230, 0.267, 0.308, 0.352, 0.425};
   for (int k = 0; k < 5; ++k)
@@ -49,7 +49,7 @@ TEST(MinimumFluidisation, BeetstraSensitivityToThePacking) {
 }
 
 TEST(MinimumFluidisation, ForcesPerParticleAtUmf) {
-  // physics.md 4.3: F_d = 3.19e-6 N and F_grad p = (1 - eps)(rho_p - rho_g) V_p g = 4.79e-6 N.
+  // docs/physics.md 4.3: F_d = 3.19e-6 N and F_grad p = (1 - eps)(rho_p - rho_g) V_p g = 4.79e-6 N.
   const BedMaterial m = paperBed();
   const DragLaw& law = findDragLaw("beetstra");
   const double u = minimumFluidisationVelocity_m_s(law, m, 0.40);
@@ -84,7 +84,7 @@ TEST(FixedBed, PressureDropAtUmfIsTheBuoyantBedWeight) {
 }
 
 TEST(TerminalVelocity, SingleParticleForceBalanceOfHazard26) {
-  // physics.md 9: 3.55 m/s with Beetstra at phi -> 0; 4.27 m/s with Schiller-Naumann (= wen_yu
+  // docs/physics.md 9: 3.55 m/s with Beetstra at phi -> 0; 4.27 m/s with Schiller-Naumann (= wen_yu
   // and ergun_wen_yu at eps = 1); computed here with the buoyant weight: 3.5498 and 4.2636 m/s.
   const BedMaterial m = paperBed();
   const double vBeetstra = terminalVelocity_m_s(findDragLaw("beetstra"), m);

@@ -6,6 +6,8 @@
 #include <cmath>
 #include <sstream>
 
+#include "common/format.h"
+
 namespace fbmr {
 namespace {
 
@@ -225,6 +227,81 @@ bool isDeclaredTable(std::string_view tablePath) {
   for (const auto& s : sceneSchema())
     if (s.key.compare(0, prefix.size(), prefix) == 0) return true;
   return false;
+}
+
+std::string keyUnit(const KeySpec& spec) {
+  if (spec.type != ValueType::real) return "";
+  // Longest suffixes first: "_m_s" before "_s", "_pa_s" before "_s", "_t_m" before "_m".
+  static const std::pair<const char*, const char*> suffixes[] = {
+      {"_kg_m3", "kg/m^3"}, {"_kg_mol", "kg/mol"}, {"_m_s2", "m/s^2"}, {"_pa_s", "Pa s"}, {"_m_s", "m/s"},
+      {"_t_m", "T/m"},      {"_1_s", "1/s"},       {"_pa", "Pa"},      {"_k", "K"},        {"_m", "m"},
+      {"_s", "s"}};
+  for (const auto& [suffix, unit] : suffixes) {
+    const std::string_view sfx(suffix);
+    if (spec.key.size() > sfx.size() && spec.key.compare(spec.key.size() - sfx.size(), sfx.size(), sfx) == 0)
+      return unit;
+  }
+  return "1";
+}
+
+namespace {
+
+std::string tableOfKey(const std::string& key) { return key.substr(0, key.rfind('.')); }
+
+const char* typeWord(ValueType t) {
+  switch (t) {
+    case ValueType::real: return "real";
+    case ValueType::integer: return "integer";
+    case ValueType::boolean: return "boolean";
+    case ValueType::text: return "text";
+  }
+  return "?";
+}
+
+std::string describeDefault(const KeySpec& spec) {
+  if (!spec.fallback) return spec.type == ValueType::text ? "(unset)" : "(required)";
+  const SceneValue& v = *spec.fallback;
+  if (const auto* d = std::get_if<double>(&v)) return formatNumber(*d);
+  if (const auto* i = std::get_if<std::int64_t>(&v)) return std::to_string(*i);
+  if (const auto* b = std::get_if<bool>(&v)) return *b ? "true" : "false";
+  return "\"" + std::get<std::string>(v) + "\"";
+}
+
+std::string describeAllowed(const KeySpec& spec) {
+  switch (spec.type) {
+    case ValueType::real:
+    case ValueType::integer: return spec.range.describe();
+    case ValueType::boolean: return "true, false";
+    case ValueType::text: break;
+  }
+  if (spec.choices.empty()) return "any text";
+  std::string s;
+  for (const auto& c : spec.choices) s += (s.empty() ? "" : ", ") + ("\"" + c + "\"");
+  return s;
+}
+
+// A table cell: a '|' would end it.
+std::string cell(const std::string& text) {
+  std::string s;
+  for (char c : text) s += c == '|' ? std::string("\\|") : std::string(1, c);
+  return s;
+}
+
+}  // namespace
+
+std::string sceneKeyReference() {
+  std::ostringstream out;
+  std::string table;
+  for (const auto& spec : sceneSchema()) {
+    if (tableOfKey(spec.key) != table) {
+      table = tableOfKey(spec.key);
+      out << "\n## [" << table << "]\n\n| key | type | unit | default | allowed | meaning |\n|---|---|---|---|---|---|\n";
+    }
+    const std::string unit = keyUnit(spec);
+    out << "| `" << spec.key << "` | " << typeWord(spec.type) << " | " << (unit.empty() ? "-" : unit) << " | "
+        << describeDefault(spec) << " | " << describeAllowed(spec) << " | " << cell(spec.doc) << " |\n";
+  }
+  return out.str();
 }
 
 std::string_view typeName(ValueType t) {

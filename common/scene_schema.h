@@ -47,4 +47,11 @@ bool isDeclaredTable(std::string_view tablePath);
 
 std::string_view typeName(ValueType t);
 
+// The unit of a key, read from the suffix of its name ("_m" m, "_m_s" m/s, "_pa" Pa, ...): "1"
+// for a real without a unit suffix, "" for integers, booleans and text.
+std::string keyUnit(const KeySpec& spec);
+// The key reference, generated from the schema: one Markdown table per scene table, each key with
+// its type, unit, default, range or choices and meaning (`--list-keys`, docs/scenes.md).
+std::string sceneKeyReference();
+
 }  // namespace fbmr

@@ -8,6 +8,7 @@
 #include <iostream>
 
 #include "common/errors.h"
+#include "common/scene_schema.h"
 
 namespace fbmr {
 
@@ -69,7 +70,8 @@ int runStage(int argc, char** argv, const StageDefinition& stage) {
     options.add_options()("h,help", "show this help");
     if (stage.usesScene)
       options.add_options()("scene", "scene file (TOML)", cxxopts::value<std::string>())(
-          "set", "override a scene key: table.key=value (repeatable)", cxxopts::value<std::vector<std::string>>());
+          "set", "override a scene key: table.key=value (repeatable)", cxxopts::value<std::vector<std::string>>())(
+          "list-keys", "print every scene key with its type, unit, default, range and meaning, and exit");
     stage.addOptions(options);
     cxxopts::ParseResult args = [&] {
       try {
@@ -80,6 +82,10 @@ int runStage(int argc, char** argv, const StageDefinition& stage) {
     }();
     if (args.count("help")) {
       std::cout << options.help() << std::endl;
+      return 0;
+    }
+    if (stage.usesScene && args.count("list-keys")) {
+      std::cout << "# Scene keys (" << stage.name << " --list-keys)\n" << sceneKeyReference();
       return 0;
     }
     if (!args.unmatched().empty())

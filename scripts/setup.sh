@@ -8,6 +8,7 @@ cd "$(dirname "$0")/.."
 packages=(
   build-essential cmake pkg-config
   libzmq3-dev cppzmq-dev
+  python3-zmq
   libfftw3-dev
   libhdf5-dev
   libeigen3-dev

@@ -17,6 +17,7 @@ PIDS+=($!); SUB=$!
   --set mr.averages=1 --set map.nz=4 --publish "$EP" --wait 1 --wait-timeout-s 60 2>"$WORK/sim.err" >/dev/null ||
   fail "simulate failed: $(cat "$WORK/sim.err")"
 wait_ok "$SUB" "subscriber.py on the live stream: $(cat "$WORK/sub.err")"
+grep -q "subscriber 1/1 connected" "$WORK/sim.err" || fail "simulate never counted the subscription to end"
 # 0.05 s / 0.01 s + 1 = 6 frames; 1 average x 4 lines = 4 windows of 3.38 ms / 10 us + 1 = 339 samples.
 grep -q "complete: 6 frames, 1356 mr samples in 4 windows, 300 particles" "$WORK/sub.out" ||
   fail "unexpected summary: $(cat "$WORK/sub.out")"

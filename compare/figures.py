@@ -1,7 +1,7 @@
 #!/usr/bin/python3
 """Figures for the `compare` stage (called as `compare --figures DIR`).
 
-Draws time-averaged axial velocity maps the way the paper (/work/shared/seed/paper.txt) shows them:
+Draws time-averaged axial velocity maps the way the paper (Boyce et al. 2013, Ind. Eng. Chem. Res.) shows them:
 
   maps.png        all maps side by side on one symmetric colour scale   (paper Figure 5)
   difference.png  each map minus the reference, comparison region z <= zmax marked   (paper Figure 4c)

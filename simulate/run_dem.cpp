@@ -128,7 +128,7 @@ struct GasAverages {
 // weight W and the mean axial force of each wall and of the gas (drag + pressure gradient) over the
 // steps since the previous frame (since the start or restart for the first; NaN at a frame that no
 // step precedes), so that
-// (P_z(frame) - P_z(previous)) / interval = gas + cylinder + plate + lid - W (physics.md 3, 5.6).
+// (P_z(frame) - P_z(previous)) / interval = gas + cylinder + plate + lid - W (docs/physics.md 3, 5.6).
 void addForceBalance(std::vector<std::pair<std::string, double>>& values, std::vector<std::string>& units,
                      const DemDiagnostics& d, const AxialForceSums& f, bool gas) {
   values.insert(values.end(), {{"momentum_z", d.momentum_kg_m_s.z},

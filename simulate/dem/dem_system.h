@@ -29,11 +29,11 @@ struct DemDiagnostics {
 };
 
 // The total forces on the particles of one step (N), the ones that advanced the state that step:
-// each wall's contact force (physics.md 3) and the external models' force (the gas: drag +
-// pressure gradient + the drag response handed on, physics.md 5.6). The pair forces cancel in
+// each wall's contact force (docs/physics.md 3) and the external models' force (the gas: drag +
+// pressure gradient + the drag response handed on, docs/physics.md 5.6). The pair forces cancel in
 // pairs and gravity is -W e_z, so with F_k = external + sum of walls at step k, over the steps
 // k0..k1-1 of an interval h sum_k (F_k - W e_z) = P(k1) - P(k0) up to the integrator's end terms
-// (AB3, physics.md 6.1: sum_i m_i h [11 (a_k1-1 - a_k0-1) - 5 (a_k1-2 - a_k0-2)] / 12). Each sum
+// (AB3, docs/physics.md 6.1: sum_i m_i h [11 (a_k1-1 - a_k0-1) - 5 (a_k1-2 - a_k0-2)] / 12). Each sum
 // runs over fixed chunks of rows added in chunk order: the same bits for any thread count.
 struct ParticleForceTotals {
   Vec wall_N[wallCount] = {};

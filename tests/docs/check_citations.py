@@ -20,7 +20,7 @@ import re
 import subprocess
 import sys
 
-SHARED = re.compile(r"\.\./" + "shared|shared/" + "docs")
+SHARED = re.compile(r"(\.\./|/work/)" + r"shared\b|shared/" + "(docs|seed)")
 BARE_DOC = re.compile(r"(?<![\w/.-])(physics|mr-sequence|design|style|frame1-notes)\.md\b", re.IGNORECASE)
 DOC_PATH = re.compile(r"(?<![\w/.-])docs/[A-Za-z0-9_./-]*[A-Za-z0-9_]")
 NUMBERS = r"(\d+(?:\.\d+)?(?:\s*(?:-|,|and)\s*\d+(?:\.\d+)?)*)"

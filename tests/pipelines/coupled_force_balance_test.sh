@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # The particles' axial momentum balance of a coupled run from the recording's /diagnostics: over
 # each frame interval (P_z(frame) - P_z(previous)) / interval = gas + cylinder + plate + lid - W
-# (Newton's second law summed over the particles: the pair forces cancel, physics.md 3, 5.6). The
+# (Newton's second law summed over the particles: the pair forces cancel, docs/physics.md 3, 5.6). The
 # tiny bed is switched on at 2 U_mf from rest: the gas lifts it off the plate as a slug, so the
 # balance is tested while every term changes.
 set -euo pipefail

@@ -1,4 +1,4 @@
-// The walls' forces on the particles (DemSystem::lastForceTotals, physics.md 3) against closed
+// The walls' forces on the particles (DemSystem::lastForceTotals, docs/physics.md 3) against closed
 // forms: a sphere resting on the plate is held by m g; a settled bed at rest by its weight
 // N m g, shared by the plate and the cylinder wall; and the totals are the same bits on one and two
 // threads.

@@ -10,9 +10,14 @@ foreach(t
     quick_pipeline
     dem_pipeline
     coupled_pipeline
-    coupled_force_balance
-    study_workflow)
+    coupled_force_balance)
   fbmr_add_script_test(NAME pipeline_${t} SCRIPT tests/pipelines/${t}_test.sh TIMEOUT 180)
+endforeach()
+# Workflows of several coupled runs each: about a minute on an idle machine, several when loaded.
+foreach(t
+    study_workflow
+    accuracy_cost)
+  fbmr_add_script_test(NAME pipeline_${t} SCRIPT tests/pipelines/${t}_test.sh TIMEOUT 900)
 endforeach()
 
 # Validation tier: minutes each, out of the default run (scripts/test.sh -L long runs them).
@@ -22,3 +27,4 @@ fbmr_add_script_test(NAME pipeline_bubbling_small SCRIPT tests/pipelines/bubblin
                      TIMEOUT 3600 LABELS long)
 fbmr_add_script_test(NAME pipeline_umf_sweep SCRIPT tests/pipelines/umf_sweep_test.sh
                      TIMEOUT 3600 LABELS long)
+add_test(NAME stationarity COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tests/pipelines/stationarity_test.py)

@@ -1,10 +1,12 @@
 // Every scene key, its type, default, range and unit. Defaults are the paper's values
-// (Tables 1-4, section 3.3) and mr-sequence.md's timeline unless a comment says otherwise.
+// (Tables 1-4, section 3.3) and docs/mr-sequence.md's timeline unless a comment says otherwise.
 #include "common/scene_schema.h"
 
 #include <algorithm>
 #include <cmath>
 #include <sstream>
+
+#include "common/format.h"
 
 namespace fbmr {
 namespace {
@@ -63,7 +65,7 @@ std::vector<KeySpec> buildSchema() {
       real("motion.bed_height_m", 0.03, positive(),
            "kinematic: particles fill z in [0, bed_height) and wrap periodically, m"),
 
-      // --- [contact] (paper Table 2; meaning of the damping values: physics.md 2.3) -----------
+      // --- [contact] (paper Table 2; meaning of the damping values: docs/physics.md 2.3) -----------
       choice("contact.model", "hertz_tsuji", {"hertz_tsuji"}, "normal + tangential contact model"),
       real("contact.youngs_modulus_pa", 1.2e8, positive(), "Young's modulus, Pa"),
       real("contact.poisson_ratio", 0.33, halfOpen(0.0, 0.5), "Poisson's ratio"),
@@ -78,7 +80,7 @@ std::vector<KeySpec> buildSchema() {
       real("contact.max_overlap_fraction", 0.05, {0.0, 1.0, false, true},
            "an overlap beyond this fraction of the smaller diameter stops the run (InstabilityError)"),
 
-      // --- [walls]: cylinder wall, distributor plate, optional lid (physics.md 3) ---------------
+      // --- [walls]: cylinder wall, distributor plate, optional lid (docs/physics.md 3) ---------------
       real("walls.youngs_modulus_pa", 1.2e8, positive(), "wall Young's modulus, Pa (default: the particles')"),
       real("walls.poisson_ratio", 0.33, halfOpen(0.0, 0.5), "wall Poisson's ratio"),
       real("walls.friction", 0.1, nonNegative(), "particle-wall Coulomb friction coefficient"),
@@ -99,7 +101,7 @@ std::vector<KeySpec> buildSchema() {
       // --- [gravity]: present => gravity on ------------------------------------------------------
       real("gravity.acceleration_m_s2", 9.81, nonNegative(), "magnitude of g, along -z, m/s^2"),
 
-      // --- [fluid] (paper Tables 3 and 4; physics.md sections 4-8) --------------------------------
+      // --- [fluid] (paper Tables 3 and 4; docs/physics.md sections 4-8) --------------------------------
       choice("fluid.drag", "beetstra", {"beetstra", "wen_yu", "ergun_wen_yu"}, "drag law"),
       real("fluid.superficial_velocity_m_s", 0.6, nonNegative(), "mean superficial inlet velocity, m/s"),
       real("fluid.inlet_velocity_inner_m_s", 1.83, nonNegative(),
@@ -117,9 +119,9 @@ std::vector<KeySpec> buildSchema() {
       integer("fluid.layers", 23, closed(1, 10000), "number of axial layers"),
       real("fluid.layer_height_m", 5e-3, positive(), "height of each layer, m"),
       choice("fluid.voidage_method", "analytic", {"analytic", "voidage_grid"},
-             "particle volume split straight onto the fluid cells, or onto a finer voidage grid first (physics.md 7.4)"),
-      real("fluid.voidage_grid_radial_m", 2.2e-3, positive(), "voidage grid annulus width (physics.md 7.1), m"),
-      real("fluid.voidage_grid_axial_m", 4e-3, positive(), "voidage grid layer height (physics.md 7.1), m"),
+             "particle volume split straight onto the fluid cells, or onto a finer voidage grid first (docs/physics.md 7.4)"),
+      real("fluid.voidage_grid_radial_m", 2.2e-3, positive(), "voidage grid annulus width (docs/physics.md 7.1), m"),
+      real("fluid.voidage_grid_axial_m", 4e-3, positive(), "voidage grid layer height (docs/physics.md 7.1), m"),
       integer("fluid.steps_per_particle_step", 1, closed(1, 1000),
               "gas sub-cycling: one gas step every N particle steps"),
       integer("fluid.coupling_interval_steps", 1, closed(1, 1000),
@@ -127,16 +129,16 @@ std::vector<KeySpec> buildSchema() {
       choice("fluid.inlet_profile", "table3", {"table3", "uniform"},
              "inlet: Table 3's inner/outer annulus velocities scaled to superficial_velocity_m_s, or uniform"),
       choice("fluid.outlet", "characteristic", {"characteristic", "fixed_pressure"},
-             "outlet condition: NSCBC (physics.md 8.1) or fixed pressure (reflecting; comparison only)"),
-      real("fluid.outlet_relaxation", 0.25, closed(0.0, 2.0), "NSCBC relaxation sigma (physics.md 8.1)"),
+             "outlet condition: NSCBC (docs/physics.md 8.1) or fixed pressure (reflecting; comparison only)"),
+      real("fluid.outlet_relaxation", 0.25, closed(0.0, 2.0), "NSCBC relaxation sigma (docs/physics.md 8.1)"),
       real("fluid.pressure_dissipation", 0.1, closed(0.0, 0.15),
            "mass-flux pressure dissipation xi against checkerboard modes (gas_solver.h)"),
       real("fluid.momentum_dissipation", 0.05, closed(0.0, 0.5),
            "momentum-flux dissipation xi_m against odd-even modes of eps rho u (gas_solver.h)"),
       real("fluid.drag_voidage_min", 0.3, halfOpen(0.05, 1.0),
-           "drag-law voidage argument clipped (and counted) below this (physics.md 7.4)"),
+           "drag-law voidage argument clipped (and counted) below this (docs/physics.md 7.4)"),
       real("fluid.voidage_error_below", 0.2, halfOpen(0.0, 1.0),
-           "a cell voidage below this stops the run (InstabilityError, physics.md 7.4)"),
+           "a cell voidage below this stops the run (InstabilityError, docs/physics.md 7.4)"),
 
       // --- [integration] ------------------------------------------------------------------------
       real("integration.time_step_s", 1.25e-6, positive(), "particle time step, s"),
@@ -151,7 +153,7 @@ std::vector<KeySpec> buildSchema() {
       // --- [output.frames]: coarse snapshots for time averaging -------------------------------
       real("output.frames.interval_s", 0.01, positive(), "time between frames, s"),
 
-      // --- [map]: the one map grid of mr-sequence.md (pixel edges meet the axis and plate) -------
+      // --- [map]: the one map grid of docs/mr-sequence.md (pixel edges meet the axis and plate) -------
       integer("map.nx", 64, closed(2, 4096), "pixels along x (read direction)"),
       integer("map.nz", 64, closed(2, 4096), "pixels along z (phase-encode direction)"),
       real("map.pixel_x_m", 0.94e-3, positive(), "pixel width along x, m"),
@@ -167,7 +169,7 @@ std::vector<KeySpec> buildSchema() {
       real("average.gaussian_sigma_m", 1.165e-3, positive(), "Gaussian slice sigma, m (eq 5)"),
       real("average.slice_centre_y_m", 0.0, {-inf, inf, false, false}, "slice centre along y, m"),
 
-      // --- [mr]: MR acquisition (mr-sequence.md; times from excitation, effective gradients) ------
+      // --- [mr]: MR acquisition (docs/mr-sequence.md; times from excitation, effective gradients) ------
       real("mr.excitation_interval_s", 0.01, positive(), "time between excitations, s"),
       real("mr.sample_interval_s", 1e-5, positive(), "position sampling interval in a window, s"),
       real("mr.window_s", 3.38e-3, positive(), "duration of one excitation window, s"),
@@ -232,6 +234,81 @@ bool isDeclaredTable(std::string_view tablePath) {
   for (const auto& s : sceneSchema())
     if (s.key.compare(0, prefix.size(), prefix) == 0) return true;
   return false;
+}
+
+std::string keyUnit(const KeySpec& spec) {
+  if (spec.type != ValueType::real) return "";
+  // Longest suffixes first: "_m_s" before "_s", "_pa_s" before "_s", "_t_m" before "_m".
+  static const std::pair<const char*, const char*> suffixes[] = {
+      {"_kg_m3", "kg/m^3"}, {"_kg_mol", "kg/mol"}, {"_m_s2", "m/s^2"}, {"_pa_s", "Pa s"}, {"_m_s", "m/s"},
+      {"_t_m", "T/m"},      {"_1_s", "1/s"},       {"_pa", "Pa"},      {"_k", "K"},        {"_m", "m"},
+      {"_s", "s"}};
+  for (const auto& [suffix, unit] : suffixes) {
+    const std::string_view sfx(suffix);
+    if (spec.key.size() > sfx.size() && spec.key.compare(spec.key.size() - sfx.size(), sfx.size(), sfx) == 0)
+      return unit;
+  }
+  return "1";
+}
+
+namespace {
+
+std::string tableOfKey(const std::string& key) { return key.substr(0, key.rfind('.')); }
+
+const char* typeWord(ValueType t) {
+  switch (t) {
+    case ValueType::real: return "real";
+    case ValueType::integer: return "integer";
+    case ValueType::boolean: return "boolean";
+    case ValueType::text: return "text";
+  }
+  return "?";
+}
+
+std::string describeDefault(const KeySpec& spec) {
+  if (!spec.fallback) return spec.type == ValueType::text ? "(unset)" : "(required)";
+  const SceneValue& v = *spec.fallback;
+  if (const auto* d = std::get_if<double>(&v)) return formatNumber(*d);
+  if (const auto* i = std::get_if<std::int64_t>(&v)) return std::to_string(*i);
+  if (const auto* b = std::get_if<bool>(&v)) return *b ? "true" : "false";
+  return "\"" + std::get<std::string>(v) + "\"";
+}
+
+std::string describeAllowed(const KeySpec& spec) {
+  switch (spec.type) {
+    case ValueType::real:
+    case ValueType::integer: return spec.range.describe();
+    case ValueType::boolean: return "true, false";
+    case ValueType::text: break;
+  }
+  if (spec.choices.empty()) return "any text";
+  std::string s;
+  for (const auto& c : spec.choices) s += (s.empty() ? "" : ", ") + ("\"" + c + "\"");
+  return s;
+}
+
+// A table cell: a '|' would end it.
+std::string cell(const std::string& text) {
+  std::string s;
+  for (char c : text) s += c == '|' ? std::string("\\|") : std::string(1, c);
+  return s;
+}
+
+}  // namespace
+
+std::string sceneKeyReference() {
+  std::ostringstream out;
+  std::string table;
+  for (const auto& spec : sceneSchema()) {
+    if (tableOfKey(spec.key) != table) {
+      table = tableOfKey(spec.key);
+      out << "\n## [" << table << "]\n\n| key | type | unit | default | allowed | meaning |\n|---|---|---|---|---|---|\n";
+    }
+    const std::string unit = keyUnit(spec);
+    out << "| `" << spec.key << "` | " << typeWord(spec.type) << " | " << (unit.empty() ? "-" : unit) << " | "
+        << describeDefault(spec) << " | " << describeAllowed(spec) << " | " << cell(spec.doc) << " |\n";
+  }
+  return out.str();
 }
 
 std::string_view typeName(ValueType t) {

@@ -1,4 +1,4 @@
-// The registry of every scene key (style.md practices 4, 5 and 9; AMReX ParmParse-like).
+// The registry of every scene key (docs/style.md practices 4, 5 and 9; AMReX ParmParse-like).
 // To add a key: add one KeySpec line to common/scene_schema.cpp; Scene checks the rest.
 #pragma once
 
@@ -46,5 +46,12 @@ const KeySpec* findKeySpec(std::string_view key);
 bool isDeclaredTable(std::string_view tablePath);
 
 std::string_view typeName(ValueType t);
+
+// The unit of a key, read from the suffix of its name ("_m" m, "_m_s" m/s, "_pa" Pa, ...): "1"
+// for a real without a unit suffix, "" for integers, booleans and text.
+std::string keyUnit(const KeySpec& spec);
+// The key reference, generated from the schema: one Markdown table per scene table, each key with
+// its type, unit, default, range or choices and meaning (`--list-keys`, docs/scenes.md).
+std::string sceneKeyReference();
 
 }  // namespace fbmr

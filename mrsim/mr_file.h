@@ -1,4 +1,4 @@
-// mrsim's output file (design.md, "HDF5 files"):
+// mrsim's output file (docs/formats.md):
 //   /maps/mr_type/velocity_z, weight (= |I_0|)  the velocity map on the shared grid (map_file.h)
 //   /mr                                        attributes: every sequence parameter and count,
 //                                              scheduled_excitations (the study's averages * nz)

@@ -45,7 +45,12 @@ command -v snakemake >/dev/null || die "snakemake not found: run scripts/setup.s
 mkdir -p "$out"
 threads=$(( cores < 2 ? 1 : 2 ))
 profile=()
-((slurm)) && profile=(--profile "$here/pipelines/study/slurm")
+if ((slurm)); then
+  profile=(--profile "$here/pipelines/study/slurm")
+  # Snakemake 7.21's Slurm executor reads $USER to find the Slurm account (sacct, sacctmgr) and
+  # fails with a KeyError where it is unset (cron, CI, ctest under some shells).
+  export USER=${USER:-$(id -un)}
+fi
 # Config values go to Snakemake as one argv word each (never through a shell or program text).
 config=(scene="$(realpath "$scene")" members="$members" seed="$seed" threads="$threads" bin="$bin")
 [[ -n $preset ]] && config+=(preset="$(realpath "$preset")")

@@ -2,6 +2,7 @@
 # Installs every Debian package fluidbed-mr needs, then configures and builds it in Release.
 # Usage: scripts/setup.sh            (idempotent; skips apt when everything is present)
 #        BUILD_DIR=build-debug BUILD_TYPE=Debug scripts/setup.sh
+#        WITH_SLURM=1 scripts/setup.sh   (also slurm-wlm and munge, for scripts/slurm-local.sh)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -17,6 +18,9 @@ packages=(
   python3 python3-matplotlib python3-h5py python3-numpy
   snakemake
 )
+# Optional: a one-node Slurm cluster (scripts/slurm-local.sh) for the `long` test of the study's
+# --slurm mode; no default test needs it. WITH_SLURM=1 scripts/setup.sh installs it.
+if [[ ${WITH_SLURM:-0} == 1 ]]; then packages+=(slurm-wlm munge); fi
 
 missing=()
 for p in "${packages[@]}"; do

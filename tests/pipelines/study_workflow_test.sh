@@ -10,31 +10,7 @@ STUDY=("$SRC/pipelines/paper-study.sh" --scene "$SRC/tests/pipelines/scenes/coup
 export BUILD_DIR="$BUILD"
 
 "${STUDY[@]}" --out "$WORK/study" >"$WORK/study.log" 2>&1 || { cat "$WORK/study.log"; fail "the study failed"; }
-for f in report.md table5.csv noise_floor.csv mr.h5 average.h5 member0/bed.h5 member1/bed.h5; do
-  [[ -s $WORK/study/$f ]] || fail "the study did not write $f"
-done
-$PY - "$WORK/study" <<'PYEOF'
-import csv, sys, h5py
-d = sys.argv[1]
-rows = list(csv.DictReader(open(f"{d}/table5.csv")))
-methods = [r["method"] for r in rows]
-want = ["frame1", "frame2", "particle_gaussian", "particle_tophat", "particle_volume_gaussian"]
-assert sorted(methods) == want, f"table5.csv rows {methods}, expected {want}"
-assert len({r["pixels"] for r in rows}) == 1, f"rows use different pixel sets: {[r['pixels'] for r in rows]}"
-noise = [r["method"] for r in csv.DictReader(open(f"{d}/noise_floor.csv"))]
-assert sorted(noise) == sorted(want + ["mr_type"]), f"noise_floor.csv rows {noise}"
-# The merged acquisition holds both members: every line visited mr.averages times.
-with h5py.File(f"{d}/mr.h5", "r") as f:
-    s = f["study"].attrs
-    assert s["members"] == 2 and s["all_members_held"] == 1, dict(s)
-# The two members packed different beds (particles.seed differs).
-with h5py.File(f"{d}/member0/bed.h5", "r") as a, h5py.File(f"{d}/member1/bed.h5", "r") as b:
-    assert not (a["state/position"][()] == b["state/position"][()]).all(), "both members packed the same bed"
-report = open(f"{d}/report.md").read()
-for part in ("Table 5", "frame 1", "paper", "noise floor", "members: 2", "wall time", "figures/"):
-    assert part in report, f"report.md lacks '{part}'"
-print("study outputs ok:", ", ".join(f"{r['method']} {float(r['squared_difference_m2_s2']):.3g}" for r in rows))
-PYEOF
+$PY "$SRC/tests/pipelines/check_study.py" "$WORK/study"
 
 # Rerunning the finished study does nothing.
 "${STUDY[@]}" --out "$WORK/study" >"$WORK/again.log" 2>&1 || { cat "$WORK/again.log"; fail "the rerun failed"; }

@@ -6,6 +6,7 @@ add_library(fbmr_common
   map_grid.cpp
   message.cpp
   message_io.cpp
+  output_paths.cpp
   progress.cpp
   provenance.cpp
   scene.cpp

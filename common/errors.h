@@ -32,6 +32,13 @@ class InstabilityError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+// A resource ran out: memory (std::bad_alloc, mapped to this by runStage), disk space or the file
+// size limit while writing an output.
+class ResourceError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
 // Exit codes used by every executable (runStage maps the exception type to these).
 enum class ExitCode : int {
   ok = 0,
@@ -40,6 +47,7 @@ enum class ExitCode : int {
   ioError = 3,
   protocolError = 4,
   instabilityError = 5,
+  resourceExhausted = 6,
   interrupted = 130,
 };
 

@@ -6,6 +6,7 @@
 #include <cstdlib>
 #include <cstdio>
 #include <iostream>
+#include <new>
 
 #include "common/errors.h"
 
@@ -62,6 +63,7 @@ int runStage(int argc, char** argv, const StageDefinition& stage) {
   std::signal(SIGINT, onStopSignal);
   std::signal(SIGTERM, onStopSignal);
   std::signal(SIGPIPE, SIG_IGN);
+  std::signal(SIGXFSZ, SIG_IGN);  // beyond the file size limit a write fails (EFBIG) and is reported
   auto fail = [&](ExitCode code, const std::string& message) {
     std::cerr << stage.name << ": error: " << message << std::endl;
     return static_cast<int>(code);
@@ -99,6 +101,11 @@ int runStage(int argc, char** argv, const StageDefinition& stage) {
     return fail(ExitCode::protocolError, e.what());
   } catch (const InstabilityError& e) {
     return fail(ExitCode::instabilityError, e.what());
+  } catch (const ResourceError& e) {
+    return fail(ExitCode::resourceExhausted, e.what());
+  } catch (const std::bad_alloc&) {
+    return fail(ExitCode::resourceExhausted, "out of memory: the scene needs more memory than this process can have "
+                                             "(particles.count, map or grid sizes?)");
   } catch (const Interrupted& e) {
     return fail(ExitCode::interrupted, e.what());
   } catch (const cxxopts::exceptions::exception& e) {

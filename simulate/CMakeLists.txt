@@ -7,6 +7,7 @@ add_library(fbmr_dem
   dem/pair_kernel.cpp
   dem/particle_state.cpp
   dem/state_file.cpp
+  dem/state_validation.cpp
   particle_sizes.cpp
 )
 target_link_libraries(fbmr_dem PUBLIC fbmr_common OpenMP::OpenMP_CXX)

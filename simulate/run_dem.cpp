@@ -7,12 +7,14 @@
 
 #include "common/errors.h"
 #include "common/format.h"
+#include "common/output_paths.h"
 #include "common/progress.h"
 #include "simulate/coupling/fluid_coupling.h"
 #include "simulate/dem/contact/hertz_tsuji.h"
 #include "simulate/dem/dem_system.h"
 #include "simulate/dem/packing.h"
 #include "simulate/dem/state_file.h"
+#include "simulate/dem/state_validation.h"
 #include "simulate/output/output_schedule.h"
 #include "simulate/particle_sizes.h"
 #include "simulate/stage_outputs.h"
@@ -67,19 +69,40 @@ void logContactModel(const StageEnv& env, const DemConfig& c, const ParticleStat
 }
 
 ParticleState initialState(const StageEnv& env, const Scene& scene, const DemConfig& c) {
-  if (env.args().count("restart")) return readCheckpointState(env.args()["restart"].as<std::string>(), c.density_kg_m3);
+  const StateBounds bounds{c.bedRadius_m, c.domainHeight_m};
+  const auto count = static_cast<std::size_t>(scene.getInt("particles.count"));
+  auto checkCount = [&](const ParticleState& s, const std::string& path) {
+    if (s.size() != count)
+      throw InputError(scene.where("particles.count") + " = " + std::to_string(count) + ", but " + path + " holds " +
+                       std::to_string(s.size()) + " particles");
+  };
+  if (env.args().count("restart")) {
+    const std::string path = env.args()["restart"].as<std::string>();
+    ParticleState s = readCheckpointState(path, c.density_kg_m3);
+    validateParticleState(s, path, c_stateFileDatasets, bounds);
+    checkCount(s, path);
+    return s;
+  }
   if (!scene.isSet("particles.from_file"))
     throw InputError(scene.where("particles.from_file") +
                      ": a dem scene starts from a state file; make one with simulate --scene " + scene.source() +
                      " --pack bed.h5");
-  ParticleState s = readInitialState(scene.getString("particles.from_file"), c.density_kg_m3);
-  const auto count = static_cast<std::size_t>(scene.getInt("particles.count"));
-  if (s.size() != count)
-    throw InputError(scene.where("particles.count") + " = " + std::to_string(count) + ", but " +
-                     scene.getString("particles.from_file") + " holds " + std::to_string(s.size()) + " particles");
+  const std::string path = scene.getString("particles.from_file");
+  ParticleState s = readInitialState(path, c.density_kg_m3);
+  validateParticleState(s, path, initialStateDatasets(path), bounds);
+  checkCount(s, path);
   return s;
 }
 
+// The number of time steps dt in `seconds`, rounded; InputError naming `what` where it cannot be
+// counted (not finite, negative, or beyond 2^53, where doubles stop counting steps exactly).
+std::uint64_t stepsIn(double seconds, double dt, const std::string& what) {
+  const double steps = std::round(seconds / dt);
+  if (!(steps >= 0.0 && steps <= 9007199254740992.0))
+    throw InputError(what + " = " + formatNumber(seconds) + " s: " + formatNumber(steps) + " steps of " +
+                     formatNumber(dt) + " s (integration.time_step_s), more than can be counted");
+  return static_cast<std::uint64_t>(steps);
+}
 
 void logGasModel(const StageEnv& env, const coupling::FluidCoupling& c) {
   const fluid::GasConfig& g = c.gas().config();
@@ -142,11 +165,23 @@ void addForceBalance(std::vector<std::pair<std::string, double>>& values, std::v
   units.emplace_back("N");
 }
 
+// Before any step: --record must not replace the bed it starts from, and the --record and
+// --checkpoint directories must be writable (a checkpoint may replace the --restart it came from).
+void checkDemOutputPaths(const StageEnv& env, const Scene& scene) {
+  const auto& a = env.args();
+  std::vector<NamedPath> bed;
+  if (scene.isSet("particles.from_file")) bed.push_back({"particles.from_file", scene.getString("particles.from_file")});
+  if (a.count("checkpoint")) checkOutputPath({"--checkpoint", a["checkpoint"].as<std::string>()}, bed);
+  if (a.count("restart")) bed.push_back({"--restart", a["restart"].as<std::string>()});
+  if (a.count("record")) checkOutputPath({"--record", a["record"].as<std::string>()}, bed);
+}
+
 }  // namespace
 
 void runDem(StageEnv& env, const Scene& scene) {
   const DemConfig config = DemConfig::fromScene(scene);
   const auto& a = env.args();
+  checkDemOutputPaths(env, scene);
   DemSystem sys(config, initialState(env, scene, config),
                 a.count("restart") ? DemSystem::Ordering::keepOrder : DemSystem::Ordering::sortSpatially);
   std::unique_ptr<coupling::FluidCoupling> gas;
@@ -171,12 +206,13 @@ void runDem(StageEnv& env, const Scene& scene) {
   OutputSchedule schedule = OutputSchedule::fromScene(scene);
   auto out = openStageOutputs(env, scene);
   const double dt = config.timeStep_s;
-  const auto lastStep = static_cast<std::uint64_t>(std::llround(schedule.duration_s() / dt));
+  const std::uint64_t lastStep = stepsIn(schedule.duration_s(), dt, scene.where("run.duration_s"));
   const std::uint64_t firstStep = sys.state().step;
   const std::string checkpointPath = a.count("checkpoint") ? a["checkpoint"].as<std::string>() : "";
   const double checkpointEvery = a.count("checkpoint-interval-s") ? a["checkpoint-interval-s"].as<double>() : 0.0;
   if (checkpointEvery > 0 && checkpointPath.empty()) throw InputError("--checkpoint-interval-s needs --checkpoint FILE.h5");
-  const std::uint64_t checkpointSteps = checkpointEvery > 0 ? std::max<std::uint64_t>(1, std::llround(checkpointEvery / dt)) : 0;
+  const std::uint64_t checkpointSteps =
+      checkpointEvery > 0 ? std::max<std::uint64_t>(1, stepsIn(checkpointEvery, dt, "--checkpoint-interval-s")) : 0;
   if (firstStep > lastStep)
     throw InputError("--restart: the checkpoint is at t = " + formatted("%g", sys.state().time_s) +
                      " s, beyond run.duration_s");
@@ -298,6 +334,7 @@ void runDem(StageEnv& env, const Scene& scene) {
 }
 
 void runPacking(StageEnv& env, const Scene& scene, const std::string& outPath) {
+  checkOutputPath({"--pack", outPath}, {});
   DemConfig config = DemConfig::fromScene(scene);
   config.contacts = true;
   const PackingConfig pc = PackingConfig::fromScene(scene);

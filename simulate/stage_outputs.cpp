@@ -33,6 +33,7 @@ std::unique_ptr<StageOutputs> openStageOutputs(const StageEnv& env, const Scene&
     p.waitForSubscribers = a["wait"].as<int>();
     p.waitTimeout_s = a["wait-timeout-s"].as<double>();
     p.highWaterMark = a["hwm"].as<int>();
+    if (p.highWaterMark < 1) throw InputError("--hwm " + std::to_string(p.highWaterMark) + ": must be at least 1 message");
     p.log = [&env](const std::string& line) { env.log(line); };
     if (p.waitForSubscribers > 0)
       env.log("waiting for " + std::to_string(p.waitForSubscribers) + " subscriber(s) on " + p.endpoint);

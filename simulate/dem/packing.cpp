@@ -46,9 +46,13 @@ ParticleState insertParticles(const std::vector<double>& radii, double density, 
       if (x * x + y * y <= reach * reach) sites.emplace_back(x, y);
     }
   const std::size_t n = radii.size();
+  if (sites.empty())
+    throw InputError("cannot insert particles: no lattice site of pitch packing.lattice_spacing x d = " +
+                     std::to_string(pitch) + " m fits in the tube (bed.diameter_m / 2 = " + std::to_string(R) +
+                     " m) with particles.diameter_m / 2 = " + std::to_string(rMax) + " m (+ packing.jitter x d)");
   const std::size_t layers = (n + sites.size() - 1) / sites.size();
   const double top = rMax + jitter + (layers - 1) * pitch + rMax + jitter;
-  if (sites.empty() || top > H)
+  if (top > H)
     throw InputError("cannot insert " + std::to_string(n) + " particles: " + std::to_string(layers) + " layers of " +
                      std::to_string(sites.size()) + " reach z = " + std::to_string(top) +
                      " m, above bed.height_m = " + std::to_string(H) + " (lower packing.lattice_spacing?)");

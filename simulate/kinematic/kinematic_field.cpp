@@ -1,14 +1,35 @@
 #include "simulate/kinematic/kinematic_field.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include "common/constants.h"
 #include "common/errors.h"
+#include "common/format.h"
 #include "common/rng.h"
 #include "common/scene.h"
 #include "simulate/particle_sizes.h"
 
 namespace fbmr {
+
+namespace {
+
+// z = fmod(z0 + displacement, H) keeps the displacement's rounding error, |d| 2^-53: once that
+// exceeds a thousandth of a particle diameter the positions are noise, and beyond ~1e308 the
+// displacement overflows and z is NaN. Every field's |d| is at most |V| t (plug, gulf stream) or
+// |V| T / pi (pulsed), so at most |V| max(run.duration_s, T).
+void checkDisplacementResolved(const Scene& scene, const KinematicConfig& c) {
+  const double duration_s = scene.getDouble("run.duration_s");
+  const double largest_m = std::abs(c.velocity_m_s) * std::max(duration_s, c.period_s);
+  const double resolvable_m = 1e-3 * c.diameter_m * 0x1p53;
+  if (!(largest_m <= resolvable_m))
+    throw InputError(scene.where("motion.velocity_m_s") + " = " + formatNumber(c.velocity_m_s) +
+                     ": moves a particle up to " + formatNumber(largest_m) + " m over run.duration_s = " +
+                     formatNumber(duration_s) + " s, beyond the " + formatNumber(resolvable_m) +
+                     " m over which positions keep a thousandth of particles.diameter_m");
+}
+
+}  // namespace
 
 KinematicConfig KinematicConfig::fromScene(const Scene& scene) {
   KinematicConfig c;
@@ -32,6 +53,7 @@ KinematicConfig KinematicConfig::fromScene(const Scene& scene) {
     throw InputError(scene.where("particles.diameter_m") + ": particles do not fit in the tube (bed.diameter_m)");
   if (scene.isSet("particles.from_file"))
     throw InputError(scene.where("particles.from_file") + ": not used by kinematic scenes (placement is random)");
+  checkDisplacementResolved(scene, c);
   return c;
 }
 

@@ -13,7 +13,9 @@
 #include "common/format.h"
 #include "common/h5.h"
 #include "common/message_io.h"
+#include "common/output_paths.h"
 #include "common/progress.h"
+#include "common/snapshot_values.h"
 
 namespace fbmr {
 
@@ -39,6 +41,15 @@ void printMaps(const std::vector<VelocityMap>& maps) {
     for (double v : m.velocity_m_s) defined += std::isfinite(v);
     std::printf("  %-26s %zu of %zu pixels defined\n", m.method.c_str(), defined, m.velocity_m_s.size());
   }
+}
+
+// A map defined at no pixel is an empty result, not a map: refused, so that nothing downstream
+// reads it as one (every frame's particles fell outside the slice or the grid).
+void requireDefinedPixels(const std::vector<VelocityMap>& maps, const std::string& from, std::uint64_t frames) {
+  for (const auto& m : maps)
+    if (std::none_of(m.velocity_m_s.begin(), m.velocity_m_s.end(), [](double v) { return std::isfinite(v); }))
+      throw InputError(from + ": the " + m.method + " map is defined at no pixel after " + std::to_string(frames) +
+                       " frames (no particle in the slice: check map.* and average.slice_*); nothing written");
 }
 
 void merge(StageEnv& env) {
@@ -75,6 +86,7 @@ void average(StageEnv& env) {
   const std::string from = env.required("from");
   const std::string outPath = env.required("out");
   if (!isHdf5Path(outPath)) throw InputError("--out " + outPath + ": the file name must end in .h5");
+  checkOutputPath({"--out", outPath}, {{"--from", from}});
   if (const int threads = env.args()["threads"].as<int>(); threads > 0) omp_set_num_threads(threads);
   const auto methods = parseAveragingMethods(env.args()["methods"].as<std::string>());
   const MapGrid grid = MapGrid::fromScene(scene);
@@ -93,6 +105,7 @@ void average(StageEnv& env) {
     if (s.velocity.empty() || s.radius.empty())
       throw ProtocolError(source->describe() + ": frame #" + std::to_string(s.header.sequence) +
                           " lacks velocities or radii");
+    checkSnapshotValues(s.view(), source->describe());
     averager.addFrame({s.position, s.velocity, s.radius});
     particleFrames += s.header.particleCount;
     progress.update(static_cast<double>(averager.frames()), static_cast<double>(averager.frames()),
@@ -101,6 +114,7 @@ void average(StageEnv& env) {
   if (averager.frames() == 0) throw ProtocolError(source->describe() + ": the stream ended without any frame");
 
   const AverageSums sums = averager.sums();
+  requireDefinedPixels(mapsFromSums(grid, slice, sums), source->describe(), averager.frames());
   writeAverages(out, scene, env.provenance(), grid, slice, sums, StudyRecord::ofMember(member));
   out.commit();
 

@@ -12,6 +12,7 @@ add_library(fbmr_common
   scene.cpp
   scene_schema.cpp
   snapshot_file.cpp
+  snapshot_values.cpp
   stage.cpp
   study.cpp
   transport.cpp

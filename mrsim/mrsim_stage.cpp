@@ -9,7 +9,9 @@
 #include "common/errors.h"
 #include "common/format.h"
 #include "common/message_io.h"
+#include "common/output_paths.h"
 #include "common/progress.h"
+#include "common/snapshot_values.h"
 #include "mrsim/acquisition.h"
 #include "mrsim/merge.h"
 #include "mrsim/mr_file.h"
@@ -61,11 +63,24 @@ void report(const StageEnv& env, const SequenceParams& p, const AcquisitionStats
             << r.aliasedPixels << ", dropped particle-excitations " << s.dropped() << std::endl;
 }
 
+// A map defined at no pixel is an empty result (every particle-excitation dropped, or masked out):
+// refused before anything is written.
+void requireDefinedPixels(const Reconstruction& r, const AcquisitionStats& s, const std::string& from) {
+  if (r.definedPixels > 0) return;
+  throw InputError(from + ": the mr_type map is defined at no pixel: " +
+                   fmt("%.0f of %.0f particle-excitations dropped (%.0f for a jump within the window",
+                       static_cast<double>(s.dropped()), static_cast<double>(s.particleExcitations),
+                       static_cast<double>(s.droppedJump)) +
+                   fmt(", %.0f crossing the coil region), or all below mr.mask_threshold; nothing written",
+                       static_cast<double>(s.droppedCoilCrossing)));
+}
+
 void acquire(StageEnv& env) {
   const Scene scene = env.loadScene();
   if (!scene.hasTable("mr")) throw InputError(scene.source() + ": no [mr] table: the scene acquires nothing");
   const SequenceParams params = SequenceParams::fromScene(scene);
   const std::string from = env.required("from"), out = env.required("out");
+  checkOutputPath({"--out", out}, {{"--from", from}});
   setThreads(env);
   SourceOptions options;
   options.topics = {Topic::mr};
@@ -78,6 +93,7 @@ void acquire(StageEnv& env) {
   while (source->next(message)) {
     throwIfStopRequested("mrsim");
     if (message.topic() != Topic::mr) continue;
+    checkSnapshotValues(message.view(), source->describe());
     acquisition.add(message.view());
     if (message.header.sampleIndex + 1 == message.header.samplesPerWindow) {
       const auto done = static_cast<double>(acquisition.done());
@@ -96,6 +112,7 @@ void acquire(StageEnv& env) {
                 static_cast<double>(acquisition.required())));
   Reconstructor reconstructor(params);
   const Reconstruction result = reconstructor.run(acquisition.kspace(), acquisition.stats());
+  requireDefinedPixels(result, acquisition.stats(), source->describe());
   writeResult(out, scene, env.provenance(), params, StudyRecord::ofMember(params.study), acquisition.kspace(),
               acquisition.stats(), result);
   report(env, params, acquisition.stats(), result, out);
@@ -116,6 +133,7 @@ std::vector<std::string> reconstructionOverrides(const StageEnv& env, const std:
 
 void reconstructOnly(StageEnv& env) {
   const std::string in = env.args()["reconstruct"].as<std::string>(), out = env.required("out");
+  checkOutputPath({"--out", out}, {{"--reconstruct", in}});
   if (env.args().count("scene")) throw InputError("--reconstruct takes the scene stored in " + in + "; drop --scene");
   const auto overrides = reconstructionOverrides(env, "--reconstruct");
   StoredAcquisition stored = readAcquisition(in);
@@ -124,6 +142,7 @@ void reconstructOnly(StageEnv& env) {
   checkAcquisition(stored, params, in);
   Reconstructor reconstructor(params);
   const Reconstruction result = reconstructor.run(stored.kspace, stored.stats);
+  requireDefinedPixels(result, stored.stats, in);
   writeResult(out, scene, env.provenance(), params, stored.study, stored.kspace, stored.stats, result);
   report(env, params, stored.stats, result, out);
 }
@@ -156,6 +175,7 @@ void mergeMembers(StageEnv& env) {
           std::to_string(paths.size()) + " files");
   Reconstructor reconstructor(params);
   const Reconstruction result = reconstructor.run(sum.kspace, sum.stats);
+  requireDefinedPixels(result, sum.stats, "--merge " + joined(paths));
   writeResult(out, scene, env.provenance(), params, sum.study, sum.kspace, sum.stats, result);
   report(env, params, sum.stats, result, out);
 }

@@ -1,6 +1,8 @@
 #include "common/h5.h"
 
+#include <cerrno>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 
 #include "common/errors.h"
@@ -9,9 +11,16 @@ namespace fbmr::h5 {
 
 namespace {
 
-// Silence HDF5's own error stack printing once: our errors are one clear line each.
+// Silence HDF5's own error stack printing once: our errors are one clear line each. And no
+// library shutdown at exit: every file is closed by its Handle, and the shutdown would close again
+// a file whose H5Fclose failed (a full disk), which crashes inside HDF5 (SIGSEGV in H5F__close_cb).
+// H5dont_atexit only takes effect as the first HDF5 call, which this is (every entry point here
+// calls silence() first).
 struct SilenceHdf5 {
-  SilenceHdf5() { H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr); }
+  SilenceHdf5() {
+    H5dont_atexit();
+    H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
+  }
 };
 const SilenceHdf5& silence() {
   static SilenceHdf5 s;
@@ -75,8 +84,17 @@ OutputFile::OutputFile(std::string path) : path_(std::move(path)), partialPath_(
   // before the file gets its final name (a reader can never see a renamed, unflushed file).
   Handle fapl(H5Pcreate(H5P_FILE_ACCESS));
   H5Pset_fclose_degree(fapl.get(), H5F_CLOSE_STRONG);
+  errno = 0;
   hid_t id = H5Fcreate(partialPath_.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, fapl.get());
-  if (id < 0) throw IoError(path_ + ": cannot create output file (" + partialPath_ + ")");
+  if (id < 0) {
+    const int error = errno;
+    std::error_code ec;
+    std::filesystem::remove(partialPath_, ec);  // H5Fcreate may have made it before failing
+    const std::string what = path_ + ": cannot create output file (" + partialPath_ + ")" +
+                             (error ? ": " + std::string(std::strerror(error)) : std::string());
+    if (error == ENOSPC || error == EFBIG) throw ResourceError(what);
+    throw IoError(what);
+  }
   file_ = Handle(id);
   writeAttribute(root(), "complete", std::int64_t{0});
 }
@@ -93,10 +111,16 @@ void OutputFile::flush() { H5Fflush(file_.get(), H5F_SCOPE_GLOBAL); }
 void OutputFile::commit() {
   Handle attr(H5Aopen(root(), "complete", H5P_DEFAULT));
   const std::int64_t one = 1;
-  H5Awrite(attr.get(), H5T_NATIVE_INT64, &one);
+  errno = 0;
+  const bool marked = attr && H5Awrite(attr.get(), H5T_NATIVE_INT64, &one) >= 0;
   attr = Handle();
-  if (H5Fclose(file_.get()) < 0) throw IoError(path_ + ": closing the output file failed");
-  file_ = Handle();  // already closed; release the id without a second close
+  const bool closed = H5Fclose(file_.release()) >= 0;
+  if (!marked || !closed) {
+    if (errno == ENOSPC || errno == EFBIG)
+      throw ResourceError(path_ + ": the disk (or the file size limit) is full: " + std::strerror(errno) +
+                          "; nothing was committed");
+    throw IoError(path_ + ": " + (marked ? "closing" : "marking") + " the output file failed; nothing was committed");
+  }
   std::error_code ec;
   std::filesystem::rename(partialPath_, path_, ec);
   if (ec) throw IoError(path_ + ": cannot rename " + partialPath_ + ": " + ec.message());

@@ -21,6 +21,12 @@ class Handle {
   Handle& operator=(const Handle&) = delete;
   ~Handle();
   hid_t get() const noexcept { return id_; }
+  // Gives up ownership without closing (for a close whose failure must not be retried).
+  hid_t release() noexcept {
+    const hid_t id = id_;
+    id_ = H5I_INVALID_HID;
+    return id;
+  }
   explicit operator bool() const noexcept { return id_ >= 0; }
 
  private:
@@ -38,7 +44,10 @@ class OutputFile {
   hid_t root() const noexcept { return file_.get(); }
   const std::string& path() const noexcept { return path_; }
   void flush();
-  void commit();  // sets the root attribute complete = 1, closes and renames
+  // Sets the root attribute complete = 1, closes and renames. A failed close is never retried (the
+  // id is released first); it throws ResourceError when the disk or the file size limit is full,
+  // IoError otherwise, and the destructor then removes the partial file.
+  void commit();
 
  private:
   std::string path_;

@@ -3,6 +3,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <cerrno>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -14,6 +15,7 @@
 #include "common/h5.h"
 #include "common/map_file.h"
 #include "common/message_io.h"
+#include "common/output_paths.h"
 #include "common/scene.h"
 #include "compare/map_difference.h"
 
@@ -73,9 +75,13 @@ void addOptions(cxxopts::Options& o) {
 
 void writeFigures(const std::string& dir, const std::string& reference, const std::vector<std::string>& maps,
                   double zMax, double bedRadius) {
-  std::filesystem::create_directories(dir);
-  std::vector<std::string> args = {FBMR_PYTHON, FBMR_FIGURES_SCRIPT, "--out", dir, "--zmax-m", std::to_string(zMax),
-                                   "--bed-radius-m", std::to_string(bedRadius), "--reference", reference};
+  std::error_code ec;
+  std::filesystem::create_directories(dir, ec);
+  if (ec) throw IoError("--figures " + dir + ": cannot create the directory: " + ec.message());
+  // Values joined to their options and `--` before the maps: a file named like an option
+  // ("--out=X.h5") stays a file name.
+  std::vector<std::string> args = {FBMR_PYTHON, FBMR_FIGURES_SCRIPT, "--out=" + dir, "--zmax-m=" + std::to_string(zMax),
+                                   "--bed-radius-m=" + std::to_string(bedRadius), "--reference=" + reference, "--"};
   for (const auto& m : maps) args.push_back(m);
   std::vector<char*> argv;
   for (auto& a : args) argv.push_back(a.data());
@@ -131,20 +137,32 @@ std::string undefinedMaps(const std::vector<Row>& rows, const std::vector<double
                        : ";" + names + " defined nowhere there";
 }
 
+// Written as PATH.partial and renamed when every write and the close succeeded (a full disk or
+// the file size limit shows only at the flush); a failed CSV leaves no file behind.
 void writeCsv(const std::string& path, const std::vector<Row>& rows, const std::string& reference, double zMax,
               double bedRadius) {
   const std::string partial = path + ".partial";
-  {
-    std::ofstream csv(partial);
-    if (!csv) throw IoError(path + ": cannot write CSV");
-    csv.precision(17);
-    csv << "method,file,squared_difference_m2_s2,pixels,reference,zmax_m,bed_radius_m\n";
-    for (const auto& r : rows)
-      csv << r.method << "," << r.file << "," << r.d.meanSquare_m2_s2 << "," << r.d.pixels << "," << reference << ","
-          << zMax << "," << bedRadius << "\n";
-    if (!csv) throw IoError(path + ": writing the CSV failed");
+  std::ofstream csv(partial);
+  if (!csv) throw IoError("--csv " + path + ": cannot create " + partial + ": " + std::strerror(errno));
+  csv.precision(17);
+  csv << "method,file,squared_difference_m2_s2,pixels,reference,zmax_m,bed_radius_m\n";
+  for (const auto& r : rows)
+    csv << r.method << "," << r.file << "," << r.d.meanSquare_m2_s2 << "," << r.d.pixels << "," << reference << ","
+        << zMax << "," << bedRadius << "\n";
+  errno = 0;
+  csv.close();
+  if (!csv) {
+    const int error = errno;
+    std::error_code ignored;
+    std::filesystem::remove(partial, ignored);
+    const std::string what = "--csv " + path + ": writing the CSV failed" +
+                             (error ? ": " + std::string(std::strerror(error)) : std::string());
+    if (error == ENOSPC || error == EFBIG) throw ResourceError(what);
+    throw IoError(what);
   }
-  std::filesystem::rename(partial, path);
+  std::error_code ec;
+  std::filesystem::rename(partial, path, ec);
+  if (ec) throw IoError("--csv " + path + ": cannot rename " + partial + ": " + ec.message());
 }
 
 void run(StageEnv& env) {
@@ -160,6 +178,10 @@ void run(StageEnv& env) {
   const double zMax = a["zmax-m"].as<double>();
   const double bedRadius = a.count("bed-radius-m") ? a["bed-radius-m"].as<double>() : bedRadiusOf(refSpec.file);
   const auto region = comparisonRegion(ref.grid, bedRadius, zMax);
+
+  std::vector<NamedPath> inputs{{"--reference", refSpec.file}};
+  for (const auto& text : a["maps"].as<std::vector<std::string>>()) inputs.push_back({"map", parseMapRef(text).file});
+  if (a.count("csv")) checkOutputPath({"--csv", a["csv"].as<std::string>()}, inputs);
 
   std::vector<Row> rows = loadRows(a["maps"].as<std::vector<std::string>>(), ref, refSpec.file);
   std::vector<std::vector<double>> all{ref_m_s};

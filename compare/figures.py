@@ -201,6 +201,11 @@ def load_maps(reference_spec, specs):
     return reference, others
 
 
+def plain_text(text):
+    """Text shown as it is: a `$` would start matplotlib mathtext, so it is escaped."""
+    return text.replace("$", r"\$")
+
+
 def assign_labels(maps):
     """Method name; the file stem is added where two maps share a method name."""
     counts = {}
@@ -208,7 +213,7 @@ def assign_labels(maps):
         counts[m.method] = counts.get(m.method, 0) + 1
     for m in maps:
         stem = os.path.splitext(os.path.basename(m.path))[0]
-        m.label = f"{m.method} ({stem})" if counts[m.method] > 1 else m.method
+        m.label = plain_text(f"{m.method} ({stem})" if counts[m.method] > 1 else m.method)
 
 
 # ------------------------------------------------------------------------------------- geometry

@@ -8,12 +8,15 @@ here=$(cd "$(dirname "$0")/.." && pwd)
 bin=${BUILD_DIR:-$here/build}/bin
 particles=${1:-30250}
 windows=${2:-8}
+for n in "$particles" "$windows"; do
+  [[ $n =~ ^[1-9][0-9]*$ ]] || { echo "bench-stream.sh: error: '$n' is not a positive integer" >&2; exit 2; }
+done
 work=$(mktemp -d)
 pids=()
 trap 'for p in "${pids[@]:-}"; do kill "$p" 2>/dev/null || true; done; rm -rf "$work"' EXIT
 
 scene=(--scene "$here/scenes/kinematic_plug.toml" --set particles.count="$particles" --set map.nz="$windows"
-       --set mr.averages=1 --set run.duration_s=$(awk "BEGIN{print $windows*0.01+0.01}")
+       --set mr.averages=1 --set run.duration_s="$(awk -v w="$windows" 'BEGIN { print w * 0.01 + 0.01 }')"
        --set output.frames.interval_s=1)
 for transport in ipc tcp; do
   for subs in 1 3; do

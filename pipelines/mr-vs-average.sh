@@ -36,5 +36,5 @@ record=()
 for p in "${pids[@]}"; do wait "$p"; done
 pids=()
 
-"$bin/compare" --reference "$out/mr.h5:mr_type" "$out/average.h5" --csv "$out/table.csv" --figures "$out/figures"
+"$bin/compare" --reference="$out/mr.h5:mr_type" --csv="$out/table.csv" --figures="$out/figures" -- "$out/average.h5"
 echo "mr-vs-average.sh: maps, table and figures in $out" >&2

@@ -35,6 +35,18 @@ while [[ $# -gt 0 ]]; do
     *) echo "umf-sweep.sh: unknown argument $1" >&2; exit 2 ;;
   esac
 done
+# Numbers reach python through argv, never inside its program text.
+times=$(/usr/bin/python3 -c '
+import math, sys
+d = float(sys.argv[1])
+if not (math.isfinite(d) and d > 0): raise ValueError(d)
+print(d / 2, d / 40)' "$duration" 2>/dev/null) || {
+  echo "umf-sweep.sh: error: --duration '$duration': not a positive number of seconds" >&2; exit 2; }
+read -r settle frame_interval <<<"$times"
+for u in $velocities; do
+  /usr/bin/python3 -c 'import math, sys; v = float(sys.argv[1]); sys.exit(0 if math.isfinite(v) else 1)' "$u" \
+    2>/dev/null || { echo "umf-sweep.sh: error: --velocities: '$u' is not a number" >&2; exit 2; }
+done
 [[ -n $out ]] || out=$(mktemp -d /tmp/fbmr-umf.XXXXXX)
 mkdir -p "$out"
 pids=()
@@ -51,8 +63,7 @@ run_one() {
   local u=$1
   OMP_NUM_THREADS=1 "$bin/simulate" --scene "$scene" "${extra[@]}" --set particles.from_file="$bed" \
     --set fluid.inlet_profile=uniform --set fluid.superficial_velocity_m_s="$u" \
-    --set run.duration_s="$duration" --set run.settle_s="$(/usr/bin/python3 -c "print($duration / 2)")" \
-    --set output.frames.interval_s="$(/usr/bin/python3 -c "print($duration / 40)")" \
+    --set run.duration_s="$duration" --set run.settle_s="$settle" --set output.frames.interval_s="$frame_interval" \
     --record "$out/u_$u.h5" >"$out/u_$u.out" 2>"$out/u_$u.err"
 }
 for u in $velocities; do

@@ -6,11 +6,13 @@ add_library(fbmr_common
   map_grid.cpp
   message.cpp
   message_io.cpp
+  output_paths.cpp
   progress.cpp
   provenance.cpp
   scene.cpp
   scene_schema.cpp
   snapshot_file.cpp
+  snapshot_values.cpp
   stage.cpp
   study.cpp
   transport.cpp

@@ -1,4 +1,5 @@
 add_library(fbmr_average
+  averager_state.cpp
   averaging_methods.cpp
   average_stage.cpp
 )

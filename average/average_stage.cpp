@@ -5,7 +5,9 @@
 #include <cmath>
 #include <cstdio>
 
+#include "average/averager_state.h"
 #include "average/averaging_methods.h"
+#include "common/checkpoint_file.h"
 #include "common/errors.h"
 #include "common/h5.h"
 #include "common/map_file.h"
@@ -24,6 +26,7 @@ void addOptions(cxxopts::Options& o) {
           "frame1,frame2,particle_tophat,particle_gaussian,particle_volume_gaussian"))(
       "timeout-s", "longest silence on a live stream before giving up", cxxopts::value<double>()->default_value("600"))(
       "threads", "OpenMP threads (default: all cores)", cxxopts::value<int>()->default_value("0"));
+  addSubscriberCheckpointOptions(o);
 }
 
 void run(StageEnv& env) {
@@ -36,14 +39,19 @@ void run(StageEnv& env) {
   const MapGrid grid = MapGrid::fromScene(scene);
   Averager averager(grid, SliceConfig::fromScene(scene), methods);
 
+  const AveragerCheckpoints checkpoints(env, scene);
+  checkpoints.restore(averager);
   h5::OutputFile out(outPath);  // opened first so an unwritable path fails before the stream
-  auto source = openSource(from, {{Topic::frame}, env.args()["timeout-s"].as<double>(),
-                                  [&env](const std::string& line) { env.log(line); }});
+  SourceOptions options{{Topic::frame}, env.args()["timeout-s"].as<double>(),
+                        [&env](const std::string& line) { env.log(line); }, checkpoints.resumeAt()};
+  if (checkpoints.wantsCheckpointMessages()) options.topics.push_back(Topic::checkpoint);
+  auto source = openSource(from, options);
   ProgressReporter progress(env.name(), "frames", NAN, "frames/s");
   Snapshot s;
   std::uint64_t particleFrames = 0;
   while (source->next(s)) {
     throwIfStopRequested(env.name());
+    if (s.topic() == Topic::checkpoint) checkpoints.save(averager, s);
     if (s.topic() != Topic::frame) continue;
     if (s.velocity.empty() || s.radius.empty())
       throw ProtocolError(source->describe() + ": frame #" + std::to_string(s.header.sequence) +

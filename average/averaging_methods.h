@@ -57,6 +57,7 @@ class Averager {
   std::vector<VelocityMap> maps() const;
 
  private:
+  friend struct AveragerStateAccess;  // checkpoints (averager_state.cpp)
   // Particles are split into fixed blocks of c_blockParticles (independent of the thread count);
   // each block keeps its own sums, over its particles and all frames, and the blocks are added in
   // block order when a frame's voxel means or the final maps are formed. So the result is the

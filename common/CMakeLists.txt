@@ -1,6 +1,7 @@
 configure_file(version.h.in ${CMAKE_CURRENT_BINARY_DIR}/generated/common/version.h @ONLY)
 
 add_library(fbmr_common
+  checkpoint_file.cpp
   h5.cpp
   map_file.cpp
   map_grid.cpp

@@ -12,6 +12,7 @@ std::string_view topicName(Topic t) noexcept {
     case Topic::frame: return "frame";
     case Topic::mr: return "mr";
     case Topic::end: return "end";
+    case Topic::checkpoint: return "checkpoint";
   }
   return "unknown";
 }
@@ -66,7 +67,18 @@ void decodeMessage(const std::vector<std::span<const std::byte>>& parts, const s
   out.radius.clear();
   out.endReason.clear();
   out.totals = {};
+  out.checkpoint = {};
 
+  if (topic == Topic::checkpoint) {
+    if (parts.size() != 3 || parts[2].size() != sizeof(CheckpointBody) || h.fields != 0)
+      throw ProtocolError(where + ": malformed checkpoint message (" + std::to_string(parts.size()) +
+                          " parts, expected 3 with a body of " + std::to_string(sizeof(CheckpointBody)) + " bytes)");
+    std::memcpy(&out.checkpoint, parts[2].data(), sizeof(CheckpointBody));
+    if (out.checkpoint.next.checkpoints != h.sequence + 1)
+      throw ProtocolError(where + ": its body counts " + std::to_string(out.checkpoint.next.checkpoints) +
+                          " checkpoints, its sequence number implies " + std::to_string(h.sequence + 1));
+    return;
+  }
   if (topic == Topic::end) {
     if (parts.size() != 4 || parts[2].size() != sizeof(EndTotals))
       throw ProtocolError(where + ": malformed end message");
@@ -95,25 +107,59 @@ StreamChecker::StreamChecker(std::string origin, std::vector<Topic> subscribed)
 
 std::uint64_t StreamChecker::seen(Topic t) const noexcept { return next_[static_cast<int>(t)]; }
 
+bool StreamChecker::wants(Topic t) const {
+  return std::find(subscribed_.begin(), subscribed_.end(), t) != subscribed_.end();
+}
+
+void StreamChecker::resumeAt(const StreamPosition& next) {
+  next_[static_cast<int>(Topic::frame)] = next.frames;
+  next_[static_cast<int>(Topic::mr)] = next.mrSamples;
+  next_[static_cast<int>(Topic::checkpoint)] = next.checkpoints;
+  mrWindowsSeen_ = next.mrWindows;
+  resumed_ = true;
+}
+
+void StreamChecker::checkSequence(const Snapshot& s) const {
+  const Topic t = s.topic();
+  const std::uint64_t expected = next_[static_cast<int>(t)];
+  if (s.header.sequence == expected) return;
+  const std::string what = s.header.sequence > expected
+                               ? "gap: messages " + std::to_string(expected) + ".." +
+                                     std::to_string(s.header.sequence - 1) + " never arrived"
+                               : "out of order (expected #" + std::to_string(expected) + ")";
+  std::string hint;
+  if (resumed_ && t != Topic::end)
+    hint = " (the restarted state continues the stream at #" + std::to_string(expected) +
+           ": restart the publisher from the checkpoint that state was saved at)";
+  else if (expected == 0)
+    hint = " (subscriber joined late? start the publisher with --wait N)";
+  throw ProtocolError(origin_ + ": " + std::string(topicName(t)) + " message #" + std::to_string(s.header.sequence) +
+                      ": " + what + hint);
+}
+
+// A checkpoint message says how many messages of each topic came before it: every subscribed
+// topic must agree with what arrived, or the saved state would not be the stream's.
+void StreamChecker::checkCheckpoint(const Snapshot& s) const {
+  const StreamPosition& p = s.checkpoint.next;
+  auto mismatch = [&](const char* what, std::uint64_t said, std::uint64_t got) {
+    throw ProtocolError(origin_ + ": checkpoint message #" + std::to_string(s.header.sequence) + " follows " +
+                        std::to_string(said) + " " + what + ", received " + std::to_string(got));
+  };
+  if (wants(Topic::frame) && p.frames != seen(Topic::frame)) mismatch("frames", p.frames, seen(Topic::frame));
+  if (wants(Topic::mr) && p.mrSamples != seen(Topic::mr)) mismatch("mr samples", p.mrSamples, seen(Topic::mr));
+  if (wants(Topic::mr) && p.mrWindows != mrWindowsSeen_) mismatch("mr windows", p.mrWindows, mrWindowsSeen_);
+}
+
 bool StreamChecker::accept(const Snapshot& s) {
   const Topic t = s.topic();
-  const auto idx = static_cast<int>(t);
-  if (s.header.sequence != next_[idx]) {
-    const std::string what = s.header.sequence > next_[idx]
-                                 ? "gap: messages " + std::to_string(next_[idx]) + ".." +
-                                       std::to_string(s.header.sequence - 1) + " never arrived"
-                                 : "out of order (expected #" + std::to_string(next_[idx]) + ")";
-    throw ProtocolError(origin_ + ": " + std::string(topicName(t)) + " message #" +
-                        std::to_string(s.header.sequence) + ": " + what +
-                        (next_[idx] == 0 ? " (subscriber joined late? start the publisher with --wait N)" : ""));
-  }
-  ++next_[idx];
+  checkSequence(s);
+  if (t == Topic::checkpoint) checkCheckpoint(s);
+  ++next_[static_cast<int>(t)];
   if (t == Topic::mr && s.header.sampleIndex + 1 == s.header.samplesPerWindow) ++mrWindowsSeen_;
   if (t != Topic::end) return false;
 
   if (s.totals.status != static_cast<std::uint32_t>(EndStatus::complete))
     throw ProtocolError(origin_ + ": publisher aborted: " + s.endReason);
-  auto wants = [&](Topic x) { return std::find(subscribed_.begin(), subscribed_.end(), x) != subscribed_.end(); };
   if (wants(Topic::frame) && s.totals.frames != seen(Topic::frame))
     throw ProtocolError(origin_ + ": end message reports " + std::to_string(s.totals.frames) +
                         " frames, received " + std::to_string(seen(Topic::frame)));

@@ -1,5 +1,7 @@
 #include "common/message_io.h"
 
+#include <stdexcept>
+
 #include "common/snapshot_file.h"
 #include "common/transport.h"
 
@@ -15,9 +17,11 @@ void OutgoingStream::emit(Topic topic, SnapshotView message) {
     case Topic::frame: h.sequence = totals_.frames++; break;
     case Topic::mr:
       h.sequence = totals_.mrSamples++;
-      if (h.sampleIndex + 1 == h.samplesPerWindow) ++totals_.mrWindows;
+      insideMrWindow_ = h.sampleIndex + 1 != h.samplesPerWindow;
+      if (!insideMrWindow_) ++totals_.mrWindows;
       break;
     case Topic::end: h.sequence = endSent_++; break;
+    case Topic::checkpoint: h.sequence = checkpoints_++; break;
   }
   for (MessageSink* s : sinks_) s->write(message);
 }
@@ -30,6 +34,33 @@ void OutgoingStream::finish(EndStatus status, const std::string& reason) {
   emit(Topic::end, end);
 }
 
+StreamPosition OutgoingStream::position() const noexcept {
+  return {totals_.frames, totals_.mrSamples, totals_.mrWindows, checkpoints_};
+}
+
+StreamPosition OutgoingStream::positionAfterCheckpoint() const noexcept {
+  StreamPosition p = position();
+  ++p.checkpoints;
+  return p;
+}
+
+void OutgoingStream::emitCheckpoint(double time_s, std::uint64_t step) {
+  if (insideMrWindow_) throw std::logic_error("a checkpoint must not fall inside an mr window");
+  SnapshotView v{};
+  v.header.time_s = time_s;
+  v.checkpoint.next = positionAfterCheckpoint();
+  v.checkpoint.step = step;
+  emit(Topic::checkpoint, v);
+}
+
+void OutgoingStream::resumeAt(const StreamPosition& next) {
+  totals_.frames = next.frames;
+  totals_.mrSamples = next.mrSamples;
+  totals_.mrWindows = next.mrWindows;
+  checkpoints_ = next.checkpoints;
+  insideMrWindow_ = false;
+}
+
 bool isHdf5Path(const std::string& path) {
   auto endsWith = [&](const char* suffix) {
     const std::string s(suffix);
@@ -39,7 +70,7 @@ bool isHdf5Path(const std::string& path) {
 }
 
 std::unique_ptr<MessageSource> openSource(const std::string& from, const SourceOptions& options) {
-  if (isHdf5Path(from)) return std::make_unique<SnapshotFileReader>(from, options.topics);
+  if (isHdf5Path(from)) return std::make_unique<SnapshotFileReader>(from, options.topics, options.resumeAt);
   return std::make_unique<Subscriber>(from, options);
 }
 

@@ -4,6 +4,7 @@
 
 #include <functional>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -38,10 +39,24 @@ class OutgoingStream {
   void finish(EndStatus status, const std::string& reason);
   const EndTotals& totals() const noexcept { return totals_; }
 
+  // Where the stream stands now, and where it will stand after the next checkpoint message (the
+  // position a publisher stores in its own checkpoint before it sends that message).
+  StreamPosition position() const noexcept;
+  StreamPosition positionAfterCheckpoint() const noexcept;
+  // Sends a checkpoint message at simulated time time_s (a DEM run's step): see CheckpointBody.
+  void emitCheckpoint(double time_s, std::uint64_t step);
+  // A restarted publisher: numbering continues from a checkpoint's position, so the stream is the
+  // uninterrupted stream's tail.
+  void resumeAt(const StreamPosition& next);
+  // True between the first and the last sample of an mr window (no checkpoint may fall there).
+  bool insideMrWindow() const noexcept { return insideMrWindow_; }
+
  private:
   std::vector<MessageSink*> sinks_;
   EndTotals totals_;
   std::uint64_t endSent_ = 0;
+  std::uint64_t checkpoints_ = 0;
+  bool insideMrWindow_ = false;
 };
 
 struct SourceOptions {
@@ -51,6 +66,9 @@ struct SourceOptions {
   // Live streams: receives one line once the subscription is made (the stage is then ready
   // for the stream, and stops cleanly on a signal), so users and tests can follow it.
   std::function<void(const std::string&)> log;
+  // A stage restarted from a saved state: the stream must continue at this position (a
+  // recording is replayed from it).
+  std::optional<StreamPosition> resumeAt;
 };
 
 // Opens FROM: a file ending in .h5 / .hdf5 is replayed; anything else (tcp://, ipc://) is a

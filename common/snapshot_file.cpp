@@ -43,6 +43,10 @@ void SnapshotFileWriter::write(const SnapshotView& m) {
   const auto topic = static_cast<Topic>(m.header.topic);
   const hid_t root = file_.root();
   auto& d = *ds_;
+  if (topic == Topic::checkpoint) {  // not recorded; what was recorded reaches the disk
+    file_.flush();
+    return;
+  }
   if (topic != Topic::end) {
     const hsize_t n = m.header.particleCount;
     if (d.particles == 0) {
@@ -145,7 +149,8 @@ void expectShape(const std::string& path, const std::string& name, const std::ve
 }
 }  // namespace
 
-SnapshotFileReader::SnapshotFileReader(const std::string& path, std::vector<Topic> topics)
+SnapshotFileReader::SnapshotFileReader(const std::string& path, std::vector<Topic> topics,
+                                       const std::optional<StreamPosition>& resumeAt)
     : path_(path), state_(std::make_unique<State>()) {
   auto& s = *state_;
   s.topics = std::move(topics);
@@ -200,6 +205,23 @@ SnapshotFileReader::SnapshotFileReader(const std::string& path, std::vector<Topi
   std::vector<Topic> checked = s.topics;
   checked.push_back(Topic::end);
   s.checker.emplace(path, checked);
+  if (resumeAt) skipTo(*resumeAt);
+}
+
+// A replay resumed from a saved state starts where that state's stream position says.
+void SnapshotFileReader::skipTo(const StreamPosition& next) {
+  auto& s = *state_;
+  if (next.frames > s.frameTime.size() || (s.hasMr && next.mrSamples > s.mrTime.size()))
+    throw IoError(path_ + ": the restarted state continues the stream after " + std::to_string(next.frames) +
+                  " frames and " + std::to_string(next.mrSamples) + " mr samples; the recording holds fewer");
+  if (s.wants(Topic::frame)) s.nextFrame = next.frames;
+  if (s.hasMr) {
+    s.nextMr = next.mrSamples;
+    s.nextMrVelocity = static_cast<std::size_t>(std::count(s.mrSample.begin(), s.mrSample.begin() + s.nextMr, 0));
+  }
+  StreamPosition checked = next;
+  checked.checkpoints = 0;  // a recording holds no checkpoint messages
+  s.checker->resumeAt(checked);
 }
 
 SnapshotFileReader::~SnapshotFileReader() = default;

@@ -14,6 +14,7 @@
 #pragma once
 
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -28,7 +29,8 @@ class Scene;
 inline constexpr h5::FileFormat c_snapshotFormat{"fluidbed-mr snapshots", 1, "snapshot recording"};
 
 // A MessageSink that records frames (and mr samples if recordMr) to PATH; the file appears
-// under its name only when the end message (complete) has been written.
+// under its name only when the end message (complete) has been written. A checkpoint message
+// is not recorded; it flushes what was.
 class SnapshotFileWriter final : public MessageSink {
  public:
   SnapshotFileWriter(const std::string& path, const Scene& scene, const Provenance& provenance,
@@ -52,7 +54,9 @@ class SnapshotFileWriter final : public MessageSink {
 // first, then yields frames and mr samples merged by time (frames first on a tie), then end.
 class SnapshotFileReader final : public MessageSource {
  public:
-  SnapshotFileReader(const std::string& path, std::vector<Topic> topics);
+  // resumeAt: replay from that stream position on (a stage restarted from a saved state).
+  SnapshotFileReader(const std::string& path, std::vector<Topic> topics,
+                     const std::optional<StreamPosition>& resumeAt = std::nullopt);
   ~SnapshotFileReader() override;
   bool next(Snapshot& out) override;
   std::string describe() const override { return path_; }
@@ -60,6 +64,7 @@ class SnapshotFileReader final : public MessageSource {
   std::string sceneToml() const;
 
  private:
+  void skipTo(const StreamPosition& next);
   struct State;
   std::string path_;
   std::unique_ptr<State> state_;

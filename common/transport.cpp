@@ -126,6 +126,11 @@ void Publisher::write(const SnapshotView& m) {
     sendPart(m.endReason.data(), m.endReason.size(), false);
     return;
   }
+  if (static_cast<Topic>(m.header.topic) == Topic::checkpoint) {
+    sendPart(&m.header, sizeof m.header, true);
+    sendPart(&m.checkpoint, sizeof m.checkpoint, false);
+    return;
+  }
   std::vector<std::span<const double>> arrays;
   if (!m.position.empty()) arrays.push_back(m.position);
   if (!m.velocity.empty()) arrays.push_back(m.velocity);
@@ -176,6 +181,7 @@ Subscriber::Subscriber(const std::string& endpoint, const SourceOptions& options
     s.set(zmq::sockopt::subscribe, topicName(t));
     topics += (topics.empty() ? "" : ", ") + std::string(topicName(t));
   }
+  if (options.resumeAt) checker_.resumeAt(*options.resumeAt);
   if (options.log) options.log("subscribed to " + endpoint + " (" + topics + ")");
 }
 

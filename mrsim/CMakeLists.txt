@@ -1,6 +1,7 @@
 # The MR acquisition model and reconstruction (mr-sequence.md).
 add_library(fbmr_mrsim
   acquisition.cpp
+  acquisition_state.cpp
   kspace.cpp
   mr_file.cpp
   phase_order.cpp

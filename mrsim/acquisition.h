@@ -34,8 +34,10 @@ class Acquisition {
   const KSpace& kspace() const noexcept { return kspace_; }
   const AcquisitionStats& stats() const noexcept { return stats_; }
   const WindowLayout& layout() const noexcept { return layout_; }
+  bool insideWindow() const noexcept { return inWindow_; }
 
  private:
+  friend struct AcquisitionStateAccess;  // checkpoints (acquisition_state.cpp)
   void checkLayout(const MessageHeader& h) const;
 
   const SequenceParams& p_;

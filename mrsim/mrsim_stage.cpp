@@ -6,10 +6,12 @@
 #include <cstdio>
 #include <iostream>
 
+#include "common/checkpoint_file.h"
 #include "common/errors.h"
 #include "common/message_io.h"
 #include "common/progress.h"
 #include "mrsim/acquisition.h"
+#include "mrsim/acquisition_state.h"
 #include "mrsim/mr_file.h"
 #include "mrsim/reconstruct.h"
 
@@ -69,12 +71,17 @@ void acquire(StageEnv& env) {
   options.topics = {Topic::mr};
   if (env.args().count("timeout-s")) options.timeout_s = env.args()["timeout-s"].as<double>();
   options.log = [&env](const std::string& line) { env.log(line); };
+  const AcquisitionCheckpoints checkpoints(env, scene);
+  if (checkpoints.wantsCheckpointMessages()) options.topics.push_back(Topic::checkpoint);
+  options.resumeAt = checkpoints.resumeAt();
   auto source = openSource(from, options);
   Acquisition acquisition(params, source->describe());
+  checkpoints.restore(acquisition);
   ProgressReporter progress("mrsim", "excitations", static_cast<double>(acquisition.required()), "excitations/s");
   Snapshot message;
   while (source->next(message)) {
     throwIfStopRequested("mrsim");
+    if (message.topic() == Topic::checkpoint) checkpoints.save(acquisition, message);
     if (message.topic() != Topic::mr) continue;
     acquisition.add(message.view());
     if (message.header.sampleIndex + 1 == message.header.samplesPerWindow) {
@@ -126,6 +133,7 @@ StageDefinition mrsimStage() {
         "reconstruct", "rerun only the reconstruction from this mrsim output", cxxopts::value<std::string>())(
         "threads", "OpenMP threads", cxxopts::value<int>())(
         "timeout-s", "longest silence of a live stream, s", cxxopts::value<double>());
+    addSubscriberCheckpointOptions(o);
   };
   d.run = [](StageEnv& env) {
     if (env.args().count("reconstruct")) reconstructOnly(env);

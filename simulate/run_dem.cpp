@@ -5,6 +5,7 @@
 #include <memory>
 #include <vector>
 
+#include "common/checkpoint_file.h"
 #include "common/errors.h"
 #include "common/format.h"
 #include "common/progress.h"
@@ -24,11 +25,15 @@ using namespace dem;
 void addDemOptions(cxxopts::Options& o) {
   o.add_options()("pack", "insert and settle the scene's particles into a bed at rest; write the state to FILE.h5",
                   cxxopts::value<std::string>())(
-      "checkpoint", "write a checkpoint (full state, AB3 history, contact springs) to FILE.h5 at the end",
+      "checkpoint", "write a checkpoint (full state, AB3 history, contact springs, stream position) to FILE.h5 at the end",
       cxxopts::value<std::string>())(
-      "checkpoint-interval-s", "also rewrite the checkpoint every this many simulated seconds",
+      "checkpoint-interval-s",
+      "also rewrite the checkpoint every this many simulated seconds (deferred to the end of an mr window) and "
+      "publish a checkpoint message, at which subscribers save their state",
       cxxopts::value<double>())("restart", "continue from a checkpoint FILE.h5 (bit-identical to an uninterrupted run)",
-                                cxxopts::value<std::string>());
+                                cxxopts::value<std::string>())(
+      "restart-checkpoint", "restart from checkpoint N: FILE.h5 or the FILE.previous.h5 kept beside it",
+      cxxopts::value<int>());
 }
 
 namespace {
@@ -66,8 +71,8 @@ void logContactModel(const StageEnv& env, const DemConfig& c, const ParticleStat
     env.log("warning: fewer than 10 steps per collision; expect lost energy or an InstabilityError");
 }
 
-ParticleState initialState(const StageEnv& env, const Scene& scene, const DemConfig& c) {
-  if (env.args().count("restart")) return readCheckpointState(env.args()["restart"].as<std::string>(), c.density_kg_m3);
+ParticleState initialState(const Scene& scene, const DemConfig& c, const std::string& restartPath) {
+  if (!restartPath.empty()) return readCheckpointState(restartPath, c.density_kg_m3);
   if (!scene.isSet("particles.from_file"))
     throw InputError(scene.where("particles.from_file") +
                      ": a dem scene starts from a state file; make one with simulate --scene " + scene.source() +
@@ -114,15 +119,16 @@ struct GasAverages {
 void runDem(StageEnv& env, const Scene& scene) {
   const DemConfig config = DemConfig::fromScene(scene);
   const auto& a = env.args();
-  DemSystem sys(config, initialState(env, scene, config),
-                a.count("restart") ? DemSystem::Ordering::keepOrder : DemSystem::Ordering::sortSpatially);
+  const std::string restartPath = restartFileOf(env, c_stateFormat);
+  DemSystem sys(config, initialState(scene, config, restartPath),
+                restartPath.empty() ? DemSystem::Ordering::sortSpatially : DemSystem::Ordering::keepOrder);
   std::unique_ptr<coupling::FluidCoupling> gas;
   if (scene.hasTable("fluid")) {
     gas = std::make_unique<coupling::FluidCoupling>(scene, config.timeStep_s);
     sys.addExternalForce(gas.get());
   }
-  if (a.count("restart")) {
-    const std::string path = a["restart"].as<std::string>();
+  if (!restartPath.empty()) {
+    const std::string& path = restartPath;
     restoreCheckpoint(path, sys);
     const std::vector<double> fluidState = readCheckpointFluidState(path);
     if (gas && fluidState.empty())
@@ -137,6 +143,8 @@ void runDem(StageEnv& env, const Scene& scene) {
 
   OutputSchedule schedule = OutputSchedule::fromScene(scene);
   auto out = openStageOutputs(env, scene);
+  ResumedStream resumed(out->stream, restartPath.empty() ? std::nullopt : readCheckpointStream(restartPath),
+                        restartPath);
   const double dt = config.timeStep_s;
   const auto lastStep = static_cast<std::uint64_t>(std::llround(scene.getDouble("run.duration_s") / dt));
   const std::uint64_t firstStep = sys.state().step;
@@ -152,13 +160,26 @@ void runDem(StageEnv& env, const Scene& scene) {
   const double settle_s = scene.getDouble("run.settle_s");
   GasAverages averages;
   std::vector<double> position, velocity, radius;
+  // A checkpoint falls at the first step on or after each multiple of checkpointSteps that is
+  // not inside an mr window; at step k it precedes the events of step k, as a restart expects.
+  bool checkpointDue = false;
+  // A restart at step k sends the events of step k again, so a checkpoint at step k holds the
+  // stream's position before them: the final checkpoint, after them, takes it from here.
+  std::uint64_t firstEventStep = ~std::uint64_t{0};
+  StreamPosition beforeStepEvents = out->stream.position();
+  auto checkpoint = [&](const StreamPosition& next) {
+    writeState(checkpointPath, sys.state(), scene, env.provenance(), &sys, fluidState(), &next);
+  };
   auto advanceTo = [&](std::uint64_t target) {
     while (sys.state().step < target) {
       throwIfStopRequested(env.name());
       sys.step();
       const std::uint64_t k = sys.state().step;
-      if (checkpointSteps && k % checkpointSteps == 0)
-        writeState(checkpointPath, sys.state(), scene, env.provenance(), &sys, fluidState());
+      checkpointDue = checkpointDue || (checkpointSteps && k % checkpointSteps == 0);
+      if (checkpointDue && !out->stream.insideMrWindow()) {
+        publishCheckpoint(*out, env, sys.state().time_s, k, checkpoint);
+        checkpointDue = false;
+      }
       if (gas && sys.state().time_s >= settle_s) averages.add(*gas);
       if ((k & 63) == 0) {
         const auto& st = sys.lastContacts();
@@ -178,9 +199,17 @@ void runDem(StageEnv& env, const Scene& scene) {
   try {
     while (auto e = schedule.next()) {
       const auto target = static_cast<std::uint64_t>(std::llround(e->time_s / dt));
-      if (target < firstStep) continue;  // before the restart point
+      if (target < firstStep) {  // before the restart point: sent by the interrupted run
+        resumed.skip(*e);
+        continue;
+      }
       if (target > lastStep) break;
+      resumed.check();
       advanceTo(target);
+      if (target != firstEventStep) {
+        beforeStepEvents = out->stream.position();
+        firstEventStep = target;
+      }
       pack(sys.state(), position, velocity, radius);
       emitEvent(out->stream, *e, schedule, sys.state().time_s, position, velocity, radius);
       if (e->kind == OutputEvent::Kind::frame && out->recorder) {
@@ -226,8 +255,12 @@ void runDem(StageEnv& env, const Scene& scene) {
     out->abort(e.what());
     throw;
   }
+  resumed.check();
   out->stream.finish(EndStatus::complete, "");
-  if (!checkpointPath.empty()) writeState(checkpointPath, sys.state(), scene, env.provenance(), &sys, fluidState());
+  if (!checkpointPath.empty()) {
+    const StreamPosition end = firstEventStep == sys.state().step ? beforeStepEvents : out->stream.position();
+    writeState(checkpointPath, sys.state(), scene, env.provenance(), &sys, fluidState(), &end);
+  }
   const double wall = progress.elapsed_s();
   progress.finish(static_cast<double>(sys.state().step - firstStep));
   const DemDiagnostics d = sys.diagnostics();

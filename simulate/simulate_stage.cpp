@@ -27,9 +27,6 @@ void run(StageEnv& env) {
     return;
   }
   if (kind == "kinematic") {
-    for (const char* flag : {"checkpoint", "restart"})
-      if (env.args().count(flag))
-        throw InputError(std::string("--") + flag + ": kinematic scenes are analytic in time; there is no state to save");
     runKinematic(env, scene);
     return;
   }

@@ -1,5 +1,6 @@
 #include "simulate/stage_outputs.h"
 
+#include "common/checkpoint_file.h"
 #include "common/errors.h"
 
 namespace fbmr {
@@ -21,6 +22,9 @@ std::unique_ptr<StageOutputs> openStageOutputs(const StageEnv& env, const Scene&
   if (a.count("record-mr") && !a.count("record")) throw InputError("--record-mr needs --record FILE.h5");
   if (a.count("record-mr") && !scene.hasTable("mr"))
     throw InputError("--record-mr: the scene " + scene.source() + " has no [mr] table, so there are no mr windows");
+  if (a.count("record") && a.count("restart"))
+    throw InputError("--record with --restart: a recording holds a whole run and cannot be continued; record an "
+                     "uninterrupted run, or let mrsim and average --checkpoint their state instead");
   if (a.count("record")) {
     const std::string path = a["record"].as<std::string>();
     if (!isHdf5Path(path)) throw InputError("--record " + path + ": the file name must end in .h5");
@@ -42,6 +46,39 @@ std::unique_ptr<StageOutputs> openStageOutputs(const StageEnv& env, const Scene&
     throw InputError("--wait needs --publish ENDPOINT");
   }
   return out;
+}
+
+ResumedStream::ResumedStream(OutgoingStream& stream, std::optional<StreamPosition> at, std::string path)
+    : at_(at), path_(std::move(path)) {
+  if (at_) stream.resumeAt(*at_);
+}
+
+void ResumedStream::skip(const OutputEvent& e) {
+  if (e.kind == OutputEvent::Kind::frame) {
+    ++skipped_.frames;
+    return;
+  }
+  ++skipped_.mrSamples;
+  if (e.sample == 0) ++skipped_.mrWindows;  // a window the restart skips was sent whole
+}
+
+void ResumedStream::check() {
+  if (!at_ || checked_) return;
+  checked_ = true;
+  if (skipped_.frames == at_->frames && skipped_.mrSamples == at_->mrSamples && skipped_.mrWindows == at_->mrWindows)
+    return;
+  throw IoError(path_ + ": its stream position (" + std::to_string(at_->frames) + " frames, " +
+                std::to_string(at_->mrSamples) + " mr samples) is not where this scene's schedule stands at the "
+                "restart point (" + std::to_string(skipped_.frames) + " frames, " +
+                std::to_string(skipped_.mrSamples) + " mr samples): a checkpoint of another scene?");
+}
+
+void publishCheckpoint(StageOutputs& out, const StageEnv& env, double time_s, std::uint64_t step,
+                       const std::function<void(const StreamPosition&)>& save) {
+  const StreamPosition next = out.stream.positionAfterCheckpoint();
+  save(next);
+  out.stream.emitCheckpoint(time_s, step);
+  env.log(checkpointLogLine(next, time_s));
 }
 
 void emitEvent(OutgoingStream& stream, const OutputEvent& e, const OutputSchedule& schedule, double time_s,

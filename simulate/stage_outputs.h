@@ -3,7 +3,10 @@
 // same sequence numbers.
 #pragma once
 
+#include <functional>
 #include <memory>
+#include <optional>
+#include <string>
 
 #include "common/message_io.h"
 #include "common/snapshot_file.h"
@@ -26,10 +29,35 @@ struct StageOutputs {
 
 void addOutputOptions(cxxopts::Options& options);
 
+// The stream of a run restarted from a checkpoint at `at` (path names it in errors): numbering
+// continues from there, so the stream is the uninterrupted one's tail; the events the restart
+// skips (those the interrupted run had sent) must add up to `at`, or the checkpoint is not of
+// this scene's schedule. Without `at` (no restart) it does nothing.
+class ResumedStream {
+ public:
+  ResumedStream(OutgoingStream& stream, std::optional<StreamPosition> at, std::string path);
+  void skip(const OutputEvent& event);
+  // Before the first event sent after the restart point (and at the end): IoError on a mismatch.
+  void check();
+
+ private:
+  std::optional<StreamPosition> at_;
+  std::string path_;
+  StreamPosition skipped_;
+  bool checked_ = false;
+};
+
 // Emits one scheduled event: a frame (position, velocity, radius), or an mr sample (position;
 // velocity and radius at a window's first sample, see common/message.h). Arrays are N x 3 / N.
 void emitEvent(OutgoingStream& stream, const OutputEvent& event, const OutputSchedule& schedule, double time_s,
                std::span<const double> position, std::span<const double> velocity, std::span<const double> radius);
 std::unique_ptr<StageOutputs> openStageOutputs(const StageEnv& env, const Scene& scene);
+
+// One checkpoint of a run (docs/stream.md, "Checkpoints"): `save` writes the stage's own
+// checkpoint, given the position the stream will stand at after the checkpoint message; then the
+// message goes out (a subscriber can never be ahead of the publisher's checkpoint), and the line
+// "checkpoint k at t = ... s" is logged. Call only between mr windows (insideMrWindow() false).
+void publishCheckpoint(StageOutputs& out, const StageEnv& env, double time_s, std::uint64_t step,
+                       const std::function<void(const StreamPosition&)>& save);
 
 }  // namespace fbmr

@@ -1,5 +1,6 @@
 #include "simulate/dem/state_file.h"
 
+#include "common/checkpoint_file.h"
 #include "common/errors.h"
 #include "common/h5.h"
 #include "common/provenance.h"
@@ -95,7 +96,7 @@ ParticleState readRecordingLastFrame(const std::string& path, double density) {
 }  // namespace
 
 void writeState(const std::string& path, const ParticleState& s, const Scene& scene, const Provenance& provenance,
-                const DemSystem* system, std::span<const double> fluidState) {
+                const DemSystem* system, std::span<const double> fluidState, const StreamPosition* stream) {
   h5::OutputFile out(path);
   const hid_t root = out.root();
   h5::writeFormat(root, c_stateFormat);
@@ -145,7 +146,9 @@ void writeState(const std::string& path, const ParticleState& s, const Scene& sc
       writeVec(g, std::string("wall_spring_") + c_wallNames[w], contacts.wallSpring[w], "m");
     if (!fluidState.empty()) h5::writeDoubles(g, "fluid_state", {fluidState.size()}, fluidState.data(), "mixed");
   }
-  out.commit();
+  if (stream) writeStreamPosition(root, *stream);
+  if (system) commitCheckpoint(out);
+  else out.commit();
 }
 
 ParticleState readInitialState(const std::string& path, double density) {
@@ -192,6 +195,11 @@ std::vector<double> readCheckpointFluidState(const std::string& path) {
   h5::Handle g = h5::openGroup(f.get(), "checkpoint", path);
   if (!h5::exists(g.get(), "fluid_state")) return {};
   return h5::readDoubles(g.get(), "fluid_state", path);
+}
+
+std::optional<StreamPosition> readCheckpointStream(const std::string& path) {
+  h5::Handle f = openState(path);
+  return readStreamPosition(f.get(), path);
 }
 
 void restoreCheckpoint(const std::string& path, DemSystem& system) {

@@ -8,15 +8,20 @@
 // Checkpoint:  a state file plus /checkpoint: attrs step, history_depth, integrator, time_step_s;
 //              AB3 history accel1, accel2, vel1, vel2, alpha1, alpha2 (N, 3); tangential springs
 //              pair_i, pair_j (M) and pair_spring (M, 3); wall_spring_<wall> (N, 3); in a coupled run
-//              fluid_state (the gas solver's and the coupling's state, FluidCoupling::saveState).
+//              fluid_state (the gas solver's and the coupling's state, FluidCoupling::saveState);
+//              /stream: the published stream's position (common/checkpoint_file.h), so that a
+//              restart numbers its messages on from there. Each checkpoint keeps the one it
+//              replaces as NAME.previous.h5.
 // particles.from_file also accepts a recording (simulate --record): its last frame, at rest in w.
 #pragma once
 
+#include <optional>
 #include <span>
 #include <string>
 #include <vector>
 
 #include "common/h5.h"
+#include "common/message.h"
 #include "simulate/dem/dem_system.h"
 
 namespace fbmr {
@@ -30,10 +35,11 @@ inline constexpr h5::FileFormat c_stateFormat{"fluidbed-mr state", 1, "state fil
 
 // Writes positions, velocities, angular velocities and radii (and, if `system` is given, the full
 // checkpoint) to PATH atomically.
-// fluidState: the gas and coupling state of a coupled run (stored as /checkpoint/fluid_state).
+// fluidState: the gas and coupling state of a coupled run (stored as /checkpoint/fluid_state);
+// stream: where the published stream stands (checkpoints only).
 void writeState(const std::string& path, const ParticleState& state, const Scene& scene,
                 const Provenance& provenance, const DemSystem* checkpointOf = nullptr,
-                std::span<const double> fluidState = {});
+                std::span<const double> fluidState = {}, const StreamPosition* stream = nullptr);
 
 // Reads an initial state (state file or recording); masses from the density.
 ParticleState readInitialState(const std::string& path, double density_kg_m3);
@@ -45,5 +51,7 @@ void restoreCheckpoint(const std::string& path, DemSystem& system);
 ParticleState readCheckpointState(const std::string& path, double density_kg_m3);
 // The /checkpoint/fluid_state of a coupled run's checkpoint; empty for a DEM-only checkpoint.
 std::vector<double> readCheckpointFluidState(const std::string& path);
+// The stream position stored with a checkpoint; nullopt for a checkpoint without one.
+std::optional<StreamPosition> readCheckpointStream(const std::string& path);
 
 }  // namespace fbmr::dem

@@ -36,6 +36,10 @@ std::vector<Part> encode(const SnapshotView& m) {
     parts.push_back(bytesOf(m.endReason.data(), m.endReason.size()));
     return parts;
   }
+  if (static_cast<Topic>(m.header.topic) == Topic::checkpoint) {
+    parts.push_back(bytesOf(&m.checkpoint, sizeof m.checkpoint));
+    return parts;
+  }
   for (auto a : {m.position, m.velocity, m.radius})
     if (!a.empty()) parts.push_back(bytesOf(a.data(), a.size_bytes()));
   return parts;
@@ -148,11 +152,11 @@ TEST(DecodeMessage, RejectsBadMagic) {
   expectContains(decodeError(encode(v)), {"tcp://test:1", "bad magic"});
 }
 
-TEST(DecodeMessage, RejectsVersion2) {
+TEST(DecodeMessage, RejectsVersion1) {
   Sample s;
   SnapshotView v = s.frame(0);
-  v.header.version = 2;
-  expectContains(decodeError(encode(v)), {"tcp://test:1", "version 2 is not supported", "reads version 1"});
+  v.header.version = 1;  // before the checkpoint topic
+  expectContains(decodeError(encode(v)), {"tcp://test:1", "version 1 is not supported", "reads version 2"});
 }
 
 TEST(DecodeMessage, RejectsTopicTextMismatch) {
@@ -325,6 +329,99 @@ TEST(StreamChecker, AbortedEndIsAnError) {
   c.accept(snapshotOf(Topic::frame, 0));
   expectContains(acceptError(c, endOf(1, 0, 0, EndStatus::aborted, "instability at t = 0.3 s")),
                  {"ipc://x", "publisher aborted: instability at t = 0.3 s"});
+}
+
+}  // namespace
+}  // namespace fbmr
+
+namespace fbmr {
+namespace {
+
+SnapshotView checkpointMessage(StreamPosition next, double time_s = 0.25) {
+  SnapshotView v{};
+  v.header.topic = static_cast<std::uint16_t>(Topic::checkpoint);
+  v.header.sequence = next.checkpoints - 1;
+  v.header.time_s = time_s;
+  v.checkpoint.next = next;
+  v.checkpoint.step = 200000;
+  return v;
+}
+
+Snapshot decoded(const SnapshotView& v) {
+  Snapshot out;
+  decodeMessage(spans(encode(v)), "test", out);
+  return out;
+}
+
+TEST(DecodeMessage, CheckpointRoundTrip) {
+  const StreamPosition next{25, 3390, 10, 2};
+  const Snapshot out = decoded(checkpointMessage(next));
+  EXPECT_EQ(out.topic(), Topic::checkpoint);
+  EXPECT_EQ(topicName(Topic::checkpoint), "checkpoint");
+  EXPECT_EQ(out.header.sequence, 1u);
+  EXPECT_EQ(out.header.time_s, 0.25);
+  EXPECT_EQ(out.checkpoint.next, next);
+  EXPECT_EQ(out.checkpoint.step, 200000u);
+}
+
+TEST(DecodeMessage, RejectsMalformedCheckpoints) {
+  const SnapshotView v = checkpointMessage({25, 3390, 10, 2});
+  auto shortBody = encode(v);
+  shortBody[2].resize(40);
+  expectContains(decodeError(shortBody), {"checkpoint message #1", "malformed checkpoint message", "48 bytes"});
+  auto extra = encode(v);
+  extra.push_back(extra.back());
+  expectContains(decodeError(extra), {"malformed checkpoint message (4 parts"});
+  SnapshotView wrongCount = v;
+  wrongCount.header.sequence = 4;  // the body says it is the 2nd checkpoint
+  expectContains(decodeError(encode(wrongCount)), {"checkpoint message #4", "counts 2 checkpoints", "implies 5"});
+}
+
+// A subscriber restarted from a state saved at a checkpoint accepts exactly the stream's tail.
+TEST(StreamChecker, ResumedStreamMustContinueAtTheSavedPosition) {
+  Sample s;
+  const StreamPosition at{3, 6, 2, 1};  // 3 frames, 2 windows of 3 samples, 1 checkpoint sent
+  StreamChecker checker("ipc://x", {Topic::frame, Topic::mr, Topic::checkpoint, Topic::end});
+  checker.resumeAt(at);
+  EXPECT_FALSE(checker.accept(decoded(s.frame(3))));
+  for (std::uint32_t k = 0; k < 3; ++k) EXPECT_FALSE(checker.accept(decoded(s.mr(2, k, 3))));
+  EXPECT_FALSE(checker.accept(decoded(checkpointMessage({4, 9, 3, 2}))));
+  SnapshotView end{};
+  end.header.topic = static_cast<std::uint16_t>(Topic::end);
+  end.totals = {4, 9, 3, static_cast<std::uint32_t>(EndStatus::complete), 0};
+  EXPECT_TRUE(checker.accept(decoded(end))) << "the end's totals count the messages before the restart too";
+
+  StreamChecker gap("ipc://x", {Topic::frame, Topic::end});
+  gap.resumeAt(at);
+  try {
+    gap.accept(decoded(s.frame(5)));
+    FAIL() << "a gap after the saved position must be refused";
+  } catch (const ProtocolError& e) {
+    expectContains(e.what(), {"frame message #5", "gap: messages 3..4 never arrived", "continues the stream at #3"});
+  }
+  StreamChecker startsOver("ipc://x", {Topic::frame, Topic::end});
+  startsOver.resumeAt(at);
+  try {
+    startsOver.accept(decoded(s.frame(0)));
+    FAIL() << "a stream that starts over must be refused";
+  } catch (const ProtocolError& e) {
+    expectContains(e.what(), {"frame message #0", "out of order (expected #3)", "restart the publisher"});
+  }
+}
+
+TEST(StreamChecker, CheckpointPositionMustMatchWhatArrived) {
+  Sample s;
+  StreamChecker checker("ipc://x", {Topic::frame, Topic::checkpoint, Topic::end});
+  EXPECT_FALSE(checker.accept(decoded(s.frame(0))));
+  EXPECT_FALSE(checker.accept(decoded(checkpointMessage({1, 500, 1, 1}))))
+      << "mr counts do not concern a frame subscriber";
+  EXPECT_FALSE(checker.accept(decoded(s.frame(1))));
+  try {
+    checker.accept(decoded(checkpointMessage({3, 500, 1, 2})));
+    FAIL() << "a checkpoint after 3 frames when 2 arrived must be refused";
+  } catch (const ProtocolError& e) {
+    expectContains(e.what(), {"checkpoint message #1", "follows 3 frames, received 2"});
+  }
 }
 
 }  // namespace

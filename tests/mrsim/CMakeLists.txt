@@ -7,6 +7,7 @@ fbmr_add_gtest(NAME mrsim_phase_order_test SOURCES phase_order_test.cpp LIBS ${m
 fbmr_add_gtest(NAME mrsim_window_integrator_test SOURCES window_integrator_test.cpp LIBS ${mr_test_libs})
 fbmr_add_gtest(NAME mrsim_reconstruct_test SOURCES reconstruct_test.cpp LIBS ${mr_test_libs})
 fbmr_add_gtest(NAME mrsim_acquisition_test SOURCES acquisition_test.cpp LIBS ${mr_test_libs})
+fbmr_add_gtest(NAME mrsim_acquisition_state_test SOURCES acquisition_state_test.cpp LIBS ${mr_test_libs})
 
 # Pipeline tests: simulate + mrsim (+ average, compare) linked over ipc on small kinematic scenes.
 foreach(t rest_plug gulf_stream phase_order replay)

@@ -9,7 +9,9 @@ foreach(t
     compare_plug
     quick_pipeline
     dem_pipeline
-    coupled_pipeline)
+    coupled_pipeline
+    resume_kinematic
+    resume_coupled)
   fbmr_add_script_test(NAME pipeline_${t} SCRIPT tests/pipelines/${t}_test.sh TIMEOUT 180)
 endforeach()
 

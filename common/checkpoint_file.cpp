@@ -1,0 +1,147 @@
+#include "common/checkpoint_file.h"
+
+#include <filesystem>
+#include <map>
+#include <sstream>
+
+#include "common/errors.h"
+#include "common/format.h"
+#include "common/provenance.h"
+#include "common/scene.h"
+#include "common/stage.h"
+
+namespace fbmr {
+
+void writeStreamPosition(hid_t root, const StreamPosition& p) {
+  h5::Handle g = h5::createGroup(root, "stream");
+  h5::writeAttribute(g.get(), "frames", static_cast<std::int64_t>(p.frames));
+  h5::writeAttribute(g.get(), "mr_samples", static_cast<std::int64_t>(p.mrSamples));
+  h5::writeAttribute(g.get(), "mr_windows", static_cast<std::int64_t>(p.mrWindows));
+  h5::writeAttribute(g.get(), "checkpoints", static_cast<std::int64_t>(p.checkpoints));
+}
+
+std::optional<StreamPosition> readStreamPosition(hid_t root, const std::string& path) {
+  if (!h5::exists(root, "stream")) return std::nullopt;
+  h5::Handle g = h5::openGroup(root, "stream", path);
+  const std::string where = path + ": /stream";
+  auto count = [&](const char* name) {
+    const std::int64_t v = h5::readIntAttribute(g.get(), name, where);
+    if (v < 0) throw IoError(where + ": attribute " + name + " = " + std::to_string(v) + " is negative");
+    return static_cast<std::uint64_t>(v);
+  };
+  return StreamPosition{count("frames"), count("mr_samples"), count("mr_windows"), count("checkpoints")};
+}
+
+std::string previousCheckpointPath(const std::string& path) {
+  const std::filesystem::path p(path);
+  return (p.parent_path() / (p.stem().string() + ".previous" + p.extension().string())).string();
+}
+
+void commitCheckpoint(h5::OutputFile& out) {
+  const std::string previous = previousCheckpointPath(out.path());
+  if (std::filesystem::exists(out.path())) {
+    const std::string linking = previous + ".partial";
+    std::error_code ec;
+    std::filesystem::remove(linking, ec);
+    std::filesystem::create_hard_link(out.path(), linking, ec);
+    if (!ec) std::filesystem::rename(linking, previous, ec);
+    if (ec) throw IoError(previous + ": cannot keep the previous checkpoint: " + ec.message());
+  }
+  out.commit();
+}
+
+namespace {
+std::uint64_t checkpointNumber(const std::string& path, const h5::FileFormat& format) {
+  h5::Handle f = h5::openFormatted(path, format);
+  const auto p = readStreamPosition(f.get(), path);
+  return p ? p->checkpoints : 0;
+}
+}  // namespace
+
+std::string chooseRestartFile(const std::string& path, std::optional<std::uint64_t> checkpoint,
+                              const h5::FileFormat& format) {
+  if (!checkpoint) return path;
+  const std::uint64_t here = checkpointNumber(path, format);
+  if (here == *checkpoint) return path;
+  const std::string previous = previousCheckpointPath(path);
+  if (std::filesystem::exists(previous) && checkpointNumber(previous, format) == *checkpoint) return previous;
+  throw InputError("--restart-checkpoint " + std::to_string(*checkpoint) + ": " + path + " holds checkpoint " +
+                   std::to_string(here) + ", and " + previous +
+                   (std::filesystem::exists(previous) ? " holds checkpoint " + std::to_string(checkpointNumber(previous, format))
+                                                      : " is absent"));
+}
+
+std::string restartFileOf(const StageEnv& env, const h5::FileFormat& format) {
+  const auto& a = env.args();
+  if (!a.count("restart")) {
+    if (a.count("restart-checkpoint")) throw InputError("--restart-checkpoint needs --restart FILE.h5");
+    return "";
+  }
+  std::optional<std::uint64_t> n;
+  if (a.count("restart-checkpoint")) {
+    const int v = a["restart-checkpoint"].as<int>();
+    if (v < 1) throw InputError("--restart-checkpoint " + std::to_string(v) + ": checkpoints count from 1");
+    n = static_cast<std::uint64_t>(v);
+  }
+  return chooseRestartFile(a["restart"].as<std::string>(), n, format);
+}
+
+namespace {
+// "table.key" -> "key = value" for every key line of an effective scene's TOML text.
+std::map<std::string, std::string> keyLines(const std::string& toml) {
+  std::map<std::string, std::string> out;
+  std::istringstream in(toml);
+  std::string line, table;
+  while (std::getline(in, line)) {
+    if (line.empty() || line.front() == '#') continue;
+    if (line.front() == '[') {
+      table = line.substr(1, line.find(']') - 1);
+      continue;
+    }
+    const std::string key = line.substr(0, line.find_first_of(" ="));
+    out[table.empty() ? key : table + "." + key] = line;
+  }
+  return out;
+}
+
+// The first key (in key order) given in both effective scenes with different values, else the
+// first key only one of them holds, described.
+std::string firstDifference(const std::string& storedToml, const std::string& currentToml) {
+  const auto there = keyLines(storedToml), here = keyLines(currentToml);
+  auto lineOf = [](const std::map<std::string, std::string>& m, const std::string& key) {
+    const auto it = m.find(key);
+    return it == m.end() ? std::string("not set") : "'" + it->second + "'";
+  };
+  for (const bool inBoth : {true, false})
+    for (const auto* side : {&there, &here})
+      for (const auto& entry : *side) {
+        if (inBoth != (there.count(entry.first) && here.count(entry.first))) continue;
+        const std::string a = lineOf(there, entry.first), b = lineOf(here, entry.first);
+        if (a != b) return entry.first + " is " + a + " there, " + b + " here";
+      }
+  return "the effective scenes differ";
+}
+
+}  // namespace
+
+void checkSameScene(hid_t root, const Scene& scene, const std::string& path) {
+  const std::string stored = readSceneToml(root, path), current = scene.effectiveToml();
+  if (stored == current) return;
+  throw IoError(path + ": saved for another scene (" + firstDifference(stored, current) +
+                "); restart with the scene it was saved for");
+}
+
+void addSubscriberCheckpointOptions(cxxopts::Options& o) {
+  o.add_options()("checkpoint", "save the whole state to FILE.h5 at every checkpoint message of the stream",
+                  cxxopts::value<std::string>())(
+      "restart", "continue from a state FILE.h5 saved by --checkpoint; the stream must continue where it was saved",
+      cxxopts::value<std::string>())(
+      "restart-checkpoint", "restart from checkpoint N: FILE.h5 or the FILE.previous.h5 kept beside it",
+      cxxopts::value<int>());
+}
+
+std::string checkpointLogLine(const StreamPosition& p, double time_s) {
+  return "checkpoint " + std::to_string(p.checkpoints) + " at t = " + formatted("%.9g", time_s) + " s";
+}
+
+}  // namespace fbmr

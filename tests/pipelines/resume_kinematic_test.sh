@@ -1,0 +1,42 @@
+#!/usr/bin/env bash
+# Resume, nothing lost (docs/stream.md, "Checkpoints"), on a kinematic member: the pulsed field
+# streamed to mrsim and average with a checkpoint every 0.1 s (0.3 s and 0.6 s fall inside mr
+# windows and are deferred to their ends). Run uninterrupted; then stop all three stages with
+# SIGTERM, and again with SIGKILL, after their 2nd checkpoint, restart each from the newest
+# checkpoint all hold, and compare k-space and maps bit for bit. Then the refusals: a state of
+# another scene, and a stream that does not continue where the state ends.
+set -euo pipefail
+source "$(dirname "$0")/lib.sh" "$@"
+source "$(dirname "$0")/resume_lib.sh"
+SCENE="$SRC/tests/mrsim/scenes/kinematic_pulsed.toml"
+SCENE_ARGS=(--scene "$SCENE")
+EVERY_S=0.1
+
+start_member "$WORK/ref" ref
+finish_member
+grep -q "checkpoint 3 at t = 0.31 s" "$WORK/ref/simulate.log" || fail "the checkpoint due at 0.3 s was not deferred to the end of the window at 0.3 s: $(grep checkpoint "$WORK/ref/simulate.log")"
+resume_case "$WORK/ref" term TERM
+resume_case "$WORK/ref" kill KILL
+
+# Refusals: a state saved for another scene; a stream that starts over instead of continuing.
+expect_fail "state of another scene" "$BIN/mrsim" --scene "$SCENE" --set mr.seed=5 --from "$(ipc_endpoint none)" \
+  --out "$WORK/x.h5" --restart "$WORK/ref/mrsim_state.h5"
+expect_stderr "mrsim_state.h5: saved for another scene"
+expect_stderr "saved for another scene (mr.seed is .seed = 1. there, .seed = 5. here)"
+expect_fail "restart at a checkpoint neither file holds" "$BIN/average" --scene "$SCENE" --from "$(ipc_endpoint none)" \
+  --out "$WORK/x.h5" --restart "$WORK/term/average_state.h5" --restart-checkpoint 1
+expect_stderr "restart-checkpoint 1"
+EP=$(ipc_endpoint fresh)
+"$BIN/average" --scene "$SCENE" --from "$EP" --out "$WORK/x.h5" --timeout-s 60 --restart "$WORK/term/average_state.h5" \
+  2>"$WORK/fresh_average.log" &
+AV=$!
+PIDS+=("$AV")
+wait_for_line "$WORK/fresh_average.log" "subscribed to" --pid "$AV"
+"$BIN/simulate" --scene "$SCENE" --publish "$EP" --wait 1 --set run.duration_s=0.05 --set map.nz=2 \
+  >/dev/null 2>"$WORK/fresh_simulate.log" || true
+rc=0
+wait "$AV" || rc=$?
+((rc == 4)) || fail "average on a stream that starts over: expected exit 4 (ProtocolError), got $rc"
+grep -q "frame message #0: out of order .*the restarted state continues the stream at #" "$WORK/fresh_average.log" ||
+  fail "average did not name the stream position: $(cat "$WORK/fresh_average.log")"
+echo "PASS resume_kinematic"

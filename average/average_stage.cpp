@@ -27,6 +27,7 @@ void addOptions(cxxopts::Options& o) {
       "timeout-s", "longest silence on a live stream before giving up", cxxopts::value<double>()->default_value("600"))(
       "threads", "OpenMP threads (default: all cores)", cxxopts::value<int>()->default_value("0"));
   addSubscriberCheckpointOptions(o);
+  addAcceptPartialOption(o);
 }
 
 void run(StageEnv& env) {
@@ -43,7 +44,8 @@ void run(StageEnv& env) {
   checkpoints.restore(averager);
   h5::OutputFile out(outPath);  // opened first so an unwritable path fails before the stream
   SourceOptions options{{Topic::frame}, env.args()["timeout-s"].as<double>(),
-                        [&env](const std::string& line) { env.log(line); }, checkpoints.resumeAt()};
+                        [&env](const std::string& line) { env.log(line); }, checkpoints.resumeAt(),
+                        env.args().count("accept-partial") > 0};
   if (checkpoints.wantsCheckpointMessages()) options.topics.push_back(Topic::checkpoint);
   auto source = openSource(from, options);
   ProgressReporter progress(env.name(), "frames", NAN, "frames/s");

@@ -18,7 +18,10 @@ int main(int argc, char** argv) {
   }
   const Topic topic = argc > 2 && std::strcmp(argv[2], "frame") == 0 ? Topic::frame : Topic::mr;
   try {
-    auto source = openSource(argv[1], {{topic}, 120.0, {}});
+    SourceOptions options;
+    options.topics = {topic};
+    options.timeout_s = 120.0;
+    auto source = openSource(argv[1], options);
     Snapshot s;
     std::uint64_t messages = 0, bytes = 0;
     std::chrono::steady_clock::time_point t0;

@@ -103,7 +103,16 @@ void OutputFile::commit() {
   committed_ = true;
 }
 
-Handle openForReading(const std::string& path) {
+void OutputFile::keepIncomplete(const std::string& incompletePath) {
+  if (H5Fclose(file_.get()) < 0) throw IoError(path_ + ": closing the output file failed");
+  file_ = Handle();  // already closed; release the id without a second close
+  std::error_code ec;
+  std::filesystem::rename(partialPath_, incompletePath, ec);
+  if (ec) throw IoError(incompletePath + ": cannot rename " + partialPath_ + ": " + ec.message());
+  committed_ = true;  // kept: the destructor must not remove it
+}
+
+Handle openForReading(const std::string& path, bool acceptIncomplete) {
   (void)silence();
   if (!std::filesystem::exists(path)) throw IoError(path + ": no such file");
   if (H5Fis_hdf5(path.c_str()) <= 0)
@@ -112,7 +121,7 @@ Handle openForReading(const std::string& path) {
   if (id < 0) throw IoError(path + ": cannot open HDF5 file (truncated or corrupt?)");
   Handle file(id);
   if (H5Aexists(id, "complete") <= 0) throw IoError(path + ": not a fluidbed-mr file (no 'complete' attribute)");
-  if (readIntAttribute(id, "complete", path) != 1)
+  if (!acceptIncomplete && readIntAttribute(id, "complete", path) != 1)
     throw IoError(path + ": incomplete file (the run that wrote it did not finish)");
   return file;
 }
@@ -122,8 +131,8 @@ void writeFormat(hid_t root, const FileFormat& format) {
   writeAttribute(root, "format_version", format.version);
 }
 
-Handle openFormatted(const std::string& path, const FileFormat& format) {
-  Handle file = openForReading(path);
+Handle openFormatted(const std::string& path, const FileFormat& format, bool acceptIncomplete) {
+  Handle file = openForReading(path, acceptIncomplete);
   const hid_t root = file.get();
   if (!hasAttribute(root, "format") || readStringAttribute(root, "format", path) != format.name)
     throw IoError(path + ": not a fluidbed-mr " + format.what + " (format attribute)");

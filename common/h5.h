@@ -39,6 +39,9 @@ class OutputFile {
   const std::string& path() const noexcept { return path_; }
   void flush();
   void commit();  // sets the root attribute complete = 1, closes and renames
+  // Closes the file as it stands (complete = 0) and renames it to `incompletePath` instead of
+  // removing it: what a run cut short had written, under a name that is not the output's.
+  void keepIncomplete(const std::string& incompletePath);
 
  private:
   std::string path_;
@@ -47,8 +50,9 @@ class OutputFile {
   bool committed_ = false;
 };
 
-// Opens an existing file read-only; a missing, truncated or non-HDF5 file is an IoError.
-Handle openForReading(const std::string& path);
+// Opens an existing file read-only; a missing, truncated or non-HDF5 file is an IoError, and so
+// is an incomplete one (complete != 1) unless acceptIncomplete (the caller then judges it).
+Handle openForReading(const std::string& path, bool acceptIncomplete = false);
 
 // The kind of a fluidbed-mr file: root attributes `format` and `format_version`.
 struct FileFormat {
@@ -58,7 +62,7 @@ struct FileFormat {
 };
 void writeFormat(hid_t root, const FileFormat& format);
 // openForReading, then checks the format and version, naming the file and what is wrong.
-Handle openFormatted(const std::string& path, const FileFormat& format);
+Handle openFormatted(const std::string& path, const FileFormat& format, bool acceptIncomplete = false);
 
 Handle createGroup(hid_t parent, const std::string& name);
 Handle openGroup(hid_t parent, const std::string& name, const std::string& file);

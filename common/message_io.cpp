@@ -61,6 +61,11 @@ void OutgoingStream::resumeAt(const StreamPosition& next) {
   insideMrWindow_ = false;
 }
 
+void addAcceptPartialOption(cxxopts::Options& o) {
+  o.add_options()("accept-partial",
+                  "replay a recording cut short (FILE.partial.h5, or a killed run's FILE.h5.partial) as far as it goes");
+}
+
 bool isHdf5Path(const std::string& path) {
   auto endsWith = [&](const char* suffix) {
     const std::string s(suffix);
@@ -70,7 +75,9 @@ bool isHdf5Path(const std::string& path) {
 }
 
 std::unique_ptr<MessageSource> openSource(const std::string& from, const SourceOptions& options) {
-  if (isHdf5Path(from)) return std::make_unique<SnapshotFileReader>(from, options.topics, options.resumeAt);
+  if (isHdf5Path(from) || from.ends_with(".h5.partial"))
+    return std::make_unique<SnapshotFileReader>(from, options.topics,
+                                                ReplayOptions{options.resumeAt, options.acceptPartial, options.log});
   return std::make_unique<Subscriber>(from, options);
 }
 

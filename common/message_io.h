@@ -2,6 +2,8 @@
 // (common/transport.h) or an HDF5 recording (common/snapshot_file.h). Stages see only these.
 #pragma once
 
+#include <cxxopts.hpp>
+
 #include <functional>
 #include <memory>
 #include <optional>
@@ -69,7 +71,12 @@ struct SourceOptions {
   // A stage restarted from a saved state: the stream must continue at this position (a
   // recording is replayed from it).
   std::optional<StreamPosition> resumeAt;
+  // Recordings: replay one cut short (common/snapshot_file.h) instead of refusing it.
+  bool acceptPartial = false;
 };
+
+// --accept-partial, for a stage that replays recordings (sets SourceOptions::acceptPartial).
+void addAcceptPartialOption(cxxopts::Options& options);
 
 // Opens FROM: a file ending in .h5 / .hdf5 is replayed; anything else (tcp://, ipc://) is a
 // live stream subscribed to.

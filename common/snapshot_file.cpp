@@ -72,6 +72,7 @@ void SnapshotFileWriter::write(const SnapshotView& m) {
     d.frameTime->append(&m.header.time_s);
     d.framePosition->append(m.position.data());
     d.frameVelocity->append(m.velocity.data());
+    if (d.frameTime->rows() % c_flushEveryFrames == 0) file_.flush();
     return;
   }
   if (topic == Topic::mr) {
@@ -107,6 +108,7 @@ void SnapshotFileWriter::write(const SnapshotView& m) {
   h5::writeAttribute(end.get(), "status", static_cast<std::int64_t>(m.totals.status));
   h5::writeAttribute(end.get(), "reason", std::string(m.endReason));
   if (m.totals.status == static_cast<std::uint32_t>(EndStatus::complete)) file_.commit();
+  else file_.keepIncomplete(incompleteRecordingPath(file_.path()));
 }
 
 // ------------------------------------------------------------------------------------------
@@ -138,8 +140,11 @@ struct SnapshotFileReader::State {
 
 namespace {
 void expectShape(const std::string& path, const std::string& name, const std::vector<hsize_t>& actual,
-                 const std::vector<hsize_t>& expected) {
+                 const std::vector<hsize_t>& expected, bool atLeastRows = false) {
   if (actual == expected) return;
+  if (atLeastRows && actual.size() == expected.size() && !actual.empty() && actual[0] >= expected[0] &&
+      std::equal(actual.begin() + 1, actual.end(), expected.begin() + 1))
+    return;
   auto show = [](const std::vector<hsize_t>& v) {
     std::string s = "(";
     for (std::size_t i = 0; i < v.size(); ++i) s += (i ? ", " : "") + std::to_string(v[i]);
@@ -147,21 +152,69 @@ void expectShape(const std::string& path, const std::string& name, const std::ve
   };
   throw IoError(path + ": dataset '" + name + "' has shape " + show(actual) + ", expected " + show(expected));
 }
+
+hsize_t rowsOf(hid_t root, const std::string& name, const std::string& path) {
+  return h5::exists(root, name) ? h5::shapeOf(root, name, path).at(0) : 0;
+}
 }  // namespace
 
-SnapshotFileReader::SnapshotFileReader(const std::string& path, std::vector<Topic> topics,
-                                       const std::optional<StreamPosition>& resumeAt)
+std::string incompleteRecordingPath(const std::string& path) {
+  const std::string stem = isHdf5Path(path) ? path.substr(0, path.rfind('.')) : path;
+  return stem + ".partial.h5";
+}
+
+// The totals: from /end; a recording whose writer was killed has none, and holds what its
+// datasets hold (the writer flushes every few frames).
+void SnapshotFileReader::readTotals(bool complete, bool& mrRecorded) {
+  auto& s = *state_;
+  const hid_t root = s.file.get();
+  const std::string& path = path_;
+  if (complete || h5::exists(root, "end")) {
+    h5::Handle end = h5::openGroup(root, "end", path);
+    s.totals.frames = static_cast<std::uint64_t>(h5::readIntAttribute(end.get(), "frames", path + ": /end"));
+    s.totals.mrSamples = static_cast<std::uint64_t>(h5::readIntAttribute(end.get(), "mr_samples", path + ": /end"));
+    s.totals.mrWindows = static_cast<std::uint64_t>(h5::readIntAttribute(end.get(), "mr_windows", path + ": /end"));
+    s.totals.status = static_cast<std::uint32_t>(h5::readIntAttribute(end.get(), "status", path + ": /end"));
+    s.reason = h5::readStringAttribute(end.get(), "reason", path + ": /end");
+    mrRecorded = h5::readIntAttribute(end.get(), "mr_recorded", path + ": /end") == 1;
+  } else {
+    s.totals.frames = std::min({rowsOf(root, "frames/time", path), rowsOf(root, "frames/position", path),
+                                rowsOf(root, "frames/velocity", path)});
+    s.totals.mrSamples = std::min(rowsOf(root, "mr_windows/time", path), rowsOf(root, "mr_windows/position", path));
+    mrRecorded = h5::exists(root, "mr_windows");
+    s.reason = "its writer was killed";
+  }
+  if (complete) return;
+  // Keep whole windows only: a window cut short gives no k-space line.
+  if (s.totals.mrSamples > 0) {
+    h5::Handle g = h5::openGroup(root, "mr_windows", path);
+    const auto perWindow = static_cast<std::uint64_t>(h5::readIntAttribute(g.get(), "samples_per_window", path));
+    auto sample = h5::readInts(root, "mr_windows/sample_index", path);
+    std::uint64_t m = std::min<std::uint64_t>(s.totals.mrSamples, sample.size());
+    while (m > 0 && static_cast<std::uint64_t>(sample[m - 1]) + 1 != perWindow) --m;
+    s.totals.mrSamples = m;
+    s.totals.mrWindows = static_cast<std::uint64_t>(std::count(sample.begin(), sample.begin() + m, 0));
+  }
+}
+
+SnapshotFileReader::SnapshotFileReader(const std::string& path, std::vector<Topic> topics, const ReplayOptions& replay)
     : path_(path), state_(std::make_unique<State>()) {
   auto& s = *state_;
   s.topics = std::move(topics);
-  s.file = h5::openFormatted(path, c_snapshotFormat);
+  s.file = h5::openFormatted(path, c_snapshotFormat, true);
   const hid_t root = s.file.get();
-  h5::Handle end = h5::openGroup(root, "end", path);
-  s.totals.frames = static_cast<std::uint64_t>(h5::readIntAttribute(end.get(), "frames", path + ": /end"));
-  s.totals.mrSamples = static_cast<std::uint64_t>(h5::readIntAttribute(end.get(), "mr_samples", path + ": /end"));
-  s.totals.mrWindows = static_cast<std::uint64_t>(h5::readIntAttribute(end.get(), "mr_windows", path + ": /end"));
-  s.totals.status = static_cast<std::uint32_t>(h5::readIntAttribute(end.get(), "status", path + ": /end"));
-  s.reason = h5::readStringAttribute(end.get(), "reason", path + ": /end");
+  const bool complete = h5::readIntAttribute(root, "complete", path) == 1;
+  bool mrRecorded = false;
+  readTotals(complete, mrRecorded);
+  if (!complete) {
+    const std::string holds = "incomplete recording (" + s.reason + "): it holds " + std::to_string(s.totals.frames) +
+                              " frames and " + std::to_string(s.totals.mrSamples) + " mr samples in " +
+                              std::to_string(s.totals.mrWindows) + " whole windows";
+    if (!replay.acceptPartial) throw IoError(path + ": " + holds + "; replay it with --accept-partial");
+    if (replay.log) replay.log(path + ": " + holds + " (--accept-partial: replaying what it holds)");
+    s.totals.status = static_cast<std::uint32_t>(EndStatus::complete);  // the end of what it holds
+    s.reason = "partial recording";
+  }
 
   if (s.totals.frames > 0 || s.totals.mrSamples > 0) {
     s.radius = h5::readDoubles(root, "particles/radius", path);
@@ -170,16 +223,16 @@ SnapshotFileReader::SnapshotFileReader(const std::string& path, std::vector<Topi
   const hsize_t n = s.particles;
   if (s.totals.frames > 0) {
     s.frameTime = h5::readDoubles(root, "frames/time", path);
+    if (!complete) s.frameTime.resize(std::min<std::size_t>(s.frameTime.size(), s.totals.frames));
     const hsize_t f = s.frameTime.size();
     if (f != s.totals.frames)
       throw IoError(path + ": /frames/time has " + std::to_string(f) + " frames, /end says " +
                     std::to_string(s.totals.frames));
-    expectShape(path, "/frames/position", h5::shapeOf(root, "frames/position", path), {f, n, 3});
-    expectShape(path, "/frames/velocity", h5::shapeOf(root, "frames/velocity", path), {f, n, 3});
+    expectShape(path, "/frames/position", h5::shapeOf(root, "frames/position", path), {f, n, 3}, !complete);
+    expectShape(path, "/frames/velocity", h5::shapeOf(root, "frames/velocity", path), {f, n, 3}, !complete);
     s.framePosition = h5::Handle(H5Dopen2(root, "frames/position", H5P_DEFAULT));
     s.frameVelocity = h5::Handle(H5Dopen2(root, "frames/velocity", H5P_DEFAULT));
   }
-  const bool mrRecorded = h5::readIntAttribute(end.get(), "mr_recorded", path + ": /end") == 1;
   if (s.wants(Topic::mr) && !mrRecorded)
     throw IoError(path + ": has no mr windows (record with simulate --record-mr to replay them)");
   if (s.wants(Topic::mr) && s.totals.mrSamples > 0) {
@@ -191,21 +244,25 @@ SnapshotFileReader::SnapshotFileReader(const std::string& path, std::vector<Topi
     s.mrWindowStart = h5::readDoubles(root, "mr_windows/window_start", path);
     s.mrWindow = h5::readInts(root, "mr_windows/window_index", path);
     s.mrSample = h5::readInts(root, "mr_windows/sample_index", path);
+    if (!complete)
+      for (auto* v : {&s.mrTime, &s.mrWindowStart}) v->resize(std::min<std::size_t>(v->size(), s.totals.mrSamples));
+    if (!complete)
+      for (auto* v : {&s.mrWindow, &s.mrSample}) v->resize(std::min<std::size_t>(v->size(), s.totals.mrSamples));
     const hsize_t m = s.mrTime.size();
     if (m != s.totals.mrSamples || s.mrWindowStart.size() != m || s.mrWindow.size() != m || s.mrSample.size() != m)
       throw IoError(path + ": /mr_windows index datasets disagree with /end (" + std::to_string(s.totals.mrSamples) +
                     " samples)");
     const auto windowsWithVelocity = static_cast<hsize_t>(std::count(s.mrSample.begin(), s.mrSample.end(), 0));
-    expectShape(path, "/mr_windows/position", h5::shapeOf(root, "mr_windows/position", path), {m, n, 3});
+    expectShape(path, "/mr_windows/position", h5::shapeOf(root, "mr_windows/position", path), {m, n, 3}, !complete);
     expectShape(path, "/mr_windows/velocity", h5::shapeOf(root, "mr_windows/velocity", path),
-                {windowsWithVelocity, n, 3});
+                {windowsWithVelocity, n, 3}, !complete);
     s.mrPosition = h5::Handle(H5Dopen2(root, "mr_windows/position", H5P_DEFAULT));
     s.mrVelocity = h5::Handle(H5Dopen2(root, "mr_windows/velocity", H5P_DEFAULT));
   }
   std::vector<Topic> checked = s.topics;
   checked.push_back(Topic::end);
   s.checker.emplace(path, checked);
-  if (resumeAt) skipTo(*resumeAt);
+  if (replay.resumeAt) skipTo(*replay.resumeAt);
 }
 
 // A replay resumed from a saved state starts where that state's stream position says.

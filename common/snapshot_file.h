@@ -11,8 +11,17 @@
 //   /end (attributes frames, mr_samples, mr_windows, status, reason)
 // Root attributes: format = "fluidbed-mr snapshots", format_version, complete.
 // Replaying a recording yields exactly the messages that were published, in per-topic order.
+//
+// A run cut short keeps what it recorded (docs/formats.md): stopped by a signal or an error, the
+// recording is closed with /end status = aborted and its reason, complete = 0, and renamed
+// run.h5 -> run.partial.h5 (never the name of a complete recording); a killed run leaves
+// run.h5.partial, flushed every c_flushEveryFrames frames and at every checkpoint message.
+// Readers refuse both unless told to accept a partial recording, and then say what it holds:
+// the frames and the whole mr windows (a window cut short is dropped).
 #pragma once
 
+#include <cstdint>
+#include <functional>
 #include <memory>
 #include <optional>
 #include <string>
@@ -27,10 +36,20 @@ namespace fbmr {
 class Scene;
 
 inline constexpr h5::FileFormat c_snapshotFormat{"fluidbed-mr snapshots", 1, "snapshot recording"};
+inline constexpr std::uint64_t c_flushEveryFrames = 16;
+
+// run.h5 -> run.partial.h5: where a recording cut short by a signal or an error is kept.
+std::string incompleteRecordingPath(const std::string& path);
+
+struct ReplayOptions {
+  std::optional<StreamPosition> resumeAt;  // replay from this stream position on (a restarted stage)
+  bool acceptPartial = false;              // replay an incomplete recording (else an IoError)
+  std::function<void(const std::string&)> log;  // says what an accepted partial recording holds
+};
 
 // A MessageSink that records frames (and mr samples if recordMr) to PATH; the file appears
-// under its name only when the end message (complete) has been written. A checkpoint message
-// is not recorded; it flushes what was.
+// under its name only when the end message (complete) has been written; an aborted end keeps it
+// as incompleteRecordingPath(PATH). A checkpoint message is not recorded; it flushes what was.
 class SnapshotFileWriter final : public MessageSink {
  public:
   SnapshotFileWriter(const std::string& path, const Scene& scene, const Provenance& provenance,
@@ -54,9 +73,7 @@ class SnapshotFileWriter final : public MessageSink {
 // first, then yields frames and mr samples merged by time (frames first on a tie), then end.
 class SnapshotFileReader final : public MessageSource {
  public:
-  // resumeAt: replay from that stream position on (a stage restarted from a saved state).
-  SnapshotFileReader(const std::string& path, std::vector<Topic> topics,
-                     const std::optional<StreamPosition>& resumeAt = std::nullopt);
+  SnapshotFileReader(const std::string& path, std::vector<Topic> topics, const ReplayOptions& replay = {});
   ~SnapshotFileReader() override;
   bool next(Snapshot& out) override;
   std::string describe() const override { return path_; }
@@ -64,6 +81,7 @@ class SnapshotFileReader final : public MessageSource {
   std::string sceneToml() const;
 
  private:
+  void readTotals(bool complete, bool& mrRecorded);
   void skipTo(const StreamPosition& next);
   struct State;
   std::string path_;

@@ -24,7 +24,7 @@ class Interrupted : public std::runtime_error {
 bool stopRequested() noexcept { return g_stop != 0; }
 
 void throwIfStopRequested(const std::string& stage) {
-  if (stopRequested()) throw Interrupted(stage + ": stopped by signal; no output was committed");
+  if (stopRequested()) throw Interrupted(stage + ": stopped by signal; no complete output was written");
 }
 
 Scene StageEnv::loadScene() const {

@@ -74,6 +74,7 @@ void acquire(StageEnv& env) {
   const AcquisitionCheckpoints checkpoints(env, scene);
   if (checkpoints.wantsCheckpointMessages()) options.topics.push_back(Topic::checkpoint);
   options.resumeAt = checkpoints.resumeAt();
+  options.acceptPartial = env.args().count("accept-partial") > 0;
   auto source = openSource(from, options);
   Acquisition acquisition(params, source->describe());
   checkpoints.restore(acquisition);
@@ -134,6 +135,7 @@ StageDefinition mrsimStage() {
         "threads", "OpenMP threads", cxxopts::value<int>())(
         "timeout-s", "longest silence of a live stream, s", cxxopts::value<double>());
     addSubscriberCheckpointOptions(o);
+    addAcceptPartialOption(o);
   };
   d.run = [](StageEnv& env) {
     if (env.args().count("reconstruct")) reconstructOnly(env);

@@ -21,9 +21,10 @@ struct StageOutputs {
   std::unique_ptr<SnapshotFileWriter> recorder;
   OutgoingStream stream;
 
-  // Sends an aborted end (subscribers stop at once with the reason); the recording stays uncommitted.
+  // Sends an aborted end: subscribers stop at once with the reason; the recording is kept,
+  // marked incomplete, as incompleteRecordingPath(FILE) (common/snapshot_file.h).
   void abort(const std::string& reason) {
-    if (publisher) stream.finish(EndStatus::aborted, reason);
+    if (publisher || recorder) stream.finish(EndStatus::aborted, reason);
   }
 };
 

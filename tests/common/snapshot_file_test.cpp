@@ -4,6 +4,8 @@
 #include "common/snapshot_file.h"
 
 #include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
 #include <cstring>
 #include <filesystem>
@@ -12,6 +14,7 @@
 #include "common/errors.h"
 #include "common/scene.h"
 #include "tests/common/temp_dir.h"
+#include "tests/support/expect_message.h"
 
 namespace fbmr {
 namespace {
@@ -171,24 +174,106 @@ TEST(SnapshotFile, MrRequestedFromAFileWithoutMrIsAnIoError) {
   }
 }
 
-TEST(SnapshotFile, AbortedRunLeavesNoFile) {
+// Frame k of a run cut short: positions and velocities that name the frame.
+void emitFrame(OutgoingStream& out, std::uint64_t k) {
+  const auto pos = ramp(1e-3 * k, 1e-4, 3 * c_n), vel = ramp(-0.01 * k, 0.01, 3 * c_n);
+  const std::vector<double> r(c_n, 5e-4);
+  SnapshotView v{};
+  v.header.time_s = 0.01 * k;
+  v.header.particleCount = c_n;
+  v.position = pos;
+  v.velocity = vel;
+  v.radius = r;
+  out.emit(Topic::frame, v);
+}
+
+void emitSample(OutgoingStream& out, std::uint32_t window, std::uint32_t s) {
+  const auto pos = ramp(0.002 * window + 1e-4 * s, 1e-4, 3 * c_n), vel = ramp(0.3, -0.02, 3 * c_n);
+  const std::vector<double> r(c_n, 5e-4);
+  SnapshotView v{};
+  v.header.time_s = 0.01 * window + 1e-5 * s;
+  v.header.particleCount = c_n;
+  v.header.windowIndex = window;
+  v.header.sampleIndex = s;
+  v.header.samplesPerWindow = 2;
+  v.header.windowStart_s = 0.01 * window;
+  v.header.sampleInterval_s = 1e-5;
+  v.position = pos;
+  if (s == 0) {
+    v.velocity = vel;
+    v.radius = r;
+  }
+  out.emit(Topic::mr, v);
+}
+
+// A run stopped by a signal or an error keeps its recording as run.partial.h5 (complete = 0);
+// readers refuse it unless told to accept it, and then replay the frames and whole windows.
+TEST(SnapshotFile, AbortedRunIsKeptMarkedIncomplete) {
   testing::TempDir dir;
   const std::string path = dir.file("run.h5");
   {
-    SnapshotFileWriter writer(path, Scene::fromString("", "scene.toml"), testProvenance(), false);
+    SnapshotFileWriter writer(path, Scene::fromString("", "scene.toml"), testProvenance(), /*recordMr=*/true);
     OutgoingStream out;
     out.addSink(&writer);
-    SnapshotView v{};
-    const std::vector<double> p(3 * c_n, 0.0), r(c_n, 5e-4);
-    v.header.particleCount = c_n;
-    v.position = p;
-    v.velocity = p;
-    v.radius = r;
-    out.emit(Topic::frame, v);
-    out.finish(EndStatus::aborted, "stopped");
+    emitFrame(out, 0);
+    emitSample(out, 0, 0);
+    emitSample(out, 0, 1);
+    emitFrame(out, 1);
+    emitSample(out, 1, 0);  // window 1 is cut short
+    out.finish(EndStatus::aborted, "stopped by signal");
   }
-  EXPECT_FALSE(std::filesystem::exists(path));
+  const std::string kept = dir.file("run.partial.h5");
+  EXPECT_EQ(incompleteRecordingPath(path), kept);
+  EXPECT_FALSE(std::filesystem::exists(path)) << "a recording cut short never takes the complete name";
   EXPECT_FALSE(std::filesystem::exists(path + ".partial"));
+  ASSERT_TRUE(std::filesystem::exists(kept));
+  const std::string refused = testing::messageOf<IoError>([&] { SnapshotFileReader(kept, {Topic::frame, Topic::mr}); });
+  testing::expectContains(refused, {kept + ": incomplete recording (stopped by signal): it holds 2 frames and 2 mr "
+                                            "samples in 1 whole windows; replay it with --accept-partial"});
+  std::string said;
+  SnapshotFileReader reader(kept, {Topic::frame, Topic::mr}, {std::nullopt, true, [&](const std::string& l) { said = l; }});
+  testing::expectContains(said, {"holds 2 frames", "--accept-partial"});
+  Snapshot s;
+  std::vector<std::string> order;
+  while (reader.next(s)) order.push_back(std::string(topicName(s.topic())) + std::to_string(s.header.sequence));
+  EXPECT_EQ(order, (std::vector<std::string>{"frame0", "mr0", "mr1", "frame1"}));
+  EXPECT_EQ(s.topic(), Topic::end);
+  EXPECT_EQ(s.totals.frames, 2u);
+  EXPECT_EQ(s.totals.mrSamples, 2u);
+}
+
+// A killed writer leaves run.h5.partial with every frame up to its last flush (every
+// c_flushEveryFrames frames); _exit in a child stands for the kill (no destructor, no close).
+TEST(SnapshotFile, KilledWriterLeavesItsFlushedFrames) {
+  testing::TempDir dir;
+  const std::string path = dir.file("run.h5");
+  const std::uint64_t written = c_flushEveryFrames + 3;
+  const pid_t child = fork();
+  ASSERT_GE(child, 0);
+  if (child == 0) {
+    auto* writer = new SnapshotFileWriter(path, Scene::fromString("", "scene.toml"), testProvenance(), false);
+    OutgoingStream out;
+    out.addSink(writer);
+    for (std::uint64_t k = 0; k < written; ++k) emitFrame(out, k);
+    _exit(0);
+  }
+  int status = 0;
+  ASSERT_EQ(waitpid(child, &status, 0), child);
+  ASSERT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0);
+  const std::string left = path + ".partial";
+  ASSERT_TRUE(std::filesystem::exists(left));
+  testing::expectContains(testing::messageOf<IoError>([&] { SnapshotFileReader(left, {Topic::frame}); }),
+                          {left + ": incomplete recording (its writer was killed)", "--accept-partial"});
+  SnapshotFileReader reader(left, {Topic::frame}, {std::nullopt, true, {}});
+  Snapshot s;
+  std::uint64_t frames = 0;
+  while (reader.next(s)) {
+    EXPECT_EQ(s.header.time_s, 0.01 * frames);
+    EXPECT_EQ(s.position, ramp(1e-3 * frames, 1e-4, 3 * c_n));
+    ++frames;
+  }
+  EXPECT_GE(frames, c_flushEveryFrames);
+  EXPECT_LE(frames, written);
 }
 
 TEST(SnapshotFile, MapFileIsNotASnapshotRecording) {

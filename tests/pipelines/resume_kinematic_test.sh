@@ -39,4 +39,21 @@ wait "$AV" || rc=$?
 ((rc == 4)) || fail "average on a stream that starts over: expected exit 4 (ProtocolError), got $rc"
 grep -q "frame message #0: out of order .*the restarted state continues the stream at #" "$WORK/fresh_average.log" ||
   fail "average did not name the stream position: $(cat "$WORK/fresh_average.log")"
+
+# A recording cut short by SIGTERM keeps its frames as rec.partial.h5, marked incomplete: refused
+# by readers unless they accept a partial recording, then replayed as far as it goes.
+"$BIN/simulate" --scene "$SCENE" --set run.duration_s=3 --record "$WORK/rec.h5" --checkpoint "$WORK/rec_checkpoint.h5" \
+  --checkpoint-interval-s 0.1 >/dev/null 2>"$WORK/rec.log" &
+SIM=$!
+PIDS+=("$SIM")
+wait_for_line "$WORK/rec.log" "checkpoint 2 at t = " --pid "$SIM"
+kill -TERM "$SIM"
+if wait "$SIM"; then fail "the recording run finished before it was stopped"; fi
+[[ ! -e $WORK/rec.h5 && -e $WORK/rec.partial.h5 ]] || fail "SIGTERM: expected rec.partial.h5 and no rec.h5"
+expect_fail "a partial recording" "$BIN/average" --scene "$SCENE" --set run.duration_s=3 --from "$WORK/rec.partial.h5" --out "$WORK/p.h5"
+expect_stderr "rec.partial.h5: incomplete recording (simulate: stopped by signal"
+expect_stderr "replay it with --accept-partial"
+"$BIN/average" --scene "$SCENE" --set run.duration_s=3 --from "$WORK/rec.partial.h5" --out "$WORK/p.h5" --accept-partial 2>"$WORK/p.log" >/dev/null
+grep -q "rec.partial.h5: incomplete recording .*it holds [1-9][0-9]* frames" "$WORK/p.log" || fail "no holdings line: $(cat "$WORK/p.log")"
+$PY -c "import h5py, sys; n = h5py.File(sys.argv[1], 'r')['maps'].attrs['frames']; assert 20 <= n < 301, n" "$WORK/p.h5"
 echo "PASS resume_kinematic"

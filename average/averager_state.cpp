@@ -128,8 +128,9 @@ void AveragerCheckpoints::restore(Averager& averager) const {
 }
 
 void AveragerCheckpoints::save(const Averager& averager, const Snapshot& m) const {
-  if (!savePath_.empty()) saveAveragerState(savePath_, averager, scene_, env_.provenance(), m.checkpoint.next);
-  env_.log(checkpointLogLine(m.checkpoint.next, m.header.time_s));
+  env_.log(timedCheckpoint(m.checkpoint.next, m.header.time_s, savePath_, [&] {
+    saveAveragerState(savePath_, averager, scene_, env_.provenance(), m.checkpoint.next);
+  }));
 }
 
 }  // namespace fbmr

@@ -1,5 +1,6 @@
 #include "common/checkpoint_file.h"
 
+#include <chrono>
 #include <filesystem>
 #include <map>
 #include <sstream>
@@ -142,6 +143,19 @@ void addSubscriberCheckpointOptions(cxxopts::Options& o) {
 
 std::string checkpointLogLine(const StreamPosition& p, double time_s) {
   return "checkpoint " + std::to_string(p.checkpoints) + " at t = " + formatted("%.9g", time_s) + " s";
+}
+
+std::string timedCheckpoint(const StreamPosition& position, double time_s, const std::string& path,
+                            const std::function<void()>& save) {
+  const std::string line = checkpointLogLine(position, time_s);
+  if (path.empty()) return line;
+  const auto t0 = std::chrono::steady_clock::now();
+  save();
+  const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  std::error_code ec;
+  const auto bytes = std::filesystem::file_size(path, ec);
+  return line + ": " + path + ", " + formatted("%.0f", ec ? 0.0 : static_cast<double>(bytes) / 1e3) + " kB in " +
+         formatted("%.1f", ms) + " ms";
 }
 
 }  // namespace fbmr

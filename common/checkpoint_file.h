@@ -11,6 +11,7 @@
 #include <cxxopts.hpp>
 
 #include <cstdint>
+#include <functional>
 #include <optional>
 #include <string>
 
@@ -47,5 +48,9 @@ void checkSameScene(hid_t root, const Scene& scene, const std::string& path);
 void addSubscriberCheckpointOptions(cxxopts::Options& options);
 // "checkpoint 3 at t = 0.1 s" (the line tests and users wait for).
 std::string checkpointLogLine(const StreamPosition& position, double time_s);
+// Runs save() and returns checkpointLogLine plus what it cost ("...: FILE, 120 kB in 2.1 ms");
+// with an empty path nothing is saved (a stage that only follows the checkpoints).
+std::string timedCheckpoint(const StreamPosition& position, double time_s, const std::string& path,
+                            const std::function<void()>& save);
 
 }  // namespace fbmr

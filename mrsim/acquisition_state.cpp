@@ -123,8 +123,9 @@ void AcquisitionCheckpoints::restore(Acquisition& acquisition) const {
 }
 
 void AcquisitionCheckpoints::save(const Acquisition& acquisition, const Snapshot& m) const {
-  if (!savePath_.empty()) saveAcquisitionState(savePath_, acquisition, scene_, env_.provenance(), m.checkpoint.next);
-  env_.log(checkpointLogLine(m.checkpoint.next, m.header.time_s));
+  env_.log(timedCheckpoint(m.checkpoint.next, m.header.time_s, savePath_, [&] {
+    saveAcquisitionState(savePath_, acquisition, scene_, env_.provenance(), m.checkpoint.next);
+  }));
 }
 
 }  // namespace fbmr::mr

@@ -177,7 +177,7 @@ void runDem(StageEnv& env, const Scene& scene) {
       const std::uint64_t k = sys.state().step;
       checkpointDue = checkpointDue || (checkpointSteps && k % checkpointSteps == 0);
       if (checkpointDue && !out->stream.insideMrWindow()) {
-        publishCheckpoint(*out, env, sys.state().time_s, k, checkpoint);
+        publishCheckpoint(*out, env, sys.state().time_s, k, checkpointPath, checkpoint);
         checkpointDue = false;
       }
       if (gas && sys.state().time_s >= settle_s) averages.add(*gas);

@@ -87,7 +87,7 @@ void runKinematic(StageEnv& env, const Scene& scene) {
                       " s, this scene's schedule is at " + formatted("%.9g", e->time_s) + " s there: another scene?");
       resumed.check();
       if (e->time_s >= checkpointDue_s && !out->stream.insideMrWindow()) {
-        publishCheckpoint(*out, env, e->time_s, 0, save(e->time_s));
+        publishCheckpoint(*out, env, e->time_s, 0, checkpointPath, save(e->time_s));
         checkpointDue_s = checkpointEvery_s * (std::floor(e->time_s / checkpointEvery_s) + 1);
       }
       motion.evaluate(e->time_s, position, velocity);

@@ -74,11 +74,11 @@ void ResumedStream::check() {
 }
 
 void publishCheckpoint(StageOutputs& out, const StageEnv& env, double time_s, std::uint64_t step,
-                       const std::function<void(const StreamPosition&)>& save) {
+                       const std::string& path, const std::function<void(const StreamPosition&)>& save) {
   const StreamPosition next = out.stream.positionAfterCheckpoint();
-  save(next);
+  const std::string line = timedCheckpoint(next, time_s, path, [&] { save(next); });
   out.stream.emitCheckpoint(time_s, step);
-  env.log(checkpointLogLine(next, time_s));
+  env.log(line);
 }
 
 void emitEvent(OutgoingStream& stream, const OutputEvent& e, const OutputSchedule& schedule, double time_s,

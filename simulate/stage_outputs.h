@@ -58,7 +58,8 @@ std::unique_ptr<StageOutputs> openStageOutputs(const StageEnv& env, const Scene&
 // checkpoint, given the position the stream will stand at after the checkpoint message; then the
 // message goes out (a subscriber can never be ahead of the publisher's checkpoint), and the line
 // "checkpoint k at t = ... s" is logged. Call only between mr windows (insideMrWindow() false).
+// path: the checkpoint file, for the log line's size.
 void publishCheckpoint(StageOutputs& out, const StageEnv& env, double time_s, std::uint64_t step,
-                       const std::function<void(const StreamPosition&)>& save);
+                       const std::string& path, const std::function<void(const StreamPosition&)>& save);
 
 }  // namespace fbmr

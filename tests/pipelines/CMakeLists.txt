@@ -9,10 +9,12 @@ foreach(t
     compare_plug
     quick_pipeline
     dem_pipeline
-    coupled_pipeline
-    resume_kinematic
-    resume_coupled)
+    coupled_pipeline)
   fbmr_add_script_test(NAME pipeline_${t} SCRIPT tests/pipelines/${t}_test.sh TIMEOUT 180)
+endforeach()
+# Each runs a member (three stages) five or six times: 20-30 s alone, minutes on a loaded host.
+foreach(t resume_kinematic resume_coupled)
+  fbmr_add_script_test(NAME pipeline_${t} SCRIPT tests/pipelines/${t}_test.sh TIMEOUT 400)
 endforeach()
 
 # Validation tier: minutes each, out of the default run (scripts/test.sh -L long runs them).

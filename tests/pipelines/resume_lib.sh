@@ -39,7 +39,7 @@ interrupt_member() {
   wait_for_line "$dir/simulate.log" "checkpoint 2 at t = " --pid "$SIM_PID"
   wait_for_line "$dir/mrsim.log" "checkpoint 2 at t = " --pid "$MR_PID"
   wait_for_line "$dir/average.log" "checkpoint 2 at t = " --pid "$AV_PID"
-  kill -"$sig" "$SIM_PID" "$MR_PID" "$AV_PID"
+  kill -"$sig" "$SIM_PID" "$MR_PID" "$AV_PID" || fail "$sig: a stage finished before it was stopped (make the run longer)"
   for p in "$SIM_PID" "$MR_PID" "$AV_PID"; do
     if wait "$p"; then fail "$sig: a stage finished before it was stopped (make the run longer)"; fi
   done

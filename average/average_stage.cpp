@@ -8,7 +8,9 @@
 
 #include "average/average_file.h"
 #include "average/average_merge.h"
+#include "average/averager_state.h"
 #include "average/averaging_methods.h"
+#include "common/checkpoint_file.h"
 #include "common/errors.h"
 #include "common/format.h"
 #include "common/h5.h"
@@ -30,8 +32,9 @@ void addOptions(cxxopts::Options& o) {
       "timeout-s", "longest silence on a live stream before giving up", cxxopts::value<double>()->default_value("600"))(
       "threads", "OpenMP threads (default: all cores)", cxxopts::value<int>()->default_value("0"))(
       "merge", "members' average outputs to sum into one set of maps: --merge A.h5 B.h5 ...",
-      cxxopts::value<std::vector<std::string>>())(
-      "accept-partial", "with --merge: write the maps even if members of the study are missing");
+      cxxopts::value<std::vector<std::string>>());
+  addSubscriberCheckpointOptions(o);
+  addAcceptPartialOption(o);
   o.parse_positional({"merge"});
 }
 
@@ -93,14 +96,20 @@ void average(StageEnv& env) {
   const SliceConfig slice = SliceConfig::fromScene(scene);
   Averager averager(grid, slice, methods);
 
+  const AveragerCheckpoints checkpoints(env, scene);
+  checkpoints.restore(averager);
   h5::OutputFile out(outPath);  // opened first so an unwritable path fails before the stream
-  auto source = openSource(from, {{Topic::frame}, env.args()["timeout-s"].as<double>(),
-                                  [&env](const std::string& line) { env.log(line); }});
+  SourceOptions options{{Topic::frame}, env.args()["timeout-s"].as<double>(),
+                        [&env](const std::string& line) { env.log(line); }, checkpoints.resumeAt(),
+                        env.args().count("accept-partial") > 0};
+  if (checkpoints.wantsCheckpointMessages()) options.topics.push_back(Topic::checkpoint);
+  auto source = openSource(from, options);
   ProgressReporter progress(env.name(), "frames", NAN, "frames/s");
   Snapshot s;
   std::uint64_t particleFrames = 0;
   while (source->next(s)) {
     throwIfStopRequested(env.name());
+    if (s.topic() == Topic::checkpoint) checkpoints.save(averager, s);
     if (s.topic() != Topic::frame) continue;
     if (s.velocity.empty() || s.radius.empty())
       throw ProtocolError(source->describe() + ": frame #" + std::to_string(s.header.sequence) +

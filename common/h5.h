@@ -48,6 +48,9 @@ class OutputFile {
   // id is released first); it throws ResourceError when the disk or the file size limit is full,
   // IoError otherwise, and the destructor then removes the partial file.
   void commit();
+  // Closes the file as it stands (complete = 0) and renames it to `incompletePath` instead of
+  // removing it: what a run cut short had written, under a name that is not the output's.
+  void keepIncomplete(const std::string& incompletePath);
 
  private:
   std::string path_;
@@ -56,8 +59,9 @@ class OutputFile {
   bool committed_ = false;
 };
 
-// Opens an existing file read-only; a missing, truncated or non-HDF5 file is an IoError.
-Handle openForReading(const std::string& path);
+// Opens an existing file read-only; a missing, truncated or non-HDF5 file is an IoError, and so
+// is an incomplete one (complete != 1) unless acceptIncomplete (the caller then judges it).
+Handle openForReading(const std::string& path, bool acceptIncomplete = false);
 
 // The kind of a fluidbed-mr file: root attributes `format` and `format_version`.
 struct FileFormat {
@@ -67,7 +71,7 @@ struct FileFormat {
 };
 void writeFormat(hid_t root, const FileFormat& format);
 // openForReading, then checks the format and version, naming the file and what is wrong.
-Handle openFormatted(const std::string& path, const FileFormat& format);
+Handle openFormatted(const std::string& path, const FileFormat& format, bool acceptIncomplete = false);
 
 Handle createGroup(hid_t parent, const std::string& name);
 Handle openGroup(hid_t parent, const std::string& name, const std::string& file);

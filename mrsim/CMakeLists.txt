@@ -1,6 +1,7 @@
 # The MR acquisition model and reconstruction (docs/mr-sequence.md).
 add_library(fbmr_mrsim
   acquisition.cpp
+  acquisition_state.cpp
   kspace.cpp
   merge.cpp
   mr_file.cpp

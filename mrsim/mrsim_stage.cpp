@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <iostream>
 
+#include "common/checkpoint_file.h"
 #include "common/errors.h"
 #include "common/format.h"
 #include "common/message_io.h"
@@ -14,6 +15,7 @@
 #include "common/snapshot_values.h"
 #include "mrsim/acquisition.h"
 #include "mrsim/merge.h"
+#include "mrsim/acquisition_state.h"
 #include "mrsim/mr_file.h"
 #include "mrsim/reconstruct.h"
 
@@ -86,12 +88,18 @@ void acquire(StageEnv& env) {
   options.topics = {Topic::mr};
   if (env.args().count("timeout-s")) options.timeout_s = env.args()["timeout-s"].as<double>();
   options.log = [&env](const std::string& line) { env.log(line); };
+  const AcquisitionCheckpoints checkpoints(env, scene);
+  if (checkpoints.wantsCheckpointMessages()) options.topics.push_back(Topic::checkpoint);
+  options.resumeAt = checkpoints.resumeAt();
+  options.acceptPartial = env.args().count("accept-partial") > 0;
   auto source = openSource(from, options);
   Acquisition acquisition(params, source->describe());
+  checkpoints.restore(acquisition);
   ProgressReporter progress("mrsim", "excitations", static_cast<double>(acquisition.required()), "excitations/s");
   Snapshot message;
   while (source->next(message)) {
     throwIfStopRequested("mrsim");
+    if (message.topic() == Topic::checkpoint) checkpoints.save(acquisition, message);
     if (message.topic() != Topic::mr) continue;
     checkSnapshotValues(message.view(), source->describe());
     acquisition.add(message.view());
@@ -192,9 +200,10 @@ StageDefinition mrsimStage() {
         "reconstruct", "rerun only the reconstruction from this mrsim output", cxxopts::value<std::string>())(
         "merge", "members' mrsim outputs to sum into one acquisition: --merge A.h5 B.h5 ...",
         cxxopts::value<std::vector<std::string>>())(
-        "accept-partial", "with --merge: reconstruct even if members of the study are missing")(
         "threads", "OpenMP threads", cxxopts::value<int>())(
         "timeout-s", "longest silence of a live stream, s", cxxopts::value<double>());
+    addSubscriberCheckpointOptions(o);
+    addAcceptPartialOption(o);
     o.parse_positional({"merge"});
   };
   d.run = [](StageEnv& env) {

@@ -20,6 +20,10 @@ foreach(t
     accuracy_cost)
   fbmr_add_script_test(NAME pipeline_${t} SCRIPT tests/pipelines/${t}_test.sh TIMEOUT 900)
 endforeach()
+# Each runs a member (three stages) five or six times: 20-30 s alone, minutes on a loaded host.
+foreach(t resume_kinematic resume_coupled)
+  fbmr_add_script_test(NAME pipeline_${t} SCRIPT tests/pipelines/${t}_test.sh TIMEOUT 400)
+endforeach()
 
 # Validation tier: minutes each, out of the default run (scripts/test.sh -L long runs them).
 fbmr_add_script_test(NAME pipeline_paper_bed_pack SCRIPT tests/pipelines/paper_bed_pack_test.sh

@@ -19,8 +19,8 @@ import numpy as np
 import zmq
 
 MAGIC = 0x524D4246  # the bytes "FBMR"
-VERSION = 1
-TOPICS = {1: "frame", 2: "mr", 3: "end"}
+VERSION = 2
+TOPICS = {1: "frame", 2: "mr", 3: "end", 4: "checkpoint"}
 HEADER = struct.Struct("<IHHQdQIIIIdd")  # 64 bytes, docs/stream.md "Header"
 TOTALS = struct.Struct("<QQQII")         # 32 bytes, docs/stream.md "End totals"
 FIELD_POSITION, FIELD_VELOCITY, FIELD_RADIUS = 1, 2, 4

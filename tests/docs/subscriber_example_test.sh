@@ -33,7 +33,7 @@ while sock.recv() != b"\x01end":  # the subscriber's subscriptions, `end` last
 n = 2
 position, velocity, radius = bytes(8 * 3 * n), bytes(8 * 3 * n), bytes(8 * n)
 for sequence in (0, 2):
-    header = struct.pack("<IHHQdQIIIIdd", 0x524D4246, 1, 1, sequence, 0.01 * sequence, n, 7, 0, 0, 0, 0.0, 0.0)
+    header = struct.pack("<IHHQdQIIIIdd", 0x524D4246, 2, 1, sequence, 0.01 * sequence, n, 7, 0, 0, 0, 0.0, 0.0)
     sock.send_multipart([b"frame", header, position, velocity, radius])
 sock.setsockopt(zmq.LINGER, 5000)
 sock.close()

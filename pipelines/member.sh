@@ -6,10 +6,14 @@
 #
 #   pipelines/member.sh SCENE OUTDIR [--set table.key=value ...]   -> OUTDIR/mr.h5, OUTDIR/average.h5
 #   CHECKPOINT_S=0.5 pipelines/member.sh scenes/quick_mr.toml out/m0   (simulated s between checkpoints)
-# Needs python3 with h5py to read the checkpoints' numbers (PYTHON, default /usr/bin/python3).
+# Any stage option may follow OUTDIR (--set, --preset). THREADS=N gives simulate N threads;
+# RECORD=1 also records the frames to OUTDIR/recording.h5 (a recording cannot be continued, so a
+# recording member that was stopped starts again from its beginning). simulate's summary goes to
+# OUTDIR/simulate.out. Needs python3 with h5py to read the checkpoints' numbers (PYTHON, default
+# /usr/bin/python3).
 set -euo pipefail
 here=$(cd "$(dirname "$0")/.." && pwd)
-bin=${BUILD_DIR:-$here/build}/bin
+bin=${BIN:-${BUILD_DIR:-$here/build}/bin}
 scene=${1:?usage: member.sh SCENE OUTDIR [--set table.key=value ...]}
 out=${2:?usage: member.sh SCENE OUTDIR [--set table.key=value ...]}
 shift 2
@@ -23,6 +27,13 @@ fi
 
 files=("$out/simulate_checkpoint.h5" "$out/mrsim_state.h5" "$out/average_state.h5")
 rs=() rm=() ra=()
+record=()
+if [[ ${RECORD:-0} == 1 ]]; then
+  record=(--record "$out/recording.h5")
+  rm -f "${files[@]}" "${files[@]/%.h5/.previous.h5}"
+fi
+threads=()
+[[ -n ${THREADS:-} ]] && threads=(--threads "$THREADS")
 if [[ -e ${files[0]} && -e ${files[1]} && -e ${files[2]} ]]; then
   # A subscriber may be one checkpoint behind simulate (which writes before it sends): resume at
   # the newest checkpoint all three hold; each stage then takes FILE.h5 or FILE.previous.h5.
@@ -49,7 +60,7 @@ pids+=($!)
 "$bin/average" "${args[@]}" --from "$endpoint" --out "$out/average.h5" --checkpoint "${files[2]}" "${ra[@]}" &
 pids+=($!)
 "$bin/simulate" "${args[@]}" --publish "$endpoint" --wait 2 --checkpoint "${files[0]}" --checkpoint-interval-s "$every" \
-  "${rs[@]}" &
+  "${rs[@]}" "${record[@]}" "${threads[@]}" >"$out/simulate.out" &
 pids+=($!)
 for p in "${pids[@]}"; do wait "$p"; done
 pids=()

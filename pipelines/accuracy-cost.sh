@@ -8,6 +8,7 @@
 #                              [--only "NAME ..."] [--cores N] [--seed K] [-- SNAKEMAKE-ARGS]
 set -euo pipefail
 here=$(cd "$(dirname "$0")/.." && pwd)
+source "$here/pipelines/study/run-snakemake.sh"
 die() { echo "accuracy-cost.sh: $*" >&2; exit 2; }
 
 preset="" out="" cores=$(nproc) scene="$here/scenes/paper.toml" seed=1 knobs="$here/pipelines/accuracy/knobs.toml"
@@ -30,20 +31,12 @@ done
 [[ $seed =~ ^[0-9]+$ ]] || die "--seed $seed: must be a whole number"
 [[ -f $scene ]] || die "--scene $scene: no such file"
 [[ -f $knobs ]] || die "--knobs $knobs: no such file"
-if [[ -n $preset && ! -f $preset ]]; then
-  [[ -f $here/scenes/presets/$preset.toml ]] || die "--preset $preset: neither a file nor one of: $(ls "$here/scenes/presets" | sed 's/\.toml$//' | tr '\n' ' ')"
-  preset=$here/scenes/presets/$preset.toml
-fi
-bin=$(realpath -m "${BUILD_DIR:-$here/build}")/bin
-for exe in simulate mrsim average compare; do
-  [[ -x $bin/$exe ]] || die "$bin/$exe not found: run scripts/setup.sh first"
-done
-command -v snakemake >/dev/null || die "snakemake not found: run scripts/setup.sh first"
+[[ -n $preset ]] && preset=$(resolve_preset "$preset")
+bin=$(stage_bin)
 mkdir -p "$out"
 threads=$(( cores < 2 ? 1 : 2 ))
 config=(scene="$(realpath "$scene")" seed="$seed" threads="$threads" bin="$bin" knobs="$(realpath "$knobs")")
-[[ -n $preset ]] && config+=(preset="$(realpath "$preset")")
+[[ -n $preset ]] && config+=(preset="$preset")
 [[ -n $only ]] && config+=(only="$only")
-source "$here/pipelines/study/run-snakemake.sh"
 run_snakemake -s "$here/pipelines/accuracy/Snakefile" --directory "$out" --cores "$cores" \
   --rerun-incomplete --config "${config[@]}" "${extra[@]}"

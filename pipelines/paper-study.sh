@@ -10,6 +10,7 @@
 #   --slurm              run each pack and member as a Slurm job (profile pipelines/study/slurm)
 set -euo pipefail
 here=$(cd "$(dirname "$0")/.." && pwd)
+source "$here/pipelines/study/run-snakemake.sh"
 die() { echo "paper-study.sh: $*" >&2; exit 2; }
 
 preset="" members=1 out="" cores=$(nproc) scene="$here/scenes/paper.toml" seed=1 slurm=0 sets=() extra=()
@@ -32,16 +33,9 @@ done
 [[ $cores =~ ^[1-9][0-9]*$ ]] || die "--cores $cores: must be a whole number >= 1"
 [[ $seed =~ ^[0-9]+$ ]] || die "--seed $seed: must be a whole number"
 [[ -f $scene ]] || die "--scene $scene: no such file"
-if [[ -n $preset && ! -f $preset ]]; then
-  [[ -f $here/scenes/presets/$preset.toml ]] || die "--preset $preset: neither a file nor one of: $(ls "$here/scenes/presets" | sed 's/\.toml$//' | tr '\n' ' ')"
-  preset=$here/scenes/presets/$preset.toml
-fi
+[[ -n $preset ]] && preset=$(resolve_preset "$preset")
 for s in "${sets[@]:-}"; do [[ -z $s || $s == *=* ]] || die "--set $s: expected table.key=value"; done
-bin=$(realpath -m "${BUILD_DIR:-$here/build}")/bin
-for exe in simulate mrsim average compare; do
-  [[ -x $bin/$exe ]] || die "$bin/$exe not found: run scripts/setup.sh first"
-done
-command -v snakemake >/dev/null || die "snakemake not found: run scripts/setup.sh first"
+bin=$(stage_bin)
 mkdir -p "$out"
 threads=$(( cores < 2 ? 1 : 2 ))
 profile=()
@@ -53,8 +47,7 @@ if ((slurm)); then
 fi
 # Config values go to Snakemake as one argv word each (never through a shell or program text).
 config=(scene="$(realpath "$scene")" members="$members" seed="$seed" threads="$threads" bin="$bin")
-[[ -n $preset ]] && config+=(preset="$(realpath "$preset")")
+[[ -n $preset ]] && config+=(preset="$preset")
 ((${#sets[@]})) && config+=(set="${sets[*]}")
-source "$here/pipelines/study/run-snakemake.sh"
 run_snakemake -s "$here/pipelines/study/Snakefile" --directory "$out" --cores "$cores" \
   --rerun-incomplete --config "${config[@]}" "${profile[@]}" "${extra[@]}"

@@ -1,4 +1,27 @@
-# Sourced by paper-study.sh and accuracy-cost.sh: run_snakemake ARGS... runs Snakemake in a
+# Sourced by paper-study.sh and accuracy-cost.sh, after they define here= (the repository) and
+# die() (one error line, exit 2).
+#
+# resolve_preset NAME|FILE: the preset file (scenes/presets/NAME.toml or FILE), or die.
+resolve_preset() {
+  if [[ -f $1 ]]; then realpath "$1"; return; fi
+  [[ -f $here/scenes/presets/$1.toml ]] ||
+    die "--preset $1: neither a file nor one of: $(ls "$here/scenes/presets" | sed 's/\.toml$//' | tr '\n' ' ')"
+  echo "$here/scenes/presets/$1.toml"
+}
+
+# stage_bin: the stages' folder (BUILD_DIR/bin, default build/bin, absolute), or die if a stage or
+# Snakemake is missing.
+stage_bin() {
+  local bin exe
+  bin=$(realpath -m "${BUILD_DIR:-$here/build}")/bin
+  for exe in simulate mrsim average compare; do
+    [[ -x $bin/$exe ]] || die "$bin/$exe not found: run scripts/setup.sh first"
+  done
+  command -v snakemake >/dev/null || die "snakemake not found: run scripts/setup.sh first"
+  echo "$bin"
+}
+
+# run_snakemake ARGS... runs Snakemake in a
 # process group of its own and, on SIGINT or SIGTERM (Ctrl-C, a cluster's time limit, kill),
 # stops that whole group, Snakemake and the stages of its running jobs together, so that nothing
 # outlives the command. Snakemake then removes the running jobs' incomplete outputs, and the same

@@ -1,4 +1,4 @@
-// Whole-system DEM checks (issue 4 tests; docs/physics.md 11, hazards 5 and 23): tangential history,
+// Whole-system DEM checks (docs/physics.md 11, hazards 5 and 23): tangential history,
 // coincident particles, escapes and NaN, a packed bed at rest, bit-identical restart, 1 thread ==
 // 2 threads, the pair loop's blocks (far pairs, block size), and an external force whose linear part
 // the integrator adds.

@@ -42,23 +42,9 @@ void checkSameAverages(const Member& a, const Member& b) {
 
 MergedAverages mergeAverages(const std::vector<std::string>& paths) {
   if (paths.empty()) throw InputError("--merge: no member files given");
-  std::vector<Member> members;
-  MemberSet set;
-  for (const auto& path : paths) {
-    members.push_back({path, readAverages(path)});
-    if (members.size() > 1) checkSameAverages(members.front(), members.back());
-    set.add(members.back().stored.study, path);
-  }
-  std::sort(members.begin(), members.end(),
-            [](const Member& a, const Member& b) { return a.stored.study.held.front() < b.stored.study.held.front(); });
-  MergedAverages merged;
-  merged.averages = members.front().stored;
-  merged.scenePath = members.front().path;
-  for (std::size_t i = 1; i < members.size(); ++i) addSums(merged.averages.sums, members[i].stored.sums);
-  merged.averages.study = set.record();
-  merged.missing = set.missing();
-  if (!merged.missing.empty()) merged.missingText = set.describeMissing();
-  return merged;
+  return mergeMembers<Member>(
+      paths, [](const std::string& path) { return Member{path, readAverages(path)}; }, checkSameAverages,
+      [](StoredAverages& sum, const StoredAverages& part) { addSums(sum.sums, part.sums); });
 }
 
 }  // namespace fbmr

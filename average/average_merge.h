@@ -10,15 +10,11 @@
 #include <vector>
 
 #include "average/average_file.h"
+#include "common/study.h"
 
 namespace fbmr {
 
-struct MergedAverages {
-  StoredAverages averages;   // sums; sceneToml is the lowest member's; study lists the members
-  std::string scenePath;     // the file whose scene sceneToml is
-  std::vector<int> missing;  // members of the study absent from the inputs
-  std::string missingText;   // "member 2 of 3"
-};
+using MergedAverages = MergedMembers<StoredAverages>;  // common/study.h
 
 // Reads and sums the members' files in member order (the result does not depend on the order of
 // paths).

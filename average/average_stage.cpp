@@ -66,7 +66,7 @@ void merge(StageEnv& env) {
   if (std::find(paths.begin(), paths.end(), outPath) != paths.end())
     throw InputError("--out " + outPath + " is one of the --merge inputs");
   const MergedAverages merged = mergeAverages(paths);
-  const StoredAverages& sum = merged.averages;
+  const StoredAverages& sum = merged.sum;
   if (!merged.missing.empty()) {
     const std::string what = merged.missingText + " missing: the merge holds " + std::to_string(sum.sums.frames) +
                              " frames of members " + sum.study.describeHeld();

@@ -18,7 +18,9 @@
 
 #include <hdf5.h>
 
+#include <algorithm>
 #include <cstdint>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -76,5 +78,43 @@ class MemberSet {
   std::vector<int> heldBy_;  // per member index: which input (index into paths_), -1 if none
   std::vector<std::string> paths_;
 };
+
+
+// A merge's result: the members' sums added in member order (so it does not depend on the order
+// of the files), the record of the lowest member, and what is missing.
+template <class Stored>
+struct MergedMembers {
+  Stored sum;                // the lowest member's record with every member's sums added; sum.study lists the members
+  std::string scenePath;     // the file whose scene sum.sceneToml is
+  std::vector<int> missing;  // members of the study absent from the inputs
+  std::string missingText;   // "member 2 of 3"
+};
+
+// Gathers the members of `paths` for a merge: read(path) -> a Member with .path and .stored (whose
+// .study is its StudyRecord); same(first, other) throws if other cannot merge with first;
+// add(sum, stored) adds one member's sums. Refuses, through MemberSet, a member count that differs
+// and a member given twice.
+template <class Member, class Read, class Same, class Add>
+auto mergeMembers(const std::vector<std::string>& paths, Read read, Same same, Add add)
+    -> MergedMembers<decltype(Member::stored)> {
+  if (paths.empty()) throw std::invalid_argument("mergeMembers: no member files");
+  std::vector<Member> members;
+  MemberSet set;
+  for (const auto& path : paths) {
+    members.push_back(read(path));
+    if (members.size() > 1) same(members.front(), members.back());
+    set.add(members.back().stored.study, path);
+  }
+  std::sort(members.begin(), members.end(),
+            [](const Member& a, const Member& b) { return a.stored.study.held.front() < b.stored.study.held.front(); });
+  MergedMembers<decltype(Member::stored)> merged;
+  merged.sum = members.front().stored;
+  merged.scenePath = members.front().path;
+  for (std::size_t i = 1; i < members.size(); ++i) add(merged.sum, members[i].stored);
+  merged.sum.study = set.record();
+  merged.missing = set.missing();
+  if (!merged.missing.empty()) merged.missingText = set.describeMissing();
+  return merged;
+}
 
 }  // namespace fbmr

@@ -73,23 +73,8 @@ void add(StoredAcquisition& total, const StoredAcquisition& part) {
 
 MergedAcquisition mergeAcquisitions(const std::vector<std::string>& paths) {
   if (paths.empty()) throw InputError("--merge: no member files given");
-  std::vector<Member> members;
-  MemberSet set;
-  for (const auto& path : paths) {
-    members.push_back(readMember(path));
-    if (members.size() > 1) checkSameAcquisition(members.front(), members.back());
-    set.add(members.back().stored.study, path);
-  }
-  std::sort(members.begin(), members.end(),
-            [](const Member& a, const Member& b) { return a.stored.study.held.front() < b.stored.study.held.front(); });
-  MergedAcquisition merged;
-  merged.acquisition = members.front().stored;
-  merged.scenePath = members.front().path;
-  for (std::size_t i = 1; i < members.size(); ++i) add(merged.acquisition, members[i].stored);
-  merged.acquisition.study = set.record();
-  merged.missing = set.missing();
-  if (!merged.missing.empty()) merged.missingText = set.describeMissing();
-  return merged;
+  return mergeMembers<Member>(paths, readMember, checkSameAcquisition,
+                              [](StoredAcquisition& sum, const StoredAcquisition& part) { add(sum, part); });
 }
 
 }  // namespace fbmr::mr

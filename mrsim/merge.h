@@ -9,16 +9,12 @@
 #include <string>
 #include <vector>
 
+#include "common/study.h"
 #include "mrsim/mr_file.h"
 
 namespace fbmr::mr {
 
-struct MergedAcquisition {
-  StoredAcquisition acquisition;  // sums; sceneToml is the lowest member's; study lists the members
-  std::string scenePath;          // the file whose scene sceneToml is
-  std::vector<int> missing;       // members of the study absent from the inputs
-  std::string missingText;        // "member 2 of 3"
-};
+using MergedAcquisition = MergedMembers<StoredAcquisition>;  // common/study.h
 
 // Reads and sums the members' files, in member order (so the result does not depend on the
 // order of paths).

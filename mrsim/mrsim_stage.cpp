@@ -166,7 +166,7 @@ void mergeMembers(StageEnv& env) {
     throw InputError("--out " + out + " is one of the --merge inputs");
   const auto overrides = reconstructionOverrides(env, "--merge");
   const MergedAcquisition merged = mergeAcquisitions(paths);
-  const StoredAcquisition& sum = merged.acquisition;
+  const StoredAcquisition& sum = merged.sum;
   const Scene scene = Scene::fromString(sum.sceneToml, merged.scenePath + ":/scene", overrides);
   const SequenceParams params = SequenceParams::fromScene(scene);
   if (!merged.missing.empty()) {

@@ -4,6 +4,7 @@
 #include <optional>
 
 #include "common/errors.h"
+#include "common/format.h"
 #include "common/scene.h"
 
 namespace fbmr {
@@ -25,6 +26,15 @@ SnapshotFileWriter::SnapshotFileWriter(const std::string& path, const Scene& sce
 }
 
 SnapshotFileWriter::~SnapshotFileWriter() = default;
+
+void SnapshotFileWriter::continuesRun(const StreamPosition& from, double time_s, const std::string& checkpointPath) {
+  continuesFrom_ = from;
+  const hid_t root = file_.root();
+  h5::writeAttribute(root, "continues_run_from_frame", static_cast<std::int64_t>(from.frames));
+  h5::writeAttribute(root, "continues_run_from_mr_sample", static_cast<std::int64_t>(from.mrSamples));
+  h5::writeAttribute(root, "continues_run_from_time_s", time_s);
+  h5::writeAttribute(root, "continues_run_from_checkpoint", checkpointPath);
+}
 
 void SnapshotFileWriter::appendDiagnostics(const std::vector<std::pair<std::string, double>>& values,
                                            const std::vector<std::string>& units) {
@@ -101,9 +111,13 @@ void SnapshotFileWriter::write(const SnapshotView& m) {
   }
   // end
   h5::Handle end = h5::createGroup(root, "end");
-  h5::writeAttribute(end.get(), "frames", static_cast<std::int64_t>(m.totals.frames));
-  h5::writeAttribute(end.get(), "mr_samples", static_cast<std::int64_t>(recordMr_ ? m.totals.mrSamples : 0));
-  h5::writeAttribute(end.get(), "mr_windows", static_cast<std::int64_t>(recordMr_ ? m.totals.mrWindows : 0));
+  // The stream's totals count from the run's start; a continuation holds what came after its restart.
+  const StreamPosition& c = continuesFrom_;
+  h5::writeAttribute(end.get(), "frames", static_cast<std::int64_t>(m.totals.frames - c.frames));
+  h5::writeAttribute(end.get(), "mr_samples",
+                     static_cast<std::int64_t>(recordMr_ ? m.totals.mrSamples - c.mrSamples : 0));
+  h5::writeAttribute(end.get(), "mr_windows",
+                     static_cast<std::int64_t>(recordMr_ ? m.totals.mrWindows - c.mrWindows : 0));
   h5::writeAttribute(end.get(), "mr_recorded", static_cast<std::int64_t>(recordMr_ ? 1 : 0));
   h5::writeAttribute(end.get(), "status", static_cast<std::int64_t>(m.totals.status));
   h5::writeAttribute(end.get(), "reason", std::string(m.endReason));
@@ -214,6 +228,15 @@ SnapshotFileReader::SnapshotFileReader(const std::string& path, std::vector<Topi
     if (replay.log) replay.log(path + ": " + holds + " (--accept-partial: replaying what it holds)");
     s.totals.status = static_cast<std::uint32_t>(EndStatus::complete);  // the end of what it holds
     s.reason = "partial recording";
+  }
+  if (h5::hasAttribute(root, "continues_run_from_frame")) {
+    const double from_s = h5::readDoubleAttribute(root, "continues_run_from_time_s", path);
+    const std::string holds = "continues a resumed run from t = " + formatted("%g", from_s) + " s (" +
+                              h5::readStringAttribute(root, "continues_run_from_checkpoint", path) +
+                              "): it holds only the " + std::to_string(s.totals.frames) +
+                              " frames after the restart, not the whole run";
+    if (!replay.acceptPartial) throw IoError(path + ": " + holds + "; replay it with --accept-partial");
+    if (replay.log) replay.log(path + ": " + holds + " (--accept-partial: replaying what it holds)");
   }
 
   if (s.totals.frames > 0 || s.totals.mrSamples > 0) {

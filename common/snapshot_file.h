@@ -60,6 +60,10 @@ class SnapshotFileWriter final : public MessageSink {
   // their units must be the same on every call.
   void appendDiagnostics(const std::vector<std::pair<std::string, double>>& values,
                          const std::vector<std::string>& units);
+  // Marks the recording as the continuation of a resumed run: it holds only what the stream
+  // sends after `from` (the restart's stream position, at simulated time time_s), and its /end
+  // counts only that part. Readers refuse it unless told to accept a partial file.
+  void continuesRun(const StreamPosition& from, double time_s, const std::string& checkpointPath);
 
  private:
   struct Datasets;
@@ -67,6 +71,7 @@ class SnapshotFileWriter final : public MessageSink {
   bool recordMr_;
   std::unique_ptr<Datasets> ds_;
   std::vector<double> radius_;
+  StreamPosition continuesFrom_;  // zero unless continuesRun() was called
 };
 
 // A MessageSource replaying a recording: validates format, version, completeness and shapes

@@ -7,8 +7,10 @@
 #   pipelines/member.sh SCENE OUTDIR [--set table.key=value ...]   -> OUTDIR/mr.h5, OUTDIR/average.h5
 #   CHECKPOINT_S=0.5 pipelines/member.sh scenes/quick_mr.toml out/m0   (simulated s between checkpoints)
 # Any stage option may follow OUTDIR (--set, --preset). THREADS=N gives simulate N threads;
-# RECORD=1 also records the frames to OUTDIR/recording.h5 (a recording cannot be continued, so a
-# recording member that was stopped starts again from its beginning). simulate's summary goes to
+# RECORD=1 also records the frames to OUTDIR/recording.h5; a resumed member records what follows its
+# checkpoint n to OUTDIR/recording.from-checkpoint-n.h5 (marked as a continuation, docs/formats.md)
+# and keeps the stopped run's recording (recording.partial.h5, or recording.h5.partial after a
+# kill): together they hold every frame. simulate's summary goes to
 # OUTDIR/simulate.out. Needs python3 with h5py to read the checkpoints' numbers (PYTHON, default
 # /usr/bin/python3).
 set -euo pipefail
@@ -28,10 +30,7 @@ fi
 files=("$out/simulate_checkpoint.h5" "$out/mrsim_state.h5" "$out/average_state.h5")
 rs=() rm=() ra=()
 record=()
-if [[ ${RECORD:-0} == 1 ]]; then
-  record=(--record "$out/recording.h5")
-  rm -f "${files[@]}" "${files[@]/%.h5/.previous.h5}"
-fi
+[[ ${RECORD:-0} == 1 ]] && record=(--record "$out/recording.h5")
 threads=()
 [[ -n ${THREADS:-} ]] && threads=(--threads "$THREADS")
 if [[ -e ${files[0]} && -e ${files[1]} && -e ${files[2]} ]]; then
@@ -41,6 +40,7 @@ if [[ -e ${files[0]} && -e ${files[1]} && -e ${files[2]} ]]; then
   rs=(--restart "${files[0]}" --restart-checkpoint "$n")
   rm=(--restart "${files[1]}" --restart-checkpoint "$n")
   ra=(--restart "${files[2]}" --restart-checkpoint "$n")
+  [[ ${RECORD:-0} == 1 ]] && record=(--record "$out/recording.from-checkpoint-$n.h5")
   echo "member.sh: resuming $out from checkpoint $n" >&2
 fi
 

@@ -210,8 +210,8 @@ void runDem(StageEnv& env, const Scene& scene) {
 
   OutputSchedule schedule = OutputSchedule::fromScene(scene);
   auto out = openStageOutputs(env, scene);
-  ResumedStream resumed(out->stream, restartPath.empty() ? std::nullopt : readCheckpointStream(restartPath),
-                        restartPath);
+  ResumedStream resumed(*out, restartPath.empty() ? std::nullopt : readCheckpointStream(restartPath),
+                        sys.state().time_s, restartPath);
   const double dt = config.timeStep_s;
   const std::uint64_t lastStep = stepsIn(schedule.duration_s(), dt, scene.where("run.duration_s"));
   const std::uint64_t firstStep = sys.state().step;

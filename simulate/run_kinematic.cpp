@@ -59,7 +59,7 @@ void runKinematic(StageEnv& env, const Scene& scene) {
   const std::string restartPath = restartFileOf(env, c_kinematicCheckpointFormat);
   const KinematicRestart restart = readKinematicCheckpoint(restartPath);
   auto out = openStageOutputs(env, scene);
-  ResumedStream resumed(out->stream, restart.next, restartPath);
+  ResumedStream resumed(*out, restart.next, restart.time_s, restartPath);
   const std::size_t n = motion.count();
   std::vector<double> position(3 * n), velocity(3 * n);
   ProgressReporter progress(env.name(), "t [s]", schedule.lastEventTime_s(), "messages/s");

@@ -22,9 +22,6 @@ std::unique_ptr<StageOutputs> openStageOutputs(const StageEnv& env, const Scene&
   if (a.count("record-mr") && !a.count("record")) throw InputError("--record-mr needs --record FILE.h5");
   if (a.count("record-mr") && !scene.hasTable("mr"))
     throw InputError("--record-mr: the scene " + scene.source() + " has no [mr] table, so there are no mr windows");
-  if (a.count("record") && a.count("restart"))
-    throw InputError("--record with --restart: a recording holds a whole run and cannot be continued; record an "
-                     "uninterrupted run, or let mrsim and average --checkpoint their state instead");
   if (a.count("record")) {
     const std::string path = a["record"].as<std::string>();
     if (!isHdf5Path(path)) throw InputError("--record " + path + ": the file name must end in .h5");
@@ -49,9 +46,11 @@ std::unique_ptr<StageOutputs> openStageOutputs(const StageEnv& env, const Scene&
   return out;
 }
 
-ResumedStream::ResumedStream(OutgoingStream& stream, std::optional<StreamPosition> at, std::string path)
+ResumedStream::ResumedStream(StageOutputs& out, std::optional<StreamPosition> at, double time_s, std::string path)
     : at_(at), path_(std::move(path)) {
-  if (at_) stream.resumeAt(*at_);
+  if (!at_) return;
+  out.stream.resumeAt(*at_);
+  if (out.recorder) out.recorder->continuesRun(*at_, time_s, path_);
 }
 
 void ResumedStream::skip(const OutputEvent& e) {

@@ -33,10 +33,11 @@ void addOutputOptions(cxxopts::Options& options);
 // The stream of a run restarted from a checkpoint at `at` (path names it in errors): numbering
 // continues from there, so the stream is the uninterrupted one's tail; the events the restart
 // skips (those the interrupted run had sent) must add up to `at`, or the checkpoint is not of
-// this scene's schedule. Without `at` (no restart) it does nothing.
+// this scene's schedule. A recording of the restarted run is marked as the run's continuation
+// from `at` (simulated time time_s). Without `at` (no restart) it does nothing.
 class ResumedStream {
  public:
-  ResumedStream(OutgoingStream& stream, std::optional<StreamPosition> at, std::string path);
+  ResumedStream(StageOutputs& out, std::optional<StreamPosition> at, double time_s, std::string path);
   void skip(const OutputEvent& event);
   // Before the first event sent after the restart point (and at the end): IoError on a mismatch.
   void check();

@@ -22,8 +22,10 @@ resume_case "$WORK/ref" term TERM
 resume_case "$WORK/ref" kill KILL
 
 # The one command: pipelines/member.sh runs a member; stopped with SIGTERM after every stage's 2nd
-# checkpoint, the same command resumes all three.
-member() { BUILD_DIR="$BUILD" PYTHON="$PY" CHECKPOINT_S=$EVERY_S exec "$SRC/pipelines/member.sh" "$SCENE" "$WORK/script" "${SETS[@]}" 2>>"$WORK/script.log"; }
+# checkpoint, the same command resumes all three. It records (RECORD=1): the stopped run's
+# recording and the resumed run's continuation together hold the uninterrupted recording's frames.
+"$BIN/simulate" "${SCENE_ARGS[@]}" --record "$WORK/uninterrupted.h5" >/dev/null 2>&1
+member() { RECORD=1 BUILD_DIR="$BUILD" PYTHON="$PY" CHECKPOINT_S=$EVERY_S exec "$SRC/pipelines/member.sh" "$SCENE" "$WORK/script" "${SETS[@]}" 2>>"$WORK/script.log"; }
 member &  # exec: $! is member.sh itself
 M=$!
 PIDS+=("$M")
@@ -33,6 +35,23 @@ if wait "$M"; then fail "member.sh finished before it was stopped"; fi
 (member) || { tail -5 "$WORK/script.log" >&2; fail "member.sh did not resume to the end"; }
 grep -q "member.sh: resuming .*/script from checkpoint [2-9]" "$WORK/script.log" || fail "member.sh did not resume"
 same_results "$WORK/ref" "$WORK/script"
+CONT=$(ls "$WORK"/script/recording.from-checkpoint-*.h5) || fail "member.sh did not record the resumed run"
+$PY - "$WORK/uninterrupted.h5" "$WORK/script/recording.partial.h5" "$CONT" <<'PYEOF'
+import sys, h5py, numpy as np
+whole, stopped, cont = (h5py.File(p, "r") for p in sys.argv[1:])
+k = int(cont.attrs["continues_run_from_frame"])
+n = whole["frames/time"].shape[0]
+assert cont["end"].attrs["frames"] == n - k == cont["frames/time"].shape[0], (k, n, cont["end"].attrs["frames"])
+assert cont["frames/time"][0] == cont.attrs["continues_run_from_time_s"], cont["frames/time"][0]
+assert stopped["frames/time"].shape[0] >= k, (stopped["frames/time"].shape, k)
+for name in ("time", "position", "velocity"):
+    assert np.array_equal(whole["frames/" + name][k:], cont["frames/" + name][:]), name
+    assert np.array_equal(whole["frames/" + name][:k], stopped["frames/" + name][:k]), name
+print(f"ok: frames 0-{k - 1} in the stopped recording, {k}-{n - 1} in the continuation, bit for bit")
+PYEOF
+expect_fail "a continuation recording" "$BIN/average" "${SCENE_ARGS[@]}" --from "$CONT" --out "$WORK/c.h5"
+expect_stderr "continues a resumed run from t = "
+expect_stderr "replay it with --accept-partial"
 
 # Refusals: a state saved for another scene; a stream that starts over instead of continuing.
 expect_fail "state of another scene" "$BIN/mrsim" "${SCENE_ARGS[@]}" --set mr.seed=5 --from "$(ipc_endpoint none)" \

@@ -35,3 +35,6 @@ fbmr_add_script_test(NAME pipeline_umf_sweep SCRIPT tests/pipelines/umf_sweep_te
 fbmr_add_script_test(NAME pipeline_study_slurm SCRIPT tests/pipelines/study_slurm_test.sh
                      TIMEOUT 1200 LABELS long)
 add_test(NAME stationarity COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tests/pipelines/stationarity_test.py)
+add_test(NAME frame1_question
+         COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tests/pipelines/frame1_question_test.py
+                 ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/frame1_question)

@@ -1,28 +1,37 @@
 #!/usr/bin/env bash
-# Validation (label `long`, ~8 minutes on 2 cores): pipelines/umf-sweep.sh on the small bed
-# (scenes/bubbling_small.toml, packed here: 30 mm, eps ~0.40) from 0.1 to 0.5 m/s.
-# Expected (docs/physics.md 4.3, hazard 10): below U_mf the fixed-bed pressure drop follows Beetstra's
-# closed form at eps = 0.40 (the narrow tube's looser wall layer lowers it a few percent);
-# the bed starts to fluidise near U_mf = 0.31 m/s; above it Delta P levels off below the buoyant
-# bed weight per area, 158.7 Pa (wall friction carries part of the bed in a 17.6 mm tube).
+# Validation (label `long`): pipelines/umf-sweep.sh on the small bed (scenes/bubbling_small.toml,
+# packed here) from 0.1 to 0.5 m/s, 0.2 s per point averaged over its last 0.1 s
+# (docs/physics.md 4.3, hazard 10). Checked against closed forms, not earlier output:
+# - each window is steady: the centre-of-mass velocity drifts by less than 2 % of the weight's
+#   impulse (M dv/dt < 0.02 W);
+# - the fixed bed follows Beetstra's closed form at the bed's own mean voidage and height (top
+#   surface) within 2 %... unless the wall layer's higher voidage lets the gas bypass the bed: the
+#   voidage profile from the wall is measured and printed;
+# - above 1.2 U_mf the plateau carries the buoyant weight less what the walls carry and the
+#   window's inertia, within 3 %;
+# - U_mf is reported with its standard error, near the closed form's 0.31 m/s.
 set -euo pipefail
 source "$(dirname "$0")/lib.sh" "$@"
 FBMR_BIN="$BIN" "$SRC/pipelines/umf-sweep.sh" --scene "$SRC/scenes/bubbling_small.toml" --out "$WORK/sweep" \
+  --png "$WORK/sweep/umf_sweep.png" \
   --set fluid.steps_per_particle_step=2 --set fluid.coupling_interval_steps=10 | tee "$WORK/sweep.out"
-$PY - "$WORK/sweep.out" "$WORK/sweep/umf_sweep.csv" <<'PYEOF'
-import re, sys, numpy as np
-text = open(sys.argv[1]).read()
-umf = float(re.search(r"U_mf = ([0-9.]+) m/s", text).group(1))
-data = np.loadtxt(sys.argv[2], delimiter=",", skiprows=1)
-closed = {0.1: 41.4, 0.2: 92.3, 0.25: 121.6}  # docs/physics.md 4.3, eps = 0.40, H = 30 mm
-for u, dp in data[:, :2]:
-    if round(u, 3) in closed:
-        ratio = dp / closed[round(u, 3)]
-        print(f"U = {u:.2f}: fixed-bed dP {dp:.1f} Pa = {ratio:.3f} x closed form")
-        assert 0.92 <= ratio <= 1.03, f"fixed-bed pressure drop at U = {u}: {dp} Pa vs {closed[round(u, 3)]} Pa"
-assert 0.27 <= umf <= 0.35, f"U_mf = {umf} m/s, expected near 0.31"
-plateau = data[data[:, 0] >= 0.4, 1].mean()
-assert 0.85 * 158.7 <= plateau <= 1.03 * 158.7, f"plateau {plateau} Pa"
-print(f"ok: U_mf = {umf} m/s, plateau {plateau:.1f} Pa")
+$PY - "$WORK/sweep/umf_sweep.json" <<'PYEOF'
+import json, sys
+r = json.load(open(sys.argv[1]))
+print(f"bed H {r['bed_height_m'] * 1e3:.2f} mm, eps {r['bed_voidage']:.4f} (core {r['core_voidage']:.4f}); "
+      "voidage from the wall: " + ", ".join(f"{p['voidage']:.2f}" for p in r["voidage_profile"][:6]))
+for p in r["points"]:
+    assert abs(p["inertia_over_weight"]) < 0.02, f"U = {p['superficial_velocity_m_s']}: not steady, M dv/dt = {p['inertia_over_weight']:.3f} W"
+    if p["fixed_bed"]:
+        ratio = p["pressure_drop_pa"] / p["closed_form_own_bed_pa"]
+        print(f"U = {p['superficial_velocity_m_s']:.2f}: fixed-bed dP = {ratio:.3f} x closed form at the bed's own eps and H")
+        assert 0.98 <= ratio <= 1.02, f"fixed bed at U = {p['superficial_velocity_m_s']}: {ratio:.3f} x closed form"
+plateau, expected = r["plateau_pa"], r["plateau_expected_pa"]
+print(f"plateau {plateau:.1f} Pa, expected (W - walls - inertia)/A = {expected:.1f} Pa, walls carry {100 * r['wall_share_of_weight']:.1f} % of W")
+assert abs(plateau / expected - 1) <= 0.03, f"plateau {plateau:.1f} Pa vs {expected:.1f} Pa"
+umf, sd = r["umf_m_s"], r["umf_sd_m_s"]
+assert 0.27 <= umf <= 0.35 and sd < 0.03, f"U_mf = {umf} +- {sd} m/s"
+print(f"ok: U_mf = {umf:.3f} +- {sd:.3f} m/s")
 PYEOF
+[[ -s $WORK/sweep/umf_sweep.png ]] || fail "no pressure-drop plot"
 echo "PASS umf_sweep"

@@ -55,13 +55,18 @@ trap cleanup EXIT
 trap 'exit 143' TERM
 trap 'exit 130' INT
 
-"$bin/mrsim" "${args[@]}" --from "$endpoint" --out "$out/mr.h5" --checkpoint "${files[1]}" "${rm[@]}" &
+# The subscribers wait as long as simulate runs: the start-up discard sends them nothing, and on a
+# busy machine it lasts longer than any fixed silence limit. Instead the stages end together: the
+# first that fails ends the member, and the EXIT trap stops the others.
+silence=(--timeout-s "${SILENCE_S:-604800}")
+"$bin/mrsim" "${args[@]}" --from "$endpoint" --out "$out/mr.h5" --checkpoint "${files[1]}" "${rm[@]}" "${silence[@]}" &
 pids+=($!)
-"$bin/average" "${args[@]}" --from "$endpoint" --out "$out/average.h5" --checkpoint "${files[2]}" "${ra[@]}" &
+"$bin/average" "${args[@]}" --from "$endpoint" --out "$out/average.h5" --checkpoint "${files[2]}" "${ra[@]}" \
+  "${silence[@]}" &
 pids+=($!)
 "$bin/simulate" "${args[@]}" --publish "$endpoint" --wait 2 --checkpoint "${files[0]}" --checkpoint-interval-s "$every" \
   "${rs[@]}" "${record[@]}" "${threads[@]}" >"$out/simulate.out" &
 pids+=($!)
-for p in "${pids[@]}"; do wait "$p"; done
+for _ in "${pids[@]}"; do wait -n; done  # set -e: a stage's failure ends the member here
 pids=()
 echo "member.sh: $out/mr.h5 and $out/average.h5 written" >&2

@@ -11,7 +11,8 @@ foreach(t
     quick_pipeline
     dem_pipeline
     coupled_pipeline
-    coupled_force_balance)
+    coupled_force_balance
+    member_stage_dies)
   fbmr_add_script_test(NAME pipeline_${t} SCRIPT tests/pipelines/${t}_test.sh TIMEOUT 180)
 endforeach()
 # Workflows of several coupled runs each: about a minute on an idle machine, several when loaded.

@@ -26,10 +26,16 @@ stage_bin() {
 # stops that whole group, Snakemake and the stages of its running jobs together, so that nothing
 # outlives the command. Snakemake then removes the running jobs' incomplete outputs, and the same
 # command later redoes only what is missing. Returns Snakemake's exit status (non-zero if stopped).
+# With FBMR_SNAKEMAKE_STOP=interrupt (cluster jobs, which are not in the group) Snakemake alone
+# gets SIGINT instead, on which it cancels the jobs it submitted before it exits.
 run_snakemake() {
   setsid snakemake "$@" &
   local child=$! rc=0
-  trap 'kill -TERM -- "-'"$child"'" 2>/dev/null || true' INT TERM
+  if [[ ${FBMR_SNAKEMAKE_STOP:-group} == interrupt ]]; then
+    trap 'kill -INT "'"$child"'" 2>/dev/null || true' INT TERM
+  else
+    trap 'kill -TERM -- "-'"$child"'" 2>/dev/null || true' INT TERM
+  fi
   while :; do
     rc=0
     wait "$child" || rc=$?

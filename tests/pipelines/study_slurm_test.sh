@@ -53,6 +53,25 @@ for rule in merge half compare noise_floor report; do
 done
 echo "Slurm jobs ${submitted[*]}: 2 packs and 2 members completed"
 
+# Stopped while its jobs run, the study cancels them (scancel): none is left in the queue. The
+# members run 30 s of coupled time here, far longer than the test waits.
+BUILD_DIR="$BUILD" "$SRC/pipelines/paper-study.sh" \
+  --scene "$SRC/tests/pipelines/scenes/coupled_tiny.toml" \
+  --preset "$SRC/tests/pipelines/scenes/study_tiny_preset.toml" --members 2 --cores 2 --slurm \
+  --set run.duration_s=30 --out "$WORK/stopped" -- --default-resources slurm_partition=local \
+  --max-status-checks-per-second 1 >"$WORK/stopped.log" 2>&1 &
+STUDY=$!
+PIDS+=("$STUDY")
+wait_for_line "$WORK/stopped.log" "has been submitted with SLURM jobid" --pid "$STUDY"
+[[ -n $(squeue -h -o %i) ]] || fail "no job in the queue after Snakemake submitted one"
+kill -TERM "$STUDY"
+if wait "$STUDY"; then fail "the stopped study exited 0"; fi
+# scancel returns before slurmd has ended the job: wait (at most a minute) for the queue to empty.
+for _ in $(seq 300); do left=$(squeue -h -o "%i %j %T"); [[ -z $left ]] && break; sleep 0.2; done
+[[ -z $left ]] || fail "the stopped study left Slurm jobs behind: $left"
+grep -q "Terminating processes on user request" "$WORK/stopped.log" || fail "Snakemake did not cancel: $(tail -5 "$WORK/stopped.log")"
+echo "stopped study: its Slurm jobs were cancelled"
+
 "$LOCAL" stop "$CLUSTER"
 if "$LOCAL" status "$CLUSTER" >"$WORK/status.txt"; then cat "$WORK/status.txt"; fail "the cluster still runs after stop"; fi
 [[ $(grep -c ": not running" "$WORK/status.txt") == 3 ]] || { cat "$WORK/status.txt"; fail "a daemon outlived stop"; }

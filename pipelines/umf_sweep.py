@@ -84,13 +84,34 @@ def bed_geometry(bed_path, radius_m):
         near = tree.query_ball_point(pts, r=float(rad.max()))
         solid = np.array([any(np.linalg.norm(pos[j] - p) < rad[j] for j in js) for p, js in zip(pts, near)])
     wall_dist = radius_m - r
+    # The axial profile: the voidage of each fluid layer (whole cross-section), by the same points
+    # and as many again spread over the whole height up to the top surface and a little above.
+    zl = (height + 2 * d) * rng.random(n)
+    ptsl = np.stack([r * np.cos(th), r * np.sin(th), zl], axis=1)
+    distl, idxl = tree.query(ptsl, k=1)
+    solidl = distl < rad[idxl]
+    layer_samples = (zl, solidl)
     edges = np.arange(0.0, 4.0 * d + 1e-12, 0.25 * d)
     profile = []
     for lo, hi in zip(edges[:-1], edges[1:]):
         m = (wall_dist >= lo) & (wall_dist < hi)
         profile.append({"from_wall_d": lo / d, "to_wall_d": hi / d, "voidage": float(1.0 - solid[m].mean())})
     core = wall_dist >= 4.0 * d
-    return height, eps, profile, float(1.0 - solid[core].mean())
+    return height, eps, profile, float(1.0 - solid[core].mean()), layer_samples
+
+
+def layer_voidages(samples, layer_m):
+    """Voidage of each fluid layer [k layer_m, (k + 1) layer_m) that the samples reach."""
+    z, solid = samples
+    k = np.floor(z / layer_m).astype(int)
+    return np.array([1.0 - solid[k == j].mean() for j in range(k.max() + 1) if (k == j).any()])
+
+
+def series_dp(u, eps_layers, layer_m, gas):
+    """The fixed-bed closed form of the bed's own axial voidage profile: layers in series, each
+    Delta z beta(eps_l) U / eps_l^2 (docs/physics.md 4.3 per layer); the last, partly filled layer
+    as far as the samples reached."""
+    return float(sum(fixed_bed_dp(u, e, layer_m, gas) for e in eps_layers if e < 0.999))
 
 
 def point(path, fraction):
@@ -133,7 +154,9 @@ def main(argv=None):
     g = sc["gravity"]["acceleration_m_s2"]
     n = pa["count"]
     w_over_a = n * math.pi / 6 * pa["diameter_m"] ** 3 * (pa["density_kg_m3"] - gas["rho"]) * g / area
-    height, eps, profile, eps_core = bed_geometry(os.path.join(a.dir, "bed.h5"), radius)
+    height, eps, profile, eps_core, samples = bed_geometry(os.path.join(a.dir, "bed.h5"), radius)
+    layer_m = sc["fluid"]["layer_height_m"]
+    eps_layers = layer_voidages(samples, layer_m)
 
     rows = []
     for name in a.velocities:
@@ -142,12 +165,13 @@ def main(argv=None):
         r["superficial_velocity_m_s"] = u
         r["closed_form_own_bed_pa"] = fixed_bed_dp(u, eps, height, gas)
         r["closed_form_eps040_h30mm_pa"] = fixed_bed_dp(u, 0.40, 0.030, gas)
+        r["closed_form_own_layers_pa"] = series_dp(u, eps_layers, layer_m, gas)
         rows.append(r)
     u = np.array([r["superficial_velocity_m_s"] for r in rows])
     dp = np.array([r["pressure_drop_pa"] for r in rows])
     fixed = dp < 0.85 * w_over_a
     result = {"w_over_a_pa": w_over_a, "bed_height_m": height, "bed_voidage": eps, "core_voidage": eps_core,
-              "voidage_profile": profile}
+              "voidage_profile": profile, "layer_voidages": [float(e) for e in eps_layers]}
     umf = umf_sd = float("nan")
     if fixed.sum() >= 2:
         A = np.stack([u[fixed], u[fixed] ** 2], axis=1)
@@ -183,7 +207,7 @@ def main(argv=None):
     for r in rows:
         r["fixed_bed"] = bool(r["pressure_drop_pa"] < 0.85 * w_over_a)
     cols = ["superficial_velocity_m_s", "pressure_drop_pa", "pressure_drop_sd_pa", "bed_height_m",
-            "closed_form_own_bed_pa", "closed_form_eps040_h30mm_pa", "com_velocity_drift_m_s",
+            "closed_form_own_bed_pa", "closed_form_own_layers_pa", "closed_form_eps040_h30mm_pa", "com_velocity_drift_m_s",
             "inertia_over_weight", "wall_force_z_n", "weight_n", "window_s", "fixed_bed"]
     with open(os.path.join(a.dir, "umf_sweep.csv"), "w") as fh:
         fh.write(",".join(cols) + "\n")
@@ -194,10 +218,12 @@ def main(argv=None):
         json.dump(result, fh, indent=1)
     print(f"bed: H = {height * 1e3:.2f} mm (top surface), mean voidage {eps:.4f}, core voidage {eps_core:.4f}, "
           f"wall layer (0-0.5 d) {np.mean([q['voidage'] for q in profile[:2]]):.3f}")
-    print(f"{'U [m/s]':>8} {'dP [Pa]':>9} {'sd':>6} {'own-bed CF':>10} {'ratio':>6} {'dv_com':>8} {'inertia/W':>9} {'walls/W':>7}")
+    print("layer voidages: " + " ".join(f"{e:.3f}" for e in eps_layers))
+    print(f"{'U [m/s]':>8} {'dP [Pa]':>9} {'sd':>6} {'own-bed CF':>10} {'ratio':>6} {'layers CF':>9} {'ratio':>6} {'dv_com':>8} {'inertia/W':>9} {'walls/W':>7}")
     for r in rows:
         print(f"{r['superficial_velocity_m_s']:8.3f} {r['pressure_drop_pa']:9.2f} {r['pressure_drop_sd_pa']:6.2f} "
               f"{r['closed_form_own_bed_pa']:10.2f} {r['pressure_drop_pa'] / r['closed_form_own_bed_pa']:6.3f} "
+              f"{r['closed_form_own_layers_pa']:9.2f} {r['pressure_drop_pa'] / r['closed_form_own_layers_pa']:6.3f} "
               f"{r['com_velocity_drift_m_s']:8.4f} {r['inertia_over_weight']:9.4f} {r['wall_force_z_n'] / r['weight_n']:7.4f}")
     print(f"bed weight per area (buoyancy-corrected) W/A = {w_over_a:.2f} Pa; plateau (U >= 1.2 U_mf) "
           f"{result.get('plateau_pa', float('nan')):.2f} Pa; expected from W - walls - inertia "

@@ -4,9 +4,12 @@
 # (docs/physics.md 4.3, hazard 10). Checked against closed forms, not earlier output:
 # - each window is steady: the centre-of-mass velocity drifts by less than 2 % of the weight's
 #   impulse (M dv/dt < 0.02 W);
-# - the fixed bed follows Beetstra's closed form at the bed's own mean voidage and height (top
-#   surface) within 2 %... unless the wall layer's higher voidage lets the gas bypass the bed: the
-#   voidage profile from the wall is measured and printed;
+# - the fixed bed follows Beetstra's closed form of the bed's own axial voidage profile (its 5 mm
+#   fluid layers in series, voidage of each from the packed bed's spheres) within 2 %. The closed
+#   form at the bed's mean voidage and top-surface height is printed beside it: it lies about 5 %
+#   lower, because the drag grows faster than linearly with 1 - eps (Jensen's inequality over the
+#   layers) and the rough top layer is mostly gas. The profile from the wall (the looser layer
+#   there, through which gas can bypass) is printed too;
 # - above 1.2 U_mf the plateau carries the buoyant weight less what the walls carry and the
 #   window's inertia, within 3 %;
 # - U_mf is reported with its standard error, near the closed form's 0.31 m/s.
@@ -18,13 +21,16 @@ FBMR_BIN="$BIN" "$SRC/pipelines/umf-sweep.sh" --scene "$SRC/scenes/bubbling_smal
 $PY - "$WORK/sweep/umf_sweep.json" <<'PYEOF'
 import json, sys
 r = json.load(open(sys.argv[1]))
+print("layer voidages: " + " ".join(f"{e:.3f}" for e in r["layer_voidages"]))
 print(f"bed H {r['bed_height_m'] * 1e3:.2f} mm, eps {r['bed_voidage']:.4f} (core {r['core_voidage']:.4f}); "
       "voidage from the wall: " + ", ".join(f"{p['voidage']:.2f}" for p in r["voidage_profile"][:6]))
 for p in r["points"]:
     assert abs(p["inertia_over_weight"]) < 0.02, f"U = {p['superficial_velocity_m_s']}: not steady, M dv/dt = {p['inertia_over_weight']:.3f} W"
     if p["fixed_bed"]:
-        ratio = p["pressure_drop_pa"] / p["closed_form_own_bed_pa"]
-        print(f"U = {p['superficial_velocity_m_s']:.2f}: fixed-bed dP = {ratio:.3f} x closed form at the bed's own eps and H")
+        ratio = p["pressure_drop_pa"] / p["closed_form_own_layers_pa"]
+        mean_ratio = p["pressure_drop_pa"] / p["closed_form_own_bed_pa"]
+        print(f"U = {p['superficial_velocity_m_s']:.2f}: fixed-bed dP = {ratio:.3f} x the closed form of the bed's layers "
+              f"({mean_ratio:.3f} x that at its mean eps and H)")
         assert 0.98 <= ratio <= 1.02, f"fixed bed at U = {p['superficial_velocity_m_s']}: {ratio:.3f} x closed form"
 plateau, expected = r["plateau_pa"], r["plateau_expected_pa"]
 print(f"plateau {plateau:.1f} Pa, expected (W - walls - inertia)/A = {expected:.1f} Pa, walls carry {100 * r['wall_share_of_weight']:.1f} % of W")

@@ -1,5 +1,5 @@
 // Forces from outside the contact model (drag, pressure gradient, ...) plug in here, so the fluid
-// coupling of issue 5 adds itself without touching the contact code.
+// coupling adds itself without touching the contact code.
 #pragma once
 
 #include <span>

@@ -1,4 +1,4 @@
-// Cell lists plus a Verlet half list with a skin (issue 4, item 2).
+// Cell lists plus a Verlet half list with a skin.
 //
 // Pairs (i, j) with i < j and |x_j - x_i| < R_i + R_j + skin are stored in CSR form, each row
 // sorted by j, with the row of each pair beside it. The list is rebuilt when the largest

@@ -1,5 +1,5 @@
 // `simulate --pack`: insert a scene's particles without overlap in the tube and settle them under
-// gravity into a bed at rest (issue 4, item 4).
+// gravity into a bed at rest.
 //
 // Insertion: a square lattice of pitch packing.lattice_spacing x the largest diameter inside
 // r <= R - r_max, layer after layer from the plate, each site offset at random by up to

@@ -262,7 +262,7 @@ void VoidageField::update(const ParticleSpheres& spheres) {
     thread_local std::vector<CellWeight> one;
     // A local vector (its buffer taken from, and given back to, chunkEntries_[t]): the vectors'
     // headers sit side by side in chunkEntries_, so pushing through a reference to them would
-    // share a cache line between the threads on every particle (measured: no speed-up at all).
+    // share a cache line between the threads on every particle (false sharing).
     std::vector<CellWeight> mine;
     mine.swap(chunkEntries_[t]);
     mine.clear();

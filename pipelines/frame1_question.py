@@ -16,7 +16,7 @@ correlation of occupancy and velocity can make frame 1 differ from the particle 
 
 Usage:
   frame1_question.py --run REC [REC ...] [--run REC ...] --out DIR [--discard-s S] [--zmax-m 0.040]
-                     [--average MAP.h5]
+                     [--also-discard-s S] [--average MAP.h5]
 Each --run names the recordings of one run (the pieces of a resumed run, e.g. recording.partial.h5
 and recording.from-checkpoint-n.h5: frames are taken once each, by time). Frames from t >= discard
 (default: the scene's run.settle_s) count. With --average, the base variant's maps are checked
@@ -172,6 +172,18 @@ def bed_dynamics(runs, t_min):
     return out
 
 
+# The keys' defaults (docs/scenes.md) where a recording's scene has no such table: simulate stores
+# the tables it reads, and [average] is average's.
+DEFAULTS = {"map": {"nx": 64, "nz": 64, "pixel_x_m": 0.94e-3, "pixel_z_m": 1.04e-3},
+            "average": {"tophat_halfwidth_m": 2.5e-3, "slice_centre_y_m": 0.0}}
+
+
+def with_defaults(scene):
+    for table, keys in DEFAULTS.items():
+        scene[table] = {**keys, **scene.get(table, {})}
+    return scene
+
+
 def variants(scene, discard_s):
     nx, nz = scene["map"]["nx"], scene["map"]["nz"]
     dx, dz = scene["map"]["pixel_x_m"], scene["map"]["pixel_z_m"]
@@ -192,7 +204,7 @@ def main(argv=None):
     p.add_argument("--run", nargs="+", action="append", required=True, metavar="REC")
     p.add_argument("--out", required=True)
     p.add_argument("--discard-s", type=float)
-    p.add_argument("--early-discard-s", type=float, help="also a variant counting frames from this time")
+    p.add_argument("--also-discard-s", type=float, help="also a variant counting frames from this time on (another start-up discard)")
     p.add_argument("--zmax-m", type=float, default=0.040)
     p.add_argument("--average", help="an average map file of the same frames, to check the base variant")
     a = p.parse_args(argv)
@@ -200,13 +212,13 @@ def main(argv=None):
         for path in pieces:
             if not os.path.isfile(path):
                 sys.exit(f"frame1_question.py: {path}: no such file")
-    scene = scene_of(a.run[0][0])
+    scene = with_defaults(scene_of(a.run[0][0]))
     discard = a.discard_s if a.discard_s is not None else float(scene["run"]["settle_s"])
     radius = 0.5 * float(scene["bed"]["diameter_m"])
     yc = float(scene["average"]["slice_centre_y_m"])
     vs = variants(scene, discard)
-    if a.early_discard_s is not None:
-        vs.append((f"discard {a.early_discard_s:g} s", dict(vs[0][1], discard=a.early_discard_s)))
+    if a.also_discard_s is not None:
+        vs.append((f"discard {a.also_discard_s:g} s", dict(vs[0][1], discard=a.also_discard_s)))
     accs = [Maps(v["nx"], v["nz"], v["dx"], v["dz"]) for _, v in vs]
     t_min = min(v["discard"] for _, v in vs)
     log = lambda line: print("frame1_question.py: " + line, file=sys.stderr)

@@ -90,9 +90,11 @@ def main():
               f"- members: {a.members} (each its own packed bed, its own block of one phase-encode schedule)"]
     wall = [float(t["wall_s"]) for t in timings]
     sim = [float(t["simulated_s"]) for t in timings]
+    runs = [int(t.get("invocations", 1)) for t in timings]
     lines += [f"- simulated time per member: {', '.join(f'{s:.3f} s' for s in sim)} (start-up discard included)",
-              f"- wall time per member: {', '.join(f'{w / 60:.1f} min' for w in wall)}; "
-              f"total {sum(wall) / 60:.1f} min ({sum(wall) / 3600:.2f} h)"]
+              f"- wall time per member: {', '.join(f'{w / 60:.1f} min' for w in wall)} "
+              f"(invocations per member: {', '.join(str(r) for r in runs)}; a member's wall time adds up all "
+              f"of them, its resumed runs included); total {sum(wall) / 60:.1f} min ({sum(wall) / 3600:.2f} h)"]
     for key in sorted(mr):
         if key.endswith(("excitations", "averages", "unvisited_lines", "members", "all_members_held")):
             lines.append(f"- {key}: {mr[key]}")

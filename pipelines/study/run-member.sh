@@ -6,8 +6,10 @@
 # the study is run again.
 #
 #   run-member.sh BIN DIR MEMBERS MEMBER THREADS --scene S [--preset P] [--set k=v ...]
-# Reads DIR/bed.h5; writes DIR/mr.h5, DIR/average.h5 and DIR/timing.txt (wall time of the last
-# invocation, simulated time), each only when complete; with RECORD=1 also DIR/recording.h5.
+# Reads DIR/bed.h5; writes DIR/mr.h5, DIR/average.h5 and DIR/timing.txt (the wall time of all the
+# invocations that worked on the member, simulated time), each only when complete; with RECORD=1
+# also DIR/recording.h5. Every invocation, stopped or not, appends its wall time and exit status
+# to DIR/invocations.txt.
 set -euo pipefail
 here=$(cd "$(dirname "$0")/../.." && pwd)
 bin=${1:?usage: run-member.sh BIN DIR MEMBERS MEMBER THREADS --scene S ...}
@@ -18,13 +20,24 @@ scene=$2
 shift 2
 
 start=$(date +%s.%N)
+record_invocation() {
+  local rc=$?
+  awk -v a="$start" -v b="$(date +%s.%N)" -v rc="$rc" 'BEGIN { printf "wall_s=%.1f status=%d\n", b - a, rc }' \
+    >>"$dir/invocations.txt"
+}
+trap record_invocation EXIT
+trap 'exit 143' TERM
+trap 'exit 130' INT
 BIN=$bin THREADS=$threads CHECKPOINT_S=${CHECKPOINT_S:-0.5} "$here/pipelines/member.sh" "$scene" "$dir" "$@" \
   --set "study.members=$members" --set "study.member=$member" --set "particles.from_file=$dir/bed.h5" \
   --set run.stop_after_mr=true
 end=$(date +%s.%N)
+earlier=$(awk -F'[= ]' '{ s += $2 } END { printf "%.1f", s }' "$dir/invocations.txt" 2>/dev/null || echo 0)
+invocations=$(( $(wc -l <"$dir/invocations.txt" 2>/dev/null || echo 0) + 1 ))
 cat "$dir/simulate.out"
 simulated=$(sed -nE 's/.* steps to t = ([0-9.eE+-]+) s in .*/\1/p' "$dir/simulate.out")
 [[ -n $simulated ]] || { echo "run-member.sh: $dir/simulate.out lacks the summary line" >&2; exit 3; }
-wall=$(awk -v a="$start" -v b="$end" 'BEGIN { printf "%.1f", b - a }')
-printf 'member=%s\nmembers=%s\nwall_s=%s\nsimulated_s=%s\n' "$member" "$members" "$wall" "$simulated" >"$dir/timing.txt.partial"
+wall=$(awk -v a="$start" -v b="$end" -v e="$earlier" 'BEGIN { printf "%.1f", b - a + e }')
+printf 'member=%s\nmembers=%s\nwall_s=%s\ninvocations=%s\nsimulated_s=%s\n' "$member" "$members" "$wall" "$invocations" \
+  "$simulated" >"$dir/timing.txt.partial"
 mv "$dir/timing.txt.partial" "$dir/timing.txt"

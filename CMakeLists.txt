@@ -21,8 +21,10 @@ find_package(Eigen3 REQUIRED NO_MODULE)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(FFTW3 REQUIRED IMPORTED_TARGET fftw3)
 find_package(GTest REQUIRED)
+find_package(OpenSSL REQUIRED COMPONENTS Crypto)
 
 include(cmake/fbmr_helpers.cmake)
+include(cmake/git_commit.cmake)
 
 enable_testing()
 

@@ -1,7 +1,5 @@
 #include "average/average_stage.h"
 
-#include <omp.h>
-
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -29,8 +27,8 @@ void addOptions(cxxopts::Options& o) {
       "methods", "comma-separated averaging methods",
       cxxopts::value<std::string>()->default_value(
           "frame1,frame2,particle_tophat,particle_gaussian,particle_volume_gaussian"))(
-      "timeout-s", "longest silence on a live stream before giving up", cxxopts::value<double>()->default_value("600"))(
-      "threads", "OpenMP threads (default: all cores)", cxxopts::value<int>()->default_value("0"))(
+      "timeout-s", "longest silence on a live stream before giving up, s",
+      cxxopts::value<double>()->default_value(formatNumber(SourceOptions{}.timeout_s)))(
       "merge", "members' average outputs to sum into one set of maps: --merge A.h5 B.h5 ...",
       cxxopts::value<std::vector<std::string>>());
   addSubscriberCheckpointOptions(o);
@@ -90,11 +88,11 @@ void average(StageEnv& env) {
   const std::string outPath = env.required("out");
   if (!isHdf5Path(outPath)) throw InputError("--out " + outPath + ": the file name must end in .h5");
   checkOutputPath({"--out", outPath}, {{"--from", from}});
-  if (const int threads = env.args()["threads"].as<int>(); threads > 0) omp_set_num_threads(threads);
   const auto methods = parseAveragingMethods(env.args()["methods"].as<std::string>());
   const MapGrid grid = MapGrid::fromScene(scene);
   const SliceConfig slice = SliceConfig::fromScene(scene);
   Averager averager(grid, slice, methods);
+  env.warnUnreadSceneKeys(scene, {"average", "map", "study"});
 
   const AveragerCheckpoints checkpoints(env, scene);
   checkpoints.restore(averager);
@@ -142,7 +140,14 @@ void run(StageEnv& env) {
 }  // namespace
 
 StageDefinition averageStage() {
-  return {"average", "frame- and particle-based time-averaged velocity maps (paper eq 1-6)", true, addOptions, run};
+  StageDefinition d;
+  d.name = "average";
+  d.description = "frame- and particle-based time-averaged velocity maps (paper eq 1-6)";
+  d.addOptions = addOptions;
+  d.run = run;
+  d.usesThreads = true;
+  d.inputFileOptions = {"from", "merge", "restart"};
+  return d;
 }
 
 }  // namespace fbmr

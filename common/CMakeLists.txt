@@ -2,6 +2,7 @@ configure_file(version.h.in ${CMAKE_CURRENT_BINARY_DIR}/generated/common/version
 
 add_library(fbmr_common
   checkpoint_file.cpp
+  checksum.cpp
   h5.cpp
   map_file.cpp
   map_grid.cpp
@@ -25,5 +26,5 @@ target_include_directories(fbmr_common SYSTEM PUBLIC ${HDF5_C_INCLUDE_DIRS} ${HD
 target_compile_definitions(fbmr_common PUBLIC ${HDF5_C_DEFINITIONS} ${HDF5_DEFINITIONS})
 target_link_libraries(fbmr_common
   PUBLIC ${HDF5_C_LIBRARIES} cxxopts::cxxopts
-  PRIVATE cppzmq tomlplusplus::tomlplusplus)
+  PRIVATE cppzmq tomlplusplus::tomlplusplus OpenSSL::Crypto OpenMP::OpenMP_CXX)
 fbmr_warnings(fbmr_common)

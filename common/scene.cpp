@@ -3,11 +3,13 @@
 
 #include <toml++/toml.h>
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <map>
+#include <memory>
 #include <set>
 #include <sstream>
 #include <stdexcept>
@@ -19,8 +21,11 @@ namespace fbmr {
 
 struct Scene::Impl {
   std::string source;
-  std::map<std::string, SceneValue, std::less<>> given;  // keys present in file or --set
-  std::set<std::string, std::less<>> tables;             // tables present (dotted paths)
+  std::map<std::string, SceneValue, std::less<>> given;    // keys present in file or --set
+  std::map<std::string, std::string, std::less<>> origin;  // of each given key: the file, or "--set"
+  std::set<std::string, std::less<>> tables;               // tables present (dotted paths)
+  // Keys read through the typed getters; shared by copies, which read on behalf of the original.
+  std::shared_ptr<std::set<std::string, std::less<>>> read = std::make_shared<std::set<std::string, std::less<>>>();
 };
 
 namespace {
@@ -75,11 +80,51 @@ std::string keysOfTable(std::string_view table) {
   return list;
 }
 
+// Optimal-string-alignment distance: insertions, deletions, substitutions and transpositions of
+// neighbours each count one, so "frcition" is one from "friction".
+std::size_t editDistance(std::string_view a, std::string_view b) {
+  std::vector<std::vector<std::size_t>> d(a.size() + 1, std::vector<std::size_t>(b.size() + 1));
+  for (std::size_t i = 0; i <= a.size(); ++i) d[i][0] = i;
+  for (std::size_t j = 0; j <= b.size(); ++j) d[0][j] = j;
+  for (std::size_t i = 1; i <= a.size(); ++i)
+    for (std::size_t j = 1; j <= b.size(); ++j) {
+      const std::size_t cost = a[i - 1] == b[j - 1] ? 0 : 1;
+      d[i][j] = std::min({d[i - 1][j] + 1, d[i][j - 1] + 1, d[i - 1][j - 1] + cost});
+      if (i > 1 && j > 1 && a[i - 1] == b[j - 2] && a[i - 2] == b[j - 1]) d[i][j] = std::min(d[i][j], d[i - 2][j - 2] + 1);
+    }
+  return d[a.size()][b.size()];
+}
+
+// " (did you mean 'x'?)" for the nearest of `candidates` within a third of the name's length
+// (at most 3 edits), or "" when none is that close.
+std::string didYouMean(std::string_view name, const std::vector<std::string>& candidates) {
+  const std::size_t limit = std::min<std::size_t>(3, std::max<std::size_t>(1, name.size() / 3));
+  const std::string* best = nullptr;
+  std::size_t bestDistance = limit + 1;
+  for (const auto& c : candidates) {
+    const std::size_t distance = editDistance(name, c);
+    if (distance < bestDistance) bestDistance = distance, best = &c;
+  }
+  return best ? " (did you mean '" + *best + "'?)" : "";
+}
+
+std::vector<std::string> declaredKeys() {
+  std::vector<std::string> keys;
+  for (const auto& s : sceneSchema()) keys.push_back(s.key);
+  return keys;
+}
+
+std::vector<std::string> declaredTables() {
+  std::set<std::string, std::less<>> tables;
+  for (const auto& s : sceneSchema()) addTableWithParents(tables, tableOf(s.key));
+  return {tables.begin(), tables.end()};
+}
+
 [[noreturn]] void unknownKey(const std::string& source, const std::string& key) {
   std::string table = tableOf(key);
   std::string hint;
   if (!table.empty() && isDeclaredTable(table)) hint = " (keys of [" + table + "]: " + keysOfTable(table) + ")";
-  throw InputError(source + ": unknown key '" + key + "'" + hint);
+  throw InputError(source + ": unknown key '" + key + "'" + didYouMean(key, declaredKeys()) + hint);
 }
 
 // Checks type-converted value against the spec's range and choices.
@@ -171,7 +216,8 @@ void walk(Scene::Impl& impl, const toml::table& table, const std::string& prefix
   for (const auto& [k, node] : table) {
     const std::string key = prefix.empty() ? std::string(k.str()) : prefix + "." + std::string(k.str());
     if (const toml::table* sub = node.as_table()) {
-      if (!isDeclaredTable(key)) throw InputError(source + ": unknown table [" + key + "]");
+      if (!isDeclaredTable(key))
+        throw InputError(source + ": unknown table [" + key + "]" + didYouMean(key, declaredTables()));
       addTableWithParents(impl.tables, key);
       walk(impl, *sub, key, source);
       continue;
@@ -181,6 +227,7 @@ void walk(Scene::Impl& impl, const toml::table& table, const std::string& prefix
     SceneValue value = fromToml(source, *spec, node);
     checkValue(source, *spec, value);
     impl.given[key] = std::move(value);
+    impl.origin[key] = source;
     addTableWithParents(impl.tables, tableOf(key));
   }
 }
@@ -219,6 +266,7 @@ void applyOverride(Scene::Impl& impl, const std::string& assignment) {
   SceneValue value = fromText("--set", *spec, std::string_view(assignment).substr(eq + 1));
   checkValue("--set", *spec, value);
   impl.given[key] = std::move(value);
+  impl.origin[key] = "--set";
   addTableWithParents(impl.tables, tableOf(key));
 }
 
@@ -276,6 +324,7 @@ const SceneValue& lookup(const Scene::Impl& impl, std::string_view key, ValueTyp
   const KeySpec* spec = findKeySpec(key);
   if (!spec) throw std::logic_error("scene key not declared in scene_schema.cpp: " + std::string(key));
   if (spec->type != want) throw std::logic_error("scene key read with the wrong type: " + std::string(key));
+  impl.read->insert(spec->key);
   if (auto it = impl.given.find(key); it != impl.given.end()) return it->second;
   if (!spec->fallback)
     throw InputError(impl.source + ": missing required key " + std::string(key) + " (" + spec->doc + ")");
@@ -318,6 +367,20 @@ std::string Scene::effectiveToml() const {
 }
 
 const std::string& Scene::source() const { return impl_->source; }
+
+std::vector<std::string> Scene::unreadKeys(const std::vector<std::string>& tables,
+                                          const std::vector<std::string>& exempt) const {
+  auto inTables = [&](const std::string& key) {
+    for (const auto& t : tables)
+      if (key.compare(0, t.size() + 1, t + ".") == 0) return true;
+    return false;
+  };
+  std::vector<std::string> unread;
+  for (const auto& [key, value] : impl_->given)
+    if (inTables(key) && !impl_->read->count(key) && std::find(exempt.begin(), exempt.end(), key) == exempt.end())
+      unread.push_back(impl_->origin.at(key) + ": " + key);
+  return unread;
+}
 
 std::string Scene::where(std::string_view key) const { return impl_->source + ": " + std::string(key); }
 

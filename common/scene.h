@@ -15,6 +15,8 @@
 #include <string_view>
 #include <vector>
 
+#include "common/choice.h"
+
 namespace fbmr {
 
 class Scene {
@@ -45,11 +47,24 @@ class Scene {
   std::int64_t getInt(std::string_view key) const;
   bool getBool(std::string_view key) const;
   std::string getString(std::string_view key) const;
+  // A text key with choices as an enum, through its table (common/choice.h): a name missing from
+  // the table is an InputError naming the key, the value and the table's names.
+  template <class Enum, std::size_t N>
+  Enum getChoice(std::string_view key, const ChoiceTable<Enum, N>& table) const {
+    return choiceOf(table, getString(key), where(key));
+  }
 
   // The effective scene (file + overrides) as TOML text, stored in every output file.
   std::string effectiveToml() const;
   // Where the scene came from (file path or sourceName).
   const std::string& source() const;
+
+  // "FILE: table.key" for every key in `tables` (dotted paths: "output" covers "output.frames"),
+  // `exempt` aside, that the scene sets (file, preset or --set; FILE is "--set" then) and no
+  // getter has read yet, by this scene or a copy of it: what a stage that owns those tables
+  // warns about once it has read its setup.
+  std::vector<std::string> unreadKeys(const std::vector<std::string>& tables,
+                                      const std::vector<std::string>& exempt = {}) const;
 
   // An InputError message prefix naming the source and key: "scene.toml: mr.averages".
   std::string where(std::string_view key) const;

@@ -81,7 +81,7 @@ std::vector<KeySpec> buildSchema() {
            "an overlap beyond this fraction of the smaller diameter stops the run (InstabilityError)"),
 
       // --- [walls]: cylinder wall, distributor plate, optional lid (docs/physics.md 3) ---------------
-      real("walls.youngs_modulus_pa", 1.2e8, positive(), "wall Young's modulus, Pa (default: the particles')"),
+      real("walls.youngs_modulus_pa", 1.2e8, positive(), "wall Young's modulus, Pa"),
       real("walls.poisson_ratio", 0.33, halfOpen(0.0, 0.5), "wall Poisson's ratio"),
       real("walls.friction", 0.1, nonNegative(), "particle-wall Coulomb friction coefficient"),
       boolean("walls.lid", true, "a reflecting lid at bed.height_m (a safety net above the bed)"),

@@ -23,12 +23,20 @@ class StageEnv {
   const std::string& name() const noexcept { return name_; }
   const cxxopts::ParseResult& args() const noexcept { return args_; }
   const Provenance& provenance() const noexcept { return provenance_; }
-  // The scene named by --scene, with every --set applied (InputError if --scene is missing).
-  Scene loadScene() const;
+  // The scene named by --scene, with every --preset and --set applied (InputError if --scene is
+  // missing); the scene and preset files join the provenance's inputs.
+  Scene loadScene();
+  // Adds a file the run reads to the provenance of its outputs, with its checksum.
+  void addInput(const std::string& role, const std::string& path) { provenance_.addInput(role, path); }
   // A required string option (InputError naming the flag if absent).
   std::string required(const std::string& flag) const;
   // One line on stderr prefixed by the stage name.
   void log(const std::string& line) const;
+  // Called once a run has read its whole setup from the scene, before its main loop: one warning
+  // line per key of `tables` that the scene sets and the run has not read, except `exempt` (keys
+  // the same scene legitimately sets for another mode of the stage). The exit status is unaffected.
+  void warnUnreadSceneKeys(const Scene& scene, const std::vector<std::string>& tables,
+                           const std::vector<std::string>& exempt = {}) const;
 
  private:
   std::string name_;
@@ -42,6 +50,10 @@ struct StageDefinition {
   bool usesScene = true;    // adds --scene and --set
   std::function<void(cxxopts::Options&)> addOptions;
   std::function<void(StageEnv&)> run;  // throws on failure
+  bool usesThreads = false;  // adds --threads N (0, the default: all cores or OMP_NUM_THREADS)
+  // Options whose values name input files (a value that is no regular file, such as a stream
+  // endpoint, is skipped): each file's name and checksum go into the provenance of the outputs.
+  std::vector<std::string> inputFileOptions;
 };
 
 int runStage(int argc, char** argv, const StageDefinition& stage);

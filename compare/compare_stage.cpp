@@ -213,11 +213,16 @@ void run(StageEnv& env) {
 }  // namespace
 
 StageDefinition compareStage() {
-  return {"compare",
-          "squared-difference table (paper Table 5), CSV and figures of velocity maps. Every row uses one pixel set "
-          "(eq 11-12's N): the pixels where all compared maps and the reference are defined; a frame2 voxel that no "
-          "frame occupied counts as 0 velocity, as eq 1 counts each frame whose voxel is empty",
-          false, addOptions, run};
+  StageDefinition d;
+  d.name = "compare";
+  d.description =
+      "squared-difference table (paper Table 5), CSV and figures of velocity maps. Every row uses one pixel set "
+      "(eq 11-12's N): the pixels where all compared maps and the reference are defined; a frame2 voxel that no "
+      "frame occupied counts as 0 velocity, as eq 1 counts each frame whose voxel is empty";
+  d.usesScene = false;
+  d.addOptions = addOptions;
+  d.run = run;
+  return d;
 }
 
 }  // namespace fbmr

@@ -1,7 +1,5 @@
 #include "mrsim/mrsim_stage.h"
 
-#include <omp.h>
-
 #include <algorithm>
 #include <cstdio>
 #include <iostream>
@@ -27,39 +25,26 @@ namespace {
 const std::vector<std::string> c_reconstructionKeys = {"mr.t2star", "mr.t2star_s", "mr.mask_threshold",
                                                         "mr.encoding_warn_fraction"};
 
-void setThreads(const StageEnv& env) {
-  if (!env.args().count("threads")) return;
-  const int n = env.args()["threads"].as<int>();
-  if (n < 1) throw InputError("--threads " + std::to_string(n) + ": must be at least 1");
-  omp_set_num_threads(n);
-}
-
-std::string fmt(const char* format, double a, double b = 0.0, double c = 0.0) {
-  char buf[256];
-  std::snprintf(buf, sizeof buf, format, a, b, c);
-  return buf;
-}
+using std::to_string;
 
 void report(const StageEnv& env, const SequenceParams& p, const AcquisitionStats& s, const Reconstruction& r,
             const std::string& out) {
   const double pe = static_cast<double>(std::max<std::uint64_t>(s.particleExcitations, 1));
-  env.log(fmt("%.0f excitations, %.0f particle-excitations", static_cast<double>(s.excitations),
-              static_cast<double>(s.particleExcitations)) +
-          fmt("; dropped %.0f (%.3g %%) for a jump within the window", static_cast<double>(s.droppedJump),
-              100.0 * s.droppedJump / pe) +
-          fmt(", %.0f for crossing the coil region; %.0f outside the coil", static_cast<double>(s.droppedCoilCrossing),
-              static_cast<double>(s.outsideCoil)));
+  env.log(to_string(s.excitations) + " excitations, " + to_string(s.particleExcitations) +
+          " particle-excitations; dropped " + to_string(s.droppedJump) + " (" +
+          formatted("%.3g", 100.0 * s.droppedJump / pe) + " %) for a jump within the window, " +
+          to_string(s.droppedCoilCrossing) + " for crossing the coil region; " + to_string(s.outsideCoil) +
+          " outside the coil");
   if (r.unvisitedLines > 0)
-    env.log(fmt("warning: %.0f k-space lines were never acquired (left at zero)", static_cast<double>(r.unvisitedLines)));
+    env.log("warning: " + to_string(r.unvisitedLines) + " k-space lines were never acquired (left at zero)");
   if (r.nearLimitPixels > 0)
-    env.log(fmt("warning: %.0f of %.0f defined pixels read |v| above %.3g m/s, near the encoding limit",
-                static_cast<double>(r.nearLimitPixels), static_cast<double>(r.definedPixels),
-                p.encodingWarnFraction * r.encodingLimit_m_s) +
-            fmt(" (%.4g m/s)", r.encodingLimit_m_s));
+    env.log("warning: " + to_string(r.nearLimitPixels) + " of " + to_string(r.definedPixels) +
+            " defined pixels read |v| above " + formatted("%.3g", p.encodingWarnFraction * r.encodingLimit_m_s) +
+            " m/s, near the encoding limit (" + formatted("%.4g", r.encodingLimit_m_s) + " m/s)");
   if (r.aliasedPixels > 0)
-    env.log(fmt("warning: ALIASED: %.0f of %.0f defined pixels get most of their signal from particles faster than "
-                "the encoding limit %.4g m/s; their velocities are wrapped",
-                static_cast<double>(r.aliasedPixels), static_cast<double>(r.definedPixels), r.encodingLimit_m_s));
+    env.log("warning: ALIASED: " + to_string(r.aliasedPixels) + " of " + to_string(r.definedPixels) +
+            " defined pixels get most of their signal from particles faster than the encoding limit " +
+            formatted("%.4g", r.encodingLimit_m_s) + " m/s; their velocities are wrapped");
   std::cout << "mrsim: wrote " << out << ": mr_type map, " << r.definedPixels << " defined pixels, encoding limit "
             << r.encodingLimit_m_s << " m/s, near-limit pixels " << r.nearLimitPixels << ", aliased pixels "
             << r.aliasedPixels << ", dropped particle-excitations " << s.dropped() << std::endl;
@@ -69,12 +54,10 @@ void report(const StageEnv& env, const SequenceParams& p, const AcquisitionStats
 // refused before anything is written.
 void requireDefinedPixels(const Reconstruction& r, const AcquisitionStats& s, const std::string& from) {
   if (r.definedPixels > 0) return;
-  throw InputError(from + ": the mr_type map is defined at no pixel: " +
-                   fmt("%.0f of %.0f particle-excitations dropped (%.0f for a jump within the window",
-                       static_cast<double>(s.dropped()), static_cast<double>(s.particleExcitations),
-                       static_cast<double>(s.droppedJump)) +
-                   fmt(", %.0f crossing the coil region), or all below mr.mask_threshold; nothing written",
-                       static_cast<double>(s.droppedCoilCrossing)));
+  throw InputError(from + ": the mr_type map is defined at no pixel: " + to_string(s.dropped()) + " of " +
+                   to_string(s.particleExcitations) + " particle-excitations dropped (" + to_string(s.droppedJump) +
+                   " for a jump within the window, " + to_string(s.droppedCoilCrossing) +
+                   " crossing the coil region), or all below mr.mask_threshold; nothing written");
 }
 
 void acquire(StageEnv& env) {
@@ -83,15 +66,15 @@ void acquire(StageEnv& env) {
   const SequenceParams params = SequenceParams::fromScene(scene);
   const std::string from = env.required("from"), out = env.required("out");
   checkOutputPath({"--out", out}, {{"--from", from}});
-  setThreads(env);
   SourceOptions options;
   options.topics = {Topic::mr};
-  if (env.args().count("timeout-s")) options.timeout_s = env.args()["timeout-s"].as<double>();
+  options.timeout_s = env.args()["timeout-s"].as<double>();
   options.log = [&env](const std::string& line) { env.log(line); };
   const AcquisitionCheckpoints checkpoints(env, scene);
   if (checkpoints.wantsCheckpointMessages()) options.topics.push_back(Topic::checkpoint);
   options.resumeAt = checkpoints.resumeAt();
   options.acceptPartial = env.args().count("accept-partial") > 0;
+  env.warnUnreadSceneKeys(scene, {"mr", "map", "study"});
   auto source = openSource(from, options);
   Acquisition acquisition(params, source->describe());
   checkpoints.restore(acquisition);
@@ -105,7 +88,7 @@ void acquire(StageEnv& env) {
     acquisition.add(message.view());
     if (message.header.sampleIndex + 1 == message.header.samplesPerWindow) {
       const auto done = static_cast<double>(acquisition.done());
-      progress.update(done, done, fmt("%.0f particles", static_cast<double>(message.header.particleCount)));
+      progress.update(done, done, to_string(message.header.particleCount) + " particles");
     }
   }
   acquisition.checkComplete();
@@ -116,8 +99,8 @@ void acquire(StageEnv& env) {
             " scheduled");
   progress.finish(static_cast<double>(acquisition.done()));
   if (acquisition.ignoredWindows() > 0)
-    env.log(fmt("ignored %.0f windows outside the %.0f the scene asks for", static_cast<double>(acquisition.ignoredWindows()),
-                static_cast<double>(acquisition.required())));
+    env.log("ignored " + to_string(acquisition.ignoredWindows()) + " windows outside the " +
+            to_string(acquisition.required()) + " the scene asks for");
   Reconstructor reconstructor(params);
   const Reconstruction result = reconstructor.run(acquisition.kspace(), acquisition.stats());
   requireDefinedPixels(result, acquisition.stats(), source->describe());
@@ -200,12 +183,14 @@ StageDefinition mrsimStage() {
         "reconstruct", "rerun only the reconstruction from this mrsim output", cxxopts::value<std::string>())(
         "merge", "members' mrsim outputs to sum into one acquisition: --merge A.h5 B.h5 ...",
         cxxopts::value<std::vector<std::string>>())(
-        "threads", "OpenMP threads", cxxopts::value<int>())(
-        "timeout-s", "longest silence of a live stream, s", cxxopts::value<double>());
+        "timeout-s", "longest silence on a live stream before giving up, s",
+        cxxopts::value<double>()->default_value(formatNumber(SourceOptions{}.timeout_s)));
     addSubscriberCheckpointOptions(o);
     addAcceptPartialOption(o);
     o.parse_positional({"merge"});
   };
+  d.usesThreads = true;
+  d.inputFileOptions = {"from", "merge", "reconstruct", "restart"};
   d.run = [](StageEnv& env) {
     if (env.args().count("merge")) mergeMembers(env);
     else if (env.args().count("reconstruct")) reconstructOnly(env);

@@ -11,12 +11,6 @@ namespace fbmr::mr {
 
 namespace {
 
-PhaseOrder parseOrder(const std::string& s) {
-  if (s == "random_uniform") return PhaseOrder::randomUniform;
-  if (s == "sequential") return PhaseOrder::sequential;
-  return PhaseOrder::randomPermutation;  // the schema admits only the three names
-}
-
 void require(bool ok, const Scene& scene, const char* key, const std::string& what) {
   if (!ok) throw InputError(scene.where(key) + ": " + what);
 }
@@ -46,16 +40,9 @@ void validate(const SequenceParams& p, const Scene& scene) {
 
 }  // namespace
 
-std::string phaseOrderName(PhaseOrder o) {
-  switch (o) {
-    case PhaseOrder::randomPermutation: return "random_permutation";
-    case PhaseOrder::randomUniform: return "random_uniform";
-    case PhaseOrder::sequential: return "sequential";
-  }
-  return "?";
-}
+std::string phaseOrderName(PhaseOrder o) { return nameOf(c_phaseOrderNames, o); }
 
-std::string sliceShapeName(SliceShape s) { return s == SliceShape::gaussian ? "gaussian" : "tophat"; }
+std::string sliceShapeName(SliceShape s) { return nameOf(c_sliceShapeNames, s); }
 
 SequenceParams SequenceParams::fromScene(const Scene& scene) {
   SequenceParams p;
@@ -65,10 +52,10 @@ SequenceParams SequenceParams::fromScene(const Scene& scene) {
   p.sampleInterval_s = scene.getDouble("mr.sample_interval_s");
   p.excitationInterval_s = scene.getDouble("mr.excitation_interval_s");
   p.averages = static_cast<int>(scene.getInt("mr.averages"));
-  p.order = parseOrder(scene.getString("mr.phase_order"));
+  p.order = scene.getChoice("mr.phase_order", c_phaseOrderNames);
   p.seed = static_cast<std::uint64_t>(scene.getInt("mr.seed"));
   p.study = StudyMember::fromScene(scene);
-  p.slice = scene.getString("mr.slice") == "tophat" ? SliceShape::tophat : SliceShape::gaussian;
+  p.slice = scene.getChoice("mr.slice", c_sliceShapeNames);
   p.sliceSigma_m = scene.getDouble("mr.slice_sigma_m");
   p.sliceHalfwidth_m = scene.getDouble("mr.slice_halfwidth_m");
   p.sliceCentreY_m = scene.getDouble("mr.slice_centre_y_m");

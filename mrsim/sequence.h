@@ -14,6 +14,7 @@
 #include <string>
 #include <vector>
 
+#include "common/choice.h"
 #include "common/map_grid.h"
 #include "common/study.h"
 
@@ -26,6 +27,13 @@ namespace fbmr::mr {
 enum class SliceShape { gaussian, tophat };
 enum class PhaseOrder { randomPermutation, randomUniform, sequential };
 enum class Motion { integrated, frozen };  // mr.motion_during_sequence on / off
+
+// The names of mr.slice and mr.phase_order (the schema's choices), also written into mrsim outputs.
+inline constexpr ChoiceTable<SliceShape, 2> c_sliceShapeNames{{{"gaussian", SliceShape::gaussian},
+                                                               {"tophat", SliceShape::tophat}}};
+inline constexpr ChoiceTable<PhaseOrder, 3> c_phaseOrderNames{{{"random_permutation", PhaseOrder::randomPermutation},
+                                                               {"random_uniform", PhaseOrder::randomUniform},
+                                                               {"sequential", PhaseOrder::sequential}}};
 
 // Every sequence and reconstruction parameter, read from the scene and validated once.
 struct SequenceParams {

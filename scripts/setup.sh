@@ -16,6 +16,7 @@ packages=(
   libcxxopts-dev
   libgtest-dev
   libtomlplusplus-dev
+  libssl-dev
   python3 python3-matplotlib python3-h5py python3-numpy
   snakemake
 )

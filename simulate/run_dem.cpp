@@ -18,6 +18,7 @@
 #include "simulate/dem/state_validation.h"
 #include "simulate/output/output_schedule.h"
 #include "simulate/particle_sizes.h"
+#include "simulate/scene_tables.h"
 #include "simulate/stage_outputs.h"
 
 namespace fbmr {
@@ -92,7 +93,13 @@ ParticleState initialState(const Scene& scene, const DemConfig& c, const std::st
                      ": a dem scene starts from a state file; make one with simulate --scene " + scene.source() +
                      " --pack bed.h5");
   const std::string path = scene.getString("particles.from_file");
-  ParticleState s = readInitialState(path, c.density_kg_m3);
+  ParticleState s = [&] {
+    try {
+      return readInitialState(path, c.density_kg_m3);
+    } catch (const IoError& e) {  // a missing or unreadable file: say which key named it
+      throw IoError(scene.where("particles.from_file") + ": " + e.what());
+    }
+  }();
   validateParticleState(s, path, initialStateDatasets(path), bounds);
   checkCount(s, path);
   return s;
@@ -189,6 +196,7 @@ void runDem(StageEnv& env, const Scene& scene) {
   const std::string restartPath = restartFileOf(env, c_stateFormat);
   DemSystem sys(config, initialState(scene, config, restartPath),
                 restartPath.empty() ? DemSystem::Ordering::sortSpatially : DemSystem::Ordering::keepOrder);
+  if (restartPath.empty()) env.addInput("particles.from_file", scene.getString("particles.from_file"));
   std::unique_ptr<coupling::FluidCoupling> gas;
   if (scene.hasTable("fluid")) {
     gas = std::make_unique<coupling::FluidCoupling>(scene, config.timeStep_s);
@@ -224,8 +232,9 @@ void runDem(StageEnv& env, const Scene& scene) {
     throw InputError("--restart: the checkpoint is at t = " + formatted("%g", sys.state().time_s) +
                      " s, beyond run.duration_s");
 
-  ProgressReporter progress(env.name(), "t [s]", lastStep * dt, "steps/s");
   const double settle_s = scene.getDouble("run.settle_s");
+  env.warnUnreadSceneKeys(scene, c_simulateRunTables, c_packingInputKeys);
+  ProgressReporter progress(env.name(), "t [s]", lastStep * dt, "steps/s");
   GasAverages averages;
   AxialForceSums frameForces;  // since the previous frame
   std::vector<double> position, velocity, radius;
@@ -374,6 +383,7 @@ void runPacking(StageEnv& env, const Scene& scene, const std::string& outPath) {
   const auto radii = particleRadii(count, scene.getDouble("particles.diameter_m"),
                                    scene.getDouble("particles.diameter_spread"), pc.seed);
   ParticleState state = insertParticles(radii, config.density_kg_m3, config.bedRadius_m, config.domainHeight_m, pc);
+  env.warnUnreadSceneKeys(scene, c_simulatePackTables);
   env.log("inserted " + std::to_string(count) + " particles on a lattice up to z = " +
           formatted("%.4g", measureBed(state, config.bedRadius_m).height_m * 1e3) + " mm; settling");
   ProgressReporter progress(env.name(), "settling t [s]", pc.maxDuration_s, "simulated s/s");

@@ -11,6 +11,7 @@
 #include "common/progress.h"
 #include "simulate/kinematic/kinematic_field.h"
 #include "simulate/output/output_schedule.h"
+#include "simulate/scene_tables.h"
 #include "simulate/stage_outputs.h"
 
 namespace fbmr {
@@ -62,6 +63,7 @@ void runKinematic(StageEnv& env, const Scene& scene) {
   ResumedStream resumed(out->stream, restart.next, restartPath);
   const std::size_t n = motion.count();
   std::vector<double> position(3 * n), velocity(3 * n);
+  env.warnUnreadSceneKeys(scene, c_simulateRunTables);
   ProgressReporter progress(env.name(), "t [s]", schedule.lastEventTime_s(), "messages/s");
   std::uint64_t events = 0, skipped = 0;
   // Checkpoints fall before the first event at or after each multiple of the interval that is

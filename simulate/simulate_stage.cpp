@@ -1,7 +1,5 @@
 #include "simulate/simulate_stage.h"
 
-#include <omp.h>
-
 #include "common/errors.h"
 #include "simulate/run_dem.h"
 #include "simulate/run_kinematic.h"
@@ -14,19 +12,20 @@ namespace {
 void addOptions(cxxopts::Options& o) {
   addOutputOptions(o);
   addDemOptions(o);
-  o.add_options()("threads", "OpenMP threads (default: all cores)", cxxopts::value<int>()->default_value("0"));
 }
+
+enum class MotionKind { dem, kinematic };
+constexpr ChoiceTable<MotionKind, 2> c_motionKindNames{{{"dem", MotionKind::dem}, {"kinematic", MotionKind::kinematic}}};
 
 void run(StageEnv& env) {
   const Scene scene = env.loadScene();
-  if (const int threads = env.args()["threads"].as<int>(); threads > 0) omp_set_num_threads(threads);
-  const std::string kind = scene.getString("motion.kind");
+  const MotionKind kind = scene.getChoice("motion.kind", c_motionKindNames);
   if (env.args().count("pack")) {
-    if (kind != "dem") throw InputError(scene.where("motion.kind") + ": --pack needs a dem scene");
+    if (kind != MotionKind::dem) throw InputError(scene.where("motion.kind") + ": --pack needs a dem scene");
     runPacking(env, scene, env.args()["pack"].as<std::string>());
     return;
   }
-  if (kind == "kinematic") {
+  if (kind == MotionKind::kinematic) {
     runKinematic(env, scene);
     return;
   }
@@ -36,8 +35,14 @@ void run(StageEnv& env) {
 }  // namespace
 
 StageDefinition simulateStage() {
-  return {"simulate", "DEM-CFD or prescribed-motion simulation of the bed; publishes and records snapshots", true,
-          addOptions, run};
+  StageDefinition d;
+  d.name = "simulate";
+  d.description = "DEM-CFD or prescribed-motion simulation of the bed; publishes and records snapshots";
+  d.addOptions = addOptions;
+  d.run = run;
+  d.usesThreads = true;
+  d.inputFileOptions = {"restart"};
+  return d;
 }
 
 }  // namespace fbmr

@@ -22,7 +22,7 @@ DemConfig DemConfig::fromScene(const Scene& scene) {
   c.wall.friction = scene.getDouble("walls.friction");
   c.lid = scene.getBool("walls.lid");
   c.timeStep_s = scene.getDouble("integration.time_step_s");
-  c.integrator = scene.getString("integration.scheme") == "ab3" ? Integrator::ab3 : Integrator::velocityVerlet;
+  c.integrator = scene.getChoice("integration.scheme", c_integratorNames);
   c.gravity_m_s2 = scene.hasTable("gravity") ? scene.getDouble("gravity.acceleration_m_s2") : 0.0;
   c.bedRadius_m = 0.5 * scene.getDouble("bed.diameter_m");
   c.domainHeight_m = scene.getDouble("bed.height_m");

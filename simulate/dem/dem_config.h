@@ -4,6 +4,8 @@
 #include <cstdint>
 #include <string>
 
+#include "common/choice.h"
+
 namespace fbmr {
 class Scene;
 }
@@ -11,6 +13,9 @@ class Scene;
 namespace fbmr::dem {
 
 enum class Integrator { ab3, velocityVerlet };
+// The names of integration.scheme.
+inline constexpr ChoiceTable<Integrator, 2> c_integratorNames{{{"ab3", Integrator::ab3},
+                                                               {"velocity_verlet", Integrator::velocityVerlet}}};
 
 // Material and law parameters of one contact type (particle-particle or particle-wall).
 struct ContactMaterial {

@@ -119,8 +119,7 @@ void writeState(const std::string& path, const ParticleState& s, const Scene& sc
     h5::writeAttribute(g, "history_depth", static_cast<std::int64_t>(s.historyDepth));
     h5::writeAttribute(g, "pair_block_rows", static_cast<std::int64_t>(s.pairBlockRows));
     h5::writeAttribute(g, "sorted_at_step", static_cast<std::int64_t>(s.sortedAtStep));
-    h5::writeAttribute(g, "integrator",
-                       std::string(system->config().integrator == Integrator::ab3 ? "ab3" : "velocity_verlet"));
+    h5::writeAttribute(g, "integrator", nameOf(c_integratorNames, system->config().integrator));
     h5::writeAttribute(g, "time_step_s", system->config().timeStep_s);
     writeVec(g, "accel1", s.accel1, "m/s^2");
     writeVec(g, "accel2", s.accel2, "m/s^2");
@@ -206,7 +205,7 @@ void restoreCheckpoint(const std::string& path, DemSystem& system) {
   h5::Handle f = openState(path);
   h5::Handle g = h5::openGroup(f.get(), "checkpoint", path);
   const std::string integrator = h5::readStringAttribute(g.get(), "integrator", path);
-  const std::string want = system.config().integrator == Integrator::ab3 ? "ab3" : "velocity_verlet";
+  const std::string want = nameOf(c_integratorNames, system.config().integrator);
   if (integrator != want)
     throw IoError(path + ": checkpoint was made with integration.scheme = \"" + integrator + "\", the scene asks for \"" +
                   want + "\"");

@@ -33,11 +33,7 @@ void checkDisplacementResolved(const Scene& scene, const KinematicConfig& c) {
 
 KinematicConfig KinematicConfig::fromScene(const Scene& scene) {
   KinematicConfig c;
-  const std::string field = scene.getString("motion.field");
-  c.field = field == "plug"          ? KinematicFieldKind::plug
-            : field == "gulf_stream" ? KinematicFieldKind::gulfStream
-            : field == "rest"        ? KinematicFieldKind::rest
-                                     : KinematicFieldKind::pulsed;
+  c.field = scene.getChoice("motion.field", c_kinematicFieldNames);
   c.velocity_m_s = scene.getDouble("motion.velocity_m_s");
   c.period_s = scene.getDouble("motion.period_s");
   c.bedHeight_m = scene.getDouble("motion.bed_height_m");

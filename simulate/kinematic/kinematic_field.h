@@ -14,11 +14,19 @@
 #include <string>
 #include <vector>
 
+#include "common/choice.h"
+
 namespace fbmr {
 
 class Scene;
 
 enum class KinematicFieldKind { plug, gulfStream, rest, pulsed };
+// The names of motion.field.
+inline constexpr ChoiceTable<KinematicFieldKind, 4> c_kinematicFieldNames{
+    {{"plug", KinematicFieldKind::plug},
+     {"gulf_stream", KinematicFieldKind::gulfStream},
+     {"rest", KinematicFieldKind::rest},
+     {"pulsed", KinematicFieldKind::pulsed}}};
 
 struct KinematicConfig {
   KinematicFieldKind field = KinematicFieldKind::plug;

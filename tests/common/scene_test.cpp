@@ -281,5 +281,45 @@ TEST(SceneFiles, AnEmptyFileOrADirectoryIsNoScene) {
   expectContains(error(dir.file("scenes")), {"scenes", "is a directory"});
 }
 
+TEST(SceneChoices, AChoiceBecomesItsEnumAndAMissingNameIsAnError) {
+  enum class Shape { gaussian, tophat };
+  constexpr ChoiceTable<Shape, 2> both{{{"gaussian", Shape::gaussian}, {"tophat", Shape::tophat}}};
+  const Scene s = Scene::fromString("[mr]\nslice = \"tophat\"\n", "test.toml");
+  EXPECT_EQ(s.getChoice("mr.slice", both), Shape::tophat);
+  EXPECT_EQ(nameOf(both, Shape::gaussian), "gaussian");
+  // A name the schema admits but the table lacks is refused, never mapped to a default.
+  constexpr ChoiceTable<Shape, 1> gaussianOnly{{{"gaussian", Shape::gaussian}}};
+  expectContains(testing::messageOf<InputError>([&] { (void)s.getChoice("mr.slice", gaussianOnly); }),
+                 {"test.toml: mr.slice = \"tophat\": must be one of gaussian"});
+}
+
+TEST(SceneValidation, AMisspeltKeyOrTableGetsTheNearestDeclaredName) {
+  expectContains(loadError("[contact]\nfrcition = 0.2\n"),
+                 {"unknown key 'contact.frcition'", "did you mean 'contact.friction'?"});
+  expectContains(loadError("", {"mr.avrages=2"}), {"--set", "did you mean 'mr.averages'?"});
+  expectContains(loadError("[contcat]\nfriction = 0.2\n"), {"unknown table [contcat]", "did you mean 'contact'?"});
+  const std::string far = loadError("[bed]\ncolour = 1\n");
+  expectContains(far, {"unknown key 'bed.colour'"});
+  EXPECT_EQ(far.find("did you mean"), std::string::npos) << far;
+}
+
+TEST(SceneReads, KeysSetButNeverReadAreListedWithTheirSource) {
+  const Scene s = Scene::fromString("[bed]\ndiameter_m = 0.05\nheight_m = 0.2\n[contact]\nfriction = 0.2\n"
+                                    "[mr]\naverages = 4\n",
+                                    "test.toml", {"contact.poisson_ratio=0.3"});
+  EXPECT_EQ(s.getDouble("bed.diameter_m"), 0.05);
+  (void)s.getDouble("contact.youngs_modulus_pa");  // a default read: not set, so never listed
+  const Scene copy = s;                              // a copy reads for the original
+  EXPECT_EQ(copy.getDouble("bed.height_m"), 0.2);
+  EXPECT_EQ(s.unreadKeys({"bed", "contact"}),
+            (std::vector<std::string>{"test.toml: contact.friction", "--set: contact.poisson_ratio"}));
+  EXPECT_EQ(s.unreadKeys({"bed", "contact"}, {"contact.friction"}),
+            (std::vector<std::string>{"--set: contact.poisson_ratio"}));
+  EXPECT_EQ(s.unreadKeys({"mr"}), (std::vector<std::string>{"test.toml: mr.averages"}));
+  (void)s.getInt("mr.averages");
+  EXPECT_TRUE(s.unreadKeys({"mr"}).empty());
+  EXPECT_TRUE(s.unreadKeys({"m"}).empty()) << "a table is matched whole, not as a prefix";
+}
+
 }  // namespace
 }  // namespace fbmr

@@ -29,7 +29,10 @@ std::vector<double> ramp(double start, double step, std::size_t n) {
   return v;
 }
 
-Provenance testProvenance() { return {"test", "0.0", "snapshot_file_test", "2024-01-01T00:00:00Z", "host"}; }
+Provenance testProvenance() {
+  return {.program = "test", .version = "0.0", .commandLine = "snapshot_file_test", .startTime = "2024-01-01T00:00:00Z",
+          .host = "host", .gitCommit = "0123456789ab", .inputs = {}};
+}
 
 // Emits, in time order (a frame first on a tie, as the simulation does): a frame at 0, window 0
 // (2 samples from t = 0), a frame at 0.01, window 1 (2 samples from 0.01), then end. Every

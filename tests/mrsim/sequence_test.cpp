@@ -6,6 +6,7 @@
 
 #include "common/errors.h"
 #include "mr_test_support.h"
+#include "tests/support/choice_names.h"
 
 namespace fbmr::mr {
 
@@ -87,6 +88,11 @@ TEST(Sequence, InconsistentTimingsAreInputErrors) {
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("mr.flow_separation_s"), std::string::npos) << e.what();
   }
+}
+
+TEST(SequenceParams, SliceAndOrderNamesAreTheSchemasChoices) {
+  ::fbmr::testing::expectSchemaChoices(c_sliceShapeNames, "mr.slice");
+  ::fbmr::testing::expectSchemaChoices(c_phaseOrderNames, "mr.phase_order");
 }
 
 }  // namespace fbmr::mr

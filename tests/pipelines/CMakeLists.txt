@@ -6,6 +6,7 @@ foreach(t
     subscriber_dies
     publisher_dies
     bad_input
+    stage_cli
     hostile_input
     compare_plug
     quick_pipeline

@@ -16,6 +16,18 @@ expect_fail "missing scene" "$BIN/simulate" --scene "$WORK/nope.toml"
 expect_stderr "nope.toml: cannot open"
 expect_fail "run too short for mr" "$BIN/simulate" --scene "$SCENE" --set mr.averages=200
 expect_stderr "run.duration_s"
+printf '[particles]\ncount = 10\ndiameter_mm = 1e-3\n' >"$WORK/typo.toml"
+expect_fail "misspelt key" "$BIN/simulate" --scene "$WORK/typo.toml"
+expect_stderr "unknown key 'particles.diameter_mm' (did you mean 'particles.diameter_m'?)"
+expect_fail "missing bed file" "$BIN/simulate" --scene "$SRC/scenes/dem_small.toml" --set particles.from_file="$WORK/nobed.h5"
+expect_stderr "dem_small.toml: particles.from_file: $WORK/nobed.h5: no such file"
+
+# A key that the scene sets and the run never reads is named on stderr; the run still succeeds.
+"$BIN/simulate" --scene "$SCENE" --set run.duration_s=0.05 --set contact.friction=0.3 --record "$WORK/unread.h5" \
+  >/dev/null 2>"$WORK/unread.err" || fail "a kinematic run with an unread key failed: $(cat "$WORK/unread.err")"
+grep -q "simulate: warning: --set: contact.friction is set but not used by this run" "$WORK/unread.err" ||
+  fail "no warning for the unread contact.friction: $(cat "$WORK/unread.err")"
+[[ $(grep -c "is set but not used" "$WORK/unread.err") -eq 1 ]] || fail "expected one unread key: $(cat "$WORK/unread.err")"
 
 # A truncated recording is rejected by name; so is a file that is not HDF5.
 "$BIN/simulate" --scene "$SCENE" --set run.duration_s=0.5 --record "$WORK/rec.h5" >/dev/null

@@ -17,6 +17,7 @@
 #include "simulate/dem/packing.h"
 #include "simulate/dem/state_file.h"
 #include "tests/simulate/dem/dem_test_support.h"
+#include "tests/support/choice_names.h"
 
 namespace fbmr::dem {
 namespace {
@@ -370,6 +371,10 @@ TEST(Hazards, AParticleThatLeavesTheTopStopsTheRun) {
     EXPECT_NE(std::string(e.what()).find("particle 1 left the domain"), std::string::npos) << e.what();
     EXPECT_NE(std::string(e.what()).find("step 1 "), std::string::npos) << e.what();
   }
+}
+
+TEST(DemConfig, IntegratorNamesAreTheSchemasChoices) {
+  ::fbmr::testing::expectSchemaChoices(c_integratorNames, "integration.scheme");
 }
 
 }  // namespace

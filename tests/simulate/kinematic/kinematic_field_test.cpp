@@ -9,6 +9,7 @@
 
 #include "common/errors.h"
 #include "common/scene.h"
+#include "tests/support/choice_names.h"
 
 namespace fbmr {
 namespace {
@@ -208,6 +209,10 @@ TEST(KinematicConfig, FromScene) {
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("k.toml: motion.bed_height_m"), std::string::npos) << e.what();
   }
+}
+
+TEST(KinematicConfig, FieldNamesAreTheSchemasChoices) {
+  ::fbmr::testing::expectSchemaChoices(c_kinematicFieldNames, "motion.field");
 }
 
 }  // namespace

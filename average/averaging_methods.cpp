@@ -4,9 +4,9 @@
 #include <cmath>
 #include <limits>
 
-#include "average/slice_weights.h"
 #include "common/errors.h"
 #include "common/scene.h"
+#include "common/slice_weights.h"
 
 namespace fbmr {
 

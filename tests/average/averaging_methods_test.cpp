@@ -1,4 +1,4 @@
-// Unit tests of average/averaging_methods.cpp and average/slice_weights.h: the paper's eq 1-6 on
+// Unit tests of average/averaging_methods.cpp and common/slice_weights.h: the paper's eq 1-6 on
 // hand-built frames, over the default 64 x 64 MapGrid with the default SliceConfig.
 #include "average/averaging_methods.h"
 
@@ -10,7 +10,7 @@
 #include <string>
 #include <vector>
 
-#include "average/slice_weights.h"
+#include "common/slice_weights.h"
 #include "common/errors.h"
 #include "common/rng.h"
 

@@ -1,22 +1,31 @@
+// mrsim's slice (mrsim/slice.h): the scene's profile about the scene's centre, on the laws of
+// common/slice_weights.h (eq 3, 5), and the signal density (the particle's volume).
 #include "mrsim/slice.h"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 
+#include "mr_test_support.h"
+
 namespace fbmr::mr {
 
-TEST(Slice, GaussianIsOneTenthAtTwoAndAHalfMillimetres) {
-  // docs/mr-sequence.md: sigma = 1.165 mm gives w = 1/10 at |y| = 2.5 mm.
-  EXPECT_NEAR(gaussianSliceWeight(2.5e-3, 0.0, 1.165e-3), 0.1, 1e-3);
-  EXPECT_NEAR(gaussianSliceWeight(-2.5e-3, 0.0, 1.165e-3), 0.1, 1e-3);
-  EXPECT_DOUBLE_EQ(gaussianSliceWeight(0.3e-3, 0.3e-3, 1.165e-3), 1.0);
+TEST(Slice, GaussianIsOneTenthTwoAndAHalfMillimetresFromTheCentre) {
+  // docs/mr-sequence.md: sigma = 1.165 mm gives w = 1/10 at |y - y_c| = 2.5 mm.
+  const SequenceParams p = SequenceParams::fromScene(test::scene({"mr.slice_centre_y_m=0.3e-3"}));
+  EXPECT_NEAR(sliceWeight(p, 2.8e-3), 0.1, 1e-3);
+  EXPECT_NEAR(sliceWeight(p, -2.2e-3), 0.1, 1e-3);
+  EXPECT_DOUBLE_EQ(sliceWeight(p, 0.3e-3), 1.0);
+  EXPECT_NEAR(sliceWeight(p, 0.3e-3 + 1.165e-3), std::exp(-0.5), 1e-15);
 }
 
 TEST(Slice, TophatIsOneInsideOnly) {
-  EXPECT_EQ(tophatSliceWeight(2.49e-3, 0.0, 2.5e-3), 1.0);
-  EXPECT_EQ(tophatSliceWeight(-2.49e-3, 0.0, 2.5e-3), 1.0);
-  EXPECT_EQ(tophatSliceWeight(2.51e-3, 0.0, 2.5e-3), 0.0);
+  const SequenceParams p =
+      SequenceParams::fromScene(test::scene({"mr.slice=tophat", "mr.slice_centre_y_m=-1e-3"}));
+  EXPECT_EQ(sliceWeight(p, 1.49e-3), 1.0);
+  EXPECT_EQ(sliceWeight(p, -3.49e-3), 1.0);
+  EXPECT_EQ(sliceWeight(p, 1.51e-3), 0.0);
+  EXPECT_EQ(sliceWeight(p, -3.51e-3), 0.0);
 }
 
 TEST(Slice, SignalDensityIsTheVolume) {

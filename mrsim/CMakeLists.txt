@@ -21,15 +21,7 @@ add_executable(mrsim main.cpp)
 target_link_libraries(mrsim PRIVATE fbmr_mrsim_stage)
 fbmr_warnings(mrsim)
 
-# The particle loops (window_integrator.cpp) are written to vectorise; with AVX2 + FMA they run
-# about twice as fast. Used when the build host has them (binaries then need such a CPU);
-# -DFBMR_MRSIM_AVX2=OFF builds the portable x86-64 baseline instead.
-option(FBMR_MRSIM_AVX2 "build mrsim's particle loops for AVX2 + FMA if the build host has them" ON)
-if(FBMR_MRSIM_AVX2 AND CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
-  include(CheckCXXSourceRuns)
-  check_cxx_source_runs("int main() { return __builtin_cpu_supports(\"avx2\") && __builtin_cpu_supports(\"fma\") ? 0 : 1; }"
-                        FBMR_HOST_HAS_AVX2_FMA)
-  if(FBMR_HOST_HAS_AVX2_FMA)
-    set_source_files_properties(window_integrator.cpp PROPERTIES COMPILE_OPTIONS "-mavx2;-mfma")
-  endif()
-endif()
+# No contraction of a * b + c into one fused multiply-add, on any host: like the DEM, mrsim gives
+# the same bits wherever it is built and run (one x86-64 baseline binary; an FMA host such as
+# aarch64 would otherwise contract by default).
+target_compile_options(fbmr_mrsim PRIVATE -ffp-contract=off)

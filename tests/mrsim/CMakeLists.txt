@@ -13,3 +13,4 @@ fbmr_add_gtest(NAME mrsim_acquisition_state_test SOURCES acquisition_state_test.
 foreach(t rest_plug gulf_stream phase_order replay merge)
   fbmr_add_script_test(NAME mrsim_pipeline_${t} SCRIPT tests/mrsim/${t}_test.sh TIMEOUT 240)
 endforeach()
+fbmr_add_script_test(NAME mrsim_host_independent SCRIPT tests/mrsim/host_independent_test.sh TIMEOUT 60)

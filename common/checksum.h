@@ -1,4 +1,4 @@
-// Checksums of input files, for the provenance of every output (docs/formats.md, "/provenance").
+// Checksums of input files for every output's provenance (docs/formats.md, "Common to every file").
 #pragma once
 
 #include <string>

@@ -30,12 +30,14 @@ stage_bin() {
 # gets SIGINT instead, on which it cancels the jobs it submitted before it exits.
 run_snakemake() {
   setsid snakemake "$@" &
-  local child=$! rc=0
-  if [[ ${FBMR_SNAKEMAKE_STOP:-group} == interrupt ]]; then
-    trap 'kill -INT "'"$child"'" 2>/dev/null || true' INT TERM
-  else
-    trap 'kill -TERM -- "-'"$child"'" 2>/dev/null || true' INT TERM
+  local child=$! rc=0 stop
+  # A stopped study exits 130 (SIGINT) or 143 (SIGTERM) whatever Snakemake's own status.
+  stopped=0
+  if [[ ${FBMR_SNAKEMAKE_STOP:-group} == interrupt ]]; then stop='kill -INT "'"$child"'"'
+  else stop='kill -TERM -- "-'"$child"'"'
   fi
+  trap 'stopped=130; '"$stop"' 2>/dev/null || true' INT
+  trap 'stopped=143; '"$stop"' 2>/dev/null || true' TERM
   while :; do
     rc=0
     wait "$child" || rc=$?
@@ -50,5 +52,6 @@ run_snakemake() {
     sleep 0.2
     waited=$((waited + 1))
   done
+  ((stopped == 0)) || return "$stopped"
   return "$rc"
 }

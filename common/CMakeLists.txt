@@ -24,6 +24,6 @@ target_include_directories(fbmr_common
 target_include_directories(fbmr_common SYSTEM PUBLIC ${HDF5_C_INCLUDE_DIRS} ${HDF5_INCLUDE_DIRS})
 target_compile_definitions(fbmr_common PUBLIC ${HDF5_C_DEFINITIONS} ${HDF5_DEFINITIONS})
 target_link_libraries(fbmr_common
-  PUBLIC ${HDF5_C_LIBRARIES} cxxopts::cxxopts
+  PUBLIC ${HDF5_C_LIBRARIES} ${HDF5_HL_LIBRARIES} cxxopts::cxxopts
   PRIVATE cppzmq tomlplusplus::tomlplusplus)
 fbmr_warnings(fbmr_common)

@@ -5,6 +5,8 @@
 #include <cstring>
 #include <filesystem>
 
+#include <hdf5_hl.h>
+
 #include "common/errors.h"
 
 namespace fbmr::h5 {
@@ -322,6 +324,42 @@ std::vector<double> readDoubles(hid_t parent, const std::string& name, const std
 
 std::vector<std::int64_t> readInts(hid_t parent, const std::string& name, const std::string& file) {
   return readAll<std::int64_t>(parent, name, file, H5T_NATIVE_INT64);
+}
+
+void makeDimensionScale(hid_t parent, const std::string& name) {
+  Handle ds = openDataset(parent, name, fileOf(parent));
+  if (H5DSset_scale(ds.get(), name.c_str()) < 0) fail(parent, "cannot make " + name + " a dimension scale");
+}
+
+void attachDimensionScales(hid_t parent, const std::string& name, const std::vector<std::string>& scales) {
+  Handle ds = openDataset(parent, name, fileOf(parent));
+  for (std::size_t axis = 0; axis < scales.size(); ++axis) {
+    Handle scale = openDataset(parent, scales[axis], fileOf(parent));
+    if (H5DSattach_scale(ds.get(), scale.get(), static_cast<unsigned>(axis)) < 0)
+      fail(parent, "cannot attach dimension scale " + scales[axis] + " to axis " + std::to_string(axis) + " of " + name);
+  }
+}
+
+void writeIndexScale(hid_t parent, const std::string& name, hsize_t n, std::int64_t first) {
+  std::vector<std::int64_t> index(n);
+  for (hsize_t i = 0; i < n; ++i) index[i] = first + static_cast<std::int64_t>(i);
+  writeInts(parent, name, {n}, index.data(), "1");
+  makeDimensionScale(parent, name);
+}
+
+void writeComponentScale(hid_t parent) {
+  const char* labels[3] = {"x", "y", "z"};
+  Handle type(H5Tcopy(H5T_C_S1));
+  H5Tset_size(type.get(), H5T_VARIABLE);
+  H5Tset_cset(type.get(), H5T_CSET_ASCII);
+  const hsize_t n = 3;
+  Handle space(H5Screate_simple(1, &n, nullptr));
+  Handle ds = check(H5Dcreate2(parent, "component", type.get(), space.get(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT),
+                    parent, "cannot create dataset component");
+  if (H5Dwrite(ds.get(), type.get(), H5S_ALL, H5S_ALL, H5P_DEFAULT, labels) < 0) fail(parent, "cannot write component");
+  writeAttribute(ds.get(), "units", std::string("1"));
+  ds = Handle();
+  makeDimensionScale(parent, "component");
 }
 
 AppendableDataset::AppendableDataset(hid_t parent, const std::string& name, std::vector<hsize_t> rowShape,

@@ -96,6 +96,18 @@ std::vector<hsize_t> shapeOf(hid_t parent, const std::string& name, const std::s
 std::vector<double> readDoubles(hid_t parent, const std::string& name, const std::string& file);
 std::vector<std::int64_t> readInts(hid_t parent, const std::string& name, const std::string& file);
 
+// Dimension scales (docs/formats.md, "Dimensions"), the netCDF-4 convention, so that
+// xarray.open_dataset(FILE, engine="h5netcdf", group=GROUP) names every axis of a group's datasets
+// and gives its coordinates. Every scale lives in the group of the datasets it labels.
+// makeDimensionScale: the 1-d dataset `name` of parent becomes the coordinate of the dimension `name`.
+void makeDimensionScale(hid_t parent, const std::string& name);
+// Axis k of dataset `name` is the dimension scales[k] (each a dataset of parent made a scale).
+void attachDimensionScales(hid_t parent, const std::string& name, const std::vector<std::string>& scales);
+// A 1-d int64 coordinate first, first + 1, ..., first + n - 1 (units "1"), made a dimension scale.
+void writeIndexScale(hid_t parent, const std::string& name, hsize_t n, std::int64_t first = 0);
+// The dimension scale `component` of 3-vectors: the strings "x", "y", "z".
+void writeComponentScale(hid_t parent);
+
 // A chunked dataset whose first dimension grows by append() (rows of rowShape).
 class AppendableDataset {
  public:

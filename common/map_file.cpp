@@ -17,6 +17,18 @@ MapWriter::MapWriter(hid_t root, const MapGrid& grid) : maps_(h5::createGroup(ro
   h5::writeAttribute(g, "layout", std::string("velocity_z[n][m]: row n along z from the distributor, column m along x"));
 }
 
+void writeGridScales(hid_t group, const MapGrid& grid) {
+  std::vector<double> x(static_cast<std::size_t>(grid.nx)), z(static_cast<std::size_t>(grid.nz));
+  for (int m = 0; m < grid.nx; ++m) x[static_cast<std::size_t>(m)] = grid.centreX_m(m);
+  for (int n = 0; n < grid.nz; ++n) z[static_cast<std::size_t>(n)] = grid.centreZ_m(n);
+  h5::writeDoubles(group, "x", {x.size()}, x.data(), "m");
+  h5::writeDoubles(group, "z", {z.size()}, z.data(), "m");
+  h5::makeDimensionScale(group, "x");
+  h5::makeDimensionScale(group, "z");
+}
+
+void attachGridScales(hid_t group, const std::string& image) { h5::attachDimensionScales(group, image, {"z", "x"}); }
+
 void MapWriter::write(const VelocityMap& map) {
   if (!(map.grid == grid_)) throw std::logic_error("map " + map.method + " is on a different grid");
   h5::Handle g = h5::createGroup(maps_.get(), map.method);
@@ -29,6 +41,9 @@ void MapWriter::write(const VelocityMap& map) {
     h5::writeDoubles(g.get(), "weighted_sum", dims, map.weightedSum.data(), map.weightedSumUnits);
     h5::writeAttribute(g.get(), "weighted_sum_meaning", map.weightedSumMeaning);
   }
+  writeGridScales(g.get(), grid_);
+  for (const char* image : {"velocity_z", "weight", "weighted_sum"})
+    if (h5::exists(g.get(), image)) attachGridScales(g.get(), image);
   for (const auto& [k, v] : map.parameters) h5::writeAttribute(g.get(), k, v);
   for (const auto& [k, v] : map.textParameters) h5::writeAttribute(g.get(), k, v);
 }

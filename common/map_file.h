@@ -6,6 +6,7 @@
 //                                        so that maps of several runs merge exactly (see
 //                                        weighted_sum_meaning; average/averaging_methods.h)
 //   /maps/<method>             attributes: weight_meaning, weight_units, and method parameters
+//   /maps/<method>/x, z        (nx), (nz) m, pixel centres: the dimension scales of the maps
 // Root attributes: format = "fluidbed-mr maps", format_version, complete; plus /scene, /provenance.
 #pragma once
 
@@ -44,6 +45,11 @@ class MapWriter {
   h5::Handle maps_;
   MapGrid grid_;
 };
+
+// Writes the pixel centres x (nx) and z (nz), m, into group as the dimension scales of images
+// [n][m] on the grid (docs/formats.md, "Dimensions"); attachGridScales labels one such image.
+void writeGridScales(hid_t group, const MapGrid& grid);
+void attachGridScales(hid_t group, const std::string& image);
 
 // Writes the root format attributes of a map file.
 void writeMapFileHeader(hid_t root);

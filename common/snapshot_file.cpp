@@ -10,9 +10,40 @@
 namespace fbmr {
 
 // ------------------------------------------------------------------------------------------
+namespace {
+// Dimension scales (docs/formats.md, "Dimensions"): axis 0 of a group's growing datasets is the
+// coordinate `rows` (time, or window), then particle (index = id: messages list particles in id
+// order) and component.
+void labelParticleVectors(hid_t group, hsize_t particles, const std::vector<std::string>& vectors,
+                          const std::string& rows) {
+  h5::makeDimensionScale(group, rows);
+  h5::writeIndexScale(group, "particle", particles);
+  h5::writeComponentScale(group);
+  for (const auto& v : vectors) h5::attachDimensionScales(group, v, {rows, "particle", "component"});
+}
+
+void labelMrWindows(hid_t group, hsize_t particles) {
+  labelParticleVectors(group, particles, {"position"}, "time");
+  for (const char* perSample : {"window_start", "window_index", "sample_index"})
+    h5::attachDimensionScales(group, perSample, {"time"});
+  h5::makeDimensionScale(group, "window");
+  h5::attachDimensionScales(group, "velocity", {"window", "particle", "component"});
+}
+
+// The diagnostics' column `time`, where there is one, is the coordinate of the others.
+void labelDiagnosticsByTime(hid_t group, const std::vector<std::pair<std::string, double>>& columns) {
+  const auto isTime = [](const auto& c) { return c.first == "time"; };
+  if (std::none_of(columns.begin(), columns.end(), isTime)) return;
+  h5::makeDimensionScale(group, "time");
+  for (const auto& c : columns)
+    if (!isTime(c)) h5::attachDimensionScales(group, c.first, {"time"});
+}
+}  // namespace
+
 struct SnapshotFileWriter::Datasets {
   std::optional<h5::AppendableDataset> frameTime, framePosition, frameVelocity;
   std::optional<h5::AppendableDataset> mrTime, mrWindow, mrSample, mrWindowStart, mrPosition, mrVelocity;
+  std::optional<h5::AppendableDataset> mrVelocityWindow;  // the excitation number of each velocity row
   h5::Handle frames, mr, diagnostics;
   std::vector<h5::AppendableDataset> diagnosticColumns;
   std::uint64_t particles = 0;
@@ -44,6 +75,7 @@ void SnapshotFileWriter::appendDiagnostics(const std::vector<std::pair<std::stri
     for (std::size_t k = 0; k < values.size(); ++k)
       d.diagnosticColumns.emplace_back(d.diagnostics.get(), values[k].first, std::vector<hsize_t>{}, H5T_NATIVE_DOUBLE,
                                        units.at(k));
+    labelDiagnosticsByTime(d.diagnostics.get(), values);
   }
   if (values.size() != d.diagnosticColumns.size()) throw std::logic_error("diagnostic columns changed");
   for (std::size_t k = 0; k < values.size(); ++k) d.diagnosticColumns[k].append(&values[k].second);
@@ -65,6 +97,8 @@ void SnapshotFileWriter::write(const SnapshotView& m) {
       if (m.radius.empty()) throw std::logic_error("first recorded message must carry radii");
       radius_.assign(m.radius.begin(), m.radius.end());
       h5::writeDoubles(particles.get(), "radius", {n}, radius_.data(), "m");
+      h5::writeIndexScale(particles.get(), "particle", n);
+      h5::attachDimensionScales(particles.get(), "radius", {"particle"});
     }
     if (n != d.particles)
       throw IoError(file_.path() + ": particle count changed from " + std::to_string(d.particles) + " to " +
@@ -78,6 +112,7 @@ void SnapshotFileWriter::write(const SnapshotView& m) {
       d.frameTime.emplace(d.frames.get(), "time", std::vector<hsize_t>{}, H5T_NATIVE_DOUBLE, "s");
       d.framePosition.emplace(d.frames.get(), "position", std::vector<hsize_t>{d.particles, 3}, H5T_NATIVE_DOUBLE, "m");
       d.frameVelocity.emplace(d.frames.get(), "velocity", std::vector<hsize_t>{d.particles, 3}, H5T_NATIVE_DOUBLE, "m/s");
+      labelParticleVectors(d.frames.get(), d.particles, {"position", "velocity"}, "time");
     }
     d.frameTime->append(&m.header.time_s);
     d.framePosition->append(m.position.data());
@@ -97,6 +132,8 @@ void SnapshotFileWriter::write(const SnapshotView& m) {
       d.mrSample.emplace(d.mr.get(), "sample_index", std::vector<hsize_t>{}, H5T_NATIVE_INT64, "1");
       d.mrPosition.emplace(d.mr.get(), "position", std::vector<hsize_t>{d.particles, 3}, H5T_NATIVE_DOUBLE, "m");
       d.mrVelocity.emplace(d.mr.get(), "velocity", std::vector<hsize_t>{d.particles, 3}, H5T_NATIVE_DOUBLE, "m/s");
+      d.mrVelocityWindow.emplace(d.mr.get(), "window", std::vector<hsize_t>{}, H5T_NATIVE_INT64, "1");
+      labelMrWindows(d.mr.get(), d.particles);
     }
     const std::int64_t window = m.header.windowIndex, sample = m.header.sampleIndex;
     if ((sample == 0) != !m.velocity.empty())
@@ -106,7 +143,10 @@ void SnapshotFileWriter::write(const SnapshotView& m) {
     d.mrWindow->append(&window);
     d.mrSample->append(&sample);
     d.mrPosition->append(m.position.data());
-    if (!m.velocity.empty()) d.mrVelocity->append(m.velocity.data());
+    if (!m.velocity.empty()) {
+      d.mrVelocity->append(m.velocity.data());
+      d.mrVelocityWindow->append(&window);
+    }
     return;
   }
   // end

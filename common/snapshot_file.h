@@ -8,6 +8,9 @@
 //   /mr_windows/position   (S, N, 3)    m
 //   /mr_windows/velocity   (W, N, 3)    m/s, at each window's first sample
 //   /diagnostics/<name>    (D)          run diagnostics (DEM: kinetic energy, overlap, ...), optional
+//   /mr_windows/window     (W)          the excitation number of each velocity row
+//   particle (N), component ("x", "y", "z") in each group: with time and window, the dimension
+//   scales of the group's datasets (docs/formats.md, "Dimensions")
 //   /end (attributes frames, mr_samples, mr_windows, status, reason)
 // Root attributes: format = "fluidbed-mr snapshots", format_version, complete.
 // Replaying a recording yields exactly the messages that were published, in per-topic order.

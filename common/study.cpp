@@ -47,6 +47,7 @@ void writeStudyRecord(hid_t root, const StudyRecord& r) {
   if (!r.mergedFrom.empty()) h5::writeAttribute(g.get(), "merged_from", joined(r.mergedFrom, "\n"));
   std::vector<std::int64_t> held(r.held.begin(), r.held.end());
   h5::writeInts(g.get(), "members_held", {static_cast<hsize_t>(held.size())}, held.data(), "1");
+  h5::makeDimensionScale(g.get(), "members_held");
 }
 
 StudyRecord readStudyRecord(hid_t root, const std::string& path) {

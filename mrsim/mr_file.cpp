@@ -96,6 +96,20 @@ VelocityMap velocityMap(const SequenceParams& p, const Reconstruction& r) {
   return map;
 }
 
+// The axes of /mr (docs/formats.md, "Dimensions"): k-space [flow][line][readout sample], line l
+// holding phase-encode step l - nz/2; the images on the map grid's x and z.
+void writeDimensionScales(hid_t g, const MapGrid& grid, const KSpace& k) {
+  h5::makeDimensionScale(g, "flow_gradient_t_m");
+  h5::writeIndexScale(g, "phase_encode_step", static_cast<hsize_t>(k.nz), -static_cast<std::int64_t>(k.nz / 2));
+  h5::writeIndexScale(g, "readout_sample", static_cast<hsize_t>(k.nx));
+  for (const char* cube : {"kspace_re", "kspace_im"})
+    h5::attachDimensionScales(g, cube, {"flow_gradient_t_m", "phase_encode_step", "readout_sample"});
+  h5::attachDimensionScales(g, "line_visits", {"phase_encode_step"});
+  writeGridScales(g, grid);
+  for (const char* image : {"magnitude", "phase_plus", "phase_minus", "aliased_fraction", "signal_weight",
+                            "aliased_weight"})
+    attachGridScales(g, image);
+}
 }  // namespace
 
 void writeResult(const std::string& path, const Scene& scene, const Provenance& provenance,
@@ -125,6 +139,7 @@ void writeResult(const std::string& path, const Scene& scene, const Provenance& 
   const auto& aw = stats.aliasedWeight.empty() ? zeros : stats.aliasedWeight;
   h5::writeDoubles(g.get(), "signal_weight", image, sw.data(), "m^3");
   h5::writeDoubles(g.get(), "aliased_weight", image, aw.data(), "m^3");
+  writeDimensionScales(g.get(), params.grid, k);
   g = h5::Handle();
   file.commit();
 }

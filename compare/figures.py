@@ -10,9 +10,9 @@ Draws time-averaged axial velocity maps the way the paper (Boyce et al. 2013, In
 Usage:
   figures.py --out DIR --zmax-m 0.04 --bed-radius-m 0.022 --reference FILE.h5:METHOD FILE.h5:METHOD [...]
 
-Reads map files in the layout of common/map_file.h (format "fluidbed-mr maps", version 1, complete = 1).
-On bad input it exits with status 2 and one line on stderr naming the file/method and the problem.
-Needs only numpy, h5py and matplotlib (Agg).
+Reads map files with the project's reader, python/fluidbed_mr (format "fluidbed-mr maps", version 1,
+complete = 1). On bad input it exits with status 2 and one line on stderr naming the file/method and
+the problem. Needs only numpy, h5py and matplotlib (Agg).
 """
 
 import argparse
@@ -29,8 +29,10 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402  (after the backend is chosen)
 
-MAP_FORMAT = "fluidbed-mr maps"
-MAP_FORMAT_VERSION = 1
+# The one reader of the stages' files, python/fluidbed_mr (docs/formats.md).
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.realpath(__file__)), os.pardir, "python"))
+from fluidbed_mr import FormatError, VelocityMap, load_map as read_map  # noqa: E402
+
 FIELD_TOP_M = 0.047          # the paper's field of view along z (Figures 4-5 captions)
 PROFILE_HEIGHTS_M = (0.020, 0.035)  # horizontal slices of Figure 6b and 6c
 DPI = 150
@@ -44,44 +46,18 @@ class FiguresError(Exception):
     """Bad input; the message is the one line printed on stderr."""
 
 
-@dataclass(frozen=True)
-class Grid:
-    """The map grid of common/map_grid.h: pixel edges meet the axis (x = 0) and the distributor (z = 0)."""
-
-    nx: int
-    nz: int
-    pixel_x_m: float
-    pixel_z_m: float
-    origin_x_m: float
-    origin_z_m: float
-
-    def x_centres_m(self):
-        return (np.arange(self.nx) - 0.5 * (self.nx - 1)) * self.pixel_x_m
-
-    def z_centres_m(self):
-        return self.origin_z_m + (np.arange(self.nz) + 0.5) * self.pixel_z_m
-
-    def same_as(self, other):
-        ints = (self.nx, self.nz) == (other.nx, other.nz)
-        mine = (self.pixel_x_m, self.pixel_z_m, self.origin_x_m, self.origin_z_m)
-        theirs = (other.pixel_x_m, other.pixel_z_m, other.origin_x_m, other.origin_z_m)
-        return ints and all(math.isclose(a, b, rel_tol=1e-9, abs_tol=1e-12) for a, b in zip(mine, theirs))
-
-    def describe(self):
-        return f"{self.nx} x {self.nz} pixels of {self.pixel_x_m * 1e3:g} mm x {self.pixel_z_m * 1e3:g} mm"
-
-
 @dataclass
-class VelocityMap:
-    path: str
-    method: str
-    grid: Grid
-    v: np.ndarray  # (nz, nx) m/s, NaN where undefined
+class ShownMap:
+    """A map as a figure shows it: the map (fluidbed_mr.maps.VelocityMap) and its panel label."""
+
+    map: VelocityMap
     label: str = ""
 
-    @property
-    def spec(self):
-        return f"{self.path}:{self.method}"
+    path = property(lambda self: self.map.path)
+    method = property(lambda self: self.map.method)
+    grid = property(lambda self: self.map.grid)
+    v = property(lambda self: self.map.velocity_z)  # (nz, nx) m/s, NaN where undefined
+    spec = property(lambda self: self.map.spec)
 
 
 # ----------------------------------------------------------------------------------------- input
@@ -115,74 +91,12 @@ def split_spec(spec):
     return path, method
 
 
-def text_attr(attrs, name):
-    value = attrs.get(name)
-    if isinstance(value, np.ndarray) and value.size == 1:
-        value = value.reshape(()).item()
-    return value.decode("utf-8", "replace") if isinstance(value, (bytes, np.bytes_)) else value
-
-
-def int_attr(attrs, name, where):
-    if name not in attrs:
-        raise FiguresError(f"{where}: missing attribute '{name}'")
-    return int(np.asarray(attrs[name]).reshape(()))
-
-
-def float_attr(attrs, name, where):
-    if name not in attrs:
-        raise FiguresError(f"{where}: missing attribute '{name}'")
-    return float(np.asarray(attrs[name]).reshape(()))
-
-
-def check_header(f, path):
-    """Rejects files that are not complete fluidbed-mr map files of the supported version."""
-    if text_attr(f.attrs, "format") != MAP_FORMAT:
-        raise FiguresError(f"{path}: not a fluidbed-mr map file (format attribute is not '{MAP_FORMAT}')")
-    version = int_attr(f.attrs, "format_version", path)
-    if version != MAP_FORMAT_VERSION:
-        raise FiguresError(f"{path}: map format version {version} is not supported (this reads {MAP_FORMAT_VERSION})")
-    if "complete" not in f.attrs or int_attr(f.attrs, "complete", path) != 1:
-        raise FiguresError(f"{path}: incomplete file (complete != 1: the run that wrote it did not finish)")
-
-
-def read_grid(f, path):
-    if "maps" not in f:
-        raise FiguresError(f"{path}: no /maps group")
-    attrs, where = f["maps"].attrs, f"{path}: /maps"
-    grid = Grid(int_attr(attrs, "nx", where), int_attr(attrs, "nz", where),
-                float_attr(attrs, "pixel_x_m", where), float_attr(attrs, "pixel_z_m", where),
-                float_attr(attrs, "origin_x_m", where), float_attr(attrs, "origin_z_m", where))
-    if grid.nx <= 0 or grid.nz <= 0 or not (grid.pixel_x_m > 0 and grid.pixel_z_m > 0):
-        raise FiguresError(f"{where}: invalid grid attributes ({grid.describe()})")
-    return grid
-
-
-def read_velocity(f, path, method, grid):
-    maps = f["maps"]
-    if method not in maps:
-        raise FiguresError(f"{path}: no map '{method}' (maps in file: {', '.join(sorted(maps)) or 'none'})")
-    for name in ("velocity_z", "weight"):
-        if name not in maps[method]:
-            raise FiguresError(f"{path}:{method}: missing dataset /maps/{method}/{name}")
-        if maps[method][name].shape != (grid.nz, grid.nx):
-            raise FiguresError(f"{path}:{method}: /maps/{method}/{name} has shape {maps[method][name].shape}, "
-                               f"the grid is (nz, nx) = ({grid.nz}, {grid.nx})")
-    return np.asarray(maps[method]["velocity_z"][()], dtype=float)
-
-
 def load_map(spec):
-    import h5py  # here, so that argument errors need no HDF5
-
     path, method = split_spec(spec)
-    if not os.path.isfile(path):
-        raise FiguresError(f"{path}: no such file (for map '{method}')")
     try:
-        with h5py.File(path, "r") as f:
-            check_header(f, path)
-            grid = read_grid(f, path)
-            return VelocityMap(path, method, grid, read_velocity(f, path, method, grid))
-    except OSError as e:
-        raise FiguresError(f"{path}: cannot read as HDF5 ({e})") from None
+        return ShownMap(read_map(path, method))
+    except FormatError as e:
+        raise FiguresError(str(e)) from None
 
 
 def load_maps(reference_spec, specs):

@@ -1,2 +1,3 @@
-# The Python side: xarray opens the stages' outputs.
+# The Python side: xarray opens the stages' outputs; the fluidbed_mr reader (python/) reads them.
 fbmr_add_script_test(NAME python_xarray_outputs SCRIPT tests/python/xarray_outputs_test.sh TIMEOUT 300)
+fbmr_add_script_test(NAME python_reader SCRIPT tests/python/reader_test.sh TIMEOUT 300)

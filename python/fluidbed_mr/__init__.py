@@ -1,5 +1,5 @@
 """Readers for the files the fluidbed-mr stages write (docs/formats.md): recordings, map files and
-mrsim outputs, as numpy arrays.
+mrsim outputs, as numpy arrays; the command `python3 -m fluidbed_mr.xdmf` writes ParaView sidecars.
 
 From the source tree: PYTHONPATH=python /usr/bin/python3 -c "import fluidbed_mr". Needs numpy and
 h5py (matplotlib for the plots).

@@ -12,6 +12,7 @@
 #include <fstream>
 
 #include "common/errors.h"
+#include "common/format.h"
 #include "common/h5.h"
 #include "common/map_file.h"
 #include "common/message_io.h"
@@ -68,20 +69,28 @@ void addOptions(cxxopts::Options& o) {
       "zmax-m", "compare pixels with centre z <= zmax (paper: 40 mm)", cxxopts::value<double>()->default_value("0.04"))(
       "bed-radius-m", "compare pixels with centre |x| < radius (default: the reference scene's bed)",
       cxxopts::value<double>())("csv", "write the table as CSV to FILE", cxxopts::value<std::string>())(
-      "figures", "write PNG figures into DIR", cxxopts::value<std::string>());
+      "figures", "write PNG figures into DIR: maps, differences, profiles and the table as bars",
+      cxxopts::value<std::string>());
   o.parse_positional({"maps"});
   o.positional_help("FILE.h5[:METHOD] ...");
 }
 
+// The figures of figures.py, with the table's values (one per map, m^2/s^2) for its Table 5 chart.
 void writeFigures(const std::string& dir, const std::string& reference, const std::vector<std::string>& maps,
-                  double zMax, double bedRadius) {
+                  const std::vector<double>& squaredDifference_m2_s2, std::size_t pixels, double zMax,
+                  double bedRadius) {
   std::error_code ec;
   std::filesystem::create_directories(dir, ec);
   if (ec) throw IoError("--figures " + dir + ": cannot create the directory: " + ec.message());
   // Values joined to their options and `--` before the maps: a file named like an option
   // ("--out=X.h5") stays a file name.
   std::vector<std::string> args = {FBMR_PYTHON, FBMR_FIGURES_SCRIPT, "--out=" + dir, "--zmax-m=" + std::to_string(zMax),
-                                   "--bed-radius-m=" + std::to_string(bedRadius), "--reference=" + reference, "--"};
+                                   "--bed-radius-m=" + std::to_string(bedRadius), "--reference=" + reference};
+  std::string table;
+  for (double d : squaredDifference_m2_s2) table += (table.empty() ? "" : ",") + formatted("%.17g", d);
+  args.push_back("--squared-difference-m2-s2=" + table);
+  args.push_back("--pixels=" + std::to_string(pixels));
+  args.push_back("--");
   for (const auto& m : maps) args.push_back(m);
   std::vector<char*> argv;
   for (auto& a : args) argv.push_back(a.data());
@@ -205,8 +214,12 @@ void run(StageEnv& env) {
   if (a.count("csv")) writeCsv(a["csv"].as<std::string>(), rows, reference, zMax, bedRadius);
   if (a.count("figures")) {
     std::vector<std::string> figureArgs;
-    for (const auto& r : rows) figureArgs.push_back(r.file + ":" + r.method);
-    writeFigures(a["figures"].as<std::string>(), reference, figureArgs, zMax, bedRadius);
+    std::vector<double> squaredDifference_m2_s2;
+    for (const auto& r : rows) {
+      figureArgs.push_back(r.file + ":" + r.method);
+      squaredDifference_m2_s2.push_back(r.d.meanSquare_m2_s2);
+    }
+    writeFigures(a["figures"].as<std::string>(), reference, figureArgs, squaredDifference_m2_s2, n, zMax, bedRadius);
   }
 }
 

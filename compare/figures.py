@@ -6,9 +6,12 @@ Draws time-averaged axial velocity maps the way the paper (Boyce et al. 2013, In
   maps.png        all maps side by side on one symmetric colour scale   (paper Figure 5)
   difference.png  each map minus the reference, comparison region z <= zmax marked   (paper Figure 4c)
   profiles.png    v_z on the axis vs z, and v_z vs x at z = 20 mm and 35 mm   (paper Figure 6)
+  table5.png      compare's squared differences (paper Table 5) as bars on a log scale, with
+                  --squared-difference-m2-s2 (compare passes its table)
 
 Usage:
-  figures.py --out DIR --zmax-m 0.04 --bed-radius-m 0.022 --reference FILE.h5:METHOD FILE.h5:METHOD [...]
+  figures.py --out DIR --zmax-m 0.04 --bed-radius-m 0.022 --reference FILE.h5:METHOD
+             [--squared-difference-m2-s2 D1,D2,... --pixels N] FILE.h5:METHOD [...]
 
 Reads map files with the project's reader, python/fluidbed_mr (format "fluidbed-mr maps", version 1,
 complete = 1). On bad input it exits with status 2 and one line on stderr naming the file/method and
@@ -18,6 +21,7 @@ the problem. Needs only numpy, h5py and matplotlib (Agg).
 import argparse
 import math
 import os
+import re
 import sys
 import warnings
 from dataclasses import dataclass
@@ -28,6 +32,7 @@ import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402  (after the backend is chosen)
+from matplotlib.ticker import MaxNLocator  # noqa: E402
 
 # The one reader of the stages' files, python/fluidbed_mr (docs/formats.md).
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.realpath(__file__)), os.pardir, "python"))
@@ -39,6 +44,9 @@ DPI = 150
 NAN_GREY = "0.72"
 MAP_CMAP = "RdBu_r"
 DIFF_CMAP = "PuOr_r"
+TABLE_METADATA_KEY = "fluidbed-mr squared_difference_m2_s2"
+TITLE_FONT_PT = 10
+MIN_TITLE_FONT_PT = 6
 MARKERS = ("D", "s", "o", "^", "v", "<", ">", "p", "h", "*", "X", "P")
 
 
@@ -74,13 +82,31 @@ def parse_args(argv):
     p.add_argument("--zmax-m", type=float, required=True, help="top of the comparison region, m")
     p.add_argument("--bed-radius-m", type=float, required=True, help="bed radius, m (maps are cropped to it)")
     p.add_argument("--reference", required=True, metavar="FILE.h5:METHOD", help="map the others are compared to")
+    p.add_argument("--squared-difference-m2-s2", metavar="D1,D2,...",
+                   help="compare's Table 5 values, one per map in their order: draws table5.png")
+    p.add_argument("--pixels", type=int, help="the pixel count N of those values (eq 12)")
     p.add_argument("maps", nargs="+", metavar="FILE.h5:METHOD", help="maps to compare with the reference")
     args = p.parse_args(argv)
+    args.table = parse_table(args.squared_difference_m2_s2, args.maps)
     for name in ("zmax_m", "bed_radius_m"):
         value = getattr(args, name)
         if not (math.isfinite(value) and value > 0):
             raise FiguresError(f"arguments: --{name.replace('_', '-')} must be positive (got {value})")
     return args
+
+
+def parse_table(text, maps):
+    """The --squared-difference-m2-s2 values, one finite value >= 0 per map, or None."""
+    if text is None:
+        return None
+    try:
+        values = [float(v) for v in text.split(",")]
+    except ValueError:
+        raise FiguresError(f"arguments: --squared-difference-m2-s2 '{text}' is not a list of numbers") from None
+    if len(values) != len(maps) or not all(math.isfinite(v) and v >= 0 for v in values):
+        raise FiguresError(f"arguments: --squared-difference-m2-s2 needs {len(maps)} finite values >= 0 "
+                           f"(one per map), got '{text}'")
+    return values
 
 
 def split_spec(spec):
@@ -120,14 +146,18 @@ def plain_text(text):
     return text.replace("$", r"\$")
 
 
-def assign_labels(maps):
-    """Method name; the file stem is added where two maps share a method name."""
+def labels_for(pairs):
+    """Method name; the file stem is added where two of the (path, method) pairs share a method name."""
     counts = {}
-    for m in maps:
-        counts[m.method] = counts.get(m.method, 0) + 1
-    for m in maps:
-        stem = os.path.splitext(os.path.basename(m.path))[0]
-        m.label = plain_text(f"{m.method} ({stem})" if counts[m.method] > 1 else m.method)
+    for _, method in pairs:
+        counts[method] = counts.get(method, 0) + 1
+    stem = lambda path: os.path.splitext(os.path.basename(path))[0]  # noqa: E731
+    return [plain_text(f"{method} ({stem(path)})" if counts[method] > 1 else method) for path, method in pairs]
+
+
+def assign_labels(maps):
+    for m, label in zip(maps, labels_for([(m.path, m.method) for m in maps])):
+        m.label = label
 
 
 # ------------------------------------------------------------------------------------- geometry
@@ -202,7 +232,9 @@ def draw_panels(images, titles, view, cmap, limit, colorbar_label, suptitle):
     for ax, image, title in zip(axes.flat, images, titles):
         im = ax.imshow(image, origin="lower", extent=view.extent_mm, cmap=cmap, vmin=-limit, vmax=limit,
                        interpolation="nearest")
-        ax.set_title(title, fontsize=10)
+        ax.set_title(title, fontsize=TITLE_FONT_PT)
+    # Ticks about 0.4 inch apart on an image drawn about 2.6 inches high (shared by all panels).
+    axes.flat[0].xaxis.set_major_locator(MaxNLocator(nbins=max(2, min(6, int(panel_w / 2.9 * 2.6 / 0.4)))))
     for ax in axes.flat[len(images):]:
         ax.set_visible(False)
     for ax in axes.flat[max(0, len(images) - ncols):len(images)]:  # the lowest panel of each column
@@ -213,19 +245,60 @@ def draw_panels(images, titles, view, cmap, limit, colorbar_label, suptitle):
     bar = fig.colorbar(im, ax=axes, shrink=0.9, aspect=25, pad=0.02)
     bar.set_label(colorbar_label)
     fig.suptitle(suptitle, fontsize=11)
+    fit_titles(fig, axes.flat[:len(images)], ncols)
     return fig, axes
 
 
+def wrap_label(text, width):
+    """Each line of text broken into lines of at most `width` characters where it can be: after an
+    underscore or at a space (a method name like particle_volume_gaussian breaks at its parts)."""
+    lines = []
+    for line in text.split("\n"):
+        current = ""
+        for piece in re.findall(r"[^_\s]+_?|_|\s+", line):
+            if current.strip() and len(current) + len(piece.rstrip()) > width:
+                lines.append(current.rstrip())
+                current = piece.lstrip()
+            else:
+                current += piece
+        lines.append(current.rstrip())
+    return "\n".join(lines)
+
+
+def fit_titles(fig, axes, ncols):
+    """Every panel title narrower than its column's share of the figure, so that neighbouring titles
+    never meet on a narrow bed: wrapped first, then set smaller (down to MIN_TITLE_FONT_PT)."""
+    fig.canvas.draw()
+    renderer = fig.canvas.get_renderer()
+    column_px = 0.92 * fig.bbox.width / ncols
+    for ax in axes:
+        title, text = ax.title, ax.title.get_text()
+        char_px = 0.6 * TITLE_FONT_PT * fig.dpi / 72
+        title.set_text(wrap_label(text, max(8, int(column_px / char_px))))
+        size = TITLE_FONT_PT
+        while title.get_window_extent(renderer).width > column_px and size > MIN_TITLE_FONT_PT:
+            size -= 0.5
+            title.set_fontsize(size)
+
+
 def plot_maps(maps, reference, view, out_dir):
+    return save(maps_figure(maps, reference, view), out_dir, "maps.png")
+
+
+def maps_figure(maps, reference, view):
     """All maps side by side on one shared symmetric colour scale, like the paper's Figure 5."""
     images = [view.crop(m.v) for m in maps]
     titles = [m.label + ("\n(reference)" if m is reference else "") for m in maps]
     fig, _ = draw_panels(images, titles, view, colormap(MAP_CMAP), symmetric_limit(images),
                          "axial velocity $v_z$ (m/s)", "Time-averaged axial particle velocity (grey: undefined)")
-    return save(fig, out_dir, "maps.png")
+    return fig
 
 
 def plot_differences(reference, others, view, zmax_m, out_dir):
+    return save(difference_figure(reference, others, view, zmax_m), out_dir, "difference.png")
+
+
+def difference_figure(reference, others, view, zmax_m):
     """Each map minus the reference on a symmetric diverging scale, like the paper's Figure 4c,
     with a dashed line at z = zmax bounding the comparison region (Table 5)."""
     images = [view.crop(m.v - reference.v) for m in others]
@@ -237,7 +310,7 @@ def plot_differences(reference, others, view, zmax_m, out_dir):
     if zmax_m * 1e3 < view.extent_mm[3]:  # above the field shown, the whole panel is compared
         for ax in axes.flat[:len(images)]:
             ax.axhline(zmax_m * 1e3, color="k", linestyle="--", linewidth=1.2)
-    return save(fig, out_dir, "difference.png")
+    return fig
 
 
 def line_style(index, is_reference):
@@ -316,9 +389,41 @@ def plot_profiles(maps, reference, view, zmax_m, out_dir):
     return save(fig, out_dir, "profiles.png")
 
 
-def save(fig, out_dir, name):
+def table_figure(specs, values, reference_label, zmax_m, pixels):
+    """compare's Table 5 as a bar chart on a log scale: the squared velocity difference of each map
+    from the reference (eq 11-12). A value of 0 (the reference itself) has no bar; it is written."""
+    labels = labels_for([split_spec(s) for s in specs])
+    values = np.array(values, dtype=float)
+    fig, ax = plt.subplots(figsize=(max(6.8, 0.9 * len(values) + 2.5), 4.8), layout="constrained")
+    positions = np.arange(len(values))
+    bars = ax.bar(positions, np.where(values > 0, values, np.nan), color="0.35", width=0.6)
+    ax.set_yscale("log")
+    positive = values[values > 0]
+    if positive.size:
+        ax.set_ylim(positive.min() / 3, positive.max() * 3)
+    ax.set_xlim(-0.6, len(values) - 0.4)
+    for x, v in zip(positions, values):
+        ax.annotate(f"{v:.3g}", (x, v if v > 0 else 0), xycoords=("data", "data" if v > 0 else "axes fraction"),
+                    xytext=(0, 3), textcoords="offset points", ha="center", va="bottom", fontsize=9)
+    ax.set_xticks(positions, [wrap_label(label, 16) for label in labels], fontsize=9)
+    ax.set_ylabel(r"$\overline{\Delta v^2}$ (m$^2$/s$^2$)")
+    n_text = f", N = {pixels} pixels" if pixels is not None else ""
+    ax.set_title(f"Squared velocity difference from {reference_label}\n(paper Table 5, eq 11-12): "
+                 f"pixels with z ≤ {zmax_m * 1e3:g} mm inside the bed{n_text}", fontsize=10)
+    ax.grid(True, axis="y", which="both", alpha=0.3)
+    drawn = [b.get_height() if np.isfinite(b.get_height()) else 0.0 for b in bars]
+    return fig, drawn
+
+
+def plot_table(args, reference, out_dir):
+    fig, drawn = table_figure(args.maps, args.table, reference.label, args.zmax_m, args.pixels)
+    # The drawn bar heights (m^2/s^2) in the PNG's text chunk, so that a test can read them back.
+    return save(fig, out_dir, "table5.png", {TABLE_METADATA_KEY: ",".join(repr(v) for v in drawn)})
+
+
+def save(fig, out_dir, name, metadata=None):
     path = os.path.join(out_dir, name)
-    fig.savefig(path, dpi=DPI)
+    fig.savefig(path, dpi=DPI, metadata=metadata)
     plt.close(fig)
     return path
 
@@ -334,9 +439,12 @@ def make_figures(args):
         os.makedirs(args.out, exist_ok=True)
     except OSError as e:
         raise FiguresError(f"{args.out}: cannot create the output directory ({e.strerror})") from None
-    return [plot_maps(maps, reference, view, args.out),
-            plot_differences(reference, others, view, args.zmax_m, args.out),
-            plot_profiles(maps, reference, view, args.zmax_m, args.out)]
+    written = [plot_maps(maps, reference, view, args.out),
+               plot_differences(reference, others, view, args.zmax_m, args.out),
+               plot_profiles(maps, reference, view, args.zmax_m, args.out)]
+    if args.table is not None:
+        written.append(plot_table(args, reference, args.out))
+    return written
 
 
 def main(argv=None):

@@ -1,5 +1,6 @@
 """Readers for the files the fluidbed-mr stages write (docs/formats.md): recordings, map files and
-mrsim outputs, as numpy arrays; the command `python3 -m fluidbed_mr.xdmf` writes ParaView sidecars.
+mrsim outputs, as numpy arrays; commands `python3 -m fluidbed_mr.xdmf` (ParaView sidecars) and
+`python3 -m fluidbed_mr.plot_diagnostics` (a run's diagnostics against time).
 
 From the source tree: PYTHONPATH=python /usr/bin/python3 -c "import fluidbed_mr". Needs numpy and
 h5py (matplotlib for the plots).

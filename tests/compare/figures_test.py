@@ -4,11 +4,15 @@
 Usage: figures_test.py BUILD_DIR SOURCE_DIR      exit status 0 on pass
 
 Builds small synthetic map files with h5py (a gulf-stream map V(1 - 2 r^2/R^2) and a plug-flow map,
-both with NaN pixels), runs figures.py on them and checks the three PNGs; then checks that bad input
-(missing file, missing map, incomplete file, different grids) fails with one line on stderr.
+both with NaN pixels), runs figures.py on them and checks the three PNGs and the Table 5 bar chart
+(its drawn bar heights, stored in the PNG, are the values given); then checks that bad input
+(missing file, missing map, incomplete file, different grids) fails with one line on stderr; and
+that on a narrow bed (4 pixels across, long labels) no two panel titles meet.
 Set FIGURES_TEST_KEEP=DIR to keep the files it makes in DIR.
 """
 
+import importlib.util
+import itertools
 import os
 import subprocess
 import sys
@@ -88,9 +92,9 @@ def make_inputs(tmp):
     return paths
 
 
-def run_figures(source_dir, out, reference, *maps):
+def run_figures(source_dir, out, reference, *maps, table=()):
     cmd = [PYTHON, os.path.join(source_dir, "compare", "figures.py"), "--out", out,
-           "--zmax-m", str(ZMAX_M), "--bed-radius-m", str(BED_RADIUS_M), "--reference", reference, *maps]
+           "--zmax-m", str(ZMAX_M), "--bed-radius-m", str(BED_RADIUS_M), "--reference", reference, *table, *maps]
     return subprocess.run(cmd, capture_output=True, text=True, timeout=300)
 
 
@@ -115,6 +119,59 @@ def check_success(paths, source_dir, out):
     check_png(expected[0], 1200, 400)
     check_png(expected[1], 800, 400)
     check_png(expected[2], 900, 1200)
+
+
+def png_text(path):
+    from PIL import Image
+
+    with Image.open(path) as image:
+        return dict(image.text)
+
+
+def check_table(paths, source_dir, out):
+    values = [3.25e-4, 1.5e-2, 0.0]
+    specs = [paths["gulf"] + ":particle_tophat", paths["plug"] + ":mr_type", paths["gulf"] + ":mr_type"]
+    r = run_figures(source_dir, out, paths["gulf"] + ":mr_type", *specs,
+                    table=("--squared-difference-m2-s2", ",".join(repr(v) for v in values), "--pixels", "1234"))
+    check(r.returncode == 0, f"figures.py with a table succeeds (rc {r.returncode}, {r.stderr.strip()[-300:]})")
+    path = os.path.join(out, "table5.png")
+    check(path in r.stdout.split(), "table5.png is listed")
+    check_png(path, 700, 600)
+    drawn = png_text(path).get("fluidbed-mr squared_difference_m2_s2", "")
+    check([float(v) for v in drawn.split(",") if v] == values, f"the bars drawn are the values given ({drawn})")
+    bad = run_figures(source_dir, out, paths["gulf"] + ":mr_type", *specs[:2], table=("--squared-difference-m2-s2", "1e-3"))
+    check(bad.returncode == 2 and "one per map" in bad.stderr, "a table of the wrong length: exit 2, one line")
+
+
+def check_narrow_layout(source_dir):
+    """Four difference panels of a bed 4 pixels across, labels with file stems: the titles never overlap."""
+    sys.path.insert(0, os.path.join(source_dir, "python"))
+    spec = importlib.util.spec_from_file_location("figures", os.path.join(source_dir, "compare", "figures.py"))
+    figures = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(figures)
+    from fluidbed_mr import Grid, VelocityMap
+
+    grid = Grid(4, 64, 0.94e-3, 1.04e-3, -2 * 0.94e-3, 0.0)
+    rng = np.random.default_rng(3)
+
+    def shown(path, method):
+        v = rng.normal(0, 0.05, (grid.nz, grid.nx))
+        return figures.ShownMap(VelocityMap(path, method, grid, v, np.ones_like(v)))
+
+    reference = shown("/d/mr.h5", "mr_type")
+    others = [shown(f"/d/member_{k}.h5", m) for m in ("particle_volume_gaussian", "particle_tophat")
+              for k in ("one", "two")]
+    figures.assign_labels([reference] + others)
+    view = figures.make_view(grid, 2 * 0.94e-3)
+    for name, fig in (("difference", figures.difference_figure(reference, others, view, ZMAX_M)),
+                      ("maps", figures.maps_figure([reference] + others, reference, view))):
+        fig.canvas.draw()
+        renderer = fig.canvas.get_renderer()
+        boxes = [ax.title.get_window_extent(renderer) for ax in fig.axes if ax.get_title()]
+        meeting = [(a, b) for a, b in itertools.combinations(range(len(boxes)), 2) if boxes[a].overlaps(boxes[b])]
+        inside = all(b.x0 >= 0 and b.x1 <= fig.bbox.width for b in boxes)
+        check(len(boxes) >= 4 and not meeting and inside,
+              f"narrow bed, {name}: {len(boxes)} panel titles, none meet ({meeting}), all inside the figure")
 
 
 def check_failure(source_dir, out, what, needles, reference, *maps):
@@ -147,6 +204,8 @@ def main(argv):
         paths = make_inputs(work)
         check_success(paths, source_dir, os.path.join(work, "figures"))
         check_failures(paths, source_dir, os.path.join(work, "figures_bad"))
+        check_table(paths, source_dir, os.path.join(work, "figures_table"))
+        check_narrow_layout(source_dir)
     print(f"{len(FAILURES)} failure(s)" if FAILURES else "all passed")
     return 1 if FAILURES else 0
 

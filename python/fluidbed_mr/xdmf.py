@@ -6,7 +6,8 @@ A temporal collection of Polyvertex grids, one per frame of /frames (Time = /fra
 point a particle with its id (/particles/particle: frames list the particles in id order),
 radius (/particles/radius, m) and velocity (/frames/velocity, m/s). The heavy data stays in the
 recording: every frame references rows of its datasets by hyperslab, so the sidecar is small and
-ParaView (File > Open, "Xdmf3 Reader") reads the particles straight from the HDF5 file. Glyph
+ParaView (File > Open, "XDMF Reader"; ParaView 5.11's Xdmf3 readers do not read the hyperslabs)
+reads the particles straight from the HDF5 file. Glyph
 filter with scale array "radius" (scale factor 2) draws the spheres.
 
 The sidecar is written as FILE.xmf.partial and renamed when complete; a recording cut short or

@@ -3,6 +3,7 @@
 # Usage: scripts/setup.sh            (idempotent; skips apt when everything is present)
 #        BUILD_DIR=build-debug BUILD_TYPE=Debug scripts/setup.sh
 #        WITH_SLURM=1 scripts/setup.sh   (also slurm-wlm and munge, for scripts/slurm-local.sh)
+#        WITH_PARAVIEW=1 scripts/setup.sh   (also python3-paraview, for the long test python_paraview)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -23,6 +24,9 @@ packages=(
 # Optional: a one-node Slurm cluster (scripts/slurm-local.sh) for the `long` test of the study's
 # --slurm mode; no default test needs it. WITH_SLURM=1 scripts/setup.sh installs it.
 if [[ ${WITH_SLURM:-0} == 1 ]]; then packages+=(slurm-wlm munge); fi
+# Optional: ParaView's Python module (about 110 packages), for the `long` test that opens the
+# recordings' XDMF sidecars with ParaView's own reader.
+if [[ ${WITH_PARAVIEW:-0} == 1 ]]; then packages+=(python3-paraview); fi
 
 missing=()
 for p in "${packages[@]}"; do

@@ -4,5 +4,5 @@ fbmr_add_script_test(NAME python_xarray_outputs SCRIPT tests/python/xarray_outpu
 fbmr_add_script_test(NAME python_reader SCRIPT tests/python/reader_test.sh TIMEOUT 600)
 fbmr_add_script_test(NAME python_xdmf SCRIPT tests/python/xdmf_test.sh TIMEOUT 600)
 fbmr_add_script_test(NAME python_plot_diagnostics SCRIPT tests/python/plot_diagnostics_test.sh TIMEOUT 600)
-# Needs Debian's python3-paraview (ParaView's own XDMF reader); a minute alone.
+# Needs Debian's python3-paraview (WITH_PARAVIEW=1 scripts/setup.sh: ParaView's own XDMF reader); a minute alone.
 fbmr_add_script_test(NAME python_paraview SCRIPT tests/python/paraview_test.sh TIMEOUT 600 LABELS long)

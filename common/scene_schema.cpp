@@ -66,7 +66,12 @@ std::vector<KeySpec> buildSchema() {
            "kinematic: particles fill z in [0, bed_height) and wrap periodically, m"),
 
       // --- [contact] (paper Table 2; meaning of the damping values: docs/physics.md 2.3) -----------
-      choice("contact.model", "hertz_tsuji", {"hertz_tsuji"}, "normal + tangential contact model"),
+      choice("contact.model", "hertz_tsuji", {"hertz_tsuji", "linear_spring_dashpot"},
+             "normal + tangential contact law (docs/physics.md 2; the linear law: 2.6)"),
+      real("contact.restitution", 0.972, {0.0, 1.0, false, true},
+           "linear_spring_dashpot: coefficient of restitution that sets its dashpot (hertz_tsuji: contact.normal_damping)"),
+      real("contact.characteristic_velocity_m_s", 0.5, positive(),
+           "linear_spring_dashpot: impact speed at which its spring gives Hertz's peak overlap, m/s"),
       real("contact.youngs_modulus_pa", 1.2e8, positive(), "Young's modulus, Pa"),
       real("contact.poisson_ratio", 0.33, halfOpen(0.0, 0.5), "Poisson's ratio"),
       real("contact.friction", 0.1, nonNegative(), "Coulomb sliding friction coefficient"),

@@ -1,5 +1,7 @@
 add_library(fbmr_dem
+  dem/contact/contact_laws.cpp
   dem/contact_forces.cpp
+  dem/contact_time_step.cpp
   dem/dem_config.cpp
   dem/dem_system.cpp
   dem/neighbour_list.cpp

@@ -1,5 +1,6 @@
 #include "simulate/run_dem.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <memory>
@@ -11,7 +12,8 @@
 #include "common/output_paths.h"
 #include "common/progress.h"
 #include "simulate/coupling/fluid_coupling.h"
-#include "simulate/dem/contact/hertz_tsuji.h"
+#include "simulate/dem/contact/contact_laws.h"
+#include "simulate/dem/contact_time_step.h"
 #include "simulate/dem/dem_system.h"
 #include "simulate/dem/packing.h"
 #include "simulate/dem/state_file.h"
@@ -61,14 +63,12 @@ void pack(const ParticleState& s, std::vector<double>& position, std::vector<dou
 }
 
 void logContactModel(const StageEnv& env, const DemConfig& c, const ParticleState& s) {
-  const double r = s.radius[0], m = s.mass[0];
-  const double Es = contact::effectiveYoungs(c.particle.youngs_pa, c.particle.poisson, c.particle.youngs_pa,
-                                             c.particle.poisson);
-  const double tc = contact::hertzContactTime(0.5 * m, Es, 0.5 * r, 0.5);
-  env.log("contact: Hertz + Tsuji, alpha_n = " + formatted("%g", c.particle.alphaN) + " (restitution ~" +
-          formatted("%.3f", c.impliedRestitution()) + "), Hertz contact time at 0.5 m/s " +
-          formatted("%.3g", tc * 1e6) + " us = " + formatted("%.1f", tc / c.timeStep_s) + " steps of " +
-          formatted("%.3g", c.timeStep_s * 1e6) + " us");
+  const double tc = pairContactTime_s(c, s.radius[0], s.mass[0], c_checkImpactSpeed_m_s);
+  env.log("contact: " + std::string(contactLawName(c.particle.law)) + " (" +
+          std::string(contactLawSummary(c.particle.law)) + "), alpha_n = " + formatted("%g", c.particle.alphaN) +
+          " (restitution ~" + formatted("%.3f", impliedRestitution(c.particle)) + "), contact time at " +
+          formatted("%g", c_checkImpactSpeed_m_s) + " m/s " + formatted("%.3g", tc * 1e6) + " us = " +
+          formatted("%.1f", tc / c.timeStep_s) + " steps of " + formatted("%.3g", c.timeStep_s * 1e6) + " us");
   if (tc / c.timeStep_s < 10)
     env.log("warning: fewer than 10 steps per collision; expect lost energy or an InstabilityError");
 }

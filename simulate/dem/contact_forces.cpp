@@ -7,6 +7,7 @@
 #include <limits>
 #include <vector>
 
+#include "simulate/dem/contact/contact_laws.h"
 #include "simulate/dem/contact/evaluate_contact.h"
 #include "simulate/dem/pair_kernel.h"
 
@@ -76,7 +77,12 @@ void ContactForces::pairLoop(const ParticleState& s, NeighbourList& list, double
   a.Gstar_pa = contact::effectiveShear(mat.youngs_pa, mat.poisson, mat.youngs_pa, mat.poisson);
   a.dt_s = dt;
   a.mono = monodisperse_ == 1;
-  a.monoK = n ? pairConstants(a.Estar_pa, a.Gstar_pa, 0.5 * s.radius[0], 0.5 * s.mass[0]) : PairConstants{0, 0, 0, 0};
+  a.monoK = n ? withContactLaw(mat.law,
+                               [&](auto law) {
+                                 return decltype(law)::pairConstants(mat, a.Estar_pa, a.Gstar_pa, 0.5 * s.radius[0],
+                                                                     0.5 * s.mass[0]);
+                               })
+              : PairConstants{0, 0, 0, 0};
   a.monoRadius_m = n ? s.radius[0] : 0.0;
   const std::size_t rowsPerBlock = s.pairBlockRows ? s.pairBlockRows : std::max<std::size_t>(n, 1);
   const std::size_t blocks = (n + rowsPerBlock - 1) / rowsPerBlock;
@@ -119,7 +125,12 @@ WallKernel ContactForces::wallKernel(const ParticleState& s, double dt) {
   k.Estar_pa = contact::effectiveYoungs(pm.youngs_pa, pm.poisson, k.material.youngs_pa, k.material.poisson);
   k.Gstar_pa = contact::effectiveShear(pm.youngs_pa, pm.poisson, k.material.youngs_pa, k.material.poisson);
   k.mono = monodisperse_ == 1;
-  k.monoK = s.size() ? pairConstants(k.Estar_pa, k.Gstar_pa, s.radius[0], s.mass[0]) : PairConstants{0, 0, 0, 0};
+  k.monoK = s.size() ? withContactLaw(k.material.law,
+                                      [&](auto law) {
+                                        return decltype(law)::pairConstants(k.material, k.Estar_pa, k.Gstar_pa,
+                                                                            s.radius[0], s.mass[0]);
+                                      })
+                      : PairConstants{0, 0, 0, 0};
   k.bedRadius_m = config_.bedRadius_m;
   k.height_m = config_.domainHeight_m;
   k.dt_s = dt;

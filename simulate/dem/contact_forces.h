@@ -1,7 +1,7 @@
 // The contact loops: particle pairs (from the neighbour list), added straight into per-particle
 // force and torque in blocks of rows that never share a row when run at once, then the
 // particle-wall contacts; each particle's sum runs in a fixed order for any thread count
-// (contact_forces.cpp). The laws themselves are in contact/hertz_tsuji.h.
+// (contact_forces.cpp). The laws themselves are in contact/ (contact_laws.h lists them).
 #pragma once
 
 #include <cstdint>

@@ -5,6 +5,7 @@
 
 #include "common/errors.h"
 #include "common/scene.h"
+#include "simulate/dem/contact/contact_laws.h"
 
 namespace fbmr::dem {
 
@@ -14,8 +15,8 @@ DemConfig DemConfig::fromScene(const Scene& scene) {
   c.particle.youngs_pa = scene.getDouble("contact.youngs_modulus_pa");
   c.particle.poisson = scene.getDouble("contact.poisson_ratio");
   c.particle.friction = scene.getDouble("contact.friction");
-  c.particle.alphaN = scene.getDouble("contact.normal_damping");
   c.particle.alphaT = scene.getDouble("contact.tangential_damping");
+  readContactLaw(scene, c.particle);
   c.wall = c.particle;
   c.wall.youngs_pa = scene.getDouble("walls.youngs_modulus_pa");
   c.wall.poisson = scene.getDouble("walls.poisson_ratio");
@@ -35,17 +36,6 @@ DemConfig DemConfig::fromScene(const Scene& scene) {
     throw InputError(scene.where("contact.neighbour_skin_m") + ": a skin larger than the particle diameter (" +
                      std::to_string(d) + " m) only slows the neighbour search");
   return c;
-}
-
-double DemConfig::impliedRestitution() const {
-  // docs/physics.md 2.2: e(alpha) for the Tsuji dashpot (speed-independent), RK4 at dt = t_c/5000.
-  static const double alpha[] = {0, 0.01, 0.02, 0.04, 0.05, 0.075, 0.1, 0.2, 0.3, 0.5};
-  static const double e[] = {1.000, 0.986, 0.972, 0.945, 0.932, 0.900, 0.869, 0.754, 0.654, 0.486};
-  const double a = particle.alphaN;
-  if (a >= 0.5) return NAN;
-  for (int k = 0; k < 9; ++k)
-    if (a <= alpha[k + 1]) return e[k] + (e[k + 1] - e[k]) * (a - alpha[k]) / (alpha[k + 1] - alpha[k]);
-  return NAN;
 }
 
 }  // namespace fbmr::dem

@@ -12,13 +12,24 @@ namespace fbmr::dem {
 
 enum class Integrator { ab3, velocityVerlet };
 
+// Which contact law (contact.model): its position in the registry's list (contact/contact_laws.h);
+// 0 is hertz_tsuji.
+struct ContactLawId {
+  std::uint8_t index = 0;
+};
+
 // Material and law parameters of one contact type (particle-particle or particle-wall).
 struct ContactMaterial {
+  ContactLawId law;
   double youngs_pa = 1.2e8;
   double poisson = 0.33;
   double friction = 0.1;
-  double alphaN = 0.02;   // Tsuji normal damping (docs/physics.md 2.3)
-  double alphaT = 1e-4;   // Tsuji tangential damping
+  // Dimensionless dashpots, eta = alpha sqrt(m* k) (times delta^{1/4} for Hertz-Tsuji; docs/physics.md
+  // 2.3, 2.6): the linear law's alphaN is 2 zeta, set from contact.restitution.
+  double alphaN = 0.02;
+  double alphaT = 1e-4;
+  // Linear law: the impact speed at which its spring gives Hertz's peak overlap (docs/physics.md 2.6).
+  double characteristicVelocity_m_s = 0.5;
 };
 
 struct DemConfig {
@@ -37,8 +48,6 @@ struct DemConfig {
   double density_kg_m3 = 900.0;
 
   static DemConfig fromScene(const Scene& scene);
-  // Restitution implied by alpha_n (docs/physics.md 2.2 table, interpolated), for the log.
-  double impliedRestitution() const;
 };
 
 }  // namespace fbmr::dem

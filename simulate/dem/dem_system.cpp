@@ -11,7 +11,7 @@
 
 #include "common/errors.h"
 #include "common/format.h"
-#include "simulate/dem/contact/hertz_tsuji.h"
+#include "simulate/dem/contact_time_step.h"
 
 namespace fbmr::dem {
 
@@ -406,13 +406,12 @@ void DemSystem::checkStability(std::size_t bad) const {
   if (bad >= n && lastStats_.maxOverlapFraction <= config_.maxOverlapFraction) return;
   const std::string where = "step " + std::to_string(s.step) + " (t = " + formatted("%.6g", s.time_s) + " s)";
   const double dt = config_.timeStep_s;
-  // Hertz contact time of the particle pair at 2 m/s: the resolution the step must give.
+  // The pair's contact time at the check speed: the resolution the step must give.
   const double r0 = n ? s.radius[0] : 0.0, m0 = n ? s.mass[0] : 0.0;
-  const double Estar = contact::effectiveYoungs(config_.particle.youngs_pa, config_.particle.poisson,
-                                                config_.particle.youngs_pa, config_.particle.poisson);
-  const double tc = contact::hertzContactTime(0.5 * m0, Estar, 0.5 * r0, 2.0);
+  const double tc = pairContactTime_s(config_, r0, m0, c_checkImpactSpeed_m_s);
   const std::string cause = "likely cause: integration.time_step_s = " + formatted("%.3g", dt) +
-                            " s too large for the contact stiffness (Hertz contact time at 2 m/s is " +
+                            " s too large for the contact stiffness (contact time at " +
+                            formatted("%g", c_checkImpactSpeed_m_s) + " m/s is " +
                             formatted("%.3g", tc) + " s = " + formatted("%.0f", tc / dt) +
                             " steps; keep at least ~20), or an initial packing that overlaps";
   if (bad < n) {

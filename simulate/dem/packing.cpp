@@ -7,7 +7,7 @@
 #include "common/errors.h"
 #include "common/rng.h"
 #include "common/scene.h"
-#include "simulate/dem/contact/hertz_tsuji.h"
+#include "simulate/dem/contact_time_step.h"
 #include "simulate/dem/dem_system.h"
 #include "simulate/dem/external_force.h"
 
@@ -125,13 +125,12 @@ double rmsSpeed(const ParticleState& s) {
   return std::sqrt(v2 / static_cast<double>(s.size()));
 }
 
-// A time step resolving the stiffest contact of a stage: 1/25 of the Hertz time at 2 m/s.
+// A time step resolving the stiffest contact of a stage: 1/25 of the smallest pair's contact time
+// at the check speed.
 double stepFor(const DemConfig& c, const ParticleState& s) {
   const double r = *std::min_element(s.radius.begin(), s.radius.end());
   const double m = 4.0 / 3.0 * c_pi * r * r * r * c.density_kg_m3;
-  const double Es = contact::effectiveYoungs(c.particle.youngs_pa, c.particle.poisson, c.particle.youngs_pa,
-                                             c.particle.poisson);
-  return contact::hertzContactTime(0.5 * m, Es, 0.5 * r, 2.0) / 25.0;
+  return pairContactTime_s(c, r, m, c_checkImpactSpeed_m_s) / 25.0;
 }
 }  // namespace
 

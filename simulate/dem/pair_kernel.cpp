@@ -98,7 +98,7 @@ template <class T, bool mono>
 // The contact law on touching pairs ks[0..lanes) (lanes = 1 for double, 4 for Double4). worst:
 // the largest overlap (m) for mono, else the largest overlap fraction. Each lane is one pair, on
 // its own: the bits of a pair do not depend on which lane or which other pairs it shares with.
-template <class T, bool mono>
+template <class T, bool mono, class Law>
 [[gnu::always_inline]] inline void evaluateLanes(const PairKernelArgs& a, const std::uint32_t* ks, T& worst,
                                                  std::uint32_t jLimit, std::vector<FarPair>& far) {
   constexpr int lanes = sizeof(T) / sizeof(double);
@@ -130,11 +130,11 @@ template <class T, bool mono>
   Vec3<T> spring{gather<T>(a.sx, ks), gather<T>(a.sy, ks), gather<T>(a.sz, ks)};
   ContactResultOf<T> r;
   if constexpr (mono) {
-    r = evaluateContact(a.material, a.monoK, delta, nrm, vij, spring, a.dt_s);
+    r = evaluateContact<Law>(a.material, a.monoK, delta, nrm, vij, spring, a.dt_s);
   } else {
     const T mi = gather<T>(a.mass, i), mj = gather<T>(a.mass, j);
-    const auto kc = pairConstants(a.Estar_pa, a.Gstar_pa, ri * rj / rsum, mi * mj / (mi + mj));
-    r = evaluateContact(a.material, kc, delta, nrm, vij, spring, a.dt_s);
+    const auto kc = Law::pairConstants(a.material, a.Estar_pa, a.Gstar_pa, ri * rj / rsum, mi * mj / (mi + mj));
+    r = evaluateContact<Law>(a.material, kc, delta, nrm, vij, spring, a.dt_s);
   }
   for (int l = 0; l < lanes; ++l) {
     if constexpr (lanes == 1) {
@@ -146,7 +146,7 @@ template <class T, bool mono>
   addResults<T>(a, i, j, r.force, r.nCrossFt, jLimit, far);
 }
 
-template <bool mono>
+template <bool mono, class Law>
 [[gnu::always_inline]] inline PairKernelTally pairLoop(const PairKernelArgs& a, std::size_t begin, std::size_t end,
                                                        std::uint32_t jLimit, std::vector<FarPair>& far) {
   // Chunks of pairs: screen every pair (positions only), then run the contact law, four at a
@@ -162,8 +162,8 @@ template <bool mono>
     for (; k + simd::c_lanes <= last; k += simd::c_lanes) screenLanes<Double4, mono>(a, k, list, count);
     for (; k < last; ++k) screenLanes<double, mono>(a, k, list, count);  // (the same operations)
     std::size_t t = 0;
-    for (; t + simd::c_lanes <= count; t += simd::c_lanes) evaluateLanes<Double4, mono>(a, list + t, worst4, jLimit, far);
-    for (; t < count; ++t) evaluateLanes<double, mono>(a, list + t, worst, jLimit, far);
+    for (; t + simd::c_lanes <= count; t += simd::c_lanes) evaluateLanes<Double4, mono, Law>(a, list + t, worst4, jLimit, far);
+    for (; t < count; ++t) evaluateLanes<double, mono, Law>(a, list + t, worst, jLimit, far);
     contacts += count;
   }
   for (int l = 0; l < simd::c_lanes; ++l) worst = worst4[l] > worst ? worst4[l] : worst;
@@ -171,16 +171,18 @@ template <bool mono>
   return {contacts, mono ? worst / (2.0 * a.monoRadius_m) : worst};
 }
 
-// One clone per instruction set, picked once at load time (GNU ifunc).
+// One clone per instruction set, picked once at load time (GNU ifunc); each holds the loop of
+// every contact law (contact/contact_laws.h), chosen once per call.
 [[gnu::target_clones("avx2", "default")]] PairKernelTally pairLoopMono(const PairKernelArgs& a, std::size_t begin,
                                                                         std::size_t end, std::uint32_t jLimit,
                                                                         std::vector<FarPair>& far) {
-  return pairLoop<true>(a, begin, end, jLimit, far);
+  return withContactLaw(a.material.law, [&](auto law) { return pairLoop<true, decltype(law)>(a, begin, end, jLimit, far); });
 }
 [[gnu::target_clones("avx2", "default")]] PairKernelTally pairLoopAnySize(const PairKernelArgs& a, std::size_t begin,
                                                                            std::size_t end, std::uint32_t jLimit,
                                                                            std::vector<FarPair>& far) {
-  return pairLoop<false>(a, begin, end, jLimit, far);
+  return withContactLaw(a.material.law,
+                        [&](auto law) { return pairLoop<false, decltype(law)>(a, begin, end, jLimit, far); });
 }
 
 }  // namespace

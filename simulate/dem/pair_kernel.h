@@ -10,6 +10,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "simulate/dem/contact/contact_laws.h"
 #include "simulate/dem/contact/evaluate_contact.h"
 #include "simulate/dem/dem_config.h"
 
@@ -34,7 +35,8 @@ struct PairKernelArgs {
   double *fx, *fy, *fz, *tx, *ty, *tz;
   ContactMaterial material;
   double Estar_pa, Gstar_pa, dt_s;
-  // Monodisperse beds: every pair has the constants monoK and radii monoRadius_m (no per-pair roots).
+  // Monodisperse beds: every pair has the constants monoK (of material.law) and radii monoRadius_m
+  // (no per-pair roots).
   bool mono;
   PairConstants monoK;
   double monoRadius_m;

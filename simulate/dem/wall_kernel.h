@@ -9,6 +9,7 @@
 #include <cmath>
 #include <cstdint>
 
+#include "simulate/dem/contact/contact_laws.h"
 #include "simulate/dem/contact/evaluate_contact.h"
 #include "simulate/dem/particle_state.h"
 
@@ -38,7 +39,7 @@ struct WallTally {
 
 struct WallKernel {
   ContactMaterial material;   // of the wall contact
-  PairConstants monoK;        // the pair constants when every particle is alike
+  PairConstants monoK;        // the pair constants (of material.law) when every particle is alike
   double Estar_pa, Gstar_pa;  // of the particle-wall pair
   double bedRadius_m, height_m, dt_s;
   bool lid, mono;
@@ -77,9 +78,11 @@ struct WallKernel {
       const Vec spin = cross(Vec{Ri * w.x, Ri * w.y, Ri * w.z}, nrm);
       const Vec vc{v.x + spin.x, v.y + spin.y, v.z + spin.z};
       Vec spring{sx[wall][i], sy[wall][i], sz[wall][i]};
-      const ContactResult r =
-          evaluateContact(material, mono ? monoK : pairConstants(Estar_pa, Gstar_pa, Ri, mass[i]), delta, nrm, vc, spring,
-                          dt_s);
+      const ContactResult r = withContactLaw(material.law, [&](auto law) {
+        using Law = decltype(law);
+        const PairConstants k = mono ? monoK : Law::pairConstants(material, Estar_pa, Gstar_pa, Ri, mass[i]);
+        return evaluateContact<Law>(material, k, delta, nrm, vc, spring, dt_s);
+      });
       sx[wall][i] = spring.x; sy[wall][i] = spring.y; sz[wall][i] = spring.z;
       f.x += r.force.x; f.y += r.force.y; f.z += r.force.z;
       tally.force_N[wall].x += r.force.x; tally.force_N[wall].y += r.force.y; tally.force_N[wall].z += r.force.z;

@@ -1,10 +1,10 @@
-// One contact evaluated from its geometry: normal force, tangential spring rotation and update,
-// tangential force with the Coulomb limit (the laws of hertz_tsuji.h; docs/physics.md 2.1 - 2.4).
+// One contact evaluated from its geometry: normal velocity, tangential spring rotation and update,
+// then the law's normal and tangential forces (contact_law.h; docs/physics.md 2.1 - 2.4, 2.6).
 // Shared by the pair kernel (dem/pair_kernel.cpp, four pairs at a time) and the wall contacts
 // (dem/contact_forces.cpp). T is double or simd::Double4; selects replace branches.
 #pragma once
 
-#include "simulate/dem/contact/hertz_tsuji.h"
+#include "simulate/dem/contact/contact_law.h"
 #include "simulate/dem/contact/simd.h"
 #include "simulate/dem/dem_config.h"
 
@@ -39,44 +39,29 @@ inline Vec3<T> projectSpring(Vec3<T> s, Vec3<T> n) noexcept {
   return {select(inPlane, p.x * scale, zero), select(inPlane, p.y * scale, zero), select(inPlane, p.z * scale, zero)};
 }
 
-// Stiffness and damping constants of one contact, from E*, G*, R*, m* (docs/physics.md 2.2, 2.4):
-// k_n [N m^-3/2], sqrt(m* k_n) [kg s^-1 m^-1/4], k_t' [N m^-3/2], sqrt(m* k_t').
-template <class T>
-struct PairConstantsOf {
-  T kn, sqrtMkn, ktPrime, sqrtMkt;
-};
-using PairConstants = PairConstantsOf<double>;
-template <class T>
-inline PairConstantsOf<T> pairConstants(double Estar, double Gstar, T Rstar, T mStar) noexcept {
-  const T kn = contact::hertzStiffness(Estar, Rstar), kt = contact::mindlinStiffness(Gstar, Rstar);
-  return {kn, simd::sqrt(mStar * kn), kt, simd::sqrt(mStar * kt)};
-}
-
 // One contact: relative contact-point velocity v (of i w.r.t. j or the wall, m/s), normal n
 // (i -> j), overlap delta (m, >= 0); returns the force on i (N) and n x F_t (N), and updates the
-// spring (m). With friction <= 0 there is no tangential force and the spring stays zero.
-// K is double (one set of constants for every pair) or T.
+// spring (m) by the law's forces (contact_law.h). With friction <= 0 there is no tangential force
+// and the spring stays zero. K is double (one set of constants for every pair) or T.
 template <class T>
 struct ContactResultOf {
   Vec3<T> force, nCrossFt;
 };
 using ContactResult = ContactResultOf<double>;
-template <class T, class K>
+template <class Law, class T, class K>
 inline ContactResultOf<T> evaluateContact(const ContactMaterial& mat, const PairConstantsOf<K>& k, T delta,
                                           Vec3<T> n, Vec3<T> v, Vec3<T>& spring, double dt) noexcept {
   const T vn = dot(v, n);
-  const auto o = contact::OverlapOf<T>::of(delta);
-  const T fn = contact::normalForce(k.kn, k.sqrtMkn, mat.alphaN, o, vn);
   const Vec3<T> vt{v.x - vn * n.x, v.y - vn * n.y, v.z - vn * n.z};
   Vec3<T> s = projectSpring(spring, n);
   s = {s.x + vt.x * dt, s.y + vt.y * dt, s.z + vt.z * dt};
-  const auto t = contact::tangentialForce(k.ktPrime, k.sqrtMkt, mat.alphaT, mat.friction, o, simd::abs(fn), vt.x,
-                                          vt.y, vt.z, s.x, s.y, s.z);
+  const ContactForcesOf<T> f = Law::forces(mat, k, delta, vn, vt.x, vt.y, vt.z, s.x, s.y, s.z);
+  const contact::TangentialOf<T>& t = f.tangential;
   const bool frictional = mat.friction > 0.0;
   const T zero = simd::splat<T>(0.0);
   spring = {frictional ? t.dx : zero, frictional ? t.dy : zero, frictional ? t.dz : zero};
   const Vec3<T> ft{frictional ? t.fx : zero, frictional ? t.fy : zero, frictional ? t.fz : zero};
-  return {{-fn * n.x + ft.x, -fn * n.y + ft.y, -fn * n.z + ft.z}, cross(n, ft)};
+  return {{-f.fn * n.x + ft.x, -f.fn * n.y + ft.y, -f.fn * n.z + ft.z}, cross(n, ft)};
 }
 
 }  // namespace fbmr::dem

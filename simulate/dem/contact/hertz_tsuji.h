@@ -8,6 +8,7 @@
 
 #include <cmath>
 
+#include "simulate/dem/contact/coulomb_friction.h"
 #include "simulate/dem/contact/simd.h"
 
 namespace fbmr::contact {
@@ -57,45 +58,14 @@ inline T normalForce(K kn, K sqrtMk, double alphaN, const OverlapOf<T>& o, T vn_
   return kn * o.delta * o.sqrtDelta + alphaN * sqrtMk * o.quarterDelta * vn_m_s;
 }
 
-// Result of the tangential law: force on i and the updated spring displacement.
-template <class T>
-struct TangentialOf {
-  T fx, fy, fz;     // N
-  T dx, dy, dz;     // m, spring displacement after the Coulomb limit
-};
-
 // Tsuji tangential force with Coulomb sliding (docs/physics.md 2.4):
-//   trial F* = -k_t delta_t - eta_t v_t,  k_t = k_t' sqrt(delta_n),  eta_t = alpha_t sqrt(m* k_t') delta_n^{1/4}
-//   |F*| <= mu |F_n|: stick, F = F*;   else slide: F = -mu |F_n| t, t = v_t/|v_t| (or -F*/|F*| when
-//   |v_t| ~ 0), and the spring is set to the Coulomb limit, delta_t = -F/k_t.
-// ds* is the spring displacement already rotated into the tangent plane and incremented by v_t dt.
-// Both outcomes are computed and one selected (no branches, so that it runs on SIMD lanes).
+//   k_t = k_t' sqrt(delta_n),  eta_t = alpha_t sqrt(m* k_t') delta_n^{1/4}, then coulombTangentialForce.
 template <class T, class K>
 inline TangentialOf<T> tangentialForce(K ktPrime, K sqrtMkt, double alphaT, double mu, const OverlapOf<T>& o,
                                        T fnAbs, T vtx, T vty, T vtz, T dsx, T dsy, T dsz) noexcept {
-  using simd::select;
   const T kt = ktPrime * o.sqrtDelta;
   const T etat = alphaT * sqrtMkt * o.quarterDelta;
-  const T fx = -kt * dsx - etat * vtx, fy = -kt * dsy - etat * vty, fz = -kt * dsz - etat * vtz;
-  const T trial2 = fx * fx + fy * fy + fz * fz;
-  const T limit = mu * fnAbs;
-  const simd::MaskOf<T> stick = trial2 <= limit * limit;
-  // Every lane sticks (most contacts of a bed at rest): the selects below would keep exactly these
-  // values, so skip the sliding branch's two roots and four divisions.
-  if (simd::all(stick)) return {fx, fy, fz, dsx, dsy, dsz};
-  // Sliding direction t = v_t/|v_t|, or -F*/|F*| when |v_t| ~ 0 (|v_t| <= 1e-12 m/s): one root of
-  // the chosen square and one division for the three components.
-  const T vt2 = vtx * vtx + vty * vty + vtz * vtz;
-  const simd::MaskOf<T> alongV = vt2 > 1e-24;
-  const T invLen = 1.0 / simd::sqrt(select(alongV, vt2, trial2));
-  const T tx = select(alongV, vtx, -fx) * invLen, ty = select(alongV, vty, -fy) * invLen,
-          tz = select(alongV, vtz, -fz) * invLen;
-  const T sfx = -limit * tx, sfy = -limit * ty, sfz = -limit * tz;
-  // Spring at the Coulomb limit (docs/physics.md 2.4).
-  const simd::MaskOf<T> stiff = kt > 0.0;
-  const T inv = select(stiff, 1.0 / select(stiff, kt, simd::splat<T>(1.0)), simd::splat<T>(0.0));
-  return {select(stick, fx, sfx),  select(stick, fy, sfy),  select(stick, fz, sfz),
-          select(stick, dsx, -sfx * inv), select(stick, dsy, -sfy * inv), select(stick, dsz, -sfz * inv)};
+  return coulombTangentialForce(kt, etat, mu, fnAbs, vtx, vty, vtz, dsx, dsy, dsz);
 }
 
 // Head-on elastic Hertz collision (Johnson 1985; docs/physics.md 2.5), for tests and start-up checks:

@@ -31,6 +31,12 @@ template <class T> [[gnu::always_inline]] inline T splat(double x) noexcept {
   else return T{x, x, x, x};
 }
 
+// A value that is either per lane already (T) or one for every lane (double), as T.
+template <class T, class K> [[gnu::always_inline]] inline T lanes(K x) noexcept {
+  if constexpr (sizeof(K) == sizeof(T)) return x;
+  else return splat<T>(x);
+}
+
 [[gnu::always_inline]] inline double select(bool m, double a, double b) noexcept { return m ? a : b; }
 [[gnu::always_inline]] inline Double4 select(Mask4 m, Double4 a, Double4 b) noexcept { return m ? a : b; }
 
@@ -38,6 +44,14 @@ template <class T> [[gnu::always_inline]] inline T splat(double x) noexcept {
 [[gnu::always_inline]] inline Double4 sqrt(Double4 x) noexcept {
   Double4 r;
   for (int l = 0; l < c_lanes; ++l) r[l] = std::sqrt(x[l]);  // one packed square root
+  return r;
+}
+
+// x^y lane by lane (std::pow on each lane: the scalar bits).
+[[gnu::always_inline]] inline double pow(double x, double y) noexcept { return std::pow(x, y); }
+[[gnu::always_inline]] inline Double4 pow(Double4 x, double y) noexcept {
+  Double4 r;
+  for (int l = 0; l < c_lanes; ++l) r[l] = std::pow(x[l], y);
   return r;
 }
 

@@ -14,6 +14,7 @@
 #include <numbers>
 #include <random>
 
+#include "simulate/dem/contact/contact_laws.h"
 #include "simulate/dem/contact/evaluate_contact.h"
 
 namespace fbmr::dem {
@@ -27,11 +28,13 @@ std::uint64_t bits(double v) {
   return b;
 }
 
-TEST(Lanes, FourContactsAtOnceGiveTheBitsOfOneAtATime) {
-  ContactMaterial mat;  // the paper's particle material
+// Random contacts of the law through evaluateContact, four at once against one at a time.
+template <class Law>
+void expectLanesGiveTheBitsOfOneAtATime(const ContactMaterial& mat) {
   const double Estar = contact::effectiveYoungs(mat.youngs_pa, mat.poisson, mat.youngs_pa, mat.poisson);
   const double Gstar = contact::effectiveShear(mat.youngs_pa, mat.poisson, mat.youngs_pa, mat.poisson);
-  const PairConstants k = pairConstants(Estar, Gstar, 0.3e-3, 0.5 * 900.0 * 4.0 / 3.0 * std::numbers::pi * 2.16e-10);
+  const PairConstants k =
+      Law::pairConstants(mat, Estar, Gstar, 0.3e-3, 0.5 * 900.0 * 4.0 / 3.0 * std::numbers::pi * 2.16e-10);
   std::mt19937_64 rng(7);
   std::uniform_real_distribution<double> u(-1.0, 1.0);
   int sliding = 0, sticking = 0;
@@ -53,10 +56,10 @@ TEST(Lanes, FourContactsAtOnceGiveTheBitsOfOneAtATime) {
                      {spring[0].y, spring[1].y, spring[2].y, spring[3].y},
                      {spring[0].z, spring[1].z, spring[2].z, spring[3].z}};
     const Double4 delta4{delta[0], delta[1], delta[2], delta[3]};
-    const ContactResultOf<Double4> r4 = evaluateContact(mat, k, delta4, n4, v4, s4, 1.25e-6);
+    const ContactResultOf<Double4> r4 = evaluateContact<Law>(mat, k, delta4, n4, v4, s4, 1.25e-6);
     for (int l = 0; l < 4; ++l) {
       const Vec before = spring[l];
-      const ContactResult r = evaluateContact(mat, k, delta[l], n[l], v[l], spring[l], 1.25e-6);
+      const ContactResult r = evaluateContact<Law>(mat, k, delta[l], n[l], v[l], spring[l], 1.25e-6);
       const double got[9] = {r4.force.x[l], r4.force.y[l], r4.force.z[l], r4.nCrossFt.x[l], r4.nCrossFt.y[l],
                              r4.nCrossFt.z[l], s4.x[l], s4.y[l], s4.z[l]};
       const double want[9] = {r.force.x, r.force.y, r.force.z, r.nCrossFt.x, r.nCrossFt.y, r.nCrossFt.z,
@@ -70,6 +73,28 @@ TEST(Lanes, FourContactsAtOnceGiveTheBitsOfOneAtATime) {
   }
   EXPECT_GT(sliding, 100) << "the test must cover the Coulomb limit";
   EXPECT_GT(sticking, 100) << "the test must cover sticking contacts";
+}
+
+TEST(Lanes, FourContactsAtOnceGiveTheBitsOfOneAtATime) {
+  expectLanesGiveTheBitsOfOneAtATime<HertzMindlinTsujiLaw>(ContactMaterial{});  // the paper's material
+}
+
+TEST(Lanes, LinearLawFourAtOnceGivesTheBitsOfOneAtATime) {
+  ContactMaterial mat;
+  mat.law = findContactLaw("linear_spring_dashpot", "test");
+  mat.alphaN = 2.0 * contact::linearDampingRatio(0.9);
+  expectLanesGiveTheBitsOfOneAtATime<LinearSpringDashpotLaw>(mat);
+  // Its per-pair stiffness (a fifth root, lane by lane) of four different pairs, as polydisperse
+  // beds compute it in the kernel.
+  const Double4 Rstar{0.25e-3, 0.3e-3, 0.31e-3, 0.4e-3}, mStar{2e-7, 4.07e-7, 4.5e-7, 9e-7};
+  const auto k4 = LinearSpringDashpotLaw::pairConstants(mat, 6.7e7, 1.35e7, Rstar, mStar);
+  for (int l = 0; l < 4; ++l) {
+    const PairConstants k = LinearSpringDashpotLaw::pairConstants(mat, 6.7e7, 1.35e7, Rstar[l], mStar[l]);
+    EXPECT_EQ(bits(k4.kn[l]), bits(k.kn));
+    EXPECT_EQ(bits(k4.sqrtMkn[l]), bits(k.sqrtMkn));
+    EXPECT_EQ(bits(k4.kt[l]), bits(k.kt));
+    EXPECT_EQ(bits(k4.sqrtMkt[l]), bits(k.sqrtMkt));
+  }
 }
 
 }  // namespace

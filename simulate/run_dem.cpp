@@ -62,13 +62,20 @@ void pack(const ParticleState& s, std::vector<double>& position, std::vector<dou
   }
 }
 
-void logContactModel(const StageEnv& env, const DemConfig& c, const ParticleState& s) {
+// The law and its time scales in the log; a step beyond AB3's stability limit for the smallest
+// particle is refused before the first step (checkContactTimeStep).
+void checkAndLogContactModel(const StageEnv& env, const DemConfig& c, const ParticleState& s) {
+  const auto smallest = static_cast<std::size_t>(std::min_element(s.radius.begin(), s.radius.end()) - s.radius.begin());
+  checkContactTimeStep(c, s.radius[smallest], s.mass[smallest]);
   const double tc = pairContactTime_s(c, s.radius[0], s.mass[0], c_checkImpactSpeed_m_s);
+  const Ab3StepLimit limit = ab3StepLimit(c, s.radius[smallest], s.mass[smallest]);
   env.log("contact: " + std::string(contactLawName(c.particle.law)) + " (" +
           std::string(contactLawSummary(c.particle.law)) + "), alpha_n = " + formatted("%g", c.particle.alphaN) +
           " (restitution ~" + formatted("%.3f", impliedRestitution(c.particle)) + "), contact time at " +
           formatted("%g", c_checkImpactSpeed_m_s) + " m/s " + formatted("%.3g", tc * 1e6) + " us = " +
-          formatted("%.1f", tc / c.timeStep_s) + " steps of " + formatted("%.3g", c.timeStep_s * 1e6) + " us");
+          formatted("%.1f", tc / c.timeStep_s) + " steps of " + formatted("%.3g", c.timeStep_s * 1e6) +
+          " us; AB3 limit " + formatted("%.3g", limit.step_s * 1e6) + " us (" + limit.mode + " mode, " +
+          formatted("%g", c_fastestImpactSpeed_m_s) + " m/s impact)");
   if (tc / c.timeStep_s < 10)
     env.log("warning: fewer than 10 steps per collision; expect lost energy or an InstabilityError");
 }
@@ -204,7 +211,7 @@ void runDem(StageEnv& env, const Scene& scene) {
       throw IoError(path + ": checkpoint of a coupled run (it has /checkpoint/fluid_state), but the scene has no [fluid]");
     if (gas) gas->restoreState(fluidState);
   }
-  logContactModel(env, config, sys.state());
+  checkAndLogContactModel(env, config, sys.state());
   if (gas) logGasModel(env, *gas);
   auto fluidState = [&]() { return gas ? gas->saveState() : std::vector<double>{}; };
 

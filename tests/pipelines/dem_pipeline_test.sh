@@ -37,4 +37,11 @@ rc=0
 "$BIN/simulate" --scene "$SCENE" "${BED[@]}" --set integration.time_step_s=4e-5 2>"$WORK/last.err" >/dev/null || rc=$?
 [[ $rc == 5 ]] || fail "an unstable run should exit 5 (InstabilityError), got $rc"
 expect_stderr "time_step_s"
+# Just beyond AB3's limit for the tangential contact mode (3.34 us for a 5 m/s impact of these
+# particles, docs/physics.md 6.3): refused before the first step, one line, exit 5.
+rc=0
+"$BIN/simulate" --scene "$SCENE" "${BED[@]}" --set integration.time_step_s=3.5e-6 2>"$WORK/last.err" >/dev/null || rc=$?
+[[ $rc == 5 ]] || fail "a step beyond the AB3 limit should exit 5 (InstabilityError), got $rc"
+[[ $(wc -l <"$WORK/last.err") == 1 ]] || fail "expected one error line: $(cat "$WORK/last.err")"
+expect_stderr "integration.time_step_s = 3.5e-06 s is beyond AB3's stability limit 3.34e-06 s for the tangential contact mode"
 echo "PASS dem_pipeline"

@@ -35,6 +35,7 @@ fbmr_warnings(simulate)
 # Gas-phase building blocks (issue 5): drag laws and their registry, gas properties, the
 # constant-volume cylindrical grid and the particle-cell voidage weights.
 add_library(fbmr_fluid
+  fluid/acoustic_courant.cpp
   fluid/cylindrical_grid.cpp
   fluid/drag/drag_laws.cpp
   fluid/drag/fluidisation.cpp

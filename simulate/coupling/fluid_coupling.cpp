@@ -10,6 +10,7 @@
 #include "common/errors.h"
 #include "common/format.h"
 #include "common/scene.h"
+#include "simulate/fluid/acoustic_courant.h"
 #include "simulate/fluid/drag/drag_laws.h"
 #include "simulate/fluid/weight_spread.h"
 
@@ -20,8 +21,7 @@ namespace {
 // began with a gas density, has it). 2: the gas's drag response and the force handing it on.
 constexpr double c_checkpointLayout = -2.0;
 
-// Explicit-step limits of docs/physics.md 6.3 (hazards 16, 17).
-constexpr double c_maxAcousticCourant = 0.3;
+// Explicit-step limit of docs/physics.md 6.3 (hazard 17; hazard 16's is fluid::c_maxAcousticCourant).
 constexpr double c_maxDragRelaxation = 0.54;  // dt beta / (eps rho_g): AB3 real-axis limit 6/11
 
 using Clock = std::chrono::steady_clock;
@@ -64,10 +64,10 @@ void FluidCoupling::checkStartUp(const Scene& scene, double particleTimeStep_s) 
   const std::string steps =
       "integration.time_step_s x fluid.steps_per_particle_step = " + formatted("%.4g", particleTimeStep_s) + " s x " +
       std::to_string(stepsPerGasStep_);
-  if (courant > c_maxAcousticCourant)
+  if (courant > fluid::c_maxAcousticCourant)
     throw InputError(scene.where("fluid.steps_per_particle_step") + ": gas step " + steps +
                      " gives an acoustic Courant number (c_T + |u|) dt / d_min = " + formatted("%.3g", courant) +
-                     " > " + formatted("%.2g", c_maxAcousticCourant) + " (c_T = " + formatted("%.1f", c) +
+                     " > " + formatted("%.2g", fluid::c_maxAcousticCourant) + " (c_T = " + formatted("%.1f", c) +
                      " m/s, d_min = " + formatted("%.3g", dMin * 1e3) +
                      " mm; docs/physics.md 6.3, hazard 16): use a smaller gas step");
   // Drag stiffness at the densest voidage the drag law sees (hazard 17), at the inlet velocity.
@@ -292,6 +292,7 @@ void FluidCoupling::addForces(const dem::ParticleState& s, dem::Vec3Array& force
   if (!gasStep) return;
   const auto t0 = Clock::now();
   gas_->step();  // with the held source S_p,c (spreadDrag)
+  fluid::checkAcousticCourant(*gas_, *grid_, s.time_s);
   timings_.gas_s += since(t0);
   ++diag_.gasSteps;
   const fluid::GasDiagnostics& g = gas_->diagnostics();

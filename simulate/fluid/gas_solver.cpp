@@ -482,9 +482,14 @@ void GasSolver::updateDiagnostics() {
   diag_.bottomPressure_pa = pBottom / static_cast<double>(bottom.size());
   diag_.topPressure_pa = pTop / static_cast<double>(top.size());
   double maxSpeed2 = 0.0;
-  for (std::size_t c = 0; c < alpha_.size(); ++c)
-    maxSpeed2 = std::max(maxSpeed2, ux_[c] * ux_[c] + uy_[c] * uy_[c] + uz_[c] * uz_[c]);
+  std::size_t fastest = 0;
+  for (std::size_t c = 0; c < alpha_.size(); ++c) {
+    const double speed2 = ux_[c] * ux_[c] + uy_[c] * uy_[c] + uz_[c] * uz_[c];
+    // (A NaN speed is the fastest: the guard then names where the state broke.)
+    if (speed2 > maxSpeed2 || (std::isnan(speed2) && !std::isnan(maxSpeed2))) maxSpeed2 = speed2, fastest = c;
+  }
   diag_.maxSpeed_m_s = std::sqrt(maxSpeed2);
+  diag_.fastestCell = fastest;
   diag_.maxAcousticCourant = (diag_.maxSpeed_m_s + soundSpeed_) * config_.timeStep_s / faces_.shortestDistance_m();
 }
 

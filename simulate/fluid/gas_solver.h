@@ -80,6 +80,7 @@ struct GasDiagnostics {
   double bottomPressure_pa = 0.0;      // area-mean pressure at the distributor face
   double topPressure_pa = 0.0;         // area-mean pressure at the outlet face
   double maxSpeed_m_s = 0.0;           // largest |u| in a cell
+  std::size_t fastestCell = 0;         // the (first) cell with that |u|
   double maxAcousticCourant = 0.0;     // (|u| + c_T) dt / d_min
 };
 

@@ -54,11 +54,20 @@ print("ok: coupled restart bit-identical (K = 1 and 7); diagnostics", list(d))
 PYEOF
 "$BIN/average" --scene "$SCENE" --from "$WORK/rec.h5" --out "$WORK/avg.h5" >/dev/null
 
-# Bad gas setups: a gas step beyond the acoustic limit, restarting a coupled scene from a DEM-only
-# checkpoint.
+# Bad gas setups: a gas step beyond the acoustic limit (at start-up and during the run), restarting
+# a coupled scene from a DEM-only checkpoint.
 expect_fail "acoustic limit" "$BIN/simulate" --scene "$SCENE" "${BED[@]}" --set fluid.steps_per_particle_step=4
 expect_stderr "docs/physics.md 6.3, hazard 16"
 grep -c . "$WORK/last.err" | grep -qx 1 || fail "expected one error line, got: $(cat "$WORK/last.err")"
+# A gas that outruns its step during the run: 40 m/s entering at voidage 1 passes the start-up
+# check (Courant 0.22 with the inlet's velocity) but jets through the bed at ~150 m/s, and the
+# runtime guard stops it with one line naming the time and the cell, exit 5.
+rc=0
+"$BIN/simulate" --scene "$SCENE" "${BED[@]}" --set run.duration_s=0.001 --set fluid.steps_per_particle_step=2 \
+  --set fluid.superficial_velocity_m_s=40 --set fluid.inlet_voidage=1.0 >/dev/null 2>"$WORK/last.err" || rc=$?
+[[ $rc == 5 ]] || fail "a gas beyond the acoustic limit during the run should exit 5, got $rc: $(cat "$WORK/last.err")"
+grep -c "error" "$WORK/last.err" | grep -qx 1 || fail "expected one error line, got: $(cat "$WORK/last.err")"
+expect_stderr "error: t = [0-9.e-]* s: gas cell (annulus 0, sector [0-3], layer [0-9]*) at |u| = .* acoustic Courant number"
 "$BIN/simulate" --scene "$SCENE" "${BED[@]}" --set run.duration_s=0.0005 --set fluid.superficial_velocity_m_s=0 \
   --checkpoint "$WORK/gas0.h5" >/dev/null
 DEMONLY="$SRC/scenes/dem_small.toml"

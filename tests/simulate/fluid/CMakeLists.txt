@@ -8,3 +8,4 @@ fbmr_add_gtest(NAME fluid_voidage_continuity_test SOURCES voidage_continuity_tes
 fbmr_add_gtest(NAME fluid_gas_solver_test SOURCES gas_solver_test.cpp LIBS fbmr_fluid TIMEOUT 120)
 fbmr_add_gtest(NAME fluid_voidage_grid_test SOURCES voidage_grid_test.cpp LIBS fbmr_fluid OpenMP::OpenMP_CXX TIMEOUT 60)
 fbmr_add_gtest(NAME fluid_gas_gradients_test SOURCES gas_gradients_test.cpp LIBS fbmr_fluid OpenMP::OpenMP_CXX TIMEOUT 60)
+fbmr_add_gtest(NAME fluid_acoustic_courant_test SOURCES acoustic_courant_test.cpp LIBS fbmr_fluid TIMEOUT 60)

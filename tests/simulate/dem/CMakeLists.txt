@@ -8,3 +8,4 @@ fbmr_add_gtest(NAME dem_tangential_stability_test SOURCES tangential_stability_t
 fbmr_add_gtest(NAME dem_lanes_test SOURCES lanes_test.cpp LIBS fbmr_dem)
 fbmr_add_gtest(NAME dem_wall_force_test SOURCES wall_force_test.cpp LIBS fbmr_dem)
 fbmr_add_gtest(NAME dem_state_validation_test SOURCES state_validation_test.cpp LIBS fbmr_dem)
+fbmr_add_gtest(NAME dem_bed_energy_test SOURCES bed_energy_test.cpp LIBS fbmr_dem LABELS long TIMEOUT 1800)

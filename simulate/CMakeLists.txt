@@ -1,5 +1,7 @@
 add_library(fbmr_dem
+  dem/contact/contact_laws.cpp
   dem/contact_forces.cpp
+  dem/contact_time_step.cpp
   dem/dem_config.cpp
   dem/dem_system.cpp
   dem/neighbour_list.cpp
@@ -33,6 +35,7 @@ fbmr_warnings(simulate)
 # Gas-phase building blocks (issue 5): drag laws and their registry, gas properties, the
 # constant-volume cylindrical grid and the particle-cell voidage weights.
 add_library(fbmr_fluid
+  fluid/acoustic_courant.cpp
   fluid/cylindrical_grid.cpp
   fluid/drag/drag_laws.cpp
   fluid/drag/fluidisation.cpp

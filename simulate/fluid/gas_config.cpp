@@ -2,11 +2,26 @@
 #include <cmath>
 #include <string>
 
+#include "common/choice.h"
 #include "common/errors.h"
 #include "common/scene.h"
 #include "simulate/fluid/gas_solver.h"
 
 namespace fbmr::fluid {
+namespace {
+
+enum class InletProfile { table3, uniform };
+// The gas at the tube wall: full slip is the one condition the solver implements (docs/physics.md
+// 8.3); the key is read so that a scene naming it is checked and never reported as unused.
+enum class GasWall { fullSlip };
+
+constexpr ChoiceTable<OutletKind, 2> c_outletNames{
+    {{"characteristic", OutletKind::characteristic}, {"fixed_pressure", OutletKind::fixedPressure}}};
+constexpr ChoiceTable<InletProfile, 2> c_inletProfileNames{
+    {{"table3", InletProfile::table3}, {"uniform", InletProfile::uniform}}};
+constexpr ChoiceTable<GasWall, 1> c_gasWallNames{{{"full_slip", GasWall::fullSlip}}};
+
+}  // namespace
 
 GasConfig GasConfig::fromScene(const Scene& scene, const CylindricalGrid& grid, double gasTimeStep_s) {
   GasConfig c;
@@ -18,12 +33,13 @@ GasConfig GasConfig::fromScene(const Scene& scene, const CylindricalGrid& grid, 
   c.outletRelaxation = scene.getDouble("fluid.outlet_relaxation");
   c.pressureDissipation = scene.getDouble("fluid.pressure_dissipation");
   c.momentumDissipation = scene.getDouble("fluid.momentum_dissipation");
-  c.outlet = scene.getString("fluid.outlet") == "fixed_pressure" ? OutletKind::fixedPressure : OutletKind::characteristic;
+  c.outlet = scene.getChoice("fluid.outlet", c_outletNames);
+  scene.getChoice("fluid.wall", c_gasWallNames);
 
   const double superficial = scene.getDouble("fluid.superficial_velocity_m_s");
   const int annuli = grid.annuli();
   c.inletInterstitial_m_s.assign(annuli, superficial / c.inletVoidage);
-  if (scene.getString("fluid.inlet_profile") == "table3") {
+  if (scene.getChoice("fluid.inlet_profile", c_inletProfileNames) == InletProfile::table3) {
     // Table 3: the inner annuli (all but the outermost) at one interstitial velocity, the outer one
     // at another; scaled so that the mean superficial velocity over the tube is the scene's.
     const double inner = scene.getDouble("fluid.inlet_velocity_inner_m_s");

@@ -35,6 +35,7 @@ void addOptions(cxxopts::Options& o) {
       cxxopts::value<std::vector<std::string>>());
   addSubscriberCheckpointOptions(o);
   addAcceptPartialOption(o);
+  addStreamKeysOption(o);
   o.parse_positional({"merge"});
 }
 
@@ -103,6 +104,8 @@ void average(StageEnv& env) {
                         [&env](const std::string& line) { env.log(line); }, checkpoints.resumeAt(),
                         env.args().count("accept-partial") > 0};
   if (checkpoints.wantsCheckpointMessages()) options.topics.push_back(Topic::checkpoint);
+  options.keysDir = streamKeysDir(env.args());
+  options.maxPartBytes = streamPartLimitBytes(static_cast<std::uint64_t>(scene.getInt("particles.count")));
   auto source = openSource(from, options);
   ProgressReporter progress(env.name(), "frames", NAN, "frames/s");
   Snapshot s;

@@ -2,7 +2,7 @@
 // (sequence numbers, end totals) and reports messages/s and MB/s. Stands in for a subscriber
 // whose own work is negligible, so the numbers are the transport's.
 //
-//   build/bin/stream_sink ENDPOINT [frame|mr]
+//   build/bin/stream_sink ENDPOINT [frame|mr] [KEYS_DIR]   (KEYS_DIR: --keys, needed for tcp)
 #include <chrono>
 #include <cstdio>
 #include <cstring>
@@ -13,7 +13,7 @@
 int main(int argc, char** argv) {
   using namespace fbmr;
   if (argc < 2) {
-    std::fprintf(stderr, "usage: stream_sink ENDPOINT [frame|mr]\n");
+    std::fprintf(stderr, "usage: stream_sink ENDPOINT [frame|mr] [KEYS_DIR]\n");
     return 2;
   }
   const Topic topic = argc > 2 && std::strcmp(argv[2], "frame") == 0 ? Topic::frame : Topic::mr;
@@ -21,6 +21,7 @@ int main(int argc, char** argv) {
     SourceOptions options;
     options.topics = {topic};
     options.timeout_s = 120.0;
+    if (argc > 3) options.keysDir = argv[3];
     auto source = openSource(argv[1], options);
     Snapshot s;
     std::uint64_t messages = 0, bytes = 0;

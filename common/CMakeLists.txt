@@ -16,6 +16,8 @@ add_library(fbmr_common
   snapshot_values.cpp
   stage.cpp
   study.cpp
+  ipc_socket.cpp
+  stream_keys.cpp
   transport.cpp
 )
 target_include_directories(fbmr_common

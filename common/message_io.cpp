@@ -1,5 +1,7 @@
 #include "common/message_io.h"
 
+#include <algorithm>
+#include <limits>
 #include <stdexcept>
 
 #include "common/snapshot_file.h"
@@ -65,6 +67,22 @@ void addAcceptPartialOption(cxxopts::Options& o) {
   o.add_options()("accept-partial",
                   "accept a partial input: replay a recording cut short (FILE.partial.h5, or a killed run's "
                   "FILE.h5.partial) as far as it goes; with --merge, merge a study with members missing");
+}
+
+void addStreamKeysOption(cxxopts::Options& o) {
+  o.add_options()("keys", "the study's stream key directory (made by simulate --make-keys DIR): CURVE "
+                          "authentication and encryption, required for tcp://", cxxopts::value<std::string>());
+}
+
+std::string streamKeysDir(const cxxopts::ParseResult& args) {
+  return args.count("keys") ? args["keys"].as<std::string>() : std::string();
+}
+
+std::int64_t streamPartLimitBytes(std::uint64_t particleCount) {
+  constexpr std::uint64_t smallParts_bytes = 64 * 1024;
+  constexpr std::uint64_t largest = static_cast<std::uint64_t>(std::numeric_limits<std::int64_t>::max() / 2);
+  const std::uint64_t arrayBytes = std::min(particleCount, largest / 24) * 3 * sizeof(double);
+  return static_cast<std::int64_t>(2 * arrayBytes + smallParts_bytes);
 }
 
 bool isHdf5Path(const std::string& path) {

@@ -73,7 +73,19 @@ struct SourceOptions {
   std::optional<StreamPosition> resumeAt;
   // Recordings: replay one cut short (common/snapshot_file.h) instead of refusing it.
   bool acceptPartial = false;
+  // Live streams: the study's key directory (CURVE; required for tcp://, common/stream_keys.h).
+  std::string keysDir;
+  // Live streams: the largest message part accepted (ZMQ_MAXMSGSIZE; 0: no limit). ZeroMQ drops
+  // the connection on a bigger part before allocating it.
+  std::int64_t maxPartBytes = 0;
 };
+
+// --keys DIR: the study's stream keys, for a stage that publishes or subscribes.
+void addStreamKeysOption(cxxopts::Options& options);
+std::string streamKeysDir(const cxxopts::ParseResult& args);
+// The part limit for a stream of particleCount particles: its largest part, a 3N float64 array,
+// twice over, plus 64 KiB for the header and small parts.
+std::int64_t streamPartLimitBytes(std::uint64_t particleCount);
 
 // --accept-partial, for a stage that replays recordings (sets SourceOptions::acceptPartial).
 void addAcceptPartialOption(cxxopts::Options& options);

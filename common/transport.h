@@ -11,37 +11,54 @@
 
 namespace fbmr {
 
+class BoundIpcSocket;
+
 struct PublisherOptions {
-  std::string endpoint;          // tcp://host:port or ipc:///path; bound by the publisher
-  int waitForSubscribers = 0;    // block until this many subscribers have subscribed
+  std::string endpoint;          // tcp://interface:port or ipc:///path; bound by the publisher
+  int waitForSubscribers = 0;    // block until this many connections have subscribed
   double waitTimeout_s = 120.0;  // ... but no longer than this
   int highWaterMark = 32;        // messages queued per subscriber before back-pressure
-  double linger_s = 120.0;       // how long close() waits for queued messages to leave
+  // A subscriber that holds the publisher back this long is dropped from the stream (it misses
+  // the rest and reports the gap); close() also waits no longer than this for queued messages.
+  double stallTimeout_s = 60.0;
+  // The study's key directory (common/stream_keys.h): CURVE authentication and encryption.
+  // Required for tcp://; optional for ipc:// (whose socket only this user can open).
+  std::string keysDir;
   // Receives one line per stream event (a subscriber joining or leaving, a slow subscriber
-  // holding the publisher back), so that users and tests can follow the stream.
+  // holding the publisher back, a refused connection), so that users and tests can follow it.
   std::function<void(const std::string&)> log;
 };
 
 // Binds an XPUB socket with ZMQ_XPUB_NODROP: a slow subscriber applies back-pressure instead of
-// losing messages; a subscriber that dies is dropped by ZeroMQ and no longer holds anyone up.
+// losing messages, up to the stall timeout; a subscriber that dies is dropped by ZeroMQ and no
+// longer holds anyone up. Subscribers are counted per connection (a socket monitor), so one
+// connection that subscribes twice counts once.
 class Publisher final : public MessageSink {
  public:
   explicit Publisher(const PublisherOptions& options);
   ~Publisher() override;
   void write(const SnapshotView& message) override;
-  // Subscribers currently subscribed (each subscribes to "end" exactly once).
+  // Connections currently subscribed to "end".
   int subscriberCount() const noexcept { return subscribers_; }
   // Total time write() spent waiting for slow subscribers.
   double blockedSeconds() const noexcept { return blocked_s_; }
 
  private:
-  void drainSubscriptions();
-  void sendPart(const void* data, std::size_t bytes, bool more);
+  void bindEndpoint();
+  void waitForSubscribers();
+  void drainEvents();
+  void handleMonitorEvent(unsigned event, unsigned value);
+  void countSubscription();
+  void sendPart(const void* data, std::size_t bytes, bool more, const std::string& what);
+  void dropStalledSubscriber(const void* data, std::size_t bytes, bool more, const std::string& what);
   void log(const std::string& line) const;
+  std::string countText() const;
   struct Zmq;
   std::unique_ptr<Zmq> zmq_;
+  std::unique_ptr<BoundIpcSocket> ipc_;
   PublisherOptions options_;
-  int subscribers_ = 0;
+  int openConnections_ = 0;  // accepted and not yet disconnected
+  int subscribers_ = 0;      // connections counted as subscribed (never more than are open)
   double blocked_s_ = 0.0;
 };
 
@@ -63,5 +80,9 @@ class Subscriber final : public MessageSource {
   bool disconnected_ = false;
   bool ended_ = false;
 };
+
+// Makes a new key directory for a study's streams (common/stream_keys.h) with libzmq's
+// zmq_curve_keypair; InputError if this libzmq has no CURVE.
+void makeStreamKeys(const std::string& dir);
 
 }  // namespace fbmr

@@ -92,6 +92,8 @@ void acquire(StageEnv& env) {
   if (checkpoints.wantsCheckpointMessages()) options.topics.push_back(Topic::checkpoint);
   options.resumeAt = checkpoints.resumeAt();
   options.acceptPartial = env.args().count("accept-partial") > 0;
+  options.keysDir = streamKeysDir(env.args());
+  options.maxPartBytes = streamPartLimitBytes(static_cast<std::uint64_t>(scene.getInt("particles.count")));
   auto source = openSource(from, options);
   Acquisition acquisition(params, source->describe());
   checkpoints.restore(acquisition);
@@ -204,6 +206,7 @@ StageDefinition mrsimStage() {
         "timeout-s", "longest silence of a live stream, s", cxxopts::value<double>());
     addSubscriberCheckpointOptions(o);
     addAcceptPartialOption(o);
+    addStreamKeysOption(o);
     o.parse_positional({"merge"});
   };
   d.run = [](StageEnv& env) {

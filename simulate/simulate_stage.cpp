@@ -2,10 +2,13 @@
 
 #include <omp.h>
 
+#include <iostream>
+
 #include "common/errors.h"
 #include "simulate/run_dem.h"
 #include "simulate/run_kinematic.h"
 #include "simulate/stage_outputs.h"
+#include "common/transport.h"
 
 namespace fbmr {
 
@@ -18,6 +21,13 @@ void addOptions(cxxopts::Options& o) {
 }
 
 void run(StageEnv& env) {
+  if (env.args().count("make-keys")) {
+    const std::string dir = env.args()["make-keys"].as<std::string>();
+    makeStreamKeys(dir);
+    std::cout << "simulate: made the stream keys in " << dir << " (copy the directory to every host of the study; "
+              << "give --keys " << dir << " to simulate, mrsim and average)" << std::endl;
+    return;
+  }
   const Scene scene = env.loadScene();
   if (const int threads = env.args()["threads"].as<int>(); threads > 0) omp_set_num_threads(threads);
   const std::string kind = scene.getString("motion.kind");

@@ -2,18 +2,24 @@
 
 #include "common/checkpoint_file.h"
 #include "common/errors.h"
+#include "common/format.h"
 
 namespace fbmr {
 
 void addOutputOptions(cxxopts::Options& o) {
-  o.add_options()("publish", "bind and publish snapshots on ENDPOINT (tcp://*:5555, ipc:///tmp/x)",
+  o.add_options()("publish", "bind and publish snapshots on ENDPOINT (ipc:///tmp/x, or tcp://INTERFACE:5555 "
+                             "with --keys)",
                   cxxopts::value<std::string>())(
       "wait", "wait for N subscribers before the first message", cxxopts::value<int>()->default_value("0"))(
       "wait-timeout-s", "give up waiting for subscribers after this many seconds",
       cxxopts::value<double>()->default_value("120"))(
       "hwm", "messages queued per subscriber before back-pressure", cxxopts::value<int>()->default_value("32"))(
+      "stall-timeout-s", "drop a subscriber that holds the stream back this long (it reports the gap)",
+      cxxopts::value<double>()->default_value("60"))(
+      "make-keys", "make a new stream key directory DIR for --keys (CURVE) and exit", cxxopts::value<std::string>())(
       "record", "record frames to FILE.h5", cxxopts::value<std::string>())(
       "record-mr", "also record the mr windows (large: N x 3 doubles per sample)");
+  addStreamKeysOption(o);
 }
 
 std::unique_ptr<StageOutputs> openStageOutputs(const StageEnv& env, const Scene& scene) {
@@ -38,9 +44,11 @@ std::unique_ptr<StageOutputs> openStageOutputs(const StageEnv& env, const Scene&
     p.waitTimeout_s = a["wait-timeout-s"].as<double>();
     p.highWaterMark = a["hwm"].as<int>();
     if (p.highWaterMark < 1) throw InputError("--hwm " + std::to_string(p.highWaterMark) + ": must be at least 1 message");
+    p.stallTimeout_s = a["stall-timeout-s"].as<double>();
+    if (!(p.stallTimeout_s > 0 && p.stallTimeout_s <= 1e6))
+      throw InputError("--stall-timeout-s " + formatNumber(p.stallTimeout_s) + ": must be in (0, 1e6] s");
+    p.keysDir = streamKeysDir(a);
     p.log = [&env](const std::string& line) { env.log(line); };
-    if (p.waitForSubscribers > 0)
-      env.log("waiting for " + std::to_string(p.waitForSubscribers) + " subscriber(s) on " + p.endpoint);
     out->publisher = std::make_unique<Publisher>(p);
     out->stream.addSink(out->publisher.get());
   } else if (a["wait"].as<int>() > 0) {

@@ -2,6 +2,11 @@
 foreach(t
     stream_plug
     stream_tcp_two_subscribers
+    stream_ipc_guard
+    stream_double_subscription
+    stream_stall
+    stream_part_limit
+    stream_curve
     slow_subscriber
     subscriber_dies
     publisher_dies

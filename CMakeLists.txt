@@ -17,6 +17,10 @@ find_package(cppzmq REQUIRED)
 find_package(HDF5 REQUIRED COMPONENTS C)
 find_package(tomlplusplus REQUIRED)
 find_package(cxxopts REQUIRED)
+# Repeatable options (--set, --preset, --merge, compare's maps) are repeated, never split: cxxopts
+# splits their values at commas unless told otherwise, so a value or a path with a comma would
+# arrive in pieces. The delimiter NUL cannot occur in an argument.
+add_compile_definitions("CXXOPTS_VECTOR_DELIMITER=(char)0")
 find_package(Eigen3 REQUIRED NO_MODULE)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(FFTW3 REQUIRED IMPORTED_TARGET fftw3)

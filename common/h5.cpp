@@ -3,6 +3,7 @@
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
+#include <set>
 #include <filesystem>
 
 #include "common/errors.h"
@@ -33,7 +34,26 @@ std::string fileOf(hid_t obj) {
   return n > 0 ? std::string(buf, static_cast<std::size_t>(n)) : std::string("<hdf5>");
 }
 
-[[noreturn]] void fail(hid_t obj, const std::string& what) { throw IoError(fileOf(obj) + ": " + what); }
+// Files in which a write ran out of space. Their objects are abandoned, never closed: closing a
+// dataset flushes its cached chunks into the full file again, and HDF5 (1.10) can crash there.
+// The process is about to exit with the error; the partial file is removed by its OutputFile.
+std::set<std::string>& filesOutOfSpace() {
+  static std::set<std::string> files;
+  return files;
+}
+
+bool inFileOutOfSpace(hid_t obj) { return !filesOutOfSpace().empty() && filesOutOfSpace().count(fileOf(obj)) > 0; }
+
+// A write that failed for want of space (errno ENOSPC, or EFBIG past the file size limit) is a
+// ResourceError (exit 6); any other failure an IoError.
+[[noreturn]] void fail(hid_t obj, const std::string& what) {
+  const int error = errno;
+  if (error == ENOSPC || error == EFBIG) filesOutOfSpace().insert(fileOf(obj));
+  if (error == ENOSPC || error == EFBIG)
+    throw ResourceError(fileOf(obj) + ": " + what + ": the disk (or the file size limit) is full: " +
+                        std::strerror(error));
+  throw IoError(fileOf(obj) + ": " + what);
+}
 
 Handle check(hid_t id, hid_t context, const std::string& what) {
   if (id < 0) fail(context, what);
@@ -66,7 +86,10 @@ Handle& Handle::operator=(Handle&& o) noexcept {
 
 Handle::~Handle() {
   if (id_ < 0) return;
-  switch (H5Iget_type(id_)) {
+  const H5I_type_t type = H5Iget_type(id_);
+  const bool fileObject = type == H5I_FILE || type == H5I_GROUP || type == H5I_DATASET || type == H5I_ATTR;
+  if (fileObject && inFileOutOfSpace(id_)) return;
+  switch (type) {
     case H5I_FILE: H5Fclose(id_); break;
     case H5I_GROUP: H5Gclose(id_); break;
     case H5I_DATASET: H5Dclose(id_); break;
@@ -106,7 +129,10 @@ OutputFile::~OutputFile() {
   std::filesystem::remove(partialPath_, ec);
 }
 
-void OutputFile::flush() { H5Fflush(file_.get(), H5F_SCOPE_GLOBAL); }
+void OutputFile::flush() {
+  errno = 0;
+  if (H5Fflush(file_.get(), H5F_SCOPE_GLOBAL) < 0) fail(file_.get(), "cannot flush the output file");
+}
 
 void OutputFile::commit() {
   Handle attr(H5Aopen(root(), "complete", H5P_DEFAULT));
@@ -128,8 +154,10 @@ void OutputFile::commit() {
 }
 
 void OutputFile::keepIncomplete(const std::string& incompletePath) {
-  if (H5Fclose(file_.get()) < 0) throw IoError(path_ + ": closing the output file failed");
-  file_ = Handle();  // already closed; release the id without a second close
+  if (inFileOutOfSpace(root()))
+    throw ResourceError(path_ + ": the disk (or the file size limit) is full; nothing can be kept");
+  const bool closed = H5Fclose(file_.release()) >= 0;  // released first: never closed twice
+  if (!closed) throw IoError(path_ + ": closing the output file failed");
   std::error_code ec;
   std::filesystem::rename(partialPath_, incompletePath, ec);
   if (ec) throw IoError(incompletePath + ": cannot rename " + partialPath_ + ": " + ec.message());
@@ -274,6 +302,7 @@ void writeArray(hid_t parent, const std::string& name, const std::vector<hsize_t
                        "bad shape for " + name);
   Handle ds = check(H5Dcreate2(parent, name.c_str(), fileType, space.get(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT),
                     parent, "cannot create dataset " + name);
+  errno = 0;
   if (H5Dwrite(ds.get(), memType, H5S_ALL, H5S_ALL, H5P_DEFAULT, data) < 0) fail(parent, "cannot write " + name);
   writeAttribute(ds.get(), "units", units);
 }
@@ -351,12 +380,13 @@ void AppendableDataset::append(const void* row) {
     start.push_back(0);
     count.push_back(d);
   }
+  errno = 0;
   if (H5Dset_extent(dataset_.get(), dims.data()) < 0) fail(dataset_.get(), "cannot extend dataset");
   Handle fileSpace(H5Dget_space(dataset_.get()));
   H5Sselect_hyperslab(fileSpace.get(), H5S_SELECT_SET, start.data(), nullptr, count.data(), nullptr);
   Handle memSpace(H5Screate_simple(static_cast<int>(count.size()), count.data(), nullptr));
   if (H5Dwrite(dataset_.get(), memType_, memSpace.get(), fileSpace.get(), H5P_DEFAULT, row) < 0)
-    fail(dataset_.get(), "cannot append to dataset (disk full?)");
+    fail(dataset_.get(), "cannot append to dataset");
   ++rows_;
 }
 

@@ -1,5 +1,6 @@
 #include "common/output_paths.h"
 
+#include <fcntl.h>
 #include <unistd.h>
 
 #include <cerrno>
@@ -21,6 +22,21 @@ bool sameFile(const std::string& a, const std::string& b) {
   return fs::weakly_canonical(a, ec) == fs::weakly_canonical(b, ec);
 }
 
+// Creates and removes the output's PATH.partial (common/h5.h), so that a file name the directory
+// cannot hold (too long, read-only filesystem, a directory in the way) fails now, not after the
+// work. An existing PATH.partial (a run killed while writing) is left alone, but must be writable.
+void probePartialFile(const NamedPath& output) {
+  const std::string partial = output.path + ".partial";
+  const int fd = ::open(partial.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0644);
+  if (fd >= 0) {
+    ::close(fd);
+    ::unlink(partial.c_str());
+    return;
+  }
+  if (errno == EEXIST && access(partial.c_str(), W_OK) == 0 && !fs::is_directory(partial)) return;
+  throw IoError(output.name + " " + output.path + ": cannot create " + partial + ": " + std::strerror(errno));
+}
+
 }  // namespace
 
 void checkOutputPath(const NamedPath& output, const std::vector<NamedPath>& inputs) {
@@ -35,6 +51,9 @@ void checkOutputPath(const NamedPath& output, const std::vector<NamedPath>& inpu
     throw IoError(output.name + " " + output.path + ": directory " + dir.string() + " does not exist");
   if (access(dir.c_str(), W_OK) != 0)
     throw IoError(output.name + " " + output.path + ": cannot write in " + dir.string() + ": " + std::strerror(errno));
+  if (fs::is_directory(output.path, ec))
+    throw IoError(output.name + " " + output.path + ": is a directory; the output needs a file name");
+  probePartialFile(output);
 }
 
 }  // namespace fbmr

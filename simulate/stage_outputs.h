@@ -22,9 +22,15 @@ struct StageOutputs {
   OutgoingStream stream;
 
   // Sends an aborted end: subscribers stop at once with the reason; the recording is kept,
-  // marked incomplete, as incompleteRecordingPath(FILE) (common/snapshot_file.h).
-  void abort(const std::string& reason) {
-    if (publisher || recorder) stream.finish(EndStatus::aborted, reason);
+  // marked incomplete, as incompleteRecordingPath(FILE) (common/snapshot_file.h). Called while
+  // the run's own error propagates: that error is the one reported, so a failure here (a full
+  // disk that cannot take the end either) is dropped.
+  void abort(const std::string& reason) noexcept {
+    if (!publisher && !recorder) return;
+    try {
+      stream.finish(EndStatus::aborted, reason);
+    } catch (const std::exception&) {
+    }
   }
 };
 

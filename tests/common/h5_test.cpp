@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <cstdint>
 #include <fstream>
 #include <vector>
 
@@ -160,6 +161,35 @@ TEST(H5Datasets, DoublesIntsAndAppendRoundTrip) {
   EXPECT_EQ(h5::shapeOf(f.get(), "g/rows", path), (std::vector<hsize_t>{2, 2}));
   EXPECT_EQ(h5::readDoubles(f.get(), "g/rows", path), (std::vector<double>{0.5, 1.5, 2.5, 3.5}));
   EXPECT_THROW((void)h5::shapeOf(f.get(), "missing", path), IoError);
+}
+
+// Positions stored as integers (another writer's choice of type) are read as the same numbers:
+// the readers convert to float64 through HDF5 (H5Dread with H5T_NATIVE_DOUBLE), whole datasets
+// and rows alike, so an integer-typed file is neither misread nor read as zeros.
+TEST(ReadDoubles, IntegerDatasetsAreConvertedExactly) {
+  testing::TempDir dir;
+  const std::string path = dir.file("ints.h5");
+  const std::vector<std::int32_t> values{-3, 0, 7, 2000000000, -2000000000, 12};
+  {
+    h5::OutputFile file(path);
+    const hsize_t dims[2] = {2, 3};
+    h5::Handle space(H5Screate_simple(2, dims, nullptr));
+    h5::Handle ds(H5Dcreate2(file.root(), "position", H5T_STD_I32LE, space.get(), H5P_DEFAULT, H5P_DEFAULT,
+                             H5P_DEFAULT));
+    ASSERT_GE(H5Dwrite(ds.get(), H5T_NATIVE_INT32, H5S_ALL, H5S_ALL, H5P_DEFAULT, values.data()), 0);
+    ds = h5::Handle();
+    file.commit();
+  }
+  h5::Handle f = h5::openForReading(path);
+  const std::vector<double> all = h5::readDoubles(f.get(), "position", path);
+  ASSERT_EQ(all.size(), values.size());
+  for (std::size_t k = 0; k < values.size(); ++k) EXPECT_EQ(all[k], static_cast<double>(values[k])) << k;
+  h5::Handle ds(H5Dopen2(f.get(), "position", H5P_DEFAULT));
+  double row[3] = {};
+  h5::readRow(ds.get(), 1, H5T_NATIVE_DOUBLE, row, path + ": /position");
+  EXPECT_EQ(row[0], 2000000000.0);
+  EXPECT_EQ(row[1], -2000000000.0);
+  EXPECT_EQ(row[2], 12.0);
 }
 
 }  // namespace

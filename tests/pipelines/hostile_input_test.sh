@@ -72,6 +72,13 @@ refuse 4 "slow.h5: mr #5: particle 3 has position x = inf (not finite)" "$WORK/m
   "$BIN/mrsim" "${MR[@]}" --from "$WORK/slow.h5" --out "$WORK/mr.h5"
 
 # --- Outputs onto inputs, unwritable outputs before the work -----------------------------------
+# --pack and --checkpoint are tried (their PATH.partial created) before any settling or stepping.
+mkdir "$WORK/bed_dir.h5"
+refuse 3 "--pack $WORK/bed_dir.h5: is a directory" "$WORK/none.h5" \
+  "$BIN/simulate" --scene "$DEM" --pack "$WORK/bed_dir.h5"
+LONG="$WORK/$(printf 'c%.0s' {1..250}).h5"  # its PATH.partial is longer than a file name may be
+refuse 3 "cannot create $LONG.partial: File name too long" "$LONG" \
+  "$BIN/simulate" "${BED[@]}" --set particles.from_file="$WORK/good.h5" --checkpoint "$LONG"
 "$BIN/average" --scene "$PLUG" "${SMALL[@]}" --from "$WORK/rec.h5" --out "$WORK/map.h5" >/dev/null 2>&1
 cp "$WORK/map.h5" "$WORK/map2.h5"
 sum_before=$(md5sum <"$WORK/rec.h5")
@@ -100,6 +107,8 @@ if mount -t tmpfs -o size=64k tmpfs "$FULL" 2>/dev/null; then
   dd if=/dev/zero of="$FULL/fill" bs=4k count=11 2>/dev/null  # 20 kB left: the map's close fails
   refuse 6 "the disk (or the file size limit) is full" "$FULL/avg.h5" \
     "$BIN/average" --scene "$PLUG" --set run.duration_s=0.1 --from "$WORK/rec.h5" --out "$FULL/avg.h5"
+  refuse 6 "the disk (or the file size limit) is full" "$FULL/rec.h5" \
+    "$BIN/simulate" --scene "$PLUG" --set particles.count=1500 --set run.duration_s=0.5 --record "$FULL/rec.h5"
 else
   echo "full disk: cannot mount a tmpfs here; using the file size limit (ulimit -f) instead"
   refuse 6 "writing the CSV failed: File too large" "$FULL/t.csv" \
@@ -107,7 +116,21 @@ else
     --csv "$FULL/t.csv"
   refuse 6 "the disk (or the file size limit) is full" "$FULL/avg.h5" \
     bash -c 'ulimit -f 16; exec "$@"' - "$BIN/average" --scene "$PLUG" --from "$WORK/rec.h5" --out "$FULL/avg.h5"
+  refuse 6 "the disk (or the file size limit) is full" "$FULL/rec.h5" \
+    bash -c 'ulimit -f 64; exec "$@"' - "$BIN/simulate" --scene "$PLUG" --set particles.count=1500 \
+    --set run.duration_s=0.5 --record "$FULL/rec.h5"
 fi
+
+# --- Commas are data: a repeated option's value or path arrives whole ---------------------------
+cp "$WORK/good.h5" "$WORK/bed,1.h5"
+"$BIN/simulate" "${BED[@]}" --set "particles.from_file=$WORK/bed,1.h5" --record "$WORK/comma.h5" >/dev/null \
+  2>"$WORK/comma.err" || fail "a state file named with a comma: $(cat "$WORK/comma.err")"
+refuse 2 "motion.velocity_m_s" "$WORK/k.h5" \
+  "$BIN/simulate" --scene "$PLUG" "${SMALL[@]}" --set "motion.velocity_m_s=0.1,0.2" --record "$WORK/k.h5"
+cp "$WORK/map2.h5" "$WORK/map,2.h5"
+"$BIN/compare" --reference "$WORK/map.h5:particle_tophat" "$WORK/map,2.h5:particle_tophat" >"$WORK/comma.out" \
+  2>"$WORK/comma.err" || fail "compare of a map named with a comma: $(cat "$WORK/comma.err")"
+grep -q -F "map,2.h5" "$WORK/comma.out" || fail "the map named map,2.h5 is not in the table"
 
 # --- Scripts take data as data --------------------------------------------------------------------
 cd "$WORK"

@@ -74,6 +74,8 @@ void acquire(StageEnv& env) {
   if (checkpoints.wantsCheckpointMessages()) options.topics.push_back(Topic::checkpoint);
   options.resumeAt = checkpoints.resumeAt();
   options.acceptPartial = env.args().count("accept-partial") > 0;
+  options.keysDir = streamKeysDir(env.args());
+  options.maxPartBytes = streamPartLimitBytes(static_cast<std::uint64_t>(scene.getInt("particles.count")));
   env.warnUnreadSceneKeys(scene, {"mr", "map", "study"});
   auto source = openSource(from, options);
   Acquisition acquisition(params, source->describe());
@@ -187,6 +189,7 @@ StageDefinition mrsimStage() {
         cxxopts::value<double>()->default_value(formatNumber(SourceOptions{}.timeout_s)));
     addSubscriberCheckpointOptions(o);
     addAcceptPartialOption(o);
+    addStreamKeysOption(o);
     o.parse_positional({"merge"});
   };
   d.usesThreads = true;

@@ -1,9 +1,12 @@
 #include "simulate/simulate_stage.h"
 
+#include <iostream>
+
 #include "common/errors.h"
 #include "simulate/run_dem.h"
 #include "simulate/run_kinematic.h"
 #include "simulate/stage_outputs.h"
+#include "common/transport.h"
 
 namespace fbmr {
 
@@ -18,6 +21,13 @@ enum class MotionKind { dem, kinematic };
 constexpr ChoiceTable<MotionKind, 2> c_motionKindNames{{{"dem", MotionKind::dem}, {"kinematic", MotionKind::kinematic}}};
 
 void run(StageEnv& env) {
+  if (env.args().count("make-keys")) {
+    const std::string dir = env.args()["make-keys"].as<std::string>();
+    makeStreamKeys(dir);
+    std::cout << "simulate: made the stream keys in " << dir << " (copy the directory to every host of the study; "
+              << "give --keys " << dir << " to simulate, mrsim and average)" << std::endl;
+    return;
+  }
   const Scene scene = env.loadScene();
   const MotionKind kind = scene.getChoice("motion.kind", c_motionKindNames);
   if (env.args().count("pack")) {

@@ -4,9 +4,9 @@ of docs/physics.md 4.3, its plateau against the bed's weight with the walls' sha
 
 Reads DIR/bed.h5 (the packed bed the runs start from) and DIR/u_<U>.h5 (one recording per
 superficial velocity U, with /diagnostics). For each U, over the last `--average-fraction` of the run:
-  the bed pressure drop (mean, sd); the drift of the particles' centre-of-mass velocity over the
-  window and the inertia it implies, M dv/dt, as a fraction of the weight W (a point whose drift is
-  large is not steady); the walls' share of W (cylinder + plate + lid axial forces, mean); the bed
+  the bed pressure drop (mean, sd); the change of the particles' centre-of-mass velocity over the
+  window and the mean inertia it implies, M dv/T, as a fraction of the weight W (a fixed bed whose
+  inertia is not small is not steady; a bubbling bed's enters the plateau's balance); the walls' share of W (cylinder + plate + lid axial forces, mean); the bed
   height.
 The bed's own height H (its top surface: the mean, over 2 x 2 mm columns, of the highest z + r) and
 mean voidage eps = 1 - N V_p / (A H) set the fixed-bed closed form Delta P = H beta(eps, U) U / eps^2
@@ -125,13 +125,16 @@ def point(path, fraction):
         weight = float(np.mean(get("weight")))
         mass = weight / 9.81 if "weight" in d else float("nan")
         walls = np.nansum([np.nanmean(get(n)) for n in ("cylinder_force_z", "plate_force_z", "lid_force_z")])
-        vcom = get("momentum_z") / mass
+        # The window's mean of d(P_z)/dt is exactly (P_z(end) - P_z(start)) / T: the inertia term of
+        # the time-averaged balance gas + walls - W = dP_z/dt, however the bed moves inside it.
+        pz = get("momentum_z")
         tw = t[keep]
-        slope = float(np.polyfit(tw - tw.mean(), vcom, 1)[0]) if len(tw) > 2 else float("nan")
+        window = float(tw[-1] - tw[0])
+        dvcom = float(pz[-1] - pz[0]) / mass
         return {"pressure_drop_pa": float(dp.mean()), "pressure_drop_sd_pa": float(dp.std()),
                 "bed_height_m": float(np.median(get("bed_height"))), "weight_n": weight,
-                "wall_force_z_n": float(walls), "com_velocity_drift_m_s": slope * float(tw[-1] - tw[0]),
-                "inertia_over_weight": slope * mass / weight, "window_s": float(tw[-1] - tw[0])}
+                "wall_force_z_n": float(walls), "com_velocity_drift_m_s": dvcom,
+                "inertia_over_weight": dvcom * mass / window / weight, "window_s": window}
 
 
 def main(argv=None):
@@ -171,7 +174,7 @@ def main(argv=None):
     dp = np.array([r["pressure_drop_pa"] for r in rows])
     fixed = dp < 0.85 * w_over_a
     result = {"w_over_a_pa": w_over_a, "bed_height_m": height, "bed_voidage": eps, "core_voidage": eps_core,
-              "voidage_profile": profile, "layer_voidages": [float(e) for e in eps_layers]}
+              "voidage_profile": profile, "layer_voidages": [float(e) for e in eps_layers], "layer_height_m": layer_m}
     umf = umf_sd = float("nan")
     if fixed.sum() >= 2:
         A = np.stack([u[fixed], u[fixed] ** 2], axis=1)
@@ -202,7 +205,8 @@ def main(argv=None):
             walls = np.mean([r["wall_force_z_n"] for r, k in zip(rows, plateau_pts) if k])
             inertia = np.mean([r["inertia_over_weight"] for r, k in zip(rows, plateau_pts) if k])
             weight = rows[0]["weight_n"]
-            result["plateau_expected_pa"] = float((weight - walls - inertia * weight) / area)
+            # gas = W - walls + dP_z/dt (time averages over each window).
+            result["plateau_expected_pa"] = float((weight - walls + inertia * weight) / area)
             result["wall_share_of_weight"] = float(walls / weight)
     for r in rows:
         r["fixed_bed"] = bool(r["pressure_drop_pa"] < 0.85 * w_over_a)
@@ -226,7 +230,7 @@ def main(argv=None):
               f"{r['closed_form_own_layers_pa']:9.2f} {r['pressure_drop_pa'] / r['closed_form_own_layers_pa']:6.3f} "
               f"{r['com_velocity_drift_m_s']:8.4f} {r['inertia_over_weight']:9.4f} {r['wall_force_z_n'] / r['weight_n']:7.4f}")
     print(f"bed weight per area (buoyancy-corrected) W/A = {w_over_a:.2f} Pa; plateau (U >= 1.2 U_mf) "
-          f"{result.get('plateau_pa', float('nan')):.2f} Pa; expected from W - walls - inertia "
+          f"{result.get('plateau_pa', float('nan')):.2f} Pa; expected from W - walls + inertia "
           f"{result.get('plateau_expected_pa', float('nan')):.2f} Pa")
     print(f"minimum fluidisation velocity U_mf = {umf:.3f} +- {umf_sd:.3f} m/s (fit a U + b U^2 meets the plateau); "
           f"Beetstra closed form at eps = 0.40: 0.308 m/s")
@@ -247,6 +251,8 @@ def plot(png, rows, result, eps, height, gas, w_over_a):
     uu = np.linspace(0.01, u.max() * 1.05, 200)
     ax.plot(uu, [fixed_bed_dp(x, eps, height, gas) for x in uu], "-",
             label=f"Beetstra fixed bed, own bed (eps {eps:.3f}, H {height * 1e3:.1f} mm)")
+    ax.plot(uu, [series_dp(x, result["layer_voidages"], result["layer_height_m"], gas) for x in uu], "-", color="C4",
+            label="Beetstra fixed bed, the bed's own layers in series")
     ax.plot(uu, [fixed_bed_dp(x, 0.40, 0.030, gas) for x in uu], "--", label="Beetstra fixed bed, eps 0.40, H 30 mm")
     ax.axhline(w_over_a, color="grey", ls=":", label=f"W/A = {w_over_a:.1f} Pa")
     if math.isfinite(result.get("plateau_pa", float("nan"))):

@@ -98,9 +98,12 @@ void average(StageEnv& env) {
   const AveragerCheckpoints checkpoints(env, scene);
   checkpoints.restore(averager);
   h5::OutputFile out(outPath);  // opened first so an unwritable path fails before the stream
-  SourceOptions options{{Topic::frame}, env.args()["timeout-s"].as<double>(),
-                        [&env](const std::string& line) { env.log(line); }, checkpoints.resumeAt(),
-                        env.args().count("accept-partial") > 0};
+  SourceOptions options;
+  options.topics = {Topic::frame};
+  options.timeout_s = env.args()["timeout-s"].as<double>();
+  options.log = [&env](const std::string& line) { env.log(line); };
+  options.resumeAt = checkpoints.resumeAt();
+  options.acceptPartial = env.args().count("accept-partial") > 0;
   if (checkpoints.wantsCheckpointMessages()) options.topics.push_back(Topic::checkpoint);
   options.keysDir = streamKeysDir(env.args());
   options.maxPartBytes = streamPartLimitBytes(static_cast<std::uint64_t>(scene.getInt("particles.count")));

@@ -73,3 +73,21 @@ def is_complete(f):
 def require_complete(f, path):
     if not is_complete(f):
         raise FormatError(f"{path}: incomplete file (complete != 1: the run that wrote it did not finish)")
+
+
+class OpenFile:
+    """The open h5py.File behind a reader (self._file), closed with the reader or its `with` block."""
+
+    @property
+    def h5(self):
+        """The open h5py.File, for what the reader does not wrap."""
+        return self._file
+
+    def close(self):
+        self._file.close()
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, *exc):
+        self.close()

@@ -12,7 +12,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from fluidbed_mr._h5 import FormatError, attributes, float_attr, int_attr, open_file, require_complete
+from fluidbed_mr._h5 import FormatError, OpenFile, attributes, float_attr, int_attr, open_file, require_complete
 
 MAP_FORMAT = "fluidbed-mr maps"
 MAP_FORMAT_VERSION = 1
@@ -109,7 +109,7 @@ def read_map(f, path, method, grid):
                        attributes(group.attrs))
 
 
-class MapFile:
+class MapFile(OpenFile):
     """An open map file: the grid, the method names, each map by name; file attributes in attrs."""
 
     def __init__(self, path):
@@ -132,20 +132,6 @@ class MapFile:
 
     def __iter__(self):
         return (self[m] for m in self.methods)
-
-    @property
-    def h5(self):
-        """The open h5py.File, for what this reader does not wrap."""
-        return self._file
-
-    def close(self):
-        self._file.close()
-
-    def __enter__(self):
-        return self
-
-    def __exit__(self, *exc):
-        self.close()
 
 
 def open_maps(path):

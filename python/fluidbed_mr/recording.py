@@ -15,7 +15,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from fluidbed_mr._h5 import FormatError, attributes, int_attr, is_complete, open_file, text_attr
+from fluidbed_mr._h5 import FormatError, OpenFile, attributes, int_attr, is_complete, open_file, text_attr
 
 SNAPSHOT_FORMAT = "fluidbed-mr snapshots"
 SNAPSHOT_FORMAT_VERSION = 1
@@ -30,7 +30,7 @@ class Frame:
     radius: np.ndarray    # (N) m
 
 
-class Recording:
+class Recording(OpenFile):
     def __init__(self, path, accept_partial=False):
         self.path = path
         self._file = open_file(path, SNAPSHOT_FORMAT, SNAPSHOT_FORMAT_VERSION, "snapshot recording")
@@ -113,19 +113,6 @@ class Recording:
     def has_mr_windows(self):
         return "mr_windows" in self._file
 
-    @property
-    def h5(self):
-        """The open h5py.File, for what this reader does not wrap (the mr windows)."""
-        return self._file
-
-    def close(self):
-        self._file.close()
-
-    def __enter__(self):
-        return self
-
-    def __exit__(self, *exc):
-        self.close()
 
 
 def open_recording(path, accept_partial=False):

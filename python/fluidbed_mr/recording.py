@@ -114,6 +114,5 @@ class Recording(OpenFile):
         return "mr_windows" in self._file
 
 
-
 def open_recording(path, accept_partial=False):
     return Recording(path, accept_partial)

@@ -63,14 +63,20 @@ BUILD_DIR="$BUILD" "$SRC/pipelines/paper-study.sh" \
 STUDY=$!
 PIDS+=("$STUDY")
 wait_for_line "$WORK/stopped.log" "has been submitted with SLURM jobid" --pid "$STUDY"
-[[ -n $(squeue -h -o %i) ]] || fail "no job in the queue after Snakemake submitted one"
+mapfile -t queued < <(squeue -h -o %i)
+((${#queued[@]})) || fail "no job in the queue after Snakemake submitted one"
 kill -TERM "$STUDY"
 if wait "$STUDY"; then fail "the stopped study exited 0"; fi
 # scancel returns before slurmd has ended the job: wait (at most a minute) for the queue to empty.
 for _ in $(seq 300); do left=$(squeue -h -o "%i %j %T"); [[ -z $left ]] && break; sleep 0.2; done
 [[ -z $left ]] || fail "the stopped study left Slurm jobs behind: $left"
-grep -q "Terminating processes on user request" "$WORK/stopped.log" || fail "Snakemake did not cancel: $(tail -5 "$WORK/stopped.log")"
-echo "stopped study: its Slurm jobs were cancelled"
+# Each job that was queued when the study was stopped ended cancelled, not completed.
+for id in "${queued[@]}"; do
+  for _ in $(seq 300); do grep -qE "^JobId=$id " "$CLUSTER/log/jobcomp.txt" && break; sleep 0.2; done
+  record=$(grep -E "^JobId=$id " "$CLUSTER/log/jobcomp.txt") || fail "Slurm has no record of the stopped study's job $id"
+  [[ $record == *" JobState=CANCELLED"* ]] || fail "the stopped study's job $id was not cancelled: $record"
+done
+echo "stopped study: its Slurm jobs ${queued[*]} were cancelled"
 
 "$LOCAL" stop "$CLUSTER"
 if "$LOCAL" status "$CLUSTER" >"$WORK/status.txt"; then cat "$WORK/status.txt"; fail "the cluster still runs after stop"; fi

@@ -50,8 +50,8 @@ if ((slurm)); then
   # Snakemake 7.21's Slurm executor reads $USER to find the Slurm account (sacct, sacctmgr) and
   # fails with a KeyError where it is unset (cron, CI, ctest under some shells).
   export USER=${USER:-$(id -un)}
-  # Stopped, Snakemake cancels its Slurm jobs on SIGINT (its SIGTERM only stops submitting).
-  export FBMR_SNAKEMAKE_STOP=interrupt
+  # Stopped, the study cancels the Slurm jobs working in its folder (run-snakemake.sh).
+  export FBMR_SLURM_WORKDIR=$(realpath "$out")
 fi
 # Config values go to Snakemake as one argv word each (never through a shell or program text).
 config=(scene="$(realpath "$scene")" members="$members" seed="$seed" threads="$threads" bin="$bin")

@@ -26,14 +26,25 @@ stage_bin() {
 # stops that whole group, Snakemake and the stages of its running jobs together, so that nothing
 # outlives the command. Snakemake then removes the running jobs' incomplete outputs, and the same
 # command later redoes only what is missing. Returns Snakemake's exit status (non-zero if stopped).
-# With FBMR_SNAKEMAKE_STOP=interrupt (cluster jobs, which are not in the group) Snakemake alone
-# gets SIGINT instead, on which it cancels the jobs it submitted before it exits.
+# With FBMR_SLURM_WORKDIR=DIR (a --slurm study in DIR: its jobs are not in the group) Snakemake
+# alone gets SIGTERM (it submits no more) and the Slurm jobs working in DIR are cancelled
+# (scancel). Snakemake's own cancelling runs on SIGINT, which a background process of a
+# non-interactive shell ignores, so it cannot be relied on here.
+# cancel_slurm_jobs: scancel every job of this user whose working directory is FBMR_SLURM_WORKDIR.
+cancel_slurm_jobs() {
+  local ids
+  ids=$(squeue -h -u "$(id -un)" -o "%i %Z" 2>/dev/null | awk -v d="$FBMR_SLURM_WORKDIR" '$2 == d { print $1 }')
+  [[ -z $ids ]] && return 0
+  echo "run-snakemake: cancelling Slurm jobs $(echo $ids) of $FBMR_SLURM_WORKDIR" >&2
+  scancel $ids || true
+}
+
 run_snakemake() {
   setsid snakemake "$@" &
   local child=$! rc=0 stop
   # A stopped study exits 130 (SIGINT) or 143 (SIGTERM) whatever Snakemake's own status.
   stopped=0
-  if [[ ${FBMR_SNAKEMAKE_STOP:-group} == interrupt ]]; then stop='kill -INT "'"$child"'"'
+  if [[ -n ${FBMR_SLURM_WORKDIR:-} ]]; then stop='kill -TERM "'"$child"'"; cancel_slurm_jobs'
   else stop='kill -TERM -- "-'"$child"'"'
   fi
   trap 'stopped=130; '"$stop"' 2>/dev/null || true' INT

@@ -11,8 +11,9 @@
 #   DEM (scenes/dem_small.toml, packed here):
 #     base      as the scene is
 #     mr        with an [mr] table, no outputs
-# Each case runs REPEATS times round-robin (default 3); the table gives the best and the median,
-# and the 1-minute load before each round.
+# Each case runs REPEATS times round-robin (default 3); the table gives the best and the median
+# (simulate's summary has 10 ms resolution), the ratio to the scene's base case where that is
+# long enough to divide by, and the 1-minute load before each round.
 #   pipelines/bench-effects.sh [REPEATS]
 set -euo pipefail
 here=$(cd "$(dirname "$0")/.." && pwd)
@@ -37,7 +38,7 @@ run_case() {
     kin_mr) "$bin/simulate" "${kin[@]}" "${mr[@]}" >"$out" 2>/dev/null ;;
     kin_mr_pub) "$bin/simulate" "${kin[@]}" "${mr[@]}" --publish "ipc://$work/nobody.ipc" >"$out" 2>/dev/null ;;
     kin_mr_avg)
-      "$bin/average" "${kin[@]}" "${mr[@]}" --from "ipc://$work/avg.ipc" --out "$work/avg.h5" 2>/dev/null &
+      "$bin/average" "${kin[@]}" "${mr[@]}" --from "ipc://$work/avg.ipc" --out "$work/avg.h5" >/dev/null 2>&1 &
       pids=($!)
       "$bin/simulate" "${kin[@]}" "${mr[@]}" --publish "ipc://$work/avg.ipc" --wait 1 >"$out" 2>/dev/null
       wait "${pids[0]}"; pids=(); rm -f "$work/avg.h5" ;;
@@ -45,7 +46,7 @@ run_case() {
     dem_base) "$bin/simulate" "${dem[@]}" >"$out" 2>/dev/null ;;
     dem_mr) "$bin/simulate" "${dem[@]}" "${mr[@]}" >"$out" 2>/dev/null ;;
   esac
-  sed -nE 's/.*, ([0-9.]+) s wall.*/\1/p' "$out" | tail -1
+  sed -nE 's/.* ([0-9.]+) s wall.*/\1/p' "$out" | tail -1
 }
 
 cases=(kin_base kin_mr kin_mr_pub kin_mr_avg kin_record dem_base dem_mr)
@@ -64,6 +65,7 @@ for c in "${cases[@]}"; do
   /usr/bin/python3 -c '
 import statistics, sys
 name, mine, base = sys.argv[1], [float(x) for x in sys.argv[2].split()], [float(x) for x in sys.argv[3].split()]
-print(f"{name:12s} {min(mine):10.3f} {statistics.median(mine):10.3f} {min(mine) / min(base):10.3f}")' \
+ratio = f"{min(mine) / min(base):10.3f}" if min(base) >= 0.05 else "  base < 0.05 s"
+print(f"{name:12s} {min(mine):10.3f} {statistics.median(mine):10.3f} {ratio}")' \
     "$c" "${times[$c]}" "${times[$base]}"
 done

@@ -127,15 +127,13 @@ class Maps:
                     "empty_fraction": self.grid(1.0 - self.occ / max(self.frames, 1))}
 
 
-def pixel_set(maps_list, bed_radius_m, zmax_m):
-    """Pixels inside the bed (|x| < R) with z <= zmax where every map of maps_list is defined."""
-    m0 = maps_list[0]
-    xc = (np.arange(m0.nx) - 0.5 * (m0.nx - 1)) * m0.dx
-    zc = (np.arange(m0.nz) + 0.5) * m0.dz
+def pixel_set(acc, bed_radius_m, zmax_m):
+    """Pixels inside the bed (|x| < R) with z <= zmax where all three maps of acc are defined."""
+    xc = (np.arange(acc.nx) - 0.5 * (acc.nx - 1)) * acc.dx
+    zc = (np.arange(acc.nz) + 0.5) * acc.dz
     keep = (np.abs(xc)[None, :] < bed_radius_m) & (zc[:, None] <= zmax_m)
-    for mp in maps_list:
-        for a in mp.maps():
-            keep &= np.isfinite(a)
+    for a in acc.maps():
+        keep &= np.isfinite(a)
     return keep
 
 
@@ -234,9 +232,9 @@ def main(argv=None):
             acc.add(pos[sel, 0], pos[sel, 2], vel[sel, 2])
 
     rows = []
-    base_keep = pixel_set([accs[0]], radius, a.zmax_m)
+    base_keep = pixel_set(accs[0], radius, a.zmax_m)
     for (name, v), acc in zip(vs, accs):
-        keep = pixel_set([acc], radius, a.zmax_m)
+        keep = pixel_set(acc, radius, a.zmax_m)
         particle, frame1, frame2 = acc.maps()
         d1 = float(np.mean((frame1 - particle)[keep] ** 2))
         d2 = float(np.mean((frame2 - particle)[keep] ** 2))

@@ -48,6 +48,16 @@ def fixed_bed_dp(u, eps, height_m, gas):
     return height_m * beta * u / eps ** 2
 
 
+def inside_spheres(tree, rad, pts, k=8):
+    """Whether each point lies inside some sphere: among the k centres nearest to it within the
+    largest radius (a point inside a sphere is that close to its centre; in a packed bed fewer
+    than k centres are), one whose own radius is larger than the distance."""
+    dist, idx = tree.query(pts, k=k, distance_upper_bound=float(rad.max()))
+    found = np.isfinite(dist)
+    radius_of = np.where(found, rad[np.minimum(idx, len(rad) - 1)], 0.0)
+    return np.any(found & (dist < radius_of), axis=1)
+
+
 def bed_geometry(bed_path, radius_m):
     """Top surface height (mean over 2 x 2 mm columns of max z + r), mean voidage below it, and
     the voidage against the distance from the wall in the bed's middle layers."""
@@ -77,20 +87,13 @@ def bed_geometry(bed_path, radius_m):
     z = 4 * d + (height - 8 * d) * rng.random(n)
     pts = np.stack([r * np.cos(th), r * np.sin(th), z], axis=1)
     tree = cKDTree(pos)
-    dist, idx = tree.query(pts, k=1)
-    solid = dist < rad[idx]
-    # A point can lie inside a sphere that is not its nearest centre only with unequal radii.
-    if np.ptp(rad) > 0:
-        near = tree.query_ball_point(pts, r=float(rad.max()))
-        solid = np.array([any(np.linalg.norm(pos[j] - p) < rad[j] for j in js) for p, js in zip(pts, near)])
+    solid = inside_spheres(tree, rad, pts)
     wall_dist = radius_m - r
     # The axial profile: the voidage of each fluid layer (whole cross-section), by the same points
     # and as many again spread over the whole height up to the top surface and a little above.
     zl = (height + 2 * d) * rng.random(n)
     ptsl = np.stack([r * np.cos(th), r * np.sin(th), zl], axis=1)
-    distl, idxl = tree.query(ptsl, k=1)
-    solidl = distl < rad[idxl]
-    layer_samples = (zl, solidl)
+    layer_samples = (zl, inside_spheres(tree, rad, ptsl))
     edges = np.arange(0.0, 4.0 * d + 1e-12, 0.25 * d)
     profile = []
     for lo, hi in zip(edges[:-1], edges[1:]):
@@ -178,7 +181,7 @@ def main(argv=None):
     umf = umf_sd = float("nan")
     if fixed.sum() >= 2:
         A = np.stack([u[fixed], u[fixed] ** 2], axis=1)
-        coef, res, *_ = np.linalg.lstsq(A, dp[fixed], rcond=None)
+        coef = np.linalg.lstsq(A, dp[fixed], rcond=None)[0]
         dof = max(int(fixed.sum()) - 2, 1)
         resid = dp[fixed] - A @ coef
         cov = np.linalg.inv(A.T @ A) * float(resid @ resid) / dof

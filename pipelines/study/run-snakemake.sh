@@ -21,15 +21,6 @@ stage_bin() {
   echo "$bin"
 }
 
-# run_snakemake ARGS... runs Snakemake in a
-# process group of its own and, on SIGINT or SIGTERM (Ctrl-C, a cluster's time limit, kill),
-# stops that whole group, Snakemake and the stages of its running jobs together, so that nothing
-# outlives the command. Snakemake then removes the running jobs' incomplete outputs, and the same
-# command later redoes only what is missing. Returns Snakemake's exit status (non-zero if stopped).
-# With FBMR_SLURM_WORKDIR=DIR (a --slurm study in DIR: its jobs are not in the group) Snakemake
-# alone gets SIGTERM (it submits no more) and the Slurm jobs working in DIR are cancelled
-# (scancel). Snakemake's own cancelling runs on SIGINT, which a background process of a
-# non-interactive shell ignores, so it cannot be relied on here.
 # cancel_slurm_jobs: scancel every job of this user whose working directory is FBMR_SLURM_WORKDIR.
 cancel_slurm_jobs() {
   local ids
@@ -39,11 +30,19 @@ cancel_slurm_jobs() {
   scancel $ids || true
 }
 
+# run_snakemake ARGS... runs Snakemake in a
+# process group of its own and, on SIGINT or SIGTERM (Ctrl-C, a cluster's time limit, kill),
+# stops that whole group, Snakemake and the stages of its running jobs together, so that nothing
+# outlives the command. Snakemake then removes the running jobs' incomplete outputs, and the same
+# command later redoes only what is missing. Returns Snakemake's exit status (non-zero if stopped).
+# With FBMR_SLURM_WORKDIR=DIR (a --slurm study in DIR: its jobs are not in the group) Snakemake
+# alone gets SIGTERM (it submits no more) and the Slurm jobs working in DIR are cancelled
+# (scancel). Snakemake's own cancelling runs on SIGINT, which a background process of a
+# non-interactive shell ignores, so it cannot be relied on here.
 run_snakemake() {
   setsid snakemake "$@" &
-  local child=$! rc=0 stop
   # A stopped study exits 130 (SIGINT) or 143 (SIGTERM) whatever Snakemake's own status.
-  stopped=0
+  local child=$! rc=0 stop stopped=0
   if [[ -n ${FBMR_SLURM_WORKDIR:-} ]]; then stop='kill -TERM "'"$child"'"; cancel_slurm_jobs'
   else stop='kill -TERM -- "-'"$child"'"'
   fi

@@ -67,15 +67,16 @@ mapfile -t queued < <(squeue -h -o %i)
 ((${#queued[@]})) || fail "no job in the queue after Snakemake submitted one"
 kill -TERM "$STUDY"
 if wait "$STUDY"; then fail "the stopped study exited 0"; fi
-# scancel returns before slurmd has ended the job: wait (at most a minute) for the queue to empty.
-for _ in $(seq 300); do left=$(squeue -h -o "%i %j %T"); [[ -z $left ]] && break; sleep 0.2; done
-[[ -z $left ]] || fail "the stopped study left Slurm jobs behind: $left"
-# Each job that was queued when the study was stopped ended cancelled, not completed.
+# Each job that was queued when the study was stopped ended cancelled, not completed: Slurm's job
+# record (a line of jobcomp.txt, written when slurmd has ended the job) says so. Then no job of
+# the study is left in the queue.
 for id in "${queued[@]}"; do
-  for _ in $(seq 300); do grep -qE "^JobId=$id " "$CLUSTER/log/jobcomp.txt" && break; sleep 0.2; done
-  record=$(grep -E "^JobId=$id " "$CLUSTER/log/jobcomp.txt") || fail "Slurm has no record of the stopped study's job $id"
+  wait_for_line "$CLUSTER/log/jobcomp.txt" "^JobId=$id "
+  record=$(grep -E "^JobId=$id " "$CLUSTER/log/jobcomp.txt")
   [[ $record == *" JobState=CANCELLED"* ]] || fail "the stopped study's job $id was not cancelled: $record"
 done
+left=$(squeue -h -o "%i %j %T")
+[[ -z $left ]] || fail "the stopped study left Slurm jobs behind: $left"
 echo "stopped study: its Slurm jobs ${queued[*]} were cancelled"
 
 "$LOCAL" stop "$CLUSTER"

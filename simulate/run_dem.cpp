@@ -3,7 +3,9 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <memory>
+#include <set>
 #include <vector>
 
 #include "common/checkpoint_file.h"
@@ -164,6 +166,20 @@ struct GasAverages {
     ++samples;
   }
 };
+
+// A frame that no step of this run precedes (t = 0, or the first frame after a restart) has no
+// contacts or gas diagnostics yet: a step computes them. They are NaN there, never the zeros or
+// stale values of a solver that has not stepped; what the state itself gives (energy, momentum,
+// bed height) stays.
+void markUnmeasured(std::vector<std::pair<std::string, double>>& values) {
+  static const std::set<std::string> c_measuredByAStep = {
+      "max_overlap_fraction", "contacts_per_particle", "pressure_drop", "voidage_min", "voidage_mean",
+      "voidage_max", "cells_below_drag_voidage_min", "drag_voidage_clips", "inlet_mass_flow",
+      "outlet_mass_flow", "gas_mass", "gas_mass_balance_error", "drag_force_z", "pressure_force_z",
+      "momentum_exchange_residual", "max_gas_speed"};
+  for (auto& [name, value] : values)
+    if (c_measuredByAStep.count(name)) value = std::numeric_limits<double>::quiet_NaN();
+}
 
 // The frame's /diagnostics columns of the particles' axial momentum balance: sum_i m_i v_z,i, the
 // weight W and the mean axial force of each wall and of the gas (drag + pressure gradient) over the
@@ -334,6 +350,7 @@ void runDem(StageEnv& env, const Scene& scene) {
           values.insert(values.end(), more.begin(), more.end());
           units.insert(units.end(), moreUnits.begin(), moreUnits.end());
         }
+        if (sys.state().step == firstStep) markUnmeasured(values);
         out->recorder->appendDiagnostics(values, units);
       }
       if (e->kind == OutputEvent::Kind::frame) frameForces = {};

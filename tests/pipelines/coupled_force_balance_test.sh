@@ -38,5 +38,14 @@ assert np.max(np.abs(dPdt)) > 0.5 * W, dPdt / W
 assert abs(np.mean(residual)) < 0.01 * W and np.mean(np.abs(residual)) < 0.01 * W, residual / W
 assert np.max(np.abs(residual)) < 0.02 * W, residual / W
 print("ok: axial balance F_gas + F_walls - W = dP_z/dt closes")
+# The frame at t = 0 precedes every step: what a step computes is NaN there, not a solver's zeros
+# (docs/formats.md, /diagnostics); what the state gives is measured.
+assert t[0] == 0.0 and d["steps_per_second"][0] == 0.0, (t[0], d["steps_per_second"][0])
+for name in ("pressure_drop", "contacts_per_particle", "max_overlap_fraction", "voidage_mean", "gas_mass",
+             "inlet_mass_flow", "max_gas_speed"):
+    assert np.isnan(d[name][0]) and np.all(np.isfinite(d[name][1:])), (name, d[name][:3])
+for name in ("kinetic_energy", "momentum_z", "bed_height"):
+    assert np.all(np.isfinite(d[name][()])), name
+print("ok: the frame before the first step holds NaN where a step measures")
 PYEOF
 echo "PASS coupled_force_balance"

@@ -8,6 +8,13 @@ whose drift is below the tolerance d lies in [tau ln(A W / (tau d)) - W, tau ln(
 (within one frame). A bed that never settles is reported as such, a linear drift of the pressure
 drop is caught by the relative bound, and the criterion ignores a quiet window followed by more
 settling.
+
+MSER-b (the default criterion): a transient of k frames followed by a steady value with
+alternating noise has batch means that vary by e/b alone after the transient, so MSER(d) ~
+(e/b)^2 / (n - d) grows with d from d = k/b on and the transient makes every smaller d larger:
+the minimum lies exactly at d = k/b. A ramp that never levels off has its minimum at the n/2
+limit and is reported as not resolved. Frames before the first step (steps_per_second = 0) are
+left out.
 """
 import importlib.util
 import os
@@ -57,6 +64,37 @@ check(t_step is not None and 1.0 < t_step <= 1.2, f"quiet window before a slump 
 
 # Drift of a straight line is exact.
 check(abs(st.drift(t[:51], 2.0 * t[:51]) - 1.0) < 1e-12, "drift of y = 2 t over 0.5 s must be 1")
+
+# MSER-5: 40 frames of start-up slug (a hump), then 150 Pa with +-5 Pa alternating noise.
+t_m = np.arange(300) * 0.01
+y = 150.0 + 5.0 * (-1.0) ** np.arange(300)
+y[:40] += 60.0 * np.sin(np.pi * np.arange(40) / 40)
+t_mser, resolved, curve = st.mser_start(t_m, y, 5)
+check(resolved and abs(t_mser - t_m[40]) < 1e-12, f"MSER-5 of a 40-frame transient: t_s = {t_mser} (resolved {resolved}), expected {t_m[40]}")
+check(len(curve) == 300 // 5 // 2 + 1, f"MSER curve over d = 0..n/2: {len(curve)} values")
+# Steady after d*: MSER(d) of batch means B +- 1 alternating is sum of squares / (n - d)^2, by hand.
+means = 150.0 + (-1.0) ** np.arange(60)
+hand = [np.sum((means[d:] - means[d:].mean()) ** 2) / (60 - d) ** 2 for d in range(31)]
+check(np.allclose(st.mser_curve(np.repeat(means, 5), 5), hand, rtol=1e-12, atol=0), "MSER(d) equals its definition")
+# A ramp never levels off: the minimum sits at the n/2 limit, not resolved.
+_, resolved_ramp, _ = st.mser_start(t_m, 100.0 + 50.0 * t_m, 5)
+check(not resolved_ramp, "a ramp must not be reported stationary by MSER")
+
+# Reading: the frame before the first step (steps_per_second = 0) and a NaN frame are left out.
+import tempfile
+import h5py
+with tempfile.TemporaryDirectory() as tmp:
+    path = os.path.join(tmp, "rec.h5")
+    with h5py.File(path, "w") as f:
+        g = f.create_group("diagnostics")
+        g["time"] = t_m
+        dp_file = y.copy()
+        dp_file[5] = np.nan
+        g["pressure_drop"] = dp_file
+        g["bed_height"] = np.full(300, 0.03)
+        g["steps_per_second"] = np.where(np.arange(300) == 0, 0.0, 400.0)
+    t_read, dp_read, _, left_out = st.read_diagnostics(path)
+    check(left_out == 2 and len(t_read) == 298 and t_read[0] == t_m[1], f"left out {left_out} frames, kept {len(t_read)}")
 
 print("stationarity_test:", "FAIL" if failures else "PASS", f"(exponential: t_s = {t_s}, bracket [{lo:.3f}, {hi:.3f}])")
 sys.exit(1 if failures else 0)

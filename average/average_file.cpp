@@ -22,10 +22,10 @@ namespace {
 
 AveragingMethod averagingMethod(const std::string& path, const std::string& name) {
   const auto& reg = averagingMethodRegistry();
-  const auto it = std::find_if(reg.begin(), reg.end(), [&](const auto& e) { return e.first == name; });
+  const auto it = std::find_if(reg.begin(), reg.end(), [&](const auto& e) { return e.name == name; });
   if (it == reg.end())
     throw IoError(path + ": map '" + name + "' is not one of average's methods (not an average output file)");
-  return it->second;
+  return it->method;
 }
 
 }  // namespace

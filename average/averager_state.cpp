@@ -1,5 +1,7 @@
 #include "average/averager_state.h"
 
+#include <tuple>
+
 #include "common/checkpoint_file.h"
 #include "common/errors.h"
 #include "common/provenance.h"
@@ -8,19 +10,22 @@ namespace fbmr {
 
 // Reaches the averager's private sums for its checkpoint (declared a friend there).
 struct AveragerStateAccess {
-  using Sums = std::vector<double> Averager::BlockSums::*;
-  struct BlockField {
-    const char* name;
-    Sums field;
-    const char* units;
-  };
-  // The sums over all frames; frameW / frameWv are one frame's scratch, refilled by every frame.
-  static constexpr BlockField c_blockFields[] = {{"tophat_wv", &Averager::BlockSums::tophatWv, "m/s"},
-                                                 {"tophat_w", &Averager::BlockSums::tophatW, "1"},
-                                                 {"gauss_wv", &Averager::BlockSums::gaussWv, "m/s"},
-                                                 {"gauss_w", &Averager::BlockSums::gaussW, "1"},
-                                                 {"vol_wv", &Averager::BlockSums::volWv, "m^4/s"},
-                                                 {"vol_w", &Averager::BlockSums::volW, "m^3"}};
+  // The dataset names of a channel's sums: a particle-sum channel keeps STEM_wv and STEM_w per
+  // block, a voxel-mean channel its frame-mean sum and occupied frames (its per-block sums are one
+  // frame's scratch, refilled by every frame). The names of the paper's methods' channels are those
+  // of the checkpoints written before the averager was a composition, which therefore still load.
+  static std::string stem(const Averager::Channel& c) {
+    const char* kernel = c.kernel == SliceKernel::tophat ? "tophat" : "gauss";
+    if (c.weight == ParticleWeight::volume) return c.kernel == SliceKernel::gaussian ? "vol" : std::string(kernel) + "_vol";
+    return kernel;
+  }
+  static std::string voxelMeanPrefix(const Averager::Channel& c) {
+    return c.kernel == SliceKernel::tophat && c.weight == ParticleWeight::one ? "" : stem(c) + "_";
+  }
+  static const char* weightUnits(const Averager::Channel& c) { return c.weight == ParticleWeight::volume ? "m^3" : "1"; }
+  static const char* weightedSumUnits(const Averager::Channel& c) {
+    return c.weight == ParticleWeight::volume ? "m^4/s" : "m/s";
+  }
   static void write(hid_t g, const Averager& a);
   static void read(hid_t g, const std::string& path, Averager& a);
 };
@@ -39,13 +44,23 @@ void AveragerStateAccess::write(hid_t g, const Averager& a) {
   const hsize_t pixels = a.grid_.pixelCount(), blocks = a.blocks_.size();
   h5::writeAttribute(g, "frames", static_cast<std::int64_t>(a.frames_));
   h5::writeAttribute(g, "methods", methodList(a.methods_));
-  h5::writeDoubles(g, "frame_mean_sum", {pixels}, a.frameMeanSum_.data(), "m/s");
-  h5::writeDoubles(g, "occupied", {pixels}, a.occupied_.data(), "frames");
   std::vector<double> rows(blocks * pixels);
-  for (const auto& f : c_blockFields) {
-    for (hsize_t b = 0; b < blocks; ++b)
-      std::copy(((a.blocks_[b]).*(f.field)).begin(), ((a.blocks_[b]).*(f.field)).end(), rows.begin() + b * pixels);
-    h5::writeDoubles(g, f.name, {blocks, pixels}, rows.data(), f.units);
+  for (std::size_t c = 0; c < a.channels_.size(); ++c) {
+    const Averager::Channel& ch = a.channels_[c];
+    if (ch.perFrame) {
+      const std::string prefix = voxelMeanPrefix(ch);
+      h5::writeDoubles(g, prefix + "frame_mean_sum", {pixels}, a.voxelMeans_[c].meanSum.data(), "m/s");
+      h5::writeDoubles(g, prefix + "occupied", {pixels}, a.voxelMeans_[c].occupied.data(), "frames");
+      continue;
+    }
+    for (auto [suffix, field, units] : {std::tuple{"_wv", &Averager::ChannelSums::wv, weightedSumUnits(ch)},
+                                        std::tuple{"_w", &Averager::ChannelSums::w, weightUnits(ch)}}) {
+      for (hsize_t b = 0; b < blocks; ++b) {
+        const auto& sums = a.blocks_[b].channels[c].*field;
+        std::copy(sums.begin(), sums.end(), rows.begin() + b * pixels);
+      }
+      h5::writeDoubles(g, stem(ch) + suffix, {blocks, pixels}, rows.data(), units);
+    }
   }
   std::vector<std::int64_t> outside(blocks);
   for (hsize_t b = 0; b < blocks; ++b) outside[b] = static_cast<std::int64_t>(a.blocks_[b].outside);
@@ -58,27 +73,36 @@ void AveragerStateAccess::read(hid_t g, const std::string& path, Averager& a) {
   if (methods != methodList(a.methods_))
     throw IoError(where + ": saved for --methods " + methods + ", this run asks for " + methodList(a.methods_));
   const hsize_t pixels = a.grid_.pixelCount();
-  auto pixelArray = [&](const char* name) {
+  auto pixelArray = [&](const std::string& name) {
     auto v = h5::readDoubles(g, name, path);
     if (v.size() != pixels) throw IoError(where + "/" + name + " does not hold the grid's " + std::to_string(pixels) + " pixels");
     return v;
   };
-  a.frameMeanSum_ = pixelArray("frame_mean_sum");
-  a.occupied_ = pixelArray("occupied");
   const auto outside = h5::readInts(g, "outside", path);
   const hsize_t blocks = outside.size();
   a.blocks_.assign(blocks, {});
   for (hsize_t b = 0; b < blocks; ++b) {
-    a.blocks_[b].frameW.assign(pixels, 0.0);
-    a.blocks_[b].frameWv.assign(pixels, 0.0);
+    a.blocks_[b].channels.resize(a.channels_.size());
+    for (auto& ch : a.blocks_[b].channels)
+      for (auto* v : {&ch.wv, &ch.w}) v->assign(pixels, 0.0);
     a.blocks_[b].outside = static_cast<std::uint64_t>(outside[b]);
   }
-  for (const auto& f : c_blockFields) {
-    if (h5::shapeOf(g, f.name, path) != std::vector<hsize_t>{blocks, pixels})
-      throw IoError(where + "/" + f.name + " is not (" + std::to_string(blocks) + ", " + std::to_string(pixels) + ")");
-    const auto rows = h5::readDoubles(g, f.name, path);
-    for (hsize_t b = 0; b < blocks; ++b)
-      (a.blocks_[b].*(f.field)).assign(rows.begin() + b * pixels, rows.begin() + (b + 1) * pixels);
+  for (std::size_t c = 0; c < a.channels_.size(); ++c) {
+    const Averager::Channel& ch = a.channels_[c];
+    if (ch.perFrame) {
+      const std::string prefix = voxelMeanPrefix(ch);
+      a.voxelMeans_[c].meanSum = pixelArray(prefix + "frame_mean_sum");
+      a.voxelMeans_[c].occupied = pixelArray(prefix + "occupied");
+      continue;
+    }
+    for (auto [suffix, field] : {std::pair{"_wv", &Averager::ChannelSums::wv}, std::pair{"_w", &Averager::ChannelSums::w}}) {
+      const std::string name = stem(ch) + suffix;
+      if (h5::shapeOf(g, name, path) != std::vector<hsize_t>{blocks, pixels})
+        throw IoError(where + "/" + name + " is not (" + std::to_string(blocks) + ", " + std::to_string(pixels) + ")");
+      const auto rows = h5::readDoubles(g, name, path);
+      for (hsize_t b = 0; b < blocks; ++b)
+        (a.blocks_[b].channels[c].*field).assign(rows.begin() + b * pixels, rows.begin() + (b + 1) * pixels);
+    }
   }
   const std::int64_t frames = h5::readIntAttribute(g, "frames", where);
   if (frames < 0) throw IoError(where + ": frames = " + std::to_string(frames) + " is negative");

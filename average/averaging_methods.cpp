@@ -10,27 +10,37 @@
 
 namespace fbmr {
 
-namespace {
-// UDUNITS spelling of "dimensionless" (a named constant also sidesteps GCC 12 bug 105329).
-const std::string c_dimensionless = "1";
-}  // namespace
-
-const std::vector<std::pair<std::string, AveragingMethod>>& averagingMethodRegistry() {
-  static const std::vector<std::pair<std::string, AveragingMethod>> registry = {
-      {"frame1", AveragingMethod::frame1},
-      {"frame2", AveragingMethod::frame2},
-      {"particle_tophat", AveragingMethod::particleTophat},
-      {"particle_gaussian", AveragingMethod::particleGaussian},
-      {"particle_volume_gaussian", AveragingMethod::particleVolumeGaussian},
+const std::vector<AveragingSpec>& averagingMethodRegistry() {
+  using K = SliceKernel;
+  using W = ParticleWeight;
+  using N = Normalisation;
+  static const std::vector<AveragingSpec> registry = {
+      {"frame1", AveragingMethod::frame1, K::tophat, W::one, N::voxelMeanOverOccupied,
+       "frames in which the voxel held a particle of the top-hat slice", "frames",
+       "sum over frames of the voxel's top-hat-weighted mean velocity (eq 2)", "m/s frames"},
+      {"frame2", AveragingMethod::frame2, K::tophat, W::one, N::voxelMeanOverAllFrames,
+       "frames in which the voxel held a particle of the top-hat slice", "frames",
+       "sum over frames of the voxel's top-hat-weighted mean velocity (eq 2)", "m/s frames"},
+      {"particle_tophat", AveragingMethod::particleTophat, K::tophat, W::one, N::particleSum,
+       "particle-frames in the top-hat slice (sum of eq 3 weights)", "1",
+       "sum of eq 3 weight times v_z over particle-frames", "m/s"},
+      {"particle_gaussian", AveragingMethod::particleGaussian, K::gaussian, W::one, N::particleSum,
+       "sum of Gaussian slice weights (eq 5) over particle-frames", "1",
+       "sum of eq 5 weight times v_z over particle-frames", "m/s"},
+      {"particle_volume_gaussian", AveragingMethod::particleVolumeGaussian, K::gaussian, W::volume, N::particleSum,
+       "sum of volume-weighted Gaussian slice weights (eq 6) over particle-frames", "m^3",
+       "sum of eq 6 weight times v_z over particle-frames", "m^4/s"},
   };
   return registry;
 }
 
-std::string methodName(AveragingMethod m) {
-  for (const auto& [name, method] : averagingMethodRegistry())
-    if (method == m) return name;
-  return "?";
+const AveragingSpec& specOf(AveragingMethod m) {
+  for (const auto& spec : averagingMethodRegistry())
+    if (spec.method == m) return spec;
+  throw std::logic_error("averaging method without a registry row");
 }
+
+std::string methodName(AveragingMethod m) { return specOf(m).name; }
 
 std::vector<AveragingMethod> parseAveragingMethods(const std::string& list) {
   std::vector<AveragingMethod> out;
@@ -41,16 +51,16 @@ std::vector<AveragingMethod> parseAveragingMethods(const std::string& list) {
     start = comma + 1;
     if (name.empty()) continue;
     const auto& reg = averagingMethodRegistry();
-    auto it = std::find_if(reg.begin(), reg.end(), [&](const auto& e) { return e.first == name; });
+    auto it = std::find_if(reg.begin(), reg.end(), [&](const auto& e) { return e.name == name; });
     if (it == reg.end()) {
       std::string known;
       for (const auto& e : reg) {
         if (!known.empty()) known += ", ";
-        known += e.first;
+        known += e.name;
       }
       throw InputError("--methods: unknown method '" + name + "' (known: " + known + ")");
     }
-    if (std::find(out.begin(), out.end(), it->second) == out.end()) out.push_back(it->second);
+    if (std::find(out.begin(), out.end(), it->method) == out.end()) out.push_back(it->method);
   }
   if (out.empty()) throw InputError("--methods: no method given");
   return out;
@@ -63,21 +73,38 @@ SliceConfig SliceConfig::fromScene(const Scene& scene) {
 
 Averager::Averager(const MapGrid& grid, const SliceConfig& slice, std::vector<AveragingMethod> methods)
     : grid_(grid), slice_(slice), methods_(std::move(methods)) {
-  auto has = [&](AveragingMethod m) { return std::find(methods_.begin(), methods_.end(), m) != methods_.end(); };
-  frameMethods_ = has(AveragingMethod::frame1) || has(AveragingMethod::frame2);
-  tophat_ = has(AveragingMethod::particleTophat);
-  gaussian_ = has(AveragingMethod::particleGaussian);
-  volume_ = has(AveragingMethod::particleVolumeGaussian);
-  for (auto* v : {&frameMeanSum_, &occupied_}) v->assign(grid.pixelCount(), 0.0);
+  for (AveragingMethod m : methods_) {
+    const AveragingSpec& spec = specOf(m);
+    methodChannel_.push_back(channelOf(spec.kernel, spec.weight, spec.normalisation != Normalisation::particleSum));
+  }
 }
 
-// One block of particles of one frame: pixel, slice weights (eq 3, 5, 6), and the sums of eq 2
-// (this frame, top-hat) and eq 4 (all frames).
+std::size_t Averager::channelOf(SliceKernel kernel, ParticleWeight weight, bool perFrame) {
+  for (std::size_t c = 0; c < channels_.size(); ++c)
+    if (perFrame && channels_[c].perFrame && channels_[c].kernel == kernel && channels_[c].weight == weight) return c;
+  channels_.push_back({kernel, weight, perFrame});
+  voxelMeans_.emplace_back();
+  if (perFrame)
+    for (auto* v : {&voxelMeans_.back().meanSum, &voxelMeans_.back().occupied}) v->assign(grid_.pixelCount(), 0.0);
+  return channels_.size() - 1;
+}
+
+namespace {
+
+double kernelWeight(SliceKernel kernel, double y_m, const SliceConfig& slice) {
+  return kernel == SliceKernel::tophat ? tophatWeight(y_m, slice.tophatHalfwidth_m)      // eq 3
+                                       : gaussianWeight(y_m, slice.gaussianSigma_m);     // eq 5
+}
+
+}  // namespace
+
+// One block of particles of one frame: pixel, then per channel the weight (kernel x particle
+// weight, eq 3, 5, 6) and the sums w v_z and w of eq 2 (this frame) or eq 4 (all frames).
 void Averager::accumulateBlock(const FrameData& f, std::size_t first, std::size_t last, BlockSums& b) const {
-  const bool needTophat = frameMethods_ || tophat_, needGauss = gaussian_ || volume_;
-  if (frameMethods_) {
-    std::fill(b.frameW.begin(), b.frameW.end(), 0.0);
-    std::fill(b.frameWv.begin(), b.frameWv.end(), 0.0);
+  for (std::size_t c = 0; c < channels_.size(); ++c) {
+    if (!channels_[c].perFrame) continue;
+    std::fill(b.channels[c].w.begin(), b.channels[c].w.end(), 0.0);
+    std::fill(b.channels[c].wv.begin(), b.channels[c].wv.end(), 0.0);
   }
   for (std::size_t i = first; i < last; ++i) {
     const std::int64_t p = grid_.pixelOf(f.position[3 * i], f.position[3 * i + 2]);
@@ -87,25 +114,13 @@ void Averager::accumulateBlock(const FrameData& f, std::size_t first, std::size_
     }
     const double v = f.velocity[3 * i + 2];
     const double y = f.position[3 * i + 1] - slice_.centreY_m;
-    const double wt = needTophat ? tophatWeight(y, slice_.tophatHalfwidth_m) : 0.0;
-    if (frameMethods_ && wt != 0.0) {
-      b.frameW[p] += wt;
-      b.frameWv[p] += wt * v;
-    }
-    if (tophat_) {
-      b.tophatW[p] += wt;
-      b.tophatWv[p] += wt * v;
-    }
-    if (!needGauss) continue;
-    const double wg = gaussianWeight(y, slice_.gaussianSigma_m);
-    if (gaussian_) {
-      b.gaussW[p] += wg;
-      b.gaussWv[p] += wg * v;
-    }
-    if (volume_) {
-      const double wv = wg * sphereVolume(f.radius[i]);  // eq 6
-      b.volW[p] += wv;
-      b.volWv[p] += wv * v;
+    for (std::size_t c = 0; c < channels_.size(); ++c) {
+      const Channel& ch = channels_[c];
+      double w = kernelWeight(ch.kernel, y, slice_);
+      if (ch.weight == ParticleWeight::volume) w *= sphereVolume(f.radius[i]);  // eq 6
+      if (ch.perFrame && w == 0.0) continue;
+      b.channels[c].w[p] += w;
+      b.channels[c].wv[p] += w * v;
     }
   }
 }
@@ -116,26 +131,28 @@ void Averager::addFrame(const FrameData& f) {
   const std::size_t pixels = grid_.pixelCount();
   while (blocks_.size() < nBlocks) {
     BlockSums b;
-    for (auto* v : {&b.frameW, &b.frameWv, &b.tophatWv, &b.tophatW, &b.gaussWv, &b.gaussW, &b.volWv, &b.volW})
-      v->assign(pixels, 0.0);
+    b.channels.resize(channels_.size());
+    for (auto& ch : b.channels)
+      for (auto* v : {&ch.wv, &ch.w}) v->assign(pixels, 0.0);
     blocks_.push_back(std::move(b));
   }
 #pragma omp parallel for schedule(static, 1)
   for (std::size_t k = 0; k < nBlocks; ++k)
     accumulateBlock(f, k * c_blockParticles, std::min(n, (k + 1) * c_blockParticles), blocks_[k]);
 
-  // Eq 2 per voxel from the blocks in order, then eq 1: frame1 over occupied frames, frame2 over
-  // all frames (an empty voxel adds zero).
-  if (frameMethods_) {
+  // Eq 2 per voxel from the blocks in order, then the sums of eq 1 over the frames.
+  for (std::size_t c = 0; c < channels_.size(); ++c) {
+    if (!channels_[c].perFrame) continue;
+    VoxelMeanSums& means = voxelMeans_[c];
     for (std::size_t p = 0; p < pixels; ++p) {
       double w = 0.0, wv = 0.0;
       for (std::size_t k = 0; k < nBlocks; ++k) {
-        w += blocks_[k].frameW[p];
-        wv += blocks_[k].frameWv[p];
+        w += blocks_[k].channels[c].w[p];
+        wv += blocks_[k].channels[c].wv[p];
       }
       if (w == 0.0) continue;
-      frameMeanSum_[p] += wv / w;
-      occupied_[p] += 1.0;
+      means.meanSum[p] += wv / w;
+      means.occupied[p] += 1.0;
     }
   }
   ++frames_;
@@ -147,10 +164,10 @@ std::uint64_t Averager::outsideGrid() const noexcept {
   return total;
 }
 
-std::vector<double> Averager::summed(std::vector<double> BlockSums::*field) const {
+std::vector<double> Averager::summed(std::size_t channel, std::vector<double> ChannelSums::*field) const {
   std::vector<double> total(grid_.pixelCount(), 0.0);
   for (const auto& b : blocks_)
-    for (std::size_t p = 0; p < total.size(); ++p) total[p] += (b.*field)[p];
+    for (std::size_t p = 0; p < total.size(); ++p) total[p] += (b.channels[channel].*field)[p];
   return total;
 }
 
@@ -158,20 +175,12 @@ AverageSums Averager::sums() const {
   AverageSums out;
   out.frames = frames_;
   out.outsideGrid = outsideGrid();
-  for (AveragingMethod m : methods_) {
-    switch (m) {
-      case AveragingMethod::frame1:
-      case AveragingMethod::frame2: out.methods.push_back({m, frameMeanSum_, occupied_}); break;
-      case AveragingMethod::particleTophat:
-        out.methods.push_back({m, summed(&BlockSums::tophatWv), summed(&BlockSums::tophatW)});
-        break;
-      case AveragingMethod::particleGaussian:
-        out.methods.push_back({m, summed(&BlockSums::gaussWv), summed(&BlockSums::gaussW)});
-        break;
-      case AveragingMethod::particleVolumeGaussian:
-        out.methods.push_back({m, summed(&BlockSums::volWv), summed(&BlockSums::volW)});
-        break;
-    }
+  for (std::size_t k = 0; k < methods_.size(); ++k) {
+    const std::size_t c = methodChannel_[k];
+    if (channels_[c].perFrame)
+      out.methods.push_back({methods_[k], voxelMeans_[c].meanSum, voxelMeans_[c].occupied});
+    else
+      out.methods.push_back({methods_[k], summed(c, &ChannelSums::wv), summed(c, &ChannelSums::w)});
   }
   return out;
 }
@@ -193,38 +202,15 @@ void addSums(AverageSums& total, const AverageSums& part) {
 namespace {
 
 // Meaning and units of a method's weight and weighted sum, and its slice parameter.
-void describeSums(AveragingMethod m, const SliceConfig& slice, VelocityMap& map) {
-  switch (m) {
-    case AveragingMethod::frame1:
-    case AveragingMethod::frame2:
-      map.parameters["tophat_halfwidth_m"] = slice.tophatHalfwidth_m;
-      map.weightMeaning = "frames in which the voxel held a particle of the top-hat slice";
-      map.weightUnits = "frames";
-      map.weightedSumMeaning = "sum over frames of the voxel's top-hat-weighted mean velocity (eq 2)";
-      map.weightedSumUnits = "m/s frames";
-      return;
-    case AveragingMethod::particleTophat:
-      map.parameters["tophat_halfwidth_m"] = slice.tophatHalfwidth_m;
-      map.weightMeaning = "particle-frames in the top-hat slice (sum of eq 3 weights)";
-      map.weightUnits = c_dimensionless;
-      map.weightedSumMeaning = "sum of eq 3 weight times v_z over particle-frames";
-      map.weightedSumUnits = "m/s";
-      return;
-    case AveragingMethod::particleGaussian:
-      map.parameters["gaussian_sigma_m"] = slice.gaussianSigma_m;
-      map.weightMeaning = "sum of Gaussian slice weights (eq 5) over particle-frames";
-      map.weightUnits = c_dimensionless;
-      map.weightedSumMeaning = "sum of eq 5 weight times v_z over particle-frames";
-      map.weightedSumUnits = "m/s";
-      return;
-    case AveragingMethod::particleVolumeGaussian:
-      map.parameters["gaussian_sigma_m"] = slice.gaussianSigma_m;
-      map.weightMeaning = "sum of volume-weighted Gaussian slice weights (eq 6) over particle-frames";
-      map.weightUnits = "m^3";
-      map.weightedSumMeaning = "sum of eq 6 weight times v_z over particle-frames";
-      map.weightedSumUnits = "m^4/s";
-      return;
-  }
+void describeSums(const AveragingSpec& spec, const SliceConfig& slice, VelocityMap& map) {
+  if (spec.kernel == SliceKernel::tophat)
+    map.parameters["tophat_halfwidth_m"] = slice.tophatHalfwidth_m;
+  else
+    map.parameters["gaussian_sigma_m"] = slice.gaussianSigma_m;
+  map.weightMeaning = spec.weightMeaning;
+  map.weightUnits = spec.weightUnits;
+  map.weightedSumMeaning = spec.weightedSumMeaning;
+  map.weightedSumUnits = spec.weightedSumUnits;
 }
 
 }  // namespace
@@ -235,15 +221,17 @@ std::vector<VelocityMap> mapsFromSums(const MapGrid& grid, const SliceConfig& sl
   std::vector<VelocityMap> out;
   for (const MethodSums& m : sums.methods) {
     VelocityMap map;
-    map.method = methodName(m.method);
+    const AveragingSpec& spec = specOf(m.method);
+    map.method = spec.name;
     map.grid = grid;
     map.parameters["frames"] = static_cast<double>(sums.frames);
     map.parameters["slice_centre_y_m"] = slice.centreY_m;
-    describeSums(m.method, slice, map);
+    describeSums(spec, slice, map);
     map.weight = m.weight;
     map.weightedSum = m.weightedSum;
     map.velocity_m_s.assign(p, nan);
-    const bool perFrame = m.method == AveragingMethod::frame2;  // an empty voxel's frame counts as 0
+    // voxelMeanOverAllFrames: an empty voxel's frame counts as 0, so the sum is divided by all frames.
+    const bool perFrame = spec.normalisation == Normalisation::voxelMeanOverAllFrames;
     for (std::size_t i = 0; i < p; ++i)
       if (m.weight[i] > 0.0)
         map.velocity_m_s[i] = m.weightedSum[i] / (perFrame ? static_cast<double>(sums.frames) : m.weight[i]);

@@ -26,8 +26,33 @@ class Scene;
 
 enum class AveragingMethod { frame1, frame2, particleTophat, particleGaussian, particleVolumeGaussian };
 
-// The registry of method names (one visible list, docs/style.md practice 4).
-const std::vector<std::pair<std::string, AveragingMethod>>& averagingMethodRegistry();
+// A method is a composition, the shape of MercuryDPM's coarse-graining: a slice kernel (the
+// weight of a particle by its distance from the slice centre), a particle weight, and a
+// normalisation. Adding a method is one enum value and one row of the registry.
+enum class SliceKernel { tophat, gaussian };   // eq 3, eq 5
+enum class ParticleWeight { one, volume };     // 1, or the sphere volume of eq 6
+enum class Normalisation {
+  particleSum,             // eq 4: sum over frames and particles of w v / sum of w
+  voxelMeanOverOccupied,   // eq 2 per frame, then eq 1 over the frames in which the voxel held weight
+  voxelMeanOverAllFrames,  // eq 2 per frame, then summed over all frames: an empty voxel adds 0
+};
+
+struct AveragingSpec {
+  const char* name;
+  AveragingMethod method;
+  SliceKernel kernel;
+  ParticleWeight weight;
+  Normalisation normalisation;
+  // What the stored weight and weighted sum mean, with their units (docs/formats.md, map files).
+  const char* weightMeaning;
+  const char* weightUnits;
+  const char* weightedSumMeaning;
+  const char* weightedSumUnits;
+};
+
+// The registry of methods (one visible list, docs/style.md practice 4), in enum order.
+const std::vector<AveragingSpec>& averagingMethodRegistry();
+const AveragingSpec& specOf(AveragingMethod m);
 // Parses "frame1,particle_gaussian" (InputError naming an unknown method and listing the known).
 std::vector<AveragingMethod> parseAveragingMethods(const std::string& list);
 std::string methodName(AveragingMethod m);
@@ -87,22 +112,38 @@ class Averager {
   // block order when a frame's voxel means or the final maps are formed. So the result is the
   // same for any number of threads, and no per-particle scratch is needed.
   static constexpr std::size_t c_blockParticles = 8192;
+  // A channel accumulates sum w v and sum w of one (kernel, particle weight): over all frames
+  // for a particle-sum method, over one frame for voxel means (shared by the voxel-mean methods
+  // of the same kernel and weight, e.g. frame1 and frame2).
+  struct Channel {
+    SliceKernel kernel;
+    ParticleWeight weight;
+    bool perFrame;
+  };
+  struct ChannelSums {
+    std::vector<double> wv, w;
+  };
   struct BlockSums {
-    std::vector<double> frameW, frameWv;  // this frame's top-hat sums (frame1/frame2)
-    std::vector<double> tophatWv, tophatW, gaussWv, gaussW, volWv, volW;  // over all frames
+    std::vector<ChannelSums> channels;  // as channels_
     std::uint64_t outside = 0;
   };
+  // A voxel-mean channel's sums over frames: the sum of the voxel means (m/s frames) and the
+  // frames in which the voxel held weight.
+  struct VoxelMeanSums {
+    std::vector<double> meanSum, occupied;
+  };
+  std::size_t channelOf(SliceKernel kernel, ParticleWeight weight, bool perFrame);
   void accumulateBlock(const FrameData& frame, std::size_t first, std::size_t last, BlockSums& sums) const;
-  std::vector<double> summed(std::vector<double> BlockSums::*field) const;
+  std::vector<double> summed(std::size_t channel, std::vector<double> ChannelSums::*field) const;
 
   MapGrid grid_;
   SliceConfig slice_;
   std::vector<AveragingMethod> methods_;
-  bool frameMethods_ = false, tophat_ = false, gaussian_ = false, volume_ = false;
+  std::vector<Channel> channels_;
+  std::vector<std::size_t> methodChannel_;  // per method, its channel
   std::uint64_t frames_ = 0;
   std::vector<BlockSums> blocks_;
-  // frame1/frame2 accumulators over all frames: the sum of the voxel means, the occupied frames.
-  std::vector<double> frameMeanSum_, occupied_;
+  std::vector<VoxelMeanSums> voxelMeans_;  // per channel (empty for particle-sum channels)
 };
 
 }  // namespace fbmr

@@ -32,7 +32,7 @@ int main(int argc, char** argv) {
 
   const auto& registry = averagingMethodRegistry();
   std::vector<AveragingMethod> all;
-  for (const auto& e : registry) all.push_back(e.second);
+  for (const auto& e : registry) all.push_back(e.method);
 
   std::printf("average_bench: %zu particles x %d frames, all five maps\n", particles, frames);
   const int maxThreads = omp_get_max_threads();

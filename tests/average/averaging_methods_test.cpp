@@ -7,6 +7,7 @@
 
 #include <cmath>
 #include <cstring>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -244,6 +245,66 @@ TEST(Averager, IdenticalWithOneAndTwoThreads) {
   std::size_t defined = 0;
   for (double v : byName(one, "particle_gaussian").velocity_m_s) defined += !std::isnan(v);
   EXPECT_GT(defined, 3000u) << "x in +-25 mm covers 54 of the 64 columns";
+}
+
+// Every registry row is the composition it declares: its map equals a direct evaluation of
+// kernel (eq 3 or 5) x particle weight (1 or eq 6's volume) x normalisation (eq 4, or eq 2 per
+// frame then eq 1 over occupied or all frames), written here without the averager's blocks or
+// channels, on random frames that leave some voxels empty in some frames.
+TEST(AveragingMethods, EachRegistryRowIsItsComposition) {
+  std::vector<Frame> frames;
+  for (std::uint64_t k = 0; k < 5; ++k) frames.push_back(randomFrame(6000, 300 + k));
+  const MapGrid grid;
+  const SliceConfig slice;
+  const std::size_t pixels = grid.pixelCount();
+  for (const AveragingSpec& spec : averagingMethodRegistry()) {
+    SCOPED_TRACE(spec.name);
+    std::vector<double> wSum(pixels, 0.0), wvSum(pixels, 0.0), meanSum(pixels, 0.0), occupied(pixels, 0.0);
+    for (const Frame& f : frames) {
+      std::vector<double> fw(pixels, 0.0), fwv(pixels, 0.0);
+      for (std::size_t i = 0; i < f.radius.size(); ++i) {
+        const std::int64_t p = grid.pixelOf(f.position[3 * i], f.position[3 * i + 2]);
+        if (p < 0) continue;
+        const double y = f.position[3 * i + 1];
+        double w = spec.kernel == SliceKernel::tophat ? (std::abs(y) <= 2.5e-3 ? 1.0 : 0.0) : gaussian(y);
+        if (spec.weight == ParticleWeight::volume) w *= volume(f.radius[i]);
+        fw[p] += w;
+        fwv[p] += w * f.velocity[3 * i + 2];
+      }
+      for (std::size_t p = 0; p < pixels; ++p) {
+        wSum[p] += fw[p];
+        wvSum[p] += fwv[p];
+        if (fw[p] > 0.0) {
+          meanSum[p] += fwv[p] / fw[p];
+          occupied[p] += 1.0;
+        }
+      }
+    }
+    Averager a(grid, slice, {spec.method});
+    for (const Frame& f : frames) a.addFrame(f.data());
+    const VelocityMap map = a.maps().front();
+    EXPECT_EQ(map.method, spec.name);
+    std::size_t defined = 0, partlyEmpty = 0;
+    for (std::size_t p = 0; p < pixels; ++p) {
+      double expected = std::numeric_limits<double>::quiet_NaN();
+      switch (spec.normalisation) {
+        case Normalisation::particleSum: if (wSum[p] > 0.0) expected = wvSum[p] / wSum[p]; break;
+        case Normalisation::voxelMeanOverOccupied: if (occupied[p] > 0.0) expected = meanSum[p] / occupied[p]; break;
+        case Normalisation::voxelMeanOverAllFrames:
+          if (occupied[p] > 0.0) expected = meanSum[p] / static_cast<double>(frames.size());
+          break;
+      }
+      if (std::isnan(expected)) {
+        EXPECT_TRUE(std::isnan(map.velocity_m_s[p])) << "pixel " << p;
+        continue;
+      }
+      ++defined;
+      partlyEmpty += occupied[p] > 0.0 && occupied[p] < static_cast<double>(frames.size());
+      EXPECT_NEAR(map.velocity_m_s[p], expected, c_tol) << "pixel " << p;
+    }
+    EXPECT_GT(defined, 1000u);
+    EXPECT_GT(partlyEmpty, 100u) << "the frames must leave voxels empty in some frames to tell frame1 from frame2";
+  }
 }
 
 // Sums over two sets of frames add to the sums over their union (average --merge), where the

@@ -15,6 +15,13 @@ void OutgoingStream::emit(Topic topic, SnapshotView message) {
   h.version = c_messageVersion;
   h.topic = static_cast<std::uint16_t>(topic);
   h.fields = fieldsOf(message);
+  number(topic, h);
+  for (MessageSink* s : sinks_) s->write(message);
+}
+
+void OutgoingStream::skip(Topic topic, SnapshotView message) { number(topic, message.header); }
+
+void OutgoingStream::number(Topic topic, MessageHeader& h) {
   switch (topic) {
     case Topic::frame: h.sequence = totals_.frames++; break;
     case Topic::mr:
@@ -25,7 +32,6 @@ void OutgoingStream::emit(Topic topic, SnapshotView message) {
     case Topic::end: h.sequence = endSent_++; break;
     case Topic::checkpoint: h.sequence = checkpoints_++; break;
   }
-  for (MessageSink* s : sinks_) s->write(message);
 }
 
 void OutgoingStream::finish(EndStatus status, const std::string& reason) {

@@ -37,6 +37,9 @@ class OutgoingStream {
   void addSink(MessageSink* sink) { sinks_.push_back(sink); }
   // Fills magic, version, topic and sequence into the view's header, then writes it everywhere.
   void emit(Topic topic, SnapshotView message);
+  // Numbers the message as emit does and sends it nowhere: for a message no sink would take, so
+  // that the sequence numbers and totals stay those of a stream that sent it.
+  void skip(Topic topic, SnapshotView message);
   // Sends the end message with the totals so far.
   void finish(EndStatus status, const std::string& reason);
   const EndTotals& totals() const noexcept { return totals_; }
@@ -55,6 +58,7 @@ class OutgoingStream {
 
  private:
   std::vector<MessageSink*> sinks_;
+  void number(Topic topic, MessageHeader& header);
   EndTotals totals_;
   std::uint64_t endSent_ = 0;
   std::uint64_t checkpoints_ = 0;

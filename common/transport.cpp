@@ -221,12 +221,31 @@ void Publisher::drainEvents() {
   zmq::message_t msg;
   while (zmq_->socket.recv(msg, zmq::recv_flags::dontwait)) {
     const auto* b = static_cast<const char*>(msg.data());
+    noteSubscription(b, msg.size());
     // An unsubscription is not a departure (a connection leaves when it closes: the monitor).
     if (msg.size() >= 1 && b[0] == 1 && std::string_view(b + 1, msg.size() - 1) == "end") ++newSubscriptions;
   }
   unsigned event = 0, value = 0;
   while (nextMonitorEvent(zmq_->monitor, event, value)) handleMonitorEvent(event, value);
   for (int k = 0; k < newSubscriptions; ++k) countSubscription();
+}
+
+// An XPUB event is one byte, 1 subscribe or 0 unsubscribe, then the prefix.
+void Publisher::noteSubscription(const char* message, std::size_t bytes) {
+  if (bytes < 1 || (message[0] != 0 && message[0] != 1)) return;
+  std::string prefix(message + 1, bytes - 1);
+  if (message[0] == 1)
+    subscribedPrefixes_.insert(std::move(prefix));
+  else
+    subscribedPrefixes_.erase(prefix);
+}
+
+bool Publisher::hasSubscriptionTo(Topic topic) {
+  drainEvents();
+  const std::string_view name = topicName(topic);
+  for (const std::string& prefix : subscribedPrefixes_)
+    if (name.starts_with(prefix)) return true;
+  return false;
 }
 
 // A subscription to end counts one connection, and never more connections than are open: a

@@ -5,6 +5,7 @@
 #include <chrono>
 #include <functional>
 #include <memory>
+#include <set>
 #include <string>
 
 #include "common/message_io.h"
@@ -40,6 +41,11 @@ class Publisher final : public MessageSink {
   void write(const SnapshotView& message) override;
   // Connections currently subscribed to "end".
   int subscriberCount() const noexcept { return subscribers_; }
+  // True when a subscription that has reached the publisher matches the topic by ZeroMQ's prefix
+  // rule, so that a message of it would go to someone; false, ZeroMQ would drop the message, so
+  // the caller need not build it. A subscription still on its way is not seen: a subscriber that
+  // joins without --wait may miss more than the messages before it joined (docs/stream.md).
+  bool hasSubscriptionTo(Topic topic);
   // Total time write() spent waiting for slow subscribers.
   double blockedSeconds() const noexcept { return blocked_s_; }
 
@@ -49,6 +55,7 @@ class Publisher final : public MessageSink {
   void drainEvents();
   void handleMonitorEvent(unsigned event, unsigned value);
   void countSubscription();
+  void noteSubscription(const char* message, std::size_t bytes);
   void sendPart(const void* data, std::size_t bytes, bool more, const std::string& what);
   void dropStalledSubscriber(const void* data, std::size_t bytes, bool more, const std::string& what);
   void log(const std::string& line) const;
@@ -59,6 +66,10 @@ class Publisher final : public MessageSink {
   PublisherOptions options_;
   int openConnections_ = 0;  // accepted and not yet disconnected
   int subscribers_ = 0;      // connections counted as subscribed (never more than are open)
+  // The prefixes some connection subscribes to: XPUB reports each subscription (XPUB_VERBOSE)
+  // and an unsubscription only when no connection holds that prefix any more (its last
+  // subscriber unsubscribed or closed), so a prefix is in the set while anyone holds it.
+  std::set<std::string> subscribedPrefixes_;
   double blocked_s_ = 0.0;
 };
 

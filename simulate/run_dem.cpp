@@ -296,8 +296,12 @@ void runDem(StageEnv& env, const Scene& scene) {
         beforeStepEvents = out->stream.position();
         firstEventStep = target;
       }
-      pack(sys.state(), position, velocity, radius);
-      emitEvent(out->stream, *e, schedule, sys.state().time_s, position, velocity, radius);
+      if (out->takes(*e)) {
+        pack(sys.state(), position, velocity, radius);
+        emitEvent(out->stream, *e, schedule, sys.state().time_s, position, velocity, radius);
+      } else {
+        out->skip(*e, schedule);
+      }
       if (e->kind == OutputEvent::Kind::frame && out->recorder) {
         const DemDiagnostics d = sys.diagnostics();
         std::vector<std::pair<std::string, double>> values{
@@ -351,6 +355,7 @@ void runDem(StageEnv& env, const Scene& scene) {
   }
   const double wall = progress.elapsed_s();
   progress.finish(static_cast<double>(sys.state().step - firstStep));
+  out->logSkipped(env);
   const DemDiagnostics d = sys.diagnostics();
   const double particleSteps = static_cast<double>(sys.state().step - firstStep) * sys.state().size();
   std::printf("simulate: %s: %zu particles, %llu steps to t = %.6g s in %.2f s wall (%.3g particle-steps/s); "

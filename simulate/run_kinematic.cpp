@@ -92,8 +92,12 @@ void runKinematic(StageEnv& env, const Scene& scene) {
         publishCheckpoint(*out, env, e->time_s, 0, checkpointPath, save(e->time_s));
         checkpointDue_s = checkpointEvery_s * (std::floor(e->time_s / checkpointEvery_s) + 1);
       }
-      motion.evaluate(e->time_s, position, velocity);
-      emitEvent(out->stream, *e, schedule, e->time_s, position, velocity, motion.radius());
+      if (out->takes(*e)) {
+        motion.evaluate(e->time_s, position, velocity);
+        emitEvent(out->stream, *e, schedule, e->time_s, position, velocity, motion.radius());
+      } else {
+        out->skip(*e, schedule);
+      }
       ++events;
       progress.update(e->time_s, static_cast<double>(events));
     }
@@ -106,6 +110,7 @@ void runKinematic(StageEnv& env, const Scene& scene) {
   if (!checkpointPath.empty())
     writeKinematicCheckpoint(checkpointPath, schedule.lastEventTime_s(), out->stream.position(), scene, env.provenance());
   progress.finish(static_cast<double>(events));
+  out->logSkipped(env);
   const EndTotals& t = out->stream.totals();
   std::printf("simulate: %s: %zu particles, %llu frames, %llu mr samples in %llu windows, %.2f s wall",
               scene.source().c_str(), n, static_cast<unsigned long long>(t.frames),

@@ -31,7 +31,8 @@ std::unique_ptr<StageOutputs> openStageOutputs(const StageEnv& env, const Scene&
   if (a.count("record")) {
     const std::string path = a["record"].as<std::string>();
     if (!isHdf5Path(path)) throw InputError("--record " + path + ": the file name must end in .h5");
-    out->recorder = std::make_unique<SnapshotFileWriter>(path, scene, env.provenance(), a.count("record-mr") > 0);
+    out->recordsMr = a.count("record-mr") > 0;
+    out->recorder = std::make_unique<SnapshotFileWriter>(path, scene, env.provenance(), out->recordsMr);
     out->stream.addSink(out->recorder.get());
   }
   if (a.count("publish")) {
@@ -89,6 +90,38 @@ void publishCheckpoint(StageOutputs& out, const StageEnv& env, double time_s, st
   env.log(line);
 }
 
+namespace {
+
+// An mr sample's window fields (docs/stream.md, "Header").
+void setMrWindow(MessageHeader& h, const OutputEvent& e, const OutputSchedule& schedule) {
+  const MrWindowLayout& m = *schedule.mr();
+  h.windowIndex = e.window;
+  h.sampleIndex = e.sample;
+  h.samplesPerWindow = m.samplesPerWindow;
+  h.windowStart_s = m.windowStart_s(e.window);
+  h.sampleInterval_s = m.sampleInterval_s;
+}
+
+}  // namespace
+
+void StageOutputs::skip(const OutputEvent& e, const OutputSchedule& schedule) {
+  SnapshotView v{};
+  v.header.time_s = e.time_s;
+  if (e.kind == OutputEvent::Kind::frame) {
+    stream.skip(Topic::frame, v);
+    return;
+  }
+  setMrWindow(v.header, e, schedule);
+  stream.skip(Topic::mr, v);
+  ++mrSamplesSkipped;
+}
+
+void StageOutputs::logSkipped(const StageEnv& env) const {
+  if (mrSamplesSkipped == 0) return;
+  env.log(std::to_string(mrSamplesSkipped) + " mr samples not sampled: no output took them (no --record-mr, "
+          "no subscriber to mr)");
+}
+
 void emitEvent(OutgoingStream& stream, const OutputEvent& e, const OutputSchedule& schedule, double time_s,
                std::span<const double> position, std::span<const double> velocity, std::span<const double> radius) {
   SnapshotView v{};
@@ -101,12 +134,7 @@ void emitEvent(OutgoingStream& stream, const OutputEvent& e, const OutputSchedul
     stream.emit(Topic::frame, v);
     return;
   }
-  const MrWindowLayout& m = *schedule.mr();
-  v.header.windowIndex = e.window;
-  v.header.sampleIndex = e.sample;
-  v.header.samplesPerWindow = m.samplesPerWindow;
-  v.header.windowStart_s = m.windowStart_s(e.window);
-  v.header.sampleInterval_s = m.sampleInterval_s;
+  setMrWindow(v.header, e, schedule);
   if (e.sample == 0) {
     v.velocity = velocity;
     v.radius = radius;

@@ -19,7 +19,22 @@ namespace fbmr {
 struct StageOutputs {
   std::unique_ptr<Publisher> publisher;
   std::unique_ptr<SnapshotFileWriter> recorder;
+  bool recordsMr = false;  // --record-mr
   OutgoingStream stream;
+  std::uint64_t mrSamplesSkipped = 0;
+
+  // True when some output takes the event's message: a frame always; an mr sample when the
+  // recording keeps mr windows or a subscription to mr has reached the publisher. The caller
+  // samples the particles only for an event some output takes, and skip()s the others.
+  bool takes(const OutputEvent& event) {
+    if (event.kind == OutputEvent::Kind::frame || recordsMr) return true;
+    return publisher && publisher->hasSubscriptionTo(Topic::mr);
+  }
+  // An event no output takes: numbered as if it was sent, so the sequence numbers, the end totals
+  // and the checkpoints' stream positions are those of a run that sent it.
+  void skip(const OutputEvent& event, const OutputSchedule& schedule);
+  // One line when mr samples were skipped (how many, and why), nothing otherwise.
+  void logSkipped(const StageEnv& env) const;
 
   // Sends an aborted end: subscribers stop at once with the reason; the recording is kept,
   // marked incomplete, as incompleteRecordingPath(FILE) (common/snapshot_file.h). Called while

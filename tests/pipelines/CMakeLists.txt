@@ -7,6 +7,7 @@ foreach(t
     stream_stall
     stream_part_limit
     stream_curve
+    stream_mr_demand
     slow_subscriber
     subscriber_dies
     publisher_dies

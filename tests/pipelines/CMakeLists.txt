@@ -15,6 +15,7 @@ foreach(t
     stage_cli
     hostile_input
     compare_plug
+    slice_thickness
     quick_pipeline
     dem_pipeline
     coupled_pipeline

@@ -11,15 +11,22 @@
 #   DEM (scenes/dem_small.toml, packed here):
 #     base      as the scene is
 #     mr        with an [mr] table, no outputs
-# Each case runs REPEATS times round-robin (default 3); the table gives the best and the median
-# (simulate's summary has 10 ms resolution), the ratio to the scene's base case where that is
-# long enough to divide by, and the 1-minute load before each round.
-#   pipelines/bench-effects.sh [REPEATS]
+# Each case runs REPEATS times round-robin (default 3), the 1-minute load logged before each run;
+# the table gives the best and the median (simulate's summary has 10 ms resolution) and the ratio
+# to the scene's base case where that is long enough to divide by. With BASELINE_BUILD_DIR, each
+# case also runs with that build's binaries right after this build's, in the same rounds, and the
+# table gives both side by side (before/after a change, under the same load).
+#   pipelines/bench-effects.sh [REPEATS [BASELINE_BUILD_DIR]]
 set -euo pipefail
 here=$(cd "$(dirname "$0")/.." && pwd)
-bin=${BUILD_DIR:-$here/build}/bin
+builds=("${BUILD_DIR:-$here/build}")
 repeats=${1:-3}
 [[ $repeats =~ ^[1-9][0-9]*$ ]] || { echo "bench-effects.sh: error: REPEATS '$repeats' is not a positive integer" >&2; exit 2; }
+if (($# > 1)); then
+  [[ -x $2/bin/simulate ]] || { echo "bench-effects.sh: error: BASELINE_BUILD_DIR '$2' has no bin/simulate" >&2; exit 2; }
+  builds+=("$2")
+fi
+bin=${builds[0]}/bin
 work=$(mktemp -d)
 pids=()
 trap 'for p in "${pids[@]:-}"; do kill "$p" 2>/dev/null || true; done; rm -rf "$work"' EXIT
@@ -30,9 +37,9 @@ mr=(--set mr.averages=1 --set map.nz=8)
 "$bin/simulate" --scene "$here/scenes/dem_small.toml" --pack "$work/dem_bed.h5" >/dev/null 2>&1
 dem=(--scene "$here/scenes/dem_small.toml" --set particles.from_file="$work/dem_bed.h5" --set run.duration_s=0.1)
 
-# run_case NAME: one run of a case; prints simulate's wall seconds.
+# run_case NAME BIN: one run of a case with the binaries in BIN; prints simulate's wall seconds.
 run_case() {
-  local out=$work/$1.out
+  local out=$work/$1.out bin=$2
   case $1 in
     kin_base) "$bin/simulate" "${kin[@]}" >"$out" 2>/dev/null ;;
     kin_mr) "$bin/simulate" "${kin[@]}" "${mr[@]}" >"$out" 2>/dev/null ;;
@@ -52,20 +59,30 @@ run_case() {
 cases=(kin_base kin_mr kin_mr_pub kin_mr_avg kin_record dem_base dem_mr)
 declare -A times=()
 for ((r = 1; r <= repeats; r++)); do
-  echo "round $r of $repeats, load $(cut -d' ' -f1 /proc/loadavg)" >&2
   for c in "${cases[@]}"; do
-    t=$(run_case "$c")
-    [[ -n $t ]] || { echo "bench-effects.sh: $c printed no wall time: $(cat "$work/$c.out")" >&2; exit 1; }
-    times[$c]="${times[$c]:-} $t"
+    for ((b = 0; b < ${#builds[@]}; b++)); do
+      echo "round $r of $repeats, $c, build ${builds[b]}: load $(cut -d' ' -f1 /proc/loadavg)" >&2
+      t=$(run_case "$c" "${builds[b]}/bin")
+      [[ -n $t ]] || { echo "bench-effects.sh: $c printed no wall time: $(cat "$work/$c.out")" >&2; exit 1; }
+      times[$c.$b]="${times[$c.$b]:-} $t"
+    done
   done
 done
-printf '%-12s %10s %10s %10s\n' case best_s median_s vs_base
+for ((b = 0; b < ${#builds[@]}; b++)); do echo "build $b: ${builds[b]} ($("${builds[b]}/bin/simulate" --version))"; done
+header="case"
+for ((b = 0; b < ${#builds[@]}; b++)); do header+=" best_s.$b median_s.$b vs_base.$b"; done
+echo "$header"
 for c in "${cases[@]}"; do
   base=${c%%_*}_base
+  row=()
+  for ((b = 0; b < ${#builds[@]}; b++)); do row+=("${times[$c.$b]}" "${times[$base.$b]}"); done
   /usr/bin/python3 -c '
 import statistics, sys
-name, mine, base = sys.argv[1], [float(x) for x in sys.argv[2].split()], [float(x) for x in sys.argv[3].split()]
-ratio = f"{min(mine) / min(base):10.3f}" if min(base) >= 0.05 else "  base < 0.05 s"
-print(f"{name:12s} {min(mine):10.3f} {statistics.median(mine):10.3f} {ratio}")' \
-    "$c" "${times[$c]}" "${times[$base]}"
+name, runs = sys.argv[1], sys.argv[2:]
+cells = []
+for mine, base in zip(runs[0::2], runs[1::2]):
+    mine, base = [float(x) for x in mine.split()], [float(x) for x in base.split()]
+    ratio = f"{min(mine) / min(base):.3f}" if min(base) >= 0.05 else "base<0.05s"
+    cells.append(f"{min(mine):10.3f} {statistics.median(mine):10.3f} {ratio:>10s}")
+print(f"{name:12s} " + " ".join(cells))' "$c" "${row[@]}"
 done

@@ -41,6 +41,8 @@ fbmr_add_script_test(NAME pipeline_bubbling_small SCRIPT tests/pipelines/bubblin
                      TIMEOUT 3600 LABELS long)
 fbmr_add_script_test(NAME pipeline_umf_sweep SCRIPT tests/pipelines/umf_sweep_test.sh
                      TIMEOUT 3600 LABELS long)
+fbmr_add_script_test(NAME pipeline_accuracy_knobs SCRIPT tests/pipelines/accuracy_knobs_test.sh
+                     TIMEOUT 3600 LABELS long)
 fbmr_add_script_test(NAME pipeline_study_slurm SCRIPT tests/pipelines/study_slurm_test.sh
                      TIMEOUT 1200 LABELS long)
 add_test(NAME stationarity COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tests/pipelines/stationarity_test.py)

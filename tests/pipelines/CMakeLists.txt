@@ -7,6 +7,7 @@ foreach(t
     stream_stall
     stream_part_limit
     stream_curve
+    stream_mr_demand
     slow_subscriber
     subscriber_dies
     publisher_dies
@@ -14,6 +15,7 @@ foreach(t
     stage_cli
     hostile_input
     compare_plug
+    slice_thickness
     quick_pipeline
     dem_pipeline
     coupled_pipeline
@@ -38,6 +40,8 @@ fbmr_add_script_test(NAME pipeline_paper_bed_pack SCRIPT tests/pipelines/paper_b
 fbmr_add_script_test(NAME pipeline_bubbling_small SCRIPT tests/pipelines/bubbling_small_test.sh
                      TIMEOUT 3600 LABELS long)
 fbmr_add_script_test(NAME pipeline_umf_sweep SCRIPT tests/pipelines/umf_sweep_test.sh
+                     TIMEOUT 3600 LABELS long)
+fbmr_add_script_test(NAME pipeline_accuracy_knobs SCRIPT tests/pipelines/accuracy_knobs_test.sh
                      TIMEOUT 3600 LABELS long)
 fbmr_add_script_test(NAME pipeline_study_slurm SCRIPT tests/pipelines/study_slurm_test.sh
                      TIMEOUT 1200 LABELS long)

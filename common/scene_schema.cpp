@@ -157,6 +157,16 @@ std::vector<KeySpec> buildSchema() {
 
       // --- [output.frames]: coarse snapshots for time averaging -------------------------------
       real("output.frames.interval_s", 0.01, positive(), "time between frames, s"),
+      boolean("output.frames.angular_velocity", false,
+              "dem runs with --record: also record each particle's angular velocity per frame (rad/s)"),
+      boolean("output.frames.contact_force", false,
+              "dem runs with --record: also record each particle's contact force (pairs and walls) per frame (N)"),
+      boolean("output.frames.gas_force", false,
+              "coupled runs with --record: also record each particle's gas force (drag + pressure gradient) per "
+              "frame (N)"),
+      boolean("output.frames.gas", false,
+              "coupled runs with --record: also record the gas cells' voidage, pressure and velocity per frame, "
+              "and the cells' corners once"),
 
       // --- [map]: the one map grid of docs/mr-sequence.md (pixel edges meet the axis and plate) -------
       integer("map.nx", 64, closed(2, 4096), "pixels along x (read direction)"),

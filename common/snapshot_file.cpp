@@ -46,7 +46,8 @@ struct SnapshotFileWriter::Datasets {
   std::optional<h5::AppendableDataset> mrVelocityWindow;  // the excitation number of each velocity row
   h5::Handle frames, mr, diagnostics;
   std::vector<h5::AppendableDataset> diagnosticColumns;
-  std::uint64_t particles = 0;
+  std::vector<h5::AppendableDataset> frameFields;  // appendFrameFields, in its order
+  std::uint64_t particles = 0, gasCells = 0;
 };
 
 SnapshotFileWriter::SnapshotFileWriter(const std::string& path, const Scene& scene,
@@ -79,6 +80,57 @@ void SnapshotFileWriter::appendDiagnostics(const std::vector<std::pair<std::stri
   }
   if (values.size() != d.diagnosticColumns.size()) throw std::logic_error("diagnostic columns changed");
   for (std::size_t k = 0; k < values.size(); ++k) d.diagnosticColumns[k].append(&values[k].second);
+}
+
+void SnapshotFileWriter::writeGasGrid(const GasGridGeometry& g) {
+  auto& d = *ds_;
+  if (d.gasCells != 0) throw std::logic_error("the gas grid is written once");
+  if (g.cells == 0 || g.points_m.size() % 3 != 0) throw std::logic_error("gas grid without cells or points");
+  h5::Handle grid = h5::createGroup(file_.root(), "gas_grid");
+  const hsize_t points = g.points_m.size() / 3;
+  h5::writeDoubles(grid.get(), "points", {points, 3}, g.points_m.data(), "m");
+  h5::writeInts(grid.get(), "topology", {g.topology.size()}, g.topology.data(), "1");
+  h5::writeIndexScale(grid.get(), "point", points);
+  h5::writeComponentScale(grid.get());
+  h5::attachDimensionScales(grid.get(), "points", {"point", "component"});
+  h5::writeIndexScale(grid.get(), "entry", g.topology.size());
+  h5::attachDimensionScales(grid.get(), "topology", {"entry"});
+  h5::writeAttribute(grid.get(), "cells", static_cast<std::int64_t>(g.cells));
+  h5::writeAttribute(grid.get(), "annuli", g.annuli);
+  h5::writeAttribute(grid.get(), "layers", g.layers);
+  h5::writeAttribute(grid.get(), "annulus_width_m", g.annulusWidth_m);
+  h5::writeAttribute(grid.get(), "layer_height_m", g.layerHeight_m);
+  d.gasCells = g.cells;
+}
+
+void SnapshotFileWriter::appendFrameFields(const std::vector<FrameField>& fields) {
+  auto& d = *ds_;
+  if (!d.frameTime) throw std::logic_error("frame fields follow their frame message");
+  if (d.frameFields.empty()) {
+    for (const FrameField& f : fields) {
+      const hsize_t items = f.perCell ? d.gasCells : d.particles;
+      if (items == 0) throw std::logic_error("per-cell frame field without a gas grid: " + f.name);
+      std::vector<hsize_t> row{items};
+      std::vector<std::string> dims{"time", f.perCell ? "cell" : "particle"};
+      if (f.components == 3) {
+        row.push_back(3);
+        dims.emplace_back("component");
+      }
+      if (f.perCell && !h5::exists(d.frames.get(), "cell")) h5::writeIndexScale(d.frames.get(), "cell", d.gasCells);
+      d.frameFields.emplace_back(d.frames.get(), f.name, row, H5T_NATIVE_DOUBLE, f.units);
+      h5::attachDimensionScales(d.frames.get(), f.name, dims);
+    }
+  }
+  if (fields.size() != d.frameFields.size()) throw std::logic_error("frame fields changed");
+  for (std::size_t k = 0; k < fields.size(); ++k) {
+    const FrameField& f = fields[k];
+    const std::uint64_t items = f.perCell ? d.gasCells : d.particles;
+    if (f.values.size() != items * static_cast<std::uint64_t>(f.components))
+      throw std::logic_error("frame field " + f.name + ": wrong size");
+    if (d.frameFields[k].rows() + 1 != d.frameTime->rows())
+      throw std::logic_error("frame field " + f.name + ": one row per frame");
+    d.frameFields[k].append(f.values.data());
+  }
 }
 
 void SnapshotFileWriter::write(const SnapshotView& m) {

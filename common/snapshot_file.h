@@ -9,6 +9,9 @@
 //   /mr_windows/velocity   (W, N, 3)    m/s, at each window's first sample
 //   /diagnostics/<name>    (D)          run diagnostics (DEM: kinetic energy, overlap, ...), optional
 //   /mr_windows/window     (W)          the excitation number of each velocity row
+//   /frames/<field>        (F, N, 3), (F, C) or (F, C, 3)   per-frame fields a scene asks for
+//                                       (output.frames.*: angular velocity, forces, gas cells), optional
+//   /gas_grid/points (P, 3), /gas_grid/topology (T)   the gas cells' corners, with the gas fields
 //   particle (N), component ("x", "y", "z") in each group: with time and window, the dimension
 //   scales of the group's datasets (docs/formats.md, "Dimensions")
 //   /end (attributes frames, mr_samples, mr_windows, status, reason)
@@ -27,6 +30,7 @@
 #include <functional>
 #include <memory>
 #include <optional>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -43,6 +47,28 @@ inline constexpr std::uint64_t c_flushEveryFrames = 16;
 
 // run.h5 -> run.partial.h5: where a recording cut short by a signal or an error is kept.
 std::string incompleteRecordingPath(const std::string& path);
+
+// One per-frame field of a recording beyond the message's (docs/formats.md, "Recordings"):
+// recorded with the frame just written, never published, so a replay does not see it.
+struct FrameField {
+  std::string name;   // the dataset /frames/<name>
+  std::string units;
+  bool perCell = false;  // over the gas cells (dimension `cell`), else over the particles in id order
+  int components = 3;    // 1 (a scalar) or 3 (Cartesian x, y, z)
+  std::span<const double> values;  // (N or C) x components
+};
+
+// The gas cells as XDMF cells (docs/formats.md, "Gas grid"): corner points (P x 3, m, Cartesian)
+// and the mixed topology: per cell its XDMF type (c_xdmfWedge or c_xdmfHexahedron), then its
+// corner indices (6 or 8), cells in the grid's flat order.
+struct GasGridGeometry {
+  std::vector<double> points_m;
+  std::vector<std::int64_t> topology;
+  std::uint64_t cells = 0;
+  std::int64_t annuli = 0, layers = 0;
+  double annulusWidth_m = 0.0, layerHeight_m = 0.0;
+};
+inline constexpr std::int64_t c_xdmfWedge = 8, c_xdmfHexahedron = 9;
 
 struct ReplayOptions {
   std::optional<StreamPosition> resumeAt;  // replay from this stream position on (a restarted stage)
@@ -63,6 +89,11 @@ class SnapshotFileWriter final : public MessageSink {
   // their units must be the same on every call.
   void appendDiagnostics(const std::vector<std::pair<std::string, double>>& values,
                          const std::vector<std::string>& units);
+  // Appends one row of each field to /frames/<name>, after the frame message it belongs to; the
+  // names, shapes and order must be the same on every call. Per-cell fields need writeGasGrid first.
+  void appendFrameFields(const std::vector<FrameField>& fields);
+  // The gas cells' geometry (/gas_grid), once.
+  void writeGasGrid(const GasGridGeometry& grid);
   // Marks the recording as the continuation of a resumed run: it holds only what the stream
   // sends after `from` (the restart's stream position, at simulated time time_s), and its /end
   // counts only that part. Readers refuse it unless told to accept a partial file.

@@ -19,6 +19,7 @@ target_compile_options(fbmr_dem PRIVATE -fno-math-errno)
 
 add_library(fbmr_simulate
   kinematic/kinematic_field.cpp
+  frame_fields.cpp
   output/output_schedule.cpp
   run_dem.cpp
   run_kinematic.cpp
@@ -36,6 +37,7 @@ fbmr_warnings(simulate)
 # constant-volume cylindrical grid and the particle-cell voidage weights.
 add_library(fbmr_fluid
   fluid/acoustic_courant.cpp
+  fluid/cell_corners.cpp
   fluid/cylindrical_grid.cpp
   fluid/drag/drag_laws.cpp
   fluid/drag/fluidisation.cpp

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 #include <memory>
+#include <optional>
 #include <vector>
 
 #include "common/checkpoint_file.h"
@@ -18,6 +19,7 @@
 #include "simulate/dem/packing.h"
 #include "simulate/dem/state_file.h"
 #include "simulate/dem/state_validation.h"
+#include "simulate/frame_fields.h"
 #include "simulate/output/output_schedule.h"
 #include "simulate/particle_sizes.h"
 #include "simulate/scene_tables.h"
@@ -200,6 +202,8 @@ void runDem(StageEnv& env, const Scene& scene) {
   const DemConfig config = DemConfig::fromScene(scene);
   const auto& a = env.args();
   checkDemOutputPaths(env, scene);
+  // Read only for a recording (else the keys are reported unused), before any work.
+  const FrameFieldChoice frameChoice = a.count("record") ? FrameFieldChoice::fromScene(scene) : FrameFieldChoice{};
   const std::string restartPath = restartFileOf(env, c_stateFormat);
   DemSystem sys(config, initialState(scene, config, restartPath),
                 restartPath.empty() ? DemSystem::Ordering::sortSpatially : DemSystem::Ordering::keepOrder);
@@ -225,6 +229,8 @@ void runDem(StageEnv& env, const Scene& scene) {
 
   OutputSchedule schedule = OutputSchedule::fromScene(scene);
   auto out = openStageOutputs(env, scene);
+  std::optional<FrameFieldRecorder> frameFields;
+  if (frameChoice.any()) frameFields.emplace(frameChoice, *out->recorder, gas.get(), config.gravity_m_s2);
   ResumedStream resumed(*out, restartPath.empty() ? std::nullopt : readCheckpointStream(restartPath),
                         sys.state().time_s, restartPath);
   const double dt = config.timeStep_s;
@@ -298,6 +304,7 @@ void runDem(StageEnv& env, const Scene& scene) {
       }
       pack(sys.state(), position, velocity, radius);
       emitEvent(out->stream, *e, schedule, sys.state().time_s, position, velocity, radius);
+      if (e->kind == OutputEvent::Kind::frame && frameFields) frameFields->record(sys.state());
       if (e->kind == OutputEvent::Kind::frame && out->recorder) {
         const DemDiagnostics d = sys.diagnostics();
         std::vector<std::pair<std::string, double>> values{

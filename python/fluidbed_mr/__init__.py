@@ -9,7 +9,7 @@ h5py (matplotlib for the plots).
 from fluidbed_mr._h5 import FormatError
 from fluidbed_mr.maps import Grid, MapFile, VelocityMap, load_map, open_maps
 from fluidbed_mr.mrsim import MrsimOutput, open_mrsim
-from fluidbed_mr.recording import Frame, Recording, open_recording
+from fluidbed_mr.recording import Frame, GasFrame, GasGrid, Recording, open_recording
 
-__all__ = ["FormatError", "Frame", "Grid", "MapFile", "MrsimOutput", "Recording", "VelocityMap", "load_map",
+__all__ = ["FormatError", "Frame", "GasFrame", "GasGrid", "Grid", "MapFile", "MrsimOutput", "Recording", "VelocityMap", "load_map",
            "open_maps", "open_mrsim", "open_recording"]

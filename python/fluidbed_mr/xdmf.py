@@ -4,7 +4,11 @@
 
 A temporal collection of Polyvertex grids, one per frame of /frames (Time = /frames/time), each
 point a particle with its id (/particles/particle: frames list the particles in id order),
-radius (/particles/radius, m) and velocity (/frames/velocity, m/s). The heavy data stays in the
+radius (/particles/radius, m), velocity (/frames/velocity, m/s) and, where the run recorded them,
+angular_velocity (rad/s), contact_force and gas_force (N). Where it recorded the gas
+(output.frames.gas), a second temporal collection "gas": per frame the gas cells (/gas_grid: the
+annular sectors as hexahedra of their 8 corners, the axis sectors as wedges) with the cell
+attributes voidage, pressure (Pa) and velocity (m/s). The heavy data stays in the
 recording: every frame references rows of its datasets by hyperslab, so the sidecar is small and
 ParaView (File > Open, "XDMF Reader"; ParaView 5.11's Xdmf3 readers do not read the hyperslabs)
 reads the particles straight from the HDF5 file. Glyph
@@ -22,7 +26,7 @@ import xml.etree.ElementTree as ET
 import numpy as np
 
 from fluidbed_mr._h5 import FormatError
-from fluidbed_mr.recording import Recording
+from fluidbed_mr.recording import GAS_FIELDS, PARTICLE_FIELDS, Recording
 
 XDMF_VERSION = "3.0"
 
@@ -51,13 +55,14 @@ def hdf_item(parent, h5_ref, dataset):
 
 
 def row_item(parent, h5_ref, dataset, row):
-    """Row `row` of a (F, N, 3) dataset, as an (N, 3) hyperslab: start, stride, count."""
-    _, n, width = dataset.shape
+    """Row `row` of an (F, ...) dataset, as a hyperslab of shape (...): start, stride, count."""
+    rest = dataset.shape[1:]
     kind, precision = number_type(dataset.dtype)
-    slab = ET.SubElement(parent, "DataItem", ItemType="HyperSlab", Dimensions=dims_text((n, width)),
+    slab = ET.SubElement(parent, "DataItem", ItemType="HyperSlab", Dimensions=dims_text(rest),
                          NumberType=kind, Precision=precision, Type="HyperSlab")
-    selection = ET.SubElement(slab, "DataItem", Dimensions="3 3", NumberType="Int", Format="XML")
-    selection.text = f"{row} 0 0  1 1 1  1 {n} {width}"
+    selection = ET.SubElement(slab, "DataItem", Dimensions=f"3 {1 + len(rest)}", NumberType="Int", Format="XML")
+    selection.text = "  ".join(" ".join(str(v) for v in values)
+                               for values in ((row,) + (0,) * len(rest), (1,) * (1 + len(rest)), (1,) + rest))
     hdf_item(slab, h5_ref, dataset)
     return slab
 
@@ -73,8 +78,24 @@ def frame_grid(collection, h5_ref, f, k, time_s):
     row_item(geometry, h5_ref, f["frames/position"], k)
     for name, path in (("id", "particles/particle"), ("radius", "particles/radius")):
         hdf_item(ET.SubElement(grid, "Attribute", Name=name, AttributeType="Scalar", Center="Node"), h5_ref, f[path])
-    velocity = ET.SubElement(grid, "Attribute", Name="velocity", AttributeType="Vector", Center="Node")
-    row_item(velocity, h5_ref, f["frames/velocity"], k)
+    for name in ("velocity",) + tuple(n for n in PARTICLE_FIELDS if f"frames/{n}" in f):
+        vector = ET.SubElement(grid, "Attribute", Name=name, AttributeType="Vector", Center="Node")
+        row_item(vector, h5_ref, f[f"frames/{name}"], k)
+
+
+def gas_grid(collection, h5_ref, f, k, time_s):
+    """Frame k's gas cells: the mixed wedge/hexahedron topology of /gas_grid, its cell fields."""
+    grid = ET.SubElement(collection, "Grid", Name=f"gas {k}", GridType="Uniform")
+    ET.SubElement(grid, "Time", Value=repr(float(time_s)))
+    cells = int(f["gas_grid"].attrs["cells"])
+    topology = ET.SubElement(grid, "Topology", TopologyType="Mixed", NumberOfElements=str(cells))
+    hdf_item(topology, h5_ref, f["gas_grid/topology"])
+    geometry = ET.SubElement(grid, "Geometry", GeometryType="XYZ")
+    hdf_item(geometry, h5_ref, f["gas_grid/points"])
+    for name, (dataset, components) in GAS_FIELDS.items():
+        attribute = ET.SubElement(grid, "Attribute", Name=name, AttributeType="Vector" if components == 3 else "Scalar",
+                                  Center="Cell")
+        row_item(attribute, h5_ref, f[f"frames/{dataset}"], k)
 
 
 def sidecar(recording, xmf_path):
@@ -91,6 +112,10 @@ def sidecar(recording, xmf_path):
     collection = ET.SubElement(domain, "Grid", Name="particles", GridType="Collection", CollectionType="Temporal")
     for k in range(recording.frames):
         frame_grid(collection, h5_ref, f, k, recording.time_s[k])
+    if recording.has_gas:
+        gas = ET.SubElement(domain, "Grid", Name="gas", GridType="Collection", CollectionType="Temporal")
+        for k in range(recording.frames):
+            gas_grid(gas, h5_ref, f, k, recording.time_s[k])
     ET.indent(root, space=" ")
     return ET.ElementTree(root)
 

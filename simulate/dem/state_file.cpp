@@ -39,6 +39,31 @@ Vec3Array readVec(hid_t g, const std::string& name, std::size_t n, const std::st
   return a;
 }
 
+// Dimension scales (docs/formats.md, "Dimensions"): a state file's per-particle datasets run over
+// the simulation's rows (`row`, 0..N-1; /state/id names the particle of each row), the contact
+// springs over `pair`, 3-vectors over `component`, the fluid state over `entry`.
+void labelRows(hid_t group, std::size_t rows, const std::vector<std::string>& scalars,
+               const std::vector<std::string>& vectors) {
+  h5::writeIndexScale(group, "row", rows);
+  for (const auto& name : scalars) h5::attachDimensionScales(group, name, {"row"});
+  if (vectors.empty()) return;
+  h5::writeComponentScale(group);
+  for (const auto& name : vectors) h5::attachDimensionScales(group, name, {"row", "component"});
+}
+
+void labelCheckpoint(hid_t g, std::size_t rows, std::size_t pairs, std::size_t fluidEntries) {
+  std::vector<std::string> vectors{"accel1", "accel2", "vel1", "vel2", "alpha1", "alpha2"};
+  for (int w = 0; w < wallCount; ++w) vectors.push_back(std::string("wall_spring_") + c_wallNames[w]);
+  labelRows(g, rows, {}, vectors);
+  h5::writeIndexScale(g, "pair", pairs);
+  h5::attachDimensionScales(g, "pair_i", {"pair"});
+  h5::attachDimensionScales(g, "pair_j", {"pair"});
+  h5::attachDimensionScales(g, "pair_spring", {"pair", "component"});
+  if (fluidEntries == 0) return;
+  h5::writeIndexScale(g, "entry", fluidEntries);
+  h5::attachDimensionScales(g, "fluid_state", {"entry"});
+}
+
 h5::Handle openState(const std::string& path) { return h5::openFormatted(path, c_stateFormat); }
 
 ParticleState readStateFile(const std::string& path, double density) {
@@ -111,6 +136,8 @@ void writeState(const std::string& path, const ParticleState& s, const Scene& sc
     writeVec(g.get(), "angular_velocity", s.angularVelocity, "rad/s");
     std::vector<std::int64_t> ids(s.id.begin(), s.id.end());
     h5::writeInts(g.get(), "id", {ids.size()}, ids.data(), "1");
+    labelRows(particles.get(), s.size(), {"radius"}, {});
+    labelRows(g.get(), s.size(), {"id"}, {"position", "velocity", "angular_velocity"});
   }
   if (system) {
     h5::Handle c = h5::createGroup(root, "checkpoint");
@@ -144,6 +171,7 @@ void writeState(const std::string& path, const ParticleState& s, const Scene& sc
     for (int w = 0; w < wallCount; ++w)
       writeVec(g, std::string("wall_spring_") + c_wallNames[w], contacts.wallSpring[w], "m");
     if (!fluidState.empty()) h5::writeDoubles(g, "fluid_state", {fluidState.size()}, fluidState.data(), "mixed");
+    labelCheckpoint(g, s.size(), springs.size(), fluidState.size());
   }
   if (stream) writeStreamPosition(root, *stream);
   if (system) commitCheckpoint(out);

@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # docs/formats.md names everything the stages write: every group, dataset and attribute of a
-# recording (frames, mr windows, diagnostics of a coupled run), a state file, a checkpoint of a
+# recording (frames, mr windows, diagnostics, every output.frames.* field and the gas grid of a
+# coupled run), a state file, a checkpoint of a
 # coupled run, an average map file and an mrsim output, each file written here by the built stages.
 set -euo pipefail
 source "$(dirname "$0")/../pipelines/lib.sh" "$@"
@@ -12,7 +13,8 @@ COUPLED=("$SRC/tests/pipelines/scenes/coupled_tiny.toml")
 "$BIN/average" --scene "${MR[@]}" --from "$WORK/recording.h5" --out "$WORK/maps.h5" 2>/dev/null >/dev/null
 "$BIN/simulate" --scene "${COUPLED[@]}" --pack "$WORK/state.h5" 2>/dev/null >/dev/null
 "$BIN/simulate" --scene "${COUPLED[@]}" --set particles.from_file="$WORK/state.h5" --set run.duration_s=0.0005 \
-  --record "$WORK/coupled.h5" --checkpoint "$WORK/checkpoint.h5" 2>/dev/null >/dev/null
+  --set output.frames.angular_velocity=true --set output.frames.contact_force=true --set output.frames.gas_force=true \
+  --set output.frames.gas=true --record "$WORK/coupled.h5" --checkpoint "$WORK/checkpoint.h5" 2>/dev/null >/dev/null
 
 $PY - "$SRC/docs/formats.md" "$WORK"/{recording,mrsim,maps,state,coupled,checkpoint}.h5 <<'PYEOF'
 import re, sys

@@ -6,3 +6,4 @@ fbmr_add_script_test(NAME python_xdmf SCRIPT tests/python/xdmf_test.sh TIMEOUT 6
 fbmr_add_script_test(NAME python_plot_diagnostics SCRIPT tests/python/plot_diagnostics_test.sh TIMEOUT 600)
 # Needs Debian's python3-paraview (WITH_PARAVIEW=1 scripts/setup.sh: ParaView's own XDMF reader); a minute alone.
 fbmr_add_script_test(NAME python_paraview SCRIPT tests/python/paraview_test.sh TIMEOUT 600 LABELS long)
+fbmr_add_script_test(NAME python_frame_fields SCRIPT tests/python/frame_fields_test.sh TIMEOUT 600)

@@ -2,7 +2,11 @@
 """xarray opens every group of the stages' outputs with named dimensions and coordinates
 (docs/formats.md, "Dimensions"), without phony_dims.
 
-Usage: check_xarray.py RECORDING.h5 MAPS.h5 MRSIM.h5 COUPLED.h5     exit status 0 on pass
+Usage: check_xarray.py RECORDING.h5 MAPS.h5 MRSIM.h5 COUPLED.h5 STATE.h5 CHECKPOINT.h5 FIELDS.h5
+       exit status 0 on pass
+
+STATE.h5 is a packed bed (simulate --pack), CHECKPOINT.h5 a coupled run's checkpoint, FIELDS.h5
+a coupled recording with every output.frames.* field and the gas cells.
 
 Every group holding datasets is opened with xarray.open_dataset(engine="h5netcdf") and the
 default phony_dims (None: an unlabelled axis is an error); every dataset must come back with the
@@ -138,12 +142,46 @@ def check_coupled(path):
     check(units_of(d, "time") == "s" and units_of(d, "pressure_drop") == "Pa", "diagnostics: time in s, pressure_drop in Pa")
 
 
+def check_state(path, checkpoint):
+    rows, vec = ("row",), ("row", "component")
+    state = {"/particles": {"radius": rows}, "/state": {"position": vec, "velocity": vec, "angular_velocity": vec,
+                                                         "id": rows}}
+    check_every_group(path, state)
+    history = {name: vec for name in ("accel1", "accel2", "vel1", "vel2", "alpha1", "alpha2", "wall_spring_cylinder",
+                                      "wall_spring_plate", "wall_spring_lid")}
+    history.update(pair_i=("pair",), pair_j=("pair",), pair_spring=("pair", "component"), fluid_state=("entry",))
+    check_every_group(checkpoint, dict(state, **{"/checkpoint": history}))
+    with h5py.File(path, "r") as f:
+        n = f["particles/radius"].shape[0]
+    ds = open_group(path, "state")
+    check(np.array_equal(ds.row.values, np.arange(n)) and list(ds.component.values) == ["x", "y", "z"],
+          f"{path}: state row = 0..{n - 1}, component = x, y, z")
+    check(units_of(ds, "position") == "m" and units_of(ds, "angular_velocity") == "rad/s", f"{path}: state units")
+
+
+def check_fields(path):
+    vec, cells = ("time", "particle", "component"), ("time", "cell")
+    check_every_group(path, {
+        "/frames": {"angular_velocity": vec, "contact_force": vec, "gas_force": vec, "gas_voidage": cells,
+                    "gas_pressure": cells, "gas_velocity": cells + ("component",)},
+        "/gas_grid": {"points": ("point", "component"), "topology": ("entry",)},
+    })
+    with h5py.File(path, "r") as f:
+        cell_count = int(f["gas_grid"].attrs["cells"])
+    frames = open_group(path, "frames")
+    check(np.array_equal(frames.cell.values, np.arange(cell_count)), f"{path}: frames cell = 0..{cell_count - 1}")
+    check((units_of(frames, "gas_pressure"), units_of(frames, "gas_force"), units_of(frames, "angular_velocity"))
+          == ("Pa", "N", "rad/s"), f"{path}: units Pa, N, rad/s")
+
+
 def main():
-    recording, maps, mrsim, coupled = sys.argv[1:5]
+    recording, maps, mrsim, coupled, state, checkpoint, fields = sys.argv[1:8]
     check_recording(recording)
     check_maps(maps, ["frame1", "frame2", "particle_tophat", "particle_gaussian", "particle_volume_gaussian"])
     check_mrsim(mrsim)
     check_coupled(coupled)
+    check_state(state, checkpoint)
+    check_fields(fields)
     if FAILURES:
         sys.exit(f"FAIL: {len(FAILURES)} checks failed")
     print("PASS check_xarray")

@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <limits>
 #include <memory>
+#include <optional>
 #include <set>
 #include <vector>
 
@@ -20,6 +21,7 @@
 #include "simulate/dem/packing.h"
 #include "simulate/dem/state_file.h"
 #include "simulate/dem/state_validation.h"
+#include "simulate/frame_fields.h"
 #include "simulate/output/output_schedule.h"
 #include "simulate/particle_sizes.h"
 #include "simulate/scene_tables.h"
@@ -216,6 +218,8 @@ void runDem(StageEnv& env, const Scene& scene) {
   const DemConfig config = DemConfig::fromScene(scene);
   const auto& a = env.args();
   checkDemOutputPaths(env, scene);
+  // Read only for a recording (else the keys are reported unused), before any work.
+  const FrameFieldChoice frameChoice = a.count("record") ? FrameFieldChoice::fromScene(scene) : FrameFieldChoice{};
   const std::string restartPath = restartFileOf(env, c_stateFormat);
   DemSystem sys(config, initialState(scene, config, restartPath),
                 restartPath.empty() ? DemSystem::Ordering::sortSpatially : DemSystem::Ordering::keepOrder);
@@ -241,6 +245,8 @@ void runDem(StageEnv& env, const Scene& scene) {
 
   OutputSchedule schedule = OutputSchedule::fromScene(scene);
   auto out = openStageOutputs(env, scene);
+  std::optional<FrameFieldRecorder> frameFields;
+  if (frameChoice.any()) frameFields.emplace(frameChoice, *out->recorder, gas.get(), config.gravity_m_s2);
   ResumedStream resumed(*out, restartPath.empty() ? std::nullopt : readCheckpointStream(restartPath),
                         sys.state().time_s, restartPath);
   const double dt = config.timeStep_s;
@@ -318,6 +324,7 @@ void runDem(StageEnv& env, const Scene& scene) {
       } else {
         out->skip(*e, schedule);
       }
+      if (e->kind == OutputEvent::Kind::frame && frameFields) frameFields->record(sys.state());
       if (e->kind == OutputEvent::Kind::frame && out->recorder) {
         const DemDiagnostics d = sys.diagnostics();
         std::vector<std::pair<std::string, double>> values{

@@ -8,6 +8,7 @@
 #include <array>
 #include <chrono>
 #include <cstring>
+#include <optional>
 #include <thread>
 
 #include "common/errors.h"
@@ -94,13 +95,16 @@ constexpr const char* c_zapEndpoint = "inproc://zeromq.zap.01";  // fixed by ZAP
 }  // namespace
 
 // ---------------------------------------------------------------------------------------------
-// Answers ZeroMQ's authentication requests (ZAP, ZeroMQ RFC 27) for a CURVE publisher: a client
-// is admitted only if its public key is the study's subscriber key. Runs on its own thread so a
-// handshake completes while the publisher computes.
+// Answers ZeroMQ's authentication requests (ZAP, ZeroMQ RFC 27) for every publisher. With a key
+// (a CURVE publisher) a client is admitted only if its public key is the study's subscriber key;
+// without one (ipc://, NULL mechanism) every client is. Each admitted connection gets its own
+// user id, "connection-K", which ZeroMQ attaches to every message the connection sends
+// (property "User-Id"): the subscriptions the publisher reads name their connection. Runs on its
+// own thread so a handshake completes while the publisher computes.
 class ZapHandler {
  public:
-  ZapHandler(zmq::context_t& context, const std::string& allowedClientKeyZ85)
-      : allowed_(decodeKey(allowedClientKeyZ85)), requests_(context, zmq::socket_type::rep),
+  ZapHandler(zmq::context_t& context, std::optional<std::array<std::uint8_t, 32>> allowedClientKey)
+      : allowed_(allowedClientKey), requests_(context, zmq::socket_type::rep),
         stop_(context, zmq::socket_type::pair), stopped_(context, zmq::socket_type::pair) {
     static int counter = 0;
     const std::string stopAddress = "inproc://fbmr-zap-stop-" + std::to_string(++counter);
@@ -123,24 +127,30 @@ class ZapHandler {
       if (items[0].revents & ZMQ_POLLIN) answer();
     }
   }
-  // Request: version, request id, domain, address, identity, mechanism, client key (32 bytes).
-  // Reply: version, request id, status code, status text, user id, metadata.
+  bool admits(const std::vector<zmq::message_t>& request) const {
+    if (request.size() < 6) return false;
+    if (!allowed_) return request[5].to_string_view() == "NULL";
+    return request.size() >= 7 && request[5].to_string_view() == "CURVE" && request[6].size() == allowed_->size() &&
+           std::memcmp(request[6].data(), allowed_->data(), allowed_->size()) == 0;
+  }
+  // Request: version, request id, domain, address, identity, mechanism, credentials (CURVE: the
+  // client's 32-byte key). Reply: version, request id, status code, status text, user id, metadata.
   void answer() {
     std::vector<zmq::message_t> request;
     if (!zmq::recv_multipart(requests_, std::back_inserter(request), zmq::recv_flags::dontwait)) return;
-    const bool admitted = request.size() >= 7 && request[5].to_string_view() == "CURVE" &&
-                          request[6].size() == allowed_.size() &&
-                          std::memcmp(request[6].data(), allowed_.data(), allowed_.size()) == 0;
+    const bool admitted = admits(request);
+    const std::string userId = admitted ? "connection-" + std::to_string(++admittedConnections_) : "";
     std::array<zmq::message_t, 6> reply;
     reply[0] = zmq::message_t(std::string_view("1.0"));
     reply[1] = request.size() >= 2 ? zmq::message_t(request[1].data(), request[1].size()) : zmq::message_t();
     reply[2] = zmq::message_t(std::string_view(admitted ? "200" : "400"));
     reply[3] = zmq::message_t(std::string_view(admitted ? "OK" : "not the study's subscriber key"));
-    reply[4] = zmq::message_t(std::string_view(admitted ? "subscriber" : ""));
+    reply[4] = zmq::message_t(std::string_view(userId));
     reply[5] = zmq::message_t();
     (void)zmq::send_multipart(requests_, reply);
   }
-  std::array<std::uint8_t, 32> allowed_;
+  std::optional<std::array<std::uint8_t, 32>> allowed_;
+  std::uint64_t admittedConnections_ = 0;
   zmq::socket_t requests_, stop_, stopped_;
   std::thread thread_;
 };
@@ -156,19 +166,24 @@ Publisher::Publisher(const PublisherOptions& options)
     : zmq_(std::make_unique<Zmq>()), options_(options) {
   auto& s = zmq_->socket;
   s.set(zmq::sockopt::xpub_nodrop, 1);
-  s.set(zmq::sockopt::xpub_verbose, 1);  // every subscription reaches us, repeated ones too
+  // Every subscription and unsubscription reaches us, repeated ones too, and one unsubscription
+  // per subscribed connection that closes (without a User-Id: ZeroMQ's own).
+  s.set(zmq::sockopt::xpub_verboser, 1);
   s.set(zmq::sockopt::sndhwm, options.highWaterMark);
   s.set(zmq::sockopt::linger, toMilliseconds(options.stallTimeout_s));
+  std::optional<std::array<std::uint8_t, 32>> allowedClientKey;
   if (usesCurve("--publish", options.endpoint, options.keysDir)) {
     const StreamKeys keys = readPublisherKeys(options.keysDir);
-    zmq_->zap = std::make_unique<ZapHandler>(zmq_->context, keys.subscriber.public_z85);
+    allowedClientKey = decodeKey(keys.subscriber.public_z85);
     s.set(zmq::sockopt::curve_server, 1);
     s.set(zmq::sockopt::curve_secretkey, keys.publisher.secret_z85);
-    s.set(zmq::sockopt::zap_domain, "fbmr");
   }
+  // A ZAP domain makes every handshake, NULL included, go through the handler (one user id each).
+  zmq_->zap = std::make_unique<ZapHandler>(zmq_->context, allowedClientKey);
+  s.set(zmq::sockopt::zap_domain, "fbmr");
   attachMonitor(s, zmq_->monitor,
-                ZMQ_EVENT_ACCEPTED | ZMQ_EVENT_DISCONNECTED | ZMQ_EVENT_HANDSHAKE_FAILED_NO_DETAIL |
-                    ZMQ_EVENT_HANDSHAKE_FAILED_PROTOCOL | ZMQ_EVENT_HANDSHAKE_FAILED_AUTH,
+                ZMQ_EVENT_HANDSHAKE_FAILED_NO_DETAIL | ZMQ_EVENT_HANDSHAKE_FAILED_PROTOCOL |
+                    ZMQ_EVENT_HANDSHAKE_FAILED_AUTH,
                 "--publish " + options.endpoint);
   bindEndpoint();
   if (options.waitForSubscribers > 0) waitForSubscribers();
@@ -214,45 +229,42 @@ std::string Publisher::countText() const {
          (options_.waitForSubscribers > 0 ? "/" + std::to_string(options_.waitForSubscribers) : "");
 }
 
-// Reads the subscriptions first, then the monitor: a subscription that has arrived was sent on a
-// connection whose ACCEPTED event was emitted before it, so that connection is already open here.
+// Subscriptions to end are counted per connection, by the user id the ZAP handler gave it: a
+// connection is counted once it has subscribed, once however often it subscribes, and a
+// connection that never subscribes is never counted.
 void Publisher::drainEvents() {
-  int newSubscriptions = 0;
   zmq::message_t msg;
   while (zmq_->socket.recv(msg, zmq::recv_flags::dontwait)) {
     const auto* b = static_cast<const char*>(msg.data());
-    // An unsubscription is not a departure (a connection leaves when it closes: the monitor).
-    if (msg.size() >= 1 && b[0] == 1 && std::string_view(b + 1, msg.size() - 1) == "end") ++newSubscriptions;
+    if (msg.size() < 1 || (b[0] != 0 && b[0] != 1) || std::string_view(b + 1, msg.size() - 1) != "end") continue;
+    const char* userId = zmq_msg_gets(msg.handle(), "User-Id");
+    if (b[0] == 1) countSubscription(userId ? userId : "");
+    else countUnsubscription(userId);
   }
   unsigned event = 0, value = 0;
   while (nextMonitorEvent(zmq_->monitor, event, value)) handleMonitorEvent(event, value);
-  for (int k = 0; k < newSubscriptions; ++k) countSubscription();
 }
 
-// A subscription to end counts one connection, and never more connections than are open: a
-// connection that subscribes twice is counted once.
-void Publisher::countSubscription() {
-  if (subscribers_ >= openConnections_) {
-    log("ignored a repeated subscription to end on " + options_.endpoint + " (" + countText() +
-        " subscribers on " + std::to_string(openConnections_) + " connections)");
+void Publisher::countSubscription(const std::string& connection) {
+  if (!subscribedConnections_.insert(connection).second) {
+    log("ignored a repeated subscription to end on " + options_.endpoint + " from " + connection + " (" +
+        countText() + " subscribers)");
     return;
   }
   ++subscribers_;
   log("subscriber " + countText() + " connected on " + options_.endpoint);
 }
 
+// With a user id: the connection unsubscribed itself (it stays open). Without one: ZeroMQ's
+// notice that a subscribed connection closed (its user id is not given; it never returns).
+void Publisher::countUnsubscription(const char* connection) {
+  if (connection && subscribedConnections_.erase(connection) == 0) return;
+  subscribers_ = std::max(0, subscribers_ - 1);
+  log("a subscriber left " + options_.endpoint + " (" + countText() + " remain)");
+}
+
 void Publisher::handleMonitorEvent(unsigned event, unsigned value) {
   switch (event) {
-    case ZMQ_EVENT_ACCEPTED:
-      ++openConnections_;
-      return;
-    case ZMQ_EVENT_DISCONNECTED:
-      openConnections_ = std::max(0, openConnections_ - 1);
-      if (subscribers_ > openConnections_) {
-        subscribers_ = openConnections_;
-        log("a subscriber left " + options_.endpoint + " (" + countText() + " remain)");
-      }
-      return;
     case ZMQ_EVENT_HANDSHAKE_FAILED_AUTH:
       log("refused a connection on " + options_.endpoint + ": its key is not the study's subscriber key (ZAP " +
           std::to_string(value) + ")");

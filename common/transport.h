@@ -5,6 +5,7 @@
 #include <chrono>
 #include <functional>
 #include <memory>
+#include <set>
 #include <string>
 
 #include "common/message_io.h"
@@ -31,8 +32,8 @@ struct PublisherOptions {
 
 // Binds an XPUB socket with ZMQ_XPUB_NODROP: a slow subscriber applies back-pressure instead of
 // losing messages, up to the stall timeout; a subscriber that dies is dropped by ZeroMQ and no
-// longer holds anyone up. Subscribers are counted per connection (a socket monitor), so one
-// connection that subscribes twice counts once.
+// longer holds anyone up. Subscribers are counted per connection (each gets its own ZAP user id),
+// so one connection that subscribes twice counts once, and a silent connection not at all.
 class Publisher final : public MessageSink {
  public:
   explicit Publisher(const PublisherOptions& options);
@@ -48,7 +49,8 @@ class Publisher final : public MessageSink {
   void waitForSubscribers();
   void drainEvents();
   void handleMonitorEvent(unsigned event, unsigned value);
-  void countSubscription();
+  void countSubscription(const std::string& connection);
+  void countUnsubscription(const char* connection);
   void sendPart(const void* data, std::size_t bytes, bool more, const std::string& what);
   void dropStalledSubscriber(const void* data, std::size_t bytes, bool more, const std::string& what);
   void log(const std::string& line) const;
@@ -57,8 +59,8 @@ class Publisher final : public MessageSink {
   std::unique_ptr<Zmq> zmq_;
   std::unique_ptr<BoundIpcSocket> ipc_;
   PublisherOptions options_;
-  int openConnections_ = 0;  // accepted and not yet disconnected
-  int subscribers_ = 0;      // connections counted as subscribed (never more than are open)
+  std::set<std::string> subscribedConnections_;  // ZAP user ids that subscribed to "end"
+  int subscribers_ = 0;                          // of those, the connections still open
   double blocked_s_ = 0.0;
 };
 

@@ -4,6 +4,7 @@ foreach(t
     stream_tcp_two_subscribers
     stream_ipc_guard
     stream_double_subscription
+    stream_double_subscription_curve
     stream_stall
     stream_part_limit
     stream_curve

@@ -3,6 +3,10 @@
 
   rogue_stream.py double-subscribe EP OUT      one XSUB connection sends "\\x01end" twice, then
                                                counts what it receives until end or SIGTERM
+  rogue_stream.py double-subscribe-silent EP OUT
+                                               the same with the study's keys from $KEYS (CURVE),
+                                               after a second connection, which never subscribes,
+                                               has completed its handshake
   rogue_stream.py subscriber EP KIND OUT       a SUB to frame and end, KIND plain (no CURVE) or
                                                foreign (CURVE with the publisher's public key from
                                                $KEYS but a key pair of its own); counts until SIGTERM
@@ -10,6 +14,10 @@
                                                for its subscription to end, sends a frame whose
                                                position part is BYTES long, and prints
                                                "exit=RC maxrss_kb=KB" for CMD
+  rogue_stream.py frame EP COUNT KIND -- CMD    the same, but the frame's header claims COUNT
+                                               particles; KIND nan: COUNT particles with every
+                                               field, particle 1 at z = NaN; KIND short: one
+                                               particle's positions only (24 bytes)
 
 OUT receives one line: "messages=N first=TOPIC#SEQ" (first=none when nothing arrived).
 """
@@ -20,6 +28,7 @@ import subprocess
 import sys
 
 import zmq
+import zmq.utils.monitor
 
 
 def count_until_stopped(sock, out_path):
@@ -42,8 +51,32 @@ def count_until_stopped(sock, out_path):
         out.write(f"messages={messages} first={first}\n")
 
 
-def double_subscribe(endpoint, out_path):
+def use_study_keys(sock):
+    keys = os.environ["KEYS"]
+
+    def key(name):
+        with open(os.path.join(keys, name)) as f:
+            return f.read().strip().encode()
+
+    sock.curve_serverkey = key("publisher.public")
+    sock.curve_publickey = key("subscriber.public")
+    sock.curve_secretkey = key("subscriber.secret")
+
+
+def silent_connection(endpoint):
+    """A SUB connection with the study's keys that never subscribes; returns once it is admitted."""
+    sock = zmq.Context.instance().socket(zmq.SUB)
+    use_study_keys(sock)
+    monitor = sock.get_monitor_socket(zmq.EVENT_HANDSHAKE_SUCCEEDED)
+    sock.connect(endpoint)
+    zmq.utils.monitor.recv_monitor_message(monitor)
+    return sock
+
+
+def double_subscribe(endpoint, out_path, curve=False):
     sock = zmq.Context.instance().socket(zmq.XSUB)
+    if curve:
+        use_study_keys(sock)
     sock.connect(endpoint)
     sock.send(b"\x01frame")
     sock.send(b"\x01end")
@@ -63,7 +96,8 @@ def subscriber(endpoint, kind, out_path):
     count_until_stopped(sock, out_path)
 
 
-def big_part(endpoint, size, command):
+def serve_one_frame(endpoint, parts, command):
+    """Binds an XPUB, runs CMD, sends it one frame once it subscribes to end; prints its exit."""
     sock = zmq.Context.instance().socket(zmq.XPUB)
     sock.setsockopt(zmq.LINGER, 0)
     sock.bind(endpoint)
@@ -74,18 +108,44 @@ def big_part(endpoint, size, command):
         if child.poll() is not None:
             break
     if child.poll() is None:
-        header = struct.pack("<IHHQdQIIIIdd", 0x524D4246, 2, 1, 0, 0.0, size // 24, 7, 0, 0, 0, 0.0, 0.0)
-        sock.send_multipart([b"frame", header, bytearray(size)], copy=False)
+        sock.send_multipart([b"frame"] + parts, copy=False)
     _, status, usage = os.wait4(child.pid, 0)
     print(f"exit={os.waitstatus_to_exitcode(status)} maxrss_kb={usage.ru_maxrss}")
+
+
+def frame_header(count, fields):
+    return struct.pack("<IHHQdQIIIIdd", 0x524D4246, 2, 1, 0, 0.0, count, fields, 0, 0, 0, 0.0, 0.0)
+
+
+def big_part(endpoint, size, command):
+    serve_one_frame(endpoint, [frame_header(size // 24, 7), bytearray(size)], command)
+
+
+def hostile_frame(endpoint, count, kind, command):
+    if kind == "short":
+        parts = [frame_header(count, 1), struct.pack("<3d", 0.0, 0.0, 0.01)]
+    else:
+        position = [0.0, 0.0, 0.01] * count
+        position[3 * 1 + 2] = float("nan")
+        parts = [frame_header(count, 7), struct.pack(f"<{3 * count}d", *position),
+                 struct.pack(f"<{3 * count}d", *([0.0] * (3 * count))),
+                 struct.pack(f"<{count}d", *([6e-4] * count))]
+    serve_one_frame(endpoint, parts, command)
 
 
 def main():
     mode = sys.argv[1]
     if mode == "double-subscribe":
         double_subscribe(sys.argv[2], sys.argv[3])
+    elif mode == "double-subscribe-silent":
+        silent = silent_connection(sys.argv[2])
+        double_subscribe(sys.argv[2], sys.argv[3], curve=True)
+        silent.close(linger=0)
     elif mode == "subscriber":
         subscriber(sys.argv[2], sys.argv[3], sys.argv[4])
+    elif mode == "frame":
+        assert sys.argv[5] == "--"
+        hostile_frame(sys.argv[2], int(sys.argv[3]), sys.argv[4], sys.argv[6:])
     elif mode == "big-part":
         assert sys.argv[4] == "--"
         big_part(sys.argv[2], int(sys.argv[3]), sys.argv[5:])

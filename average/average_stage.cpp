@@ -64,6 +64,10 @@ void merge(StageEnv& env) {
   if (!isHdf5Path(outPath)) throw InputError("--out " + outPath + ": the file name must end in .h5");
   if (std::find(paths.begin(), paths.end(), outPath) != paths.end())
     throw InputError("--out " + outPath + " is one of the --merge inputs");
+  std::vector<NamedPath> members;
+  for (const auto& p : paths) members.push_back({"--merge", p});
+  checkOutputPath({"--out", outPath}, members);
+  h5::OutputFile out(outPath);
   const MergedAverages merged = mergeAverages(paths);
   const StoredAverages& sum = merged.sum;
   if (!merged.missing.empty()) {
@@ -74,7 +78,6 @@ void merge(StageEnv& env) {
     env.log("warning: partial study: " + what);
   }
   const Scene scene = Scene::fromString(sum.sceneToml, merged.scenePath + ":/scene");
-  h5::OutputFile out(outPath);
   writeAverages(out, scene, env.provenance(), sum.grid, sum.slice, sum.sums, sum.study);
   out.commit();
   std::printf("average: merged members %s of %d (%zu files), %llu frames -> %s\n", sum.study.describeHeld().c_str(),

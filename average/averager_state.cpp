@@ -110,7 +110,7 @@ StreamPosition loadAveragerState(const std::string& path, const Scene& scene, Av
 
 AveragerCheckpoints::AveragerCheckpoints(const StageEnv& env, const Scene& scene)
     : env_(env), scene_(scene), restartPath_(restartFileOf(env, c_averagerStateFormat)) {
-  if (env.args().count("checkpoint")) savePath_ = env.args()["checkpoint"].as<std::string>();
+  savePath_ = checkpointPathOf(env);
   if (restartPath_.empty()) return;
   h5::Handle f = h5::openFormatted(restartPath_, c_averagerStateFormat);
   checkSameScene(f.get(), scene, restartPath_);

@@ -7,6 +7,7 @@
 
 #include "common/errors.h"
 #include "common/format.h"
+#include "common/output_paths.h"
 #include "common/provenance.h"
 #include "common/scene.h"
 #include "common/stage.h"
@@ -130,6 +131,14 @@ void checkSameScene(hid_t root, const Scene& scene, const std::string& path) {
   if (stored == current) return;
   throw IoError(path + ": saved for another scene (" + firstDifference(stored, current) +
                 "); restart with the scene it was saved for");
+}
+
+std::string checkpointPathOf(const StageEnv& env) {
+  const auto& a = env.args();
+  if (!a.count("checkpoint")) return "";
+  const std::string path = a["checkpoint"].as<std::string>();
+  checkOutputPath({"--checkpoint", path}, {{"--from", a.count("from") ? a["from"].as<std::string>() : ""}});
+  return path;
 }
 
 void addSubscriberCheckpointOptions(cxxopts::Options& o) {

@@ -44,6 +44,10 @@ std::string restartFileOf(const StageEnv& env, const h5::FileFormat& format);
 // stored effective scene differs from this one.
 void checkSameScene(hid_t root, const Scene& scene, const std::string& path);
 
+// A subscribing stage's --checkpoint path (empty without it), checked before the stream
+// (common/output_paths.h): not the --from recording, in a writable directory (exit 3 otherwise).
+std::string checkpointPathOf(const StageEnv& env);
+
 // --checkpoint, --restart and --restart-checkpoint of a subscribing stage (mrsim, average).
 void addSubscriberCheckpointOptions(cxxopts::Options& options);
 // "checkpoint 3 at t = 0.1 s" (the line tests and users wait for).

@@ -107,7 +107,7 @@ StreamPosition loadAcquisitionState(const std::string& path, const Scene& scene,
 
 AcquisitionCheckpoints::AcquisitionCheckpoints(const StageEnv& env, const Scene& scene)
     : env_(env), scene_(scene), restartPath_(restartFileOf(env, c_acquisitionStateFormat)) {
-  if (env.args().count("checkpoint")) savePath_ = env.args()["checkpoint"].as<std::string>();
+  savePath_ = checkpointPathOf(env);
   if (restartPath_.empty()) return;
   h5::Handle f = h5::openFormatted(restartPath_, c_acquisitionStateFormat);
   checkSameScene(f.get(), scene, restartPath_);

@@ -112,10 +112,9 @@ void writeDimensionScales(hid_t g, const MapGrid& grid, const KSpace& k) {
 }
 }  // namespace
 
-void writeResult(const std::string& path, const Scene& scene, const Provenance& provenance,
+void writeResult(h5::OutputFile& file, const Scene& scene, const Provenance& provenance,
                  const SequenceParams& params, const StudyRecord& study, const KSpace& k,
                  const AcquisitionStats& stats, const Reconstruction& r) {
-  h5::OutputFile file(path);
   const hid_t root = file.root();
   writeMapFileHeader(root);
   writeSceneAndProvenance(root, scene, provenance);

@@ -16,6 +16,7 @@
 #include <variant>
 #include <vector>
 
+#include "common/h5.h"
 #include "common/provenance.h"
 #include "common/scene.h"
 #include "common/study.h"
@@ -36,7 +37,8 @@ struct SequenceAttribute {
 };
 std::vector<SequenceAttribute> sequenceAttributes(const SequenceParams& params);
 
-void writeResult(const std::string& path, const Scene& scene, const Provenance& provenance,
+// Writes into `file`, opened (its PATH.partial created) before the work, and commits it.
+void writeResult(h5::OutputFile& file, const Scene& scene, const Provenance& provenance,
                  const SequenceParams& params, const StudyRecord& study, const KSpace& kspace,
                  const AcquisitionStats& stats, const Reconstruction& result);
 

@@ -66,6 +66,7 @@ void acquire(StageEnv& env) {
   const SequenceParams params = SequenceParams::fromScene(scene);
   const std::string from = env.required("from"), out = env.required("out");
   checkOutputPath({"--out", out}, {{"--from", from}});
+  h5::OutputFile outFile(out);  // held from before the stream, so the acquisition has a place to go
   SourceOptions options;
   options.topics = {Topic::mr};
   options.timeout_s = env.args()["timeout-s"].as<double>();
@@ -106,7 +107,7 @@ void acquire(StageEnv& env) {
   Reconstructor reconstructor(params);
   const Reconstruction result = reconstructor.run(acquisition.kspace(), acquisition.stats());
   requireDefinedPixels(result, acquisition.stats(), source->describe());
-  writeResult(out, scene, env.provenance(), params, StudyRecord::ofMember(params.study), acquisition.kspace(),
+  writeResult(outFile, scene, env.provenance(), params, StudyRecord::ofMember(params.study), acquisition.kspace(),
               acquisition.stats(), result);
   report(env, params, acquisition.stats(), result, out);
 }
@@ -127,6 +128,7 @@ std::vector<std::string> reconstructionOverrides(const StageEnv& env, const std:
 void reconstructOnly(StageEnv& env) {
   const std::string in = env.args()["reconstruct"].as<std::string>(), out = env.required("out");
   checkOutputPath({"--out", out}, {{"--reconstruct", in}});
+  h5::OutputFile outFile(out);
   if (env.args().count("scene")) throw InputError("--reconstruct takes the scene stored in " + in + "; drop --scene");
   const auto overrides = reconstructionOverrides(env, "--reconstruct");
   StoredAcquisition stored = readAcquisition(in);
@@ -136,7 +138,7 @@ void reconstructOnly(StageEnv& env) {
   Reconstructor reconstructor(params);
   const Reconstruction result = reconstructor.run(stored.kspace, stored.stats);
   requireDefinedPixels(result, stored.stats, in);
-  writeResult(out, scene, env.provenance(), params, stored.study, stored.kspace, stored.stats, result);
+  writeResult(outFile, scene, env.provenance(), params, stored.study, stored.kspace, stored.stats, result);
   report(env, params, stored.stats, result, out);
 }
 
@@ -149,6 +151,10 @@ void mergeMembers(StageEnv& env) {
                        flag);
   if (std::find(paths.begin(), paths.end(), out) != paths.end())
     throw InputError("--out " + out + " is one of the --merge inputs");
+  std::vector<NamedPath> members;
+  for (const auto& p : paths) members.push_back({"--merge", p});
+  checkOutputPath({"--out", out}, members);
+  h5::OutputFile outFile(out);
   const auto overrides = reconstructionOverrides(env, "--merge");
   const MergedAcquisition merged = mergeAcquisitions(paths);
   const StoredAcquisition& sum = merged.sum;
@@ -169,7 +175,7 @@ void mergeMembers(StageEnv& env) {
   Reconstructor reconstructor(params);
   const Reconstruction result = reconstructor.run(sum.kspace, sum.stats);
   requireDefinedPixels(result, sum.stats, "--merge " + joined(paths));
-  writeResult(out, scene, env.provenance(), params, sum.study, sum.kspace, sum.stats, result);
+  writeResult(outFile, scene, env.provenance(), params, sum.study, sum.kspace, sum.stats, result);
   report(env, params, sum.stats, result, out);
 }
 

@@ -183,23 +183,12 @@ void addForceBalance(std::vector<std::pair<std::string, double>>& values, std::v
   units.emplace_back("N");
 }
 
-// Before any step: --record must not replace the bed it starts from, and the --record and
-// --checkpoint directories must be writable (a checkpoint may replace the --restart it came from).
-void checkDemOutputPaths(const StageEnv& env, const Scene& scene) {
-  const auto& a = env.args();
-  std::vector<NamedPath> bed;
-  if (scene.isSet("particles.from_file")) bed.push_back({"particles.from_file", scene.getString("particles.from_file")});
-  if (a.count("checkpoint")) checkOutputPath({"--checkpoint", a["checkpoint"].as<std::string>()}, bed);
-  if (a.count("restart")) bed.push_back({"--restart", a["restart"].as<std::string>()});
-  if (a.count("record")) checkOutputPath({"--record", a["record"].as<std::string>()}, bed);
-}
-
 }  // namespace
 
 void runDem(StageEnv& env, const Scene& scene) {
   const DemConfig config = DemConfig::fromScene(scene);
   const auto& a = env.args();
-  checkDemOutputPaths(env, scene);
+  checkRunOutputPaths(env, scene);
   const std::string restartPath = restartFileOf(env, c_stateFormat);
   DemSystem sys(config, initialState(scene, config, restartPath),
                 restartPath.empty() ? DemSystem::Ordering::sortSpatially : DemSystem::Ordering::keepOrder);
@@ -383,6 +372,8 @@ void runDem(StageEnv& env, const Scene& scene) {
 
 void runPacking(StageEnv& env, const Scene& scene, const std::string& outPath) {
   checkOutputPath({"--pack", outPath}, {});
+  // Held as PATH.partial from here to the commit: the settled bed always has a place to go.
+  h5::OutputFile bedFile(outPath);
   DemConfig config = DemConfig::fromScene(scene);
   config.contacts = true;
   const PackingConfig pc = PackingConfig::fromScene(scene);
@@ -398,7 +389,7 @@ void runPacking(StageEnv& env, const Scene& scene, const std::string& outPath) {
     throwIfStopRequested(env.name());
     progress.update(t, t, "rms speed " + formatted("%.3g", speed) + " m/s");
   });
-  writeState(outPath, state, scene, env.provenance());
+  writeState(bedFile, state, scene, env.provenance());
   std::printf("simulate --pack: %zu particles settled in %.3g s simulated (%llu steps, %.1f s wall): bed height "
               "%.2f mm, packing fraction %.3f, rms speed %.2g m/s -> %s\n",
               count, r.settleTime_s, static_cast<unsigned long long>(r.steps), progress.elapsed_s(),

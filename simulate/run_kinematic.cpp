@@ -53,6 +53,7 @@ void runKinematic(StageEnv& env, const Scene& scene) {
   const KinematicMotion motion(KinematicConfig::fromScene(scene));
   OutputSchedule schedule = OutputSchedule::fromScene(scene);
   const auto& a = env.args();
+  checkRunOutputPaths(env, scene);
   const std::string checkpointPath = a.count("checkpoint") ? a["checkpoint"].as<std::string>() : "";
   const double checkpointEvery_s = a.count("checkpoint-interval-s") ? a["checkpoint-interval-s"].as<double>() : 0.0;
   if (checkpointEvery_s > 0 && checkpointPath.empty())

@@ -3,6 +3,7 @@
 #include "common/checkpoint_file.h"
 #include "common/errors.h"
 #include "common/format.h"
+#include "common/output_paths.h"
 
 namespace fbmr {
 
@@ -20,6 +21,15 @@ void addOutputOptions(cxxopts::Options& o) {
       "record", "record frames to FILE.h5", cxxopts::value<std::string>())(
       "record-mr", "also record the mr windows (large: N x 3 doubles per sample)");
   addStreamKeysOption(o);
+}
+
+void checkRunOutputPaths(const StageEnv& env, const Scene& scene) {
+  const auto& a = env.args();
+  std::vector<NamedPath> bed;
+  if (scene.isSet("particles.from_file")) bed.push_back({"particles.from_file", scene.getString("particles.from_file")});
+  if (a.count("checkpoint")) checkOutputPath({"--checkpoint", a["checkpoint"].as<std::string>()}, bed);
+  if (a.count("restart")) bed.push_back({"--restart", a["restart"].as<std::string>()});
+  if (a.count("record")) checkOutputPath({"--record", a["record"].as<std::string>()}, bed);
 }
 
 std::unique_ptr<StageOutputs> openStageOutputs(const StageEnv& env, const Scene& scene) {

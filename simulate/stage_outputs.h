@@ -59,6 +59,9 @@ class ResumedStream {
 // velocity and radius at a window's first sample, see common/message.h). Arrays are N x 3 / N.
 void emitEvent(OutgoingStream& stream, const OutputEvent& event, const OutputSchedule& schedule, double time_s,
                std::span<const double> position, std::span<const double> velocity, std::span<const double> radius);
+// Before any step: --record must not replace the bed it starts from, and the --record and
+// --checkpoint directories must be writable (a checkpoint may replace the --restart it came from).
+void checkRunOutputPaths(const StageEnv& env, const Scene& scene);
 std::unique_ptr<StageOutputs> openStageOutputs(const StageEnv& env, const Scene& scene);
 
 // One checkpoint of a run (docs/stream.md, "Checkpoints"): `save` writes the stage's own

@@ -98,6 +98,11 @@ ParticleState readRecordingLastFrame(const std::string& path, double density) {
 void writeState(const std::string& path, const ParticleState& s, const Scene& scene, const Provenance& provenance,
                 const DemSystem* system, std::span<const double> fluidState, const StreamPosition* stream) {
   h5::OutputFile out(path);
+  writeState(out, s, scene, provenance, system, fluidState, stream);
+}
+
+void writeState(h5::OutputFile& out, const ParticleState& s, const Scene& scene, const Provenance& provenance,
+                const DemSystem* system, std::span<const double> fluidState, const StreamPosition* stream) {
   const hid_t root = out.root();
   h5::writeFormat(root, c_stateFormat);
   h5::writeAttribute(root, "time_s", s.time_s);

@@ -40,6 +40,10 @@ inline constexpr h5::FileFormat c_stateFormat{"fluidbed-mr state", 1, "state fil
 void writeState(const std::string& path, const ParticleState& state, const Scene& scene,
                 const Provenance& provenance, const DemSystem* checkpointOf = nullptr,
                 std::span<const double> fluidState = {}, const StreamPosition* stream = nullptr);
+// The same into an output opened earlier (its PATH.partial held since before the work), committed.
+void writeState(h5::OutputFile& out, const ParticleState& state, const Scene& scene, const Provenance& provenance,
+                const DemSystem* checkpointOf = nullptr, std::span<const double> fluidState = {},
+                const StreamPosition* stream = nullptr);
 
 // Reads an initial state (state file or recording); masses from the density.
 ParticleState readInitialState(const std::string& path, double density_kg_m3);

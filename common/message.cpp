@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cstring>
+#include <limits>
 
 #include "common/errors.h"
 
@@ -29,11 +30,16 @@ std::string describe(const std::string& origin, const MessageHeader& h) {
          std::to_string(h.sequence);
 }
 
+// The part's size is compared in doubles, never the header's count in bytes: a count that an
+// untrusted header sets near 2^64 / 24 must not wrap around to the size of a small part.
 void copyArray(std::span<const std::byte> part, std::size_t expectedDoubles, const char* field,
                const std::string& where, std::vector<double>& out) {
-  if (part.size() != expectedDoubles * sizeof(double))
-    throw ProtocolError(where + ": " + field + " part has " + std::to_string(part.size()) +
-                        " bytes, expected " + std::to_string(expectedDoubles * sizeof(double)));
+  if (part.size() % sizeof(double) != 0 || part.size() / sizeof(double) != expectedDoubles) {
+    const bool fitsInBytes = expectedDoubles <= std::numeric_limits<std::size_t>::max() / sizeof(double);
+    throw ProtocolError(where + ": " + field + " part has " + std::to_string(part.size()) + " bytes, expected " +
+                        (fitsInBytes ? std::to_string(expectedDoubles * sizeof(double))
+                                     : std::to_string(expectedDoubles) + " doubles"));
+  }
   out.resize(expectedDoubles);
   std::memcpy(out.data(), part.data(), part.size());
 }
@@ -93,6 +99,8 @@ void decodeMessage(const std::vector<std::span<const std::byte>>& parts, const s
     throw ProtocolError(where + ": has " + std::to_string(parts.size()) + " parts, header announces " +
                         std::to_string(expectedParts));
   const std::size_t n = h.particleCount;
+  if (n > std::numeric_limits<std::size_t>::max() / 3)
+    throw ProtocolError(where + ": header claims " + std::to_string(n) + " particles, more than any message holds");
   std::size_t next = 2;
   if (h.fields & fieldPosition) copyArray(parts[next++], 3 * n, "position", where, out.position);
   if (h.fields & fieldVelocity) copyArray(parts[next++], 3 * n, "velocity", where, out.velocity);

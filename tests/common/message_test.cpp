@@ -206,6 +206,17 @@ TEST(DecodeMessage, RejectsWrongArrayByteSize) {
   expectContains(decodeError(radius), {"radius part has 24 bytes, expected 16"});
 }
 
+// 24 (2^61 + 1) wraps around to 24 in 64 bits: the count must not pass for a 24-byte part.
+TEST(DecodeMessage, RejectsACountWhoseByteSizeWrapsAround) {
+  Sample s;
+  SnapshotView v = s.mr(0, 1, 339);  // position only
+  v.header.particleCount = (std::uint64_t{1} << 61) + 1;
+  v.position = std::span<const double>(s.position.data(), 3);
+  expectContains(decodeError(encode(v)), {"position part has 24 bytes, expected 6917529027641081859 doubles"});
+  v.header.particleCount = std::uint64_t{1} << 63;
+  expectContains(decodeError(encode(v)), {"header claims 9223372036854775808 particles"});
+}
+
 TEST(DecodeMessage, RejectsUnknownFieldBits) {
   Sample s;
   SnapshotView v = s.frame(0);

@@ -43,11 +43,19 @@ std::string formatValue(const SceneValue& v) {
     }
     std::string operator()(std::int64_t i) const { return std::to_string(i); }
     std::string operator()(bool b) const { return b ? "true" : "false"; }
+    // A TOML basic string: quotes and backslashes escaped, and every control character (which
+    // TOML forbids raw in a string) as \uXXXX, so that the effective scene always reads back.
     std::string operator()(const std::string& s) const {
       std::string out = "\"";
       for (char c : s) {
+        const auto u = static_cast<unsigned char>(c);
         if (c == '"' || c == '\\') out += '\\';
-        if (c == '\n') { out += "\\n"; continue; }
+        if (u < 0x20 || u == 0x7f) {
+          char escaped[8];
+          std::snprintf(escaped, sizeof escaped, "\\u%04X", u);
+          out += escaped;
+          continue;
+        }
         out += c;
       }
       return out + "\"";

@@ -231,6 +231,17 @@ TEST(SceneEffectiveToml, RoundTripsAndIncludesSetValues) {
   EXPECT_EQ(effective.substr(effective.find('\n')), again.substr(again.find('\n')));
 }
 
+// TOML forbids raw control characters in a string: a text value holding them (a path from --set)
+// is written escaped, so the stored effective scene reads back to the same bytes.
+TEST(SceneEffectiveToml, ControlCharactersInATextValueRoundTrip) {
+  const std::string path = std::string("bed\x01\x1f\x7f\ttab\nline\\.h5");
+  Scene a = Scene::fromString("[particles]\ncount = 10\n", "test.toml", {"particles.from_file=" + path});
+  const std::string effective = a.effectiveToml();
+  EXPECT_EQ(effective.find('\x01'), std::string::npos);
+  expectContains(effective, {"from_file = \"bed\\u0001\\u001F\\u007F\\u0009tab\\u000Aline\\\\.h5\"\n"});
+  EXPECT_EQ(Scene::fromString(effective, "effective.toml").getString("particles.from_file"), path);
+}
+
 
 void writeText(const std::string& path, const std::string& text) { std::ofstream(path) << text; }
 

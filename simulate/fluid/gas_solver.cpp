@@ -547,7 +547,10 @@ void GasSolver::step() {
   for (double a : alpha_) massNow += a * cellVolume_;
   diag_.gasMass_kg = massNow;
   diag_.massBalanceError = (massNow - initialMass_ - integratedInflow_) / initialMass_;
-  if (!std::isfinite(massNow)) throw std::runtime_error("gas state is not finite");
+  if (!std::isfinite(massNow))
+    throw InstabilityError("gas step " + std::to_string(steps_) + ": the gas state is not finite (its mass is " +
+                           std::to_string(massNow) + " kg): the gas solver blew up; use a smaller gas step "
+                           "(fluid.steps_per_particle_step, integration.time_step_s)");
 }
 
 std::vector<double> GasSolver::saveState() const {

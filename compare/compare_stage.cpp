@@ -1,5 +1,6 @@
 #include "compare/compare_stage.h"
 
+#include <fcntl.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -10,6 +11,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <sstream>
 
 #include "common/errors.h"
 #include "common/format.h"
@@ -75,6 +77,51 @@ void addOptions(cxxopts::Options& o) {
   o.positional_help("FILE.h5[:METHOD] ...");
 }
 
+// figures.py's exit status (-1: killed by a signal) and its error line without the
+// "figures.py: error: " prefix; its other stderr lines are passed on, so compare prints one
+// error line of its own.
+struct FiguresRun {
+  int exitCode = 0;
+  std::string errorLine;
+};
+
+FiguresRun runFiguresScript(std::vector<char*>& argv) {
+  int err[2];
+  if (pipe2(err, O_CLOEXEC) != 0) throw IoError(std::string("--figures: cannot make a pipe: ") + std::strerror(errno));
+  std::fflush(stdout);
+  const pid_t pid = fork();
+  if (pid < 0) {
+    ::close(err[0]);
+    ::close(err[1]);
+    throw IoError(std::string("--figures: cannot start " FBMR_FIGURES_SCRIPT ": ") + std::strerror(errno));
+  }
+  if (pid == 0) {
+    dup2(err[1], STDERR_FILENO);
+    execv(argv[0], argv.data());
+    std::fprintf(stderr, "figures.py: error: cannot run %s: %s\n", argv[0], std::strerror(errno));
+    _exit(127);
+  }
+  ::close(err[1]);
+  std::string text;
+  char buf[4096];
+  for (ssize_t n; (n = ::read(err[0], buf, sizeof buf)) != 0;) {
+    if (n > 0) text.append(buf, static_cast<std::size_t>(n));
+    else if (errno != EINTR) break;
+  }
+  ::close(err[0]);
+  int status = 0;
+  while (waitpid(pid, &status, 0) < 0 && errno == EINTR) {
+  }
+  FiguresRun run{WIFEXITED(status) ? WEXITSTATUS(status) : -1, ""};
+  const std::string prefix = "figures.py: error: ";
+  std::istringstream lines(text);
+  for (std::string line; std::getline(lines, line);) {
+    if (run.exitCode != 0 && line.starts_with(prefix)) run.errorLine = line.substr(prefix.size());
+    else std::fprintf(stderr, "%s\n", line.c_str());
+  }
+  return run;
+}
+
 // The figures of figures.py, with the table's values (one per map, m^2/s^2) for its Table 5 chart.
 void writeFigures(const std::string& dir, const std::string& reference, const std::vector<std::string>& maps,
                   const std::vector<double>& squaredDifference_m2_s2, std::size_t pixels, double zMax,
@@ -95,18 +142,14 @@ void writeFigures(const std::string& dir, const std::string& reference, const st
   std::vector<char*> argv;
   for (auto& a : args) argv.push_back(a.data());
   argv.push_back(nullptr);
-  std::fflush(stdout);
-  const pid_t pid = fork();
-  if (pid == 0) {
-    execv(argv[0], argv.data());
-    std::fprintf(stderr, "compare: error: cannot run %s: %s\n", argv[0], std::strerror(errno));
-    _exit(127);
-  }
-  int status = 0;
-  waitpid(pid, &status, 0);
-  if (!WIFEXITED(status) || WEXITSTATUS(status) != 0)
-    throw IoError("--figures " + dir + ": " FBMR_FIGURES_SCRIPT " failed (exit " +
-                  std::to_string(WIFEXITED(status) ? WEXITSTATUS(status) : -1) + ")");
+  const FiguresRun run = runFiguresScript(argv);
+  if (run.exitCode == 0) return;
+  const std::string what = "--figures " + dir + ": " +
+                           (run.errorLine.empty() ? std::string(FBMR_FIGURES_SCRIPT " failed (exit " +
+                                                                std::to_string(run.exitCode) + ")")
+                                                  : run.errorLine);
+  if (run.exitCode == static_cast<int>(ExitCode::resourceExhausted)) throw ResourceError(what);
+  throw IoError(what);
 }
 
 struct Row {

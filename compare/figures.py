@@ -15,10 +15,14 @@ Usage:
 
 Reads map files with the project's reader, python/fluidbed_mr (format "fluidbed-mr maps", version 1,
 complete = 1). On bad input it exits with status 2 and one line on stderr naming the file/method and
-the problem. Needs only numpy, h5py and matplotlib (Agg).
+the problem; a figure that cannot be written (a read-only directory) exits 3, and a full disk or
+file size limit exits 6, each with one line naming the file. Each PNG is written as NAME.partial
+and renamed, so that no figure that looks complete is left half written. Needs only numpy, h5py
+and matplotlib (Agg).
 """
 
 import argparse
+import errno
 import math
 import os
 import re
@@ -51,7 +55,11 @@ MARKERS = ("D", "s", "o", "^", "v", "<", ">", "p", "h", "*", "X", "P")
 
 
 class FiguresError(Exception):
-    """Bad input; the message is the one line printed on stderr."""
+    """Bad input; the message is the one line printed on stderr, exit_code the exit status."""
+
+    def __init__(self, message, exit_code=2):
+        super().__init__(message)
+        self.exit_code = exit_code
 
 
 @dataclass
@@ -423,8 +431,19 @@ def plot_table(args, reference, out_dir):
 
 def save(fig, out_dir, name, metadata=None):
     path = os.path.join(out_dir, name)
-    fig.savefig(path, dpi=DPI, metadata=metadata)
-    plt.close(fig)
+    partial = path + ".partial"
+    try:
+        fig.savefig(partial, format="png", dpi=DPI, metadata=metadata)
+        os.replace(partial, path)
+    except OSError as e:
+        try:
+            os.remove(partial)
+        except OSError:
+            pass
+        full = e.errno in (errno.ENOSPC, errno.EFBIG)
+        raise FiguresError(f"{path}: cannot write the figure ({e.strerror})", 6 if full else 3) from None
+    finally:
+        plt.close(fig)
     return path
 
 
@@ -438,7 +457,7 @@ def make_figures(args):
     try:
         os.makedirs(args.out, exist_ok=True)
     except OSError as e:
-        raise FiguresError(f"{args.out}: cannot create the output directory ({e.strerror})") from None
+        raise FiguresError(f"{args.out}: cannot create the output directory ({e.strerror})", 3) from None
     written = [plot_maps(maps, reference, view, args.out),
                plot_differences(reference, others, view, args.zmax_m, args.out),
                plot_profiles(maps, reference, view, args.zmax_m, args.out)]
@@ -452,7 +471,7 @@ def main(argv=None):
         written = make_figures(parse_args(sys.argv[1:] if argv is None else argv))
     except FiguresError as e:
         print(f"figures.py: error: {e}", file=sys.stderr)
-        return 2
+        return e.exit_code
     for path in written:
         print(path)
     return 0

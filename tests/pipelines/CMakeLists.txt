@@ -14,6 +14,7 @@ foreach(t
     bad_input
     stage_cli
     hostile_input
+    hostile_stream
     compare_plug
     quick_pipeline
     dem_pipeline

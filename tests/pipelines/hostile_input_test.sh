@@ -11,19 +11,6 @@ PLUG="$SRC/scenes/kinematic_plug.toml"
 MRPLUG="$SRC/tests/mrsim/scenes/kinematic_plug.toml"
 SMALL=(--set particles.count=150 --set run.duration_s=0.1)
 
-# refuse CODE TEXT OUTPUT CMD...: CMD exits CODE (not a signal), its stderr has one error line
-# containing TEXT, and neither OUTPUT nor OUTPUT.partial exists afterwards.
-refuse() {
-  local code=$1 text=$2 output=$3 rc=0
-  shift 3
-  "$@" >"$WORK/last.out" 2>"$WORK/last.err" || rc=$?
-  ((rc == code)) || fail "$*: expected exit $code, got $rc: $(cat "$WORK/last.err")"
-  [[ $(grep -c ": error: " "$WORK/last.err") -eq 1 ]] || fail "$*: expected one error line: $(cat "$WORK/last.err")"
-  grep -q -F -- "$text" "$WORK/last.err" || fail "$*: error line lacks '$text': $(cat "$WORK/last.err")"
-  [[ ! -e $output && ! -e $output.partial ]] || fail "$*: left $output or its .partial"
-  echo "refused (exit $rc): $(grep ": error: " "$WORK/last.err")"
-}
-
 # --- At the door: states, packing, step counts, resources --------------------------------------
 BED=(--scene "$DEM" --set particles.count=32 --set run.duration_s=0.002)
 $HOSTILE state "$WORK/good.h5" 32 none
@@ -37,6 +24,14 @@ refuse 2 "particles.count = 40, but $WORK/good.h5 holds 32 particles" "$WORK/r.h
   "$BIN/simulate" "${BED[@]}" --set particles.count=40 --set particles.from_file="$WORK/good.h5" --record "$WORK/r.h5"
 refuse 2 "run.duration_s = 1e+30 s" "$WORK/r.h5" \
   "$BIN/simulate" "${BED[@]}" --set run.duration_s=1e30 --set output.frames.interval_s=1e20 --set particles.from_file="$WORK/good.h5" --record "$WORK/r.h5"
+refuse 2 "output.frames.interval_s = 1e-300: gives 1e+299 frames over the run, more than can be counted" "$WORK/k.h5" \
+  "$BIN/simulate" --scene "$PLUG" "${SMALL[@]}" --set output.frames.interval_s=1e-300 --record "$WORK/k.h5"
+mkdir "$WORK/scene_dir.toml"
+refuse 2 "scene_dir.toml: is a directory, not a scene" "$WORK/k.h5" \
+  "$BIN/simulate" --scene "$WORK/scene_dir.toml" --record "$WORK/k.h5"
+: >"$WORK/empty.toml"
+refuse 2 "empty.toml: the scene file holds no tables or keys" "$WORK/k.h5" \
+  "$BIN/simulate" --scene "$WORK/empty.toml" --record "$WORK/k.h5"
 refuse 2 "no lattice site of pitch packing.lattice_spacing" "$WORK/p.h5" \
   "$BIN/simulate" --scene "$DEM" --set particles.diameter_m=0.0045 --set contact.neighbour_skin_m=1e-4 \
   --pack "$WORK/p.h5"
@@ -58,6 +53,14 @@ cp "$WORK/rec.h5" "$WORK/nanframe.h5"
 $HOSTILE poke "$WORK/nanframe.h5" frames/position 3 10 2 nan
 refuse 4 "nanframe.h5: frame #3: particle 10 has position z = nan (not finite)" "$WORK/avg.h5" \
   "$BIN/average" --scene "$PLUG" "${SMALL[@]}" --from "$WORK/nanframe.h5" --out "$WORK/avg.h5"
+cp "$WORK/rec.h5" "$WORK/nanvelocity.h5"
+$HOSTILE poke "$WORK/nanvelocity.h5" frames/velocity 4 11 0 nan
+refuse 4 "nanvelocity.h5: frame #4: particle 11 has velocity x = nan (not finite)" "$WORK/avg.h5" \
+  "$BIN/average" --scene "$PLUG" "${SMALL[@]}" --from "$WORK/nanvelocity.h5" --out "$WORK/avg.h5"
+cp "$WORK/rec.h5" "$WORK/negradius.h5"
+$HOSTILE poke "$WORK/negradius.h5" particles/radius 0 7 0 -6e-4
+refuse 4 "particle 7 has radius -0.0006 m" "$WORK/avg.h5" \
+  "$BIN/average" --scene "$PLUG" "${SMALL[@]}" --from "$WORK/negradius.h5" --out "$WORK/avg.h5"
 cp "$WORK/rec.h5" "$WORK/zeroradius.h5"
 $HOSTILE poke "$WORK/zeroradius.h5" particles/radius 0 7 0 0
 refuse 4 "particle 7 has radius 0 m" "$WORK/avg.h5" \
@@ -94,12 +97,35 @@ refuse 3 "is the same file as the input --from" "$WORK/none.h5" \
 refuse 3 "directory $WORK/missing does not exist" "$WORK/missing/bed.h5" \
   "$BIN/simulate" --scene "$DEM" --pack "$WORK/missing/bed.h5"
 $PY "$SRC/tests/pipelines/check_maps.py" plug "$WORK/map2.h5" 0.1 1 >/dev/null || fail "map2.h5 was damaged"
+# A 100 s run: a refusal that came after the first step would time the test out.
+LONGRUN=(--scene "$DEM" --set particles.count=32 --set run.duration_s=100 --set particles.from_file="$WORK/good.h5")
+refuse 3 "--checkpoint $WORK/missing/c.h5: directory $WORK/missing does not exist" "$WORK/missing/c.h5" \
+  "$BIN/simulate" "${LONGRUN[@]}" --checkpoint "$WORK/missing/c.h5"
+refuse 3 "--checkpoint $WORK/missing/k.h5: directory $WORK/missing does not exist" "$WORK/missing/k.h5" \
+  "$BIN/simulate" --scene "$PLUG" --set run.duration_s=100 --checkpoint "$WORK/missing/k.h5" \
+  --checkpoint-interval-s 1
+refuse 3 "--checkpoint $WORK/missing/a.h5: directory $WORK/missing does not exist" "$WORK/missing/a.h5" \
+  "$BIN/average" --scene "$PLUG" "${SMALL[@]}" --from "$WORK/rec.h5" --out "$WORK/avg.h5" \
+  --checkpoint "$WORK/missing/a.h5"
+readonly_dir "$WORK/ro"
+if [[ -n $RO_DIR ]]; then
+  refuse 3 "--pack $RO_DIR/bed.h5: cannot write in $RO_DIR" "$RO_DIR/bed.h5" \
+    "$BIN/simulate" --scene "$DEM" --pack "$RO_DIR/bed.h5"
+  refuse 3 "--checkpoint $RO_DIR/c.h5: cannot write in $RO_DIR" "$RO_DIR/c.h5" \
+    "$BIN/simulate" "${LONGRUN[@]}" --checkpoint "$RO_DIR/c.h5"
+  refuse 3 "--record $RO_DIR/r.h5: cannot write in $RO_DIR" "$RO_DIR/r.h5" \
+    "$BIN/simulate" "${LONGRUN[@]}" --record "$RO_DIR/r.h5"
+  refuse 3 "--out $RO_DIR/mr.h5: cannot write in $RO_DIR" "$RO_DIR/mr.h5" \
+    "$BIN/mrsim" "${MR[@]}" --from "$WORK/slow.h5" --out "$RO_DIR/mr.h5"
+  refuse 3 "--figures $RO_DIR/figs: cannot create the directory" "$RO_DIR/figs" \
+    "$BIN/compare" --reference "$WORK/map.h5:particle_tophat" "$WORK/map2.h5" --figures "$RO_DIR/figs"
+  refuse 3 "--figures $RO_DIR: $RO_DIR/maps.png: cannot write the figure" "$RO_DIR/maps.png" \
+    "$BIN/compare" --reference "$WORK/map.h5:particle_tophat" "$WORK/map2.h5" --figures "$RO_DIR"
+fi
 
 # --- A full disk: a small tmpfs where this user may mount one, else the file size limit --------
 FULL=$WORK/full
-mkdir -p "$FULL"
-if mount -t tmpfs -o size=64k tmpfs "$FULL" 2>/dev/null; then
-  trap 'umount "$FULL" 2>/dev/null || true; cleanup' EXIT
+if full_dir "$FULL"; then
   dd if=/dev/zero of="$FULL/fill" bs=4k count=16 2>/dev/null || true  # fills it
   refuse 6 "writing the CSV failed: No space left on device" "$FULL/t.csv" \
     "$BIN/compare" --reference "$WORK/map.h5:particle_tophat" "$WORK/map2.h5" --csv "$FULL/t.csv"
@@ -109,6 +135,11 @@ if mount -t tmpfs -o size=64k tmpfs "$FULL" 2>/dev/null; then
     "$BIN/average" --scene "$PLUG" --set run.duration_s=0.1 --from "$WORK/rec.h5" --out "$FULL/avg.h5"
   refuse 6 "the disk (or the file size limit) is full" "$FULL/rec.h5" \
     "$BIN/simulate" --scene "$PLUG" --set particles.count=1500 --set run.duration_s=0.5 --record "$FULL/rec.h5"
+  mkdir "$FULL/figs"
+  dd if=/dev/zero of="$FULL/fill2" bs=4k count=16 2>/dev/null || true  # full again
+  refuse 6 "$FULL/figs/maps.png: cannot write the figure (No space left on device)" "$FULL/figs/maps.png" \
+    "$BIN/compare" --reference "$WORK/map.h5:particle_tophat" "$WORK/map2.h5" --figures "$FULL/figs"
+  [[ -z $(ls -A "$FULL/figs") ]] || fail "a figure onto a full disk left $(ls "$FULL/figs")"
 else
   echo "full disk: cannot mount a tmpfs here; using the file size limit (ulimit -f) instead"
   refuse 6 "writing the CSV failed: File too large" "$FULL/t.csv" \
@@ -119,6 +150,9 @@ else
   refuse 6 "the disk (or the file size limit) is full" "$FULL/rec.h5" \
     bash -c 'ulimit -f 64; exec "$@"' - "$BIN/simulate" --scene "$PLUG" --set particles.count=1500 \
     --set run.duration_s=0.5 --record "$FULL/rec.h5"
+  refuse 6 "maps.png: cannot write the figure (File too large)" "$FULL/figs/maps.png" \
+    bash -c 'ulimit -f 0; exec "$@"' - "$BIN/compare" --reference "$WORK/map.h5:particle_tophat" "$WORK/map2.h5" \
+    --figures "$FULL/figs"
 fi
 
 # --- Commas are data: a repeated option's value or path arrives whole ---------------------------
@@ -131,6 +165,17 @@ cp "$WORK/map2.h5" "$WORK/map,2.h5"
 "$BIN/compare" --reference "$WORK/map.h5:particle_tophat" "$WORK/map,2.h5:particle_tophat" >"$WORK/comma.out" \
   2>"$WORK/comma.err" || fail "compare of a map named with a comma: $(cat "$WORK/comma.err")"
 grep -q -F "map,2.h5" "$WORK/comma.out" || fail "the map named map,2.h5 is not in the table"
+
+# A control character in a text value (a path) is stored escaped: the recording's scene reads back.
+cp "$WORK/good.h5" "$WORK/bed"$'\x01'"ctl.h5"
+"$BIN/simulate" "${BED[@]}" --set "particles.from_file=$WORK/bed"$'\x01'"ctl.h5" --record "$WORK/ctl.h5" >/dev/null \
+  2>"$WORK/ctl.err" || fail "a state file named with a control character: $(cat "$WORK/ctl.err")"
+PYTHONPATH="$SRC/python" $PY - "$WORK/ctl.h5" "$WORK/bed"$'\x01'"ctl.h5" <<'PY' || fail "the stored scene does not read back"
+import sys, tomllib
+from fluidbed_mr import open_recording
+scene = tomllib.loads(open_recording(sys.argv[1]).scene_toml)
+assert scene["particles"]["from_file"] == sys.argv[2], scene["particles"]["from_file"]
+PY
 
 # --- Scripts take data as data --------------------------------------------------------------------
 cd "$WORK"

@@ -9,11 +9,15 @@ WORK=$(mktemp -d "${TMPDIR:-/tmp}/fbmr-test.XXXXXX")
 PIDS=()
 
 cleanup() {
-  local pid
+  local pid mnt
   for pid in "${PIDS[@]:-}"; do
     [[ -n $pid ]] && kill -9 "$pid" 2>/dev/null || true
   done
   wait 2>/dev/null || true
+  for mnt in "${MOUNTS[@]:-}"; do
+    [[ -n $mnt ]] && umount "$mnt" 2>/dev/null || true
+  done
+  chmod -R u+w "$WORK" 2>/dev/null || true
   rm -rf "$WORK"
 }
 trap cleanup EXIT
@@ -53,4 +57,46 @@ wait_ok() {
   local rc=0
   wait "$1" || rc=$?
   ((rc == 0)) || fail "$2 (exit $rc)"
+}
+
+# refuse CODE TEXT OUTPUT CMD...: CMD exits CODE (not a signal), its stderr has one error line
+# containing TEXT, and neither OUTPUT nor OUTPUT.partial exists afterwards.
+refuse() {
+  local code=$1 text=$2 output=$3 rc=0
+  shift 3
+  "$@" >"$WORK/last.out" 2>"$WORK/last.err" || rc=$?
+  ((rc == code)) || fail "$*: expected exit $code, got $rc: $(cat "$WORK/last.err")"
+  [[ $(grep -c ": error: " "$WORK/last.err") -eq 1 ]] || fail "$*: expected one error line: $(cat "$WORK/last.err")"
+  grep -q -F -- "$text" "$WORK/last.err" || fail "$*: error line lacks '$text': $(cat "$WORK/last.err")"
+  [[ ! -e $output && ! -e $output.partial ]] || fail "$*: left $output or its .partial"
+  echo "refused (exit $rc): $(grep ": error: " "$WORK/last.err")"
+}
+
+# readonly_dir DIR: makes DIR a directory no write can reach, a read-only tmpfs where this user
+# may mount one (root), else mode 555, and sets RO_DIR to it; RO_DIR is empty (and the reason
+# printed) where neither holds (root without mount). Call it directly, not in $(...), so that
+# cleanup unmounts the tmpfs.
+MOUNTS=()
+RO_DIR=
+readonly_dir() {
+  RO_DIR=$1
+  mkdir -p "$RO_DIR"
+  if mount -t tmpfs -o ro,size=64k tmpfs "$RO_DIR" 2>/dev/null; then
+    MOUNTS+=("$RO_DIR")
+    return 0
+  fi
+  chmod 555 "$RO_DIR"
+  if touch "$RO_DIR/.probe" 2>/dev/null; then
+    rm -f "$RO_DIR/.probe"
+    echo "read-only directory: cannot mount a tmpfs, and mode 555 does not stop this user; skipped"
+    RO_DIR=
+  fi
+}
+
+# full_dir DIR: mounts a 64 kB tmpfs on DIR (cleanup unmounts it); false where mounting is
+# impossible (the caller then falls back to the file size limit, ulimit -f).
+full_dir() {
+  mkdir -p "$1"
+  mount -t tmpfs -o size=64k tmpfs "$1" 2>/dev/null || return 1
+  MOUNTS+=("$1")
 }

@@ -5,8 +5,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <string>
 #include <vector>
 
+#include "common/errors.h"
 #include "common/rng.h"
 #include "common/scene.h"
 #include "simulate/fluid/gas_solver.h"
@@ -209,6 +211,23 @@ TEST(GasSolver, SavedStateRestoresBitForBit) {
   }
   EXPECT_EQ(a.saveState(), b.saveState());
   EXPECT_THROW(b.restoreState(std::vector<double>(10, 0.0)), std::invalid_argument);
+}
+
+// A gas that has blown up (here: one cell's gas fraction made NaN) is an instability (exit 5),
+// named as the gas solver's, not an internal error.
+TEST(GasSolver, ANonFiniteStateIsAnInstability) {
+  const CylindricalGrid grid = paperGrid();
+  const Scene scene = Scene::fromString("[fluid]\n[gravity]\n", "blowup.toml");
+  GasSolver gas(grid, GasConfig::fromScene(scene, grid, 1.25e-6));
+  std::vector<double> state = gas.saveState();
+  state[grid.cellCount() / 2] = NAN;  // alpha of one cell (saveState starts with alpha)
+  gas.restoreState(state);
+  try {
+    gas.step();
+    FAIL() << "a NaN gas state stepped without an error";
+  } catch (const InstabilityError& e) {
+    EXPECT_NE(std::string(e.what()).find("the gas state is not finite"), std::string::npos) << e.what();
+  }
 }
 
 }  // namespace

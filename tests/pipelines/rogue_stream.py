@@ -96,8 +96,11 @@ def subscriber(endpoint, kind, out_path):
     count_until_stopped(sock, out_path)
 
 
-def serve_one_frame(endpoint, parts, command):
-    """Binds an XPUB, runs CMD, sends it one frame once it subscribes to end; prints its exit."""
+def serve_one_frame(endpoint, make_parts, command):
+    """Binds an XPUB, runs CMD, sends it one frame once it subscribes to end; prints its exit.
+
+    make_parts() builds the frame's parts after CMD has started, so that CMD's peak memory never
+    counts a large part that this process held when it forked."""
     sock = zmq.Context.instance().socket(zmq.XPUB)
     sock.setsockopt(zmq.LINGER, 0)
     sock.bind(endpoint)
@@ -108,7 +111,7 @@ def serve_one_frame(endpoint, parts, command):
         if child.poll() is not None:
             break
     if child.poll() is None:
-        sock.send_multipart([b"frame"] + parts, copy=False)
+        sock.send_multipart([b"frame"] + make_parts(), copy=False)
     _, status, usage = os.wait4(child.pid, 0)
     print(f"exit={os.waitstatus_to_exitcode(status)} maxrss_kb={usage.ru_maxrss}")
 
@@ -118,7 +121,7 @@ def frame_header(count, fields):
 
 
 def big_part(endpoint, size, command):
-    serve_one_frame(endpoint, [frame_header(size // 24, 7), bytearray(size)], command)
+    serve_one_frame(endpoint, lambda: [frame_header(size // 24, 7), bytearray(size)], command)
 
 
 def hostile_frame(endpoint, count, kind, command):
@@ -130,7 +133,7 @@ def hostile_frame(endpoint, count, kind, command):
         parts = [frame_header(count, 7), struct.pack(f"<{3 * count}d", *position),
                  struct.pack(f"<{3 * count}d", *([0.0] * (3 * count))),
                  struct.pack(f"<{count}d", *([6e-4] * count))]
-    serve_one_frame(endpoint, parts, command)
+    serve_one_frame(endpoint, lambda: parts, command)
 
 
 def main():

@@ -5,6 +5,7 @@
 #include <chrono>
 #include <functional>
 #include <memory>
+#include <map>
 #include <set>
 #include <string>
 
@@ -32,8 +33,8 @@ struct PublisherOptions {
 
 // Binds an XPUB socket with ZMQ_XPUB_NODROP: a slow subscriber applies back-pressure instead of
 // losing messages, up to the stall timeout; a subscriber that dies is dropped by ZeroMQ and no
-// longer holds anyone up. Subscribers are counted per connection (a socket monitor), so one
-// connection that subscribes twice counts once.
+// longer holds anyone up. Subscribers are counted per connection (each gets its own ZAP user id),
+// so one connection that subscribes twice counts once, and a silent connection not at all.
 class Publisher final : public MessageSink {
  public:
   explicit Publisher(const PublisherOptions& options);
@@ -54,7 +55,8 @@ class Publisher final : public MessageSink {
   void waitForSubscribers();
   void drainEvents();
   void handleMonitorEvent(unsigned event, unsigned value);
-  void countSubscription();
+  void countSubscription(const std::string& connection);
+  void countUnsubscription(const char* connection);
   void noteSubscription(const char* message, std::size_t bytes);
   void sendPart(const void* data, std::size_t bytes, bool more, const std::string& what);
   void dropStalledSubscriber(const void* data, std::size_t bytes, bool more, const std::string& what);
@@ -64,12 +66,13 @@ class Publisher final : public MessageSink {
   std::unique_ptr<Zmq> zmq_;
   std::unique_ptr<BoundIpcSocket> ipc_;
   PublisherOptions options_;
-  int openConnections_ = 0;  // accepted and not yet disconnected
-  int subscribers_ = 0;      // connections counted as subscribed (never more than are open)
-  // The prefixes some connection subscribes to: XPUB reports each subscription (XPUB_VERBOSE)
-  // and an unsubscription only when no connection holds that prefix any more (its last
-  // subscriber unsubscribed or closed), so a prefix is in the set while anyone holds it.
-  std::set<std::string> subscribedPrefixes_;
+  std::set<std::string> subscribedConnections_;  // ZAP user ids that subscribed to "end"
+  int subscribers_ = 0;                          // of those, the connections still open
+  // Per prefix, subscriptions less unsubscriptions (XPUB_VERBOSER passes both, and one
+  // unsubscription per prefix of a connection that closes): a prefix is held while its count is
+  // positive. A connection that subscribes to a prefix twice over-counts it, which only keeps a
+  // topic sampled that nobody takes; the count never goes below zero.
+  std::map<std::string, int> subscribedPrefixes_;
   double blocked_s_ = 0.0;
 };
 

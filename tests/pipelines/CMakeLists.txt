@@ -4,6 +4,7 @@ foreach(t
     stream_tcp_two_subscribers
     stream_ipc_guard
     stream_double_subscription
+    stream_double_subscription_curve
     stream_stall
     stream_part_limit
     stream_curve
@@ -14,6 +15,7 @@ foreach(t
     bad_input
     stage_cli
     hostile_input
+    hostile_stream
     compare_plug
     slice_thickness
     quick_pipeline

@@ -1,5 +1,7 @@
 #include "simulate/frame_fields.h"
 
+#include <limits>
+
 #include "common/errors.h"
 #include "common/scene.h"
 #include "simulate/coupling/fluid_coupling.h"
@@ -46,16 +48,22 @@ void FrameFieldRecorder::record(const dem::ParticleState& s) {
     scatter(s, s.angularVelocity.x, s.angularVelocity.y, s.angularVelocity.z, angularVelocity_);
     fields.push_back({"angular_velocity", "rad/s", false, 3, angularVelocity_});
   }
-  // The fluid force the last step added (the coupling's held force), rows as in the state; none
-  // before the first step of a run that did not restart (zeros).
+  // Before the first step of a run that did not restart no step has computed forces or the
+  // particles' voidage: those fields are NaN there (as the step-computed /diagnostics are).
+  const bool stepped = s.historyDepth > 0;
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  // The fluid force the last step added (the coupling's held force), rows as in the state.
   const dem::DeferredForce held = gas_ ? gas_->deferredForce() : dem::DeferredForce{};
   const bool fluid = held.x_N.size() == n;
   if (choice_.gasForce) {
-    if (fluid) scatter(s, held.x_N, held.y_N, held.z_N, gasForce_);
-    else gasForce_.assign(3 * n, 0.0);
+    if (fluid && stepped) scatter(s, held.x_N, held.y_N, held.z_N, gasForce_);
+    else gasForce_.assign(3 * n, stepped ? 0.0 : nan);
     fields.push_back({"gas_force", "N", false, 3, gasForce_});
   }
-  if (choice_.contactForce) {
+  if (choice_.contactForce && !stepped) {
+    contactForce_.assign(3 * n, nan);
+    fields.push_back({"contact_force", "N", false, 3, contactForce_});
+  } else if (choice_.contactForce) {
     // The last step's acceleration is a = F / m - g e_z with F = contacts (pairs and walls) + the
     // fluid force, so the contacts' force is m (a + g e_z) - F_fluid (to round-off).
     contactForce_.resize(3 * n);
@@ -75,7 +83,7 @@ void FrameFieldRecorder::record(const dem::ParticleState& s) {
     pressure_.resize(cells);
     gasVelocity_.resize(3 * cells);
     for (std::size_t c = 0; c < cells; ++c) {
-      voidage_[c] = g.voidage(c);
+      voidage_[c] = stepped ? g.voidage(c) : nan;
       pressure_[c] = g.pressure(c);
       const auto u = g.velocity(c);
       gasVelocity_[3 * c] = u.x, gasVelocity_[3 * c + 1] = u.y, gasVelocity_[3 * c + 2] = u.z;

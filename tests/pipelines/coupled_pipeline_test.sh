@@ -44,10 +44,13 @@ for name in ("pressure_drop", "bed_height", "voidage_min", "voidage_mean", "void
              "momentum_exchange_residual", "drag_force_z"):
     assert name in d and d[name].shape == (frames,), f"diagnostics/{name} missing or wrong shape"
     assert d[name].attrs["units"] is not None
-assert np.all(np.abs(d["gas_mass_balance_error"][()]) < 1e-12), d["gas_mass_balance_error"][()]
-assert np.all(d["voidage_min"][()] > 0.25) and np.all(d["voidage_max"][()] <= 1.0)
+# Frame 0 (t = 0) precedes every step: its gas diagnostics are NaN (docs/formats.md); the
+# others are measured.
+assert rec["frames/time"][0] == 0.0 and np.isnan(d["gas_mass_balance_error"][0])
+assert np.all(np.abs(d["gas_mass_balance_error"][1:]) < 1e-12), d["gas_mass_balance_error"][()]
+assert np.all(d["voidage_min"][1:] > 0.25) and np.all(d["voidage_max"][1:] <= 1.0)
 q = 0.6 * np.pi * 0.0044**2 * 1.168
-assert np.all(np.abs(d["inlet_mass_flow"][()] / q - 1) < 0.01), d["inlet_mass_flow"][()] / q
+assert np.all(np.abs(d["inlet_mass_flow"][1:] / q - 1) < 0.01), d["inlet_mass_flow"][()] / q
 # The gas lifts the bed: by 4 ms the drag carries a good part of the bed's weight (0.0097 N).
 assert d["drag_force_z"][-1] > 0.002, d["drag_force_z"][()]
 print("ok: coupled restart bit-identical (K = 1 and 7); diagnostics", list(d))

@@ -98,6 +98,8 @@ def check_forces(f):
     check(np.allclose(contact_sum, walls, rtol=0, atol=1e-9 * weight),
           f"sum_i contact_force_z = cylinder + plate + lid (max diff {np.max(np.abs(contact_sum - walls)):.2g} N)")
     check(np.abs(contact[rows]).max() > 1e-3 * weight / contact.shape[1], "the bed's contacts carry force")
+    check(np.all(np.isnan(gas[0])) and np.all(np.isnan(contact[0])) and np.all(np.isnan(f["frames/gas_voidage"][0])),
+          "frame 0, before every step: gas and contact forces and the gas voidage are NaN")
 
 
 def check_last_instant(f, checkpoint):
@@ -122,10 +124,11 @@ def check_reader(path, f):
     with open_recording(path) as rec:
         check(rec.particle_fields == ["angular_velocity", "contact_force", "gas_force"],
               f"reader: {rec.particle_fields}")
-        same = all(np.array_equal(getattr(rec.frame(k), name), f[f"frames/{name}"][k])
+        # equal_nan: frame 0 precedes every step, its forces and voidage are NaN (docs/formats.md)
+        same = all(np.array_equal(getattr(rec.frame(k), name), f[f"frames/{name}"][k], equal_nan=True)
                    for k in range(rec.frames) for name in rec.particle_fields)
         check(same and np.array_equal(rec.frame(0).id, f["frames/particle"][()]), "reader: Frame fields = datasets")
-        gas_same = all(np.array_equal(rec.gas(k).voidage, f["frames/gas_voidage"][k])
+        gas_same = all(np.array_equal(rec.gas(k).voidage, f["frames/gas_voidage"][k], equal_nan=True)
                        and np.array_equal(rec.gas(k).pressure, f["frames/gas_pressure"][k])
                        and np.array_equal(rec.gas(k).velocity, f["frames/gas_velocity"][k]) for k in range(rec.frames))
         check(gas_same, "reader: GasFrame fields = datasets")

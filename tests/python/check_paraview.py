@@ -5,8 +5,9 @@ every frame time, the particles of that frame: points = /frames/position[k], poi
 gas_force). (ParaView 5.11's Xdmf3 readers do not read HDF5 hyperslabs: they return no points;
 docs/formats.md, "ParaView".) Where the recording holds the gas, the reader's second block is the gas
 grid: /gas_grid.cells cells (VTK wedges and hexahedra), cell arrays voidage, pressure and velocity =
-row k of /frames/gas_*, and ParaView's own cell volumes (CellSize) sum to the closed form of the
-polygonal sectors, sum over annuli of N_theta/2 sin(2 pi/N_theta) (r_o^2 - r_i^2) N_z dz, to 1e-12.
+row k of /frames/gas_* (NaN where they are: frame 0, before every step), and ParaView's own cell
+volumes (CellSize) sum to the closed form of the polygonal sectors, sum over annuli of
+N_theta/2 sin(2 pi/N_theta) (r_o^2 - r_i^2) N_z dz, to 1e-12.
 
 Usage: check_paraview.py RECORDING.h5 SIDECAR.xmf      exit status 0 on pass
 """
@@ -57,7 +58,7 @@ def check_gas(reader, recording, time):
         arrays = gas.GetCellData()
         if not (gas.GetNumberOfCells() == cells and np.count_nonzero(types == VTK_WEDGE) == annulus0
                 and np.all((types == VTK_WEDGE) | (types == VTK_HEXAHEDRON))
-                and all(np.array_equal(vtk_to_numpy(arrays.GetArray(n)), fields[n][k]) for n in GAS)):
+                and all(np.array_equal(vtk_to_numpy(arrays.GetArray(n)), fields[n][k], equal_nan=True) for n in GAS)):
             bad.append(k)
     check(not bad, f"every frame: the gas grid's {cells} cells ({annulus0} wedges, the rest hexahedra) and its "
                    f"voidage, pressure, velocity as recorded (bad: {bad[:5]})")
@@ -91,7 +92,7 @@ def main():
         got = {name: vtk_to_numpy(arrays.GetArray(name)) for name in ("velocity", "radius", "id") + tuple(extra)}
         if not (np.array_equal(points, position[k]) and np.array_equal(got["velocity"], velocity[k])
                 and np.array_equal(got["radius"], radius) and np.array_equal(got["id"], ids)
-                and all(np.array_equal(got[name], extra[name][k]) for name in extra)
+                and all(np.array_equal(got[name], extra[name][k], equal_nan=True) for name in extra)
                 and data.GetNumberOfCells() == radius.size):
             bad.append(k)
     check(not bad, f"every frame: points, velocity, radius, id, {', '.join(extra) or 'no extra field'} and "

@@ -49,8 +49,8 @@ void AveragerStateAccess::write(hid_t g, const Averager& a) {
     const Averager::Channel& ch = a.channels_[c];
     if (ch.perFrame) {
       const std::string prefix = voxelMeanPrefix(ch);
-      h5::writeDoubles(g, prefix + "frame_mean_sum", {pixels}, a.voxelMeans_[c].meanSum.data(), "m/s");
-      h5::writeDoubles(g, prefix + "occupied", {pixels}, a.voxelMeans_[c].occupied.data(), "frames");
+      h5::writeDoubles(g, prefix + "frame_mean_sum", {pixels}, ch.meanSum.data(), "m/s");
+      h5::writeDoubles(g, prefix + "occupied", {pixels}, ch.occupied.data(), "frames");
       continue;
     }
     for (auto [suffix, field, units] : {std::tuple{"_wv", &Averager::ChannelSums::wv, weightedSumUnits(ch)},
@@ -91,8 +91,8 @@ void AveragerStateAccess::read(hid_t g, const std::string& path, Averager& a) {
     const Averager::Channel& ch = a.channels_[c];
     if (ch.perFrame) {
       const std::string prefix = voxelMeanPrefix(ch);
-      a.voxelMeans_[c].meanSum = pixelArray(prefix + "frame_mean_sum");
-      a.voxelMeans_[c].occupied = pixelArray(prefix + "occupied");
+      a.channels_[c].meanSum = pixelArray(prefix + "frame_mean_sum");
+      a.channels_[c].occupied = pixelArray(prefix + "occupied");
       continue;
     }
     for (auto [suffix, field] : {std::pair{"_wv", &Averager::ChannelSums::wv}, std::pair{"_w", &Averager::ChannelSums::w}}) {

@@ -82,10 +82,11 @@ Averager::Averager(const MapGrid& grid, const SliceConfig& slice, std::vector<Av
 std::size_t Averager::channelOf(SliceKernel kernel, ParticleWeight weight, bool perFrame) {
   for (std::size_t c = 0; c < channels_.size(); ++c)
     if (perFrame && channels_[c].perFrame && channels_[c].kernel == kernel && channels_[c].weight == weight) return c;
-  channels_.push_back({kernel, weight, perFrame});
-  voxelMeans_.emplace_back();
+  Channel channel{kernel, weight, perFrame, {}, {}};
   if (perFrame)
-    for (auto* v : {&voxelMeans_.back().meanSum, &voxelMeans_.back().occupied}) v->assign(grid_.pixelCount(), 0.0);
+    for (auto* v : {&channel.meanSum, &channel.occupied}) v->assign(grid_.pixelCount(), 0.0);
+  channels_.push_back(std::move(channel));
+  usesKernel_[static_cast<int>(kernel)] = true;
   return channels_.size() - 1;
 }
 
@@ -114,9 +115,13 @@ void Averager::accumulateBlock(const FrameData& f, std::size_t first, std::size_
     }
     const double v = f.velocity[3 * i + 2];
     const double y = f.position[3 * i + 1] - slice_.centreY_m;
+    // Each kernel once per particle, however many channels weigh by it.
+    double kernelW[2] = {0.0, 0.0};
+    for (SliceKernel k : {SliceKernel::tophat, SliceKernel::gaussian})
+      if (usesKernel_[static_cast<int>(k)]) kernelW[static_cast<int>(k)] = kernelWeight(k, y, slice_);
     for (std::size_t c = 0; c < channels_.size(); ++c) {
       const Channel& ch = channels_[c];
-      double w = kernelWeight(ch.kernel, y, slice_);
+      double w = kernelW[static_cast<int>(ch.kernel)];
       if (ch.weight == ParticleWeight::volume) w *= sphereVolume(f.radius[i]);  // eq 6
       if (ch.perFrame && w == 0.0) continue;
       b.channels[c].w[p] += w;
@@ -143,7 +148,7 @@ void Averager::addFrame(const FrameData& f) {
   // Eq 2 per voxel from the blocks in order, then the sums of eq 1 over the frames.
   for (std::size_t c = 0; c < channels_.size(); ++c) {
     if (!channels_[c].perFrame) continue;
-    VoxelMeanSums& means = voxelMeans_[c];
+    Channel& means = channels_[c];
     for (std::size_t p = 0; p < pixels; ++p) {
       double w = 0.0, wv = 0.0;
       for (std::size_t k = 0; k < nBlocks; ++k) {
@@ -178,7 +183,7 @@ AverageSums Averager::sums() const {
   for (std::size_t k = 0; k < methods_.size(); ++k) {
     const std::size_t c = methodChannel_[k];
     if (channels_[c].perFrame)
-      out.methods.push_back({methods_[k], voxelMeans_[c].meanSum, voxelMeans_[c].occupied});
+      out.methods.push_back({methods_[k], channels_[c].meanSum, channels_[c].occupied});
     else
       out.methods.push_back({methods_[k], summed(c, &ChannelSums::wv), summed(c, &ChannelSums::w)});
   }

@@ -114,11 +114,14 @@ class Averager {
   static constexpr std::size_t c_blockParticles = 8192;
   // A channel accumulates sum w v and sum w of one (kernel, particle weight): over all frames
   // for a particle-sum method, over one frame for voxel means (shared by the voxel-mean methods
-  // of the same kernel and weight, e.g. frame1 and frame2).
+  // of the same kernel and weight, e.g. frame1 and frame2). A voxel-mean channel also keeps its
+  // sums over frames: the sum of the voxel means (m/s frames) and the frames in which the voxel
+  // held weight (both empty for a particle-sum channel).
   struct Channel {
     SliceKernel kernel;
     ParticleWeight weight;
     bool perFrame;
+    std::vector<double> meanSum, occupied;
   };
   struct ChannelSums {
     std::vector<double> wv, w;
@@ -126,11 +129,6 @@ class Averager {
   struct BlockSums {
     std::vector<ChannelSums> channels;  // as channels_
     std::uint64_t outside = 0;
-  };
-  // A voxel-mean channel's sums over frames: the sum of the voxel means (m/s frames) and the
-  // frames in which the voxel held weight.
-  struct VoxelMeanSums {
-    std::vector<double> meanSum, occupied;
   };
   std::size_t channelOf(SliceKernel kernel, ParticleWeight weight, bool perFrame);
   void accumulateBlock(const FrameData& frame, std::size_t first, std::size_t last, BlockSums& sums) const;
@@ -140,10 +138,10 @@ class Averager {
   SliceConfig slice_;
   std::vector<AveragingMethod> methods_;
   std::vector<Channel> channels_;
+  bool usesKernel_[2] = {false, false};  // by SliceKernel: does some channel weigh by it
   std::vector<std::size_t> methodChannel_;  // per method, its channel
   std::uint64_t frames_ = 0;
   std::vector<BlockSums> blocks_;
-  std::vector<VoxelMeanSums> voxelMeans_;  // per channel (empty for particle-sum channels)
 };
 
 }  // namespace fbmr

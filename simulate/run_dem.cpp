@@ -6,7 +6,6 @@
 #include <limits>
 #include <memory>
 #include <optional>
-#include <set>
 #include <vector>
 
 #include "common/checkpoint_file.h"
@@ -169,20 +168,6 @@ struct GasAverages {
   }
 };
 
-// A frame that no step of this run precedes (t = 0, or the first frame after a restart) has no
-// contacts or gas diagnostics yet: a step computes them. They are NaN there, never the zeros or
-// stale values of a solver that has not stepped; what the state itself gives (energy, momentum,
-// bed height) stays.
-void markUnmeasured(std::vector<std::pair<std::string, double>>& values) {
-  static const std::set<std::string> c_measuredByAStep = {
-      "max_overlap_fraction", "contacts_per_particle", "pressure_drop", "voidage_min", "voidage_mean",
-      "voidage_max", "cells_below_drag_voidage_min", "drag_voidage_clips", "inlet_mass_flow",
-      "outlet_mass_flow", "gas_mass", "gas_mass_balance_error", "drag_force_z", "pressure_force_z",
-      "momentum_exchange_residual", "max_gas_speed"};
-  for (auto& [name, value] : values)
-    if (c_measuredByAStep.count(name)) value = std::numeric_limits<double>::quiet_NaN();
-}
-
 // The frame's /diagnostics columns of the particles' axial momentum balance: sum_i m_i v_z,i, the
 // weight W and the mean axial force of each wall and of the gas (drag + pressure gradient) over the
 // steps since the previous frame (since the start or restart for the first; NaN at a frame that no
@@ -316,11 +301,18 @@ void runDem(StageEnv& env, const Scene& scene) {
       if (e->kind == OutputEvent::Kind::frame && frameFields) frameFields->record(sys.state());
       if (e->kind == OutputEvent::Kind::frame && out->recorder) {
         const DemDiagnostics d = sys.diagnostics();
+        // A frame that no step of this run precedes (t = 0, or the first frame after a restart)
+        // has no contacts or gas diagnostics yet: a step computes them. They are NaN there, never
+        // the zeros or stale values of a solver that has not stepped; what the state itself gives
+        // (energy, momentum, bed height) stays.
+        const bool stepped = sys.state().step != firstStep;
+        const double nan = std::numeric_limits<double>::quiet_NaN();
+        auto measured = [stepped, nan](double value) { return stepped ? value : nan; };
         std::vector<std::pair<std::string, double>> values{
             {"time", sys.state().time_s},
             {"kinetic_energy", d.kineticEnergy_j},
-            {"max_overlap_fraction", d.maxOverlapFraction},
-            {"contacts_per_particle", d.contactsPerParticle},
+            {"max_overlap_fraction", measured(d.maxOverlapFraction)},
+            {"contacts_per_particle", measured(d.contactsPerParticle)},
             {"max_speed", d.maxSpeed_m_s},
             {"steps_per_second", (sys.state().step - firstStep) / progress.elapsed_s()}};
         std::vector<std::string> units{"s", "J", "1", "1", "m/s", "1/s"};
@@ -330,27 +322,26 @@ void runDem(StageEnv& env, const Scene& scene) {
           const auto& gd = gas->gas().diagnostics();
           const BedMeasure bed = measureBed(sys.state(), config.bedRadius_m);
           const std::vector<std::pair<std::string, double>> more{
-              {"pressure_drop", cd.bedPressureDrop_pa},
+              {"pressure_drop", measured(cd.bedPressureDrop_pa)},
               {"bed_height", bed.height_m},
-              {"voidage_min", cd.voidage.minVoidage},
-              {"voidage_mean", cd.voidage.meanVoidage},
-              {"voidage_max", cd.voidage.maxVoidage},
-              {"cells_below_drag_voidage_min", static_cast<double>(cd.voidage.cellsBelowMinimum)},
-              {"drag_voidage_clips", static_cast<double>(cd.dragVoidageClips)},
-              {"inlet_mass_flow", gd.inletMassFlow_kg_s},
-              {"outlet_mass_flow", gd.outletMassFlow_kg_s},
-              {"gas_mass", gd.gasMass_kg},
-              {"gas_mass_balance_error", gd.massBalanceError},
-              {"drag_force_z", cd.dragForceZ_N},
-              {"pressure_force_z", cd.pressureForceZ_N},
-              {"momentum_exchange_residual", cd.momentumExchangeResidual_N},
-              {"max_gas_speed", gd.maxSpeed_m_s}};
+              {"voidage_min", measured(cd.voidage.minVoidage)},
+              {"voidage_mean", measured(cd.voidage.meanVoidage)},
+              {"voidage_max", measured(cd.voidage.maxVoidage)},
+              {"cells_below_drag_voidage_min", measured(static_cast<double>(cd.voidage.cellsBelowMinimum))},
+              {"drag_voidage_clips", measured(static_cast<double>(cd.dragVoidageClips))},
+              {"inlet_mass_flow", measured(gd.inletMassFlow_kg_s)},
+              {"outlet_mass_flow", measured(gd.outletMassFlow_kg_s)},
+              {"gas_mass", measured(gd.gasMass_kg)},
+              {"gas_mass_balance_error", measured(gd.massBalanceError)},
+              {"drag_force_z", measured(cd.dragForceZ_N)},
+              {"pressure_force_z", measured(cd.pressureForceZ_N)},
+              {"momentum_exchange_residual", measured(cd.momentumExchangeResidual_N)},
+              {"max_gas_speed", measured(gd.maxSpeed_m_s)}};
           const std::vector<std::string> moreUnits{"Pa", "m", "1", "1", "1", "1", "1", "kg/s", "kg/s", "kg", "1",
                                                    "N", "N", "N", "m/s"};
           values.insert(values.end(), more.begin(), more.end());
           units.insert(units.end(), moreUnits.begin(), moreUnits.end());
         }
-        if (sys.state().step == firstStep) markUnmeasured(values);
         out->recorder->appendDiagnostics(values, units);
       }
       if (e->kind == OutputEvent::Kind::frame) frameForces = {};

@@ -18,3 +18,7 @@ fbmr_warnings(dem_bench)
 add_executable(coupled_bench coupled_bench.cpp)
 target_link_libraries(coupled_bench PRIVATE fbmr_coupling OpenMP::OpenMP_CXX)
 fbmr_warnings(coupled_bench)
+
+add_executable(bandwidth_bench bandwidth_bench.cpp)
+target_link_libraries(bandwidth_bench PRIVATE OpenMP::OpenMP_CXX)
+fbmr_warnings(bandwidth_bench)

@@ -172,17 +172,22 @@ template <bool mono, class Law>
 }
 
 // One clone per instruction set, picked once at load time (GNU ifunc); each holds the loop of
-// every contact law (contact/contact_laws.h), chosen once per call.
+// every contact law (contact/contact_laws.h), chosen once per call. The law's lambda must be
+// inlined into the clone: a lambda compiled on its own gets the default target (SSE2), however
+// the clone that calls it was compiled.
 [[gnu::target_clones("avx2", "default")]] PairKernelTally pairLoopMono(const PairKernelArgs& a, std::size_t begin,
                                                                         std::size_t end, std::uint32_t jLimit,
                                                                         std::vector<FarPair>& far) {
-  return withContactLaw(a.material.law, [&](auto law) { return pairLoop<true, decltype(law)>(a, begin, end, jLimit, far); });
+  return withContactLaw(a.material.law, [&](auto law) __attribute__((always_inline)) {
+    return pairLoop<true, decltype(law)>(a, begin, end, jLimit, far);
+  });
 }
 [[gnu::target_clones("avx2", "default")]] PairKernelTally pairLoopAnySize(const PairKernelArgs& a, std::size_t begin,
                                                                            std::size_t end, std::uint32_t jLimit,
                                                                            std::vector<FarPair>& far) {
-  return withContactLaw(a.material.law,
-                        [&](auto law) { return pairLoop<false, decltype(law)>(a, begin, end, jLimit, far); });
+  return withContactLaw(a.material.law, [&](auto law) __attribute__((always_inline)) {
+    return pairLoop<false, decltype(law)>(a, begin, end, jLimit, far);
+  });
 }
 
 }  // namespace

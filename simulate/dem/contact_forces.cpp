@@ -47,8 +47,9 @@ void ContactForces::wallSpringsChanged() {
 // b mod C, each in parallel: blocks of one colour never write the same row. Within a block,
 // pairs add their results in pair order; pairs reaching beyond (b+C)S are added after all
 // passes, in block and pair order. So each particle's sum runs in one fixed order for any
-// thread count. (C blocks of reach, not two, so that each pass has many small blocks to share
-// out evenly between the threads.)
+// thread count. Each pass gives each thread a contiguous run of its colour's blocks (static
+// schedule), so that a thread writes about the same rows in every pass and in the AB3 pass
+// after them (also static): the rows stay in that core's cache instead of moving between cores.
 void ContactForces::permuteRows(const std::vector<std::uint32_t>& order) {
   for (auto& w : wallSpring)
     for (std::vector<double>* a : {&w.x, &w.y, &w.z}) {
@@ -91,7 +92,7 @@ void ContactForces::pairLoop(const ParticleState& s, NeighbourList& list, double
   std::uint64_t contacts = 0;
   double worst = 0.0;
   for (std::size_t colour = 0; colour < c_pairBlockColours; ++colour) {
-#pragma omp parallel for if (n >= c_minParallelParticles) schedule(dynamic, 1) reduction(+ : contacts) reduction(max : worst)
+#pragma omp parallel for if (n >= c_minParallelParticles) schedule(static) reduction(+ : contacts) reduction(max : worst)
     for (std::size_t b = colour; b < blocks; b += c_pairBlockColours) {
       const std::size_t rowBegin = b * rowsPerBlock, rowEnd = std::min(n, rowBegin + rowsPerBlock);
       const auto jLimit = static_cast<std::uint32_t>(std::min(n, rowBegin + c_pairBlockColours * rowsPerBlock));

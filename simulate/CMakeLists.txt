@@ -7,6 +7,7 @@ add_library(fbmr_dem
   dem/neighbour_list.cpp
   dem/packing.cpp
   dem/pair_kernel.cpp
+  dem/pair_schedule.cpp
   dem/particle_state.cpp
   dem/state_file.cpp
   dem/state_validation.cpp

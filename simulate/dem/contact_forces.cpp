@@ -7,9 +7,12 @@
 #include <limits>
 #include <vector>
 
+#include <omp.h>
+
 #include "simulate/dem/contact/contact_laws.h"
 #include "simulate/dem/contact/evaluate_contact.h"
 #include "simulate/dem/pair_kernel.h"
+#include "simulate/dem/pair_schedule.h"
 
 namespace fbmr::dem {
 
@@ -43,13 +46,13 @@ void ContactForces::wallSpringsChanged() {
 }
 
 // Pairs in blocks of S = s.pairBlockRows rows: block b holds the pairs whose row i is in
-// [bS, (b+1)S) and may write rows [bS, (b+C)S), C = c_pairBlockColours. C passes, one per colour
-// b mod C, each in parallel: blocks of one colour never write the same row. Within a block,
+// [bS, (b+1)S) and may write rows [bS, (b+C)S), C = c_pairBlockColours, so blocks less than C
+// apart share rows. Blocks of one colour (b mod C) never do; each row receives the sums of its
+// blocks in colour order (pair_schedule.h: each thread runs a contiguous run of blocks colour by
+// colour, waiting only for lower-colour blocks of other threads within reach). Within a block,
 // pairs add their results in pair order; pairs reaching beyond (b+C)S are added after all
-// passes, in block and pair order. So each particle's sum runs in one fixed order for any
-// thread count. Each pass gives each thread a contiguous run of its colour's blocks (static
-// schedule), so that a thread writes about the same rows in every pass and in the AB3 pass
-// after them (also static): the rows stay in that core's cache instead of moving between cores.
+// blocks, in block and pair order. So each particle's sum runs in one fixed order for any
+// thread count.
 void ContactForces::permuteRows(const std::vector<std::uint32_t>& order) {
   for (auto& w : wallSpring)
     for (std::vector<double>* a : {&w.x, &w.y, &w.z}) {
@@ -89,19 +92,44 @@ void ContactForces::pairLoop(const ParticleState& s, NeighbourList& list, double
   const std::size_t blocks = (n + rowsPerBlock - 1) / rowsPerBlock;
   const std::uint32_t* off = list.offsets().data();
   farPairs_.resize(blocks);
+  // A block's cost: its list entries (screened) plus the AB3 pass's work on its rows, which runs
+  // on the same split (threadRows), counted as c_rowCostInPairs list entries per row.
+  constexpr double c_rowCostInPairs = 3.0;
+  blockCostPrefix_.assign(blocks + 1, 0.0);
+  for (std::size_t b = 0; b < blocks; ++b) {
+    const std::size_t rowBegin = b * rowsPerBlock, rowEnd = std::min(n, rowBegin + rowsPerBlock);
+    blockCostPrefix_[b + 1] = blockCostPrefix_[b] + static_cast<double>(off[rowEnd] - off[rowBegin]) +
+                              c_rowCostInPairs * static_cast<double>(rowEnd - rowBegin);
+  }
+  blockFlags_.beginPass(blocks);
+  constexpr std::size_t C = c_pairBlockColours;
   std::uint64_t contacts = 0;
   double worst = 0.0;
-  for (std::size_t colour = 0; colour < c_pairBlockColours; ++colour) {
-#pragma omp parallel for if (n >= c_minParallelParticles) schedule(static) reduction(+ : contacts) reduction(max : worst)
-    for (std::size_t b = colour; b < blocks; b += c_pairBlockColours) {
-      const std::size_t rowBegin = b * rowsPerBlock, rowEnd = std::min(n, rowBegin + rowsPerBlock);
-      const auto jLimit = static_cast<std::uint32_t>(std::min(n, rowBegin + c_pairBlockColours * rowsPerBlock));
-      farPairs_[b].clear();
-      const PairKernelTally t = evaluatePairs(a, off[rowBegin], off[rowEnd], jLimit, farPairs_[b]);
-      contacts += t.contacts;
-      worst = std::max(worst, t.maxOverlapFraction);
+#pragma omp parallel if (n >= c_minParallelParticles) reduction(+ : contacts) reduction(max : worst)
+  {
+    const auto threads = static_cast<std::size_t>(omp_get_num_threads());
+    const auto t = static_cast<std::size_t>(omp_get_thread_num());
+#pragma omp single
+    threadBlocks_ = splitByCost(blockCostPrefix_, threads);
+    const std::size_t first = threadBlocks_[t], last = threadBlocks_[t + 1];
+    for (std::size_t colour = 0; colour < C; ++colour) {
+      for (std::size_t b = first + (colour + C - first % C) % C; b < last; b += C) {
+        // The blocks that share rows with b (|b - d| < C) and come before it (lower colour),
+        // where another thread runs them.
+        for (std::size_t d = b >= C - 1 ? b - (C - 1) : 0; d < std::min(blocks, b + C); ++d)
+          if ((d < first || d >= last) && d % C < colour) blockFlags_.waitDone(d);
+        const std::size_t rowBegin = b * rowsPerBlock, rowEnd = std::min(n, rowBegin + rowsPerBlock);
+        const auto jLimit = static_cast<std::uint32_t>(std::min(n, rowBegin + C * rowsPerBlock));
+        farPairs_[b].clear();
+        const PairKernelTally k = evaluatePairs(a, off[rowBegin], off[rowEnd], jLimit, farPairs_[b]);
+        contacts += k.contacts;
+        worst = std::max(worst, k.maxOverlapFraction);
+        blockFlags_.markDone(b);
+      }
     }
   }
+  threadRows_.resize(threadBlocks_.size());
+  for (std::size_t t = 0; t < threadBlocks_.size(); ++t) threadRows_[t] = std::min(n, threadBlocks_[t] * rowsPerBlock);
   std::uint64_t far = 0;
   for (const auto& block : farPairs_) {
     far += block.size();

@@ -9,6 +9,7 @@
 #include "simulate/dem/dem_config.h"
 #include "simulate/dem/neighbour_list.h"
 #include "simulate/dem/pair_kernel.h"
+#include "simulate/dem/pair_schedule.h"
 #include "simulate/dem/wall_kernel.h"
 #include "simulate/dem/particle_state.h"
 
@@ -57,6 +58,10 @@ class ContactForces {
   // The rows were reordered (new row k is old row order[k]): the wall springs follow.
   void permuteRows(const std::vector<std::uint32_t>& order);
   void resize(std::size_t n);
+  // The rows each thread wrote in the last pair loop: thread t wrote mostly rows
+  // [threadRows()[t], threadRows()[t + 1]) (threads + 1 entries; pair_schedule.h). A pass over the
+  // particles that follows runs fastest on the same split (any split gives the same results).
+  const std::vector<std::size_t>& threadRows() const noexcept { return threadRows_; }
 
  private:
   void pairLoop(const ParticleState& s, NeighbourList& list, double dt, Vec3Array& force, Vec3Array& torque,
@@ -68,6 +73,11 @@ class ContactForces {
   std::vector<std::uint8_t> wallTouching_;  // per particle: bit w set while touching wall w
   // Per block of rows: its touching pairs that reach beyond the rows it may write (pair_kernel.h).
   std::vector<std::vector<FarPair>> farPairs_;
+  // The pair loop's schedule: per-block cost prefix, completion flags, each thread's first block
+  // and first row.
+  std::vector<double> blockCostPrefix_;
+  BlockFlags blockFlags_;
+  std::vector<std::size_t> threadBlocks_, threadRows_;
 };
 
 }  // namespace fbmr::dem

@@ -47,16 +47,18 @@ struct WallKernel {
   double *sx[wallCount], *sy[wallCount], *sz[wallCount];  // springs (m), per wall and particle
   std::uint8_t* touching;                  // per particle: bit w set while touching wall w
 
-  // Adds particle i's wall forces (N) to f and n x F_t R_i (N m) to t, updating its springs.
-  // Most particles touch no wall and had no wall spring: then nothing would happen, so that case
-  // is skipped before the root. Clear of the cylinder is tested on rc^2 with a 1 % margin, far
-  // beyond rounding.
+  // True if particle i touches no wall and had no wall spring: its walls would then do nothing.
+  // Clear of the cylinder is tested on rc^2 with a 1 % margin, far beyond rounding.
+  [[gnu::always_inline]] inline bool clear(std::size_t i, double x, double y, double z, double Ri) const noexcept {
+    const double inner = bedRadius_m - Ri;
+    return touching[i] == 0 && inner > 0.0 && x * x + y * y < 0.98 * inner * inner && Ri - z <= 0.0 &&
+           (!lid || z + Ri - height_m <= 0.0);
+  }
+
+  // Adds particle i's wall forces (N) to f and n x F_t R_i (N m) to t, updating its springs (for a
+  // particle that is not clear(); on a clear one it would do nothing).
   [[gnu::always_inline]] inline void add(std::size_t i, const Vec& x, const Vec& v, const Vec& w, double Ri, Vec& f,
                                          Vec& t, WallTally& tally) const {
-    const double inner = bedRadius_m - Ri;
-    const bool clear = touching[i] == 0 && inner > 0.0 && x.x * x.x + x.y * x.y < 0.98 * inner * inner &&
-                       Ri - x.z <= 0.0 && (!lid || x.z + Ri - height_m <= 0.0);
-    if (clear) return;
     const double rc = std::sqrt(x.x * x.x + x.y * x.y);
     const double deltaWall[wallCount] = {rc + Ri - bedRadius_m, Ri - x.z, lid ? x.z + Ri - height_m : -1.0};
     for (int wall = 0; wall < wallCount; ++wall) {
@@ -91,18 +93,35 @@ struct WallKernel {
   }
 
   // Rows [begin, end): `torque` holds the pair sums of n x F_t, which become torques (times R_i,
-  // docs/physics.md 2.4); then each row's walls are added to its force and torque.
+  // docs/physics.md 2.4); then the walls of each row that is not clear() are added to its force
+  // and torque. (In sub-chunks: the scaling and the clear test run over every row, the walls
+  // over the few rows near one.)
   void addRows(const ParticleState& s, std::size_t begin, std::size_t end, Vec3Array& force, Vec3Array& torque,
                WallTally& tally) const {
     const auto& p = s.position;
     const auto& v = s.velocity;
     const auto& w = s.angularVelocity;
-    for (std::size_t i = begin; i < end; ++i) {
-      const double Ri = s.radius[i];
-      Vec f{force.x[i], force.y[i], force.z[i]}, t{Ri * torque.x[i], Ri * torque.y[i], Ri * torque.z[i]};
-      add(i, Vec{p.x[i], p.y[i], p.z[i]}, Vec{v.x[i], v.y[i], v.z[i]}, Vec{w.x[i], w.y[i], w.z[i]}, Ri, f, t, tally);
-      force.x[i] = f.x; force.y[i] = f.y; force.z[i] = f.z;
-      torque.x[i] = t.x; torque.y[i] = t.y; torque.z[i] = t.z;
+    constexpr std::size_t c_subChunk = 64;
+    std::uint32_t near[c_subChunk];
+    for (std::size_t c = begin; c < end; c += c_subChunk) {
+      const std::size_t last = std::min(end, c + c_subChunk);
+      std::size_t count = 0;
+      for (std::size_t i = c; i < last; ++i) {
+        const double Ri = s.radius[i];
+        torque.x[i] = Ri * torque.x[i];
+        torque.y[i] = Ri * torque.y[i];
+        torque.z[i] = Ri * torque.z[i];
+        near[count] = static_cast<std::uint32_t>(i);  // (branch-free append)
+        count += clear(i, p.x[i], p.y[i], p.z[i], Ri) ? 0 : 1;
+      }
+      for (std::size_t k = 0; k < count; ++k) {
+        const std::size_t i = near[k];
+        Vec f{force.x[i], force.y[i], force.z[i]}, t{torque.x[i], torque.y[i], torque.z[i]};
+        add(i, Vec{p.x[i], p.y[i], p.z[i]}, Vec{v.x[i], v.y[i], v.z[i]}, Vec{w.x[i], w.y[i], w.z[i]}, s.radius[i], f, t,
+            tally);
+        force.x[i] = f.x; force.y[i] = f.y; force.z[i] = f.z;
+        torque.x[i] = t.x; torque.y[i] = t.y; torque.z[i] = t.z;
+      }
     }
   }
 };

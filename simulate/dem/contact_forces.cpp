@@ -92,14 +92,15 @@ void ContactForces::pairLoop(const ParticleState& s, NeighbourList& list, double
   const std::size_t blocks = (n + rowsPerBlock - 1) / rowsPerBlock;
   const std::uint32_t* off = list.offsets().data();
   farPairs_.resize(blocks);
-  // A block's cost: its list entries (screened) plus the AB3 pass's work on its rows, which runs
-  // on the same split (threadRows), counted as c_rowCostInPairs list entries per row.
-  constexpr double c_rowCostInPairs = 3.0;
+  // A block's cost, in screened list entries: its entries and its touching pairs of the last
+  // pass (the contact law, c_contactCostInPairs entries each).
+  constexpr double c_contactCostInPairs = 8.0;
+  if (blockContacts_.size() != blocks) blockContacts_.assign(blocks, 0);
   blockCostPrefix_.assign(blocks + 1, 0.0);
   for (std::size_t b = 0; b < blocks; ++b) {
     const std::size_t rowBegin = b * rowsPerBlock, rowEnd = std::min(n, rowBegin + rowsPerBlock);
     blockCostPrefix_[b + 1] = blockCostPrefix_[b] + static_cast<double>(off[rowEnd] - off[rowBegin]) +
-                              c_rowCostInPairs * static_cast<double>(rowEnd - rowBegin);
+                              c_contactCostInPairs * static_cast<double>(blockContacts_[b]);
   }
   blockFlags_.beginPass(blocks);
   constexpr std::size_t C = c_pairBlockColours;
@@ -112,24 +113,30 @@ void ContactForces::pairLoop(const ParticleState& s, NeighbourList& list, double
 #pragma omp single
     threadBlocks_ = splitByCost(blockCostPrefix_, threads);
     const std::size_t first = threadBlocks_[t], last = threadBlocks_[t + 1];
+    // A block within reach of another thread's run may wait for it; within each colour such
+    // blocks come after the interior ones, so that the other thread has a whole colour's work
+    // of slack to finish the lower colour it waits for.
+    const std::size_t interiorBegin = first + (C - 1), interiorEnd = last >= C - 1 ? last - (C - 1) : 0;
+    auto runBlock = [&](std::size_t b) {
+      for (std::size_t d = b >= C - 1 ? b - (C - 1) : 0; d < std::min(blocks, b + C); ++d)
+        if ((d < first || d >= last) && d % C < b % C) blockFlags_.waitDone(d);
+      const std::size_t rowBegin = b * rowsPerBlock, rowEnd = std::min(n, rowBegin + rowsPerBlock);
+      const auto jLimit = static_cast<std::uint32_t>(std::min(n, rowBegin + C * rowsPerBlock));
+      farPairs_[b].clear();
+      const PairKernelTally k = evaluatePairs(a, off[rowBegin], off[rowEnd], jLimit, farPairs_[b]);
+      contacts += k.contacts;
+      worst = std::max(worst, k.maxOverlapFraction);
+      blockContacts_[b] = k.contacts;
+      blockFlags_.markDone(b);
+    };
     for (std::size_t colour = 0; colour < C; ++colour) {
-      for (std::size_t b = first + (colour + C - first % C) % C; b < last; b += C) {
-        // The blocks that share rows with b (|b - d| < C) and come before it (lower colour),
-        // where another thread runs them.
-        for (std::size_t d = b >= C - 1 ? b - (C - 1) : 0; d < std::min(blocks, b + C); ++d)
-          if ((d < first || d >= last) && d % C < colour) blockFlags_.waitDone(d);
-        const std::size_t rowBegin = b * rowsPerBlock, rowEnd = std::min(n, rowBegin + rowsPerBlock);
-        const auto jLimit = static_cast<std::uint32_t>(std::min(n, rowBegin + C * rowsPerBlock));
-        farPairs_[b].clear();
-        const PairKernelTally k = evaluatePairs(a, off[rowBegin], off[rowEnd], jLimit, farPairs_[b]);
-        contacts += k.contacts;
-        worst = std::max(worst, k.maxOverlapFraction);
-        blockFlags_.markDone(b);
-      }
+      const std::size_t start = first + (colour + C - first % C) % C;
+      for (std::size_t b = start; b < last; b += C)
+        if (b >= interiorBegin && b < interiorEnd) runBlock(b);
+      for (std::size_t b = start; b < last; b += C)
+        if (b < interiorBegin || b >= interiorEnd) runBlock(b);
     }
   }
-  threadRows_.resize(threadBlocks_.size());
-  for (std::size_t t = 0; t < threadBlocks_.size(); ++t) threadRows_[t] = std::min(n, threadBlocks_[t] * rowsPerBlock);
   std::uint64_t far = 0;
   for (const auto& block : farPairs_) {
     far += block.size();

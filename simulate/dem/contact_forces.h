@@ -58,10 +58,6 @@ class ContactForces {
   // The rows were reordered (new row k is old row order[k]): the wall springs follow.
   void permuteRows(const std::vector<std::uint32_t>& order);
   void resize(std::size_t n);
-  // The rows each thread wrote in the last pair loop: thread t wrote mostly rows
-  // [threadRows()[t], threadRows()[t + 1]) (threads + 1 entries; pair_schedule.h). A pass over the
-  // particles that follows runs fastest on the same split (any split gives the same results).
-  const std::vector<std::size_t>& threadRows() const noexcept { return threadRows_; }
 
  private:
   void pairLoop(const ParticleState& s, NeighbourList& list, double dt, Vec3Array& force, Vec3Array& torque,
@@ -73,11 +69,12 @@ class ContactForces {
   std::vector<std::uint8_t> wallTouching_;  // per particle: bit w set while touching wall w
   // Per block of rows: its touching pairs that reach beyond the rows it may write (pair_kernel.h).
   std::vector<std::vector<FarPair>> farPairs_;
-  // The pair loop's schedule: per-block cost prefix, completion flags, each thread's first block
-  // and first row.
+  // The pair loop's schedule: per-block touching pairs of the last pass and cost prefix,
+  // completion flags, each thread's first block.
+  std::vector<std::uint64_t> blockContacts_;
   std::vector<double> blockCostPrefix_;
   BlockFlags blockFlags_;
-  std::vector<std::size_t> threadBlocks_, threadRows_;
+  std::vector<std::size_t> threadBlocks_;
 };
 
 }  // namespace fbmr::dem

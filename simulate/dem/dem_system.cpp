@@ -8,9 +8,6 @@
 #include <limits>
 #include <span>
 #include <string>
-#include <utility>
-
-#include <omp.h>
 
 #include "common/errors.h"
 #include "common/format.h"
@@ -82,17 +79,6 @@ std::size_t firstEscapedRow(const ParticleState& s, const DemConfig& config, std
 
 // Rows per chunk of the per-particle passes (the AB3 pass's walls and update, the force sums).
 constexpr std::size_t c_rowChunk = 256;
-
-// The chunks [first, end) of `chunks` chunks of `chunk` rows that this thread of the current team
-// updates: those that start in the rows it wrote in the pair loop (pairRows, one more entry than
-// threads; ContactForces::threadRows), or an even share if the pair loop ran on another team.
-std::pair<std::size_t, std::size_t> chunksOfThread(std::span<const std::size_t> pairRows, std::size_t chunk,
-                                                   std::size_t chunks) {
-  const auto threads = static_cast<std::size_t>(omp_get_num_threads());
-  const auto t = static_cast<std::size_t>(omp_get_thread_num());
-  if (pairRows.size() != threads + 1) return {t * chunks / threads, (t + 1) * chunks / threads};
-  return {(pairRows[t] + chunk - 1) / chunk, (pairRows[t + 1] + chunk - 1) / chunk};
-}
 
 // sum_i (x_i, y_i, z_i) over chunks of c_rowChunk rows, added in chunk order (any thread count:
 // the same bits).
@@ -243,64 +229,58 @@ void DemSystem::integrateAb3() {
   chunkWalls_.assign(chunks, WallTally{});
   chunkExternal_.assign(chunks, Vec{0.0, 0.0, 0.0});
   const double big = std::numeric_limits<double>::max();
-  // Each thread takes the chunks that start in the rows it wrote in the pair loop (their forces
-  // are in its core's cache), or an even share where the pair loop ran on another thread count.
-  const std::vector<std::size_t>& pairRows = contacts_.threadRows();
-#pragma omp parallel if (n >= c_minParallelParticles) reduction(min : escaped) reduction(| : rebuild)
-  {
-    const auto [firstChunk, endChunk] =
-        chunksOfThread(walls ? std::span(pairRows) : std::span<const std::size_t>(), chunk, chunks);
-    for (std::size_t c = firstChunk; c < endChunk; ++c) {
-      const std::size_t begin = c * chunk, end = std::min(n, begin + chunk);
-      if (walls) {  // (without contacts there are no pair torques to scale either)
-        WallTally tally;
-        wall.addRows(s, begin, end, force_, torque_, tally);
-        chunkWalls_[c] = tally;
-      }
-      if (external) {
-        Vec sum{0.0, 0.0, 0.0};
-        for (std::size_t i = begin; i < end; ++i) sum = {sum.x + ex[i], sum.y + ey[i], sum.z + ez[i]};
-        chunkExternal_[c] = sum;
-      }
-      int bad = 0, moved = 0;
-#pragma omp simd reduction(| : bad, moved)
-      for (std::size_t i = begin; i < end; ++i) {
-        const double ux = vx[i], uy = vy[i], uz = vz[i];
-        double Fx = fx[i], Fy = fy[i], Fz = fz[i];
-        if (external) Fx += ex[i], Fy += ey[i], Fz += ez[i];
-        const double ax = Fx * im[i], ay = Fy * im[i], az = Fz * im[i] - g;
-        const double bx = tx[i] * ii[i], by = ty[i] * ii[i], bz = tz[i] * ii[i];
-        fx[i] = 0.0; fy[i] = 0.0; fz[i] = 0.0;
-        tx[i] = 0.0; ty[i] = 0.0; tz[i] = 0.0;
-        const double x = px[i] + h * (c0 * ux + c1 * v1x[i] + c2 * v2x[i]);
-        const double y = py[i] + h * (c0 * uy + c1 * v1y[i] + c2 * v2y[i]);
-        const double z = pz[i] + h * (c0 * uz + c1 * v1z[i] + c2 * v2z[i]);
-        const double ex = ux + h * (c0 * ax + c1 * a1x[i] + c2 * a2x[i]);
-        const double ey = uy + h * (c0 * ay + c1 * a1y[i] + c2 * a2y[i]);
-        const double ez = uz + h * (c0 * az + c1 * a1z[i] + c2 * a2z[i]);
-        const double ox = wx[i] + h * (c0 * bx + c1 * b1x[i] + c2 * b2x[i]);
-        const double oy = wy[i] + h * (c0 * by + c1 * b1y[i] + c2 * b2y[i]);
-        const double oz = wz[i] + h * (c0 * bz + c1 * b1z[i] + c2 * b2z[i]);
-        px[i] = x; py[i] = y; pz[i] = z;
-        vx[i] = ex; vy[i] = ey; vz[i] = ez;
-        wx[i] = ox; wy[i] = oy; wz[i] = oz;
-        v2x[i] = ux; v2y[i] = uy; v2z[i] = uz;  // becomes slot 1 after the swap below
-        a2x[i] = ax; a2y[i] = ay; a2z[i] = az;
-        b2x[i] = bx; b2y[i] = by; b2z[i] = bz;
-        // Escape on the new state (|v| <= max is false for NaN and infinities), and the displacement
-        // since the neighbour list was built. (Bitwise & and |, no branches, so that the loop stays SIMD.)
-        const double r = rad[i];
-        const int finite = (std::fabs(x) <= big) & (std::fabs(y) <= big) & (std::fabs(z) <= big) &
-                           (std::fabs(ex) <= big) & (std::fabs(ey) <= big) & (std::fabs(ez) <= big) &
-                           (std::fabs(ox) <= big) & (std::fabs(oy) <= big) & (std::fabs(oz) <= big);
-        const int inside = (x * x + y * y < (Rw + r) * (Rw + r)) & (z > -r) & (z < H + r);
-        bad |= (finite & inside) ^ 1;
-        const double dx = x - refX[i], dy = y - refY[i], dz = z - refZ[i];
-        moved |= dx * dx + dy * dy + dz * dz > limit2;
-      }
-      if (bad) escaped = std::min(escaped, firstEscapedRow(s, config_, begin, end));
-      rebuild |= moved;
+#pragma omp parallel for if (n >= c_minParallelParticles) schedule(static) reduction(min : escaped) \
+    reduction(| : rebuild)
+  for (std::size_t c = 0; c < chunks; ++c) {
+    const std::size_t begin = c * chunk, end = std::min(n, begin + chunk);
+    if (walls) {  // (without contacts there are no pair torques to scale either)
+      WallTally tally;
+      wall.addRows(s, begin, end, force_, torque_, tally);
+      chunkWalls_[c] = tally;
     }
+    if (external) {
+      Vec sum{0.0, 0.0, 0.0};
+      for (std::size_t i = begin; i < end; ++i) sum = {sum.x + ex[i], sum.y + ey[i], sum.z + ez[i]};
+      chunkExternal_[c] = sum;
+    }
+    int bad = 0, moved = 0;
+#pragma omp simd reduction(| : bad, moved)
+    for (std::size_t i = begin; i < end; ++i) {
+      const double ux = vx[i], uy = vy[i], uz = vz[i];
+      double Fx = fx[i], Fy = fy[i], Fz = fz[i];
+      if (external) Fx += ex[i], Fy += ey[i], Fz += ez[i];
+      const double ax = Fx * im[i], ay = Fy * im[i], az = Fz * im[i] - g;
+      const double bx = tx[i] * ii[i], by = ty[i] * ii[i], bz = tz[i] * ii[i];
+      fx[i] = 0.0; fy[i] = 0.0; fz[i] = 0.0;
+      tx[i] = 0.0; ty[i] = 0.0; tz[i] = 0.0;
+      const double x = px[i] + h * (c0 * ux + c1 * v1x[i] + c2 * v2x[i]);
+      const double y = py[i] + h * (c0 * uy + c1 * v1y[i] + c2 * v2y[i]);
+      const double z = pz[i] + h * (c0 * uz + c1 * v1z[i] + c2 * v2z[i]);
+      const double ex = ux + h * (c0 * ax + c1 * a1x[i] + c2 * a2x[i]);
+      const double ey = uy + h * (c0 * ay + c1 * a1y[i] + c2 * a2y[i]);
+      const double ez = uz + h * (c0 * az + c1 * a1z[i] + c2 * a2z[i]);
+      const double ox = wx[i] + h * (c0 * bx + c1 * b1x[i] + c2 * b2x[i]);
+      const double oy = wy[i] + h * (c0 * by + c1 * b1y[i] + c2 * b2y[i]);
+      const double oz = wz[i] + h * (c0 * bz + c1 * b1z[i] + c2 * b2z[i]);
+      px[i] = x; py[i] = y; pz[i] = z;
+      vx[i] = ex; vy[i] = ey; vz[i] = ez;
+      wx[i] = ox; wy[i] = oy; wz[i] = oz;
+      v2x[i] = ux; v2y[i] = uy; v2z[i] = uz;  // becomes slot 1 after the swap below
+      a2x[i] = ax; a2y[i] = ay; a2z[i] = az;
+      b2x[i] = bx; b2y[i] = by; b2z[i] = bz;
+      // Escape on the new state (|v| <= max is false for NaN and infinities), and the displacement
+      // since the neighbour list was built. (Bitwise & and |, no branches, so that the loop stays SIMD.)
+      const double r = rad[i];
+      const int finite = (std::fabs(x) <= big) & (std::fabs(y) <= big) & (std::fabs(z) <= big) &
+                         (std::fabs(ex) <= big) & (std::fabs(ey) <= big) & (std::fabs(ez) <= big) &
+                         (std::fabs(ox) <= big) & (std::fabs(oy) <= big) & (std::fabs(oz) <= big);
+      const int inside = (x * x + y * y < (Rw + r) * (Rw + r)) & (z > -r) & (z < H + r);
+      bad |= (finite & inside) ^ 1;
+      const double dx = x - refX[i], dy = y - refY[i], dz = z - refZ[i];
+      moved |= dx * dx + dy * dy + dz * dz > limit2;
+    }
+    if (bad) escaped = std::min(escaped, firstEscapedRow(s, config_, begin, end));
+    rebuild |= moved;
   }
   s.vel1.swap(s.vel2);
   s.accel1.swap(s.accel2);

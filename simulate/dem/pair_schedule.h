@@ -3,8 +3,8 @@
 // block waits only for the blocks of lower colour within its reach (|b - d| < C) that another
 // thread holds, so the threads meet at the two ends of their runs instead of at a barrier after
 // every colour. Every row still receives its blocks' sums in colour order: the same bits for any
-// thread count. And each thread writes the same rows step after step (its run), which the AB3
-// pass then updates on the same thread, from that core's cache.
+// thread count. The runs are split by cost (list entries and the last pass's touching pairs), so
+// that the threads finish together; each writes about the same rows step after step.
 #pragma once
 
 #include <atomic>

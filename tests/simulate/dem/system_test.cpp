@@ -185,12 +185,13 @@ TEST(Restart, AParallelRunRestartedAcrossARowSortIsBitIdentical) {
   expectIdentical(straight.state(), resumed->state());
 }
 
-TEST(Threads, OneThreadAndTwoThreadsGiveIdenticalResults) {
-  // Above the parallel threshold.
+TEST(Threads, One2And3ThreadsGiveIdenticalResults) {
+  // Above the parallel threshold; 3 threads split the pair blocks unevenly and, on a 2-core
+  // machine, wait for a thread that is not running (pair_schedule.h).
   DemConfig c = testing::paperConfig(1.25e-6, 0.02, true);
   const ParticleState start = fallingLattice();
-  ParticleState result[2];
-  for (int threads = 1; threads <= 2; ++threads) {
+  ParticleState result[3];
+  for (int threads = 1; threads <= 3; ++threads) {
     omp_set_num_threads(threads);
     DemSystem sys(c, start);
     sys.run(400);
@@ -199,15 +200,16 @@ TEST(Threads, OneThreadAndTwoThreadsGiveIdenticalResults) {
   }
   omp_set_num_threads(2);
   expectIdentical(result[0], result[1]);
+  expectIdentical(result[0], result[2]);
 }
 
-TEST(PairBlocks, FarPairsGiveTheSameBitsOnOneAndTwoThreads) {
+TEST(PairBlocks, FarPairsGiveTheSameBitsOn1_2And3Threads) {
   // Blocks of 64 rows: most touching pairs reach beyond the rows their block may write and take
   // the serial far-pair path; the bits must still not depend on the thread count.
   DemConfig c = testing::paperConfig(1.25e-6, 0.02, true);
   const ParticleState start = fallingLattice(0.999);
-  ParticleState result[2];
-  for (int threads = 1; threads <= 2; ++threads) {
+  ParticleState result[3];
+  for (int threads = 1; threads <= 3; ++threads) {
     omp_set_num_threads(threads);
     DemSystem sys(c, start);
     sys.mutableState().pairBlockRows = 64;
@@ -221,6 +223,7 @@ TEST(PairBlocks, FarPairsGiveTheSameBitsOnOneAndTwoThreads) {
   }
   omp_set_num_threads(2);
   expectIdentical(result[0], result[1]);
+  expectIdentical(result[0], result[2]);
 }
 
 TEST(PairBlocks, TheBlockSizeChangesOnlyTheRoundingOfTheSums) {

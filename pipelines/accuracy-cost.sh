@@ -5,14 +5,16 @@
 # OUT/accuracy.csv and OUT/accuracy.png. Rerunning after an interruption redoes what is missing.
 #
 #   pipelines/accuracy-cost.sh --preset paper --out DIR [--scene S] [--knobs FILE]
-#                              [--only "NAME ..."] [--cores N] [--seed K] [-- SNAKEMAKE-ARGS]
+#                              [--only "NAME ..."] [--cores N] [--seed K] [--members M] [-- SNAKEMAKE-ARGS]
+# --members M: every run acquires member 0 of M of the study's phase-encode schedule (1/M of its
+# excitations; default 1, the whole schedule), so that a run on the paper bed fits.
 set -euo pipefail
 here=$(cd "$(dirname "$0")/.." && pwd)
 source "$here/pipelines/study/run-snakemake.sh"
 die() { echo "accuracy-cost.sh: $*" >&2; exit 2; }
 
 preset="" out="" cores=$(nproc) scene="$here/scenes/paper.toml" seed=1 knobs="$here/pipelines/accuracy/knobs.toml"
-only="" extra=()
+only="" extra=() members=1
 while (($#)); do
   case $1 in
     --preset) preset=${2:?--preset needs a name or file}; shift 2 ;;
@@ -22,6 +24,7 @@ while (($#)); do
     --only) only=${2:?--only needs knob names}; shift 2 ;;
     --cores) cores=${2:?--cores needs a number}; shift 2 ;;
     --seed) seed=${2:?--seed needs a number}; shift 2 ;;
+    --members) members=${2:?--members needs a number}; shift 2 ;;
     --) shift; extra=("$@"); break ;;
     *) die "unknown option '$1' (see the comment at the top of $0)" ;;
   esac
@@ -29,13 +32,15 @@ done
 [[ -n $out ]] || die "--out DIR is required"
 [[ $cores =~ ^[1-9][0-9]*$ ]] || die "--cores $cores: must be a whole number >= 1"
 [[ $seed =~ ^[0-9]+$ ]] || die "--seed $seed: must be a whole number"
+[[ $members =~ ^[1-9][0-9]*$ ]] || die "--members $members: must be a whole number >= 1"
 [[ -f $scene ]] || die "--scene $scene: no such file"
 [[ -f $knobs ]] || die "--knobs $knobs: no such file"
 [[ -n $preset ]] && preset=$(resolve_preset "$preset")
 bin=$(stage_bin)
 mkdir -p "$out"
 threads=$(( cores < 2 ? 1 : 2 ))
-config=(scene="$(realpath "$scene")" seed="$seed" threads="$threads" bin="$bin" knobs="$(realpath "$knobs")")
+config=(scene="$(realpath "$scene")" seed="$seed" threads="$threads" bin="$bin" knobs="$(realpath "$knobs")"
+        members="$members")
 [[ -n $preset ]] && config+=(preset="$preset")
 [[ -n $only ]] && config+=(only="$only")
 run_snakemake -s "$here/pipelines/accuracy/Snakefile" --directory "$out" --cores "$cores" \

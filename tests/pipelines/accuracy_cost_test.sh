@@ -2,14 +2,19 @@
 # The accuracy-cost workflow end to end (pipelines/accuracy-cost.sh -> Snakemake) on the tiny
 # coupled bed with two knob settings: the CSV has every column and a row per run, the reference
 # against itself deviates by exactly zero, a knob that changes only the MR model (T2* off)
-# changes only the MR-type map, and the plot is written.
+# changes only the MR-type map, every run acquired member 0 of the 2 that --members 2 asks for, and
+# the plot is written.
 set -euo pipefail
 source "$(dirname "$0")/lib.sh" "$@"
 export BUILD_DIR="$BUILD"
 "$SRC/pipelines/accuracy-cost.sh" --scene "$SRC/tests/pipelines/scenes/coupled_tiny.toml" \
   --preset "$SRC/tests/pipelines/scenes/accuracy_tiny_preset.toml" --only "gas2_refresh10 mr_no_t2star" \
-  --cores 2 --out "$WORK/acc" >"$WORK/acc.log" 2>&1 || { cat "$WORK/acc.log"; fail "accuracy-cost.sh failed"; }
+  --cores 2 --members 2 --out "$WORK/acc" >"$WORK/acc.log" 2>&1 || { cat "$WORK/acc.log"; fail "accuracy-cost.sh failed"; }
 [[ -s $WORK/acc/accuracy.png ]] || fail "no accuracy.png"
+for run in reference/bed0 reference/bed1 gas2_refresh10/bed0 mr_no_t2star/bed0; do
+  grep -qx "members=2" "$WORK/acc/$run/timing.txt" && grep -qx "member=0" "$WORK/acc/$run/timing.txt" \
+    || fail "$run: timing.txt does not say member 0 of 2: $(tr '\n' ' ' <"$WORK/acc/$run/timing.txt")"
+done
 $PY - "$WORK/acc/accuracy.csv" <<'PYEOF'
 import csv, math, sys
 rows = {(r["run"], r["bed"]): r for r in csv.DictReader(open(sys.argv[1]))}

@@ -44,4 +44,4 @@ config=(scene="$(realpath "$scene")" seed="$seed" threads="$threads" bin="$bin" 
 [[ -n $preset ]] && config+=(preset="$preset")
 [[ -n $only ]] && config+=(only="$only")
 run_snakemake -s "$here/pipelines/accuracy/Snakefile" --directory "$out" --cores "$cores" \
-  --rerun-incomplete --config "${config[@]}" "${extra[@]}"
+  --rerun-incomplete "${extra[@]}" --config "${config[@]}"

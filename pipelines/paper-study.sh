@@ -58,4 +58,4 @@ config=(scene="$(realpath "$scene")" members="$members" seed="$seed" threads="$t
 [[ -n $preset ]] && config+=(preset="$preset")
 ((${#sets[@]})) && config+=(set="${sets[*]}")
 run_snakemake -s "$here/pipelines/study/Snakefile" --directory "$out" --cores "$cores" \
-  --rerun-incomplete --config "${config[@]}" "${profile[@]}" "${extra[@]}"
+  --rerun-incomplete "${profile[@]}" "${extra[@]}" --config "${config[@]}"

@@ -111,7 +111,8 @@ void NeighbourList::build(const ParticleState& s) {
   constexpr std::size_t chunk = 512;
   const std::size_t chunks = (n + chunk - 1) / chunk;
   chunkPartners_.resize(chunks);
-  std::vector<std::uint32_t> newOffset(n + 1, 0);
+  std::vector<std::uint32_t>& newOffset = nextOffset_;
+  newOffset.assign(n + 1, 0);
 #pragma omp parallel for if (n >= c_minParallelParticles) schedule(dynamic, 4)
   for (std::size_t b = 0; b < chunks; ++b) {
     std::vector<std::uint32_t>& out = chunkPartners_[b];
@@ -123,29 +124,29 @@ void NeighbourList::build(const ParticleState& s) {
     }
   }
   for (std::size_t i = 0; i < n; ++i) newOffset[i + 1] += newOffset[i];
-  std::vector<std::uint32_t> newPartner(newOffset[n]);
+  std::vector<std::uint32_t>& newPartner = nextPartner_;
+  newPartner.resize(newOffset[n]);
 #pragma omp parallel for if (n >= c_minParallelParticles) schedule(static)
   for (std::size_t b = 0; b < chunks; ++b)
     std::copy(chunkPartners_[b].begin(), chunkPartners_[b].end(), newPartner.begin() + newOffset[b * chunk]);
 
-  // Carry tangential springs over by (i, j); pairs that are new start unloaded.
-  Vec3Array newSpring;
-  newSpring.resize(newPartner.size());
+  // Carry tangential springs over by (i, j); pairs that are new start unloaded. (Every entry is
+  // written here, in parallel, so the arrays are sized without filling.)
+  Vec3Array& newSpring = nextSpring_;
+  for (std::vector<double>* a : {&newSpring.x, &newSpring.y, &newSpring.z}) a->resize(newPartner.size());
+  row_.resize(newPartner.size());
 #pragma omp parallel for if (n >= c_minParallelParticles) schedule(dynamic, 256)
   for (std::size_t i = 0; i < n; ++i)
     for (std::uint32_t k = newOffset[i]; k < newOffset[i + 1]; ++k) {
       const std::int64_t old = findPair(static_cast<std::uint32_t>(i), newPartner[k]);
-      if (old < 0) continue;
-      newSpring.x[k] = spring.x[old];
-      newSpring.y[k] = spring.y[old];
-      newSpring.z[k] = spring.z[old];
+      newSpring.x[k] = old < 0 ? 0.0 : spring.x[old];
+      newSpring.y[k] = old < 0 ? 0.0 : spring.y[old];
+      newSpring.z[k] = old < 0 ? 0.0 : spring.z[old];
+      row_[k] = static_cast<std::uint32_t>(i);
     }
   offset_.swap(newOffset);
   partner_.swap(newPartner);
   spring.swap(newSpring);
-
-  row_.resize(partner_.size());
-  for (std::size_t i = 0; i < n; ++i) std::fill(row_.begin() + offset_[i], row_.begin() + offset_[i + 1], static_cast<std::uint32_t>(i));
 
   refX_ = p.x;
   refY_ = p.y;

@@ -58,6 +58,11 @@ class NeighbourList {
   // cell-list scratch
   std::vector<std::uint32_t> cellStart_, cellParticles_;
   std::vector<std::vector<std::uint32_t>> chunkPartners_;  // per chunk of rows, kept for their capacity
+  // The next build's offsets, partners and springs, swapped in at its end: the previous build's
+  // arrays, kept for their capacity (a fresh allocation of this size is mapped anew and every page
+  // faulted in by one thread).
+  std::vector<std::uint32_t> nextOffset_, nextPartner_;
+  Vec3Array nextSpring_;
 };
 
 }  // namespace fbmr::dem

@@ -89,7 +89,7 @@ int main(int argc, char** argv) {
     std::printf("particle-steps/s %.4g; %.2f contacts/particle; %llu list builds; peak RSS %.1f MiB\n",
                 static_cast<double>(steps) * start.size() / s, d.contactsPerParticle,
                 static_cast<unsigned long long>(d.neighbourBuilds), usage.ru_maxrss / 1024.0);
-    // What the passes stream (docs/benchmarks.md: bytes per particle-step from these counts).
+    // What the passes stream (docs/results/dem-scaling.md counts bytes per particle-step from these).
     std::printf("list entries/particle %.2f; pair blocks of %u rows; %llu row sorts\n",
                 static_cast<double>(sys.neighbours().partners().size()) / static_cast<double>(start.size()),
                 sys.state().pairBlockRows, static_cast<unsigned long long>(d.rowSorts));

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <iterator>
 #include <limits>
+#include <utility>
 #include <vector>
 
 #include <omp.h>
@@ -63,11 +64,14 @@ void ContactForces::permuteRows(const std::vector<std::uint32_t>& order) {
   wallSpringsChanged();
 }
 
-void ContactForces::pairLoop(const ParticleState& s, NeighbourList& list, double dt, Vec3Array& force,
-                             Vec3Array& torque, ContactStats& stats) {
+void ContactForces::beginPairs(const ParticleState& s, NeighbourList& list, double dt, Vec3Array& force,
+                               Vec3Array& torque) {
+  resize(s.size());
+  if (monodisperse_ < 0) monodisperse_ = monodisperse(s) ? 1 : 0;
   const std::size_t n = s.size();
   const ContactMaterial& mat = config_.particle;
-  PairKernelArgs a{};
+  PairKernelArgs& a = pairArgs_;
+  a = PairKernelArgs{};
   a.px = s.position.x.data(); a.py = s.position.y.data(); a.pz = s.position.z.data();
   a.vx = s.velocity.x.data(); a.vy = s.velocity.y.data(); a.vz = s.velocity.z.data();
   a.wx = s.angularVelocity.x.data(); a.wy = s.angularVelocity.y.data(); a.wz = s.angularVelocity.z.data();
@@ -88,55 +92,92 @@ void ContactForces::pairLoop(const ParticleState& s, NeighbourList& list, double
                                })
               : PairConstants{0, 0, 0, 0};
   a.monoRadius_m = n ? s.radius[0] : 0.0;
-  const std::size_t rowsPerBlock = s.pairBlockRows ? s.pairBlockRows : std::max<std::size_t>(n, 1);
-  const std::size_t blocks = (n + rowsPerBlock - 1) / rowsPerBlock;
-  const std::uint32_t* off = list.offsets().data();
-  farPairs_.resize(blocks);
+  PairPass& p = pass_;
+  p.n = n;
+  p.rowsPerBlock = s.pairBlockRows ? s.pairBlockRows : std::max<std::size_t>(n, 1);
+  p.blocks = (n + p.rowsPerBlock - 1) / p.rowsPerBlock;
+  p.offsets = list.offsets().data();
+  p.force = &force;
+  p.torque = &torque;
+  farPairs_.resize(p.blocks);
   // A block's cost, in screened list entries: its entries and its touching pairs of the last
   // pass (the contact law, c_contactCostInPairs entries each).
   constexpr double c_contactCostInPairs = 8.0;
-  if (blockContacts_.size() != blocks) blockContacts_.assign(blocks, 0);
-  blockCostPrefix_.assign(blocks + 1, 0.0);
-  for (std::size_t b = 0; b < blocks; ++b) {
-    const std::size_t rowBegin = b * rowsPerBlock, rowEnd = std::min(n, rowBegin + rowsPerBlock);
-    blockCostPrefix_[b + 1] = blockCostPrefix_[b] + static_cast<double>(off[rowEnd] - off[rowBegin]) +
+  if (blockContacts_.size() != p.blocks) blockContacts_.assign(p.blocks, 0);
+  blockCostPrefix_.assign(p.blocks + 1, 0.0);
+  for (std::size_t b = 0; b < p.blocks; ++b) {
+    const std::size_t rowBegin = b * p.rowsPerBlock, rowEnd = std::min(n, rowBegin + p.rowsPerBlock);
+    blockCostPrefix_[b + 1] = blockCostPrefix_[b] + static_cast<double>(p.offsets[rowEnd] - p.offsets[rowBegin]) +
                               c_contactCostInPairs * static_cast<double>(blockContacts_[b]);
   }
-  blockFlags_.beginPass(blocks);
-  constexpr std::size_t C = c_pairBlockColours;
-  std::uint64_t contacts = 0;
-  double worst = 0.0;
-#pragma omp parallel if (n >= c_minParallelParticles) reduction(+ : contacts) reduction(max : worst)
-  {
-    const auto threads = static_cast<std::size_t>(omp_get_num_threads());
-    const auto t = static_cast<std::size_t>(omp_get_thread_num());
+  blockFlags_.beginPass(p.blocks);
+}
+
+void ContactForces::pairsOfThread() {
+  const PairPass& p = pass_;
+  const auto threads = static_cast<std::size_t>(omp_get_num_threads());
+  const auto t = static_cast<std::size_t>(omp_get_thread_num());
 #pragma omp single
+  {
     threadBlocks_ = splitByCost(blockCostPrefix_, threads);
-    const std::size_t first = threadBlocks_[t], last = threadBlocks_[t + 1];
-    // A block within reach of another thread's run may wait for it; within each colour such
-    // blocks come after the interior ones, so that the other thread has a whole colour's work
-    // of slack to finish the lower colour it waits for.
-    const std::size_t interiorBegin = first + (C - 1), interiorEnd = last >= C - 1 ? last - (C - 1) : 0;
-    auto runBlock = [&](std::size_t b) {
-      for (std::size_t d = b >= C - 1 ? b - (C - 1) : 0; d < std::min(blocks, b + C); ++d)
-        if ((d < first || d >= last) && d % C < b % C) blockFlags_.waitDone(d);
-      const std::size_t rowBegin = b * rowsPerBlock, rowEnd = std::min(n, rowBegin + rowsPerBlock);
-      const auto jLimit = static_cast<std::uint32_t>(std::min(n, rowBegin + C * rowsPerBlock));
-      farPairs_[b].clear();
-      const PairKernelTally k = evaluatePairs(a, off[rowBegin], off[rowEnd], jLimit, farPairs_[b]);
-      contacts += k.contacts;
-      worst = std::max(worst, k.maxOverlapFraction);
-      blockContacts_[b] = k.contacts;
-      blockFlags_.markDone(b);
-    };
-    for (std::size_t colour = 0; colour < C; ++colour) {
-      const std::size_t start = first + (colour + C - first % C) % C;
-      for (std::size_t b = start; b < last; b += C)
-        if (b >= interiorBegin && b < interiorEnd) runBlock(b);
-      for (std::size_t b = start; b < last; b += C)
-        if (b < interiorBegin || b >= interiorEnd) runBlock(b);
-    }
+    threadTally_.assign(threads, PairKernelTally{});
   }
+  const std::size_t first = threadBlocks_[t], last = threadBlocks_[t + 1];
+  constexpr std::size_t C = c_pairBlockColours;
+  // A block within reach of another thread's run may wait for it; within each colour such
+  // blocks come after the interior ones, so that the other thread has a whole colour's work
+  // of slack to finish the lower colour it waits for.
+  const std::size_t interiorBegin = first + (C - 1), interiorEnd = last >= C - 1 ? last - (C - 1) : 0;
+  PairKernelTally tally;
+  auto runBlock = [&](std::size_t b) {
+    for (std::size_t d = b >= C - 1 ? b - (C - 1) : 0; d < std::min(p.blocks, b + C); ++d)
+      if ((d < first || d >= last) && d % C < b % C) blockFlags_.waitDone(d);
+    const std::size_t rowBegin = b * p.rowsPerBlock, rowEnd = std::min(p.n, rowBegin + p.rowsPerBlock);
+    const auto jLimit = static_cast<std::uint32_t>(std::min(p.n, rowBegin + C * p.rowsPerBlock));
+    farPairs_[b].clear();
+    const PairKernelTally k =
+        evaluatePairs(pairArgs_, p.offsets[rowBegin], p.offsets[rowEnd], jLimit, farPairs_[b]);
+    tally.contacts += k.contacts;
+    tally.maxOverlapFraction = std::max(tally.maxOverlapFraction, k.maxOverlapFraction);
+    blockContacts_[b] = k.contacts;
+    blockFlags_.markDone(b);
+  };
+  for (std::size_t colour = 0; colour < C; ++colour) {
+    const std::size_t start = first + (colour + C - first % C) % C;
+    for (std::size_t b = start; b < last; b += C)
+      if (b >= interiorBegin && b < interiorEnd) runBlock(b);
+    for (std::size_t b = start; b < last; b += C)
+      if (b < interiorBegin || b >= interiorEnd) runBlock(b);
+  }
+  threadTally_[t] = tally;
+}
+
+std::pair<std::size_t, std::size_t> ContactForces::rowsOfThread() const {
+  const auto t = static_cast<std::size_t>(omp_get_thread_num());
+  const PairPass& p = pass_;
+  return {std::min(p.n, threadBlocks_[t] * p.rowsPerBlock), std::min(p.n, threadBlocks_[t + 1] * p.rowsPerBlock)};
+}
+
+void ContactForces::waitForRows(std::size_t rowBegin, std::size_t rowEnd) const {
+  const PairPass& p = pass_;
+  if (rowBegin >= rowEnd) return;
+  const auto t = static_cast<std::size_t>(omp_get_thread_num());
+  constexpr std::size_t C = c_pairBlockColours;
+  const std::size_t firstBlock = rowBegin / p.rowsPerBlock, lastBlock = (rowEnd - 1) / p.rowsPerBlock;
+  // Block d reads and writes rows [dS, (d + C)S): those that reach [rowBegin, rowEnd).
+  for (std::size_t d = firstBlock >= C - 1 ? firstBlock - (C - 1) : 0; d <= lastBlock && d < p.blocks; ++d)
+    if (d < threadBlocks_[t] || d >= threadBlocks_[t + 1]) blockFlags_.waitDone(d);
+}
+
+ContactStats ContactForces::endPairs() {
+  ContactStats stats;
+  double worst = 0.0;
+  for (const PairKernelTally& k : threadTally_) {
+    stats.pairContacts += k.contacts;
+    worst = std::max(worst, k.maxOverlapFraction);
+  }
+  Vec3Array& force = *pass_.force;
+  Vec3Array& torque = *pass_.torque;
   std::uint64_t far = 0;
   for (const auto& block : farPairs_) {
     far += block.size();
@@ -147,9 +188,26 @@ void ContactForces::pairLoop(const ParticleState& s, NeighbourList& list, double
       torque.x[q.j] += q.tx; torque.y[q.j] += q.ty; torque.z[q.j] += q.tz;
     }
   }
-  stats.pairContacts = contacts;
   stats.farPairContacts = far;
   stats.maxOverlapFraction = worst;
+  return stats;
+}
+
+bool ContactForces::pairsStayInTheirBlocks(const ParticleState& s, const NeighbourList& list) {
+  const std::size_t n = s.size();
+  const std::size_t rowsPerBlock = s.pairBlockRows ? s.pairBlockRows : std::max<std::size_t>(n, 1);
+  if (list.builds() == inBlocksBuild_ && rowsPerBlock == inBlocksRows_) return inBlocks_;
+  // Partners are sorted within each row, so a row's last partner is its farthest.
+  const auto& off = list.offsets();
+  const auto& partner = list.partners();
+  bool inside = true;
+  for (std::size_t i = 0; inside && i + 1 < off.size(); ++i)
+    if (off[i + 1] > off[i])
+      inside = partner[off[i + 1] - 1] < (i / rowsPerBlock + c_pairBlockColours) * rowsPerBlock;
+  inBlocksBuild_ = list.builds();
+  inBlocksRows_ = rowsPerBlock;
+  inBlocks_ = inside;
+  return inside;
 }
 
 WallKernel ContactForces::wallKernel(const ParticleState& s, double dt) {
@@ -201,11 +259,11 @@ void ContactForces::walls(const ParticleState& s, double dt, Vec3Array& force, V
 
 ContactStats ContactForces::computePairs(const ParticleState& s, NeighbourList& list, double dt, Vec3Array& force,
                                          Vec3Array& torque) {
-  resize(s.size());
-  if (monodisperse_ < 0) monodisperse_ = monodisperse(s) ? 1 : 0;
-  ContactStats stats;
   const auto t0 = std::chrono::steady_clock::now();
-  pairLoop(s, list, dt, force, torque, stats);
+  beginPairs(s, list, dt, force, torque);
+#pragma omp parallel if (s.size() >= c_minParallelParticles)
+  pairsOfThread();
+  const ContactStats stats = endPairs();
   pairSeconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return stats;
 }

@@ -5,6 +5,8 @@
 #pragma once
 
 #include <cstdint>
+#include <utility>
+#include <vector>
 
 #include "simulate/dem/dem_config.h"
 #include "simulate/dem/neighbour_list.h"
@@ -48,6 +50,21 @@ class ContactForces {
                             Vec3Array& torque);
   WallKernel wallKernel(const ParticleState& s, double dt);
 
+  // computePairs in parts, for a caller that updates the rows in the same parallel region
+  // (DemSystem's AB3 pass): beginPairs (serial) prepares the blocks; every thread of the region
+  // calls pairsOfThread (its run of blocks, pair_schedule.h), then may take rowsOfThread() and,
+  // after waitForRows(begin, end), read and write those rows' state and forces: every other
+  // thread's block that reads or writes them is done. endPairs (serial, after the region) adds
+  // the far pairs and gives the stats. Updating rows before endPairs is right only where no pair
+  // reaches beyond its block's rows (pairsStayInTheirBlocks: there are then no far pairs).
+  void beginPairs(const ParticleState& s, NeighbourList& list, double dt, Vec3Array& force, Vec3Array& torque);
+  void pairsOfThread();
+  std::pair<std::size_t, std::size_t> rowsOfThread() const;
+  void waitForRows(std::size_t rowBegin, std::size_t rowEnd) const;
+  ContactStats endPairs();
+  // True if every pair of the list lies within the rows its block may write (cached per build).
+  bool pairsStayInTheirBlocks(const ParticleState& s, const NeighbourList& list);
+
   // Wall time spent in the pair loop and in the walls loop, s.
   double pairSeconds = 0.0, wallSeconds = 0.0;
 
@@ -60,8 +77,6 @@ class ContactForces {
   void resize(std::size_t n);
 
  private:
-  void pairLoop(const ParticleState& s, NeighbourList& list, double dt, Vec3Array& force, Vec3Array& torque,
-                ContactStats& stats);
   void walls(const ParticleState& s, double dt, Vec3Array& force, Vec3Array& torque, ContactStats& stats);
 
   DemConfig config_;
@@ -75,6 +90,18 @@ class ContactForces {
   std::vector<double> blockCostPrefix_;
   BlockFlags blockFlags_;
   std::vector<std::size_t> threadBlocks_;
+  std::vector<PairKernelTally> threadTally_;
+  // The current pass (beginPairs .. endPairs).
+  struct PairPass {
+    std::size_t n = 0, rowsPerBlock = 1, blocks = 0;
+    const std::uint32_t* offsets = nullptr;
+    Vec3Array *force = nullptr, *torque = nullptr;
+  } pass_;
+  PairKernelArgs pairArgs_{};
+  // pairsStayInTheirBlocks of the list build inBlocksBuild_ with blocks of inBlocksRows_ rows.
+  std::uint64_t inBlocksBuild_ = ~std::uint64_t{0};
+  std::size_t inBlocksRows_ = 0;
+  bool inBlocks_ = false;
 };
 
 }  // namespace fbmr::dem

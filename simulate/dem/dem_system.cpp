@@ -9,6 +9,8 @@
 #include <span>
 #include <string>
 
+#include <omp.h>
+
 #include "common/errors.h"
 #include "common/format.h"
 #include "simulate/dem/contact_time_step.h"
@@ -172,8 +174,15 @@ void DemSystem::computeForces() {
   if (rebuild) list_.build(state_);
   timings_.external_s += seconds(t0, t1);
   timings_.neighbour_s += seconds(t1, Clock::now());
+  // AB3 with contacts: the walls are in integrateAb3's pass, and so are the pairs themselves
+  // where no pair reaches beyond its block (ContactForces::beginPairs): each thread then updates
+  // its rows as soon as the blocks that touch them are done, with no barrier between.
+  fusedPairs_ = false;
   if (!config_.contacts) lastStats_ = {};
-  else if (ab3) lastStats_ = contacts_.computePairs(state_, list_, config_.timeStep_s, force_, torque_);  // walls: integrateAb3
+  else if (ab3 && contacts_.pairsStayInTheirBlocks(state_, list_)) {
+    contacts_.beginPairs(state_, list_, config_.timeStep_s, force_, torque_);
+    fusedPairs_ = true;
+  } else if (ab3) lastStats_ = contacts_.computePairs(state_, list_, config_.timeStep_s, force_, torque_);
   else lastStats_ = contacts_.compute(state_, list_, config_.timeStep_s, force_, torque_);
 }
 
@@ -229,9 +238,24 @@ void DemSystem::integrateAb3() {
   chunkWalls_.assign(chunks, WallTally{});
   chunkExternal_.assign(chunks, Vec{0.0, 0.0, 0.0});
   const double big = std::numeric_limits<double>::max();
-#pragma omp parallel for if (n >= c_minParallelParticles) schedule(static) reduction(min : escaped) \
-    reduction(| : rebuild)
-  for (std::size_t c = 0; c < chunks; ++c) {
+  const bool fused = fusedPairs_;
+  double pairPhase_s = 0.0;
+#pragma omp parallel if (n >= c_minParallelParticles) reduction(min : escaped) reduction(| : rebuild)
+  {
+  // This thread's chunks: those that start in its run of pair blocks (fused), else an even share.
+  const auto threads = static_cast<std::size_t>(omp_get_num_threads());
+  const auto t = static_cast<std::size_t>(omp_get_thread_num());
+  std::size_t firstChunk = t * chunks / threads, endChunk = (t + 1) * chunks / threads;
+  if (fused) {
+    const auto p0 = Clock::now();
+    contacts_.pairsOfThread();
+    const auto [rowBegin, rowEnd] = contacts_.rowsOfThread();
+    firstChunk = (rowBegin + chunk - 1) / chunk;
+    endChunk = (rowEnd + chunk - 1) / chunk;
+    if (t == 0) pairPhase_s = seconds(p0, Clock::now());
+    contacts_.waitForRows(firstChunk * chunk, std::min(n, endChunk * chunk));
+  }
+  for (std::size_t c = firstChunk; c < endChunk; ++c) {
     const std::size_t begin = c * chunk, end = std::min(n, begin + chunk);
     if (walls) {  // (without contacts there are no pair torques to scale either)
       WallTally tally;
@@ -281,6 +305,12 @@ void DemSystem::integrateAb3() {
     }
     if (bad) escaped = std::min(escaped, firstEscapedRow(s, config_, begin, end));
     rebuild |= moved;
+  }
+  }
+  if (fused) {
+    lastStats_ = contacts_.endPairs();
+    contacts_.pairSeconds += pairPhase_s;
+    timings_.integrate_s -= pairPhase_s;  // (step() times the whole pass as integration)
   }
   s.vel1.swap(s.vel2);
   s.accel1.swap(s.accel2);

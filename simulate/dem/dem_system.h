@@ -128,6 +128,8 @@ class DemSystem {
   // whether the list must be rebuilt before the next forces (valid while rebuildKnown_), whether
   // force_ and torque_ already hold zeros, and the first escaped row (size() if none).
   bool rebuildKnown_ = false, rebuildDue_ = false, forcesZero_ = false;
+  // Set by computeForces where the AB3 pass runs the pair blocks itself (ContactForces::beginPairs).
+  bool fusedPairs_ = false;
   std::uint64_t rowSorts_ = 0;
   std::size_t escapedRow_ = 0;
 };

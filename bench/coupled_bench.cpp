@@ -47,12 +47,12 @@ int main(int argc, char** argv) {
     const Scene scene = Scene::load(scenePath);
     if (!scene.hasTable("fluid")) throw InputError(scenePath + ": coupled_bench needs a scene with [fluid]");
     const DemConfig config = DemConfig::fromScene(scene);
-    std::vector<double> fluidState;
+    bool resume = false;  // a coupled run's checkpoint (else a state file or recording)
     try {
-      fluidState = readCheckpointFluidState(bed);
-    } catch (const IoError&) {  // a state file or recording, not a checkpoint
+      h5::Handle f = h5::openForReading(bed);
+      resume = h5::exists(f.get(), std::string("checkpoint/") + c_checkpointPartGroup);
+    } catch (const IoError&) {
     }
-    const bool resume = !fluidState.empty();
     const ParticleState start =
         resume ? readCheckpointState(bed, config.density_kg_m3) : readInitialState(bed, config.density_kg_m3);
     omp_set_num_threads(threads);
@@ -66,7 +66,7 @@ int main(int argc, char** argv) {
         if (coupled) {
           gas = std::make_unique<coupling::FluidCoupling>(scene, config.timeStep_s);
           sys.addExternalForce(gas.get());
-          if (resume) gas->restoreState(fluidState);
+          if (resume) restoreCheckpointPart(bed, gas.get());
         }
         sys.run(20);  // warm-up: first list build, AB3 start-up, first voidage
         const coupling::CouplingTimings before = gas ? gas->timings() : coupling::CouplingTimings{};

@@ -4,6 +4,7 @@ add_library(fbmr_common
   checkpoint_file.cpp
   checksum.cpp
   h5.cpp
+  h5_rows.cpp
   map_file.cpp
   map_grid.cpp
   message.cpp

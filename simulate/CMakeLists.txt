@@ -44,9 +44,12 @@ add_library(fbmr_fluid
   fluid/drag/register_drag_laws.cpp
   fluid/gas_config.cpp
   fluid/gas_faces.cpp
+  fluid/gas_fluxes.cpp
   fluid/gas_properties.cpp
   fluid/gas_solver.cpp
+  fluid/gas_state.cpp
   fluid/least_squares_stencils.cpp
+  fluid/outlet_boundary.cpp
   fluid/voidage.cpp
   fluid/voidage_grid.cpp
 )
@@ -54,6 +57,6 @@ target_link_libraries(fbmr_fluid PUBLIC fbmr_common PRIVATE OpenMP::OpenMP_CXX E
 fbmr_warnings(fbmr_fluid)
 
 # Two-way gas-particle coupling (issue 5): the gas solver as a DEM external force.
-add_library(fbmr_coupling coupling/fluid_coupling.cpp)
+add_library(fbmr_coupling coupling/drag_exchange.cpp coupling/fluid_coupling.cpp coupling/fluid_coupling_checkpoint.cpp)
 target_link_libraries(fbmr_coupling PUBLIC fbmr_dem fbmr_fluid PRIVATE OpenMP::OpenMP_CXX)
 fbmr_warnings(fbmr_coupling)

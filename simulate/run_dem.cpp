@@ -206,16 +206,10 @@ void runDem(StageEnv& env, const Scene& scene) {
   if (!restartPath.empty()) {
     const std::string& path = restartPath;
     restoreCheckpoint(path, sys);
-    const std::vector<double> fluidState = readCheckpointFluidState(path);
-    if (gas && fluidState.empty())
-      throw IoError(path + ": checkpoint of a DEM-only run (no /checkpoint/fluid_state), but the scene has [fluid]");
-    if (!gas && !fluidState.empty())
-      throw IoError(path + ": checkpoint of a coupled run (it has /checkpoint/fluid_state), but the scene has no [fluid]");
-    if (gas) gas->restoreState(fluidState);
+    restoreCheckpointPart(path, gas.get());
   }
   checkAndLogContactModel(env, config, sys.state());
   if (gas) logGasModel(env, *gas);
-  auto fluidState = [&]() { return gas ? gas->saveState() : std::vector<double>{}; };
 
   OutputSchedule schedule = OutputSchedule::fromScene(scene);
   auto out = openStageOutputs(env, scene);
@@ -249,7 +243,7 @@ void runDem(StageEnv& env, const Scene& scene) {
   std::uint64_t firstEventStep = ~std::uint64_t{0};
   StreamPosition beforeStepEvents = out->stream.position();
   auto checkpoint = [&](const StreamPosition& next) {
-    writeState(checkpointPath, sys.state(), scene, env.provenance(), &sys, fluidState(), &next);
+    writeState(checkpointPath, sys.state(), scene, env.provenance(), &sys, gas.get(), &next);
   };
   auto advanceTo = [&](std::uint64_t target) {
     while (sys.state().step < target) {
@@ -355,7 +349,7 @@ void runDem(StageEnv& env, const Scene& scene) {
   out->stream.finish(EndStatus::complete, "");
   if (!checkpointPath.empty()) {
     const StreamPosition end = firstEventStep == sys.state().step ? beforeStepEvents : out->stream.position();
-    writeState(checkpointPath, sys.state(), scene, env.provenance(), &sys, fluidState(), &end);
+    writeState(checkpointPath, sys.state(), scene, env.provenance(), &sys, gas.get(), &end);
   }
   const double wall = progress.elapsed_s();
   progress.finish(static_cast<double>(sys.state().step - firstStep));

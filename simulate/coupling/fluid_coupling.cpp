@@ -17,10 +17,6 @@
 namespace fbmr::coupling {
 namespace {
 
-// The first value of a saved coupling state: its layout (negative, so no older checkpoint, which
-// began with a gas density, has it). 2: the gas's drag response and the force handing it on.
-constexpr double c_checkpointLayout = -2.0;
-
 // Explicit-step limit of docs/physics.md 6.3 (hazard 17; hazard 16's is fluid::c_maxAcousticCourant).
 constexpr double c_maxDragRelaxation = 0.54;  // dt beta / (eps rho_g): AB3 real-axis limit 6/11
 
@@ -31,6 +27,7 @@ double since(Clock::time_point t0) { return std::chrono::duration<double>(Clock:
 
 FluidCoupling::FluidCoupling(const Scene& scene, double particleTimeStep_s)
     : grid_(std::make_unique<fluid::CylindricalGrid>(fluid::CylindricalGrid::fromScene(scene))),
+      exchange_(grid_->cellCount()),
       voidage_(*grid_, fluid::VoidageOptions::fromScene(scene)) {
   stepsPerGasStep_ = static_cast<int>(scene.getInt("fluid.steps_per_particle_step"));
   // The refresh happens on gas steps: an interval shorter than the gas step means every gas step.
@@ -46,9 +43,6 @@ FluidCoupling::FluidCoupling(const Scene& scene, double particleTimeStep_s)
   dragVoidageMin_ = scene.getDouble("fluid.drag_voidage_min");
   voidageErrorBelow_ = scene.getDouble("fluid.voidage_error_below");
   const std::size_t cells = grid_->cellCount();
-  cellFx_.assign(cells, 0.0);
-  cellFy_.assign(cells, 0.0);
-  cellFz_.assign(cells, 0.0);
   epsRamp_.assign(cells, 1.0);
   particleTimeStep_s_ = particleTimeStep_s;
   if (dragResponds()) cellFactor_.assign(cells, 0.0), cellReturn_.assign(3 * cells, 0.0);
@@ -77,7 +71,7 @@ void FluidCoupling::checkStartUp(const Scene& scene, double particleTimeStep_s) 
   fluid::DragInput in{d, eps, eps * uMax, rho, viscosity_pa_s_};
   const double beta = fluid::momentumExchange_kg_m3_s(law_->coefficient, in);
   // The gas's drag is explicit over each gas step: the held force's linear response to the gas
-  // velocity (GasSolver::startDragResponse) follows it from step to step however long the coupling
+  // velocity (DragExchange) follows it from step to step however long the coupling
   // interval. (Without that response a force held over the interval made the relaxation explicit
   // over the whole interval: measured on a dense held bed, eps = 0.27, the gas diverged from
   // 0.55 on, K = 34 at gas every 2 steps, as this bound says.)
@@ -109,23 +103,23 @@ void FluidCoupling::spreadDrag(bool withFactor) {
   // S_p,c V_c = sum_i w_ic F_d,i with the weights that gave the voidage and the interpolation, so
   // that sum_c = sum_i to round-off (hazard 12); held, with the particles' forces, to the next
   // refresh. With the drag's response (withFactor), K_c = sum_i w_ic k_i in the same pass.
-  const std::size_t n = dragForce_.size(), cells = cellFx_.size();
+  auto& [cellFx, cellFy, cellFz] = exchange_.heldForce();
+  const std::size_t n = dragForce_.size(), cells = cellFx.size();
   const auto& d = dragForce_;
   std::array<double, 3> particleSum{};
   if (withFactor) {
     const std::array<double, 4> sum = fluid::spreadInBlocks<4>(
         voidage_, cells, [&](std::size_t i) { return std::array<double, 4>{d.x[i], d.y[i], d.z[i], dragFactor_[i]}; },
-        {cellFx_.data(), cellFy_.data(), cellFz_.data(), cellFactor_.data()}, spreadScratch_);
+        {cellFx.data(), cellFy.data(), cellFz.data(), cellFactor_.data()}, spreadScratch_);
     particleSum = {sum[0], sum[1], sum[2]};
   } else {
     particleSum = fluid::spreadInBlocks<3>(
         voidage_, cells, [&](std::size_t i) { return std::array<double, 3>{d.x[i], d.y[i], d.z[i]}; },
-        {cellFx_.data(), cellFy_.data(), cellFz_.data()}, spreadScratch_);
+        {cellFx.data(), cellFy.data(), cellFz.data()}, spreadScratch_);
   }
   double cellSumX = 0.0, cellSumY = 0.0, cellSumZ = 0.0, pressureSum = 0.0;
-  for (std::size_t c = 0; c < cells; ++c) cellSumX += cellFx_[c], cellSumY += cellFy_[c], cellSumZ += cellFz_[c];
+  for (std::size_t c = 0; c < cells; ++c) cellSumX += cellFx[c], cellSumY += cellFy[c], cellSumZ += cellFz[c];
   for (std::size_t i = 0; i < n; ++i) pressureSum += pressureForce_.z[i];
-  gas_->setParticleForce(cellFx_, cellFy_, cellFz_);
   diag_.dragForceZ_N = particleSum[2];
   diag_.pressureForceZ_N = pressureSum;
   diag_.momentumExchangeResidual_N = std::max({std::abs(cellSumZ - particleSum[2]), std::abs(cellSumX - particleSum[0]),
@@ -136,8 +130,8 @@ void FluidCoupling::returnResponseImpulse(std::size_t n) {
   // What the gas's drag response gave over the last interval, J_c, goes to the particles of each
   // cell now in proportion to their drag factors, as a force held over this interval:
   // C_i = k_i sum_c w_ic J_c / (K_c T), so that sum_i C_i T = sum_c J_c over the cells with K_c > 0
-  // (the others keep theirs until particles arrive, startDragResponse).
-  const auto& J = gas_->responseImpulse();
+  // (the others keep theirs until particles arrive, DragExchange::startResponse).
+  const auto& J = exchange_.responseImpulse();
   const bool anyImpulse = !J[0].empty();  // (none before the first response)
   const double interval_s = refreshInterval_ * particleTimeStep_s_;
   const std::size_t cells = cellFactor_.size();
@@ -164,12 +158,20 @@ void FluidCoupling::returnResponseImpulse(std::size_t n) {
     heldForce_.z[i] += correctionForce_.z[i];
   }
   diag_.returnedImpulseZ_Ns = returnedZ;
-  gas_->startDragResponse(cellFactor_);
+  gas_->updatePrimitivesIfStale();  // u_c,0: the velocity of this state
+  exchange_.startResponse(cellFactor_, *gas_);
 }
 
 void FluidCoupling::refresh(const dem::ParticleState& s) {
-  const std::size_t n = s.size();
   auto t0 = Clock::now();
+  const std::vector<double> eps = refreshVoidage(s);
+  timings_.voidage_s += since(t0);
+  t0 = Clock::now();
+  interpolateDrag(s, eps);
+  timings_.interpolateDrag_s += since(t0);
+}
+
+std::vector<double> FluidCoupling::refreshVoidage(const dem::ParticleState& s) {
   voidage_.update({s.position.x, s.position.y, s.position.z, s.radius});
   refreshPosition_ = s.position;  // so that a restart can rebuild these weights exactly
   diag_.voidage = voidage_.stats(dragVoidageMin_);
@@ -197,8 +199,11 @@ void FluidCoupling::refresh(const dem::ParticleState& s) {
     epsNext_ = eps;
   }
   applyVoidage(0);
-  timings_.voidage_s += since(t0);
-  t0 = Clock::now();
+  return eps;
+}
+
+void FluidCoupling::interpolateDrag(const dem::ParticleState& s, const std::vector<double>& eps) {
+  const std::size_t n = s.size();
   dragForce_.resize(n);
   pressureForce_.resize(n);
   heldForce_.resize(n);
@@ -261,7 +266,6 @@ void FluidCoupling::refresh(const dem::ParticleState& s) {
   diag_.dragVoidageClips += clips;
   spreadDrag(respond);
   if (respond) returnResponseImpulse(n);
-  timings_.interpolateDrag_s += since(t0);
 }
 
 void FluidCoupling::addForces(const dem::ParticleState& s, dem::Vec3Array& force) {
@@ -291,7 +295,8 @@ void FluidCoupling::addForces(const dem::ParticleState& s, dem::Vec3Array& force
   }
   if (!gasStep) return;
   const auto t0 = Clock::now();
-  gas_->step();  // with the held source S_p,c (spreadDrag)
+  gas_->updatePrimitivesIfStale();  // (the velocity the drag's response reads)
+  gas_->step(exchange_.forceForStep(*gas_));  // the held source S_p,c (spreadDrag), with its response
   fluid::checkAcousticCourant(*gas_, *grid_, s.time_s);
   timings_.gas_s += since(t0);
   ++diag_.gasSteps;
@@ -299,84 +304,6 @@ void FluidCoupling::addForces(const dem::ParticleState& s, dem::Vec3Array& force
   const fluid::GasConfig& gc = gas_->config();
   diag_.bedPressureDrop_pa = g.bottomPressure_pa - g.topPressure_pa -
                              gc.gas.initialDensity_kg_m3() * gc.gravity_m_s2 * grid_->height_m();
-}
-
-std::vector<double> FluidCoupling::saveState() const {
-  std::vector<double> out{c_checkpointLayout};
-  const std::vector<double> gas = gas_->saveState();
-  out.insert(out.end(), gas.begin(), gas.end());
-  out.push_back(static_cast<double>(calls_));
-  out.push_back(static_cast<double>(diag_.dragVoidageClips));
-  out.push_back(static_cast<double>(heldForce_.size()));
-  for (const auto* v : {&dragForce_.x, &dragForce_.y, &dragForce_.z, &pressureForce_.x, &pressureForce_.y, &pressureForce_.z})
-    out.insert(out.end(), v->begin(), v->end());
-  // The force handing on the drag response's impulse (zeros without the response).
-  for (const auto* v : {&correctionForce_.x, &correctionForce_.y, &correctionForce_.z}) {
-    out.insert(out.end(), v->begin(), v->end());
-    out.insert(out.end(), heldForce_.size() - v->size(), 0.0);
-  }
-  out.push_back(static_cast<double>(epsNext_.size()));
-  out.insert(out.end(), epsPrevious_.begin(), epsPrevious_.end());
-  out.insert(out.end(), epsNext_.begin(), epsNext_.end());
-  for (const auto* v : {&refreshPosition_.x, &refreshPosition_.y, &refreshPosition_.z}) out.insert(out.end(), v->begin(), v->end());
-  return out;
-}
-
-void FluidCoupling::restoreState(std::span<const double> saved) {
-  // Layout: tag, gas state, calls, clips, n, the held drag, pressure-gradient and response-return
-  // forces (9 arrays of n), the voidage ramp (cells, then 2 x cells), the refresh positions (3 arrays
-  // of n). The gas part's length is fixed by the grid.
-  // The first value names the layout: the parts' lengths follow from the grid and the particle
-  // count, so a checkpoint of another layout would otherwise be read as garbage of the right size.
-  if (saved.empty() || saved[0] != c_checkpointLayout)
-    throw IoError("fluid checkpoint: layout tag " + (saved.empty() ? std::string("missing") : formatted("%g", saved[0])) +
-                  ", this version reads layout " + formatted("%g", c_checkpointLayout) +
-                  " (a checkpoint of another version of the coupling: rerun from its particle state)");
-  const std::size_t gasSize = gas_->saveState().size();
-  if (saved.size() < 1 + gasSize + 3) throw IoError("fluid checkpoint: " + std::to_string(saved.size()) +
-                                                    " values, fewer than the gas state of this grid needs");
-  gas_->restoreState(saved.subspan(1, gasSize));
-  std::size_t pos = 1 + gasSize;
-  calls_ = static_cast<std::uint64_t>(saved[pos++]);
-  diag_.dragVoidageClips = static_cast<std::uint64_t>(saved[pos++]);
-  const auto n = static_cast<std::size_t>(saved[pos++]);
-  const std::size_t cells = grid_->cellCount();
-  const std::size_t rampCells = saved.size() > pos + 9 * n ? static_cast<std::size_t>(saved[pos + 9 * n]) : 0;
-  if (saved.size() != pos + 12 * n + 1 + 2 * rampCells || (rampCells != 0 && rampCells != cells))
-    throw IoError("fluid checkpoint: per-particle part has " + std::to_string(saved.size() - pos) +
-                  " values, expected 12 x " + std::to_string(n) + " + 1 + 2 x " + std::to_string(cells) +
-                  " (cut short, or written by another version?)");
-  dragForce_.resize(n);
-  pressureForce_.resize(n);
-  heldForce_.resize(n);
-  correctionForce_.resize(n);
-  for (auto* v : {&dragForce_.x, &dragForce_.y, &dragForce_.z, &pressureForce_.x, &pressureForce_.y, &pressureForce_.z,
-                  &correctionForce_.x, &correctionForce_.y, &correctionForce_.z}) {
-    v->assign(saved.begin() + static_cast<std::ptrdiff_t>(pos), saved.begin() + static_cast<std::ptrdiff_t>(pos + n));
-    pos += n;
-  }
-  ++pos;
-  epsPrevious_.assign(saved.begin() + static_cast<std::ptrdiff_t>(pos), saved.begin() + static_cast<std::ptrdiff_t>(pos + rampCells));
-  pos += rampCells;
-  epsNext_.assign(saved.begin() + static_cast<std::ptrdiff_t>(pos), saved.begin() + static_cast<std::ptrdiff_t>(pos + rampCells));
-  pos += rampCells;
-  for (auto* v : {&refreshPosition_.x, &refreshPosition_.y, &refreshPosition_.z}) {
-    v->assign(saved.begin() + static_cast<std::ptrdiff_t>(pos), saved.begin() + static_cast<std::ptrdiff_t>(pos + n));
-    pos += n;
-  }
-  for (std::size_t i = 0; i < n; ++i) {  // (the same sums as at the refresh: the same bits)
-    heldForce_.x[i] = dragForce_.x[i] + pressureForce_.x[i];
-    heldForce_.y[i] = dragForce_.y[i] + pressureForce_.y[i];
-    heldForce_.z[i] = dragForce_.z[i] + pressureForce_.z[i];
-    if (!dragResponds()) continue;
-    heldForce_.x[i] += correctionForce_.x[i];
-    heldForce_.y[i] += correctionForce_.y[i];
-    heldForce_.z[i] += correctionForce_.z[i];
-  }
-  if (!dragResponds()) correctionForce_ = {};
-  // The weights, and the gas's share of the drag, are rebuilt from the refresh positions at the
-  // next addForces.
-  weightsFromCheckpoint_ = true;
 }
 
 }  // namespace fbmr::coupling

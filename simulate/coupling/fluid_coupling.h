@@ -16,7 +16,7 @@
 //
 // When the interval spans several gas steps, the gas's source is not quite constant: it follows
 // the gas's own velocity, S_p,c(t) = S_p,c + K_c (u_c(t) - u_c(t_refresh)) with K_c = sum_i w_ic k_i
-// (GasSolver::startDragResponse), so that the gas's drag relaxation (~0.1 ms in a dense bed) stays
+// (the drag exchange, drag_exchange.h), so that the gas's drag relaxation (~0.1 ms in a dense bed) stays
 // explicit over one gas step and not over the whole interval (hazard 17: a constant source over
 // the interval diverged on a dense bed from dt beta / (eps rho_g) = 0.55 over the interval on, K = 34
 // here). The impulse this response gives, J_c, goes to the particles over the next interval as a
@@ -35,6 +35,8 @@
 #include <memory>
 #include <vector>
 
+#include "simulate/coupling/drag_exchange.h"
+#include "simulate/dem/checkpoint_part.h"
 #include "simulate/dem/external_force.h"
 #include "simulate/fluid/drag/drag_registry.h"
 #include "simulate/fluid/gas_solver.h"
@@ -66,7 +68,9 @@ struct CouplingTimings {
   double voidage_s = 0, interpolateDrag_s = 0, gas_s = 0;
 };
 
-class FluidCoupling : public dem::ExternalForce {
+// A checkpoint holds the coupling's state in /checkpoint/coupling, the gas's in its subgroup gas
+// (with the outlet's in gas/outlet) and the drag exchange's in drag_exchange (docs/formats.md).
+class FluidCoupling : public dem::ExternalForce, public dem::CheckpointPart {
  public:
   // From the scene's [fluid] (and [gravity]) tables; particleTimeStep_s is the DEM step.
   FluidCoupling(const Scene& scene, double particleTimeStep_s);
@@ -84,30 +88,31 @@ class FluidCoupling : public dem::ExternalForce {
 
   const fluid::CylindricalGrid& grid() const noexcept { return *grid_; }
   const fluid::GasSolver& gas() const noexcept { return *gas_; }
-  fluid::GasSolver& mutableGas() noexcept { return *gas_; }
+  const DragExchange& dragExchange() const noexcept { return exchange_; }
   const fluid::VoidageField& voidage() const noexcept { return voidage_; }
   const CouplingDiagnostics& diagnostics() const noexcept { return diag_; }
   const CouplingTimings& timings() const noexcept { return timings_; }
   int particleStepsPerGasStep() const noexcept { return stepsPerGasStep_; }
   const fluid::DragLaw& dragLaw() const noexcept { return *law_; }
 
-  // Per-particle pressure-gradient force of the last refresh (N), rows as in the state.
-  const dem::Vec3Array& pressureForce() const noexcept { return pressureForce_; }
-  // The per-cell force sum_i w_ic F_d,i given to the gas at the last refresh (N).
-  const std::vector<double>& cellForceZ() const noexcept { return cellFz_; }
+  // Per-particle drag F_d,i of the last refresh (N), rows as in the state.
+  const dem::Vec3Array& dragForce() const noexcept { return dragForce_; }
 
-  // Checkpoint contents: the gas state and the forces held between refreshes.
-  std::vector<double> saveState() const;
-  void restoreState(std::span<const double> saved);
+  void saveCheckpoint(hid_t group) const override;
+  void restoreCheckpoint(hid_t group, const std::string& file) override;
 
  private:
-  void refresh(const dem::ParticleState& state);  // steps 1-3 above
+  void refresh(const dem::ParticleState& state);  // steps 1-4 above
+  // Step 1: the cell voidages (checked, capped at 1), given to the gas (the ramp's next end).
+  std::vector<double> refreshVoidage(const dem::ParticleState& state);
+  // Steps 2-4: the fields at each particle, its drag and pressure-gradient force, their spread.
+  void interpolateDrag(const dem::ParticleState& state, const std::vector<double>& eps);
   void applyVoidage(int stepsSinceRefresh);        // the gas's voidage at this step (ramp)
   // cellF* = sum_i w_ic F_d,i of the held drag, given to the gas, and the momentum diagnostics;
   // withFactor: also cellFactor_ = K_c = sum_i w_ic k_i.
   void spreadDrag(bool withFactor);
   // The gas's drag response of the last interval to the particles (correctionForce_, added to
-  // heldForce_), and the response restarted from this refresh (GasSolver::startDragResponse).
+  // heldForce_), and the response restarted from this refresh (DragExchange::startResponse).
   void returnResponseImpulse(std::size_t particles);
   // Whether the gas's drag follows its own velocity between refreshes: only when it takes more than
   // one step per refresh (otherwise every gas step refreshes, and the response would be zero).
@@ -116,6 +121,7 @@ class FluidCoupling : public dem::ExternalForce {
 
   std::unique_ptr<fluid::CylindricalGrid> grid_;
   std::unique_ptr<fluid::GasSolver> gas_;
+  DragExchange exchange_;  // the held per-cell force on the gas and its response
   fluid::VoidageField voidage_;
   const fluid::DragLaw* law_ = nullptr;
   double viscosity_pa_s_ = 0.0, dragVoidageMin_ = 0.3, voidageErrorBelow_ = 0.2;
@@ -139,7 +145,6 @@ class FluidCoupling : public dem::ExternalForce {
   dem::Vec3Array correctionForce_;
   double particleTimeStep_s_ = 0.0;
   bool deferred_ = false;  // a DemSystem's integrator adds heldForce_
-  std::vector<double> cellFx_, cellFy_, cellFz_;  // sum_i w_ic F_d,i, held for the gas (N)
   CouplingDiagnostics diag_;
   CouplingTimings timings_;
 };

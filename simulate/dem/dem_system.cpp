@@ -11,6 +11,7 @@
 
 #include "common/errors.h"
 #include "common/format.h"
+#include "simulate/ab3.h"
 #include "simulate/dem/contact_time_step.h"
 
 namespace fbmr::dem {
@@ -189,10 +190,8 @@ void DemSystem::integrateAb3() {
   ParticleState& s = state_;
   const std::size_t n = s.size();
   const double h = config_.timeStep_s, g = config_.gravity_m_s2;
-  double c0, c1, c2;
-  if (s.historyDepth == 0) { c0 = 1.0; c1 = 0.0; c2 = 0.0; }
-  else if (s.historyDepth == 1) { c0 = 1.5; c1 = -0.5; c2 = 0.0; }
-  else { c0 = 23.0 / 12.0; c1 = -16.0 / 12.0; c2 = 5.0 / 12.0; }
+  const Ab3Coefficients ab3 = ab3Coefficients(s.historyDepth);
+  const double c0 = ab3.c0, c1 = ab3.c1, c2 = ab3.c2;
   const bool walls = config_.contacts;
   const WallKernel wall = contacts_.wallKernel(s, h);
   const double Rw = config_.bedRadius_m, H = config_.domainHeight_m;

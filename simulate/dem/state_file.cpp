@@ -3,6 +3,7 @@
 #include "common/checkpoint_file.h"
 #include "common/errors.h"
 #include "common/h5.h"
+#include "common/h5_rows.h"
 #include "common/provenance.h"
 #include "common/scene.h"
 #include "common/snapshot_file.h"
@@ -14,34 +15,18 @@ namespace {
 const char* const c_wallNames[wallCount] = {"cylinder", "plate", "lid"};
 
 void writeVec(hid_t g, const std::string& name, const Vec3Array& a, const std::string& units) {
-  const std::size_t n = a.size();
-  std::vector<double> buf(3 * n);
-  for (std::size_t i = 0; i < n; ++i) {
-    buf[3 * i] = a.x[i];
-    buf[3 * i + 1] = a.y[i];
-    buf[3 * i + 2] = a.z[i];
-  }
-  h5::writeDoubles(g, name, {n, 3}, buf.data(), units);
+  h5::writeRows3(g, name, a.x, a.y, a.z, units);
 }
 
 Vec3Array readVec(hid_t g, const std::string& name, std::size_t n, const std::string& path) {
-  const auto shape = h5::shapeOf(g, name, path);
-  if (shape != std::vector<hsize_t>{n, 3})
-    throw IoError(path + ": dataset '" + name + "' is not (" + std::to_string(n) + ", 3)");
-  const auto buf = h5::readDoubles(g, name, path);
   Vec3Array a;
-  a.resize(n);
-  for (std::size_t i = 0; i < n; ++i) {
-    a.x[i] = buf[3 * i];
-    a.y[i] = buf[3 * i + 1];
-    a.z[i] = buf[3 * i + 2];
-  }
+  h5::readRows3(g, name, n, path, a.x, a.y, a.z);
   return a;
 }
 
 // Dimension scales (docs/formats.md, "Dimensions"): a state file's per-particle datasets run over
 // the simulation's rows (`row`, 0..N-1; /state/id names the particle of each row), the contact
-// springs over `pair`, 3-vectors over `component`, the fluid state over `entry`.
+// springs over `pair`, 3-vectors over `component` (the coupled part labels its own).
 void labelRows(hid_t group, std::size_t rows, const std::vector<std::string>& scalars,
                const std::vector<std::string>& vectors) {
   h5::writeIndexScale(group, "row", rows);
@@ -51,7 +36,7 @@ void labelRows(hid_t group, std::size_t rows, const std::vector<std::string>& sc
   for (const auto& name : vectors) h5::attachDimensionScales(group, name, {"row", "component"});
 }
 
-void labelCheckpoint(hid_t g, std::size_t rows, std::size_t pairs, std::size_t fluidEntries) {
+void labelCheckpoint(hid_t g, std::size_t rows, std::size_t pairs) {
   std::vector<std::string> vectors{"accel1", "accel2", "vel1", "vel2", "alpha1", "alpha2"};
   for (int w = 0; w < wallCount; ++w) vectors.push_back(std::string("wall_spring_") + c_wallNames[w]);
   labelRows(g, rows, {}, vectors);
@@ -59,9 +44,6 @@ void labelCheckpoint(hid_t g, std::size_t rows, std::size_t pairs, std::size_t f
   h5::attachDimensionScales(g, "pair_i", {"pair"});
   h5::attachDimensionScales(g, "pair_j", {"pair"});
   h5::attachDimensionScales(g, "pair_spring", {"pair", "component"});
-  if (fluidEntries == 0) return;
-  h5::writeIndexScale(g, "entry", fluidEntries);
-  h5::attachDimensionScales(g, "fluid_state", {"entry"});
 }
 
 h5::Handle openState(const std::string& path) { return h5::openFormatted(path, c_stateFormat); }
@@ -121,13 +103,13 @@ ParticleState readRecordingLastFrame(const std::string& path, double density) {
 }  // namespace
 
 void writeState(const std::string& path, const ParticleState& s, const Scene& scene, const Provenance& provenance,
-                const DemSystem* system, std::span<const double> fluidState, const StreamPosition* stream) {
+                const DemSystem* system, const CheckpointPart* coupled, const StreamPosition* stream) {
   h5::OutputFile out(path);
-  writeState(out, s, scene, provenance, system, fluidState, stream);
+  writeState(out, s, scene, provenance, system, coupled, stream);
 }
 
 void writeState(h5::OutputFile& out, const ParticleState& s, const Scene& scene, const Provenance& provenance,
-                const DemSystem* system, std::span<const double> fluidState, const StreamPosition* stream) {
+                const DemSystem* system, const CheckpointPart* coupled, const StreamPosition* stream) {
   const hid_t root = out.root();
   h5::writeFormat(root, c_stateFormat);
   h5::writeAttribute(root, "time_s", s.time_s);
@@ -175,8 +157,8 @@ void writeState(h5::OutputFile& out, const ParticleState& s, const Scene& scene,
     const auto& contacts = system->contacts();
     for (int w = 0; w < wallCount; ++w)
       writeVec(g, std::string("wall_spring_") + c_wallNames[w], contacts.wallSpring[w], "m");
-    if (!fluidState.empty()) h5::writeDoubles(g, "fluid_state", {fluidState.size()}, fluidState.data(), "mixed");
-    labelCheckpoint(g, s.size(), springs.size(), fluidState.size());
+    labelCheckpoint(g, s.size(), springs.size());
+    if (coupled) coupled->saveCheckpoint(h5::createGroup(g, c_checkpointPartGroup).get());
   }
   if (stream) writeStreamPosition(root, *stream);
   if (system) commitCheckpoint(out);
@@ -222,11 +204,20 @@ ParticleState readCheckpointState(const std::string& path, double density) {
   return s;
 }
 
-std::vector<double> readCheckpointFluidState(const std::string& path) {
+void restoreCheckpointPart(const std::string& path, CheckpointPart* coupled) {
   h5::Handle f = openState(path);
   h5::Handle g = h5::openGroup(f.get(), "checkpoint", path);
-  if (!h5::exists(g.get(), "fluid_state")) return {};
-  return h5::readDoubles(g.get(), "fluid_state", path);
+  if (h5::exists(g.get(), "fluid_state"))
+    throw IoError(path + ": a checkpoint of an older version (its gas and coupling state in one "
+                  "/checkpoint/fluid_state vector; this version reads /checkpoint/coupling): rerun it from "
+                  "its particle state (particles.from_file)");
+  const std::string part = std::string("/checkpoint/") + c_checkpointPartGroup;
+  const bool has = h5::exists(g.get(), c_checkpointPartGroup);
+  if (coupled && !has)
+    throw IoError(path + ": checkpoint of a DEM-only run (no " + part + "), but the scene has [fluid]");
+  if (!coupled && has)
+    throw IoError(path + ": checkpoint of a coupled run (it has " + part + "), but the scene has no [fluid]");
+  if (coupled) coupled->restoreCheckpoint(h5::openGroup(g.get(), c_checkpointPartGroup, path).get(), path);
 }
 
 std::optional<StreamPosition> readCheckpointStream(const std::string& path) {

@@ -8,7 +8,7 @@
 // Checkpoint:  a state file plus /checkpoint: attrs step, history_depth, integrator, time_step_s;
 //              AB3 history accel1, accel2, vel1, vel2, alpha1, alpha2 (N, 3); tangential springs
 //              pair_i, pair_j (M) and pair_spring (M, 3); wall_spring_<wall> (N, 3); in a coupled run
-//              fluid_state (the gas solver's and the coupling's state, FluidCoupling::saveState);
+//              the group coupling (the gas coupling's named datasets, dem/checkpoint_part.h);
 //              /stream: the published stream's position (common/checkpoint_file.h), so that a
 //              restart numbers its messages on from there. Each checkpoint keeps the one it
 //              replaces as NAME.previous.h5.
@@ -22,6 +22,7 @@
 
 #include "common/h5.h"
 #include "common/message.h"
+#include "simulate/dem/checkpoint_part.h"
 #include "simulate/dem/dem_system.h"
 
 namespace fbmr {
@@ -35,14 +36,14 @@ inline constexpr h5::FileFormat c_stateFormat{"fluidbed-mr state", 1, "state fil
 
 // Writes positions, velocities, angular velocities and radii (and, if `system` is given, the full
 // checkpoint) to PATH atomically.
-// fluidState: the gas and coupling state of a coupled run (stored as /checkpoint/fluid_state);
+// coupled: the gas coupling of a coupled run, which saves itself into /checkpoint/coupling;
 // stream: where the published stream stands (checkpoints only).
 void writeState(const std::string& path, const ParticleState& state, const Scene& scene,
                 const Provenance& provenance, const DemSystem* checkpointOf = nullptr,
-                std::span<const double> fluidState = {}, const StreamPosition* stream = nullptr);
+                const CheckpointPart* coupled = nullptr, const StreamPosition* stream = nullptr);
 // The same into an output opened earlier (its PATH.partial held since before the work), committed.
 void writeState(h5::OutputFile& out, const ParticleState& state, const Scene& scene, const Provenance& provenance,
-                const DemSystem* checkpointOf = nullptr, std::span<const double> fluidState = {},
+                const DemSystem* checkpointOf = nullptr, const CheckpointPart* coupled = nullptr,
                 const StreamPosition* stream = nullptr);
 
 // Reads an initial state (state file or recording); masses from the density.
@@ -53,8 +54,11 @@ ParticleState readInitialState(const std::string& path, double density_kg_m3);
 // Throws IoError if the file is not a checkpoint or does not match the scene (count, integrator, dt).
 void restoreCheckpoint(const std::string& path, DemSystem& system);
 ParticleState readCheckpointState(const std::string& path, double density_kg_m3);
-// The /checkpoint/fluid_state of a coupled run's checkpoint; empty for a DEM-only checkpoint.
-std::vector<double> readCheckpointFluidState(const std::string& path);
+// Restores the coupled part of a checkpoint (/checkpoint/coupling) into `coupled`; for a DEM-only
+// run (coupled null) checks that the checkpoint has none. IoError if the checkpoint and the run
+// disagree on being coupled, and for a checkpoint of an older version (its gas and coupling in one
+// position-serialised /checkpoint/fluid_state), which has to be rerun.
+void restoreCheckpointPart(const std::string& path, CheckpointPart* coupled);
 // The stream position stored with a checkpoint; nullopt for a checkpoint without one.
 std::optional<StreamPosition> readCheckpointStream(const std::string& path);
 

@@ -31,7 +31,12 @@
 // annulus with the superficial mass flux rho_c eps_in u_in (8.2), face pressure extrapolated linearly
 // from the two bottom cells (the bottom cells' gradients are one-sided, the top cells' include the
 // outlet state); characteristic outlet (8.1) with one boundary state (rho_b, u_b) per top
-// face advanced by the same AB3 step, or a fixed-pressure outlet for comparison (hazard 15).
+// face advanced by the same AB3 step, or a fixed-pressure outlet for comparison (hazard 15), in
+// outlet_boundary.h. The state that advances (and is checkpointed) is gas_state.h's.
+//
+// One step's right-hand side is a sequence of passes (computeRhs): the interior faces' fluxes and
+// each cell's sum over them, the top layer's in-plane sums (the outlet's transverse terms), the
+// inlet, the outlet, and the cell sources (pressure gradient, particles, gravity).
 #pragma once
 
 #include <array>
@@ -41,18 +46,15 @@
 
 #include "simulate/fluid/gas_faces.h"
 #include "simulate/fluid/gas_properties.h"
+#include "simulate/fluid/gas_state.h"
 #include "simulate/fluid/least_squares_stencils.h"
+#include "simulate/fluid/outlet_boundary.h"
 
 namespace fbmr {
 class Scene;
 }
 
 namespace fbmr::fluid {
-
-enum class OutletKind {
-  characteristic,  // NSCBC, partially non-reflecting (docs/physics.md 8.1)
-  fixedPressure,   // p_b = p_infinity, zero-gradient velocity: reflects acoustic waves (comparison only)
-};
 
 struct GasConfig {
   GasProperties gas;
@@ -84,6 +86,13 @@ struct GasDiagnostics {
   double maxAcousticCourant = 0.0;     // (|u| + c_T) dt / d_min
 };
 
+// The particles' force on the gas of each cell (N, sum_i w_ic F_d,i; the gas receives minus it,
+// docs/physics.md 5.6; the -V grad p part is not included, model A), one value per cell; empty: none.
+struct CellForce {
+  std::span<const double> x_N, y_N, z_N;
+  bool empty() const noexcept { return x_N.empty(); }
+};
+
 class GasSolver {
  public:
   // Starts at rest (u = 0) in hydrostatic equilibrium with the outlet pressure at the top
@@ -92,7 +101,7 @@ class GasSolver {
 
   const GasFaces& faces() const noexcept { return faces_; }
   const GasConfig& config() const noexcept { return config_; }
-  std::size_t cellCount() const noexcept { return alpha_.size(); }
+  std::size_t cellCount() const noexcept { return state_.cellCount(); }
 
   // Sets the cell voidage (from the particles). alpha = eps rho is conserved, so the pressure
   // responds (p = c^2 alpha / eps): a particle entering a cell compresses its gas.
@@ -100,30 +109,22 @@ class GasSolver {
   // The same, but at constant pressure and velocity (alpha and m rescaled): for the first voidage,
   // so that particles present at t = 0 start in the hydrostatic rest state. Restarts the mass balance.
   void setVoidageAtConstantPressure(std::span<const double> voidage);
-  // Total force on the particles of each cell from the drag (sum_i w_ic F_d,i, N); the gas receives
-  // minus this (docs/physics.md 5.6; the -V grad p part is not returned, model A).
-  void setParticleForce(std::span<const double> fx_N, std::span<const double> fy_N, std::span<const double> fz_N);
-  // From now on the particle force of each cell follows the gas's own velocity:
-  // F_c(t) = F_c + K_c (u_c(t) - u_c,0), with K_c = sum_i w_ic k_i the cell's drag factor (kg/s) and
-  // u_c,0 the cell velocity now: the drag's linear response, so that a force held over many gas steps
-  // does not leave the gas's drag relaxation explicit over all of them (hazard 17). Each step adds
-  // the response's impulse h K_c (u_c - u_c,0) to responseImpulse (N s): what the gas gave beyond
-  // the held force, for the coupling to hand to the particles. This call clears it in the cells with
-  // K_c > 0 (those the caller hands on) and keeps it where K_c = 0 (no particles to take it yet).
-  void startDragResponse(std::span<const double> factor_kg_s);
-  // The response's impulse per cell since it was last handed on (N s), components x, y, z.
-  const std::array<std::vector<double>, 3>& responseImpulse() const noexcept { return responseImpulse_; }
   // Overwrites the state (tests: uniform flow, pulses); keeps the voidage. Resets the AB3 history.
   // The outlet state takes the pressure extrapolated linearly to z = H from the top two cells and
   // the top cell's velocity.
   void setState(std::span<const double> pressure_pa, std::span<const double> ux, std::span<const double> uy,
                 std::span<const double> uz);
 
-  // One AB3 step of config.timeStep_s.
-  void step();
-  // Recomputes p, u and the pressure gradient after setVoidage (step() does this itself).
-  void updateFields() {
+  // One AB3 step of config.timeStep_s with the particles' force `particles` on the gas.
+  void step(const CellForce& particles = {});
+  // p, u and the pressure gradient of the current state and voidage (what step() computes first):
+  // what the coupling reads before a step.
+  void updatePrimitivesIfStale() {
     if (!primitivesCurrent_) updatePrimitives();
+  }
+  // Also the face-flux velocity (after setVoidage: what the particles read).
+  void updateFields() {
+    updatePrimitivesIfStale();
     reconstructVelocity();
   }
   // The gas velocity reconstructed from the face mass fluxes (m/s), per cell, as of the last
@@ -138,12 +139,12 @@ class GasSolver {
   std::span<const double> reconstructedVelocityZ() const noexcept { return recUz_; }
 
   // Fields of the current state (flat cell order).
-  double voidage(std::size_t c) const noexcept { return eps_[c]; }
-  double density(std::size_t c) const noexcept { return alpha_[c] / eps_[c]; }
-  double pressure(std::size_t c) const noexcept { return soundSpeed2_ * alpha_[c] / eps_[c]; }
+  double voidage(std::size_t c) const noexcept { return state_.eps[c]; }
+  double density(std::size_t c) const noexcept { return state_.alpha[c] / state_.eps[c]; }
+  double pressure(std::size_t c) const noexcept { return soundSpeed2_ * state_.alpha[c] / state_.eps[c]; }
   Vec3d velocity(std::size_t c) const noexcept {
-    const double inv = 1.0 / alpha_[c];
-    return {mx_[c] * inv, my_[c] * inv, mz_[c] * inv};
+    const double inv = 1.0 / state_.alpha[c];
+    return {state_.mx[c] * inv, state_.my[c] * inv, state_.mz[c] * inv};
   }
   // Least-squares pressure gradient of the current state (Pa/m), per cell; also what the particles feel.
   std::span<const double> pressureGradientX() const noexcept { return gradX_; }
@@ -162,11 +163,16 @@ class GasSolver {
   Residual residual();
 
   const GasDiagnostics& diagnostics() const noexcept { return diag_; }
-  std::uint64_t steps() const noexcept { return steps_; }
+  std::uint64_t steps() const noexcept { return state_.steps; }
+  const GasState& state() const noexcept { return state_; }
+  const OutletBoundary& outlet() const noexcept { return outlet_; }
 
-  // The state for checkpoints: conserved variables, outlet states and the AB3 history, flattened.
-  std::vector<double> saveState() const;
-  void restoreState(std::span<const double> saved);
+  // Checkpoints: the state (gas_state.h) in `group`, the outlet's in its subgroup `outlet`.
+  void save(hid_t group) const;
+  // IoError naming the file and dataset if `group` does not hold a gas of this grid.
+  void restore(hid_t group, const std::string& file);
+  // Overwrites the state (tests: a broken state must stop the run); recomputes the primitives.
+  void setGasState(const GasState& state);
 
  private:
   // The interior faces by shape, with only what the face loops read: in the layer plane
@@ -208,7 +214,13 @@ class GasSolver {
   void forEachFace(const Kernel& kernel, bool parallel) const;
   // p, u, the least-squares gradients of p and m, and cellPack_, from alpha, m and eps.
   void updatePrimitives();
-  void computeRhs();            // into rhs_[0]
+  // The right-hand side of the current state into state_.rates[0] and the outlet's, as passes:
+  void computeRhs(const CellForce& particles);
+  void interiorFluxPass();      // each face's fluxes, then each cell's sum over its faces
+  void topLayerPass();          // the top layer's in-plane sums (the outlet's transverse terms)
+  double inletPass();           // kg/s in
+  double outletPass();          // kg/s out
+  void sourcePass(const CellForce& particles);  // grad p, particles, gravity; per unit volume
   // Whether p, u and grad p (updatePrimitives) belong to the current state and voidage: the
   // coupling's updateFields and the step that follows it would otherwise compute them twice.
   bool primitivesCurrent_ = false;
@@ -218,12 +230,12 @@ class GasSolver {
   // Superficial mass flux rho_c eps_in u_in through a distributor face (kg m^-2 s^-1, docs/physics.md 8.2).
   double inletMassFlux(const BoundaryFace& f) const noexcept;
   double bottomFacePressure(const BoundaryFace& f) const noexcept;  // Pa, at z = 0
-  void computeOutletRhs();      // boundary-state derivatives into outletRhs_[0]
+  // The momentum dissipation's face pressure (Pa, see above) from the two cells' rows.
+  double momentumDissipationPressure(const FaceGeometry& f, const double* L, const double* R,
+                                     double momentumDissipation_m_s) const noexcept;
+  OutletCells outletCells() const noexcept;  // what the outlet reads of the cells
   void updateDiagnostics();
-
-  // Per-cell conserved quantities and their right-hand sides (d/dt per unit volume).
-  static constexpr int c_fields = 4;  // alpha, m_x, m_y, m_z
-  static constexpr int c_outletFields = 4;  // rho_b, u_x,b, u_y,b, w_b
+  void advance();  // the AB3 update of the cells, the outlet and the mass balance
 
   GasFaces faces_;
   // The interior faces of each cell, ascending, so that face loops can run in parallel in two
@@ -244,13 +256,9 @@ class GasSolver {
   GasConfig config_;
   double soundSpeed_, soundSpeed2_, cellVolume_;
   double pressureDissipationPerSpeed_;  // xi / c_T (s/m), once rather than per face
-  std::vector<double> alpha_, mx_, my_, mz_, eps_;
+  GasState state_;
+  // The primitives of state_ (updatePrimitives): p (Pa), u (m/s), the least-squares grad p (Pa/m).
   std::vector<double> p_, ux_, uy_, uz_, gradX_, gradY_, gradZ_;
-  std::vector<double> particleFx_, particleFy_, particleFz_;
-  // The drag's linear response (startDragResponse): K_c (kg/s; empty: none), u_c,0 (m/s) and the
-  // impulse it has given (N s).
-  std::vector<double> responseFactor_;
-  std::array<std::vector<double>, 3> responseVelocity_, responseImpulse_;
   // What the face loops read of each cell, one row per cell (three cache lines for the two cells
   // of a face instead of one per field and cell): m, eps, p, u, grad p at the c_pack* offsets, and
   // the least-squares gradient of m, G_ab = dm_a / dx_b at c_packGradM + 3 a + b.
@@ -258,18 +266,8 @@ class GasSolver {
                                c_packGradM = 12, c_packStride = 24;
   std::vector<double> cellPack_;
   std::vector<double> recUx_, recUy_, recUz_;
-  // Outlet boundary state per top face.
-  std::vector<double> rhoB_, uxB_, uyB_, wB_;
-  // Transverse (in-plane) parts of the top cells' right-hand sides, for the 3D outlet condition.
-  std::vector<double> latMass_, latMx_, latMy_, latMz_;
-  // rhs_[h][field][cell]: h = 0 current, 1 previous, 2 the one before.
-  std::array<std::array<std::vector<double>, c_fields>, 3> rhs_;
-  std::array<std::array<std::vector<double>, c_outletFields>, 3> outletRhs_;
-  int historyDepth_ = 0;
-  std::uint64_t steps_ = 0;
-  double netInflow_ = 0.0;     // last step's inflow - outflow (kg/s), and its AB3 history
-  std::array<double, 3> netInflowHistory_{};
-  double initialMass_ = 0.0, integratedInflow_ = 0.0;
+  OutletBoundary outlet_;
+  double netInflow_ = 0.0;  // the last right-hand side's inflow - outflow (kg/s)
   GasDiagnostics diag_;
 };
 

@@ -26,16 +26,36 @@ done
 $PY - "$WORK" <<'PYEOF'
 import sys, h5py, numpy as np
 w = sys.argv[1]
+
+
+def coupled_state(path):
+    """Every dataset and numeric attribute of /checkpoint/coupling (the gas's and the coupling's)."""
+    out = {}
+    group = h5py.File(path, "r")["checkpoint/coupling"]
+    def add(name, obj):
+        if isinstance(obj, h5py.Dataset) and obj.dtype.kind in "fiu":
+            out[name] = obj[()]
+        for key, value in obj.attrs.items():
+            if np.asarray(value).dtype.kind in "fiu":
+                out[f"{name}@{key}"] = np.asarray(value)
+    add("", group)
+    group.visititems(add)
+    return out
+
+
+def same_state(a, b):
+    return a.keys() == b.keys() and all(np.array_equal(a[k], b[k]) for k in a)
+
+
 for k in (1, 7):
     a, b = h5py.File(f"{w}/full{k}.h5", "r"), h5py.File(f"{w}/resumed{k}.h5", "r")
     for name in ("position", "velocity", "angular_velocity"):
         x, y = a["state"][name][()], b["state"][name][()]
         assert np.array_equal(x, y), f"K={k}: restart differs in {name}: max |diff| = {np.max(np.abs(x - y))}"
-    fa, fb = a["checkpoint/fluid_state"][()], b["checkpoint/fluid_state"][()]
-    assert fa.shape == fb.shape and np.array_equal(fa, fb), f"K={k}: gas state differs after the restart"
+    fa, fb = coupled_state(f"{w}/full{k}.h5"), coupled_state(f"{w}/resumed{k}.h5")
+    assert "gas/eps_rho" in fa and same_state(fa, fb), f"K={k}: gas state differs after the restart"
     assert a["checkpoint"].attrs["step"] == 3200
-full = h5py.File(f"{w}/full.h5", "r")["checkpoint/fluid_state"][()]
-assert np.array_equal(full, h5py.File(f"{w}/full1.h5", "r")["checkpoint/fluid_state"][()]), "runs are not reproducible"
+assert same_state(coupled_state(f"{w}/full.h5"), coupled_state(f"{w}/full1.h5")), "runs are not reproducible"
 rec = h5py.File(f"{w}/rec.h5", "r")
 d = rec["diagnostics"]
 frames = rec["frames/position"].shape[0]
@@ -76,5 +96,19 @@ expect_stderr "error: t = [0-9.e-]* s: gas cell (annulus 0, sector [0-3], layer 
 DEMONLY="$SRC/scenes/dem_small.toml"
 expect_fail "coupled restart from a DEM checkpoint" "$BIN/simulate" --scene "$DEMONLY" \
   --set particles.count=1210 --set bed.diameter_m=0.0088 --set bed.height_m=0.08 --restart "$WORK/gas0.h5"
-expect_stderr "fluid_state"
+expect_stderr "/checkpoint/coupling"
+# A checkpoint of an older version (its gas and coupling in one vector /checkpoint/fluid_state):
+# one line saying so, exit 3 (IoError).
+cp "$WORK/gas0.h5" "$WORK/old.h5"
+$PY - "$WORK/old.h5" <<'PYEOF'
+import sys, h5py, numpy as np
+with h5py.File(sys.argv[1], "r+") as f:
+    del f["checkpoint/coupling"]
+    f["checkpoint"].create_dataset("fluid_state", data=np.zeros(10))
+PYEOF
+rc=0
+"$BIN/simulate" --scene "$SCENE" "${BED[@]}" --restart "$WORK/old.h5" >/dev/null 2>"$WORK/last.err" || rc=$?
+[[ $rc == 3 ]] || fail "an old-version checkpoint should exit 3, got $rc: $(cat "$WORK/last.err")"
+grep -c . "$WORK/last.err" | grep -qx 1 || fail "expected one error line, got: $(cat "$WORK/last.err")"
+expect_stderr "old.h5: a checkpoint of an older version .*rerun it"
 echo "PASS coupled_pipeline"

@@ -15,8 +15,8 @@ instant. Checks, each against an independent quantity:
   it added) and = drag_force_z + pressure_force_z (the coupling's refresh sums); sum_i
   contact_force_z = cylinder + plate + lid force (the pair forces cancel in the sum), to round-off;
 - the last frame's angular velocity, position and gas voidage equal the checkpoint's (rows mapped
-  by /state/id; the gas cells' eps in /checkpoint/fluid_state) bit for bit; the gas velocity is
-  m / alpha of the checkpoint bit for bit and p eps / alpha is one constant c_T^2 over the cells;
+  by /state/id; the gas cells' eps in /checkpoint/coupling/gas/voidage) bit for bit; the gas velocity
+  is momentum / eps_rho of the checkpoint bit for bit and p eps / alpha is one constant c_T^2 over the cells;
 - the reader's Frame and GasFrame arrays equal the datasets.
 """
 
@@ -106,11 +106,10 @@ def check_last_instant(f, checkpoint):
     with h5py.File(checkpoint, "r") as c:
         ids = c["state/id"][()]
         omega, position = c["state/angular_velocity"][()], c["state/position"][()]
-        fluid = c["checkpoint/fluid_state"][()]
+        gas = c["checkpoint/coupling/gas"]
+        alpha, m, eps = gas["eps_rho"][()], gas["momentum"][()], gas["voidage"][()]
     cells = f["gas_grid"].attrs["cells"]
-    alpha = fluid[1:1 + cells]
-    m = fluid[1 + cells:1 + 4 * cells].reshape(3, cells).T
-    eps = fluid[1 + 4 * cells:1 + 5 * cells]
+    check(alpha.shape == (cells,) and m.shape == (cells, 3), f"the checkpoint's gas has the grid's {cells} cells")
     check(np.array_equal(f["frames/angular_velocity"][-1][ids], omega), "last frame's angular velocity = checkpoint's")
     check(np.array_equal(f["frames/position"][-1][ids], position), "last frame's positions = checkpoint's")
     check(np.array_equal(f["frames/gas_voidage"][-1], eps), "last frame's gas voidage = checkpoint's eps")

@@ -149,8 +149,18 @@ def check_state(path, checkpoint):
     check_every_group(path, state)
     history = {name: vec for name in ("accel1", "accel2", "vel1", "vel2", "alpha1", "alpha2", "wall_spring_cylinder",
                                       "wall_spring_plate", "wall_spring_lid")}
-    history.update(pair_i=("pair",), pair_j=("pair",), pair_spring=("pair", "component"), fluid_state=("entry",))
-    check_every_group(checkpoint, dict(state, **{"/checkpoint": history}))
+    history.update(pair_i=("pair",), pair_j=("pair",), pair_spring=("pair", "component"))
+    cells, cell_vec = ("cell",), ("cell", "component")
+    coupled = {
+        "/checkpoint/coupling": dict(drag_force=vec, pressure_gradient_force=vec, response_return_force=vec,
+                                     refresh_position=vec, voidage_previous=cells, voidage_next=cells),
+        "/checkpoint/coupling/gas": dict(eps_rho=cells, voidage=cells, eps_rho_rate1=cells, eps_rho_rate2=cells,
+                                         momentum=cell_vec, momentum_rate1=cell_vec, momentum_rate2=cell_vec),
+        "/checkpoint/coupling/gas/outlet": dict(density=("top_face",), density_rate1=("top_face",),
+                                                velocity=("top_face", "component"),
+                                                velocity_rate1=("top_face", "component")),
+    }
+    check_every_group(checkpoint, dict(state, **{"/checkpoint": history}, **coupled))
     with h5py.File(path, "r") as f:
         n = f["particles/radius"].shape[0]
     ds = open_group(path, "state")

@@ -1,5 +1,6 @@
 # tests of simulate/ (added below)
 fbmr_add_gtest(NAME kinematic_field_test SOURCES kinematic/kinematic_field_test.cpp LIBS fbmr_simulate)
+fbmr_add_gtest(NAME ab3_test SOURCES ab3_test.cpp LIBS fbmr_common)
 fbmr_add_gtest(NAME output_schedule_test SOURCES output/output_schedule_test.cpp LIBS fbmr_simulate)
 add_subdirectory(dem)
 add_subdirectory(fluid)

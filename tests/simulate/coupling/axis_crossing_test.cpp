@@ -62,8 +62,7 @@ Crossing cross(double y0) {
   for (int k = 0; k < 19200; ++k) {  // 24 ms: x from -6 mm to +6 mm
     sys.step();
     const auto& s = sys.state();
-    const dem::DeferredForce held = coupling.deferredForce();
-    const double fx = held.x_N[0] - coupling.pressureForce().x[0], fz = held.z_N[0] - coupling.pressureForce().z[0];
+    const double fx = coupling.dragForce().x[0], fz = coupling.dragForce().z[0];
     out.finite = out.finite && std::isfinite(fx) && std::isfinite(fz) && std::isfinite(s.position.x[0]);
     const double magnitude = std::hypot(fx, fz);
     const bool compare = k > 3200;  // after the gas's start-up (an acoustic transient)

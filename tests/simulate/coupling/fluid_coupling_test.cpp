@@ -8,6 +8,8 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -17,6 +19,7 @@
 #include "common/scene.h"
 #include "simulate/coupling/fluid_coupling.h"
 #include "simulate/fluid/drag/fluidisation.h"
+#include "tests/simulate/fluid/h5_test_support.h"
 
 namespace fbmr::coupling {
 namespace {
@@ -197,11 +200,15 @@ TEST(FluidCoupling, OneThreadAndTwoThreadsGiveTheSameBits) {
       for (std::size_t i = 0; i < s.size(); ++i) s.position.z[i] += 1.25e-6 * s.velocity.z[i];
       ++s.step;
     }
-    return std::make_pair(coupling.saveState(), force);
+    const std::string path = h5test::scratchH5("threads" + std::to_string(threads));
+    h5test::saveGroup(path, [&](hid_t g) { coupling.saveCheckpoint(g); });
+    const h5test::NumericContents saved = h5test::numericContents(path);
+    std::filesystem::remove(path);
+    return std::make_pair(saved, force);
   };
   const auto one = run(1), two = run(2);
   omp_set_num_threads(2);
-  EXPECT_TRUE(one.first == two.first) << "gas and coupling state differ between 1 and 2 threads";
+  EXPECT_TRUE(h5test::sameBits(one.first, two.first)) << "gas and coupling state differ between 1 and 2 threads";
   EXPECT_TRUE(one.second == two.second) << "particle forces differ between 1 and 2 threads";
 }
 
@@ -243,7 +250,7 @@ DenseBedRun denseBed(int interval) {
 
 TEST(FluidCoupling, LongCouplingIntervalsStayStableInADenseBedWithTheSamePressureDrop) {
   // Hazard 17: a force held over the interval leaves the gas's drag relaxation explicit over all
-  // of it unless the held force follows the gas velocity (GasSolver::startDragResponse). Without
+  // of it unless the held force follows the gas velocity (DragExchange). Without
   // that, this bed diverged from K = 34 on (dt beta / (eps rho_g) = 0.55 over the interval).
   const DenseBedRun every = denseBed(2), long1 = denseBed(80), long2 = denseBed(200);
   for (const auto& [name, r] : {std::pair{"K = 2", every}, std::pair{"K = 80", long1}, std::pair{"K = 200", long2}})
@@ -269,7 +276,7 @@ TEST(FluidCoupling, TheImpulseOfTheGasDragResponseReachesTheParticlesWhole) {
   scene.replace(scene.find("[bed]"), 5, "coupling_interval_steps = " + std::to_string(interval) + "\n[bed]");
   FluidCoupling coupling(Scene::fromString(scene, "response.toml"), 1.25e-6);
   auto impulseZ = [&] {
-    const auto& J = coupling.gas().responseImpulse();
+    const auto& J = coupling.dragExchange().responseImpulse();
     double sum = 0.0;
     for (double v : J[2]) sum += v;
     return sum;
@@ -314,32 +321,51 @@ TEST(FluidCoupling, StartUpRejectsAGasStepBeyondTheDragLimit) {
   }
 }
 
-TEST(FluidCoupling, ACheckpointOfAnotherLayoutOrCutShortIsRefused) {
-  // A coupled checkpoint of another version (here: without the layout tag, as before the drag
-  // response) or a truncated one must be refused with one clear error, never read as garbage.
+TEST(FluidCoupling, ACheckpointRestoresBitForBitAndACutShortOneIsRefused) {
+  // Restored inside a coupling interval with the drag's response on, the coupling saves again the
+  // same bits; a checkpoint with a dataset missing, or of another particle count, is one IoError
+  // naming the dataset, never read as garbage.
   dem::ParticleState s = stratifiedBed(2, 2, 10);
   std::string scene = bedScene(0.3, 2, 2);
   scene.replace(scene.find("[bed]"), 5, "coupling_interval_steps = 10\n[bed]");
   FluidCoupling coupling(Scene::fromString(scene, "layout.toml"), 1.25e-6);
   advance(coupling, s, 25);
-  const std::vector<double> saved = coupling.saveState();
-  FluidCoupling again(Scene::fromString(scene, "layout.toml"), 1.25e-6);
-  again.restoreState(saved);
-  EXPECT_TRUE(again.saveState() == saved);
-  const std::vector<std::vector<double>> broken = {
-      std::vector<double>(saved.begin() + 1, saved.end()),  // no tag: the layout before it
-      std::vector<double>(saved.begin(), saved.end() - 1),  // one value short
-      std::vector<double>(saved.begin(), saved.begin() + 100)};
-  for (const auto& b : broken) {
+  const std::string saved = h5test::scratchH5("coupling_saved"), again = h5test::scratchH5("coupling_again");
+  h5test::saveGroup(saved, [&](hid_t g) { coupling.saveCheckpoint(g); });
+  FluidCoupling restored(Scene::fromString(scene, "layout.toml"), 1.25e-6);
+  h5test::restoreGroup(saved, [&](hid_t g, const std::string& file) { restored.restoreCheckpoint(g, file); });
+  h5test::saveGroup(again, [&](hid_t g) { restored.saveCheckpoint(g); });
+  const h5test::NumericContents contents = h5test::numericContents(saved);
+  EXPECT_TRUE(h5test::sameBits(contents, h5test::numericContents(again)));
+  for (const char* name : {"drag_force", "voidage_next", "gas/eps_rho", "gas/outlet/velocity", "drag_exchange/impulse"})
+    EXPECT_EQ(contents.count(name), 1u) << name;
+  struct Broken {
+    const char* dataset;
+    std::function<void(hid_t)> edit;
+  };
+  const std::vector<Broken> broken = {
+      {"gas/momentum_rate2", [](hid_t g) { H5Ldelete(g, "gas/momentum_rate2", H5P_DEFAULT); }},
+      {"drag_force", [](hid_t g) {
+         H5Adelete(g, "particles");
+         h5::writeAttribute(g, "particles", std::int64_t{11});
+       }}};
+  for (const Broken& b : broken) {
+    const std::string path = h5test::scratchH5("coupling_broken");
+    h5test::saveGroup(path, [&](hid_t g) {
+      coupling.saveCheckpoint(g);
+      b.edit(g);
+    });
     FluidCoupling fresh(Scene::fromString(scene, "layout.toml"), 1.25e-6);
     try {
-      fresh.restoreState(b);
-      FAIL() << "a checkpoint of " << b.size() << " values was accepted";
+      h5test::restoreGroup(path, [&](hid_t g, const std::string& file) { fresh.restoreCheckpoint(g, file); });
+      FAIL() << "a checkpoint without a valid " << b.dataset << " was accepted";
     } catch (const IoError& e) {
-      std::printf("%zu values: %s\n", b.size(), e.what());
-      EXPECT_NE(std::string(e.what()).find("fluid checkpoint"), std::string::npos);
+      std::printf("%s\n", e.what());
+      EXPECT_NE(std::string(e.what()).find(b.dataset), std::string::npos) << e.what();
     }
+    std::filesystem::remove(path);
   }
+  for (const auto& path : {saved, again}) std::filesystem::remove(path);
 }
 
 TEST(FluidCoupling, OverlappingParticlesStopTheRunWithAnInstabilityError) {

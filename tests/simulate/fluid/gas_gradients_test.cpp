@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <span>
 #include <vector>
 
 #include "common/errors.h"
@@ -126,8 +127,11 @@ TEST(GasGradients, OneAndTwoThreadsGiveTheSameBits) {
     gas.setState(p, ux, uy, uz);
     for (int s = 0; s < 20; ++s) gas.step();
     gas.updateFields();
-    std::vector<double> out = gas.saveState();
-    for (const auto field : {gas.reconstructedVelocityX(), gas.reconstructedVelocityZ(), gas.pressureGradientX()})
+    const GasState& state = gas.state();
+    std::vector<double> out;
+    for (const std::span<const double> field : {std::span<const double>(state.alpha), std::span<const double>(state.mx),
+                                                std::span<const double>(state.mz), gas.reconstructedVelocityX(),
+                                                gas.reconstructedVelocityZ(), gas.pressureGradientX()})
       out.insert(out.end(), field.begin(), field.end());
     return out;
   };

@@ -12,6 +12,7 @@
 #include "common/rng.h"
 #include "common/scene.h"
 #include "simulate/fluid/gas_solver.h"
+#include "tests/simulate/fluid/h5_test_support.h"
 
 namespace fbmr::fluid {
 namespace {
@@ -198,19 +199,37 @@ TEST(GasSolver, PressureDissipationDampsTheCheckerboardMode) {
 }
 
 TEST(GasSolver, SavedStateRestoresBitForBit) {
+  // The gas (cells, AB3 history, mass balance, outlet) saved as named datasets and restored into a
+  // fresh solver continues with the same bits as the one that was not interrupted.
   const CylindricalGrid grid = paperGrid();
   const Scene scene = Scene::fromString("[fluid]\n[gravity]\n", "restart.toml");
   GasSolver a(grid, GasConfig::fromScene(scene, grid, 1.25e-6));
   for (int s = 0; s < 50; ++s) a.step();
-  const std::vector<double> saved = a.saveState();
+  const std::string saved = h5test::scratchH5("gas_saved"), after = h5test::scratchH5("gas_after"),
+                    again = h5test::scratchH5("gas_again");
+  h5test::saveGroup(saved, [&](hid_t g) { a.save(g); });
   GasSolver b(grid, GasConfig::fromScene(scene, grid, 1.25e-6));
-  b.restoreState(saved);
+  h5test::restoreGroup(saved, [&](hid_t g, const std::string& file) { b.restore(g, file); });
   for (int s = 0; s < 50; ++s) {
     a.step();
     b.step();
   }
-  EXPECT_EQ(a.saveState(), b.saveState());
-  EXPECT_THROW(b.restoreState(std::vector<double>(10, 0.0)), std::invalid_argument);
+  h5test::saveGroup(after, [&](hid_t g) { a.save(g); });
+  h5test::saveGroup(again, [&](hid_t g) { b.save(g); });
+  const h5test::NumericContents contents = h5test::numericContents(after);
+  EXPECT_TRUE(h5test::sameBits(contents, h5test::numericContents(again)));
+  EXPECT_EQ(contents.count("eps_rho") + contents.count("momentum") + contents.count("outlet/density"), 3u);
+  EXPECT_EQ(contents.at("@steps"), std::vector<double>{100.0});
+  // A gas of another grid is refused, naming the dataset.
+  const CylindricalGrid small(2, 4.4e-3, 3, 5e-3);
+  GasSolver other(small, GasConfig::fromScene(scene, small, 1.25e-6));
+  try {
+    h5test::restoreGroup(saved, [&](hid_t g, const std::string& file) { other.restore(g, file); });
+    FAIL() << "a gas of another grid was restored";
+  } catch (const IoError& e) {
+    EXPECT_NE(std::string(e.what()).find("eps_rho"), std::string::npos) << e.what();
+  }
+  for (const auto& path : {saved, after, again}) std::filesystem::remove(path);
 }
 
 // A gas that has blown up (here: one cell's gas fraction made NaN) is an instability (exit 5),
@@ -219,9 +238,9 @@ TEST(GasSolver, ANonFiniteStateIsAnInstability) {
   const CylindricalGrid grid = paperGrid();
   const Scene scene = Scene::fromString("[fluid]\n[gravity]\n", "blowup.toml");
   GasSolver gas(grid, GasConfig::fromScene(scene, grid, 1.25e-6));
-  std::vector<double> state = gas.saveState();
-  state[grid.cellCount() / 2] = NAN;  // alpha of one cell (saveState starts with alpha)
-  gas.restoreState(state);
+  GasState state = gas.state();
+  state.alpha[grid.cellCount() / 2] = NAN;  // the gas of one cell
+  gas.setGasState(state);
   try {
     gas.step();
     FAIL() << "a NaN gas state stepped without an error";

@@ -224,7 +224,7 @@ void GasSolver::step(const CellForce& particles) {
 
 void GasSolver::advance() {
   const double h = config_.timeStep_s;
-  const int depth = std::min(state_.historyDepth, 2);
+  const Ab3Coefficients ab3 = ab3Coefficients(state_.historyDepth);
   auto& rates = state_.rates;
   std::array<double*, GasState::c_fields> y{state_.alpha.data(), state_.mx.data(), state_.my.data(), state_.mz.data()};
   std::array<const double*, GasState::c_fields> f0, f1, f2;
@@ -232,13 +232,13 @@ void GasSolver::advance() {
   const std::size_t n = state_.cellCount();
 #pragma omp parallel for schedule(static) if (n >= c_minParallelCells)
   for (std::size_t c = 0; c < n; ++c)
-    for (int q = 0; q < GasState::c_fields; ++q) y[q][c] += gasAb3Increment(depth, h, f0[q][c], f1[q][c], f2[q][c]);
-  outlet_.advance(depth, h);
+    for (int q = 0; q < GasState::c_fields; ++q) y[q][c] += ab3Increment(ab3, h, f0[q][c], f1[q][c], f2[q][c]);
+  outlet_.advance(ab3, h);
   auto& inflow = state_.netInflowHistory_kg_s;
   inflow[2] = inflow[1];
   inflow[1] = inflow[0];
   inflow[0] = netInflow_;
-  state_.integratedInflow_kg += gasAb3Increment(depth, h, inflow[0], inflow[1], inflow[2]);
+  state_.integratedInflow_kg += ab3Increment(ab3, h, inflow[0], inflow[1], inflow[2]);
   state_.ageRates();
   state_.historyDepth = std::min(state_.historyDepth + 1, 2);
 }

@@ -12,13 +12,6 @@
 
 namespace fbmr::fluid {
 
-// AB3 with Euler and AB2 start-up (docs/physics.md 6.1): y += h (23 f0 - 16 f1 + 5 f2) / 12.
-inline double gasAb3Increment(int depth, double h, double f0, double f1, double f2) noexcept {
-  if (depth == 0) return h * f0;
-  if (depth == 1) return h * (1.5 * f0 - 0.5 * f1);
-  return h * (23.0 * f0 - 16.0 * f1 + 5.0 * f2) / 12.0;
-}
-
 struct GasState {
   // Per cell, per unit cell volume: alpha = eps rho_g (kg/m^3), m = eps rho_g u (kg m^-2 s^-1),
   // and the voidage eps the gas sees (set from the particles).

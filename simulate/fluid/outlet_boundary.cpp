@@ -3,7 +3,6 @@
 #include <algorithm>
 
 #include "common/h5_rows.h"
-#include "simulate/fluid/gas_state.h"
 
 namespace fbmr::fluid {
 
@@ -82,13 +81,13 @@ void OutletBoundary::computeRates(const OutletCells& cells) {
   }
 }
 
-void OutletBoundary::advance(int historyDepth, double h) {
+void OutletBoundary::advance(const Ab3Coefficients& ab3, double h) {
   if (settings_.kind == OutletKind::characteristic) {
     std::array<std::vector<double>*, c_fields> y{&density_, &ux_, &uy_, &w_};
     for (int q = 0; q < c_fields; ++q) {
       const auto &f0 = rates_[0][q], &f1 = rates_[1][q], &f2 = rates_[2][q];
       std::vector<double>& v = *y[q];
-      for (std::size_t t = 0; t < v.size(); ++t) v[t] += gasAb3Increment(historyDepth, h, f0[t], f1[t], f2[t]);
+      for (std::size_t t = 0; t < v.size(); ++t) v[t] += ab3Increment(ab3, h, f0[t], f1[t], f2[t]);
     }
   }
   std::swap(rates_[2], rates_[1]);

@@ -77,7 +77,7 @@ class OutletBoundary {
   // The boundary states' rates (the equations above) into the current slot of the history.
   void computeRates(const OutletCells& cells);
   // y += h (c0 f0 + c1 f1 + c2 f2) (characteristic only), then the history ages by one step.
-  void advance(int historyDepth, double h);
+  void advance(const Ab3Coefficients& ab3, double h);
 
   void save(hid_t group) const;
   void restore(hid_t group, const std::string& file);

@@ -31,12 +31,12 @@ void labelMrWindows(hid_t group, hsize_t particles) {
 }
 
 // The diagnostics' column `time`, where there is one, is the coordinate of the others.
-void labelDiagnosticsByTime(hid_t group, const std::vector<std::pair<std::string, double>>& columns) {
-  const auto isTime = [](const auto& c) { return c.first == "time"; };
+void labelDiagnosticsByTime(hid_t group, std::span<const DiagnosticValue> columns) {
+  const auto isTime = [](const DiagnosticValue& c) { return c.name == "time"; };
   if (std::none_of(columns.begin(), columns.end(), isTime)) return;
   h5::makeDimensionScale(group, "time");
   for (const auto& c : columns)
-    if (!isTime(c)) h5::attachDimensionScales(group, c.first, {"time"});
+    if (!isTime(c)) h5::attachDimensionScales(group, std::string(c.name), {"time"});
 }
 }  // namespace
 
@@ -68,18 +68,17 @@ void SnapshotFileWriter::continuesRun(const StreamPosition& from, double time_s,
   h5::writeAttribute(root, "continues_run_from_checkpoint", checkpointPath);
 }
 
-void SnapshotFileWriter::appendDiagnostics(const std::vector<std::pair<std::string, double>>& values,
-                                           const std::vector<std::string>& units) {
+void SnapshotFileWriter::appendDiagnostics(std::span<const DiagnosticValue> row) {
   auto& d = *ds_;
   if (d.diagnosticColumns.empty()) {
     d.diagnostics = h5::createGroup(file_.root(), "diagnostics");
-    for (std::size_t k = 0; k < values.size(); ++k)
-      d.diagnosticColumns.emplace_back(d.diagnostics.get(), values[k].first, std::vector<hsize_t>{}, H5T_NATIVE_DOUBLE,
-                                       units.at(k));
-    labelDiagnosticsByTime(d.diagnostics.get(), values);
+    for (const DiagnosticValue& c : row)
+      d.diagnosticColumns.emplace_back(d.diagnostics.get(), std::string(c.name), std::vector<hsize_t>{},
+                                       H5T_NATIVE_DOUBLE, std::string(c.unit));
+    labelDiagnosticsByTime(d.diagnostics.get(), row);
   }
-  if (values.size() != d.diagnosticColumns.size()) throw std::logic_error("diagnostic columns changed");
-  for (std::size_t k = 0; k < values.size(); ++k) d.diagnosticColumns[k].append(&values[k].second);
+  if (row.size() != d.diagnosticColumns.size()) throw std::logic_error("diagnostic columns changed");
+  for (std::size_t k = 0; k < row.size(); ++k) d.diagnosticColumns[k].append(&row[k].value);
 }
 
 void SnapshotFileWriter::writeGasGrid(const GasGridGeometry& g) {

@@ -32,6 +32,7 @@
 #include <optional>
 #include <span>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "common/h5.h"
@@ -70,6 +71,13 @@ struct GasGridGeometry {
 };
 inline constexpr std::int64_t c_xdmfWedge = 8, c_xdmfHexahedron = 9;
 
+// One column of a /diagnostics row: its name, its unit (the dataset's `units` attribute) and the
+// row's value.
+struct DiagnosticValue {
+  std::string_view name, unit;
+  double value;
+};
+
 struct ReplayOptions {
   std::optional<StreamPosition> resumeAt;  // replay from this stream position on (a restarted stage)
   bool acceptPartial = false;              // replay an incomplete recording (else an IoError)
@@ -85,10 +93,9 @@ class SnapshotFileWriter final : public MessageSink {
                      bool recordMr);
   ~SnapshotFileWriter() override;
   void write(const SnapshotView& message) override;
-  // Appends one row of run diagnostics (/diagnostics/<name>, one value per call); the names and
-  // their units must be the same on every call.
-  void appendDiagnostics(const std::vector<std::pair<std::string, double>>& values,
-                         const std::vector<std::string>& units);
+  // Appends one row of run diagnostics (/diagnostics/<name>, one value per column); the columns
+  // (names, units, order) must be the same on every call.
+  void appendDiagnostics(std::span<const DiagnosticValue> row);
   // Appends one row of each field to /frames/<name>, after the frame message it belongs to; the
   // names, shapes and order must be the same on every call. Per-cell fields need writeGasGrid first.
   void appendFrameFields(const std::vector<FrameField>& fields);

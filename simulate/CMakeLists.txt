@@ -20,8 +20,10 @@ target_compile_options(fbmr_dem PRIVATE -fno-math-errno)
 add_library(fbmr_simulate
   kinematic/kinematic_field.cpp
   frame_fields.cpp
+  output/frame_diagnostics.cpp
   output/output_schedule.cpp
   run_dem.cpp
+  run_dem_loop.cpp
   run_kinematic.cpp
   simulate_stage.cpp
   stage_outputs.cpp

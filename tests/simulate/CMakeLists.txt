@@ -1,6 +1,8 @@
 # tests of simulate/ (added below)
 fbmr_add_gtest(NAME kinematic_field_test SOURCES kinematic/kinematic_field_test.cpp LIBS fbmr_simulate)
 fbmr_add_gtest(NAME output_schedule_test SOURCES output/output_schedule_test.cpp LIBS fbmr_simulate)
+fbmr_add_gtest(NAME step_trigger_test SOURCES output/step_trigger_test.cpp LIBS fbmr_simulate)
+fbmr_add_gtest(NAME frame_diagnostics_test SOURCES output/frame_diagnostics_test.cpp LIBS fbmr_simulate)
 add_subdirectory(dem)
 add_subdirectory(fluid)
 add_subdirectory(coupling)

@@ -31,11 +31,11 @@ void checkSameAverages(const Member& a, const Member& b) {
     mismatch("methods", methodList(b.stored.sums), methodList(a.stored.sums));
   const SliceConfig &sa = a.stored.slice, &sb = b.stored.slice;
   if (sa.tophatHalfwidth_m != sb.tophatHalfwidth_m)
-    mismatch("average.tophat_halfwidth_m =", formatNumber(sb.tophatHalfwidth_m), formatNumber(sa.tophatHalfwidth_m));
+    mismatch("slice.tophat_halfwidth_m =", formatNumber(sb.tophatHalfwidth_m), formatNumber(sa.tophatHalfwidth_m));
   if (sa.gaussianSigma_m != sb.gaussianSigma_m)
-    mismatch("average.gaussian_sigma_m =", formatNumber(sb.gaussianSigma_m), formatNumber(sa.gaussianSigma_m));
+    mismatch("slice.gaussian_sigma_m =", formatNumber(sb.gaussianSigma_m), formatNumber(sa.gaussianSigma_m));
   if (sa.centreY_m != sb.centreY_m)
-    mismatch("average.slice_centre_y_m =", formatNumber(sb.centreY_m), formatNumber(sa.centreY_m));
+    mismatch("slice.centre_y_m =", formatNumber(sb.centreY_m), formatNumber(sa.centreY_m));
 }
 
 }  // namespace

@@ -96,7 +96,7 @@ void average(StageEnv& env) {
   const MapGrid grid = MapGrid::fromScene(scene);
   const SliceConfig slice = SliceConfig::fromScene(scene);
   Averager averager(grid, slice, methods);
-  env.warnUnreadSceneKeys(scene, {"average", "map", "study"});
+  env.warnUnreadSceneKeys(scene, {"slice", "map", "study"});
 
   const AveragerCheckpoints checkpoints(env, scene);
   checkpoints.restore(averager);

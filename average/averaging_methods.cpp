@@ -67,8 +67,8 @@ std::vector<AveragingMethod> parseAveragingMethods(const std::string& list) {
 }
 
 SliceConfig SliceConfig::fromScene(const Scene& scene) {
-  return {scene.getDouble("average.tophat_halfwidth_m"), scene.getDouble("average.gaussian_sigma_m"),
-          scene.getDouble("average.slice_centre_y_m")};
+  return {scene.getDouble("slice.tophat_halfwidth_m"), scene.getDouble("slice.gaussian_sigma_m"),
+          scene.getDouble("slice.centre_y_m")};
 }
 
 Averager::Averager(const MapGrid& grid, const SliceConfig& slice, std::vector<AveragingMethod> methods)

@@ -129,6 +129,9 @@ std::vector<std::string> declaredTables() {
 }
 
 [[noreturn]] void unknownKey(const std::string& source, const std::string& key) {
+  if (const RetiredKey* retired = findRetiredKey(key))
+    throw InputError(source + ": " + key + " was renamed: set " + std::string(retired->replacement) +
+                     " instead (docs/scenes.md)");
   std::string table = tableOf(key);
   std::string hint;
   if (!table.empty() && isDeclaredTable(table)) hint = " (keys of [" + table + "]: " + keysOfTable(table) + ")";
@@ -224,7 +227,7 @@ void walk(Scene::Impl& impl, const toml::table& table, const std::string& prefix
   for (const auto& [k, node] : table) {
     const std::string key = prefix.empty() ? std::string(k.str()) : prefix + "." + std::string(k.str());
     if (const toml::table* sub = node.as_table()) {
-      if (!isDeclaredTable(key))
+      if (!isDeclaredTable(key) && !isRetiredTable(key))
         throw InputError(source + ": unknown table [" + key + "]" + didYouMean(key, declaredTables()));
       addTableWithParents(impl.tables, key);
       walk(impl, *sub, key, source);

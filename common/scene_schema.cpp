@@ -179,10 +179,11 @@ std::vector<KeySpec> buildSchema() {
       integer("study.member", 0, closed(0, 1e6),
               "this member's index, below study.members: it acquires block k of the schedule"),
 
-      // --- [average]: particle- and frame-based maps (paper section 3.1-3.2) --------------------
-      real("average.tophat_halfwidth_m", 2.5e-3, positive(), "top-hat slice: |y| < halfwidth, m (eq 3)"),
-      real("average.gaussian_sigma_m", 1.165e-3, positive(), "Gaussian slice sigma, m (eq 5)"),
-      real("average.slice_centre_y_m", 0.0, {-inf, inf, false, false}, "slice centre along y, m"),
+      // --- [slice]: the slice every stage images (paper eq 3, 5; common/slice_weights.h): the MR
+      // slice of mrsim (mr.slice picks its profile) and the slabs of average's particle methods ---
+      real("slice.tophat_halfwidth_m", 2.5e-3, positive(), "top-hat slice: |y - y_c| < halfwidth, m (eq 3)"),
+      real("slice.gaussian_sigma_m", 1.165e-3, positive(), "Gaussian slice sigma, m (eq 5)"),
+      real("slice.centre_y_m", 0.0, {-inf, inf, false, false}, "slice centre y_c along y, m"),
 
       // --- [mr]: MR acquisition (docs/mr-sequence.md; times from excitation, effective gradients) ------
       real("mr.excitation_interval_s", 0.01, positive(), "time between excitations, s"),
@@ -192,10 +193,7 @@ std::vector<KeySpec> buildSchema() {
       choice("mr.phase_order", "random_permutation", {"random_permutation", "random_uniform", "sequential"},
              "phase-encode order"),
       integer("mr.seed", 1, closed(0, 9.2e18), "seed of the phase-encode order"),
-      choice("mr.slice", "gaussian", {"gaussian", "tophat"}, "slice profile"),
-      real("mr.slice_sigma_m", 1.165e-3, positive(), "Gaussian slice sigma, m"),
-      real("mr.slice_halfwidth_m", 2.5e-3, positive(), "top-hat slice half-width, m"),
-      real("mr.slice_centre_y_m", 0.0, {-inf, inf, false, false}, "slice centre along y, m"),
+      choice("mr.slice", "gaussian", {"gaussian", "tophat"}, "the MR slice's profile (its size: [slice])"),
       real("mr.slice_pulse_s", 1.53e-3, nonNegative(), "time of the slice-selective 180 pulse, s"),
       boolean("mr.motion_during_sequence", true, "integrate motion through the window (off: frozen)"),
       boolean("mr.t2star", true, "apply T2* weighting along the read direction"),
@@ -242,6 +240,30 @@ const KeySpec* findKeySpec(std::string_view key) {
   const auto& schema = sceneSchema();
   auto it = std::find_if(schema.begin(), schema.end(), [&](const KeySpec& s) { return s.key == key; });
   return it == schema.end() ? nullptr : &*it;
+}
+
+// Retired keys and the key that replaced each. The slice average and mrsim image is one set of
+// keys, [slice], so the two stages cannot be given different slices.
+constexpr RetiredKey c_retiredKeys[] = {
+    {"average.tophat_halfwidth_m", "slice.tophat_halfwidth_m"},
+    {"average.gaussian_sigma_m", "slice.gaussian_sigma_m"},
+    {"average.slice_centre_y_m", "slice.centre_y_m"},
+    {"mr.slice_halfwidth_m", "slice.tophat_halfwidth_m"},
+    {"mr.slice_sigma_m", "slice.gaussian_sigma_m"},
+    {"mr.slice_centre_y_m", "slice.centre_y_m"},
+};
+
+const RetiredKey* findRetiredKey(std::string_view key) {
+  for (const auto& r : c_retiredKeys)
+    if (r.key == key) return &r;
+  return nullptr;
+}
+
+bool isRetiredTable(std::string_view tablePath) {
+  const std::string prefix = std::string(tablePath) + ".";
+  for (const auto& r : c_retiredKeys)
+    if (r.key.compare(0, prefix.size(), prefix) == 0) return true;
+  return false;
 }
 
 bool isDeclaredTable(std::string_view tablePath) {

@@ -45,6 +45,17 @@ const KeySpec* findKeySpec(std::string_view key);
 // True if the dotted path names a declared table ("mr", "output.frames").
 bool isDeclaredTable(std::string_view tablePath);
 
+// A key that was renamed: a scene, preset or --set that still gives it is refused with one line
+// naming its replacement (Scene), never run with the value ignored.
+struct RetiredKey {
+  std::string_view key, replacement;
+};
+// The retired key `key`, or nullptr.
+const RetiredKey* findRetiredKey(std::string_view key);
+// True if retired keys lived in the table (so that its keys are refused by name, not as an
+// unknown table).
+bool isRetiredTable(std::string_view tablePath);
+
 std::string_view typeName(ValueType t);
 
 // The unit of a key, read from the suffix of its name ("_m" m, "_m_s" m/s, "_pa" Pa, ...): "1"

@@ -77,7 +77,7 @@ void acquire(StageEnv& env) {
   options.acceptPartial = env.args().count("accept-partial") > 0;
   options.keysDir = streamKeysDir(env.args());
   options.maxPartBytes = streamPartLimitBytes(static_cast<std::uint64_t>(scene.getInt("particles.count")));
-  env.warnUnreadSceneKeys(scene, {"mr", "map", "study"});
+  env.warnUnreadSceneKeys(scene, {"mr", "slice", "map", "study"});
   auto source = openSource(from, options);
   Acquisition acquisition(params, source->describe());
   checkpoints.restore(acquisition);

@@ -9,7 +9,7 @@
 namespace fbmr::mr {
 
 // The weight of a particle at y (m) in the slice at the 180° pulse: eq 5 (Gaussian, sigma
-// mr.slice_sigma_m) or eq 3 (top-hat, half-width mr.slice_halfwidth_m) about mr.slice_centre_y_m.
+// slice.gaussian_sigma_m) or eq 3 (top-hat, half-width slice.tophat_halfwidth_m) about slice.centre_y_m.
 inline double sliceWeight(const SequenceParams& p, double y_m) noexcept {
   const double offset_m = y_m - p.sliceCentreY_m;
   return p.slice == SliceShape::gaussian ? gaussianWeight(offset_m, p.sliceSigma_m)

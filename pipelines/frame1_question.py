@@ -171,9 +171,9 @@ def bed_dynamics(runs, t_min):
 
 
 # The keys' defaults (docs/scenes.md) where a recording's scene has no such table: simulate stores
-# the tables it reads, and [average] is average's.
+# the tables it reads, and [slice] is average's and mrsim's.
 DEFAULTS = {"map": {"nx": 64, "nz": 64, "pixel_x_m": 0.94e-3, "pixel_z_m": 1.04e-3},
-            "average": {"tophat_halfwidth_m": 2.5e-3, "slice_centre_y_m": 0.0}}
+            "slice": {"tophat_halfwidth_m": 2.5e-3, "centre_y_m": 0.0}}
 
 
 def with_defaults(scene):
@@ -185,7 +185,7 @@ def with_defaults(scene):
 def variants(scene, discard_s):
     nx, nz = scene["map"]["nx"], scene["map"]["nz"]
     dx, dz = scene["map"]["pixel_x_m"], scene["map"]["pixel_z_m"]
-    h = scene["average"]["tophat_halfwidth_m"]
+    h = scene["slice"]["tophat_halfwidth_m"]
     base = dict(nx=nx, nz=nz, dx=dx, dz=dz, h=h, stride=1, discard=discard_s)
     out = [("paper: voxel 0.94 x 1.04 mm, h 2.5 mm, 10 ms", base)]
     for s in (0.5, 2.0, 4.0):
@@ -213,7 +213,7 @@ def main(argv=None):
     scene = with_defaults(scene_of(a.run[0][0]))
     discard = a.discard_s if a.discard_s is not None else float(scene["run"]["settle_s"])
     radius = 0.5 * float(scene["bed"]["diameter_m"])
-    yc = float(scene["average"]["slice_centre_y_m"])
+    yc = float(scene["slice"]["centre_y_m"])
     vs = variants(scene, discard)
     if a.also_discard_s is not None:
         vs.append((f"discard {a.also_discard_s:g} s", dict(vs[0][1], discard=a.also_discard_s)))

@@ -53,8 +53,8 @@ for ((k = 0; k < ${#members[@]}; k++)); do
   for t in $thicknesses; do
     read -r halfwidth_m sigma_m name < <("$py" "$helper" slab "$t")
     "$bin/average" --scene "$out/member$k/scene.toml" --from "$recording" --accept-partial \
-      --methods particle_tophat,particle_gaussian --set average.tophat_halfwidth_m="$halfwidth_m" \
-      --set average.gaussian_sigma_m="$sigma_m" --out "$out/member$k/$name" >"$out/member$k/$name.log" 2>&1 ||
+      --methods particle_tophat,particle_gaussian --set slice.tophat_halfwidth_m="$halfwidth_m" \
+      --set slice.gaussian_sigma_m="$sigma_m" --out "$out/member$k/$name" >"$out/member$k/$name.log" 2>&1 ||
       { cat "$out/member$k/$name.log" >&2; die "average failed for member $k, $t mm"; }
     echo "slice-thickness.sh: member $k, $t mm (top-hat halfwidth $halfwidth_m m, Gaussian sigma $sigma_m m):" \
       "$(grep -m1 '^average: [0-9]* frames' "$out/member$k/$name.log")"

@@ -1,4 +1,4 @@
-// The scene tables whose keys simulate reads (the other tables, [mr], [map], [average] and
+// The scene tables whose keys simulate reads (the other tables, [mr], [map], [slice] and
 // [study], are read in full by mrsim and average), for the report of keys a run leaves unread
 // (StageEnv::warnUnreadSceneKeys).
 #pragma once

@@ -22,7 +22,7 @@ const std::vector<AveragingMethod> c_all = {AveragingMethod::frame1, AveragingMe
                                             AveragingMethod::particleVolumeGaussian};
 
 Scene sceneWith(const std::vector<std::string>& overrides = {}) {
-  return Scene::fromString("[average]\ntophat_halfwidth_m = 2.5e-3\n", "test.toml", overrides);
+  return Scene::fromString("[slice]\ntophat_halfwidth_m = 2.5e-3\n", "test.toml", overrides);
 }
 
 // Frame f of n particles spread over the grid and the slice, with velocities varying by frame.
@@ -81,11 +81,11 @@ TEST(AveragerState, RefusesAnotherSceneOrOtherMethods) {
   a.addFrame(Frame(10, 0).data());
   saveAveragerState(dir.file("state.h5"), a, scene, Provenance{}, {1, 0, 0, 1});
 
-  const Scene other = sceneWith({"average.tophat_halfwidth_m=3e-3"});
+  const Scene other = sceneWith({"slice.tophat_halfwidth_m=3e-3"});
   Averager otherSlice(grid, SliceConfig::fromScene(other), c_all);
   fbmr::testing::expectContains(
       fbmr::testing::messageOf<IoError>([&] { loadAveragerState(dir.file("state.h5"), other, otherSlice); }),
-      {"state.h5: saved for another scene (average.tophat_halfwidth_m is 'tophat_halfwidth_m = 0.0025' there, 'tophat_halfwidth_m = 0.003' here)"});
+      {"state.h5: saved for another scene (slice.tophat_halfwidth_m is 'tophat_halfwidth_m = 0.0025' there, 'tophat_halfwidth_m = 0.003' here)"});
   Averager fewer(grid, SliceConfig::fromScene(scene), {AveragingMethod::frame1});
   fbmr::testing::expectContains(
       fbmr::testing::messageOf<IoError>([&] { loadAveragerState(dir.file("state.h5"), scene, fewer); }),

@@ -46,13 +46,13 @@ $MERGE mean_differs "$WORK/single.h5" "$WORK/m2_0.h5" "$WORK/m2_1.h5" 1e-4
 {
   run grid 0.26 0.6 $(member 2 1) --set map.nx=32
   run methods 0.26 0.6 $(member 2 1) --methods frame1,frame2
-  run sigma 0.26 0.6 $(member 2 1) --set average.gaussian_sigma_m=1.5e-3
+  run sigma 0.26 0.6 $(member 2 1) --set slice.gaussian_sigma_m=1.5e-3
 }
 cp "$WORK/m2_0.h5" "$WORK/m2_0_again.h5"
 refuse_merge average "grid" "$WORK/grid.h5: map grid 32 x 64" "$WORK/m2_0.h5" "$WORK/grid.h5"
 refuse_merge average "methods" "$WORK/methods.h5: methods frame1,frame2, $WORK/m2_0.h5 has frame1,frame2,particle_tophat" \
   "$WORK/m2_0.h5" "$WORK/methods.h5"
-refuse_merge average "slice parameter" "$WORK/sigma.h5: average.gaussian_sigma_m = 0.0015" "$WORK/m2_0.h5" "$WORK/sigma.h5"
+refuse_merge average "slice parameter" "$WORK/sigma.h5: slice.gaussian_sigma_m = 0.0015" "$WORK/m2_0.h5" "$WORK/sigma.h5"
 refuse_merge average "member count" "$WORK/m3_1.h5: is from a study of 3 members" "$WORK/m2_0.h5" "$WORK/m3_1.h5"
 refuse_merge average "duplicated member" "$WORK/m2_0_again.h5: holds member 0, which $WORK/m2_0.h5 holds too" \
   "$WORK/m2_0.h5" "$WORK/m2_0_again.h5"

@@ -8,6 +8,7 @@
 #include <fstream>
 #include <regex>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "common/errors.h"
@@ -45,6 +46,29 @@ TEST(SceneValidation, UnknownTableNamesIt) {
   expectContains(e, {"test.toml", "unknown table [bogus]"});
   const std::string nested = loadError("[output.pictures]\ninterval_s = 1.0\n");
   expectContains(nested, {"test.toml", "unknown table [output.pictures]"});
+}
+
+TEST(SceneValidation, RetiredSliceKeysNameTheirReplacement) {
+  // Each stage had its own name for the one slice; [slice] holds it for both.
+  const std::pair<const char*, const char*> renamed[] = {
+      {"[average]\ngaussian_sigma_m = 1e-3\n", "test.toml: average.gaussian_sigma_m was renamed: set slice.gaussian_sigma_m instead"},
+      {"[average]\ntophat_halfwidth_m = 1e-3\n", "test.toml: average.tophat_halfwidth_m was renamed: set slice.tophat_halfwidth_m instead"},
+      {"[average]\nslice_centre_y_m = 0.0\n", "test.toml: average.slice_centre_y_m was renamed: set slice.centre_y_m instead"},
+      {"[mr]\nslice_sigma_m = 1e-3\n", "test.toml: mr.slice_sigma_m was renamed: set slice.gaussian_sigma_m instead"},
+      {"[mr]\nslice_halfwidth_m = 1e-3\n", "test.toml: mr.slice_halfwidth_m was renamed: set slice.tophat_halfwidth_m instead"},
+      {"[mr]\nslice_centre_y_m = 0.0\n", "test.toml: mr.slice_centre_y_m was renamed: set slice.centre_y_m instead"}};
+  for (const auto& [toml, message] : renamed) {
+    const std::string e = loadError(toml);
+    EXPECT_EQ(e.find('\n'), std::string::npos) << e;
+    expectContains(e, {message});
+  }
+  expectContains(loadError("", {"mr.slice_sigma_m=1e-3"}),
+                 {"--set: mr.slice_sigma_m was renamed: set slice.gaussian_sigma_m instead"});
+  // The new keys are read where the old ones were.
+  const Scene s = Scene::fromString("[slice]\ngaussian_sigma_m = 2e-3\n", "test.toml", {"slice.centre_y_m=1e-4"});
+  EXPECT_EQ(s.getDouble("slice.gaussian_sigma_m"), 2e-3);
+  EXPECT_EQ(s.getDouble("slice.centre_y_m"), 1e-4);
+  EXPECT_EQ(s.getDouble("slice.tophat_halfwidth_m"), 2.5e-3);
 }
 
 TEST(SceneValidation, StringForANumberIsWrongType) {
@@ -120,7 +144,7 @@ TEST(SceneDefaults, AbsentKeysGiveSchemaDefaults) {
   EXPECT_EQ(s.getInt("map.nx"), 64);
   EXPECT_EQ(s.getDouble("map.pixel_x_m"), 0.94e-3);
   EXPECT_EQ(s.getDouble("output.frames.interval_s"), 0.01);
-  EXPECT_EQ(s.getDouble("average.gaussian_sigma_m"), 1.165e-3);
+  EXPECT_EQ(s.getDouble("slice.gaussian_sigma_m"), 1.165e-3);
   EXPECT_EQ(s.source(), "test.toml");
   EXPECT_EQ(s.where("mr.averages"), "test.toml: mr.averages");
 }

@@ -12,7 +12,7 @@ namespace fbmr::mr {
 
 TEST(Slice, GaussianIsOneTenthTwoAndAHalfMillimetresFromTheCentre) {
   // docs/mr-sequence.md: sigma = 1.165 mm gives w = 1/10 at |y - y_c| = 2.5 mm.
-  const SequenceParams p = SequenceParams::fromScene(test::scene({"mr.slice_centre_y_m=0.3e-3"}));
+  const SequenceParams p = SequenceParams::fromScene(test::scene({"slice.centre_y_m=0.3e-3"}));
   EXPECT_NEAR(sliceWeight(p, 2.8e-3), 0.1, 1e-3);
   EXPECT_NEAR(sliceWeight(p, -2.2e-3), 0.1, 1e-3);
   EXPECT_DOUBLE_EQ(sliceWeight(p, 0.3e-3), 1.0);
@@ -21,7 +21,7 @@ TEST(Slice, GaussianIsOneTenthTwoAndAHalfMillimetresFromTheCentre) {
 
 TEST(Slice, TophatIsOneInsideOnly) {
   const SequenceParams p =
-      SequenceParams::fromScene(test::scene({"mr.slice=tophat", "mr.slice_centre_y_m=-1e-3"}));
+      SequenceParams::fromScene(test::scene({"mr.slice=tophat", "slice.centre_y_m=-1e-3"}));
   EXPECT_EQ(sliceWeight(p, 1.49e-3), 1.0);
   EXPECT_EQ(sliceWeight(p, -3.49e-3), 1.0);
   EXPECT_EQ(sliceWeight(p, 1.51e-3), 0.0);

@@ -29,9 +29,9 @@ nx = 4
 nz = 4
 pixel_x_m = 0.001
 pixel_z_m = 0.001
-[average]
+[slice]
 tophat_halfwidth_m = 0.0025
-slice_centre_y_m = 0.0
+centre_y_m = 0.0
 [run]
 settle_s = 0.0
 """

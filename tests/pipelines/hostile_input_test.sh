@@ -47,7 +47,7 @@ refuse 6 "out of memory" "$WORK/big.h5" \
 # --- Empty results and non-finite frames -------------------------------------------------------
 "$BIN/simulate" --scene "$PLUG" "${SMALL[@]}" --record "$WORK/rec.h5" >/dev/null 2>&1
 refuse 2 "the frame1 map is defined at no pixel" "$WORK/avg.h5" \
-  "$BIN/average" --scene "$PLUG" "${SMALL[@]}" --set average.slice_centre_y_m=1.0 --from "$WORK/rec.h5" \
+  "$BIN/average" --scene "$PLUG" "${SMALL[@]}" --set slice.centre_y_m=1.0 --from "$WORK/rec.h5" \
   --out "$WORK/avg.h5"
 cp "$WORK/rec.h5" "$WORK/nanframe.h5"
 $HOSTILE poke "$WORK/nanframe.h5" frames/position 3 10 2 nan

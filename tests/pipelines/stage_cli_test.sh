@@ -30,7 +30,7 @@ expect_stderr "average: error: --from is given 2 times but takes one value"
 expect_fail "negative threads" "$BIN/mrsim" --scene "$SCENE" --threads -1 --from "$WORK/rec.h5" --out "$WORK/m.h5"
 expect_stderr "--threads -1: must be 0 (all cores) or more"
 
-printf '[average]\ngaussian_sigma_m = 1.2e-3\n' >"$WORK/preset.toml"
+printf '[slice]\ngaussian_sigma_m = 1.2e-3\n' >"$WORK/preset.toml"
 "$BIN/average" --scene "$SCENE" "${SHORT[@]}" --preset "$WORK/preset.toml" --from "$WORK/rec.h5" \
   --out "$WORK/maps.h5" --threads 0 >/dev/null 2>&1 || fail "average --threads 0 failed"
 $PY - "$WORK/maps.h5" "$commit" "$SCENE" "$WORK/preset.toml" "$WORK/rec.h5" <<'PYEOF'

@@ -1,4 +1,4 @@
-// Benchmark (not a test): what the gas and its coupling cost on top of the DEM (issue 5). Runs the
+// Benchmark (not a test): what the gas and its coupling cost on top of the DEM. Runs the
 // same bed DEM-only and coupled, alternately, in one process, and prints particle-steps/s for both,
 // the overhead and where the coupling's time goes.
 //

@@ -60,8 +60,8 @@ void StageEnv::warnUnreadSceneKeys(const Scene& scene, const std::vector<std::st
 
 namespace {
 // The stages of a pipeline often share one host (simulate, mrsim and average on 2 cores). With
-// libgomp's default spin-waiting, OpenMP threads of one process then burn the cores the others
-// need: measured here, a 6000-particle stream ran 12x slower. Passive waiting avoids that; libgomp
+// libgomp's default spin-waiting, OpenMP threads of one process then spin on the cores the others
+// need, and the whole stream runs at the pace of the starved stage. Passive waiting avoids that; libgomp
 // reads the variable when it loads, before main, so the process re-executes itself once with it
 // set. A user who sets OMP_WAIT_POLICY themselves is left alone.
 void ensurePassiveOpenMpWaiting(char** argv) {

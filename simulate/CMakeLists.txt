@@ -35,7 +35,7 @@ add_executable(simulate main.cpp)
 target_link_libraries(simulate PRIVATE fbmr_simulate)
 fbmr_warnings(simulate)
 
-# Gas-phase building blocks (issue 5): drag laws and their registry, gas properties, the
+# Gas-phase building blocks: drag laws and their registry, gas properties, the
 # constant-volume cylindrical grid and the particle-cell voidage weights.
 add_library(fbmr_fluid
   fluid/acoustic_courant.cpp
@@ -55,7 +55,7 @@ add_library(fbmr_fluid
 target_link_libraries(fbmr_fluid PUBLIC fbmr_common PRIVATE OpenMP::OpenMP_CXX Eigen3::Eigen)
 fbmr_warnings(fbmr_fluid)
 
-# Two-way gas-particle coupling (issue 5): the gas solver as a DEM external force.
+# Two-way gas-particle coupling: the gas solver as a DEM external force.
 add_library(fbmr_coupling coupling/fluid_coupling.cpp)
 target_link_libraries(fbmr_coupling PUBLIC fbmr_dem fbmr_fluid PRIVATE OpenMP::OpenMP_CXX)
 fbmr_warnings(fbmr_coupling)

@@ -102,7 +102,7 @@ void NeighbourList::build(const ParticleState& s) {
           const std::uint32_t j = cellParticles_[k];
           if (j <= i) continue;
           const double rx = p.x[j] - xi, ry = p.y[j] - yi, rz = p.z[j] - zi;
-          const double range = ri + s.radius[j] + skin_m_;  // (the same roundings as before)
+          const double range = ri + s.radius[j] + skin_m_;  // in this order: its rounding decides edge pairs
           if (rx * rx + ry * ry + rz * rz < range * range) out.push_back(j);
         }
       }

@@ -71,7 +71,7 @@ template <class T, bool mono>
 
 // Screening of pairs k .. k + lanes - 1: a pair that does not touch forgets its spring and adds
 // nothing; the touching ones are appended to list (pair indices, ascending) for the contact law.
-// (Storing the springs only where one is stale was measured: no faster.)
+// Every lane's spring is stored, kept or zeroed by a select: no branch on which lanes touch.
 template <class T, bool mono>
 [[gnu::always_inline]] inline void screenLanes(const PairKernelArgs& a, std::size_t k, std::uint32_t* list,
                                                std::size_t& count) noexcept {

@@ -66,11 +66,6 @@ std::vector<AveragingMethod> parseAveragingMethods(const std::string& list) {
   return out;
 }
 
-SliceConfig SliceConfig::fromScene(const Scene& scene) {
-  return {scene.getDouble("slice.tophat_halfwidth_m"), scene.getDouble("slice.gaussian_sigma_m"),
-          scene.getDouble("slice.centre_y_m")};
-}
-
 Averager::Averager(const MapGrid& grid, const SliceConfig& slice, std::vector<AveragingMethod> methods)
     : grid_(grid), slice_(slice), methods_(std::move(methods)) {
   for (AveragingMethod m : methods_) {

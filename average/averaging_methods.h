@@ -19,10 +19,9 @@
 
 #include "common/map_file.h"
 #include "common/map_grid.h"
+#include "common/slice_config.h"
 
 namespace fbmr {
-
-class Scene;
 
 enum class AveragingMethod { frame1, frame2, particleTophat, particleGaussian, particleVolumeGaussian };
 
@@ -56,13 +55,6 @@ const AveragingSpec& specOf(AveragingMethod m);
 // Parses "frame1,particle_gaussian" (InputError naming an unknown method and listing the known).
 std::vector<AveragingMethod> parseAveragingMethods(const std::string& list);
 std::string methodName(AveragingMethod m);
-
-struct SliceConfig {
-  double tophatHalfwidth_m = 2.5e-3;
-  double gaussianSigma_m = 1.165e-3;
-  double centreY_m = 0.0;
-  static SliceConfig fromScene(const Scene& scene);
-};
 
 // One frame as the averager needs it (N particles).
 struct FrameData {

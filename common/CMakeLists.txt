@@ -13,6 +13,7 @@ add_library(fbmr_common
   provenance.cpp
   scene.cpp
   scene_schema.cpp
+  slice_config.cpp
   snapshot_file.cpp
   snapshot_values.cpp
   stage.cpp

@@ -56,9 +56,7 @@ SequenceParams SequenceParams::fromScene(const Scene& scene) {
   p.seed = static_cast<std::uint64_t>(scene.getInt("mr.seed"));
   p.study = StudyMember::fromScene(scene);
   p.slice = scene.getChoice("mr.slice", c_sliceShapeNames);
-  p.sliceSigma_m = scene.getDouble("slice.gaussian_sigma_m");
-  p.sliceHalfwidth_m = scene.getDouble("slice.tophat_halfwidth_m");
-  p.sliceCentreY_m = scene.getDouble("slice.centre_y_m");
+  p.sliceGeometry = SliceConfig::fromScene(scene);
   p.slicePulse_s = scene.getDouble("mr.slice_pulse_s");
   p.motion = scene.getBool("mr.motion_during_sequence") ? Motion::integrated : Motion::frozen;
   p.t2star = scene.getBool("mr.t2star");

@@ -16,6 +16,7 @@
 
 #include "common/choice.h"
 #include "common/map_grid.h"
+#include "common/slice_config.h"
 #include "common/study.h"
 
 namespace fbmr {
@@ -45,7 +46,8 @@ struct SequenceParams {
   std::uint64_t seed = 0;
   StudyMember study;                  // which block of the averages * nz schedule is acquired
   SliceShape slice = SliceShape::gaussian;
-  double sliceSigma_m = 0.0, sliceHalfwidth_m = 0.0, sliceCentreY_m = 0.0, slicePulse_s = 0.0;
+  SliceConfig sliceGeometry;          // its centre and size ([slice], the same as average's)
+  double slicePulse_s = 0.0;
   Motion motion = Motion::integrated;
   bool t2star = true;
   double t2star_s = 0.0;

@@ -11,9 +11,9 @@ namespace fbmr::mr {
 // The weight of a particle at y (m) in the slice at the 180° pulse: eq 5 (Gaussian, sigma
 // slice.gaussian_sigma_m) or eq 3 (top-hat, half-width slice.tophat_halfwidth_m) about slice.centre_y_m.
 inline double sliceWeight(const SequenceParams& p, double y_m) noexcept {
-  const double offset_m = y_m - p.sliceCentreY_m;
-  return p.slice == SliceShape::gaussian ? gaussianWeight(offset_m, p.sliceSigma_m)
-                                         : tophatWeight(offset_m, p.sliceHalfwidth_m);
+  const double offset_m = y_m - p.sliceGeometry.centreY_m;
+  return p.slice == SliceShape::gaussian ? gaussianWeight(offset_m, p.sliceGeometry.gaussianSigma_m)
+                                         : tophatWeight(offset_m, p.sliceGeometry.tophatHalfwidth_m);
 }
 
 // Signal density rho of a particle, proportional to its volume (paper, below eq 7), m^3.

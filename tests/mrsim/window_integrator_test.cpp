@@ -65,7 +65,8 @@ TEST(WindowIntegrator, StaticParticleGivesThePlaneWave) {
   const double x = 0.0071, y = 0.0004, z = 0.0213, r = 0.6e-3;
   test::feedAll(acq, p, 1, [&](std::size_t, double) { return test::Motion3{x, y, z, 0, 0, 0}; });
   const KSpace& k = acq.kspace();
-  const double rhoW = signalDensity(r) * std::exp(-y * y / (2 * p.sliceSigma_m * p.sliceSigma_m));  // eq 5
+  const double sigma_m = p.sliceGeometry.gaussianSigma_m;
+  const double rhoW = signalDensity(r) * std::exp(-y * y / (2 * sigma_m * sigma_m));  // eq 5
   double worst = 0.0;
   for (int f = 0; f < 3; ++f)
     for (int l = 0; l < p.grid.nz; ++l)

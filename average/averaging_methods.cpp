@@ -66,11 +66,6 @@ std::vector<AveragingMethod> parseAveragingMethods(const std::string& list) {
   return out;
 }
 
-SliceConfig SliceConfig::fromScene(const Scene& scene) {
-  return {scene.getDouble("average.tophat_halfwidth_m"), scene.getDouble("average.gaussian_sigma_m"),
-          scene.getDouble("average.slice_centre_y_m")};
-}
-
 Averager::Averager(const MapGrid& grid, const SliceConfig& slice, std::vector<AveragingMethod> methods)
     : grid_(grid), slice_(slice), methods_(std::move(methods)) {
   for (AveragingMethod m : methods_) {

@@ -53,7 +53,7 @@ void FrameFieldRecorder::record(const dem::ParticleState& s) {
   const bool stepped = s.historyDepth > 0;
   const double nan = std::numeric_limits<double>::quiet_NaN();
   // The fluid force the last step added (the coupling's held force), rows as in the state.
-  const dem::DeferredForce held = gas_ ? gas_->deferredForce() : dem::DeferredForce{};
+  const dem::ParticleForces held = gas_ ? gas_->heldForce() : dem::ParticleForces{};
   const bool fluid = held.x_N.size() == n;
   if (choice_.gasForce) {
     if (fluid && stepped) scatter(s, held.x_N, held.y_N, held.z_N, gasForce_);

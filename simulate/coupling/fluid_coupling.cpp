@@ -72,9 +72,8 @@ void FluidCoupling::checkStartUp(const Scene& scene, double particleTimeStep_s) 
   const double beta = fluid::momentumExchange_kg_m3_s(law_->coefficient, in);
   // The gas's drag is explicit over each gas step: the held force's linear response to the gas
   // velocity (DragExchange) follows it from step to step however long the coupling
-  // interval. (Without that response a force held over the interval made the relaxation explicit
-  // over the whole interval: measured on a dense held bed, eps = 0.27, the gas diverged from
-  // 0.55 on, K = 34 at gas every 2 steps, as this bound says.)
+  // interval. (Without that response a force held over the interval would make the relaxation
+  // explicit over the whole interval, and the gas unstable in a dense bed beyond this bound.)
   const double relaxation = g.timeStep_s * beta / (eps * rho);
   if (relaxation > c_maxDragRelaxation)
     throw InputError(scene.where("fluid.steps_per_particle_step") + ": gas step " + formatted("%.3g", g.timeStep_s) +
@@ -268,7 +267,7 @@ void FluidCoupling::interpolateDrag(const dem::ParticleState& s, const std::vect
   if (respond) returnResponseImpulse(n);
 }
 
-void FluidCoupling::addForces(const dem::ParticleState& s, dem::Vec3Array& force) {
+dem::ParticleForces FluidCoupling::forces(const dem::ParticleState& s) {
   const bool gasStep = calls_ % static_cast<std::uint64_t>(stepsPerGasStep_) == 0;
   const auto sinceRefresh = static_cast<int>(calls_ % static_cast<std::uint64_t>(refreshInterval_));
   if (weightsFromCheckpoint_ && sinceRefresh != 0) {
@@ -284,16 +283,7 @@ void FluidCoupling::addForces(const dem::ParticleState& s, dem::Vec3Array& force
   else if (gasStep)
     applyVoidage(sinceRefresh);
   ++calls_;
-  if (!deferred_) {  // (inside a DemSystem its integrator adds the held force)
-    const std::size_t n = s.size();
-#pragma omp parallel for schedule(static) if (n >= dem::c_minParallelParticles)
-    for (std::size_t i = 0; i < n; ++i) {
-      force.x[i] += heldForce_.x[i];
-      force.y[i] += heldForce_.y[i];
-      force.z[i] += heldForce_.z[i];
-    }
-  }
-  if (!gasStep) return;
+  if (!gasStep) return heldForce();
   const auto t0 = Clock::now();
   gas_->updatePrimitivesIfStale();  // (the velocity the drag's response reads)
   gas_->step(exchange_.forceForStep(*gas_));  // the held source S_p,c (spreadDrag), with its response
@@ -304,6 +294,7 @@ void FluidCoupling::addForces(const dem::ParticleState& s, dem::Vec3Array& force
   const fluid::GasConfig& gc = gas_->config();
   diag_.bedPressureDrop_pa = g.bottomPressure_pa - g.topPressure_pa -
                              gc.gas.initialDensity_kg_m3() * gc.gravity_m_s2 * grid_->height_m();
+  return heldForce();
 }
 
 }  // namespace fbmr::coupling

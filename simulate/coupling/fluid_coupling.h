@@ -11,8 +11,7 @@
 //   4. S_p,c V_c = sum_i w_ic F_d,i with the same weights (so sum_c = sum_i to round-off, hazard 12).
 // The particle forces F_d,i + F_gradp,i and the gas's source S_p,c are then held until the next
 // refresh. Every fluid.steps_per_particle_step particle steps the gas takes one AB3 step.
-// Inside a DemSystem the held force is added by the DEM's integrator in its own pass
-// (ExternalForce::deferForce); called on its own, addForces adds it to `force`.
+// forces() returns the held force; the DEM's integrator adds it in its own pass (ExternalForce).
 //
 // When the interval spans several gas steps, the gas's source is not quite constant: it follows
 // the gas's own velocity, S_p,c(t) = S_p,c + K_c (u_c(t) - u_c(t_refresh)) with K_c = sum_i w_ic k_i
@@ -23,7 +22,7 @@
 // held force k_i sum_c w_ic J_c / (K_c T) (a cell left without particles keeps its J_c until some
 // arrive): the particles and the gas exchange the same impulse, one interval late.
 //
-// K > 1 trades accuracy for time (measured: pipelines/bench-coupling.sh): the particles' forces lag
+// K > 1 trades accuracy for time (pipelines/bench-coupling.sh measures both): the particles' forces lag
 // their and the gas's velocities by up to K steps (K x 1.25 us against a particle drag relaxation
 // time of ~0.2 s), the response's impulse reaches them one interval late, and the gas sees the
 // voidage linearly interpolated in time between the last two refreshes (continuous, one interval
@@ -75,12 +74,11 @@ class FluidCoupling : public dem::ExternalForce, public dem::CheckpointPart {
   // From the scene's [fluid] (and [gravity]) tables; particleTimeStep_s is the DEM step.
   FluidCoupling(const Scene& scene, double particleTimeStep_s);
 
-  void addForces(const dem::ParticleState& state, dem::Vec3Array& force) override;
-  bool deferForce() override {
-    deferred_ = true;
-    return true;
-  }
-  dem::DeferredForce deferredForce() const override { return {heldForce_.x, heldForce_.y, heldForce_.z}; }
+  // Advances the coupling to the state's step (refresh, voidage, gas) and returns the particles'
+  // held force F_i (N) for this step.
+  dem::ParticleForces forces(const dem::ParticleState& state) override;
+  // The held force of the last forces() call (N), rows as in the state.
+  dem::ParticleForces heldForce() const noexcept { return {heldForce_.x, heldForce_.y, heldForce_.z}; }
   // Only when the next call refreshes: then every per-particle array is rebuilt from the state.
   bool rowsMayBeReordered() const override {
     return calls_ % static_cast<std::uint64_t>(refreshInterval_) == 0;
@@ -144,7 +142,6 @@ class FluidCoupling : public dem::ExternalForce, public dem::CheckpointPart {
   std::vector<double> dragFactor_, cellFactor_, cellReturn_;
   dem::Vec3Array correctionForce_;
   double particleTimeStep_s_ = 0.0;
-  bool deferred_ = false;  // a DemSystem's integrator adds heldForce_
   CouplingDiagnostics diag_;
   CouplingTimings timings_;
 };

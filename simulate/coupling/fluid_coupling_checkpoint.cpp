@@ -67,7 +67,7 @@ void FluidCoupling::restoreCheckpoint(hid_t g, const std::string& file) {
   }
   if (!dragResponds()) correctionForce_ = {};
   // The weights, and the gas's share of the drag, are rebuilt from the refresh positions at the
-  // next addForces.
+  // next forces().
   weightsFromCheckpoint_ = true;
 }
 

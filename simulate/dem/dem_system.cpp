@@ -102,6 +102,83 @@ Vec chunkedSum(std::span<const double> x, std::span<const double> y, std::span<c
   for (const Vec& p : partial) total = {total.x + p.x, total.y + p.y, total.z + p.z};
   return total;
 }
+// The arrays and constants of the AB3 update of a range of rows (docs/physics.md 6.1).
+struct Ab3Rows {
+  double *px, *py, *pz, *vx, *vy, *vz, *wx, *wy, *wz;                 // state, updated
+  const double *v1x, *v1y, *v1z, *a1x, *a1y, *a1z, *b1x, *b1y, *b1z;  // history slot 1 (n-1)
+  double *v2x, *v2y, *v2z, *a2x, *a2y, *a2z, *b2x, *b2y, *b2z;        // slot 2 (n-2), overwritten with n
+  double *fx, *fy, *fz, *tx, *ty, *tz;                                // force and torque, read, then zeroed
+  const double *im, *ii, *rad, *refX, *refY, *refZ;  // 1/m, 1/I, radius; positions at the list's build
+  const double *ex, *ey, *ez;                        // the external models' force (N), or null
+  double h, g, c0, c1, c2, bedRadius_m, height_m, rebuildDisplacement2_m2;
+};
+
+struct Ab3RowFlags {
+  int escaped;  // some row has a non-finite state or is outside the domain
+  int moved;    // some row moved beyond half the skin since the list was built
+};
+
+// Rows [begin, end): y += h (c0 f_n + c1 f_{n-1} + c2 f_{n-2}) for the position, velocity and
+// angular velocity (SIMD); force and torque are left as zeros for the next step.
+Ab3RowFlags ab3UpdateRows(const Ab3Rows& u, std::size_t begin, std::size_t end) {
+  // Raw pointers: no two of the arrays alias.
+  double *__restrict px = u.px, *__restrict py = u.py, *__restrict pz = u.pz;
+  double *__restrict vx = u.vx, *__restrict vy = u.vy, *__restrict vz = u.vz;
+  double *__restrict wx = u.wx, *__restrict wy = u.wy, *__restrict wz = u.wz;
+  const double *__restrict v1x = u.v1x, *__restrict v1y = u.v1y, *__restrict v1z = u.v1z;
+  double *__restrict v2x = u.v2x, *__restrict v2y = u.v2y, *__restrict v2z = u.v2z;
+  const double *__restrict a1x = u.a1x, *__restrict a1y = u.a1y, *__restrict a1z = u.a1z;
+  double *__restrict a2x = u.a2x, *__restrict a2y = u.a2y, *__restrict a2z = u.a2z;
+  const double *__restrict b1x = u.b1x, *__restrict b1y = u.b1y, *__restrict b1z = u.b1z;
+  double *__restrict b2x = u.b2x, *__restrict b2y = u.b2y, *__restrict b2z = u.b2z;
+  double *__restrict fx = u.fx, *__restrict fy = u.fy, *__restrict fz = u.fz;
+  double *__restrict tx = u.tx, *__restrict ty = u.ty, *__restrict tz = u.tz;
+  const double *__restrict im = u.im, *__restrict ii = u.ii, *__restrict rad = u.rad;
+  const double *__restrict refX = u.refX, *__restrict refY = u.refY, *__restrict refZ = u.refZ;
+  const double *__restrict ex = u.ex, *__restrict ey = u.ey, *__restrict ez = u.ez;
+  const bool external = ex != nullptr;
+  const double h = u.h, g = u.g, c0 = u.c0, c1 = u.c1, c2 = u.c2;
+  const double Rw = u.bedRadius_m, H = u.height_m, limit2 = u.rebuildDisplacement2_m2;
+  const double big = std::numeric_limits<double>::max();
+  int bad = 0, moved = 0;
+#pragma omp simd reduction(| : bad, moved)
+  for (std::size_t i = begin; i < end; ++i) {
+    const double ux = vx[i], uy = vy[i], uz = vz[i];
+    double Fx = fx[i], Fy = fy[i], Fz = fz[i];
+    if (external) Fx += ex[i], Fy += ey[i], Fz += ez[i];
+    const double ax = Fx * im[i], ay = Fy * im[i], az = Fz * im[i] - g;
+    const double bx = tx[i] * ii[i], by = ty[i] * ii[i], bz = tz[i] * ii[i];
+    fx[i] = 0.0; fy[i] = 0.0; fz[i] = 0.0;
+    tx[i] = 0.0; ty[i] = 0.0; tz[i] = 0.0;
+    const double x = px[i] + h * (c0 * ux + c1 * v1x[i] + c2 * v2x[i]);
+    const double y = py[i] + h * (c0 * uy + c1 * v1y[i] + c2 * v2y[i]);
+    const double z = pz[i] + h * (c0 * uz + c1 * v1z[i] + c2 * v2z[i]);
+    const double nvx = ux + h * (c0 * ax + c1 * a1x[i] + c2 * a2x[i]);
+    const double nvy = uy + h * (c0 * ay + c1 * a1y[i] + c2 * a2y[i]);
+    const double nvz = uz + h * (c0 * az + c1 * a1z[i] + c2 * a2z[i]);
+    const double ox = wx[i] + h * (c0 * bx + c1 * b1x[i] + c2 * b2x[i]);
+    const double oy = wy[i] + h * (c0 * by + c1 * b1y[i] + c2 * b2y[i]);
+    const double oz = wz[i] + h * (c0 * bz + c1 * b1z[i] + c2 * b2z[i]);
+    px[i] = x; py[i] = y; pz[i] = z;
+    vx[i] = nvx; vy[i] = nvy; vz[i] = nvz;
+    wx[i] = ox; wy[i] = oy; wz[i] = oz;
+    v2x[i] = ux; v2y[i] = uy; v2z[i] = uz;  // becomes slot 1 after the caller's swap
+    a2x[i] = ax; a2y[i] = ay; a2z[i] = az;
+    b2x[i] = bx; b2y[i] = by; b2z[i] = bz;
+    // Escape on the new state (|v| <= max is false for NaN and infinities), and the displacement
+    // since the neighbour list was built. (Bitwise & and |, no branches, so that the loop stays SIMD.)
+    const double r = rad[i];
+    const int finite = (std::fabs(x) <= big) & (std::fabs(y) <= big) & (std::fabs(z) <= big) &
+                       (std::fabs(nvx) <= big) & (std::fabs(nvy) <= big) & (std::fabs(nvz) <= big) &
+                       (std::fabs(ox) <= big) & (std::fabs(oy) <= big) & (std::fabs(oz) <= big);
+    const int inside = (x * x + y * y < (Rw + r) * (Rw + r)) & (z > -r) & (z < H + r);
+    bad |= (finite & inside) ^ 1;
+    const double dx = x - refX[i], dy = y - refY[i], dz = z - refZ[i];
+    moved |= dx * dx + dy * dy + dz * dz > limit2;
+  }
+  return {bad, moved};
+}
+
 }  // namespace
 
 DemSystem::DemSystem(const DemConfig& config, ParticleState state, Ordering ordering)
@@ -161,14 +238,7 @@ void DemSystem::computeForces() {
   }
   forcesZero_ = false;
   auto t0 = Clock::now();
-  for (ExternalForce* f : external_) f->addForces(state_, force_);
-  // force_ held zeros before the models added to it: it holds their forces alone now.
-  const bool modelsAdded = external_.size() > (deferringModel_ ? 1u : 0u);
-  lastExternalForce_N_ = modelsAdded ? chunkedSum(force_.x, force_.y, force_.z) : Vec{0.0, 0.0, 0.0};
-  deferred_ = deferringModel_ ? deferringModel_->deferredForce() : DeferredForce{};
-  if (!deferred_.empty() && (deferred_.x_N.size() != state_.size() || deferred_.y_N.size() != state_.size() ||
-                             deferred_.z_N.size() != state_.size()))
-    throw std::logic_error("ExternalForce::deferredForce: one value per particle is needed");
+  gatherExternalForces();
   auto t1 = Clock::now();
   const bool rebuild = rebuildKnown_ ? rebuildDue_ : list_.needsRebuild(state_);
   rebuildKnown_ = false;
@@ -187,6 +257,34 @@ void DemSystem::computeForces() {
   else lastStats_ = contacts_.compute(state_, list_, config_.timeStep_s, force_, torque_);
 }
 
+void DemSystem::gatherExternalForces() {
+  const std::size_t n = state_.size();
+  lastExternalForce_N_ = {0.0, 0.0, 0.0};  // (the integrator's pass sums external_N_ into it)
+  external_N_ = {};
+  for (std::size_t m = 0; m < external_.size(); ++m) {
+    const ParticleForces f = external_[m]->forces(state_);
+    if (f.x_N.size() != n || f.y_N.size() != n || f.z_N.size() != n)
+      throw std::logic_error("ExternalForce::forces: one value per particle is needed");
+    if (m == 0) {
+      external_N_ = f;
+      continue;
+    }
+    if (m == 1) {  // several models: their sum, in model order, per particle
+      externalSum_.resize(n);
+      std::copy(external_N_.x_N.begin(), external_N_.x_N.end(), externalSum_.x.begin());
+      std::copy(external_N_.y_N.begin(), external_N_.y_N.end(), externalSum_.y.begin());
+      std::copy(external_N_.z_N.begin(), external_N_.z_N.end(), externalSum_.z.begin());
+      external_N_ = {externalSum_.x, externalSum_.y, externalSum_.z};
+    }
+#pragma omp parallel for if (n >= c_minParallelParticles) schedule(static)
+    for (std::size_t i = 0; i < n; ++i) {
+      externalSum_.x[i] += f.x_N[i];
+      externalSum_.y[i] += f.y_N[i];
+      externalSum_.z[i] += f.z_N[i];
+    }
+  }
+}
+
 // AB3 (docs/physics.md 6.1, 6.4): y_{n+1} = y_n + h (23 f_n - 16 f_{n-1} + 5 f_{n-2}) / 12, with forward
 // Euler for the first step and AB2 for the second. v uses the acceleration history, x the
 // velocity history, w the angular-acceleration history.
@@ -200,33 +298,34 @@ void DemSystem::integrateAb3() {
   const std::size_t n = s.size();
   const double h = config_.timeStep_s, g = config_.gravity_m_s2;
   const Ab3Coefficients ab3 = ab3Coefficients(s.historyDepth);
-  const double c0 = ab3.c0, c1 = ab3.c1, c2 = ab3.c2;
   const bool walls = config_.contacts;
   const WallKernel wall = contacts_.wallKernel(s, h);
-  const double Rw = config_.bedRadius_m, H = config_.domainHeight_m;
+  // The history rotates: the new derivative goes into slot 2's storage once slot 2 has been
+  // read, then slots 1 and 2 swap (no copies).
+  Ab3Rows u{};
+  u.px = s.position.x.data(); u.py = s.position.y.data(); u.pz = s.position.z.data();
+  u.vx = s.velocity.x.data(); u.vy = s.velocity.y.data(); u.vz = s.velocity.z.data();
+  u.wx = s.angularVelocity.x.data(); u.wy = s.angularVelocity.y.data(); u.wz = s.angularVelocity.z.data();
+  u.v1x = s.vel1.x.data(); u.v1y = s.vel1.y.data(); u.v1z = s.vel1.z.data();
+  u.v2x = s.vel2.x.data(); u.v2y = s.vel2.y.data(); u.v2z = s.vel2.z.data();
+  u.a1x = s.accel1.x.data(); u.a1y = s.accel1.y.data(); u.a1z = s.accel1.z.data();
+  u.a2x = s.accel2.x.data(); u.a2y = s.accel2.y.data(); u.a2z = s.accel2.z.data();
+  u.b1x = s.alpha1.x.data(); u.b1y = s.alpha1.y.data(); u.b1z = s.alpha1.z.data();
+  u.b2x = s.alpha2.x.data(); u.b2y = s.alpha2.y.data(); u.b2z = s.alpha2.z.data();
+  u.fx = force_.x.data(); u.fy = force_.y.data(); u.fz = force_.z.data();
+  u.tx = torque_.x.data(); u.ty = torque_.y.data(); u.tz = torque_.z.data();
+  u.im = s.invMass.data(); u.ii = s.invInertia.data(); u.rad = s.radius.data();
   // The positions of the list's last build (the list is built with the system, for these rows).
-  const double limit2 = list_.rebuildDisplacement2_m2();
-  const double *__restrict refX = list_.builtX().data(), *__restrict refY = list_.builtY().data(),
-               *__restrict refZ = list_.builtZ().data();
-  // Raw pointers (no aliasing between the arrays). The history rotates: the new derivative goes
-  // into slot 2's storage once slot 2 has been read, then slots 1 and 2 swap (no copies).
-  double *__restrict px = s.position.x.data(), *__restrict py = s.position.y.data(), *__restrict pz = s.position.z.data();
-  double *__restrict vx = s.velocity.x.data(), *__restrict vy = s.velocity.y.data(), *__restrict vz = s.velocity.z.data();
-  double *__restrict wx = s.angularVelocity.x.data(), *__restrict wy = s.angularVelocity.y.data(),
-                     *__restrict wz = s.angularVelocity.z.data();
-  double *__restrict v1x = s.vel1.x.data(), *__restrict v1y = s.vel1.y.data(), *__restrict v1z = s.vel1.z.data();
-  double *__restrict v2x = s.vel2.x.data(), *__restrict v2y = s.vel2.y.data(), *__restrict v2z = s.vel2.z.data();
-  double *__restrict a1x = s.accel1.x.data(), *__restrict a1y = s.accel1.y.data(), *__restrict a1z = s.accel1.z.data();
-  double *__restrict a2x = s.accel2.x.data(), *__restrict a2y = s.accel2.y.data(), *__restrict a2z = s.accel2.z.data();
-  double *__restrict b1x = s.alpha1.x.data(), *__restrict b1y = s.alpha1.y.data(), *__restrict b1z = s.alpha1.z.data();
-  double *__restrict b2x = s.alpha2.x.data(), *__restrict b2y = s.alpha2.y.data(), *__restrict b2z = s.alpha2.z.data();
-  double *__restrict fx = force_.x.data(), *__restrict fy = force_.y.data(), *__restrict fz = force_.z.data();
-  double *__restrict tx = torque_.x.data(), *__restrict ty = torque_.y.data(), *__restrict tz = torque_.z.data();
-  const double *__restrict im = s.invMass.data(), *__restrict ii = s.invInertia.data(), *__restrict rad = s.radius.data();
-  // An external model's force, if it left it to this pass (ExternalForce::deferredForce).
-  const bool external = !deferred_.empty();
-  const double *__restrict ex = deferred_.x_N.data(), *__restrict ey = deferred_.y_N.data(),
-               *__restrict ez = deferred_.z_N.data();
+  u.refX = list_.builtX().data(); u.refY = list_.builtY().data(); u.refZ = list_.builtZ().data();
+  // The external models' force (ExternalForce), added in this pass.
+  const bool external = !external_N_.empty();
+  u.ex = external ? external_N_.x_N.data() : nullptr;
+  u.ey = external ? external_N_.y_N.data() : nullptr;
+  u.ez = external ? external_N_.z_N.data() : nullptr;
+  u.h = h; u.g = g; u.c0 = ab3.c0; u.c1 = ab3.c1; u.c2 = ab3.c2;
+  u.bedRadius_m = config_.bedRadius_m; u.height_m = config_.domainHeight_m;
+  u.rebuildDisplacement2_m2 = list_.rebuildDisplacement2_m2();
+  const double *__restrict ex = u.ex, *__restrict ey = u.ey, *__restrict ez = u.ez;
   std::size_t escaped = n;
   int rebuild = 0;
   // Chunks of rows, small enough to stay in cache between the loops: the walls (scalar, on the
@@ -236,7 +335,6 @@ void DemSystem::integrateAb3() {
   const std::size_t chunks = (n + chunk - 1) / chunk;
   chunkWalls_.assign(chunks, WallTally{});
   chunkExternal_.assign(chunks, Vec{0.0, 0.0, 0.0});
-  const double big = std::numeric_limits<double>::max();
   const bool fused = fusedPairs_;
   double pairPhase_s = 0.0;
 #pragma omp parallel if (n >= c_minParallelParticles) reduction(min : escaped) reduction(| : rebuild)
@@ -266,42 +364,7 @@ void DemSystem::integrateAb3() {
       for (std::size_t i = begin; i < end; ++i) sum = {sum.x + ex[i], sum.y + ey[i], sum.z + ez[i]};
       chunkExternal_[c] = sum;
     }
-    int bad = 0, moved = 0;
-#pragma omp simd reduction(| : bad, moved)
-    for (std::size_t i = begin; i < end; ++i) {
-      const double ux = vx[i], uy = vy[i], uz = vz[i];
-      double Fx = fx[i], Fy = fy[i], Fz = fz[i];
-      if (external) Fx += ex[i], Fy += ey[i], Fz += ez[i];
-      const double ax = Fx * im[i], ay = Fy * im[i], az = Fz * im[i] - g;
-      const double bx = tx[i] * ii[i], by = ty[i] * ii[i], bz = tz[i] * ii[i];
-      fx[i] = 0.0; fy[i] = 0.0; fz[i] = 0.0;
-      tx[i] = 0.0; ty[i] = 0.0; tz[i] = 0.0;
-      const double x = px[i] + h * (c0 * ux + c1 * v1x[i] + c2 * v2x[i]);
-      const double y = py[i] + h * (c0 * uy + c1 * v1y[i] + c2 * v2y[i]);
-      const double z = pz[i] + h * (c0 * uz + c1 * v1z[i] + c2 * v2z[i]);
-      const double ex = ux + h * (c0 * ax + c1 * a1x[i] + c2 * a2x[i]);
-      const double ey = uy + h * (c0 * ay + c1 * a1y[i] + c2 * a2y[i]);
-      const double ez = uz + h * (c0 * az + c1 * a1z[i] + c2 * a2z[i]);
-      const double ox = wx[i] + h * (c0 * bx + c1 * b1x[i] + c2 * b2x[i]);
-      const double oy = wy[i] + h * (c0 * by + c1 * b1y[i] + c2 * b2y[i]);
-      const double oz = wz[i] + h * (c0 * bz + c1 * b1z[i] + c2 * b2z[i]);
-      px[i] = x; py[i] = y; pz[i] = z;
-      vx[i] = ex; vy[i] = ey; vz[i] = ez;
-      wx[i] = ox; wy[i] = oy; wz[i] = oz;
-      v2x[i] = ux; v2y[i] = uy; v2z[i] = uz;  // becomes slot 1 after the swap below
-      a2x[i] = ax; a2y[i] = ay; a2z[i] = az;
-      b2x[i] = bx; b2y[i] = by; b2z[i] = bz;
-      // Escape on the new state (|v| <= max is false for NaN and infinities), and the displacement
-      // since the neighbour list was built. (Bitwise & and |, no branches, so that the loop stays SIMD.)
-      const double r = rad[i];
-      const int finite = (std::fabs(x) <= big) & (std::fabs(y) <= big) & (std::fabs(z) <= big) &
-                         (std::fabs(ex) <= big) & (std::fabs(ey) <= big) & (std::fabs(ez) <= big) &
-                         (std::fabs(ox) <= big) & (std::fabs(oy) <= big) & (std::fabs(oz) <= big);
-      const int inside = (x * x + y * y < (Rw + r) * (Rw + r)) & (z > -r) & (z < H + r);
-      bad |= (finite & inside) ^ 1;
-      const double dx = x - refX[i], dy = y - refY[i], dz = z - refZ[i];
-      moved |= dx * dx + dy * dy + dz * dz > limit2;
-    }
+    const auto [bad, moved] = ab3UpdateRows(u, begin, end);
     if (bad) escaped = std::min(escaped, firstEscapedRow(s, config_, begin, end));
     rebuild |= moved;
   }
@@ -311,6 +374,12 @@ void DemSystem::integrateAb3() {
     contacts_.pairSeconds += pairPhase_s;
     timings_.integrate_s -= pairPhase_s;  // (step() times the whole pass as integration)
   }
+  finishAb3Pass(escaped, rebuild != 0);
+}
+
+// After the AB3 pass: the history slots swap, and the chunks' tallies are added in chunk order.
+void DemSystem::finishAb3Pass(std::size_t escaped, bool rebuild) {
+  ParticleState& s = state_;
   s.vel1.swap(s.vel2);
   s.accel1.swap(s.accel2);
   s.alpha1.swap(s.alpha2);
@@ -324,7 +393,7 @@ void DemSystem::integrateAb3() {
   std::copy(std::begin(wallTotal.force_N), std::end(wallTotal.force_N), std::begin(lastStats_.wallForce_N));
   forcesZero_ = true;
   rebuildKnown_ = true;
-  rebuildDue_ = rebuild != 0;
+  rebuildDue_ = rebuild;
   escapedRow_ = escaped;
 }
 
@@ -361,8 +430,8 @@ void DemSystem::storeAccelerations() {
   ParticleState& s = state_;
   const double g = config_.gravity_m_s2;
   const std::size_t n = s.size();
-  if (!deferred_.empty()) {  // an external model's force (ExternalForce::deferredForce)
-    const DeferredForce& e = deferred_;
+  if (!external_N_.empty()) {  // the external models' force (ExternalForce)
+    const ParticleForces& e = external_N_;
     const Vec sum = chunkedSum(e.x_N, e.y_N, e.z_N);
     lastExternalForce_N_ = {lastExternalForce_N_.x + sum.x, lastExternalForce_N_.y + sum.y,
                             lastExternalForce_N_.z + sum.z};

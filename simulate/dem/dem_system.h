@@ -52,12 +52,8 @@ class DemSystem {
   enum class Ordering { sortSpatially, keepOrder };
   DemSystem(const DemConfig& config, ParticleState state, Ordering ordering = Ordering::sortSpatially);
 
-  // A model that defers its force (ExternalForce::deferForce) has it added by the integrator, in
-  // its pass over the particles; one such model at most (later ones keep adding it themselves).
-  void addExternalForce(ExternalForce* f) {
-    external_.push_back(f);
-    if (!deferringModel_ && f->deferForce()) deferringModel_ = f;
-  }
+  // A model's force is added by the integrator, in its pass over the particles (external_force.h).
+  void addExternalForce(ExternalForce* f) { external_.push_back(f); }
   void step();
   void run(std::uint64_t steps) {
     for (std::uint64_t k = 0; k < steps; ++k) step();
@@ -98,7 +94,10 @@ class DemSystem {
 
  private:
   void computeForces();
+  // Asks every external model for its force into external_N_ (their sum where there are several).
+  void gatherExternalForces();
   void integrateAb3();
+  void finishAb3Pass(std::size_t escapedRow, bool rebuildDue);
   void kick(double fraction);  // v += fraction h a, w += fraction h alpha (velocity Verlet)
   void drift();                // x += h v
   void storeAccelerations();
@@ -114,8 +113,10 @@ class DemSystem {
   NeighbourList list_;
   ContactForces contacts_;
   std::vector<ExternalForce*> external_;
-  ExternalForce* deferringModel_ = nullptr;  // the one whose force the integrator adds
-  DeferredForce deferred_;                  // its force for this step (empty without one)
+  // The models' force for this step, as the integrator adds it: the one model's own arrays, or
+  // externalSum_ where there are several (empty without models).
+  ParticleForces external_N_;
+  Vec3Array externalSum_;
   Vec3Array force_, torque_;
   ContactStats lastStats_;
   Vec lastExternalForce_N_ = {0.0, 0.0, 0.0};

@@ -8,28 +8,25 @@
 
 namespace fbmr::dem {
 
-// A force per particle (N), one value per row, that the integrator adds itself.
-struct DeferredForce {
+// A force per particle (N), one value per row.
+struct ParticleForces {
   std::span<const double> x_N, y_N, z_N;
   bool empty() const noexcept { return x_N.empty(); }
 };
 
+// A force field on the particles. The DEM asks each model for its force once per step, before the
+// contacts, and adds it to each particle in its pass over the particles (models in the order they
+// were added, then the contacts: a fixed order, the same bits for any thread count).
 class ExternalForce {
  public:
   virtual ~ExternalForce() = default;
-  // Adds this model's force on each particle (N) to `force`, at the state's current time.
-  virtual void addForces(const ParticleState& state, Vec3Array& force) = 0;
-  // Whether the DEM may reorder the particles' rows before the next addForces: true only if this
+  // This model's force on each particle (N) at the state's current time, one value per row (the
+  // state's size), valid until the next call.
+  virtual ParticleForces forces(const ParticleState& state) = 0;
+  // Whether the DEM may reorder the particles' rows before the next call: true only if this
   // model carries no per-row data from this call to the next (or rebuilds it on the next call).
   // The DEM re-sorts rows for locality every contact.sort_interval_steps steps where all agree.
   virtual bool rowsMayBeReordered() const = 0;
-  // Optional: a model that forms its per-particle force in addForces may let the integrator add
-  // it in the pass over the particles that it makes anyway (where the forces are in hand: one
-  // stream of the arrays per step instead of two). The DEM asks once, when the model is added; a
-  // model that agrees (returns true) leaves its force out of addForces from then on, and
-  // deferredForce() returns it, valid from each addForces until the next.
-  virtual bool deferForce() { return false; }
-  virtual DeferredForce deferredForce() const { return {}; }
 };
 
 }  // namespace fbmr::dem

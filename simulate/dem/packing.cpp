@@ -7,6 +7,7 @@
 #include "common/errors.h"
 #include "common/rng.h"
 #include "common/scene.h"
+#include "common/sphere_volume.h"
 #include "simulate/dem/contact_time_step.h"
 #include "simulate/dem/dem_system.h"
 #include "simulate/dem/external_force.h"
@@ -77,7 +78,7 @@ BedMeasure measureBed(const ParticleState& s, double R) {
   std::vector<double> solid(slabs, 0.0);
   double volume = 0.0;
   for (std::size_t i = 0; i < s.size(); ++i) {
-    const double v = 4.0 / 3.0 * c_pi * std::pow(s.radius[i], 3);
+    const double v = sphereVolume(s.radius[i]);
     volume += v;
     solid[std::min(slabs - 1, static_cast<std::size_t>(std::max(0.0, s.position.z[i]) / slab))] += v;
   }
@@ -103,18 +104,21 @@ namespace {
 class ViscousDamping final : public ExternalForce {
  public:
   explicit ViscousDamping(double c_1_s) : c_(c_1_s) {}
-  bool rowsMayBeReordered() const override { return true; }  // (no per-particle data)
-  void addForces(const ParticleState& s, Vec3Array& f) override {
+  bool rowsMayBeReordered() const override { return true; }  // (rebuilt from the state each call)
+  ParticleForces forces(const ParticleState& s) override {
+    f_.resize(s.size());
     for (std::size_t i = 0; i < s.size(); ++i) {
       const double k = c_ * s.mass[i];
-      f.x[i] -= k * s.velocity.x[i];
-      f.y[i] -= k * s.velocity.y[i];
-      f.z[i] -= k * s.velocity.z[i];
+      f_.x[i] = -k * s.velocity.x[i];
+      f_.y[i] = -k * s.velocity.y[i];
+      f_.z[i] = -k * s.velocity.z[i];
     }
+    return {f_.x, f_.y, f_.z};
   }
 
  private:
   double c_;
+  Vec3Array f_;
 };
 
 // Root-mean-square particle speed (m/s): the settling criterion.
@@ -129,7 +133,7 @@ double rmsSpeed(const ParticleState& s) {
 // at the check speed.
 double stepFor(const DemConfig& c, const ParticleState& s) {
   const double r = *std::min_element(s.radius.begin(), s.radius.end());
-  const double m = 4.0 / 3.0 * c_pi * r * r * r * c.density_kg_m3;
+  const double m = sphereVolume(r) * c.density_kg_m3;
   return pairContactTime_s(c, r, m, c_checkImpactSpeed_m_s) / 25.0;
 }
 }  // namespace

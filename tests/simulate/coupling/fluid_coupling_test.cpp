@@ -51,11 +51,21 @@ std::string bedScene(double superficial, int annuli, int stepsPerGasStep = 1, bo
          std::to_string(2 * 4.4e-3 * annuli) + "\n" + (gravity ? "[gravity]\n" : "");
 }
 
+// The coupling's force on each particle added to `force`, as the DEM's integrator adds it.
+void addForces(FluidCoupling& coupling, const dem::ParticleState& s, dem::Vec3Array& force) {
+  const dem::ParticleForces f = coupling.forces(s);
+  for (std::size_t i = 0; i < s.size(); ++i) {
+    force.x[i] += f.x_N[i];
+    force.y[i] += f.y_N[i];
+    force.z[i] += f.z_N[i];
+  }
+}
+
 void advance(FluidCoupling& coupling, dem::ParticleState& s, int steps) {
   dem::Vec3Array force;
   for (int k = 0; k < steps; ++k) {
     force.resize(s.size());
-    coupling.addForces(s, force);
+    addForces(coupling, s, force);
     ++s.step;
   }
 }
@@ -82,7 +92,7 @@ TEST(FluidCoupling, MomentumExchangeBalancesToRoundOffEveryStep) {
   dem::Vec3Array force;
   for (int k = 0; k < 200; ++k) {
     force.resize(s.size());
-    coupling.addForces(s, force);
+    addForces(coupling, s, force);
     const CouplingDiagnostics& d = coupling.diagnostics();
     ASSERT_LT(d.momentumExchangeResidual_N, 1e-13 * (std::abs(d.dragForceZ_N) + 1e-3)) << "step " << k;
     ++s.step;
@@ -166,7 +176,7 @@ TEST(FluidCoupling, ParticleCrossingCellsMakesNoPressureSpike) {
   double worst = 0.0;
   for (int k = 0; k < 6400; ++k) {  // 8 ms: 2.8 mm up and sideways
     force.resize(1);
-    coupling.addForces(s, force);
+    addForces(coupling, s, force);
     s.position.y[0] += 1.25e-6 * s.velocity.y[0];
     s.position.z[0] += 1.25e-6 * s.velocity.z[0];
     ++s.step;
@@ -196,7 +206,7 @@ TEST(FluidCoupling, OneThreadAndTwoThreadsGiveTheSameBits) {
     dem::Vec3Array force;
     for (int k = 0; k < 40; ++k) {
       force.resize(s.size());
-      coupling.addForces(s, force);
+      addForces(coupling, s, force);
       for (std::size_t i = 0; i < s.size(); ++i) s.position.z[i] += 1.25e-6 * s.velocity.z[i];
       ++s.step;
     }
@@ -239,7 +249,7 @@ DenseBedRun denseBed(int interval) {
   dem::Vec3Array force;
   for (int k = 0; k < 12000; ++k) {
     force.resize(s.size());
-    coupling.addForces(s, force);
+    addForces(coupling, s, force);
     ++s.step;
     const double dp = coupling.diagnostics().bedPressureDrop_pa;
     if (k >= 8000) run.low_pa = std::min(run.low_pa, dp), run.high_pa = std::max(run.high_pa, dp);
@@ -287,7 +297,7 @@ TEST(FluidCoupling, TheImpulseOfTheGasDragResponseReachesTheParticlesWhole) {
     const bool refresh = k % interval == 0;
     const double before = refresh && k > 0 ? impulseZ() : 0.0;
     force.resize(s.size());
-    coupling.addForces(s, force);
+    addForces(coupling, s, force);
     for (std::size_t i = 0; i < s.size(); ++i) s.position.z[i] += 1.25e-6 * s.velocity.z[i];
     ++s.step;
     if (!refresh || k == 0) continue;
@@ -296,7 +306,7 @@ TEST(FluidCoupling, TheImpulseOfTheGasDragResponseReachesTheParticlesWhole) {
     ASSERT_NEAR(returned + kept, before, 1e-12 * std::abs(before) + 1e-25) << "refresh at step " << k;
     // ... handed on by the held forces: sum_i (F_held - F_d - F_gradp) over the interval.
     double held = 0.0;
-    for (double f : coupling.deferredForce().z_N) held += f;
+    for (double f : coupling.heldForce().z_N) held += f;
     const double handed = (held - d.dragForceZ_N - d.pressureForceZ_N) * interval * 1.25e-6;
     ASSERT_NEAR(handed, returned, 1e-9 * std::abs(d.dragForceZ_N) * interval * 1.25e-6) << "refresh at step " << k;
     largest = std::max(largest, std::abs(returned));
@@ -374,7 +384,7 @@ TEST(FluidCoupling, OverlappingParticlesStopTheRunWithAnInstabilityError) {
   FluidCoupling coupling(Scene::fromString(bedScene(0.0, 1), "overlap.toml"), 1.25e-6);
   dem::Vec3Array force;
   force.resize(s.size());
-  EXPECT_THROW(coupling.addForces(s, force), InstabilityError);
+  EXPECT_THROW(addForces(coupling, s, force), InstabilityError);
 }
 
 }  // namespace

@@ -39,23 +39,16 @@ inline ParticleState makeState(const std::vector<P>& ps, double density = 900.0)
   return s;
 }
 
-// A force held per particle (as the gas coupling holds its forces between refreshes), added by the
-// DEM's integrator (deferred) or by addForces itself.
+// A force held per particle (as the gas coupling holds its forces between refreshes).
 class HeldForce final : public ExternalForce {
  public:
-  HeldForce(std::vector<double> fx, std::vector<double> fz, bool defer)
-      : fx_(std::move(fx)), fy_(fx_.size(), 0.0), fz_(std::move(fz)), defer_(defer) {}
-  void addForces(const ParticleState& s, Vec3Array& f) override {
-    if (deferred_) return;
-    for (std::size_t i = 0; i < s.size(); ++i) f.x[i] += fx_[i], f.y[i] += fy_[i], f.z[i] += fz_[i];
-  }
+  HeldForce(std::vector<double> fx, std::vector<double> fz)
+      : fx_(std::move(fx)), fy_(fx_.size(), 0.0), fz_(std::move(fz)) {}
+  ParticleForces forces(const ParticleState&) override { return {fx_, fy_, fz_}; }
   bool rowsMayBeReordered() const override { return true; }
-  bool deferForce() override { return deferred_ = defer_; }
-  DeferredForce deferredForce() const override { return {fx_, fy_, fz_}; }
 
  private:
   std::vector<double> fx_, fy_, fz_;
-  bool defer_, deferred_ = false;
 };
 
 }  // namespace fbmr::dem::testing

@@ -327,27 +327,29 @@ TEST(Hazards, ANonFiniteVelocityStopsTheRunNamingTheParticle) {
   }
 }
 
-TEST(ExternalForce, AForceTheIntegratorAddsGivesTheAnalyticTrajectoryAndMatchesAddForces) {
+TEST(ExternalForce, OneModelOrTwoGiveTheAnalyticTrajectory) {
   // Two particles apart under gravity and a held force: particle 0 lifted by 1.5 m g and pushed by
   // 0.2 m g sideways (a = (1.962, 0, 4.905) m/s^2), particle 1 by 0.5 m g (a_z = -4.905 m/s^2);
   // 20 ms from rest. Both integrators are exact for a constant acceleration (AB3's forward-Euler
-  // start offsets x by -a h^2 / 2), and the deferred path (the force added in the integrate pass)
-  // follows the model adding it itself to rounding.
+  // start offsets x by -a h^2 / 2); the same force split between two models follows the one
+  // model to rounding.
   for (const Integrator scheme : {Integrator::ab3, Integrator::velocityVerlet}) {
     double pos[2][2] = {}, vel[2][2] = {};
-    for (int defer = 0; defer < 2; ++defer) {
+    for (int split = 0; split < 2; ++split) {
       DemConfig c = testing::paperConfig(1.25e-6, 0.02, true);
       c.integrator = scheme;
       c.domainHeight_m = 1.0;
       DemSystem sys(c, testing::makeState({{0, 0, 0.3, 0, 0, 0}, {0.01, 0, 0.6, 0, 0, 0}}));
       const double mg = sys.state().mass[0] * 9.81;
-      testing::HeldForce held({0.2 * mg, 0.0}, {1.5 * mg, 0.5 * mg}, defer == 1);
-      sys.addExternalForce(&held);
+      testing::HeldForce whole({0.2 * mg, 0.0}, {1.5 * mg, 0.5 * mg});
+      testing::HeldForce lift({0.0, 0.0}, {1.0 * mg, 0.5 * mg}), rest({0.2 * mg, 0.0}, {0.5 * mg, 0.0});
+      if (split == 0) sys.addExternalForce(&whole);
+      else sys.addExternalForce(&lift), sys.addExternalForce(&rest);
       sys.run(16000);
       const auto& s = sys.state();
       const std::size_t lifted = s.position.z[0] < s.position.z[1] ? 0 : 1;  // (rows may be sorted)
-      pos[defer][0] = s.position.z[lifted], pos[defer][1] = s.position.x[lifted];
-      vel[defer][0] = s.velocity.z[lifted], vel[defer][1] = s.velocity.z[1 - lifted];
+      pos[split][0] = s.position.z[lifted], pos[split][1] = s.position.x[lifted];
+      vel[split][0] = s.velocity.z[lifted], vel[split][1] = s.velocity.z[1 - lifted];
     }
     const double t = 0.02, h = 1.25e-6, az = 0.5 * 9.81, ax = 0.2 * 9.81;
     const double startOffset = scheme == Integrator::ab3 ? 0.5 * h * h : 0.0;

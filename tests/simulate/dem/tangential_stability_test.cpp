@@ -38,7 +38,7 @@ Vibration pressedVibration(double delta_m, double omegaDt) {
   c.maxOverlapFraction = 1.0;
   DemSystem sys(c, testing::makeState({{0, 0, c_radius_m - delta_m, 1e-3, 0, 0}}));
   const double press_N = 4.0 / 3.0 * c_estar_pa * std::sqrt(c_radius_m) * std::pow(delta_m, 1.5);
-  testing::HeldForce hold({0.0}, {-press_N}, false);
+  testing::HeldForce hold({0.0}, {-press_N});
   sys.addExternalForce(&hold);
   Vibration v;
   try {

@@ -91,25 +91,27 @@ TEST(WallForce, ASettledBedAtRestIsHeldByItsWeightOnThePlateAndTheWall) {
   EXPECT_GT(m.wallZ(wallPlate), 0.5 * weight) << "the plate carries most of a shallow bed";
 }
 
-TEST(ExternalForceTotal, IsTheSumOfTheModelsForceWhoeverAddsIt) {
-  // Two particles apart, held by 0.2 m g sideways and 1.5 m g up, and 0.5 m g up: the total is
-  // (0.2, 0, 2.0) m g whether the integrator adds the force (deferred) or the model, for both
-  // integrators; no wall is touched.
+TEST(ExternalForceTotal, IsTheSumOfTheModelsForces) {
+  // Two particles apart, held by 0.2 m g sideways and 1.5 m g up, and 0.5 m g up, given by one
+  // model or split between two: the total is (0.2, 0, 2.0) m g either way, for both integrators;
+  // no wall is touched.
   for (const Integrator scheme : {Integrator::ab3, Integrator::velocityVerlet})
-    for (bool defer : {false, true}) {
+    for (int models = 1; models <= 2; ++models) {
       DemConfig c = testing::paperConfig(1.25e-6, 0.02, true);
       c.integrator = scheme;
       c.domainHeight_m = 1.0;
       DemSystem sys(c, testing::makeState({{0, 0, 0.3, 0, 0, 0}, {0.01, 0, 0.6, 0, 0, 0}}));
       const double mg = sys.state().mass[0] * g;
-      testing::HeldForce held({0.2 * mg, 0.0}, {1.5 * mg, 0.5 * mg}, defer);
-      sys.addExternalForce(&held);
+      testing::HeldForce whole({0.2 * mg, 0.0}, {1.5 * mg, 0.5 * mg});
+      testing::HeldForce lift({0.0, 0.0}, {1.0 * mg, 0.5 * mg}), rest({0.2 * mg, 0.0}, {0.5 * mg, 0.0});
+      if (models == 1) sys.addExternalForce(&whole);
+      else sys.addExternalForce(&lift), sys.addExternalForce(&rest);
       const ForceMeans m = runAndSum(sys, 100);
       const Vec last = sys.lastForceTotals().external_N;
-      EXPECT_EQ(last.x, 0.2 * mg) << "integrator " << static_cast<int>(scheme) << ", deferred " << defer;
+      EXPECT_EQ(last.x, 0.2 * mg) << "integrator " << static_cast<int>(scheme) << ", models " << models;
       EXPECT_EQ(last.y, 0.0);
       EXPECT_EQ(last.z, 1.5 * mg + 0.5 * mg);
-      EXPECT_NEAR(m.external_N.z / m.steps, 2.0 * mg, 1e-15 * mg);
+      EXPECT_NEAR(m.external_N.z / m.steps, 2.0 * mg, 1e-14 * mg);  // (100 sums, each rounding by <= 1 ulp)
       for (int w = 0; w < wallCount; ++w) EXPECT_EQ(m.wall_N[w].z, 0.0);
     }
 }

@@ -1,6 +1,6 @@
 #include "simulate/dem/particle_state.h"
 
-#include "common/constants.h"
+#include "common/sphere_volume.h"
 
 namespace fbmr::dem {
 
@@ -12,7 +12,7 @@ void ParticleState::initialise(const std::vector<double>& radii, double density)
   invInertia.resize(n);
   for (std::size_t i = 0; i < n; ++i) {
     const double r = radii[i];
-    mass[i] = density * 4.0 / 3.0 * c_pi * r * r * r;
+    mass[i] = density * sphereVolume(r);
     invMass[i] = 1.0 / mass[i];
     invInertia[i] = 1.0 / (0.4 * mass[i] * r * r);
   }

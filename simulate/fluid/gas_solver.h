@@ -131,9 +131,9 @@ class GasSolver {
   // updateFields() (the least-squares fit of least_squares_stencils.h, exact for uniform flow in
   // every cell): what the particles' drag uses. On this collocated grid a bed whose voidage
   // varies from layer to layer drives an odd-even mode in the cell-centred m (the cell pressure
-  // gradient cannot follow a drag that changes from cell to cell; measured on a layered lattice
-  // bed: cell eps u alternated 0.046 / 0.052 between layers, the face fluxes gave 0.0500 in every
-  // layer). The drag should see the flux that actually passes, so it uses the face fluxes.
+  // gradient cannot follow a drag that changes from cell to cell: on a layered lattice bed the
+  // cell eps u alternates between layers while the face fluxes are the same in every layer). The
+  // drag should see the flux that actually passes, so it uses the face fluxes.
   std::span<const double> reconstructedVelocityX() const noexcept { return recUx_; }
   std::span<const double> reconstructedVelocityY() const noexcept { return recUy_; }
   std::span<const double> reconstructedVelocityZ() const noexcept { return recUz_; }

@@ -8,6 +8,7 @@
 #include "common/constants.h"
 #include "common/errors.h"
 #include "common/scene.h"
+#include "common/sphere_volume.h"
 #include "simulate/fluid/voidage_grid.h"
 #include "simulate/fluid/weight_spread.h"
 
@@ -155,7 +156,7 @@ double appendCellWeights(const CylindricalGrid& grid, double x_m, double y_m, do
   layers.clear();
   annuli.clear();
   const double invRadius = 1.0 / radius_m;
-  const double rc = std::sqrt(x_m * x_m + y_m * y_m);  // not hypot: 5x slower, and |x| < 1 m here
+  const double rc = std::sqrt(x_m * x_m + y_m * y_m);  // (not hypot: |x|, |y| < 1 m cannot overflow)
   // Even split near the axis; no angle at all on it (hazard 22).
   const bool onAxis = rc < c_axisRadius_m;
   const double offAxis = rc < radius_m ? 1.0 - rc * invRadius : 0.0;
@@ -219,19 +220,18 @@ double particleCellWeights(const CylindricalGrid& grid, double x_m, double y_m, 
 
 double sphereFractionOutside(double domainRadius_m, double domainHeight_m, double x_m, double y_m, double z_m,
                              double radius_m) noexcept {
-  const double rc = std::sqrt(x_m * x_m + y_m * y_m);  // not hypot: 5x slower, and |x| < 1 m here
+  const double rc = std::sqrt(x_m * x_m + y_m * y_m);  // (not hypot: |x|, |y| < 1 m cannot overflow)
   return fractionOutside(domainRadius_m, domainHeight_m, rc, z_m, radius_m);
 }
 
+namespace {
+constexpr ChoiceTable<VoidageMethod, 2> c_voidageMethodNames{
+    {{"analytic", VoidageMethod::analytic}, {"voidage_grid", VoidageMethod::voidageGrid}}};
+}  // namespace
+
 VoidageOptions VoidageOptions::fromScene(const Scene& scene) {
   VoidageOptions o;
-  const std::string method = scene.getString("fluid.voidage_method");
-  if (method == "analytic")
-    o.method = VoidageMethod::analytic;
-  else if (method == "voidage_grid")
-    o.method = VoidageMethod::voidageGrid;
-  else
-    throw InputError(scene.where("fluid.voidage_method") + " = '" + method + "': must be analytic or voidage_grid");
+  o.method = scene.getChoice("fluid.voidage_method", c_voidageMethodNames);
   o.voidageGridRadial_m = scene.getDouble("fluid.voidage_grid_radial_m");
   o.voidageGridAxial_m = scene.getDouble("fluid.voidage_grid_axial_m");
   o.origin = scene.source();
@@ -288,7 +288,7 @@ void VoidageField::update(const ParticleSpheres& spheres) {
           whole = slack > 0.0 ? WholeCell{x, y, z, r, slack * slack, mine.back().cell} : WholeCell{};
         }
       }
-      particleVolume_[p] = 4.0 / 3.0 * c_pi * r * r * r;
+      particleVolume_[p] = sphereVolume(r);
       counts_[p] = mine.size() - before;
     }
     chunkEntries_[t].swap(mine);

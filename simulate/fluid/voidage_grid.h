@@ -31,8 +31,8 @@
 //   (V_p / V_c) (3 d / (4 R_p)) (2 + 2 sqrt 2) = 7.2e-5 per 1 um on the paper grid;
 // near the axis the even-split blend adds at most 2 d / R_p and the arc coordinate moves by up to
 // sqrt(1 + pi^2 / 4) d: K = 2 + 8/3 + 2 sqrt(1 + pi^2 / 4), 1.25e-4 per 1 um.
-// Measured (tests/simulate/fluid/voidage_grid_test.cpp): at most 1.4e-5 per 1 um on every path
-// (layers, sectors, circles, wall, top, axis), halving with the step; centroid binning jumps 0.0119.
+// tests/simulate/fluid/voidage_grid_test.cpp holds it to this bound on every path (layers,
+// sectors, circles, wall, top, axis), where centroid binning jumps by a whole particle's share.
 //
 // ACCURACY against a finely sampled sphere: the fine cells are not nested in the fluid cells
 // (4 mm layers against 5 mm; 4 (4i + 1) and 4 (4i + 3) fine sectors against 4 (2i + 1)), and within a
@@ -46,10 +46,9 @@
 // noise of random positions (about 0.09) is averaged over neighbouring cells. The method is a
 // smoother, not a more accurate split; conservation and continuity are as good as the analytic's.
 //
-// COST: 1.85 times the analytic update (4.0 fluid cells per particle against 2.0, from a fine split
-// over more cells and the mapping): 30,250 particles in the paper bed take 13.6 ms against 7.4 ms of
-// one thread's CPU time (best of 40, shared 2-core test machine). The table (11,600 fine cells,
-// 2.2 entries each, 0.8 MB) is built in about 1 ms.
+// COST: about twice the analytic update, for 4.0 fluid cells per particle against 2.0 (a fine split
+// over more cells, then the mapping). The table (11,600 fine cells on the paper grid, 2.2 entries
+// each, 0.8 MB) is built once.
 #pragma once
 
 #include <cstddef>

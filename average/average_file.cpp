@@ -49,7 +49,8 @@ StoredAverages readAverages(const std::string& path) {
   s.grid = maps.front().second.grid;
   for (auto& [method, map] : maps) {
     if (map.weightedSum.empty())
-      throw IoError(path + ": /maps/" + map.method + " has no weighted_sum (written before maps could merge; rerun average)");
+      throw IoError(path + ": /maps/" + map.method +
+                    " has no weighted_sum (written before maps could merge; rerun average)");
     s.sums.methods.push_back({method, std::move(map.weightedSum), std::move(map.weight)});
   }
   return s;

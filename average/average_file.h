@@ -25,7 +25,7 @@ struct StoredAverages {
   MapGrid grid;
   SliceConfig slice;  // from the stored scene
   StudyRecord study;
-  AverageSums sums;   // methods in registry order
+  AverageSums sums;  // methods in registry order
 };
 
 // Reads a file written by writeAverages: IoError naming the file and what is missing or wrong

@@ -43,8 +43,11 @@ void checkSameAverages(const Member& a, const Member& b) {
 MergedAverages mergeAverages(const std::vector<std::string>& paths) {
   if (paths.empty()) throw InputError("--merge: no member files given");
   return mergeMembers<Member>(
-      paths, [](const std::string& path) { return Member{path, readAverages(path)}; }, checkSameAverages,
-      [](StoredAverages& sum, const StoredAverages& part) { addSums(sum.sums, part.sums); });
+      paths,
+      [](const std::string& path) {
+        return Member{path, readAverages(path)};
+      },
+      checkSameAverages, [](StoredAverages& sum, const StoredAverages& part) { addSums(sum.sums, part.sums); });
 }
 
 }  // namespace fbmr

@@ -142,8 +142,10 @@ void average(StageEnv& env) {
 }
 
 void run(StageEnv& env) {
-  if (env.args().count("merge")) merge(env);
-  else average(env);
+  if (env.args().count("merge"))
+    merge(env);
+  else
+    average(env);
 }
 
 }  // namespace

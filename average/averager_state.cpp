@@ -16,13 +16,16 @@ struct AveragerStateAccess {
   // of the checkpoints written before the averager was a composition, which therefore still load.
   static std::string stem(const Averager::Channel& c) {
     const char* kernel = c.kernel == SliceKernel::tophat ? "tophat" : "gauss";
-    if (c.weight == ParticleWeight::volume) return c.kernel == SliceKernel::gaussian ? "vol" : std::string(kernel) + "_vol";
+    if (c.weight == ParticleWeight::volume)
+      return c.kernel == SliceKernel::gaussian ? "vol" : std::string(kernel) + "_vol";
     return kernel;
   }
   static std::string voxelMeanPrefix(const Averager::Channel& c) {
     return c.kernel == SliceKernel::tophat && c.weight == ParticleWeight::one ? "" : stem(c) + "_";
   }
-  static const char* weightUnits(const Averager::Channel& c) { return c.weight == ParticleWeight::volume ? "m^3" : "1"; }
+  static const char* weightUnits(const Averager::Channel& c) {
+    return c.weight == ParticleWeight::volume ? "m^3" : "1";
+  }
   static const char* weightedSumUnits(const Averager::Channel& c) {
     return c.weight == ParticleWeight::volume ? "m^4/s" : "m/s";
   }
@@ -75,7 +78,8 @@ void AveragerStateAccess::read(hid_t g, const std::string& path, Averager& a) {
   const hsize_t pixels = a.grid_.pixelCount();
   auto pixelArray = [&](const std::string& name) {
     auto v = h5::readDoubles(g, name, path);
-    if (v.size() != pixels) throw IoError(where + "/" + name + " does not hold the grid's " + std::to_string(pixels) + " pixels");
+    if (v.size() != pixels)
+      throw IoError(where + "/" + name + " does not hold the grid's " + std::to_string(pixels) + " pixels");
     return v;
   };
   const auto outside = h5::readInts(g, "outside", path);
@@ -95,7 +99,8 @@ void AveragerStateAccess::read(hid_t g, const std::string& path, Averager& a) {
       a.channels_[c].occupied = pixelArray(prefix + "occupied");
       continue;
     }
-    for (auto [suffix, field] : {std::pair{"_wv", &Averager::ChannelSums::wv}, std::pair{"_w", &Averager::ChannelSums::w}}) {
+    for (auto [suffix, field] :
+         {std::pair{"_wv", &Averager::ChannelSums::wv}, std::pair{"_w", &Averager::ChannelSums::w}}) {
       const std::string name = stem(ch) + suffix;
       if (h5::shapeOf(g, name, path) != std::vector<hsize_t>{blocks, pixels})
         throw IoError(where + "/" + name + " is not (" + std::to_string(blocks) + ", " + std::to_string(pixels) + ")");

@@ -88,8 +88,8 @@ std::size_t Averager::channelOf(SliceKernel kernel, ParticleWeight weight, bool 
 namespace {
 
 double kernelWeight(SliceKernel kernel, double y_m, const SliceConfig& slice) {
-  return kernel == SliceKernel::tophat ? tophatWeight(y_m, slice.tophatHalfwidth_m)      // eq 3
-                                       : gaussianWeight(y_m, slice.gaussianSigma_m);     // eq 5
+  return kernel == SliceKernel::tophat ? tophatWeight(y_m, slice.tophatHalfwidth_m)   // eq 3
+                                       : gaussianWeight(y_m, slice.gaussianSigma_m);  // eq 5
 }
 
 }  // namespace

@@ -28,8 +28,8 @@ enum class AveragingMethod { frame1, frame2, particleTophat, particleGaussian, p
 // A method is a composition, the shape of MercuryDPM's coarse-graining: a slice kernel (the
 // weight of a particle by its distance from the slice centre), a particle weight, and a
 // normalisation. Adding a method is one enum value and one row of the registry.
-enum class SliceKernel { tophat, gaussian };   // eq 3, eq 5
-enum class ParticleWeight { one, volume };     // 1, or the sphere volume of eq 6
+enum class SliceKernel { tophat, gaussian };  // eq 3, eq 5
+enum class ParticleWeight { one, volume };    // 1, or the sphere volume of eq 6
 enum class Normalisation {
   particleSum,             // eq 4: sum over frames and particles of w v / sum of w
   voxelMeanOverOccupied,   // eq 2 per frame, then eq 1 over the frames in which the voxel held weight
@@ -130,7 +130,7 @@ class Averager {
   SliceConfig slice_;
   std::vector<AveragingMethod> methods_;
   std::vector<Channel> channels_;
-  bool usesKernel_[2] = {false, false};  // by SliceKernel: does some channel weigh by it
+  bool usesKernel_[2] = {false, false};     // by SliceKernel: does some channel weigh by it
   std::vector<std::size_t> methodChannel_;  // per method, its channel
   std::uint64_t frames_ = 0;
   std::vector<BlockSums> blocks_;

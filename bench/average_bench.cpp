@@ -40,8 +40,7 @@ int main(int argc, char** argv) {
     omp_set_num_threads(threads);
     Averager averager(MapGrid{}, SliceConfig{}, all);
     const auto t0 = std::chrono::steady_clock::now();
-    for (int f = 0; f < frames; ++f)
-      averager.addFrame({pos[f % distinct], vel[f % distinct], motion.radius()});
+    for (int f = 0; f < frames; ++f) averager.addFrame({pos[f % distinct], vel[f % distinct], motion.radius()});
     const auto maps = averager.maps();
     const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     std::printf("  threads %d: %.3f s, %.3g particle-frames/s (%zu maps)\n", threads, s,

@@ -76,8 +76,10 @@ int main(int argc, char** argv) {
   int repeat = 5;
   for (int k = 1; k < argc; ++k) {
     const std::string flag = argv[k];
-    if (flag == "--threads" && k + 1 < argc) threads = {std::atoi(argv[++k])};
-    else if (flag == "--repeat" && k + 1 < argc) repeat = std::atoi(argv[++k]);
+    if (flag == "--threads" && k + 1 < argc)
+      threads = {std::atoi(argv[++k])};
+    else if (flag == "--repeat" && k + 1 < argc)
+      repeat = std::atoi(argv[++k]);
     else {
       std::fprintf(stderr, "bandwidth_bench: error: unknown option %s (usage: [--threads N] [--repeat R])\n",
                    flag.c_str());

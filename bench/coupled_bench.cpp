@@ -34,10 +34,14 @@ int main(int argc, char** argv) {
   std::string scenePath = "scenes/paper.toml";
   for (int k = 2; k + 1 < argc; k += 2) {
     const std::string flag = argv[k], value = argv[k + 1];
-    if (flag == "--steps") steps = std::atoi(value.c_str());
-    else if (flag == "--threads") threads = std::atoi(value.c_str());
-    else if (flag == "--repeat") repeat = std::atoi(value.c_str());
-    else if (flag == "--scene") scenePath = value;
+    if (flag == "--steps")
+      steps = std::atoi(value.c_str());
+    else if (flag == "--threads")
+      threads = std::atoi(value.c_str());
+    else if (flag == "--repeat")
+      repeat = std::atoi(value.c_str());
+    else if (flag == "--scene")
+      scenePath = value;
     else {
       std::fprintf(stderr, "coupled_bench: error: unknown option %s\n", flag.c_str());
       return 2;
@@ -51,8 +55,7 @@ int main(int argc, char** argv) {
     try {
       h5::Handle f = h5::openForReading(bed);
       resume = h5::exists(f.get(), std::string("checkpoint/") + c_checkpointPartGroup);
-    } catch (const IoError&) {
-    }
+    } catch (const IoError&) {}
     const ParticleState start =
         resume ? readCheckpointState(bed, config.density_kg_m3) : readInitialState(bed, config.density_kg_m3);
     omp_set_num_threads(threads);
@@ -78,9 +81,10 @@ int main(int argc, char** argv) {
         const DemTimings d = sys.timings();
         const double ms = 1e3 / steps;
         // The DEM's own parts: a coupled run also slows them (the coupling's arrays share the caches).
-        std::printf("run %d %-8s %.4g particle-steps/s (%.3f s); DEM ms/step: pairs %.3f, neighbours %.3f, integrate %.3f\n",
-                    r, coupled ? "coupled" : "dem-only", rate, s, (d.pair_s - demBefore.pair_s) * ms,
-                    (d.neighbour_s - demBefore.neighbour_s) * ms, (d.integrate_s - demBefore.integrate_s) * ms);
+        std::printf(
+            "run %d %-8s %.4g particle-steps/s (%.3f s); DEM ms/step: pairs %.3f, neighbours %.3f, integrate %.3f\n", r,
+            coupled ? "coupled" : "dem-only", rate, s, (d.pair_s - demBefore.pair_s) * ms,
+            (d.neighbour_s - demBefore.neighbour_s) * ms, (d.integrate_s - demBefore.integrate_s) * ms);
         if (!coupled) bestDem = std::max(bestDem, rate);
         if (coupled && rate > bestCoupled) {
           bestCoupled = rate;
@@ -100,10 +104,10 @@ int main(int argc, char** argv) {
                 bestDem, bestCoupled, 100.0 * (bestDem / bestCoupled - 1.0));
     // Inside the DemSystem the held particle force is added by the DEM's integrate pass (its cost is
     // in the coupled runs' "integrate" above).
-    std::printf("coupling per particle step (ms): voidage %.3f, interpolate+drag+spread %.3f, gas %.3f "
-                "(the held particle force: in the DEM's integrate); peak RSS %.1f MiB\n",
-                split.voidage_s * perStep, split.interpolateDrag_s * perStep, split.gas_s * perStep,
-                usage.ru_maxrss / 1024.0);
+    std::printf(
+        "coupling per particle step (ms): voidage %.3f, interpolate+drag+spread %.3f, gas %.3f "
+        "(the held particle force: in the DEM's integrate); peak RSS %.1f MiB\n",
+        split.voidage_s * perStep, split.interpolateDrag_s * perStep, split.gas_s * perStep, usage.ru_maxrss / 1024.0);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "coupled_bench: error: %s\n", e.what());
     return 1;

@@ -46,10 +46,14 @@ int main(int argc, char** argv) {
   std::string scenePath = "scenes/paper.toml";
   for (int k = 2; k + 1 < argc; k += 2) {
     const std::string flag = argv[k], value = argv[k + 1];
-    if (flag == "--steps") steps = std::atoi(value.c_str());
-    else if (flag == "--threads") threads = std::atoi(value.c_str());
-    else if (flag == "--agitate") agitate = std::atof(value.c_str());
-    else if (flag == "--scene") scenePath = value;
+    if (flag == "--steps")
+      steps = std::atoi(value.c_str());
+    else if (flag == "--threads")
+      threads = std::atoi(value.c_str());
+    else if (flag == "--agitate")
+      agitate = std::atof(value.c_str());
+    else if (flag == "--scene")
+      scenePath = value;
     else {
       std::fprintf(stderr, "dem_bench: error: unknown option %s\n", flag.c_str());
       return 2;
@@ -84,7 +88,8 @@ int main(int argc, char** argv) {
     std::printf("Pair   | | %.6g   (pair loop)\n", pair);
     std::printf("Neigh  | | %.6g   (list checks and builds)\n", neigh);
     // (AB3 does the walls inside its update pass, so only velocity Verlet times them apart.)
-    std::printf("Modify | | %.6g   (walls and integrate; walls timed apart %.6g)\n", modify, t.walls_s - before.walls_s);
+    std::printf("Modify | | %.6g   (walls and integrate; walls timed apart %.6g)\n", modify,
+                t.walls_s - before.walls_s);
     std::printf("Other  | | %.6g   (stability checks and the rest)\n", s - pair - neigh - modify);
     std::printf("particle-steps/s %.4g; %.2f contacts/particle; %llu list builds; peak RSS %.1f MiB\n",
                 static_cast<double>(steps) * start.size() / s, d.contactsPerParticle,

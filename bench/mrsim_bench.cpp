@@ -6,11 +6,11 @@
 #include <sys/resource.h>
 
 #include <chrono>
-#include <ctime>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <ctime>
 #include <string>
 #include <vector>
 
@@ -42,9 +42,12 @@ Options parse(int argc, char** argv) {
   Options o;
   for (int a = 1; a + 1 < argc; a += 2) {
     const std::string k = argv[a], v = argv[a + 1];
-    if (k == "--particles") o.particles = std::stoul(v);
-    else if (k == "--windows") o.windows = static_cast<std::uint32_t>(std::stoul(v));
-    else if (k == "--field") o.gulf = v == "gulf_stream";
+    if (k == "--particles")
+      o.particles = std::stoul(v);
+    else if (k == "--windows")
+      o.windows = static_cast<std::uint32_t>(std::stoul(v));
+    else if (k == "--field")
+      o.gulf = v == "gulf_stream";
     else if (k == "--threads") {
       o.threads.clear();
       for (std::size_t p = 0; p < v.size();) {
@@ -133,12 +136,12 @@ void run(const Options& o, int threads) {
   const double total_s = std::chrono::duration<double>(Clock::now() - start).count();
   const double cpuTotal_s = cpu_s() - cpu0;
   const double pi = static_cast<double>(acq.stats().particleIntervals);
-  std::printf("threads %d: %u windows x %zu particles x %d instants: mrsim wall %.2f s (%.3g particle-intervals/s), "
-              "mrsim CPU %.2f s (%.3g particle-intervals per CPU-s); position generation %.2f s, reconstruction "
-              "%.3f s, total wall %.2f s, CPU %.2f s; dropped %llu; peak RSS %.1f MiB\n",
-              threads, o.windows, o.particles, samples, mr_s, pi / mr_s, mrCpu_s, pi / mrCpu_s, feed_s, rec_s,
-              total_s, cpuTotal_s,
-              static_cast<unsigned long long>(acq.stats().dropped()), peakRss_MiB());
+  std::printf(
+      "threads %d: %u windows x %zu particles x %d instants: mrsim wall %.2f s (%.3g particle-intervals/s), "
+      "mrsim CPU %.2f s (%.3g particle-intervals per CPU-s); position generation %.2f s, reconstruction "
+      "%.3f s, total wall %.2f s, CPU %.2f s; dropped %llu; peak RSS %.1f MiB\n",
+      threads, o.windows, o.particles, samples, mr_s, pi / mr_s, mrCpu_s, pi / mrCpu_s, feed_s, rec_s, total_s,
+      cpuTotal_s, static_cast<unsigned long long>(acq.stats().dropped()), peakRss_MiB());
   std::fflush(stdout);
   (void)result;
 }

@@ -69,8 +69,9 @@ std::string chooseRestartFile(const std::string& path, std::optional<std::uint64
   if (std::filesystem::exists(previous) && checkpointNumber(previous, format) == *checkpoint) return previous;
   throw InputError("--restart-checkpoint " + std::to_string(*checkpoint) + ": " + path + " holds checkpoint " +
                    std::to_string(here) + ", and " + previous +
-                   (std::filesystem::exists(previous) ? " holds checkpoint " + std::to_string(checkpointNumber(previous, format))
-                                                      : " is absent"));
+                   (std::filesystem::exists(previous)
+                        ? " holds checkpoint " + std::to_string(checkpointNumber(previous, format))
+                        : " is absent"));
 }
 
 std::string restartFileOf(const StageEnv& env, const h5::FileFormat& format) {
@@ -145,9 +146,9 @@ void addSubscriberCheckpointOptions(cxxopts::Options& o) {
   o.add_options()("checkpoint", "save the whole state to FILE.h5 at every checkpoint message of the stream",
                   cxxopts::value<std::string>())(
       "restart", "continue from a state FILE.h5 saved by --checkpoint; the stream must continue where it was saved",
-      cxxopts::value<std::string>())(
-      "restart-checkpoint", "restart from checkpoint N: FILE.h5 or the FILE.previous.h5 kept beside it",
-      cxxopts::value<int>());
+      cxxopts::value<std::string>())("restart-checkpoint",
+                                     "restart from checkpoint N: FILE.h5 or the FILE.previous.h5 kept beside it",
+                                     cxxopts::value<int>());
 }
 
 std::string checkpointLogLine(const StreamPosition& p, double time_s) {

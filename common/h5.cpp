@@ -3,8 +3,8 @@
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
-#include <set>
 #include <filesystem>
+#include <set>
 
 #include <hdf5_hl.h>
 
@@ -52,8 +52,8 @@ bool inFileOutOfSpace(hid_t obj) { return !filesOutOfSpace().empty() && filesOut
   const int error = errno;
   if (error == ENOSPC || error == EFBIG) filesOutOfSpace().insert(fileOf(obj));
   if (error == ENOSPC || error == EFBIG)
-    throw ResourceError(fileOf(obj) + ": " + what + ": the disk (or the file size limit) is full: " +
-                        std::strerror(error));
+    throw ResourceError(fileOf(obj) + ": " + what +
+                        ": the disk (or the file size limit) is full: " + std::strerror(error));
   throw IoError(fileOf(obj) + ": " + what);
 }
 
@@ -92,14 +92,29 @@ Handle::~Handle() {
   const bool fileObject = type == H5I_FILE || type == H5I_GROUP || type == H5I_DATASET || type == H5I_ATTR;
   if (fileObject && inFileOutOfSpace(id_)) return;
   switch (type) {
-    case H5I_FILE: H5Fclose(id_); break;
-    case H5I_GROUP: H5Gclose(id_); break;
-    case H5I_DATASET: H5Dclose(id_); break;
-    case H5I_DATASPACE: H5Sclose(id_); break;
-    case H5I_DATATYPE: H5Tclose(id_); break;
-    case H5I_ATTR: H5Aclose(id_); break;
-    case H5I_GENPROP_LST: H5Pclose(id_); break;
-    default: break;
+    case H5I_FILE:
+      H5Fclose(id_);
+      break;
+    case H5I_GROUP:
+      H5Gclose(id_);
+      break;
+    case H5I_DATASET:
+      H5Dclose(id_);
+      break;
+    case H5I_DATASPACE:
+      H5Sclose(id_);
+      break;
+    case H5I_DATATYPE:
+      H5Tclose(id_);
+      break;
+    case H5I_ATTR:
+      H5Aclose(id_);
+      break;
+    case H5I_GENPROP_LST:
+      H5Pclose(id_);
+      break;
+    default:
+      break;
   }
 }
 
@@ -169,8 +184,7 @@ void OutputFile::keepIncomplete(const std::string& incompletePath) {
 Handle openForReading(const std::string& path, bool acceptIncomplete) {
   (void)silence();
   if (!std::filesystem::exists(path)) throw IoError(path + ": no such file");
-  if (H5Fis_hdf5(path.c_str()) <= 0)
-    throw IoError(path + ": not an HDF5 file (or its header is damaged)");
+  if (H5Fis_hdf5(path.c_str()) <= 0) throw IoError(path + ": not an HDF5 file (or its header is damaged)");
   hid_t id = H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
   if (id < 0) throw IoError(path + ": cannot open HDF5 file (truncated or corrupt?)");
   Handle file(id);
@@ -237,23 +251,23 @@ std::vector<std::string> childNames(hid_t group) {
 void writeAttribute(hid_t obj, const std::string& name, const std::string& value) {
   Handle type = stringType(value.size());
   Handle space(H5Screate(H5S_SCALAR));
-  Handle attr = check(H5Acreate2(obj, name.c_str(), type.get(), space.get(), H5P_DEFAULT, H5P_DEFAULT),
-                      obj, "cannot write attribute " + name);
+  Handle attr = check(H5Acreate2(obj, name.c_str(), type.get(), space.get(), H5P_DEFAULT, H5P_DEFAULT), obj,
+                      "cannot write attribute " + name);
   const std::string padded = value.empty() ? std::string(1, '\0') : value;
   H5Awrite(attr.get(), type.get(), padded.data());
 }
 
 void writeAttribute(hid_t obj, const std::string& name, double value) {
   Handle space(H5Screate(H5S_SCALAR));
-  Handle attr = check(H5Acreate2(obj, name.c_str(), H5T_IEEE_F64LE, space.get(), H5P_DEFAULT, H5P_DEFAULT),
-                      obj, "cannot write attribute " + name);
+  Handle attr = check(H5Acreate2(obj, name.c_str(), H5T_IEEE_F64LE, space.get(), H5P_DEFAULT, H5P_DEFAULT), obj,
+                      "cannot write attribute " + name);
   H5Awrite(attr.get(), H5T_NATIVE_DOUBLE, &value);
 }
 
 void writeAttribute(hid_t obj, const std::string& name, std::int64_t value) {
   Handle space(H5Screate(H5S_SCALAR));
-  Handle attr = check(H5Acreate2(obj, name.c_str(), H5T_STD_I64LE, space.get(), H5P_DEFAULT, H5P_DEFAULT),
-                      obj, "cannot write attribute " + name);
+  Handle attr = check(H5Acreate2(obj, name.c_str(), H5T_STD_I64LE, space.get(), H5P_DEFAULT, H5P_DEFAULT), obj,
+                      "cannot write attribute " + name);
   H5Awrite(attr.get(), H5T_NATIVE_INT64, &value);
 }
 
@@ -298,10 +312,10 @@ std::int64_t readIntAttribute(hid_t obj, const std::string& name, const std::str
 }
 
 namespace {
-void writeArray(hid_t parent, const std::string& name, const std::vector<hsize_t>& dims, hid_t fileType,
-                hid_t memType, const void* data, const std::string& units) {
-  Handle space = check(H5Screate_simple(static_cast<int>(dims.size()), dims.data(), nullptr), parent,
-                       "bad shape for " + name);
+void writeArray(hid_t parent, const std::string& name, const std::vector<hsize_t>& dims, hid_t fileType, hid_t memType,
+                const void* data, const std::string& units) {
+  Handle space =
+      check(H5Screate_simple(static_cast<int>(dims.size()), dims.data(), nullptr), parent, "bad shape for " + name);
   Handle ds = check(H5Dcreate2(parent, name.c_str(), fileType, space.get(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT),
                     parent, "cannot create dataset " + name);
   errno = 0;
@@ -365,7 +379,8 @@ void attachDimensionScales(hid_t parent, const std::string& name, const std::vec
   for (std::size_t axis = 0; axis < scales.size(); ++axis) {
     Handle scale = openDataset(parent, scales[axis], fileOf(parent));
     if (H5DSattach_scale(ds.get(), scale.get(), static_cast<unsigned>(axis)) < 0)
-      fail(parent, "cannot attach dimension scale " + scales[axis] + " to axis " + std::to_string(axis) + " of " + name);
+      fail(parent,
+           "cannot attach dimension scale " + scales[axis] + " to axis " + std::to_string(axis) + " of " + name);
   }
 }
 

@@ -65,9 +65,9 @@ Handle openForReading(const std::string& path, bool acceptIncomplete = false);
 
 // The kind of a fluidbed-mr file: root attributes `format` and `format_version`.
 struct FileFormat {
-  const char* name;       // e.g. "fluidbed-mr maps"
+  const char* name;  // e.g. "fluidbed-mr maps"
   std::int64_t version;
-  const char* what;       // for messages: "map file", "snapshot recording", "state file"
+  const char* what;  // for messages: "map file", "snapshot recording", "state file"
 };
 void writeFormat(hid_t root, const FileFormat& format);
 // openForReading, then checks the format and version, naming the file and what is wrong.
@@ -87,10 +87,10 @@ double readDoubleAttribute(hid_t obj, const std::string& name, const std::string
 std::int64_t readIntAttribute(hid_t obj, const std::string& name, const std::string& where);
 
 // A whole dataset of doubles with shape dims and a `units` attribute.
-void writeDoubles(hid_t parent, const std::string& name, const std::vector<hsize_t>& dims,
-                  const double* data, const std::string& units);
-void writeInts(hid_t parent, const std::string& name, const std::vector<hsize_t>& dims,
-               const std::int64_t* data, const std::string& units);
+void writeDoubles(hid_t parent, const std::string& name, const std::vector<hsize_t>& dims, const double* data,
+                  const std::string& units);
+void writeInts(hid_t parent, const std::string& name, const std::vector<hsize_t>& dims, const std::int64_t* data,
+               const std::string& units);
 // Shape of a dataset (IoError naming file and dataset if it is missing).
 std::vector<hsize_t> shapeOf(hid_t parent, const std::string& name, const std::string& file);
 std::vector<double> readDoubles(hid_t parent, const std::string& name, const std::string& file);
@@ -111,8 +111,8 @@ void writeComponentScale(hid_t parent);
 // A chunked dataset whose first dimension grows by append() (rows of rowShape).
 class AppendableDataset {
  public:
-  AppendableDataset(hid_t parent, const std::string& name, std::vector<hsize_t> rowShape,
-                    hid_t memType, const std::string& units);
+  AppendableDataset(hid_t parent, const std::string& name, std::vector<hsize_t> rowShape, hid_t memType,
+                    const std::string& units);
   void append(const void* row);
   hsize_t rows() const noexcept { return rows_; }
 

@@ -14,7 +14,8 @@ MapWriter::MapWriter(hid_t root, const MapGrid& grid) : maps_(h5::createGroup(ro
   h5::writeAttribute(g, "pixel_z_m", grid.pixelZ_m);
   h5::writeAttribute(g, "origin_x_m", grid.xMin_m());
   h5::writeAttribute(g, "origin_z_m", grid.zMin_m());
-  h5::writeAttribute(g, "layout", std::string("velocity_z[n][m]: row n along z from the distributor, column m along x"));
+  h5::writeAttribute(g, "layout",
+                     std::string("velocity_z[n][m]: row n along z from the distributor, column m along x"));
 }
 
 void writeGridScales(hid_t group, const MapGrid& grid) {

@@ -22,13 +22,13 @@ namespace fbmr {
 inline constexpr h5::FileFormat c_mapFormat{"fluidbed-mr maps", 1, "map file"};
 
 struct VelocityMap {
-  std::string method;                 // frame1, frame2, particle_tophat, ..., mr_type
+  std::string method;  // frame1, frame2, particle_tophat, ..., mr_type
   MapGrid grid;
-  std::vector<double> velocity_m_s;   // nz * nx, [n][m], NaN where undefined
-  std::vector<double> weight;         // nz * nx
-  std::string weightMeaning;          // e.g. "sum of slice weights"
-  std::string weightUnits;            // e.g. "1", "m^3"
-  std::vector<double> weightedSum;    // nz * nx, or empty: a map that is not a ratio of sums
+  std::vector<double> velocity_m_s;  // nz * nx, [n][m], NaN where undefined
+  std::vector<double> weight;        // nz * nx
+  std::string weightMeaning;         // e.g. "sum of slice weights"
+  std::string weightUnits;           // e.g. "1", "m^3"
+  std::vector<double> weightedSum;   // nz * nx, or empty: a map that is not a ratio of sums
   std::string weightedSumMeaning, weightedSumUnits;
   std::map<std::string, double> parameters;  // method parameters, stored as attributes
   std::map<std::string, std::string> textParameters;

@@ -17,8 +17,7 @@ MapGrid MapGrid::fromScene(const Scene& scene) {
 
 std::string MapGrid::describe() const {
   char buf[96];
-  std::snprintf(buf, sizeof buf, "%d x %d pixels of %.4g mm x %.4g mm", nx, nz, pixelX_m * 1e3,
-                pixelZ_m * 1e3);
+  std::snprintf(buf, sizeof buf, "%d x %d pixels of %.4g mm x %.4g mm", nx, nz, pixelX_m * 1e3, pixelZ_m * 1e3);
   return buf;
 }
 

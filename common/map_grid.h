@@ -23,7 +23,7 @@ struct MapGrid {
   static MapGrid fromScene(const Scene& scene);
 
   double xMin_m() const noexcept { return -0.5 * nx * pixelX_m; }  // left edge of pixel 0
-  double zMin_m() const noexcept { return 0.0; }                    // the distributor
+  double zMin_m() const noexcept { return 0.0; }                   // the distributor
   double centreX_m(int m) const noexcept { return (m - 0.5 * (nx - 1)) * pixelX_m; }
   double centreZ_m(int n) const noexcept { return (n + 0.5) * pixelZ_m; }
   std::size_t pixelCount() const noexcept { return static_cast<std::size_t>(nx) * nz; }

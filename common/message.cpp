@@ -10,10 +10,14 @@ namespace fbmr {
 
 std::string_view topicName(Topic t) noexcept {
   switch (t) {
-    case Topic::frame: return "frame";
-    case Topic::mr: return "mr";
-    case Topic::end: return "end";
-    case Topic::checkpoint: return "checkpoint";
+    case Topic::frame:
+      return "frame";
+    case Topic::mr:
+      return "mr";
+    case Topic::end:
+      return "end";
+    case Topic::checkpoint:
+      return "checkpoint";
   }
   return "unknown";
 }
@@ -46,8 +50,7 @@ void copyArray(std::span<const std::byte> part, std::size_t expectedDoubles, con
 
 }  // namespace
 
-void decodeMessage(const std::vector<std::span<const std::byte>>& parts, const std::string& origin,
-                   Snapshot& out) {
+void decodeMessage(const std::vector<std::span<const std::byte>>& parts, const std::string& origin, Snapshot& out) {
   if (parts.size() < 2)
     throw ProtocolError(origin + ": malformed message with " + std::to_string(parts.size()) +
                         " part(s), expected topic and header");
@@ -59,8 +62,7 @@ void decodeMessage(const std::vector<std::span<const std::byte>>& parts, const s
   if (h.magic != c_messageMagic) throw ProtocolError(origin + ": not a fluidbed-mr message (bad magic)");
   if (h.version != c_messageVersion)
     throw ProtocolError(origin + ": message format version " + std::to_string(h.version) +
-                        " is not supported (this build reads version " +
-                        std::to_string(c_messageVersion) + ")");
+                        " is not supported (this build reads version " + std::to_string(c_messageVersion) + ")");
   const auto topic = static_cast<Topic>(h.topic);
   const std::string_view topicText(reinterpret_cast<const char*>(parts[0].data()), parts[0].size());
   if (topicName(topic) == "unknown" || topicText != topicName(topic))
@@ -131,10 +133,9 @@ void StreamChecker::checkSequence(const Snapshot& s) const {
   const Topic t = s.topic();
   const std::uint64_t expected = next_[static_cast<int>(t)];
   if (s.header.sequence == expected) return;
-  const std::string what = s.header.sequence > expected
-                               ? "gap: messages " + std::to_string(expected) + ".." +
-                                     std::to_string(s.header.sequence - 1) + " never arrived"
-                               : "out of order (expected #" + std::to_string(expected) + ")";
+  const std::string what = s.header.sequence > expected ? "gap: messages " + std::to_string(expected) + ".." +
+                                                              std::to_string(s.header.sequence - 1) + " never arrived"
+                                                        : "out of order (expected #" + std::to_string(expected) + ")";
   std::string hint;
   if (resumed_ && t != Topic::end)
     hint = " (the restarted state continues the stream at #" + std::to_string(expected) +
@@ -169,12 +170,12 @@ bool StreamChecker::accept(const Snapshot& s) {
   if (s.totals.status != static_cast<std::uint32_t>(EndStatus::complete))
     throw ProtocolError(origin_ + ": publisher aborted: " + s.endReason);
   if (wants(Topic::frame) && s.totals.frames != seen(Topic::frame))
-    throw ProtocolError(origin_ + ": end message reports " + std::to_string(s.totals.frames) +
-                        " frames, received " + std::to_string(seen(Topic::frame)));
+    throw ProtocolError(origin_ + ": end message reports " + std::to_string(s.totals.frames) + " frames, received " +
+                        std::to_string(seen(Topic::frame)));
   if (wants(Topic::mr) && (s.totals.mrSamples != seen(Topic::mr) || s.totals.mrWindows != mrWindowsSeen_))
-    throw ProtocolError(origin_ + ": end message reports " + std::to_string(s.totals.mrSamples) +
-                        " mr samples in " + std::to_string(s.totals.mrWindows) + " windows, received " +
-                        std::to_string(seen(Topic::mr)) + " in " + std::to_string(mrWindowsSeen_));
+    throw ProtocolError(origin_ + ": end message reports " + std::to_string(s.totals.mrSamples) + " mr samples in " +
+                        std::to_string(s.totals.mrWindows) + " windows, received " + std::to_string(seen(Topic::mr)) +
+                        " in " + std::to_string(mrWindowsSeen_));
   return true;
 }
 

@@ -34,16 +34,16 @@ inline constexpr std::uint16_t c_messageVersion = 2;
 struct MessageHeader {
   std::uint32_t magic = c_messageMagic;
   std::uint16_t version = c_messageVersion;
-  std::uint16_t topic = 0;              // Topic
-  std::uint64_t sequence = 0;           // per topic, consecutive from 0
-  double time_s = 0.0;                  // simulated time of this snapshot
+  std::uint16_t topic = 0;     // Topic
+  std::uint64_t sequence = 0;  // per topic, consecutive from 0
+  double time_s = 0.0;         // simulated time of this snapshot
   std::uint64_t particleCount = 0;
-  std::uint32_t fields = 0;             // FieldBits present after the header
-  std::uint32_t windowIndex = 0;        // mr: excitation number, from 0
-  std::uint32_t sampleIndex = 0;        // mr: sample within the window, from 0
-  std::uint32_t samplesPerWindow = 0;   // mr: samples in every window
-  double windowStart_s = 0.0;           // mr: time of the excitation
-  double sampleInterval_s = 0.0;        // mr: time between samples
+  std::uint32_t fields = 0;            // FieldBits present after the header
+  std::uint32_t windowIndex = 0;       // mr: excitation number, from 0
+  std::uint32_t sampleIndex = 0;       // mr: sample within the window, from 0
+  std::uint32_t samplesPerWindow = 0;  // mr: samples in every window
+  double windowStart_s = 0.0;          // mr: time of the excitation
+  double sampleInterval_s = 0.0;       // mr: time between samples
 };
 static_assert(sizeof(MessageHeader) == 64, "header layout is part of the wire format");
 static_assert(offsetof(MessageHeader, sequence) == 8 && offsetof(MessageHeader, time_s) == 16 &&
@@ -54,10 +54,10 @@ enum class EndStatus : std::uint32_t { complete = 0, aborted = 1 };
 
 // Body of the `end` message: what the publisher sent, so subscribers can verify they saw it all.
 struct EndTotals {
-  std::uint64_t frames = 0;      // frame messages sent
-  std::uint64_t mrSamples = 0;   // mr messages sent
-  std::uint64_t mrWindows = 0;   // complete excitation windows sent
-  std::uint32_t status = 0;      // EndStatus
+  std::uint64_t frames = 0;     // frame messages sent
+  std::uint64_t mrSamples = 0;  // mr messages sent
+  std::uint64_t mrWindows = 0;  // complete excitation windows sent
+  std::uint32_t status = 0;     // EndStatus
   std::uint32_t reserved = 0;
 };
 static_assert(sizeof(EndTotals) == 32, "end body layout is part of the wire format");
@@ -67,7 +67,7 @@ static_assert(sizeof(EndTotals) == 32, "end body layout is part of the wire form
 struct StreamPosition {
   std::uint64_t frames = 0;
   std::uint64_t mrSamples = 0;
-  std::uint64_t mrWindows = 0;   // complete windows among the mr samples
+  std::uint64_t mrWindows = 0;  // complete windows among the mr samples
   std::uint64_t checkpoints = 0;
   bool operator==(const StreamPosition&) const = default;
 };
@@ -104,9 +104,7 @@ struct Snapshot {
   CheckpointBody checkpoint;
 
   Topic topic() const noexcept { return static_cast<Topic>(header.topic); }
-  SnapshotView view() const noexcept {
-    return {header, position, velocity, radius, totals, endReason, checkpoint};
-  }
+  SnapshotView view() const noexcept { return {header, position, velocity, radius, totals, endReason, checkpoint}; }
 };
 
 // The field bits implied by which arrays of a view are non-empty.
@@ -115,8 +113,7 @@ std::uint32_t fieldsOf(const SnapshotView& v) noexcept;
 // Decodes the parts of one multipart message into out. Throws ProtocolError naming `origin`,
 // the topic and sequence, and what is wrong: wrong magic, unknown version, topic text that does
 // not match the header, missing or wrongly sized parts.
-void decodeMessage(const std::vector<std::span<const std::byte>>& parts, const std::string& origin,
-                   Snapshot& out);
+void decodeMessage(const std::vector<std::span<const std::byte>>& parts, const std::string& origin, Snapshot& out);
 
 // Checks the order and completeness of a stream of decoded messages, live or replayed:
 // per-topic sequence numbers must run 0, 1, 2, ... with no gap, and the end message's totals must

@@ -23,14 +23,20 @@ void OutgoingStream::skip(Topic topic, SnapshotView message) { number(topic, mes
 
 void OutgoingStream::number(Topic topic, MessageHeader& h) {
   switch (topic) {
-    case Topic::frame: h.sequence = totals_.frames++; break;
+    case Topic::frame:
+      h.sequence = totals_.frames++;
+      break;
     case Topic::mr:
       h.sequence = totals_.mrSamples++;
       insideMrWindow_ = h.sampleIndex + 1 != h.samplesPerWindow;
       if (!insideMrWindow_) ++totals_.mrWindows;
       break;
-    case Topic::end: h.sequence = endSent_++; break;
-    case Topic::checkpoint: h.sequence = checkpoints_++; break;
+    case Topic::end:
+      h.sequence = endSent_++;
+      break;
+    case Topic::checkpoint:
+      h.sequence = checkpoints_++;
+      break;
   }
 }
 
@@ -76,8 +82,10 @@ void addAcceptPartialOption(cxxopts::Options& o) {
 }
 
 void addStreamKeysOption(cxxopts::Options& o) {
-  o.add_options()("keys", "the study's stream key directory (made by simulate --make-keys DIR): CURVE "
-                          "authentication and encryption, required for tcp://", cxxopts::value<std::string>());
+  o.add_options()("keys",
+                  "the study's stream key directory (made by simulate --make-keys DIR): CURVE "
+                  "authentication and encryption, required for tcp://",
+                  cxxopts::value<std::string>());
 }
 
 std::string streamKeysDir(const cxxopts::ParseResult& args) {

@@ -66,9 +66,9 @@ class OutgoingStream {
 };
 
 struct SourceOptions {
-  std::vector<Topic> topics;      // topics wanted (end is always added)
-  double timeout_s = 600.0;       // live streams: longest silence before giving up (a dead
-                                  // publisher is reported at once, see Subscriber)
+  std::vector<Topic> topics;  // topics wanted (end is always added)
+  double timeout_s = 600.0;   // live streams: longest silence before giving up (a dead
+                              // publisher is reported at once, see Subscriber)
   // Live streams: receives one line once the subscription is made (the stage is then ready
   // for the stream, and stops cleanly on a signal), so users and tests can follow it.
   std::function<void(const std::string&)> log;

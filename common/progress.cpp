@@ -9,17 +9,24 @@ namespace fbmr {
 std::string formatDuration(double s) {
   if (!std::isfinite(s) || s < 0) return "?";
   char buf[32];
-  if (s < 60) std::snprintf(buf, sizeof buf, "%.0fs", s);
-  else if (s < 3600) std::snprintf(buf, sizeof buf, "%.0fm%02.0fs", std::floor(s / 60), std::fmod(s, 60));
-  else std::snprintf(buf, sizeof buf, "%.0fh%02.0fm", std::floor(s / 3600), std::floor(std::fmod(s, 3600) / 60));
+  if (s < 60)
+    std::snprintf(buf, sizeof buf, "%.0fs", s);
+  else if (s < 3600)
+    std::snprintf(buf, sizeof buf, "%.0fm%02.0fs", std::floor(s / 60), std::fmod(s, 60));
+  else
+    std::snprintf(buf, sizeof buf, "%.0fh%02.0fm", std::floor(s / 3600), std::floor(std::fmod(s, 3600) / 60));
   return buf;
 }
 
 ProgressReporter::ProgressReporter(std::string stage, std::string unit, double total, std::string rateUnit,
                                    double interval_s)
-    : stage_(std::move(stage)), unit_(std::move(unit)), rateUnit_(std::move(rateUnit)), total_(total),
+    : stage_(std::move(stage)),
+      unit_(std::move(unit)),
+      rateUnit_(std::move(rateUnit)),
+      total_(total),
       interval_s_(interval_s),
-      start_(std::chrono::steady_clock::now()), last_(start_) {}
+      start_(std::chrono::steady_clock::now()),
+      last_(start_) {}
 
 double ProgressReporter::elapsed_s() const {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();

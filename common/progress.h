@@ -12,8 +12,7 @@ class ProgressReporter {
   // total: the amount of work (simulated seconds, messages, ...) that makes 100 %; NaN when
   // unknown (a stream): then no percentage or ETA is shown. rateUnit labels the rate of the
   // `steps` count given to update ("steps/s", "messages/s").
-  ProgressReporter(std::string stage, std::string unit, double total, std::string rateUnit,
-                   double interval_s = 2.0);
+  ProgressReporter(std::string stage, std::string unit, double total, std::string rateUnit, double interval_s = 2.0);
   // done: work done so far; steps: count behind the rate (steps, messages); extra: appended text.
   void update(double done, double steps, const std::string& extra = "");
   // Final line (always printed if any progress line was printed, or if forced).

@@ -23,7 +23,7 @@ struct Provenance {
   std::string commandLine;  // argv joined
   std::string startTime;    // ISO 8601, UTC
   std::string host;
-  std::string gitCommit;    // commit of the build ("unknown" outside a git checkout)
+  std::string gitCommit;  // commit of the build ("unknown" outside a git checkout)
   std::vector<ProvenanceInput> inputs;
 
   static Provenance current(const std::string& program, int argc, const char* const* argv);

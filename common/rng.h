@@ -35,8 +35,7 @@ constexpr double uniform01(std::uint64_t seed, RngStream stream, std::uint64_t i
 }
 
 // Uniform integer in [0, n) (n > 0), by Lemire's multiply-shift (bias < n / 2^64).
-inline std::uint64_t uniformBelow(std::uint64_t seed, RngStream stream, std::uint64_t index,
-                                  std::uint64_t n) noexcept {
+inline std::uint64_t uniformBelow(std::uint64_t seed, RngStream stream, std::uint64_t index, std::uint64_t n) noexcept {
   __extension__ using Uint128 = unsigned __int128;
   const Uint128 product = static_cast<Uint128>(randomBits(seed, stream, index)) * n;
   return static_cast<std::uint64_t>(product >> 64);

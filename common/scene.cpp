@@ -98,7 +98,8 @@ std::size_t editDistance(std::string_view a, std::string_view b) {
     for (std::size_t j = 1; j <= b.size(); ++j) {
       const std::size_t cost = a[i - 1] == b[j - 1] ? 0 : 1;
       d[i][j] = std::min({d[i - 1][j] + 1, d[i][j - 1] + 1, d[i - 1][j - 1] + cost});
-      if (i > 1 && j > 1 && a[i - 1] == b[j - 2] && a[i - 2] == b[j - 1]) d[i][j] = std::min(d[i][j], d[i - 2][j - 2] + 1);
+      if (i > 1 && j > 1 && a[i - 1] == b[j - 2] && a[i - 2] == b[j - 1])
+        d[i][j] = std::min(d[i][j], d[i - 2][j - 2] + 1);
     }
   return d[a.size()][b.size()];
 }
@@ -144,8 +145,8 @@ void checkValue(const std::string& source, const KeySpec& spec, const SceneValue
     throw InputError(source + ": " + spec.key + " = " + formatValue(value) + ": " + what);
   };
   if (spec.type == ValueType::real || spec.type == ValueType::integer) {
-    const double v = spec.type == ValueType::real ? std::get<double>(value)
-                                                  : static_cast<double>(std::get<std::int64_t>(value));
+    const double v =
+        spec.type == ValueType::real ? std::get<double>(value) : static_cast<double>(std::get<std::int64_t>(value));
     if (std::isnan(v)) fail("must be a number, not nan");
     if (!spec.range.contains(v)) fail("must be in " + spec.range.describe());
   }
@@ -164,13 +165,19 @@ void checkValue(const std::string& source, const KeySpec& spec, const SceneValue
 SceneValue fromToml(const std::string& source, const KeySpec& spec, const toml::node& node) {
   auto wrongType = [&]() -> SceneValue {
     std::string shown;
-    if (auto text = node.value_exact<std::string>()) shown = "\"" + *text + "\"";
-    else if (auto i = node.value_exact<std::int64_t>()) shown = std::to_string(*i);
-    else if (auto d = node.value_exact<double>()) shown = formatValue(*d);
-    else if (auto b = node.value_exact<bool>()) shown = *b ? "true" : "false";
-    else shown = node.is_array() ? "[...]" : "<" + std::string(toml::impl::node_type_friendly_names[static_cast<int>(node.type())]) + ">";
-    throw InputError(source + ": " + spec.key + " = " + shown + ": must be " +
-                     std::string(typeName(spec.type)));
+    if (auto text = node.value_exact<std::string>())
+      shown = "\"" + *text + "\"";
+    else if (auto i = node.value_exact<std::int64_t>())
+      shown = std::to_string(*i);
+    else if (auto d = node.value_exact<double>())
+      shown = formatValue(*d);
+    else if (auto b = node.value_exact<bool>())
+      shown = *b ? "true" : "false";
+    else
+      shown = node.is_array()
+                  ? "[...]"
+                  : "<" + std::string(toml::impl::node_type_friendly_names[static_cast<int>(node.type())]) + ">";
+    throw InputError(source + ": " + spec.key + " = " + shown + ": must be " + std::string(typeName(spec.type)));
   };
   switch (spec.type) {
     case ValueType::real:
@@ -248,8 +255,8 @@ toml::table parseToml(std::string_view text, const std::string& sourceName) {
     return toml::parse(text, sourceName);
   } catch (const toml::parse_error& e) {
     const auto& b = e.source().begin;
-    throw InputError(sourceName + ":" + std::to_string(b.line) + ":" + std::to_string(b.column) +
-                     ": " + std::string(e.description()));
+    throw InputError(sourceName + ":" + std::to_string(b.line) + ":" + std::to_string(b.column) + ": " +
+                     std::string(e.description()));
   }
 }
 
@@ -269,8 +276,7 @@ std::string readSceneText(const std::string& path, const char* what) {
 void applyOverride(Scene::Impl& impl, const std::string& assignment) {
   const std::string where = "--set " + assignment;
   const auto eq = assignment.find('=');
-  if (eq == std::string::npos || eq == 0)
-    throw InputError(where + ": expected table.key=value");
+  if (eq == std::string::npos || eq == 0) throw InputError(where + ": expected table.key=value");
   const std::string key = assignment.substr(0, eq);
   const KeySpec* spec = findKeySpec(key);
   if (!spec) unknownKey("--set", key);
@@ -284,8 +290,7 @@ void applyOverride(Scene::Impl& impl, const std::string& assignment) {
 void checkRequired(const Scene::Impl& impl) {
   for (const auto& spec : sceneSchema()) {
     if (spec.fallback) continue;
-    if (impl.tables.count(tableOf(spec.key)) && !impl.given.count(spec.key) &&
-        spec.type != ValueType::text)
+    if (impl.tables.count(tableOf(spec.key)) && !impl.given.count(spec.key) && spec.type != ValueType::text)
       throw InputError(impl.source + ": missing required key " + spec.key + " (" + spec.doc + ")");
   }
 }
@@ -343,15 +348,11 @@ const SceneValue& lookup(const Scene::Impl& impl, std::string_view key, ValueTyp
 }
 }  // namespace
 
-double Scene::getDouble(std::string_view key) const {
-  return std::get<double>(lookup(*impl_, key, ValueType::real));
-}
+double Scene::getDouble(std::string_view key) const { return std::get<double>(lookup(*impl_, key, ValueType::real)); }
 std::int64_t Scene::getInt(std::string_view key) const {
   return std::get<std::int64_t>(lookup(*impl_, key, ValueType::integer));
 }
-bool Scene::getBool(std::string_view key) const {
-  return std::get<bool>(lookup(*impl_, key, ValueType::boolean));
-}
+bool Scene::getBool(std::string_view key) const { return std::get<bool>(lookup(*impl_, key, ValueType::boolean)); }
 std::string Scene::getString(std::string_view key) const {
   return std::get<std::string>(lookup(*impl_, key, ValueType::text));
 }
@@ -366,8 +367,10 @@ std::string Scene::effectiveToml() const {
     const std::string table = tableOf(spec.key);
     if (!impl_->tables.count(table)) continue;
     const SceneValue* v = nullptr;
-    if (auto it = impl_->given.find(spec.key); it != impl_->given.end()) v = &it->second;
-    else if (spec.fallback) v = &*spec.fallback;
+    if (auto it = impl_->given.find(spec.key); it != impl_->given.end())
+      v = &it->second;
+    else if (spec.fallback)
+      v = &*spec.fallback;
     if (table != currentTable) {
       out << "\n[" << table << "]\n";
       currentTable = table;
@@ -380,7 +383,7 @@ std::string Scene::effectiveToml() const {
 const std::string& Scene::source() const { return impl_->source; }
 
 std::vector<std::string> Scene::unreadKeys(const std::vector<std::string>& tables,
-                                          const std::vector<std::string>& exempt) const {
+                                           const std::vector<std::string>& exempt) const {
   auto inTables = [&](const std::string& key) {
     for (const auto& t : tables)
       if (key.compare(0, t.size() + 1, t + ".") == 0) return true;

@@ -69,7 +69,8 @@ std::vector<KeySpec> buildSchema() {
       choice("contact.model", "hertz_tsuji", {"hertz_tsuji", "linear_spring_dashpot"},
              "normal + tangential contact law (docs/physics.md 2; the linear law: 2.6)"),
       real("contact.restitution", 0.972, {0.0, 1.0, false, true},
-           "linear_spring_dashpot: coefficient of restitution that sets its dashpot (hertz_tsuji: contact.normal_damping)"),
+           "linear_spring_dashpot: coefficient of restitution that sets its dashpot (hertz_tsuji: "
+           "contact.normal_damping)"),
       real("contact.characteristic_velocity_m_s", 0.5, positive(),
            "linear_spring_dashpot: impact speed at which its spring gives Hertz's peak overlap, m/s"),
       real("contact.youngs_modulus_pa", 1.2e8, positive(), "Young's modulus, Pa"),
@@ -109,10 +110,8 @@ std::vector<KeySpec> buildSchema() {
       // --- [fluid] (paper Tables 3 and 4; docs/physics.md sections 4-8) --------------------------------
       choice("fluid.drag", "beetstra", {"beetstra", "wen_yu", "ergun_wen_yu"}, "drag law"),
       real("fluid.superficial_velocity_m_s", 0.6, nonNegative(), "mean superficial inlet velocity, m/s"),
-      real("fluid.inlet_velocity_inner_m_s", 1.83, nonNegative(),
-           "interstitial inlet velocity, inner annuli, m/s"),
-      real("fluid.inlet_velocity_outer_m_s", 0.89, nonNegative(),
-           "interstitial inlet velocity, outer annulus, m/s"),
+      real("fluid.inlet_velocity_inner_m_s", 1.83, nonNegative(), "interstitial inlet velocity, inner annuli, m/s"),
+      real("fluid.inlet_velocity_outer_m_s", 0.89, nonNegative(), "interstitial inlet velocity, outer annulus, m/s"),
       real("fluid.inlet_voidage", 0.4, {0.0, 1.0, false, true}, "inlet voidage"),
       real("fluid.initial_pressure_pa", 1e5, positive(), "initial and outlet pressure, Pa"),
       real("fluid.temperature_k", 298.15, positive(), "gas temperature (isothermal), K"),
@@ -124,13 +123,15 @@ std::vector<KeySpec> buildSchema() {
       integer("fluid.layers", 23, closed(1, 10000), "number of axial layers"),
       real("fluid.layer_height_m", 5e-3, positive(), "height of each layer, m"),
       choice("fluid.voidage_method", "analytic", {"analytic", "voidage_grid"},
-             "particle volume split straight onto the fluid cells, or onto a finer voidage grid first (docs/physics.md 7.4)"),
+             "particle volume split straight onto the fluid cells, or onto a finer voidage grid first (docs/physics.md "
+             "7.4)"),
       real("fluid.voidage_grid_radial_m", 2.2e-3, positive(), "voidage grid annulus width (docs/physics.md 7.1), m"),
       real("fluid.voidage_grid_axial_m", 4e-3, positive(), "voidage grid layer height (docs/physics.md 7.1), m"),
       integer("fluid.steps_per_particle_step", 1, closed(1, 1000),
               "gas sub-cycling: one gas step every N particle steps"),
       integer("fluid.coupling_interval_steps", 1, closed(1, 1000),
-              "voidage, gas interpolation and the particle-gas forces refreshed every N particle steps and held between (fluid_coupling.h)"),
+              "voidage, gas interpolation and the particle-gas forces refreshed every N particle steps and held "
+              "between (fluid_coupling.h)"),
       choice("fluid.inlet_profile", "table3", {"table3", "uniform"},
              "inlet: Table 3's inner/outer annulus velocities scaled to superficial_velocity_m_s, or uniform"),
       choice("fluid.outlet", "characteristic", {"characteristic", "fixed_pressure"},
@@ -277,9 +278,9 @@ std::string keyUnit(const KeySpec& spec) {
   if (spec.type != ValueType::real) return "";
   // Longest suffixes first: "_m_s" before "_s", "_pa_s" before "_s", "_t_m" before "_m".
   static const std::pair<const char*, const char*> suffixes[] = {
-      {"_kg_m3", "kg/m^3"}, {"_kg_mol", "kg/mol"}, {"_m_s2", "m/s^2"}, {"_pa_s", "Pa s"}, {"_m_s", "m/s"},
-      {"_t_m", "T/m"},      {"_1_s", "1/s"},       {"_pa", "Pa"},      {"_k", "K"},        {"_m", "m"},
-      {"_s", "s"}};
+      {"_kg_m3", "kg/m^3"}, {"_kg_mol", "kg/mol"}, {"_m_s2", "m/s^2"}, {"_pa_s", "Pa s"},
+      {"_m_s", "m/s"},      {"_t_m", "T/m"},       {"_1_s", "1/s"},    {"_pa", "Pa"},
+      {"_k", "K"},          {"_m", "m"},           {"_s", "s"}};
   for (const auto& [suffix, unit] : suffixes) {
     const std::string_view sfx(suffix);
     if (spec.key.size() > sfx.size() && spec.key.compare(spec.key.size() - sfx.size(), sfx.size(), sfx) == 0)
@@ -294,10 +295,14 @@ std::string tableOfKey(const std::string& key) { return key.substr(0, key.rfind(
 
 const char* typeWord(ValueType t) {
   switch (t) {
-    case ValueType::real: return "real";
-    case ValueType::integer: return "integer";
-    case ValueType::boolean: return "boolean";
-    case ValueType::text: return "text";
+    case ValueType::real:
+      return "real";
+    case ValueType::integer:
+      return "integer";
+    case ValueType::boolean:
+      return "boolean";
+    case ValueType::text:
+      return "text";
   }
   return "?";
 }
@@ -314,9 +319,12 @@ std::string describeDefault(const KeySpec& spec) {
 std::string describeAllowed(const KeySpec& spec) {
   switch (spec.type) {
     case ValueType::real:
-    case ValueType::integer: return spec.range.describe();
-    case ValueType::boolean: return "true, false";
-    case ValueType::text: break;
+    case ValueType::integer:
+      return spec.range.describe();
+    case ValueType::boolean:
+      return "true, false";
+    case ValueType::text:
+      break;
   }
   if (spec.choices.empty()) return "any text";
   std::string s;
@@ -339,7 +347,8 @@ std::string sceneKeyReference() {
   for (const auto& spec : sceneSchema()) {
     if (tableOfKey(spec.key) != table) {
       table = tableOfKey(spec.key);
-      out << "\n## [" << table << "]\n\n| key | type | unit | default | allowed | meaning |\n|---|---|---|---|---|---|\n";
+      out << "\n## [" << table
+          << "]\n\n| key | type | unit | default | allowed | meaning |\n|---|---|---|---|---|---|\n";
     }
     const std::string unit = keyUnit(spec);
     out << "| `" << spec.key << "` | " << typeWord(spec.type) << " | " << (unit.empty() ? "-" : unit) << " | "
@@ -350,10 +359,14 @@ std::string sceneKeyReference() {
 
 std::string_view typeName(ValueType t) {
   switch (t) {
-    case ValueType::real: return "a number";
-    case ValueType::integer: return "an integer";
-    case ValueType::boolean: return "true or false";
-    case ValueType::text: return "a string";
+    case ValueType::real:
+      return "a number";
+    case ValueType::integer:
+      return "an integer";
+    case ValueType::boolean:
+      return "true or false";
+    case ValueType::text:
+      return "a string";
   }
   return "?";
 }

@@ -23,19 +23,17 @@ struct Range {
   bool loClosed = true;
   bool hiClosed = true;
 
-  bool contains(double v) const noexcept {
-    return (loClosed ? v >= lo : v > lo) && (hiClosed ? v <= hi : v < hi);
-  }
+  bool contains(double v) const noexcept { return (loClosed ? v >= lo : v > lo) && (hiClosed ? v <= hi : v < hi); }
   std::string describe() const;  // "[0, 0.5)", "(0, inf)"
 };
 
 struct KeySpec {
-  std::string key;                    // dotted path: "particles.diameter_m"
+  std::string key;  // dotted path: "particles.diameter_m"
   ValueType type;
-  std::optional<SceneValue> fallback; // default; nullopt = required when its table is present
-  Range range;                        // real and integer keys
-  std::vector<std::string> choices;   // text keys: allowed values (empty = any)
-  std::string doc;                    // one line, with the unit
+  std::optional<SceneValue> fallback;  // default; nullopt = required when its table is present
+  Range range;                         // real and integer keys
+  std::vector<std::string> choices;    // text keys: allowed values (empty = any)
+  std::string doc;                     // one line, with the unit
 };
 
 // All declared keys, in the order they are documented.

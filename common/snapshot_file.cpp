@@ -50,8 +50,8 @@ struct SnapshotFileWriter::Datasets {
   std::uint64_t particles = 0, gasCells = 0;
 };
 
-SnapshotFileWriter::SnapshotFileWriter(const std::string& path, const Scene& scene,
-                                       const Provenance& provenance, bool recordMr)
+SnapshotFileWriter::SnapshotFileWriter(const std::string& path, const Scene& scene, const Provenance& provenance,
+                                       bool recordMr)
     : file_(path), recordMr_(recordMr), ds_(std::make_unique<Datasets>()) {
   h5::writeFormat(file_.root(), c_snapshotFormat);
   writeSceneAndProvenance(file_.root(), scene, provenance);
@@ -162,7 +162,8 @@ void SnapshotFileWriter::write(const SnapshotView& m) {
       d.frames = h5::createGroup(root, "frames");
       d.frameTime.emplace(d.frames.get(), "time", std::vector<hsize_t>{}, H5T_NATIVE_DOUBLE, "s");
       d.framePosition.emplace(d.frames.get(), "position", std::vector<hsize_t>{d.particles, 3}, H5T_NATIVE_DOUBLE, "m");
-      d.frameVelocity.emplace(d.frames.get(), "velocity", std::vector<hsize_t>{d.particles, 3}, H5T_NATIVE_DOUBLE, "m/s");
+      d.frameVelocity.emplace(d.frames.get(), "velocity", std::vector<hsize_t>{d.particles, 3}, H5T_NATIVE_DOUBLE,
+                              "m/s");
       labelParticleVectors(d.frames.get(), d.particles, {"position", "velocity"}, "time");
     }
     d.frameTime->append(&m.header.time_s);
@@ -212,8 +213,10 @@ void SnapshotFileWriter::write(const SnapshotView& m) {
   h5::writeAttribute(end.get(), "mr_recorded", static_cast<std::int64_t>(recordMr_ ? 1 : 0));
   h5::writeAttribute(end.get(), "status", static_cast<std::int64_t>(m.totals.status));
   h5::writeAttribute(end.get(), "reason", std::string(m.endReason));
-  if (m.totals.status == static_cast<std::uint32_t>(EndStatus::complete)) file_.commit();
-  else file_.keepIncomplete(incompleteRecordingPath(file_.path()));
+  if (m.totals.status == static_cast<std::uint32_t>(EndStatus::complete))
+    file_.commit();
+  else
+    file_.keepIncomplete(incompleteRecordingPath(file_.path()));
 }
 
 // ------------------------------------------------------------------------------------------

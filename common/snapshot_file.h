@@ -52,10 +52,10 @@ std::string incompleteRecordingPath(const std::string& path);
 // One per-frame field of a recording beyond the message's (docs/formats.md, "Recordings"):
 // recorded with the frame just written, never published, so a replay does not see it.
 struct FrameField {
-  std::string name;   // the dataset /frames/<name>
+  std::string name;  // the dataset /frames/<name>
   std::string units;
-  bool perCell = false;  // over the gas cells (dimension `cell`), else over the particles in id order
-  int components = 3;    // 1 (a scalar) or 3 (Cartesian x, y, z)
+  bool perCell = false;            // over the gas cells (dimension `cell`), else over the particles in id order
+  int components = 3;              // 1 (a scalar) or 3 (Cartesian x, y, z)
   std::span<const double> values;  // (N or C) x components
 };
 
@@ -79,8 +79,8 @@ struct DiagnosticValue {
 };
 
 struct ReplayOptions {
-  std::optional<StreamPosition> resumeAt;  // replay from this stream position on (a restarted stage)
-  bool acceptPartial = false;              // replay an incomplete recording (else an IoError)
+  std::optional<StreamPosition> resumeAt;       // replay from this stream position on (a restarted stage)
+  bool acceptPartial = false;                   // replay an incomplete recording (else an IoError)
   std::function<void(const std::string&)> log;  // says what an accepted partial recording holds
 };
 
@@ -89,8 +89,7 @@ struct ReplayOptions {
 // as incompleteRecordingPath(PATH). A checkpoint message is not recorded; it flushes what was.
 class SnapshotFileWriter final : public MessageSink {
  public:
-  SnapshotFileWriter(const std::string& path, const Scene& scene, const Provenance& provenance,
-                     bool recordMr);
+  SnapshotFileWriter(const std::string& path, const Scene& scene, const Provenance& provenance, bool recordMr);
   ~SnapshotFileWriter() override;
   void write(const SnapshotView& message) override;
   // Appends one row of run diagnostics (/diagnostics/<name>, one value per column); the columns

@@ -4,8 +4,8 @@
 #include <unistd.h>
 
 #include <csignal>
-#include <cstdlib>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <iostream>
 #include <map>
@@ -107,8 +107,9 @@ void addInputFiles(Provenance& provenance, const cxxopts::ParseResult& args,
                    const std::map<std::string, OptionKind>& kinds, const std::vector<std::string>& names) {
   for (const auto& name : names) {
     if (!args.count(name)) continue;
-    const std::vector<std::string> values = kinds.at(name).list ? args[name].as<std::vector<std::string>>()
-                                                                : std::vector<std::string>{args[name].as<std::string>()};
+    const std::vector<std::string> values = kinds.at(name).list
+                                                ? args[name].as<std::vector<std::string>>()
+                                                : std::vector<std::string>{args[name].as<std::string>()};
     for (const auto& path : values) {
       std::error_code ec;
       if (std::filesystem::is_regular_file(path, ec)) provenance.addInput("--" + name, path);
@@ -134,8 +135,10 @@ int runStage(int argc, char** argv, const StageDefinition& stage) {
     if (stage.usesScene)
       options.add_options()("scene", "scene file (TOML)", cxxopts::value<std::string>())(
           "set", "override a scene key: table.key=value (repeatable)", cxxopts::value<std::vector<std::string>>())(
-          "preset", "overlay a preset file of scene keys (TOML, e.g. scenes/presets/fast.toml) before --set "
-          "(repeatable)", cxxopts::value<std::vector<std::string>>())(
+          "preset",
+          "overlay a preset file of scene keys (TOML, e.g. scenes/presets/fast.toml) before --set "
+          "(repeatable)",
+          cxxopts::value<std::vector<std::string>>())(
           "list-keys", "print every scene key with its type, unit, default, range and meaning, and exit");
     if (stage.usesThreads)
       options.add_options()("threads", "OpenMP threads; 0: all cores (or OMP_NUM_THREADS)",
@@ -181,8 +184,9 @@ int runStage(int argc, char** argv, const StageDefinition& stage) {
   } catch (const ResourceError& e) {
     return fail(ExitCode::resourceExhausted, e.what());
   } catch (const std::bad_alloc&) {
-    return fail(ExitCode::resourceExhausted, "out of memory: the scene needs more memory than this process can have "
-                                             "(particles.count, map or grid sizes?)");
+    return fail(ExitCode::resourceExhausted,
+                "out of memory: the scene needs more memory than this process can have "
+                "(particles.count, map or grid sizes?)");
   } catch (const Interrupted& e) {
     return fail(ExitCode::interrupted, e.what());
   } catch (const cxxopts::exceptions::exception& e) {

@@ -50,7 +50,7 @@ struct StageDefinition {
   bool usesScene = true;    // adds --scene and --set
   std::function<void(cxxopts::Options&)> addOptions;
   std::function<void(StageEnv&)> run;  // throws on failure
-  bool usesThreads = false;  // adds --threads N (0, the default: all cores or OMP_NUM_THREADS)
+  bool usesThreads = false;            // adds --threads N (0, the default: all cores or OMP_NUM_THREADS)
   // Options whose values name input files (a value that is no regular file, such as a stream
   // endpoint, is skipped): each file's name and checksum go into the provenance of the outputs.
   std::vector<std::string> inputFileOptions;

@@ -1,6 +1,5 @@
 #include "common/study.h"
 
-
 #include "common/errors.h"
 #include "common/format.h"
 #include "common/h5.h"
@@ -79,8 +78,8 @@ void MemberSet::add(const StudyRecord& r, const std::string& path) {
   for (int k : r.held) {
     const int other = heldBy_[static_cast<std::size_t>(k)];
     if (other >= 0)
-      throw InputError(path + ": holds member " + std::to_string(k) + ", which " + paths_[static_cast<std::size_t>(other)] +
-                       " holds too (each member may be merged once)");
+      throw InputError(path + ": holds member " + std::to_string(k) + ", which " +
+                       paths_[static_cast<std::size_t>(other)] + " holds too (each member may be merged once)");
     heldBy_[static_cast<std::size_t>(k)] = static_cast<int>(paths_.size());
   }
   paths_.push_back(path);

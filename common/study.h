@@ -79,7 +79,6 @@ class MemberSet {
   std::vector<std::string> paths_;
 };
 
-
 // A merge's result: the members' sums added in member order (so it does not depend on the order
 // of the files), the record of the lowest member, and what is missing.
 template <class Stored>

@@ -23,9 +23,7 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-double secondsSince(Clock::time_point t0) {
-  return std::chrono::duration<double>(Clock::now() - t0).count();
-}
+double secondsSince(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
 
 int toMilliseconds(double s) { return static_cast<int>(std::clamp(s * 1e3, 0.0, 2.0e9)); }
 
@@ -51,12 +49,14 @@ std::string partLimitNote(std::int64_t limitBytes) {
 bool usesCurve(const std::string& flag, const std::string& endpoint, const std::string& keysDir) {
   if (keysDir.empty()) {
     if (endpoint.starts_with("tcp://"))
-      throw InputError(flag + " " + endpoint + ": a tcp stream is authenticated and encrypted (CURVE): give --keys "
+      throw InputError(flag + " " + endpoint +
+                       ": a tcp stream is authenticated and encrypted (CURVE): give --keys "
                        "DIR, made once with `simulate --make-keys DIR` and copied to every host (docs/stream.md)");
     return false;
   }
   if (!zmq_has("curve"))
-    throw InputError(flag + " " + endpoint + ": this libzmq was built without CURVE (zmq_has(\"curve\") is 0), so "
+    throw InputError(flag + " " + endpoint +
+                     ": this libzmq was built without CURVE (zmq_has(\"curve\") is 0), so "
                      "the stream cannot be authenticated; use ipc:// on one host");
   return true;
 }
@@ -104,8 +104,10 @@ constexpr const char* c_zapEndpoint = "inproc://zeromq.zap.01";  // fixed by ZAP
 class ZapHandler {
  public:
   ZapHandler(zmq::context_t& context, std::optional<std::array<std::uint8_t, 32>> allowedClientKey)
-      : allowed_(allowedClientKey), requests_(context, zmq::socket_type::rep),
-        stop_(context, zmq::socket_type::pair), stopped_(context, zmq::socket_type::pair) {
+      : allowed_(allowedClientKey),
+        requests_(context, zmq::socket_type::rep),
+        stop_(context, zmq::socket_type::pair),
+        stopped_(context, zmq::socket_type::pair) {
     static int counter = 0;
     const std::string stopAddress = "inproc://fbmr-zap-stop-" + std::to_string(++counter);
     requests_.bind(c_zapEndpoint);
@@ -162,8 +164,7 @@ struct Publisher::Zmq {
   zmq::socket_t socket{context, zmq::socket_type::xpub};
 };
 
-Publisher::Publisher(const PublisherOptions& options)
-    : zmq_(std::make_unique<Zmq>()), options_(options) {
+Publisher::Publisher(const PublisherOptions& options) : zmq_(std::make_unique<Zmq>()), options_(options) {
   auto& s = zmq_->socket;
   s.set(zmq::sockopt::xpub_nodrop, 1);
   // Every subscription and unsubscription reaches us, repeated ones too, and one unsubscription
@@ -181,10 +182,10 @@ Publisher::Publisher(const PublisherOptions& options)
   // A ZAP domain makes every handshake, NULL included, go through the handler (one user id each).
   zmq_->zap = std::make_unique<ZapHandler>(zmq_->context, allowedClientKey);
   s.set(zmq::sockopt::zap_domain, "fbmr");
-  attachMonitor(s, zmq_->monitor,
-                ZMQ_EVENT_HANDSHAKE_FAILED_NO_DETAIL | ZMQ_EVENT_HANDSHAKE_FAILED_PROTOCOL |
-                    ZMQ_EVENT_HANDSHAKE_FAILED_AUTH,
-                "--publish " + options.endpoint);
+  attachMonitor(
+      s, zmq_->monitor,
+      ZMQ_EVENT_HANDSHAKE_FAILED_NO_DETAIL | ZMQ_EVENT_HANDSHAKE_FAILED_PROTOCOL | ZMQ_EVENT_HANDSHAKE_FAILED_AUTH,
+      "--publish " + options.endpoint);
   bindEndpoint();
   if (options.waitForSubscribers > 0) waitForSubscribers();
 }
@@ -211,8 +212,7 @@ void Publisher::waitForSubscribers() {
       throw ProtocolError("--wait " + std::to_string(options_.waitForSubscribers) + ": only " +
                           std::to_string(subscribers_) + " subscriber(s) on " + options_.endpoint + " after " +
                           std::to_string(static_cast<int>(options_.waitTimeout_s)) + " s");
-    zmq::pollitem_t items[2] = {{zmq_->socket.handle(), 0, ZMQ_POLLIN, 0},
-                                {zmq_->monitor.handle(), 0, ZMQ_POLLIN, 0}};
+    zmq::pollitem_t items[2] = {{zmq_->socket.handle(), 0, ZMQ_POLLIN, 0}, {zmq_->monitor.handle(), 0, ZMQ_POLLIN, 0}};
     pollFor(items, 2, 100);
     drainEvents();
     throwIfStopRequested("--wait on " + options_.endpoint);
@@ -239,8 +239,10 @@ void Publisher::drainEvents() {
     noteSubscription(b, msg.size());
     if (msg.size() < 1 || (b[0] != 0 && b[0] != 1) || std::string_view(b + 1, msg.size() - 1) != "end") continue;
     const char* userId = zmq_msg_gets(msg.handle(), "User-Id");
-    if (b[0] == 1) countSubscription(userId ? userId : "");
-    else countUnsubscription(userId);
+    if (b[0] == 1)
+      countSubscription(userId ? userId : "");
+    else
+      countUnsubscription(userId);
   }
   unsigned event = 0, value = 0;
   while (nextMonitorEvent(zmq_->monitor, event, value)) handleMonitorEvent(event, value);
@@ -268,8 +270,8 @@ bool Publisher::hasSubscriptionTo(Topic topic) {
 
 void Publisher::countSubscription(const std::string& connection) {
   if (!subscribedConnections_.insert(connection).second) {
-    log("ignored a repeated subscription to end on " + options_.endpoint + " from " + connection + " (" +
-        countText() + " subscribers)");
+    log("ignored a repeated subscription to end on " + options_.endpoint + " from " + connection + " (" + countText() +
+        " subscribers)");
     return;
   }
   ++subscribers_;
@@ -432,9 +434,7 @@ Subscriber::Subscriber(const std::string& endpoint, const SourceOptions& options
   if (options.log) options.log("subscribed to " + endpoint + " (" + topics + ")");
 }
 
-Subscriber::~Subscriber() {
-  zmq_socket_monitor(zmq_->socket.handle(), nullptr, 0);
-}
+Subscriber::~Subscriber() { zmq_socket_monitor(zmq_->socket.handle(), nullptr, 0); }
 
 bool Subscriber::next(Snapshot& out) {
   if (ended_) return false;
@@ -445,21 +445,22 @@ bool Subscriber::next(Snapshot& out) {
     const double limit_s = disconnected_ ? std::min(options_.timeout_s, 2.0) : options_.timeout_s;
     const double left_s = limit_s - secondsSince(t0);
     if (left_s <= 0)
-      throw ProtocolError(endpoint_ + (disconnected_ ? ": publisher disconnected before its end message" + partLimitNote(options_.maxPartBytes)
-                                                     : ": no message for " + std::to_string(limit_s) +
-                                                           " s (publisher gone or stalled?)") +
-                          " after " + std::to_string(checker_.seen(Topic::frame)) + " frame and " +
-                          std::to_string(checker_.seen(Topic::mr)) + " mr messages");
-    zmq::pollitem_t items[2] = {{zmq_->socket.handle(), 0, ZMQ_POLLIN, 0},
-                                {zmq_->monitor.handle(), 0, ZMQ_POLLIN, 0}};
+      throw ProtocolError(
+          endpoint_ +
+          (disconnected_ ? ": publisher disconnected before its end message" + partLimitNote(options_.maxPartBytes)
+                         : ": no message for " + std::to_string(limit_s) + " s (publisher gone or stalled?)") +
+          " after " + std::to_string(checker_.seen(Topic::frame)) + " frame and " +
+          std::to_string(checker_.seen(Topic::mr)) + " mr messages");
+    zmq::pollitem_t items[2] = {{zmq_->socket.handle(), 0, ZMQ_POLLIN, 0}, {zmq_->monitor.handle(), 0, ZMQ_POLLIN, 0}};
     pollFor(items, 2, std::max(1, std::min(toMilliseconds(left_s), 200)));
     unsigned event = 0, value = 0;
     while (nextMonitorEvent(zmq_->monitor, event, value)) {
       if (event == ZMQ_EVENT_DISCONNECTED) disconnected_ = true;
       if (event != ZMQ_EVENT_DISCONNECTED)
         throw ProtocolError(endpoint_ + ": the publisher refused this subscriber's handshake (" +
-                            (event == ZMQ_EVENT_HANDSHAKE_FAILED_AUTH ? "its key is not the study's subscriber key"
-                                                                      : "no CURVE, or other keys than the publisher's") +
+                            (event == ZMQ_EVENT_HANDSHAKE_FAILED_AUTH
+                                 ? "its key is not the study's subscriber key"
+                                 : "no CURVE, or other keys than the publisher's") +
                             "; --keys " + (options_.keysDir.empty() ? "not given" : options_.keysDir) + ")");
     }
     if (!(items[0].revents & ZMQ_POLLIN)) continue;
@@ -473,7 +474,6 @@ bool Subscriber::next(Snapshot& out) {
     return !ended_;
   }
 }
-
 
 void makeStreamKeys(const std::string& dir) {
   if (!zmq_has("curve"))

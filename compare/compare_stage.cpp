@@ -105,19 +105,22 @@ FiguresRun runFiguresScript(std::vector<char*>& argv) {
   std::string text;
   char buf[4096];
   for (ssize_t n; (n = ::read(err[0], buf, sizeof buf)) != 0;) {
-    if (n > 0) text.append(buf, static_cast<std::size_t>(n));
-    else if (errno != EINTR) break;
+    if (n > 0)
+      text.append(buf, static_cast<std::size_t>(n));
+    else if (errno != EINTR)
+      break;
   }
   ::close(err[0]);
   int status = 0;
-  while (waitpid(pid, &status, 0) < 0 && errno == EINTR) {
-  }
+  while (waitpid(pid, &status, 0) < 0 && errno == EINTR) {}
   FiguresRun run{WIFEXITED(status) ? WEXITSTATUS(status) : -1, ""};
   const std::string prefix = "figures.py: error: ";
   std::istringstream lines(text);
   for (std::string line; std::getline(lines, line);) {
-    if (run.exitCode != 0 && line.starts_with(prefix)) run.errorLine = line.substr(prefix.size());
-    else std::fprintf(stderr, "%s\n", line.c_str());
+    if (run.exitCode != 0 && line.starts_with(prefix))
+      run.errorLine = line.substr(prefix.size());
+    else
+      std::fprintf(stderr, "%s\n", line.c_str());
   }
   return run;
 }
@@ -131,8 +134,12 @@ void writeFigures(const std::string& dir, const std::string& reference, const st
   if (ec) throw IoError("--figures " + dir + ": cannot create the directory: " + ec.message());
   // Values joined to their options and `--` before the maps: a file named like an option
   // ("--out=X.h5") stays a file name.
-  std::vector<std::string> args = {FBMR_PYTHON, FBMR_FIGURES_SCRIPT, "--out=" + dir, "--zmax-m=" + std::to_string(zMax),
-                                   "--bed-radius-m=" + std::to_string(bedRadius), "--reference=" + reference};
+  std::vector<std::string> args = {FBMR_PYTHON,
+                                   FBMR_FIGURES_SCRIPT,
+                                   "--out=" + dir,
+                                   "--zmax-m=" + std::to_string(zMax),
+                                   "--bed-radius-m=" + std::to_string(bedRadius),
+                                   "--reference=" + reference};
   std::string table;
   for (double d : squaredDifference_m2_s2) table += (table.empty() ? "" : ",") + formatted("%.17g", d);
   args.push_back("--squared-difference-m2-s2=" + table);
@@ -144,10 +151,10 @@ void writeFigures(const std::string& dir, const std::string& reference, const st
   argv.push_back(nullptr);
   const FiguresRun run = runFiguresScript(argv);
   if (run.exitCode == 0) return;
-  const std::string what = "--figures " + dir + ": " +
-                           (run.errorLine.empty() ? std::string(FBMR_FIGURES_SCRIPT " failed (exit " +
-                                                                std::to_string(run.exitCode) + ")")
-                                                  : run.errorLine);
+  const std::string what =
+      "--figures " + dir + ": " +
+      (run.errorLine.empty() ? std::string(FBMR_FIGURES_SCRIPT " failed (exit " + std::to_string(run.exitCode) + ")")
+                             : run.errorLine);
   if (run.exitCode == static_cast<int>(ExitCode::resourceExhausted)) throw ResourceError(what);
   throw IoError(what);
 }
@@ -248,8 +255,10 @@ void run(StageEnv& env) {
   const std::string reference = refSpec.file + ":" + ref.method;
   std::printf("Squared velocity difference from %s (paper eq 11-12), pixels with |x| < %.4g mm, z <= %.4g mm\n",
               reference.c_str(), bedRadius * 1e3, zMax * 1e3);
-  std::printf("N = %zu pixels for every row (where all maps and the reference are defined; frame2: never occupied "
-              "= 0, eq 1)\n", n);
+  std::printf(
+      "N = %zu pixels for every row (where all maps and the reference are defined; frame2: never occupied "
+      "= 0, eq 1)\n",
+      n);
   std::printf("%-28s %22s  %s\n", "averaging procedure", "dv^2 (1e-3 m^2/s^2)", "file");
   for (const auto& r : rows)
     std::printf("%-28s %22.4g  %s\n", r.method.c_str(), r.d.meanSquare_m2_s2 * 1e3, r.file.c_str());

@@ -25,8 +25,8 @@ void Acquisition::checkLayout(const MessageHeader& h) const {
   }
   if (!(std::abs(h.sampleInterval_s - p_.sampleInterval_s) <= 1e-9 * p_.sampleInterval_s)) {
     std::ostringstream s;
-    s << origin_ << ": the stream's sample interval is " << h.sampleInterval_s << " s, the scene's mr.sample_interval_s is "
-      << p_.sampleInterval_s << " s";
+    s << origin_ << ": the stream's sample interval is " << h.sampleInterval_s
+      << " s, the scene's mr.sample_interval_s is " << p_.sampleInterval_s << " s";
     throw InputError(s.str());
   }
 }
@@ -36,8 +36,8 @@ void Acquisition::add(const SnapshotView& m) {
   checkLayout(h);
   if (m.position.size() != 3 * h.particleCount)
     throw ProtocolError(origin_ + ": mr message " + std::to_string(h.sequence) + " has " +
-                        std::to_string(m.position.size()) + " position values for " +
-                        std::to_string(h.particleCount) + " particles");
+                        std::to_string(m.position.size()) + " position values for " + std::to_string(h.particleCount) +
+                        " particles");
   if (h.sampleIndex == 0) {
     if (inWindow_)
       throw ProtocolError(origin_ + ": window " + std::to_string(window_) + " ended after " +
@@ -70,8 +70,8 @@ void Acquisition::checkComplete() const {
   if (p_.study.members > 1)
     need = std::to_string(share_.count) + ": windows " + std::to_string(share_.first) + " to " +
            std::to_string(share_.end() - 1) + " of the " + std::to_string(p_.scheduledExcitations()) +
-           " (mr.averages x map.nz) are member " + std::to_string(p_.study.member) + "'s of study.members = " +
-           std::to_string(p_.study.members);
+           " (mr.averages x map.nz) are member " + std::to_string(p_.study.member) +
+           "'s of study.members = " + std::to_string(p_.study.members);
   throw InputError(origin_ + ": the stream ended after " + std::to_string(done()) +
                    " complete excitations; the scene needs " + need);
 }

@@ -33,8 +33,8 @@ constexpr StatField c_statFields[] = {
 std::vector<double> readSized(hid_t g, const char* name, std::size_t size, bool emptyAllowed, const std::string& path) {
   auto v = h5::readDoubles(g, name, path);
   if (v.size() != size && !(emptyAllowed && v.empty()))
-    throw IoError(path + ": /acquisition/" + name + " holds " + std::to_string(v.size()) + " values, the scene's grid needs " +
-                  std::to_string(size));
+    throw IoError(path + ": /acquisition/" + name + " holds " + std::to_string(v.size()) +
+                  " values, the scene's grid needs " + std::to_string(size));
   return v;
 }
 
@@ -83,7 +83,8 @@ void AcquisitionStateAccess::read(hid_t g, const std::string& path, Acquisition&
 void saveAcquisitionState(const std::string& path, const Acquisition& acquisition, const Scene& scene,
                           const Provenance& provenance, const StreamPosition& position) {
   if (acquisition.insideWindow())
-    throw ProtocolError(path + ": a checkpoint message arrived inside an mr window (the publisher must not send one there)");
+    throw ProtocolError(path +
+                        ": a checkpoint message arrived inside an mr window (the publisher must not send one there)");
   h5::OutputFile out(path);
   h5::writeFormat(out.root(), c_acquisitionStateFormat);
   writeSceneAndProvenance(out.root(), scene, provenance);

@@ -33,8 +33,8 @@ void checkSameAcquisition(const Member& a, const Member& b) {
   const auto attrsA = sequenceAttributes(a.params), attrsB = sequenceAttributes(b.params);
   for (std::size_t i = 0; i < attrsA.size(); ++i) {
     if (!attrsA[i].acquired || attrsA[i].value == attrsB[i].value) continue;
-    throw InputError(b.path + ": /mr " + attrsB[i].name + " = " + describe(attrsB[i].value) + ", " + a.path +
-                     " has " + describe(attrsA[i].value) + " (members of one study share one sequence and schedule)");
+    throw InputError(b.path + ": /mr " + attrsB[i].name + " = " + describe(attrsB[i].value) + ", " + a.path + " has " +
+                     describe(attrsA[i].value) + " (members of one study share one sequence and schedule)");
   }
 }
 

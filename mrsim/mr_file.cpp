@@ -59,7 +59,8 @@ namespace {
 using Dims = std::vector<hsize_t>;
 
 void writeParameters(hid_t g, const SequenceParams& p) {
-  for (const auto& a : sequenceAttributes(p)) std::visit([&](const auto& v) { h5::writeAttribute(g, a.name, v); }, a.value);
+  for (const auto& a : sequenceAttributes(p))
+    std::visit([&](const auto& v) { h5::writeAttribute(g, a.name, v); }, a.value);
 }
 
 void writeCounts(hid_t g, std::uint64_t scheduled, const AcquisitionStats& s, const Reconstruction& r) {
@@ -106,15 +107,14 @@ void writeDimensionScales(hid_t g, const MapGrid& grid, const KSpace& k) {
     h5::attachDimensionScales(g, cube, {"flow_gradient_t_m", "phase_encode_step", "readout_sample"});
   h5::attachDimensionScales(g, "line_visits", {"phase_encode_step"});
   writeGridScales(g, grid);
-  for (const char* image : {"magnitude", "phase_plus", "phase_minus", "aliased_fraction", "signal_weight",
-                            "aliased_weight"})
+  for (const char* image :
+       {"magnitude", "phase_plus", "phase_minus", "aliased_fraction", "signal_weight", "aliased_weight"})
     attachGridScales(g, image);
 }
 }  // namespace
 
-void writeResult(h5::OutputFile& file, const Scene& scene, const Provenance& provenance,
-                 const SequenceParams& params, const StudyRecord& study, const KSpace& k,
-                 const AcquisitionStats& stats, const Reconstruction& r) {
+void writeResult(h5::OutputFile& file, const Scene& scene, const Provenance& provenance, const SequenceParams& params,
+                 const StudyRecord& study, const KSpace& k, const AcquisitionStats& stats, const Reconstruction& r) {
   const hid_t root = file.root();
   writeMapFileHeader(root);
   writeSceneAndProvenance(root, scene, provenance);
@@ -164,7 +164,9 @@ StoredAcquisition readAcquisition(const std::string& path) {
   s.stats.signalWeight = h5::readDoubles(g.get(), "signal_weight", path);
   s.stats.aliasedWeight = h5::readDoubles(g.get(), "aliased_weight", path);
   const std::string where = path + ": /mr";
-  const auto u64 = [&](const char* name) { return static_cast<std::uint64_t>(h5::readIntAttribute(g.get(), name, where)); };
+  const auto u64 = [&](const char* name) {
+    return static_cast<std::uint64_t>(h5::readIntAttribute(g.get(), name, where));
+  };
   s.stats.excitations = u64("excitations");
   s.stats.particleExcitations = u64("particle_excitations");
   s.stats.contributing = u64("contributing");

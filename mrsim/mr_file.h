@@ -38,9 +38,9 @@ struct SequenceAttribute {
 std::vector<SequenceAttribute> sequenceAttributes(const SequenceParams& params);
 
 // Writes into `file`, opened (its PATH.partial created) before the work, and commits it.
-void writeResult(h5::OutputFile& file, const Scene& scene, const Provenance& provenance,
-                 const SequenceParams& params, const StudyRecord& study, const KSpace& kspace,
-                 const AcquisitionStats& stats, const Reconstruction& result);
+void writeResult(h5::OutputFile& file, const Scene& scene, const Provenance& provenance, const SequenceParams& params,
+                 const StudyRecord& study, const KSpace& kspace, const AcquisitionStats& stats,
+                 const Reconstruction& result);
 
 struct StoredAcquisition {
   std::string sceneToml;

@@ -12,8 +12,8 @@
 #include "common/progress.h"
 #include "common/snapshot_values.h"
 #include "mrsim/acquisition.h"
-#include "mrsim/merge.h"
 #include "mrsim/acquisition_state.h"
+#include "mrsim/merge.h"
 #include "mrsim/mr_file.h"
 #include "mrsim/reconstruct.h"
 
@@ -23,7 +23,7 @@ namespace {
 
 // Keys --reconstruct may override: they change the reconstruction, not what was acquired.
 const std::vector<std::string> c_reconstructionKeys = {"mr.t2star", "mr.t2star_s", "mr.mask_threshold",
-                                                        "mr.encoding_warn_fraction"};
+                                                       "mr.encoding_warn_fraction"};
 
 using std::to_string;
 
@@ -119,7 +119,8 @@ std::vector<std::string> reconstructionOverrides(const StageEnv& env, const std:
   for (const auto& o : overrides) {
     const std::string key = o.substr(0, o.find('='));
     if (std::find(c_reconstructionKeys.begin(), c_reconstructionKeys.end(), key) == c_reconstructionKeys.end())
-      throw InputError("--set " + o + ": " + mode + " can change only mr.t2star, mr.t2star_s, mr.mask_threshold and "
+      throw InputError("--set " + o + ": " + mode +
+                       " can change only mr.t2star, mr.t2star_s, mr.mask_threshold and "
                        "mr.encoding_warn_fraction (the rest was fixed by the acquisition)");
   }
   return overrides;
@@ -163,9 +164,9 @@ void mergeMembers(StageEnv& env) {
   if (!merged.missing.empty()) {
     const auto unvisited = std::count(sum.kspace.visits.begin(), sum.kspace.visits.end(), 0);
     const std::string what = merged.missingText + " missing: the merge holds " + std::to_string(sum.stats.excitations) +
-                             " of the " + std::to_string(params.scheduledExcitations()) +
-                             " excitations scheduled; " + std::to_string(unvisited) + " of " +
-                             std::to_string(sum.kspace.nz) + " k-space lines never visited";
+                             " of the " + std::to_string(params.scheduledExcitations()) + " excitations scheduled; " +
+                             std::to_string(unvisited) + " of " + std::to_string(sum.kspace.nz) +
+                             " k-space lines never visited";
     if (!env.args().count("accept-partial"))
       throw InputError("--merge: " + what + " (pass --accept-partial to reconstruct a partial acquisition)");
     env.log("warning: partial acquisition: " + what);
@@ -201,9 +202,12 @@ StageDefinition mrsimStage() {
   d.usesThreads = true;
   d.inputFileOptions = {"from", "merge", "reconstruct", "restart"};
   d.run = [](StageEnv& env) {
-    if (env.args().count("merge")) mergeMembers(env);
-    else if (env.args().count("reconstruct")) reconstructOnly(env);
-    else acquire(env);
+    if (env.args().count("merge"))
+      mergeMembers(env);
+    else if (env.args().count("reconstruct"))
+      reconstructOnly(env);
+    else
+      acquire(env);
   };
   return d;
 }

@@ -23,11 +23,13 @@ std::vector<int> PhaseEncodeOrder::permutation(std::uint64_t average) const {
 int PhaseEncodeOrder::line(std::uint64_t excitation) const {
   const auto n = static_cast<std::uint64_t>(lines_);
   switch (kind_) {
-    case PhaseOrder::sequential: return static_cast<int>(excitation % n);
+    case PhaseOrder::sequential:
+      return static_cast<int>(excitation % n);
     case PhaseOrder::randomUniform:
       // A counter range far from the permutation draws, so the two kinds never share numbers.
       return static_cast<int>(uniformBelow(seed_, RngStream::phaseEncodeOrder, (1ULL << 62) + excitation, n));
-    case PhaseOrder::randomPermutation: break;
+    case PhaseOrder::randomPermutation:
+      break;
   }
   return permutation(excitation / n)[static_cast<std::size_t>(excitation % n)];
 }

@@ -103,8 +103,8 @@ Reconstruction Reconstructor::run(const KSpace& k, const AcquisitionStats& stats
       r.aliasedFraction[i] = stats.aliasedWeight[i] / stats.signalWeight[i];
     if (!(r.magnitude[i] >= threshold) || r.maxMagnitude <= 0.0) continue;
     const double psi[3] = {-dMinus, 0.0, dPlus};  // image phase at G_flow = -G, 0, +G
-    const double v = velocityFromSlope(leastSquaresSlope(flows, psi, 3), p_.gamma_rad_s_T,
-                                       p_.flowSeparation_s, p_.flowLobeDuration_s);
+    const double v = velocityFromSlope(leastSquaresSlope(flows, psi, 3), p_.gamma_rad_s_T, p_.flowSeparation_s,
+                                       p_.flowLobeDuration_s);
     r.velocity_m_s[i] = v;
     ++r.definedPixels;
     r.nearLimitPixels += std::abs(v) > p_.encodingWarnFraction * r.encodingLimit_m_s;

@@ -27,10 +27,10 @@ double leastSquaresSlope(const double* x, const double* y, int n) noexcept;
 double velocityFromSlope(double slope_rad_T_m, double gamma_rad_s_T, double Delta_s, double delta_s) noexcept;
 
 struct Reconstruction {
-  std::vector<double> magnitude;     // |I_0| per pixel [n][m], m^3 (slice-weighted volume)
-  std::vector<double> velocity_m_s;  // NaN where masked
+  std::vector<double> magnitude;                      // |I_0| per pixel [n][m], m^3 (slice-weighted volume)
+  std::vector<double> velocity_m_s;                   // NaN where masked
   std::vector<double> phasePlus_rad, phaseMinus_rad;  // arg(I+ I0*), arg(I0 I-*)
-  std::vector<double> aliasedFraction;  // signal share from |v_z| > limit, by pixel (NaN: none)
+  std::vector<double> aliasedFraction;                // signal share from |v_z| > limit, by pixel (NaN: none)
   double maxMagnitude = 0.0;
   double encodingLimit_m_s = 0.0;
   std::int64_t definedPixels = 0;
@@ -54,8 +54,8 @@ class Reconstructor {
 
  private:
   const SequenceParams& p_;
-  void* buffer_ = nullptr;  // fftw_complex[nz * nx]
-  void* plan_ = nullptr;    // fftw_plan
+  void* buffer_ = nullptr;                           // fftw_complex[nz * nx]
+  void* plan_ = nullptr;                             // fftw_plan
   std::vector<std::complex<double>> rampX_, rampZ_;  // half-pixel and isocentre shifts
 };
 

@@ -85,9 +85,7 @@ int SequenceParams::samplesPerWindow() const noexcept {
   return static_cast<int>(std::lround(window_s / sampleInterval_s)) + 1;
 }
 
-double SequenceParams::readGradient_T_m() const noexcept {
-  return 2.0 * c_pi / (gamma_rad_s_T * dwell_s * fovX_m());
-}
+double SequenceParams::readGradient_T_m() const noexcept { return 2.0 * c_pi / (gamma_rad_s_T * dwell_s * fovX_m()); }
 
 double SequenceParams::phaseEncodeStep_T_m() const noexcept {
   return 2.0 * c_pi / (gamma_rad_s_T * phaseEncodeDuration_s * fovZ_m());
@@ -132,8 +130,8 @@ Moments readMoments(const SequenceParams& p, double a_s, double b_s) noexcept {
 }
 
 Moments phaseEncodeMoments(const SequenceParams& p, double a_s, double b_s) noexcept {
-  return rectMoments(p.phaseEncodeStep_T_m(), p.phaseEncodeStart_s,
-                     p.phaseEncodeStart_s + p.phaseEncodeDuration_s, a_s, b_s);
+  return rectMoments(p.phaseEncodeStep_T_m(), p.phaseEncodeStart_s, p.phaseEncodeStart_s + p.phaseEncodeDuration_s, a_s,
+                     b_s);
 }
 
 Moments flowMoments(const SequenceParams& p, double a_s, double b_s) noexcept {

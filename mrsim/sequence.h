@@ -30,31 +30,31 @@ enum class PhaseOrder { randomPermutation, randomUniform, sequential };
 enum class Motion { integrated, frozen };  // mr.motion_during_sequence on / off
 
 // The names of mr.slice and mr.phase_order (the schema's choices), also written into mrsim outputs.
-inline constexpr ChoiceTable<SliceShape, 2> c_sliceShapeNames{{{"gaussian", SliceShape::gaussian},
-                                                               {"tophat", SliceShape::tophat}}};
+inline constexpr ChoiceTable<SliceShape, 2> c_sliceShapeNames{
+    {{"gaussian", SliceShape::gaussian}, {"tophat", SliceShape::tophat}}};
 inline constexpr ChoiceTable<PhaseOrder, 3> c_phaseOrderNames{{{"random_permutation", PhaseOrder::randomPermutation},
                                                                {"random_uniform", PhaseOrder::randomUniform},
                                                                {"sequential", PhaseOrder::sequential}}};
 
 // Every sequence and reconstruction parameter, read from the scene and validated once.
 struct SequenceParams {
-  MapGrid grid;                       // nx readout samples, nz phase-encode lines
+  MapGrid grid;  // nx readout samples, nz phase-encode lines
   double gamma_rad_s_T = 0.0;
   double window_s = 0.0, sampleInterval_s = 0.0, excitationInterval_s = 0.0;
   int averages = 0;
   PhaseOrder order = PhaseOrder::randomPermutation;
   std::uint64_t seed = 0;
-  StudyMember study;                  // which block of the averages * nz schedule is acquired
+  StudyMember study;  // which block of the averages * nz schedule is acquired
   SliceShape slice = SliceShape::gaussian;
-  SliceConfig sliceGeometry;          // its centre and size ([slice], the same as average's)
+  SliceConfig sliceGeometry;  // its centre and size ([slice], the same as average's)
   double slicePulse_s = 0.0;
   Motion motion = Motion::integrated;
   bool t2star = true;
   double t2star_s = 0.0;
-  double flowGradient_T_m = 0.0;      // G_flow,max
+  double flowGradient_T_m = 0.0;  // G_flow,max
   double flowLobe1Start_s = 0.0;
-  double flowLobeDuration_s = 0.0;    // delta
-  double flowSeparation_s = 0.0;      // Delta
+  double flowLobeDuration_s = 0.0;  // delta
+  double flowSeparation_s = 0.0;    // Delta
   double phaseEncodeStart_s = 0.0, phaseEncodeDuration_s = 0.0;
   double readoutStart_s = 0.0, echoTime_s = 0.0, dwell_s = 0.0;
   double maskThreshold = 0.0, encodingWarnFraction = 0.0;
@@ -65,7 +65,7 @@ struct SequenceParams {
   // Reads every mr.* key (and map.*, study.*); InputError naming the key for inconsistent timings.
   static SequenceParams fromScene(const Scene& scene);
 
-  int samplesPerWindow() const noexcept;          // round(window / h) + 1
+  int samplesPerWindow() const noexcept;  // round(window / h) + 1
   // The study's whole schedule, averages * nz excitations, and this member's block of it.
   std::uint64_t scheduledExcitations() const noexcept {
     return static_cast<std::uint64_t>(averages) * static_cast<std::uint64_t>(grid.nz);
@@ -118,17 +118,17 @@ PhaseWeights phaseWeights(const Moments& m, double gamma_rad_s_T, double h_s) no
 
 // Everything a window needs, precomputed once per (sequence, sample layout).
 struct WindowLayout {
-  int samples = 0;                    // instants per window, t = s * h, s = 0..samples-1
+  int samples = 0;  // instants per window, t = s * h, s = 0..samples-1
   double h_s = 0.0;
   // Per interval k (samples k -> k+1), k = 0..samples-2, rad/m (pe: per line index; flow: for +G)
   std::vector<PhaseWeights> x, pe, flow;
-  std::vector<bool> active;           // any component non-zero in interval k
+  std::vector<bool> active;  // any component non-zero in interval k
   // Readout sample j lies in interval readInterval[j]; readPartial[j] are the x weights of the
   // part of that interval before t_j (the whole interval when t_j is its end).
   std::vector<int> readInterval;
   std::vector<PhaseWeights> readPartial;
-  int sliceInterval = 0;              // interval holding the 180° pulse
-  double sliceFraction = 0.0;         // (t_pulse - t_k) / h, in [0, 1]
+  int sliceInterval = 0;       // interval holding the 180° pulse
+  double sliceFraction = 0.0;  // (t_pulse - t_k) / h, in [0, 1]
   // For frozen motion (phase of a particle at r0 moving at v): rad/m and rad s/m.
   std::vector<double> readPhasePerX;  // gamma int_0^{t_j} G_x dt, per readout sample
   double pePhasePerZ = 0.0;           // gamma int pe dt

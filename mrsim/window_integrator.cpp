@@ -82,7 +82,8 @@ void WindowIntegrator::addSample(int s, std::span<const double> position, std::s
   // fork-join cost is shared; as many as fit c_chunkBytes, so they are read back from cache.
   // When only one fits, the message itself is integrated, without a copy.
   const std::size_t bytesPerSample = 3 * n_ * sizeof(double);
-  const std::size_t chunkSamples = std::clamp<std::size_t>(c_chunkBytes / std::max<std::size_t>(bytesPerSample, 1), 1, 16);
+  const std::size_t chunkSamples =
+      std::clamp<std::size_t>(c_chunkBytes / std::max<std::size_t>(bytesPerSample, 1), 1, 16);
   if (chunkCount_ == 0) chunkFirst_ = s - 1;  // interval from sample s-1 to s
   if (chunkSamples == 1) {
     chunkCount_ = 1;
@@ -107,8 +108,10 @@ void WindowIntegrator::flushChunk(const double* samples) {
       if (k == layout_.sliceInterval)
         for (std::size_t i = i0; i < i1; ++i)
           weight_[i] = rho_[i] * sliceWeight(p_, lerp(prevY_[i], pos[3 * i + 1], layout_.sliceFraction));
-      if (layout_.active[static_cast<std::size_t>(k)]) integrateInterval(k, pos, i0, i1);
-      else checkInterval(pos, i0, i1);
+      if (layout_.active[static_cast<std::size_t>(k)])
+        integrateInterval(k, pos, i0, i1);
+      else
+        checkInterval(pos, i0, i1);
     }
   }
   chunkCount_ = 0;
@@ -217,7 +220,8 @@ void WindowIntegrator::finishWindow(int line, KSpace& kspace, AcquisitionStats& 
   partial_.assign(blocks * 6 * static_cast<std::size_t>(nx), 0.0);
   const auto nb = static_cast<std::int64_t>(blocks);
 #pragma omp parallel for schedule(static) if (nb > 1)
-  for (std::int64_t b = 0; b < nb; ++b) blockSums(static_cast<std::size_t>(b), n, &partial_[static_cast<std::size_t>(b) * 6 * nx]);
+  for (std::int64_t b = 0; b < nb; ++b)
+    blockSums(static_cast<std::size_t>(b), n, &partial_[static_cast<std::size_t>(b) * 6 * nx]);
   for (int j = 0; j < nx; ++j) {
     double s[6] = {0, 0, 0, 0, 0, 0};
     for (std::size_t b = 0; b < blocks; ++b)
@@ -246,10 +250,18 @@ void WindowIntegrator::countWindow(AcquisitionStats& stats) const {
   stats.particleIntervals += n_ * static_cast<std::uint64_t>(layout_.samples - 1);
   for (std::size_t i = 0; i < n_; ++i) {
     switch (fate(i)) {
-      case WindowFate::outsideCoil: ++stats.outsideCoil; continue;
-      case WindowFate::jumped: ++stats.droppedJump; continue;
-      case WindowFate::crossedCoil: ++stats.droppedCoilCrossing; continue;
-      case WindowFate::contributes: ++stats.contributing; break;
+      case WindowFate::outsideCoil:
+        ++stats.outsideCoil;
+        continue;
+      case WindowFate::jumped:
+        ++stats.droppedJump;
+        continue;
+      case WindowFate::crossedCoil:
+        ++stats.droppedCoilCrossing;
+        continue;
+      case WindowFate::contributes:
+        ++stats.contributing;
+        break;
     }
     // Pixel by the last sample (frozen: the excitation position).
     const std::int64_t pixel = g.pixelOf(prevX_[i] + p_.isocentreX_m, prevZ_[i] + p_.isocentreZ_m);

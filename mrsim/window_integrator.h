@@ -20,7 +20,7 @@
 
 namespace fbmr::mr {
 
-inline constexpr std::size_t c_blockSize = 256;     // particles per block (integration and sums)
+inline constexpr std::size_t c_blockSize = 256;        // particles per block (integration and sums)
 inline constexpr std::size_t c_chunkBytes = 2u << 20;  // buffered samples per parallel region (<= 16)
 
 // What a particle did in one window, from the largest squared step and the z range it covered.
@@ -59,7 +59,7 @@ class WindowIntegrator {
 
   const SequenceParams& p_;
   const WindowLayout& layout_;
-  std::vector<int> readBegin_;   // readout samples j in [readBegin_[k], readBegin_[k + 1]) lie in interval k
+  std::vector<int> readBegin_;  // readout samples j in [readBegin_[k], readBegin_[k + 1]) lie in interval k
   std::size_t n_ = 0;
   std::vector<double> prevX_, prevY_, prevZ_;  // previous sample; x, z from the isocentre
   std::vector<double> z0_, vz_;                // at excitation (vz_: NaN if the stream had none)
@@ -67,12 +67,12 @@ class WindowIntegrator {
   // Largest squared step (m^2), lowest and highest z from the isocentre (m) in the window: kept
   // as doubles so the particle loops vectorise (max/min), judged once in fate().
   std::vector<double> maxStep2_, minZ_, maxZ_;
-  std::vector<double> readPhase_;              // [j][i]
-  std::vector<double> partial_;                // [block][j][6]
-  std::vector<double> chunk_;                  // buffered samples, 3N each
-  int chunkFirst_ = 0;                         // interval of the first buffered sample
+  std::vector<double> readPhase_;  // [j][i]
+  std::vector<double> partial_;    // [block][j][6]
+  std::vector<double> chunk_;      // buffered samples, 3N each
+  int chunkFirst_ = 0;             // interval of the first buffered sample
   std::size_t chunkCount_ = 0;
-  double lastZ_s_ = 0.0;                       // time of the last sample seen (for displacement)
+  double lastZ_s_ = 0.0;  // time of the last sample seen (for displacement)
 };
 
 }  // namespace fbmr::mr

@@ -20,6 +20,7 @@ packages=(
   libssl-dev
   python3 python3-matplotlib python3-h5py python3-numpy
   snakemake
+  clang-format-14
 )
 # Optional: a one-node Slurm cluster (scripts/slurm-local.sh) for the `long` test of the study's
 # --slurm mode; no default test needs it. WITH_SLURM=1 scripts/setup.sh installs it.

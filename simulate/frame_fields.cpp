@@ -56,8 +56,10 @@ void FrameFieldRecorder::record(const dem::ParticleState& s) {
   const dem::ParticleForces held = gas_ ? gas_->heldForce() : dem::ParticleForces{};
   const bool fluid = held.x_N.size() == n;
   if (choice_.gasForce) {
-    if (fluid && stepped) scatter(s, held.x_N, held.y_N, held.z_N, gasForce_);
-    else gasForce_.assign(3 * n, stepped ? 0.0 : nan);
+    if (fluid && stepped)
+      scatter(s, held.x_N, held.y_N, held.z_N, gasForce_);
+    else
+      gasForce_.assign(3 * n, stepped ? 0.0 : nan);
     fields.push_back({"gas_force", "N", false, 3, gasForce_});
   }
   if (choice_.contactForce && !stepped) {

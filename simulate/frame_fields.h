@@ -29,8 +29,8 @@ struct FrameFieldChoice {
 class FrameFieldRecorder {
  public:
   // gas: the run's coupling, or null (DEM only). Writes the gas grid at once when choice.gas.
-  FrameFieldRecorder(const FrameFieldChoice& choice, SnapshotFileWriter& recorder,
-                     const coupling::FluidCoupling* gas, double gravity_m_s2);
+  FrameFieldRecorder(const FrameFieldChoice& choice, SnapshotFileWriter& recorder, const coupling::FluidCoupling* gas,
+                     double gravity_m_s2);
   // After the frame message of `state` has been recorded.
   void record(const dem::ParticleState& state);
 

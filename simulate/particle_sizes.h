@@ -8,7 +8,6 @@
 
 namespace fbmr {
 
-std::vector<double> particleRadii(std::size_t count, double meanDiameter_m, double relativeSpread,
-                                  std::uint64_t seed);
+std::vector<double> particleRadii(std::size_t count, double meanDiameter_m, double relativeSpread, std::uint64_t seed);
 
 }  // namespace fbmr

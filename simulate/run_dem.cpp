@@ -35,7 +35,8 @@ using namespace dem;
 void addDemOptions(cxxopts::Options& o) {
   o.add_options()("pack", "insert and settle the scene's particles into a bed at rest; write the state to FILE.h5",
                   cxxopts::value<std::string>())(
-      "checkpoint", "write a checkpoint (full state, AB3 history, contact springs, stream position) to FILE.h5 at the end",
+      "checkpoint",
+      "write a checkpoint (full state, AB3 history, contact springs, stream position) to FILE.h5 at the end",
       cxxopts::value<std::string>())(
       "checkpoint-interval-s",
       "also rewrite the checkpoint every this many simulated seconds (deferred to the end of an mr window) and "
@@ -58,8 +59,8 @@ void checkAndLogContactModel(const StageEnv& env, const DemConfig& c, const Part
   env.log("contact: " + std::string(contactLawName(c.particle.law)) + " (" +
           std::string(contactLawSummary(c.particle.law)) + "), alpha_n = " + formatted("%g", c.particle.alphaN) +
           " (restitution ~" + formatted("%.3f", impliedRestitution(c.particle)) + "), contact time at " +
-          formatted("%g", c_checkImpactSpeed_m_s) + " m/s " + formatted("%.3g", tc * 1e6) + " us = " +
-          formatted("%.1f", tc / c.timeStep_s) + " steps of " + formatted("%.3g", c.timeStep_s * 1e6) +
+          formatted("%g", c_checkImpactSpeed_m_s) + " m/s " + formatted("%.3g", tc * 1e6) +
+          " us = " + formatted("%.1f", tc / c.timeStep_s) + " steps of " + formatted("%.3g", c.timeStep_s * 1e6) +
           " us; AB3 limit " + formatted("%.3g", limit.step_s * 1e6) + " us (" + limit.mode + " mode, " +
           formatted("%g", c_fastestImpactSpeed_m_s) + " m/s impact)");
   if (tc / c.timeStep_s < 10)
@@ -149,13 +150,14 @@ DemRunPlan planRun(const StageEnv& env, const Scene& scene, const OutputSchedule
 void printRunSummary(const Scene& scene, const DemSystem& sys, std::uint64_t firstStep, double wall_s) {
   const DemDiagnostics d = sys.diagnostics();
   const double particleSteps = static_cast<double>(sys.state().step - firstStep) * sys.state().size();
-  std::printf("simulate: %s: %zu particles, %llu steps to t = %.6g s in %.2f s wall (%.3g particle-steps/s); "
-              "kinetic energy %.4g J, max overlap %.3g %% d, %.2f contacts/particle, %llu neighbour builds, "
-              "%llu row sorts (%llu far pairs in the last step)\n",
-              scene.source().c_str(), sys.state().size(), static_cast<unsigned long long>(sys.state().step - firstStep),
-              sys.state().time_s, wall_s, particleSteps / wall_s, d.kineticEnergy_j, 100 * d.maxOverlapFraction,
-              d.contactsPerParticle, static_cast<unsigned long long>(d.neighbourBuilds),
-              static_cast<unsigned long long>(d.rowSorts), static_cast<unsigned long long>(d.farPairContacts));
+  std::printf(
+      "simulate: %s: %zu particles, %llu steps to t = %.6g s in %.2f s wall (%.3g particle-steps/s); "
+      "kinetic energy %.4g J, max overlap %.3g %% d, %.2f contacts/particle, %llu neighbour builds, "
+      "%llu row sorts (%llu far pairs in the last step)\n",
+      scene.source().c_str(), sys.state().size(), static_cast<unsigned long long>(sys.state().step - firstStep),
+      sys.state().time_s, wall_s, particleSteps / wall_s, d.kineticEnergy_j, 100 * d.maxOverlapFraction,
+      d.contactsPerParticle, static_cast<unsigned long long>(d.neighbourBuilds),
+      static_cast<unsigned long long>(d.rowSorts), static_cast<unsigned long long>(d.farPairContacts));
 }
 
 void printGasSummary(const coupling::FluidCoupling& gas, const GasAverages& averages, double settle_s,
@@ -163,20 +165,21 @@ void printGasSummary(const coupling::FluidCoupling& gas, const GasAverages& aver
   const auto& cd = gas.diagnostics();
   const auto& gd = gas.gas().diagnostics();
   const double n = static_cast<double>(std::max<std::uint64_t>(averages.samples, 1));
-  std::printf("simulate: gas: mean bed pressure drop %.2f Pa over t >= %.3g s (%llu steps), now %.2f Pa; mean inlet "
-              "mass flow %.4g kg/s; gas mass balance error %.2g; voidage %.3f-%.3f (mean %.3f); %llu drag voidage "
-              "clips; momentum exchange residual %.2g N\n",
-              averages.pressureDrop_pa / n, settle_s, static_cast<unsigned long long>(averages.samples),
-              cd.bedPressureDrop_pa, averages.inletMassFlow_kg_s / n, gd.massBalanceError, cd.voidage.minVoidage,
-              cd.voidage.maxVoidage, cd.voidage.meanVoidage, static_cast<unsigned long long>(cd.dragVoidageClips),
-              cd.momentumExchangeResidual_N);
+  std::printf(
+      "simulate: gas: mean bed pressure drop %.2f Pa over t >= %.3g s (%llu steps), now %.2f Pa; mean inlet "
+      "mass flow %.4g kg/s; gas mass balance error %.2g; voidage %.3f-%.3f (mean %.3f); %llu drag voidage "
+      "clips; momentum exchange residual %.2g N\n",
+      averages.pressureDrop_pa / n, settle_s, static_cast<unsigned long long>(averages.samples), cd.bedPressureDrop_pa,
+      averages.inletMassFlow_kg_s / n, gd.massBalanceError, cd.voidage.minVoidage, cd.voidage.maxVoidage,
+      cd.voidage.meanVoidage, static_cast<unsigned long long>(cd.dragVoidageClips), cd.momentumExchangeResidual_N);
   const AxialForceSums& f = averages.forces;
   const double w = weight_N;
-  std::printf("simulate: axial force on the particles, mean over t >= %.3g s: gas %.5g N (%.4f W), plate %.5g N "
-              "(%.4f W), cylinder wall %.5g N (%.4f W), lid %.5g N; weight W = %.5g N\n",
-              settle_s, f.mean(f.external_N), f.mean(f.external_N) / w, f.mean(f.wall_N[wallPlate]),
-              f.mean(f.wall_N[wallPlate]) / w, f.mean(f.wall_N[wallCylinder]), f.mean(f.wall_N[wallCylinder]) / w,
-              f.mean(f.wall_N[wallLid]), w);
+  std::printf(
+      "simulate: axial force on the particles, mean over t >= %.3g s: gas %.5g N (%.4f W), plate %.5g N "
+      "(%.4f W), cylinder wall %.5g N (%.4f W), lid %.5g N; weight W = %.5g N\n",
+      settle_s, f.mean(f.external_N), f.mean(f.external_N) / w, f.mean(f.wall_N[wallPlate]),
+      f.mean(f.wall_N[wallPlate]) / w, f.mean(f.wall_N[wallCylinder]), f.mean(f.wall_N[wallCylinder]) / w,
+      f.mean(f.wall_N[wallLid]), w);
 }
 
 }  // namespace
@@ -257,10 +260,11 @@ void runPacking(StageEnv& env, const Scene& scene, const std::string& outPath) {
     progress.update(t, t, "rms speed " + formatted("%.3g", speed) + " m/s");
   });
   writeState(bedFile, state, scene, env.provenance());
-  std::printf("simulate --pack: %zu particles settled in %.3g s simulated (%llu steps, %.1f s wall): bed height "
-              "%.2f mm, packing fraction %.3f, rms speed %.2g m/s -> %s\n",
-              count, r.settleTime_s, static_cast<unsigned long long>(r.steps), progress.elapsed_s(),
-              r.bed.height_m * 1e3, r.bed.packingFraction, r.finalRmsSpeed_m_s, outPath.c_str());
+  std::printf(
+      "simulate --pack: %zu particles settled in %.3g s simulated (%llu steps, %.1f s wall): bed height "
+      "%.2f mm, packing fraction %.3f, rms speed %.2g m/s -> %s\n",
+      count, r.settleTime_s, static_cast<unsigned long long>(r.steps), progress.elapsed_s(), r.bed.height_m * 1e3,
+      r.bed.packingFraction, r.finalRmsSpeed_m_s, outPath.c_str());
 }
 
 }  // namespace fbmr

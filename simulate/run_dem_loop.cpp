@@ -40,8 +40,16 @@ constexpr std::uint64_t c_progressCheckSteps = 64;
 
 DemRunLoop::DemRunLoop(StageEnv& env, DemSystem& sys, coupling::FluidCoupling* gas, StageOutputs& out,
                        FrameFieldRecorder* frameFields, const DemRunPlan& plan, double bedRadius_m, SaveCheckpoint save)
-    : env_(env), sys_(sys), gas_(gas), out_(out), frameFields_(frameFields), plan_(plan), bedRadius_m_(bedRadius_m),
-      save_(std::move(save)), checkpoints_(plan.checkpointEvery), progressLines_(c_progressCheckSteps),
+    : env_(env),
+      sys_(sys),
+      gas_(gas),
+      out_(out),
+      frameFields_(frameFields),
+      plan_(plan),
+      bedRadius_m_(bedRadius_m),
+      save_(std::move(save)),
+      checkpoints_(plan.checkpointEvery),
+      progressLines_(c_progressCheckSteps),
       progress_(env.name(), "t [s]", plan.lastStep * sys.config().timeStep_s, "steps/s") {}
 
 void DemRunLoop::run(OutputSchedule& schedule, ResumedStream& resumed) {
@@ -88,8 +96,7 @@ void DemRunLoop::reportProgress() {
   }
   progress_.update(sys_.state().time_s, static_cast<double>(sys_.state().step - plan_.firstStep),
                    "max overlap " + formatted("%.3g", 100 * st.maxOverlapFraction) + " % d, " +
-                       formatted("%.2f", 2.0 * st.pairContacts / sys_.state().size()) + " contacts/particle" +
-                       gasPart);
+                       formatted("%.2f", 2.0 * st.pairContacts / sys_.state().size()) + " contacts/particle" + gasPart);
 }
 
 void DemRunLoop::emit(const OutputEvent& e, const OutputSchedule& schedule, std::uint64_t step) {
@@ -112,7 +119,12 @@ void DemRunLoop::emit(const OutputEvent& e, const OutputSchedule& schedule, std:
 void DemRunLoop::recordDiagnostics() {
   const DemDiagnostics d = sys_.diagnostics();
   const double steps = static_cast<double>(sys_.state().step - plan_.firstStep);
-  const FrameDiagnosticsSource source{sys_.state(), d, frameForces_, gas_, bedRadius_m_, steps / progress_.elapsed_s(),
+  const FrameDiagnosticsSource source{sys_.state(),
+                                      d,
+                                      frameForces_,
+                                      gas_,
+                                      bedRadius_m_,
+                                      steps / progress_.elapsed_s(),
                                       sys_.state().step != plan_.firstStep};
   out_.recorder->appendDiagnostics(frameDiagnostics(source));
 }

@@ -69,8 +69,8 @@ void runKinematic(StageEnv& env, const Scene& scene) {
   std::uint64_t events = 0, skipped = 0;
   // Checkpoints fall before the first event at or after each multiple of the interval that is
   // not inside an mr window.
-  double checkpointDue_s = checkpointEvery_s > 0 ? checkpointEvery_s * (std::floor(restart.time_s / checkpointEvery_s) + 1)
-                                                 : INFINITY;
+  double checkpointDue_s =
+      checkpointEvery_s > 0 ? checkpointEvery_s * (std::floor(restart.time_s / checkpointEvery_s) + 1) : INFINITY;
   auto save = [&](double time_s) {
     return [&, time_s](const StreamPosition& next) {
       writeKinematicCheckpoint(checkpointPath, time_s, next, scene, env.provenance());
@@ -109,7 +109,8 @@ void runKinematic(StageEnv& env, const Scene& scene) {
   }
   out->stream.finish(EndStatus::complete, "");
   if (!checkpointPath.empty())
-    writeKinematicCheckpoint(checkpointPath, schedule.lastEventTime_s(), out->stream.position(), scene, env.provenance());
+    writeKinematicCheckpoint(checkpointPath, schedule.lastEventTime_s(), out->stream.position(), scene,
+                             env.provenance());
   progress.finish(static_cast<double>(events));
   out->logSkipped(env);
   const EndTotals& t = out->stream.totals();

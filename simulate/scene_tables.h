@@ -8,8 +8,8 @@
 
 namespace fbmr {
 
-inline const std::vector<std::string> c_simulateRunTables = {"bed",  "particles",   "motion", "contact", "walls",
-                                                             "gravity", "fluid", "integration", "run", "output"};
+inline const std::vector<std::string> c_simulateRunTables = {
+    "bed", "particles", "motion", "contact", "walls", "gravity", "fluid", "integration", "run", "output"};
 // simulate --pack: the bed, its particles and the laws it settles with.
 inline const std::vector<std::string> c_simulatePackTables = {"bed", "particles", "contact", "walls", "packing"};
 // Keys that say how `simulate --pack` makes the bed a DEM run then starts from (particles.from_file):

@@ -3,10 +3,10 @@
 #include <iostream>
 
 #include "common/errors.h"
+#include "common/transport.h"
 #include "simulate/run_dem.h"
 #include "simulate/run_kinematic.h"
 #include "simulate/stage_outputs.h"
-#include "common/transport.h"
 
 namespace fbmr {
 
@@ -18,7 +18,8 @@ void addOptions(cxxopts::Options& o) {
 }
 
 enum class MotionKind { dem, kinematic };
-constexpr ChoiceTable<MotionKind, 2> c_motionKindNames{{{"dem", MotionKind::dem}, {"kinematic", MotionKind::kinematic}}};
+constexpr ChoiceTable<MotionKind, 2> c_motionKindNames{
+    {{"dem", MotionKind::dem}, {"kinematic", MotionKind::kinematic}}};
 
 void run(StageEnv& env) {
   if (env.args().count("make-keys")) {

@@ -8,13 +8,14 @@
 namespace fbmr {
 
 void addOutputOptions(cxxopts::Options& o) {
-  o.add_options()("publish", "bind and publish snapshots on ENDPOINT (ipc:///tmp/x, or tcp://INTERFACE:5555 "
-                             "with --keys)",
-                  cxxopts::value<std::string>())(
-      "wait", "wait for N subscribers before the first message", cxxopts::value<int>()->default_value("0"))(
+  o.add_options()("publish",
+                  "bind and publish snapshots on ENDPOINT (ipc:///tmp/x, or tcp://INTERFACE:5555 "
+                  "with --keys)",
+                  cxxopts::value<std::string>())("wait", "wait for N subscribers before the first message",
+                                                 cxxopts::value<int>()->default_value("0"))(
       "wait-timeout-s", "give up waiting for subscribers after this many seconds",
-      cxxopts::value<double>()->default_value("120"))(
-      "hwm", "messages queued per subscriber before back-pressure", cxxopts::value<int>()->default_value("32"))(
+      cxxopts::value<double>()->default_value("120"))("hwm", "messages queued per subscriber before back-pressure",
+                                                      cxxopts::value<int>()->default_value("32"))(
       "stall-timeout-s", "drop a subscriber that holds the stream back this long (it reports the gap)",
       cxxopts::value<double>()->default_value("60"))(
       "make-keys", "make a new stream key directory DIR for --keys (CURVE) and exit", cxxopts::value<std::string>())(
@@ -26,7 +27,8 @@ void addOutputOptions(cxxopts::Options& o) {
 void checkRunOutputPaths(const StageEnv& env, const Scene& scene) {
   const auto& a = env.args();
   std::vector<NamedPath> bed;
-  if (scene.isSet("particles.from_file")) bed.push_back({"particles.from_file", scene.getString("particles.from_file")});
+  if (scene.isSet("particles.from_file"))
+    bed.push_back({"particles.from_file", scene.getString("particles.from_file")});
   if (a.count("checkpoint")) checkOutputPath({"--checkpoint", a["checkpoint"].as<std::string>()}, bed);
   if (a.count("restart")) bed.push_back({"--restart", a["restart"].as<std::string>()});
   if (a.count("record")) checkOutputPath({"--record", a["record"].as<std::string>()}, bed);
@@ -51,7 +53,8 @@ std::unique_ptr<StageOutputs> openStageOutputs(const StageEnv& env, const Scene&
     p.waitForSubscribers = a["wait"].as<int>();
     p.waitTimeout_s = a["wait-timeout-s"].as<double>();
     p.highWaterMark = a["hwm"].as<int>();
-    if (p.highWaterMark < 1) throw InputError("--hwm " + std::to_string(p.highWaterMark) + ": must be at least 1 message");
+    if (p.highWaterMark < 1)
+      throw InputError("--hwm " + std::to_string(p.highWaterMark) + ": must be at least 1 message");
     p.stallTimeout_s = a["stall-timeout-s"].as<double>();
     if (!(p.stallTimeout_s > 0 && p.stallTimeout_s <= 1e6))
       throw InputError("--stall-timeout-s " + formatNumber(p.stallTimeout_s) + ": must be in (0, 1e6] s");
@@ -87,9 +90,11 @@ void ResumedStream::check() {
   if (skipped_.frames == at_->frames && skipped_.mrSamples == at_->mrSamples && skipped_.mrWindows == at_->mrWindows)
     return;
   throw IoError(path_ + ": its stream position (" + std::to_string(at_->frames) + " frames, " +
-                std::to_string(at_->mrSamples) + " mr samples) is not where this scene's schedule stands at the "
-                "restart point (" + std::to_string(skipped_.frames) + " frames, " +
-                std::to_string(skipped_.mrSamples) + " mr samples): a checkpoint of another scene?");
+                std::to_string(at_->mrSamples) +
+                " mr samples) is not where this scene's schedule stands at the "
+                "restart point (" +
+                std::to_string(skipped_.frames) + " frames, " + std::to_string(skipped_.mrSamples) +
+                " mr samples): a checkpoint of another scene?");
 }
 
 void publishCheckpoint(StageOutputs& out, const StageEnv& env, double time_s, std::uint64_t step,
@@ -128,7 +133,8 @@ void StageOutputs::skip(const OutputEvent& e, const OutputSchedule& schedule) {
 
 void StageOutputs::logSkipped(const StageEnv& env) const {
   if (mrSamplesSkipped == 0) return;
-  env.log(std::to_string(mrSamplesSkipped) + " mr samples not sampled: no output took them (no --record-mr, "
+  env.log(std::to_string(mrSamplesSkipped) +
+          " mr samples not sampled: no output took them (no --record-mr, "
           "no subscriber to mr)");
 }
 

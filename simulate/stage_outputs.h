@@ -44,8 +44,7 @@ struct StageOutputs {
     if (!publisher && !recorder) return;
     try {
       stream.finish(EndStatus::aborted, reason);
-    } catch (const std::exception&) {
-    }
+    } catch (const std::exception&) {}
   }
 };
 

@@ -77,9 +77,8 @@ void FluidCoupling::checkStartUp(const Scene& scene, double particleTimeStep_s) 
   const double relaxation = g.timeStep_s * beta / (eps * rho);
   if (relaxation > c_maxDragRelaxation)
     throw InputError(scene.where("fluid.steps_per_particle_step") + ": gas step " + formatted("%.3g", g.timeStep_s) +
-                     " s gives dt beta / (eps rho_g) = " +
-                     formatted("%.3g", relaxation) + " > 0.54 at eps = " + formatted("%.2f", eps) +
-                     " (docs/physics.md 6.3, hazard 17): the dense-bed cells would diverge");
+                     " s gives dt beta / (eps rho_g) = " + formatted("%.3g", relaxation) + " > 0.54 at eps = " +
+                     formatted("%.2f", eps) + " (docs/physics.md 6.3, hazard 17): the dense-bed cells would diverge");
 }
 
 void FluidCoupling::applyVoidage(int stepsSinceRefresh) {
@@ -90,7 +89,8 @@ void FluidCoupling::applyVoidage(int stepsSinceRefresh) {
     gas_->setVoidage(epsNext_);
   } else {
     const double f = static_cast<double>(stepsSinceRefresh) / refreshInterval_;
-    for (std::size_t c = 0; c < epsRamp_.size(); ++c) epsRamp_[c] = epsPrevious_[c] + f * (epsNext_[c] - epsPrevious_[c]);
+    for (std::size_t c = 0; c < epsRamp_.size(); ++c)
+      epsRamp_[c] = epsPrevious_[c] + f * (epsNext_[c] - epsPrevious_[c]);
     gas_->setVoidage(epsRamp_);
   }
   // The fields the particles see (face-flux velocity, pressure gradient) are read at refreshes
@@ -108,12 +108,18 @@ void FluidCoupling::spreadDrag(bool withFactor) {
   std::array<double, 3> particleSum{};
   if (withFactor) {
     const std::array<double, 4> sum = fluid::spreadInBlocks<4>(
-        voidage_, cells, [&](std::size_t i) { return std::array<double, 4>{d.x[i], d.y[i], d.z[i], dragFactor_[i]}; },
+        voidage_, cells,
+        [&](std::size_t i) {
+          return std::array<double, 4>{d.x[i], d.y[i], d.z[i], dragFactor_[i]};
+        },
         {cellFx.data(), cellFy.data(), cellFz.data(), cellFactor_.data()}, spreadScratch_);
     particleSum = {sum[0], sum[1], sum[2]};
   } else {
     particleSum = fluid::spreadInBlocks<3>(
-        voidage_, cells, [&](std::size_t i) { return std::array<double, 3>{d.x[i], d.y[i], d.z[i]}; },
+        voidage_, cells,
+        [&](std::size_t i) {
+          return std::array<double, 3>{d.x[i], d.y[i], d.z[i]};
+        },
         {cellFx.data(), cellFy.data(), cellFz.data()}, spreadScratch_);
   }
   double cellSumX = 0.0, cellSumY = 0.0, cellSumZ = 0.0, pressureSum = 0.0;
@@ -121,8 +127,8 @@ void FluidCoupling::spreadDrag(bool withFactor) {
   for (std::size_t i = 0; i < n; ++i) pressureSum += pressureForce_.z[i];
   diag_.dragForceZ_N = particleSum[2];
   diag_.pressureForceZ_N = pressureSum;
-  diag_.momentumExchangeResidual_N = std::max({std::abs(cellSumZ - particleSum[2]), std::abs(cellSumX - particleSum[0]),
-                                               std::abs(cellSumY - particleSum[1])});
+  diag_.momentumExchangeResidual_N = std::max(
+      {std::abs(cellSumZ - particleSum[2]), std::abs(cellSumX - particleSum[0]), std::abs(cellSumY - particleSum[1])});
 }
 
 void FluidCoupling::returnResponseImpulse(std::size_t n) {
@@ -208,7 +214,8 @@ void FluidCoupling::interpolateDrag(const dem::ParticleState& s, const std::vect
   heldForce_.resize(n);
   const bool respond = dragResponds();
   if (respond) dragFactor_.resize(n);
-  const auto ux = gas_->reconstructedVelocityX(), uy = gas_->reconstructedVelocityY(), uz = gas_->reconstructedVelocityZ();
+  const auto ux = gas_->reconstructedVelocityX(), uy = gas_->reconstructedVelocityY(),
+             uz = gas_->reconstructedVelocityZ();
   const auto gx = gas_->pressureGradientX(), gy = gas_->pressureGradientY(), gz = gas_->pressureGradientZ();
   // The cell fields the particles read, one 64-byte row per cell (one cache line per weight
   // instead of eight), the density divided out once per cell rather than once per weight.
@@ -285,15 +292,15 @@ dem::ParticleForces FluidCoupling::forces(const dem::ParticleState& s) {
   ++calls_;
   if (!gasStep) return heldForce();
   const auto t0 = Clock::now();
-  gas_->updatePrimitivesIfStale();  // (the velocity the drag's response reads)
+  gas_->updatePrimitivesIfStale();            // (the velocity the drag's response reads)
   gas_->step(exchange_.forceForStep(*gas_));  // the held source S_p,c (spreadDrag), with its response
   fluid::checkAcousticCourant(*gas_, *grid_, s.time_s);
   timings_.gas_s += since(t0);
   ++diag_.gasSteps;
   const fluid::GasDiagnostics& g = gas_->diagnostics();
   const fluid::GasConfig& gc = gas_->config();
-  diag_.bedPressureDrop_pa = g.bottomPressure_pa - g.topPressure_pa -
-                             gc.gas.initialDensity_kg_m3() * gc.gravity_m_s2 * grid_->height_m();
+  diag_.bedPressureDrop_pa =
+      g.bottomPressure_pa - g.topPressure_pa - gc.gas.initialDensity_kg_m3() * gc.gravity_m_s2 * grid_->height_m();
   return heldForce();
 }
 

@@ -48,16 +48,16 @@ class Scene;
 namespace fbmr::coupling {
 
 struct CouplingDiagnostics {
-  fluid::VoidageStats voidage;            // of the last refresh
-  std::uint64_t dragVoidageClips = 0;     // drag evaluations (particle x refresh) whose voidage was clipped
+  fluid::VoidageStats voidage;         // of the last refresh
+  std::uint64_t dragVoidageClips = 0;  // drag evaluations (particle x refresh) whose voidage was clipped
   std::uint64_t gasSteps = 0;
-  double dragForceZ_N = 0.0;              // sum_i F_d,i . e_z held since the last refresh
-  double pressureForceZ_N = 0.0;          // sum_i F_gradp,i . e_z held since the last refresh
+  double dragForceZ_N = 0.0;                // sum_i F_d,i . e_z held since the last refresh
+  double pressureForceZ_N = 0.0;            // sum_i F_gradp,i . e_z held since the last refresh
   double momentumExchangeResidual_N = 0.0;  // |sum_c S_p,c V_c - sum_i F_d,i| (hazard 12)
   // The z impulse the gas's drag response gave over the last interval and handed to the particles
   // at the last refresh (N s; 0 without the response, see FluidCoupling).
   double returnedImpulseZ_Ns = 0.0;
-  double bedPressureDrop_pa = 0.0;        // p(distributor) - p(outlet) - gas head (docs/physics.md 9)
+  double bedPressureDrop_pa = 0.0;  // p(distributor) - p(outlet) - gas head (docs/physics.md 9)
 };
 
 // Where the coupling's wall time goes (benchmarks): at refreshes the voidage (with the gas fields
@@ -80,9 +80,7 @@ class FluidCoupling : public dem::ExternalForce, public dem::CheckpointPart {
   // The held force of the last forces() call (N), rows as in the state.
   dem::ParticleForces heldForce() const noexcept { return {heldForce_.x, heldForce_.y, heldForce_.z}; }
   // Only when the next call refreshes: then every per-particle array is rebuilt from the state.
-  bool rowsMayBeReordered() const override {
-    return calls_ % static_cast<std::uint64_t>(refreshInterval_) == 0;
-  }
+  bool rowsMayBeReordered() const override { return calls_ % static_cast<std::uint64_t>(refreshInterval_) == 0; }
 
   const fluid::CylindricalGrid& grid() const noexcept { return *grid_; }
   const fluid::GasSolver& gas() const noexcept { return *gas_; }
@@ -105,7 +103,7 @@ class FluidCoupling : public dem::ExternalForce, public dem::CheckpointPart {
   std::vector<double> refreshVoidage(const dem::ParticleState& state);
   // Steps 2-4: the fields at each particle, its drag and pressure-gradient force, their spread.
   void interpolateDrag(const dem::ParticleState& state, const std::vector<double>& eps);
-  void applyVoidage(int stepsSinceRefresh);        // the gas's voidage at this step (ramp)
+  void applyVoidage(int stepsSinceRefresh);  // the gas's voidage at this step (ramp)
   // cellF* = sum_i w_ic F_d,i of the held drag, given to the gas, and the momentum diagnostics;
   // withFactor: also cellFactor_ = K_c = sum_i w_ic k_i.
   void spreadDrag(bool withFactor);
@@ -124,13 +122,13 @@ class FluidCoupling : public dem::ExternalForce, public dem::CheckpointPart {
   const fluid::DragLaw* law_ = nullptr;
   double viscosity_pa_s_ = 0.0, dragVoidageMin_ = 0.3, voidageErrorBelow_ = 0.2;
   int stepsPerGasStep_ = 1;
-  int refreshInterval_ = 1;  // fluid.coupling_interval_steps
+  int refreshInterval_ = 1;                              // fluid.coupling_interval_steps
   std::vector<double> epsPrevious_, epsNext_, epsRamp_;  // cell voidage at the last two refreshes
   // At a refresh, per cell: eps, u (3, m/s), grad p (3, Pa/m), rho_g (kg/m^3), interleaved.
   static constexpr std::size_t c_cellFieldCount = 8;
   std::vector<double> cellFields_;
   fluid::SpreadScratch spreadScratch_;  // the drag's spread onto the cells
-  dem::Vec3Array refreshPosition_;     // particle positions at the last refresh (checkpoints)
+  dem::Vec3Array refreshPosition_;      // particle positions at the last refresh (checkpoints)
   bool weightsFromCheckpoint_ = false;  // restored: rebuild the weights from refreshPosition_
   std::uint64_t calls_ = 0;
   // Held between refreshes, per particle row (N): the drag F_d,i, the pressure-gradient force

@@ -72,14 +72,28 @@ void ContactForces::beginPairs(const ParticleState& s, NeighbourList& list, doub
   const ContactMaterial& mat = config_.particle;
   PairKernelArgs& a = pairArgs_;
   a = PairKernelArgs{};
-  a.px = s.position.x.data(); a.py = s.position.y.data(); a.pz = s.position.z.data();
-  a.vx = s.velocity.x.data(); a.vy = s.velocity.y.data(); a.vz = s.velocity.z.data();
-  a.wx = s.angularVelocity.x.data(); a.wy = s.angularVelocity.y.data(); a.wz = s.angularVelocity.z.data();
-  a.radius = s.radius.data(); a.mass = s.mass.data();
-  a.row = list.rows().data(); a.partner = list.partners().data();
-  a.sx = list.spring.x.data(); a.sy = list.spring.y.data(); a.sz = list.spring.z.data();
-  a.fx = force.x.data(); a.fy = force.y.data(); a.fz = force.z.data();
-  a.tx = torque.x.data(); a.ty = torque.y.data(); a.tz = torque.z.data();
+  a.px = s.position.x.data();
+  a.py = s.position.y.data();
+  a.pz = s.position.z.data();
+  a.vx = s.velocity.x.data();
+  a.vy = s.velocity.y.data();
+  a.vz = s.velocity.z.data();
+  a.wx = s.angularVelocity.x.data();
+  a.wy = s.angularVelocity.y.data();
+  a.wz = s.angularVelocity.z.data();
+  a.radius = s.radius.data();
+  a.mass = s.mass.data();
+  a.row = list.rows().data();
+  a.partner = list.partners().data();
+  a.sx = list.spring.x.data();
+  a.sy = list.spring.y.data();
+  a.sz = list.spring.z.data();
+  a.fx = force.x.data();
+  a.fy = force.y.data();
+  a.fz = force.z.data();
+  a.tx = torque.x.data();
+  a.ty = torque.y.data();
+  a.tz = torque.z.data();
   a.material = mat;
   a.Estar_pa = contact::effectiveYoungs(mat.youngs_pa, mat.poisson, mat.youngs_pa, mat.poisson);
   a.Gstar_pa = contact::effectiveShear(mat.youngs_pa, mat.poisson, mat.youngs_pa, mat.poisson);
@@ -135,8 +149,7 @@ void ContactForces::pairsOfThread() {
     const std::size_t rowBegin = b * p.rowsPerBlock, rowEnd = std::min(p.n, rowBegin + p.rowsPerBlock);
     const auto jLimit = static_cast<std::uint32_t>(std::min(p.n, rowBegin + C * p.rowsPerBlock));
     farPairs_[b].clear();
-    const PairKernelTally k =
-        evaluatePairs(pairArgs_, p.offsets[rowBegin], p.offsets[rowEnd], jLimit, farPairs_[b]);
+    const PairKernelTally k = evaluatePairs(pairArgs_, p.offsets[rowBegin], p.offsets[rowEnd], jLimit, farPairs_[b]);
     tally.contacts += k.contacts;
     tally.maxOverlapFraction = std::max(tally.maxOverlapFraction, k.maxOverlapFraction);
     blockContacts_[b] = k.contacts;
@@ -182,10 +195,18 @@ ContactStats ContactForces::endPairs() {
   for (const auto& block : farPairs_) {
     far += block.size();
     for (const FarPair& q : block) {
-      force.x[q.i] += q.fx; force.y[q.i] += q.fy; force.z[q.i] += q.fz;
-      torque.x[q.i] += q.tx; torque.y[q.i] += q.ty; torque.z[q.i] += q.tz;
-      force.x[q.j] -= q.fx; force.y[q.j] -= q.fy; force.z[q.j] -= q.fz;
-      torque.x[q.j] += q.tx; torque.y[q.j] += q.ty; torque.z[q.j] += q.tz;
+      force.x[q.i] += q.fx;
+      force.y[q.i] += q.fy;
+      force.z[q.i] += q.fz;
+      torque.x[q.i] += q.tx;
+      torque.y[q.i] += q.ty;
+      torque.z[q.i] += q.tz;
+      force.x[q.j] -= q.fx;
+      force.y[q.j] -= q.fy;
+      force.z[q.j] -= q.fz;
+      torque.x[q.j] += q.tx;
+      torque.y[q.j] += q.ty;
+      torque.z[q.j] += q.tz;
     }
   }
   stats.farPairContacts = far;
@@ -202,8 +223,7 @@ bool ContactForces::pairsStayInTheirBlocks(const ParticleState& s, const Neighbo
   const auto& partner = list.partners();
   bool inside = true;
   for (std::size_t i = 0; inside && i + 1 < off.size(); ++i)
-    if (off[i + 1] > off[i])
-      inside = partner[off[i + 1] - 1] < (i / rowsPerBlock + c_pairBlockColours) * rowsPerBlock;
+    if (off[i + 1] > off[i]) inside = partner[off[i + 1] - 1] < (i / rowsPerBlock + c_pairBlockColours) * rowsPerBlock;
   inBlocksBuild_ = list.builds();
   inBlocksRows_ = rowsPerBlock;
   inBlocks_ = inside;
@@ -224,7 +244,7 @@ WallKernel ContactForces::wallKernel(const ParticleState& s, double dt) {
                                         return decltype(law)::pairConstants(k.material, k.Estar_pa, k.Gstar_pa,
                                                                             s.radius[0], s.mass[0]);
                                       })
-                      : PairConstants{0, 0, 0, 0};
+                     : PairConstants{0, 0, 0, 0};
   k.bedRadius_m = config_.bedRadius_m;
   k.height_m = config_.domainHeight_m;
   k.dt_s = dt;
@@ -241,8 +261,7 @@ WallKernel ContactForces::wallKernel(const ParticleState& s, double dt) {
 
 // Per particle: the pair torques scaled by the radius, then the walls (WallKernel::addRows), in
 // chunks of rows.
-void ContactForces::walls(const ParticleState& s, double dt, Vec3Array& force, Vec3Array& torque,
-                          ContactStats& stats) {
+void ContactForces::walls(const ParticleState& s, double dt, Vec3Array& force, Vec3Array& torque, ContactStats& stats) {
   const std::size_t n = s.size();
   const WallKernel kernel = wallKernel(s, dt);
   constexpr std::size_t chunk = 256;

@@ -12,8 +12,8 @@
 #include "simulate/dem/neighbour_list.h"
 #include "simulate/dem/pair_kernel.h"
 #include "simulate/dem/pair_schedule.h"
-#include "simulate/dem/wall_kernel.h"
 #include "simulate/dem/particle_state.h"
+#include "simulate/dem/wall_kernel.h"
 
 namespace fbmr::dem {
 
@@ -21,7 +21,7 @@ struct ContactStats {
   std::uint64_t pairContacts = 0;
   std::uint64_t wallContacts = 0;
   std::uint64_t farPairContacts = 0;  // touching pairs added after the block passes (pair_kernel.h)
-  double maxOverlapFraction = 0.0;  // largest overlap / smaller diameter
+  double maxOverlapFraction = 0.0;    // largest overlap / smaller diameter
   // Each wall's total force on the particles this step (N; the sum of the chunks in row order).
   Vec wallForce_N[wallCount] = {};
 };
@@ -29,7 +29,7 @@ struct ContactStats {
 // The contact with the largest overlap fraction, for error messages (serial; used on failure).
 struct WorstContact {
   std::uint32_t i = 0;
-  std::int64_t j = -1;   // partner particle, or -1 - wall for a wall contact
+  std::int64_t j = -1;  // partner particle, or -1 - wall for a wall contact
   double overlapFraction = 0.0;
 };
 WorstContact findWorstContact(const ParticleState& s, const NeighbourList& list, const DemConfig& config);
@@ -80,7 +80,7 @@ class ContactForces {
   void walls(const ParticleState& s, double dt, Vec3Array& force, Vec3Array& torque, ContactStats& stats);
 
   DemConfig config_;
-  int monodisperse_ = -1;  // -1: not yet known for this particle set; radii never change in a run
+  int monodisperse_ = -1;                   // -1: not yet known for this particle set; radii never change in a run
   std::vector<std::uint8_t> wallTouching_;  // per particle: bit w set while touching wall w
   // Per block of rows: its touching pairs that reach beyond the rows it may write (pair_kernel.h).
   std::vector<std::vector<FarPair>> farPairs_;

@@ -14,8 +14,8 @@ namespace fbmr::dem {
 
 enum class Integrator { ab3, velocityVerlet };
 // The names of integration.scheme.
-inline constexpr ChoiceTable<Integrator, 2> c_integratorNames{{{"ab3", Integrator::ab3},
-                                                               {"velocity_verlet", Integrator::velocityVerlet}}};
+inline constexpr ChoiceTable<Integrator, 2> c_integratorNames{
+    {{"ab3", Integrator::ab3}, {"velocity_verlet", Integrator::velocityVerlet}}};
 
 // Which contact law (contact.model): its position in the registry's list (contact/contact_laws.h);
 // 0 is hertz_tsuji.
@@ -38,12 +38,12 @@ struct ContactMaterial {
 };
 
 struct DemConfig {
-  ContactMaterial particle;           // [contact]
-  ContactMaterial wall;               // [walls] (damping as [contact])
-  bool contacts = true;               // [contact] present
+  ContactMaterial particle;  // [contact]
+  ContactMaterial wall;      // [walls] (damping as [contact])
+  bool contacts = true;      // [contact] present
   double timeStep_s = 1.25e-6;
   Integrator integrator = Integrator::ab3;
-  double gravity_m_s2 = 0.0;          // along -z; 0 without [gravity]
+  double gravity_m_s2 = 0.0;  // along -z; 0 without [gravity]
   double bedRadius_m = 0.022;
   double domainHeight_m = 0.12;
   bool lid = true;

@@ -108,8 +108,8 @@ struct Ab3Rows {
   const double *v1x, *v1y, *v1z, *a1x, *a1y, *a1z, *b1x, *b1y, *b1z;  // history slot 1 (n-1)
   double *v2x, *v2y, *v2z, *a2x, *a2y, *a2z, *b2x, *b2y, *b2z;        // slot 2 (n-2), overwritten with n
   double *fx, *fy, *fz, *tx, *ty, *tz;                                // force and torque, read, then zeroed
-  const double *im, *ii, *rad, *refX, *refY, *refZ;  // 1/m, 1/I, radius; positions at the list's build
-  const double *ex, *ey, *ez;                        // the external models' force (N), or null
+  const double *im, *ii, *rad, *refX, *refY, *refZ;                   // 1/m, 1/I, radius; positions at the list's build
+  const double *ex, *ey, *ez;                                         // the external models' force (N), or null
   double h, g, c0, c1, c2, bedRadius_m, height_m, rebuildDisplacement2_m2;
 };
 
@@ -122,20 +122,20 @@ struct Ab3RowFlags {
 // angular velocity (SIMD); force and torque are left as zeros for the next step.
 Ab3RowFlags ab3UpdateRows(const Ab3Rows& u, std::size_t begin, std::size_t end) {
   // Raw pointers: no two of the arrays alias.
-  double *__restrict px = u.px, *__restrict py = u.py, *__restrict pz = u.pz;
-  double *__restrict vx = u.vx, *__restrict vy = u.vy, *__restrict vz = u.vz;
-  double *__restrict wx = u.wx, *__restrict wy = u.wy, *__restrict wz = u.wz;
-  const double *__restrict v1x = u.v1x, *__restrict v1y = u.v1y, *__restrict v1z = u.v1z;
-  double *__restrict v2x = u.v2x, *__restrict v2y = u.v2y, *__restrict v2z = u.v2z;
-  const double *__restrict a1x = u.a1x, *__restrict a1y = u.a1y, *__restrict a1z = u.a1z;
-  double *__restrict a2x = u.a2x, *__restrict a2y = u.a2y, *__restrict a2z = u.a2z;
-  const double *__restrict b1x = u.b1x, *__restrict b1y = u.b1y, *__restrict b1z = u.b1z;
-  double *__restrict b2x = u.b2x, *__restrict b2y = u.b2y, *__restrict b2z = u.b2z;
-  double *__restrict fx = u.fx, *__restrict fy = u.fy, *__restrict fz = u.fz;
-  double *__restrict tx = u.tx, *__restrict ty = u.ty, *__restrict tz = u.tz;
-  const double *__restrict im = u.im, *__restrict ii = u.ii, *__restrict rad = u.rad;
-  const double *__restrict refX = u.refX, *__restrict refY = u.refY, *__restrict refZ = u.refZ;
-  const double *__restrict ex = u.ex, *__restrict ey = u.ey, *__restrict ez = u.ez;
+  double* __restrict px = u.px, * __restrict py = u.py, * __restrict pz = u.pz;
+  double* __restrict vx = u.vx, * __restrict vy = u.vy, * __restrict vz = u.vz;
+  double* __restrict wx = u.wx, * __restrict wy = u.wy, * __restrict wz = u.wz;
+  const double* __restrict v1x = u.v1x, * __restrict v1y = u.v1y, * __restrict v1z = u.v1z;
+  double* __restrict v2x = u.v2x, * __restrict v2y = u.v2y, * __restrict v2z = u.v2z;
+  const double* __restrict a1x = u.a1x, * __restrict a1y = u.a1y, * __restrict a1z = u.a1z;
+  double* __restrict a2x = u.a2x, * __restrict a2y = u.a2y, * __restrict a2z = u.a2z;
+  const double* __restrict b1x = u.b1x, * __restrict b1y = u.b1y, * __restrict b1z = u.b1z;
+  double* __restrict b2x = u.b2x, * __restrict b2y = u.b2y, * __restrict b2z = u.b2z;
+  double* __restrict fx = u.fx, * __restrict fy = u.fy, * __restrict fz = u.fz;
+  double* __restrict tx = u.tx, * __restrict ty = u.ty, * __restrict tz = u.tz;
+  const double* __restrict im = u.im, * __restrict ii = u.ii, * __restrict rad = u.rad;
+  const double* __restrict refX = u.refX, * __restrict refY = u.refY, * __restrict refZ = u.refZ;
+  const double* __restrict ex = u.ex, * __restrict ey = u.ey, * __restrict ez = u.ez;
   const bool external = ex != nullptr;
   const double h = u.h, g = u.g, c0 = u.c0, c1 = u.c1, c2 = u.c2;
   const double Rw = u.bedRadius_m, H = u.height_m, limit2 = u.rebuildDisplacement2_m2;
@@ -148,8 +148,12 @@ Ab3RowFlags ab3UpdateRows(const Ab3Rows& u, std::size_t begin, std::size_t end) 
     if (external) Fx += ex[i], Fy += ey[i], Fz += ez[i];
     const double ax = Fx * im[i], ay = Fy * im[i], az = Fz * im[i] - g;
     const double bx = tx[i] * ii[i], by = ty[i] * ii[i], bz = tz[i] * ii[i];
-    fx[i] = 0.0; fy[i] = 0.0; fz[i] = 0.0;
-    tx[i] = 0.0; ty[i] = 0.0; tz[i] = 0.0;
+    fx[i] = 0.0;
+    fy[i] = 0.0;
+    fz[i] = 0.0;
+    tx[i] = 0.0;
+    ty[i] = 0.0;
+    tz[i] = 0.0;
     const double x = px[i] + h * (c0 * ux + c1 * v1x[i] + c2 * v2x[i]);
     const double y = py[i] + h * (c0 * uy + c1 * v1y[i] + c2 * v2y[i]);
     const double z = pz[i] + h * (c0 * uz + c1 * v1z[i] + c2 * v2z[i]);
@@ -159,18 +163,30 @@ Ab3RowFlags ab3UpdateRows(const Ab3Rows& u, std::size_t begin, std::size_t end) 
     const double ox = wx[i] + h * (c0 * bx + c1 * b1x[i] + c2 * b2x[i]);
     const double oy = wy[i] + h * (c0 * by + c1 * b1y[i] + c2 * b2y[i]);
     const double oz = wz[i] + h * (c0 * bz + c1 * b1z[i] + c2 * b2z[i]);
-    px[i] = x; py[i] = y; pz[i] = z;
-    vx[i] = nvx; vy[i] = nvy; vz[i] = nvz;
-    wx[i] = ox; wy[i] = oy; wz[i] = oz;
-    v2x[i] = ux; v2y[i] = uy; v2z[i] = uz;  // becomes slot 1 after the caller's swap
-    a2x[i] = ax; a2y[i] = ay; a2z[i] = az;
-    b2x[i] = bx; b2y[i] = by; b2z[i] = bz;
+    px[i] = x;
+    py[i] = y;
+    pz[i] = z;
+    vx[i] = nvx;
+    vy[i] = nvy;
+    vz[i] = nvz;
+    wx[i] = ox;
+    wy[i] = oy;
+    wz[i] = oz;
+    v2x[i] = ux;
+    v2y[i] = uy;
+    v2z[i] = uz;  // becomes slot 1 after the caller's swap
+    a2x[i] = ax;
+    a2y[i] = ay;
+    a2z[i] = az;
+    b2x[i] = bx;
+    b2y[i] = by;
+    b2z[i] = bz;
     // Escape on the new state (|v| <= max is false for NaN and infinities), and the displacement
     // since the neighbour list was built. (Bitwise & and |, no branches, so that the loop stays SIMD.)
     const double r = rad[i];
-    const int finite = (std::fabs(x) <= big) & (std::fabs(y) <= big) & (std::fabs(z) <= big) &
-                       (std::fabs(nvx) <= big) & (std::fabs(nvy) <= big) & (std::fabs(nvz) <= big) &
-                       (std::fabs(ox) <= big) & (std::fabs(oy) <= big) & (std::fabs(oz) <= big);
+    const int finite = (std::fabs(x) <= big) & (std::fabs(y) <= big) & (std::fabs(z) <= big) & (std::fabs(nvx) <= big) &
+                       (std::fabs(nvy) <= big) & (std::fabs(nvz) <= big) & (std::fabs(ox) <= big) &
+                       (std::fabs(oy) <= big) & (std::fabs(oz) <= big);
     const int inside = (x * x + y * y < (Rw + r) * (Rw + r)) & (z > -r) & (z < H + r);
     bad |= (finite & inside) ^ 1;
     const double dx = x - refX[i], dy = y - refY[i], dz = z - refZ[i];
@@ -179,12 +195,74 @@ Ab3RowFlags ab3UpdateRows(const Ab3Rows& u, std::size_t begin, std::size_t end) 
   return {bad, moved};
 }
 
+// The arrays of this step's AB3 pass. The history rotates: the new derivative goes into slot 2's
+// storage once slot 2 has been read, then slots 1 and 2 swap (no copies).
+Ab3Rows ab3RowsOf(ParticleState& s, Vec3Array& force, Vec3Array& torque, const NeighbourList& list,
+                  const ParticleForces& external, const DemConfig& config, const Ab3Coefficients& ab3) {
+  Ab3Rows u{};
+  u.px = s.position.x.data();
+  u.py = s.position.y.data();
+  u.pz = s.position.z.data();
+  u.vx = s.velocity.x.data();
+  u.vy = s.velocity.y.data();
+  u.vz = s.velocity.z.data();
+  u.wx = s.angularVelocity.x.data();
+  u.wy = s.angularVelocity.y.data();
+  u.wz = s.angularVelocity.z.data();
+  u.v1x = s.vel1.x.data();
+  u.v1y = s.vel1.y.data();
+  u.v1z = s.vel1.z.data();
+  u.v2x = s.vel2.x.data();
+  u.v2y = s.vel2.y.data();
+  u.v2z = s.vel2.z.data();
+  u.a1x = s.accel1.x.data();
+  u.a1y = s.accel1.y.data();
+  u.a1z = s.accel1.z.data();
+  u.a2x = s.accel2.x.data();
+  u.a2y = s.accel2.y.data();
+  u.a2z = s.accel2.z.data();
+  u.b1x = s.alpha1.x.data();
+  u.b1y = s.alpha1.y.data();
+  u.b1z = s.alpha1.z.data();
+  u.b2x = s.alpha2.x.data();
+  u.b2y = s.alpha2.y.data();
+  u.b2z = s.alpha2.z.data();
+  u.fx = force.x.data();
+  u.fy = force.y.data();
+  u.fz = force.z.data();
+  u.tx = torque.x.data();
+  u.ty = torque.y.data();
+  u.tz = torque.z.data();
+  u.im = s.invMass.data();
+  u.ii = s.invInertia.data();
+  u.rad = s.radius.data();
+  // The positions of the list's last build (the list is built with the system, for these rows).
+  u.refX = list.builtX().data();
+  u.refY = list.builtY().data();
+  u.refZ = list.builtZ().data();
+  // The external models' force (ExternalForce), added in this pass.
+  const bool any = !external.empty();
+  u.ex = any ? external.x_N.data() : nullptr;
+  u.ey = any ? external.y_N.data() : nullptr;
+  u.ez = any ? external.z_N.data() : nullptr;
+  u.h = config.timeStep_s;
+  u.g = config.gravity_m_s2;
+  u.c0 = ab3.c0;
+  u.c1 = ab3.c1;
+  u.c2 = ab3.c2;
+  u.bedRadius_m = config.bedRadius_m;
+  u.height_m = config.domainHeight_m;
+  u.rebuildDisplacement2_m2 = list.rebuildDisplacement2_m2();
+  return u;
+}
+
 }  // namespace
 
 DemSystem::DemSystem(const DemConfig& config, ParticleState state, Ordering ordering)
     : config_(config), state_(std::move(state)), list_(config.skin_m), contacts_(config) {
   if (state_.id.size() != state_.size()) throw std::logic_error("ParticleState without ids");
-  const bool finite = std::all_of(state_.position.x.begin(), state_.position.x.end(), [](double v) { return std::isfinite(v); });
+  const bool finite =
+      std::all_of(state_.position.x.begin(), state_.position.x.end(), [](double v) { return std::isfinite(v); });
   const bool sort = ordering == Ordering::sortSpatially && finite;
   if (sort) state_.permute(spatialOrder(state_, config_.skin_m));
   force_.resize(state_.size());
@@ -202,7 +280,8 @@ void DemSystem::sortRowsIfDue() {
   for (const ExternalForce* f : external_)
     if (!f->rowsMayBeReordered()) return;
   const std::size_t n = state_.size();
-  const bool finite = std::all_of(state_.position.x.begin(), state_.position.x.end(), [](double v) { return std::isfinite(v); });
+  const bool finite =
+      std::all_of(state_.position.x.begin(), state_.position.x.end(), [](double v) { return std::isfinite(v); });
   if (!finite) return;
   // The tangential springs by particle, to carry over: a pair whose rows swap order keeps the
   // same contact with the spring negated (it is the displacement of i relative to j).
@@ -249,12 +328,15 @@ void DemSystem::computeForces() {
   // where no pair reaches beyond its block (ContactForces::beginPairs): each thread then updates
   // its rows as soon as the blocks that touch them are done, with no barrier between.
   fusedPairs_ = false;
-  if (!config_.contacts) lastStats_ = {};
+  if (!config_.contacts)
+    lastStats_ = {};
   else if (ab3 && contacts_.pairsStayInTheirBlocks(state_, list_)) {
     contacts_.beginPairs(state_, list_, config_.timeStep_s, force_, torque_);
     fusedPairs_ = true;
-  } else if (ab3) lastStats_ = contacts_.computePairs(state_, list_, config_.timeStep_s, force_, torque_);
-  else lastStats_ = contacts_.compute(state_, list_, config_.timeStep_s, force_, torque_);
+  } else if (ab3)
+    lastStats_ = contacts_.computePairs(state_, list_, config_.timeStep_s, force_, torque_);
+  else
+    lastStats_ = contacts_.compute(state_, list_, config_.timeStep_s, force_, torque_);
 }
 
 void DemSystem::gatherExternalForces() {
@@ -296,36 +378,13 @@ void DemSystem::gatherExternalForces() {
 void DemSystem::integrateAb3() {
   ParticleState& s = state_;
   const std::size_t n = s.size();
-  const double h = config_.timeStep_s, g = config_.gravity_m_s2;
+  const double h = config_.timeStep_s;
   const Ab3Coefficients ab3 = ab3Coefficients(s.historyDepth);
   const bool walls = config_.contacts;
   const WallKernel wall = contacts_.wallKernel(s, h);
-  // The history rotates: the new derivative goes into slot 2's storage once slot 2 has been
-  // read, then slots 1 and 2 swap (no copies).
-  Ab3Rows u{};
-  u.px = s.position.x.data(); u.py = s.position.y.data(); u.pz = s.position.z.data();
-  u.vx = s.velocity.x.data(); u.vy = s.velocity.y.data(); u.vz = s.velocity.z.data();
-  u.wx = s.angularVelocity.x.data(); u.wy = s.angularVelocity.y.data(); u.wz = s.angularVelocity.z.data();
-  u.v1x = s.vel1.x.data(); u.v1y = s.vel1.y.data(); u.v1z = s.vel1.z.data();
-  u.v2x = s.vel2.x.data(); u.v2y = s.vel2.y.data(); u.v2z = s.vel2.z.data();
-  u.a1x = s.accel1.x.data(); u.a1y = s.accel1.y.data(); u.a1z = s.accel1.z.data();
-  u.a2x = s.accel2.x.data(); u.a2y = s.accel2.y.data(); u.a2z = s.accel2.z.data();
-  u.b1x = s.alpha1.x.data(); u.b1y = s.alpha1.y.data(); u.b1z = s.alpha1.z.data();
-  u.b2x = s.alpha2.x.data(); u.b2y = s.alpha2.y.data(); u.b2z = s.alpha2.z.data();
-  u.fx = force_.x.data(); u.fy = force_.y.data(); u.fz = force_.z.data();
-  u.tx = torque_.x.data(); u.ty = torque_.y.data(); u.tz = torque_.z.data();
-  u.im = s.invMass.data(); u.ii = s.invInertia.data(); u.rad = s.radius.data();
-  // The positions of the list's last build (the list is built with the system, for these rows).
-  u.refX = list_.builtX().data(); u.refY = list_.builtY().data(); u.refZ = list_.builtZ().data();
-  // The external models' force (ExternalForce), added in this pass.
+  const Ab3Rows u = ab3RowsOf(s, force_, torque_, list_, external_N_, config_, ab3);
   const bool external = !external_N_.empty();
-  u.ex = external ? external_N_.x_N.data() : nullptr;
-  u.ey = external ? external_N_.y_N.data() : nullptr;
-  u.ez = external ? external_N_.z_N.data() : nullptr;
-  u.h = h; u.g = g; u.c0 = ab3.c0; u.c1 = ab3.c1; u.c2 = ab3.c2;
-  u.bedRadius_m = config_.bedRadius_m; u.height_m = config_.domainHeight_m;
-  u.rebuildDisplacement2_m2 = list_.rebuildDisplacement2_m2();
-  const double *__restrict ex = u.ex, *__restrict ey = u.ey, *__restrict ez = u.ez;
+  const double* __restrict ex = u.ex, * __restrict ey = u.ey, * __restrict ez = u.ez;
   std::size_t escaped = n;
   int rebuild = 0;
   // Chunks of rows, small enough to stay in cache between the loops: the walls (scalar, on the
@@ -339,35 +398,35 @@ void DemSystem::integrateAb3() {
   double pairPhase_s = 0.0;
 #pragma omp parallel if (n >= c_minParallelParticles) reduction(min : escaped) reduction(| : rebuild)
   {
-  // This thread's chunks: those that start in its run of pair blocks (fused), else an even share.
-  const auto threads = static_cast<std::size_t>(omp_get_num_threads());
-  const auto t = static_cast<std::size_t>(omp_get_thread_num());
-  std::size_t firstChunk = t * chunks / threads, endChunk = (t + 1) * chunks / threads;
-  if (fused) {
-    const auto p0 = Clock::now();
-    contacts_.pairsOfThread();
-    const auto [rowBegin, rowEnd] = contacts_.rowsOfThread();
-    firstChunk = (rowBegin + chunk - 1) / chunk;
-    endChunk = (rowEnd + chunk - 1) / chunk;
-    if (t == 0) pairPhase_s = seconds(p0, Clock::now());
-    contacts_.waitForRows(firstChunk * chunk, std::min(n, endChunk * chunk));
-  }
-  for (std::size_t c = firstChunk; c < endChunk; ++c) {
-    const std::size_t begin = c * chunk, end = std::min(n, begin + chunk);
-    if (walls) {  // (without contacts there are no pair torques to scale either)
-      WallTally tally;
-      wall.addRows(s, begin, end, force_, torque_, tally);
-      chunkWalls_[c] = tally;
+    // This thread's chunks: those that start in its run of pair blocks (fused), else an even share.
+    const auto threads = static_cast<std::size_t>(omp_get_num_threads());
+    const auto t = static_cast<std::size_t>(omp_get_thread_num());
+    std::size_t firstChunk = t * chunks / threads, endChunk = (t + 1) * chunks / threads;
+    if (fused) {
+      const auto p0 = Clock::now();
+      contacts_.pairsOfThread();
+      const auto [rowBegin, rowEnd] = contacts_.rowsOfThread();
+      firstChunk = (rowBegin + chunk - 1) / chunk;
+      endChunk = (rowEnd + chunk - 1) / chunk;
+      if (t == 0) pairPhase_s = seconds(p0, Clock::now());
+      contacts_.waitForRows(firstChunk * chunk, std::min(n, endChunk * chunk));
     }
-    if (external) {
-      Vec sum{0.0, 0.0, 0.0};
-      for (std::size_t i = begin; i < end; ++i) sum = {sum.x + ex[i], sum.y + ey[i], sum.z + ez[i]};
-      chunkExternal_[c] = sum;
+    for (std::size_t c = firstChunk; c < endChunk; ++c) {
+      const std::size_t begin = c * chunk, end = std::min(n, begin + chunk);
+      if (walls) {  // (without contacts there are no pair torques to scale either)
+        WallTally tally;
+        wall.addRows(s, begin, end, force_, torque_, tally);
+        chunkWalls_[c] = tally;
+      }
+      if (external) {
+        Vec sum{0.0, 0.0, 0.0};
+        for (std::size_t i = begin; i < end; ++i) sum = {sum.x + ex[i], sum.y + ey[i], sum.z + ez[i]};
+        chunkExternal_[c] = sum;
+      }
+      const auto [bad, moved] = ab3UpdateRows(u, begin, end);
+      if (bad) escaped = std::min(escaped, firstEscapedRow(s, config_, begin, end));
+      rebuild |= moved;
     }
-    const auto [bad, moved] = ab3UpdateRows(u, begin, end);
-    if (bad) escaped = std::min(escaped, firstEscapedRow(s, config_, begin, end));
-    rebuild |= moved;
-  }
   }
   if (fused) {
     lastStats_ = contacts_.endPairs();
@@ -494,7 +553,8 @@ std::size_t DemSystem::firstEscapedParticle() const {
   constexpr std::size_t block = 4096;
   std::size_t bad = n;
 #pragma omp parallel for if (n >= c_minParallelParticles) schedule(static) reduction(min : bad)
-  for (std::size_t b = 0; b < n; b += block) bad = std::min(bad, firstEscapedRow(state_, config_, b, std::min(n, b + block)));
+  for (std::size_t b = 0; b < n; b += block)
+    bad = std::min(bad, firstEscapedRow(state_, config_, b, std::min(n, b + block)));
   return bad;
 }
 
@@ -509,8 +569,8 @@ void DemSystem::checkStability(std::size_t bad) const {
   const double tc = pairContactTime_s(config_, r0, m0, c_checkImpactSpeed_m_s);
   const std::string cause = "likely cause: integration.time_step_s = " + formatted("%.3g", dt) +
                             " s too large for the contact stiffness (contact time at " +
-                            formatted("%g", c_checkImpactSpeed_m_s) + " m/s is " +
-                            formatted("%.3g", tc) + " s = " + formatted("%.0f", tc / dt) +
+                            formatted("%g", c_checkImpactSpeed_m_s) + " m/s is " + formatted("%.3g", tc) +
+                            " s = " + formatted("%.0f", tc / dt) +
                             " steps; keep at least ~20), or an initial packing that overlaps";
   if (bad < n) {
     const double x = s.position.x[bad], y = s.position.y[bad], z = s.position.z[bad];
@@ -545,8 +605,8 @@ DemDiagnostics DemSystem::diagnostics() const {
     double e = 0.0, m = 0.0, mb = 0.0;
     Vec p{0.0, 0.0, 0.0};
     for (std::size_t i = b * block; i < std::min(n, (b + 1) * block); ++i) {
-      const double v2 = s.velocity.x[i] * s.velocity.x[i] + s.velocity.y[i] * s.velocity.y[i] +
-                        s.velocity.z[i] * s.velocity.z[i];
+      const double v2 =
+          s.velocity.x[i] * s.velocity.x[i] + s.velocity.y[i] * s.velocity.y[i] + s.velocity.z[i] * s.velocity.z[i];
       const double w2 = s.angularVelocity.x[i] * s.angularVelocity.x[i] +
                         s.angularVelocity.y[i] * s.angularVelocity.y[i] +
                         s.angularVelocity.z[i] * s.angularVelocity.z[i];

@@ -17,14 +17,14 @@
 namespace fbmr::dem {
 
 struct DemDiagnostics {
-  double kineticEnergy_j = 0.0;     // translational + rotational
-  double maxOverlapFraction = 0.0;  // largest overlap / diameter this step
-  double contactsPerParticle = 0.0; // 2 * pair contacts / N  (+ wall contacts / N)
+  double kineticEnergy_j = 0.0;      // translational + rotational
+  double maxOverlapFraction = 0.0;   // largest overlap / diameter this step
+  double contactsPerParticle = 0.0;  // 2 * pair contacts / N  (+ wall contacts / N)
   double maxSpeed_m_s = 0.0;
   Vec momentum_kg_m_s = {0.0, 0.0, 0.0};  // sum_i m_i v_i
   double weight_N = 0.0;                  // sum_i m_i g
   std::uint64_t neighbourBuilds = 0;
-  std::uint64_t rowSorts = 0;       // re-sorts of the rows by position (contact.sort_interval_steps)
+  std::uint64_t rowSorts = 0;         // re-sorts of the rows by position (contact.sort_interval_steps)
   std::uint64_t farPairContacts = 0;  // touching pairs beyond their block's reach this step (serial)
 };
 

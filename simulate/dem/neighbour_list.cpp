@@ -50,12 +50,13 @@ void NeighbourList::restoreSprings(const std::vector<SavedPair>& saved) {
   }
 }
 
-void NeighbourList::build(const ParticleState& s) {
+// The particles on a grid of cells over their bounding box, cells at least one interaction range
+// wide: cellStart_ and cellParticles_ (particles by cell, in row order), and each particle's cell.
+NeighbourList::CellGrid NeighbourList::binParticles(const ParticleState& s, std::vector<std::uint32_t>& cellOf) {
   const std::size_t n = s.size();
   const auto& p = s.position;
-  if (n >= std::numeric_limits<std::uint32_t>::max()) throw InputError("too many particles for 32-bit indices");
-
-  // Cell grid over the particles' bounding box; cells at least one interaction range wide.
+  CellGrid grid;
+  int* dims = grid.dims;
   double lo[3] = {1e300, 1e300, 1e300}, hi[3] = {-1e300, -1e300, -1e300}, rMax = 0.0;
   for (std::size_t i = 0; i < n; ++i) {
     const double c[3] = {p.x[i], p.y[i], p.z[i]};
@@ -66,11 +67,9 @@ void NeighbourList::build(const ParticleState& s) {
     rMax = std::max(rMax, s.radius[i]);
   }
   const double cell = 2.0 * rMax + skin_m_;
-  int dims[3];
   for (int a = 0; a < 3; ++a) dims[a] = std::max(1, static_cast<int>((hi[a] - lo[a]) / cell) + 1);
   const std::size_t cells = static_cast<std::size_t>(dims[0]) * dims[1] * dims[2];
   auto cellCoord = [&](double v, int a) { return std::min(dims[a] - 1, static_cast<int>((v - lo[a]) / cell)); };
-  std::vector<std::uint32_t> cellOf(n);
   cellStart_.assign(cells + 1, 0);
   for (std::size_t i = 0; i < n; ++i) {
     const std::size_t c = (static_cast<std::size_t>(cellCoord(p.z[i], 2)) * dims[1] + cellCoord(p.y[i], 1)) * dims[0] +
@@ -84,6 +83,40 @@ void NeighbourList::build(const ParticleState& s) {
     std::vector<std::uint32_t> fill(cellStart_.begin(), cellStart_.end() - 1);
     for (std::size_t i = 0; i < n; ++i) cellParticles_[fill[cellOf[i]]++] = static_cast<std::uint32_t>(i);
   }
+  return grid;
+}
+
+// Moves the next arrays in (nextOffset_, nextPartner_ filled), carrying the tangential springs
+// over by (i, j); pairs that are new start unloaded. (Every entry is written here, in parallel, so
+// the arrays are sized without filling.)
+void NeighbourList::carrySprings(std::size_t n) {
+  std::vector<std::uint32_t>& newOffset = nextOffset_;
+  std::vector<std::uint32_t>& newPartner = nextPartner_;
+  Vec3Array& newSpring = nextSpring_;
+  for (std::vector<double>* a : {&newSpring.x, &newSpring.y, &newSpring.z}) a->resize(newPartner.size());
+  row_.resize(newPartner.size());
+#pragma omp parallel for if (n >= c_minParallelParticles) schedule(dynamic, 256)
+  for (std::size_t i = 0; i < n; ++i)
+    for (std::uint32_t k = newOffset[i]; k < newOffset[i + 1]; ++k) {
+      const std::int64_t old = findPair(static_cast<std::uint32_t>(i), newPartner[k]);
+      newSpring.x[k] = old < 0 ? 0.0 : spring.x[old];
+      newSpring.y[k] = old < 0 ? 0.0 : spring.y[old];
+      newSpring.z[k] = old < 0 ? 0.0 : spring.z[old];
+      row_[k] = static_cast<std::uint32_t>(i);
+    }
+  offset_.swap(newOffset);
+  partner_.swap(newPartner);
+  spring.swap(newSpring);
+}
+
+void NeighbourList::build(const ParticleState& s) {
+  const std::size_t n = s.size();
+  const auto& p = s.position;
+  if (n >= std::numeric_limits<std::uint32_t>::max()) throw InputError("too many particles for 32-bit indices");
+
+  std::vector<std::uint32_t> cellOf(n);
+  const CellGrid grid = binParticles(s, cellOf);
+  const int* dims = grid.dims;
 
   // Candidates j > i in the 27 surrounding cells: the three cells along x of each (y, z) row
   // are consecutive in cellParticles_, so nine ranges. One pass, in fixed chunks of particles
@@ -130,23 +163,7 @@ void NeighbourList::build(const ParticleState& s) {
   for (std::size_t b = 0; b < chunks; ++b)
     std::copy(chunkPartners_[b].begin(), chunkPartners_[b].end(), newPartner.begin() + newOffset[b * chunk]);
 
-  // Carry tangential springs over by (i, j); pairs that are new start unloaded. (Every entry is
-  // written here, in parallel, so the arrays are sized without filling.)
-  Vec3Array& newSpring = nextSpring_;
-  for (std::vector<double>* a : {&newSpring.x, &newSpring.y, &newSpring.z}) a->resize(newPartner.size());
-  row_.resize(newPartner.size());
-#pragma omp parallel for if (n >= c_minParallelParticles) schedule(dynamic, 256)
-  for (std::size_t i = 0; i < n; ++i)
-    for (std::uint32_t k = newOffset[i]; k < newOffset[i + 1]; ++k) {
-      const std::int64_t old = findPair(static_cast<std::uint32_t>(i), newPartner[k]);
-      newSpring.x[k] = old < 0 ? 0.0 : spring.x[old];
-      newSpring.y[k] = old < 0 ? 0.0 : spring.y[old];
-      newSpring.z[k] = old < 0 ? 0.0 : spring.z[old];
-      row_[k] = static_cast<std::uint32_t>(i);
-    }
-  offset_.swap(newOffset);
-  partner_.swap(newPartner);
-  spring.swap(newSpring);
+  carrySprings(n);
 
   refX_ = p.x;
   refY_ = p.y;

@@ -50,6 +50,11 @@ class NeighbourList {
 
  private:
   std::int64_t findPair(std::uint32_t i, std::uint32_t j) const noexcept;
+  struct CellGrid {
+    int dims[3];  // cells along x, y, z
+  };
+  CellGrid binParticles(const ParticleState& s, std::vector<std::uint32_t>& cellOf);
+  void carrySprings(std::size_t n);
 
   double skin_m_;
   std::uint64_t builds_ = 0;

@@ -5,11 +5,11 @@
 // r <= R - r_max, layer after layer from the plate, each site offset at random by up to
 // packing.jitter x d (no two spheres overlap). Settling: soft, strongly damped contacts
 // (packing.youngs_modulus_pa, packing.normal_damping for the normal and tangential dashpots)
-// allow a large step until the rms speed is below packing.rest_velocity_m_s; the stiffness is then raised by 10^(1/8) per 1 ms stage (the
-// overlaps relax quasi-statically); a drag -c m v (packing.viscous_damping_1_s) helps all
-// settling stages come to rest, since nothing else stops a sphere rolling on the surface; up to the scene's modulus, held until at rest again; the scene's
-// own contact law then runs for packing.relax_duration_s. The bed height is where the solid fraction of 1 mm
-// slabs falls below half its value in the body of the bed.
+// allow a large step until the rms speed is below packing.rest_velocity_m_s; the stiffness is then raised by 10^(1/8)
+// per 1 ms stage (the overlaps relax quasi-statically); a drag -c m v (packing.viscous_damping_1_s) helps all settling
+// stages come to rest, since nothing else stops a sphere rolling on the surface; up to the scene's modulus, held until
+// at rest again; the scene's own contact law then runs for packing.relax_duration_s. The bed height is where the solid
+// fraction of 1 mm slabs falls below half its value in the body of the bed.
 #pragma once
 
 #include <functional>

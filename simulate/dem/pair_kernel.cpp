@@ -29,8 +29,10 @@ template <class T>
 }
 template <class T>
 [[gnu::always_inline]] inline T gather(const double* __restrict p, const std::uint32_t* idx) noexcept {
-  if constexpr (sizeof(T) == sizeof(double)) return p[idx[0]];
-  else return T{p[idx[0]], p[idx[1]], p[idx[2]], p[idx[3]]};
+  if constexpr (sizeof(T) == sizeof(double))
+    return p[idx[0]];
+  else
+    return T{p[idx[0]], p[idx[1]], p[idx[2]], p[idx[3]]};
 }
 
 // Adds the results of pairs (i[l], j[l]), l = 0 .. lanes-1, to their particles, lane by lane in
@@ -43,19 +45,37 @@ template <class T>
   for (int l = 0; l < lanes; ++l) {
     double fx, fy, fz, tx, ty, tz;
     if constexpr (lanes == 1) {
-      fx = f.x; fy = f.y; fz = f.z; tx = t.x; ty = t.y; tz = t.z;
+      fx = f.x;
+      fy = f.y;
+      fz = f.z;
+      tx = t.x;
+      ty = t.y;
+      tz = t.z;
     } else {
-      fx = f.x[l]; fy = f.y[l]; fz = f.z[l]; tx = t.x[l]; ty = t.y[l]; tz = t.z[l];
+      fx = f.x[l];
+      fy = f.y[l];
+      fz = f.z[l];
+      tx = t.x[l];
+      ty = t.y[l];
+      tz = t.z[l];
     }
     const std::uint32_t pi = i[l], pj = j[l];
     if (pj >= jLimit) [[unlikely]] {
       far.push_back({pi, pj, fx, fy, fz, tx, ty, tz});
       continue;
     }
-    a.fx[pi] += fx; a.fy[pi] += fy; a.fz[pi] += fz;
-    a.tx[pi] += tx; a.ty[pi] += ty; a.tz[pi] += tz;
-    a.fx[pj] -= fx; a.fy[pj] -= fy; a.fz[pj] -= fz;
-    a.tx[pj] += tx; a.ty[pj] += ty; a.tz[pj] += tz;
+    a.fx[pi] += fx;
+    a.fy[pi] += fy;
+    a.fz[pi] += fz;
+    a.tx[pi] += tx;
+    a.ty[pi] += ty;
+    a.tz[pi] += tz;
+    a.fx[pj] -= fx;
+    a.fy[pj] -= fy;
+    a.fz[pj] -= fz;
+    a.tx[pj] += tx;
+    a.ty[pj] += ty;
+    a.tz[pj] += tz;
   }
 }
 
@@ -138,9 +158,13 @@ template <class T, bool mono, class Law>
   }
   for (int l = 0; l < lanes; ++l) {
     if constexpr (lanes == 1) {
-      a.sx[ks[0]] = spring.x; a.sy[ks[0]] = spring.y; a.sz[ks[0]] = spring.z;
+      a.sx[ks[0]] = spring.x;
+      a.sy[ks[0]] = spring.y;
+      a.sz[ks[0]] = spring.z;
     } else {
-      a.sx[ks[l]] = spring.x[l]; a.sy[ks[l]] = spring.y[l]; a.sz[ks[l]] = spring.z[l];
+      a.sx[ks[l]] = spring.x[l];
+      a.sy[ks[l]] = spring.y[l];
+      a.sz[ks[l]] = spring.z[l];
     }
   }
   addResults<T>(a, i, j, r.force, r.nCrossFt, jLimit, far);
@@ -162,7 +186,8 @@ template <bool mono, class Law>
     for (; k + simd::c_lanes <= last; k += simd::c_lanes) screenLanes<Double4, mono>(a, k, list, count);
     for (; k < last; ++k) screenLanes<double, mono>(a, k, list, count);  // (the same operations)
     std::size_t t = 0;
-    for (; t + simd::c_lanes <= count; t += simd::c_lanes) evaluateLanes<Double4, mono, Law>(a, list + t, worst4, jLimit, far);
+    for (; t + simd::c_lanes <= count; t += simd::c_lanes)
+      evaluateLanes<Double4, mono, Law>(a, list + t, worst4, jLimit, far);
     for (; t < count; ++t) evaluateLanes<double, mono, Law>(a, list + t, worst, jLimit, far);
     contacts += count;
   }
@@ -176,18 +201,20 @@ template <bool mono, class Law>
 // inlined into the clone: a lambda compiled on its own gets the default target (SSE2), however
 // the clone that calls it was compiled.
 [[gnu::target_clones("avx2", "default")]] PairKernelTally pairLoopMono(const PairKernelArgs& a, std::size_t begin,
-                                                                        std::size_t end, std::uint32_t jLimit,
-                                                                        std::vector<FarPair>& far) {
-  return withContactLaw(a.material.law, [&](auto law) __attribute__((always_inline)) {
-    return pairLoop<true, decltype(law)>(a, begin, end, jLimit, far);
-  });
+                                                                       std::size_t end, std::uint32_t jLimit,
+                                                                       std::vector<FarPair>& far) {
+  return withContactLaw(
+      a.material.law, [&](auto law) __attribute__((always_inline)) {
+        return pairLoop<true, decltype(law)>(a, begin, end, jLimit, far);
+      });
 }
 [[gnu::target_clones("avx2", "default")]] PairKernelTally pairLoopAnySize(const PairKernelArgs& a, std::size_t begin,
-                                                                           std::size_t end, std::uint32_t jLimit,
-                                                                           std::vector<FarPair>& far) {
-  return withContactLaw(a.material.law, [&](auto law) __attribute__((always_inline)) {
-    return pairLoop<false, decltype(law)>(a, begin, end, jLimit, far);
-  });
+                                                                          std::size_t end, std::uint32_t jLimit,
+                                                                          std::vector<FarPair>& far) {
+  return withContactLaw(
+      a.material.law, [&](auto law) __attribute__((always_inline)) {
+        return pairLoop<false, decltype(law)>(a, begin, end, jLimit, far);
+      });
 }
 
 }  // namespace

@@ -29,9 +29,9 @@ struct Vec3Array {
 };
 
 struct ParticleState {
-  Vec3Array position;        // m
-  Vec3Array velocity;        // m/s
-  Vec3Array angularVelocity; // rad/s
+  Vec3Array position;                                     // m
+  Vec3Array velocity;                                     // m/s
+  Vec3Array angularVelocity;                              // rad/s
   std::vector<double> radius, mass, invMass, invInertia;  // m, kg, 1/kg, 1/(kg m^2)
 
   // AB3 history: derivatives at steps n-1 and n-2 (acceleration, velocity, angular acceleration).

@@ -54,7 +54,8 @@ ParticleState readStateFile(const std::string& path, double density) {
   const std::size_t n = radius.size();
   if (n == 0) throw IoError(path + ": holds no particles");
   for (std::size_t i = 0; i < n; ++i)
-    if (!(radius[i] > 0.0)) throw IoError(path + ": particle " + std::to_string(i) + " has radius " + std::to_string(radius[i]));
+    if (!(radius[i] > 0.0))
+      throw IoError(path + ": particle " + std::to_string(i) + " has radius " + std::to_string(radius[i]));
   ParticleState s;
   s.initialise(radius, density);
   h5::Handle g = h5::openGroup(f.get(), "state", path);
@@ -161,13 +162,16 @@ void writeState(h5::OutputFile& out, const ParticleState& s, const Scene& scene,
     if (coupled) coupled->saveCheckpoint(h5::createGroup(g, c_checkpointPartGroup).get());
   }
   if (stream) writeStreamPosition(root, *stream);
-  if (system) commitCheckpoint(out);
-  else out.commit();
+  if (system)
+    commitCheckpoint(out);
+  else
+    out.commit();
 }
 
 ParticleState readInitialState(const std::string& path, double density) {
   h5::Handle f = h5::openForReading(path);
-  const std::string format = h5::hasAttribute(f.get(), "format") ? h5::readStringAttribute(f.get(), "format", path) : "";
+  const std::string format =
+      h5::hasAttribute(f.get(), "format") ? h5::readStringAttribute(f.get(), "format", path) : "";
   f = h5::Handle();
   if (format == c_snapshotFormat.name) return readRecordingLastFrame(path, density);
   return readStateFile(path, density);
@@ -208,7 +212,8 @@ void restoreCheckpointPart(const std::string& path, CheckpointPart* coupled) {
   h5::Handle f = openState(path);
   h5::Handle g = h5::openGroup(f.get(), "checkpoint", path);
   if (h5::exists(g.get(), "fluid_state"))
-    throw IoError(path + ": a checkpoint of an older version (its gas and coupling state in one "
+    throw IoError(path +
+                  ": a checkpoint of an older version (its gas and coupling state in one "
                   "/checkpoint/fluid_state vector; this version reads /checkpoint/coupling): rerun it from "
                   "its particle state (particles.from_file)");
   const std::string part = std::string("/checkpoint/") + c_checkpointPartGroup;
@@ -231,8 +236,8 @@ void restoreCheckpoint(const std::string& path, DemSystem& system) {
   const std::string integrator = h5::readStringAttribute(g.get(), "integrator", path);
   const std::string want = nameOf(c_integratorNames, system.config().integrator);
   if (integrator != want)
-    throw IoError(path + ": checkpoint was made with integration.scheme = \"" + integrator + "\", the scene asks for \"" +
-                  want + "\"");
+    throw IoError(path + ": checkpoint was made with integration.scheme = \"" + integrator +
+                  "\", the scene asks for \"" + want + "\"");
   const double dt = h5::readDoubleAttribute(g.get(), "time_step_s", path);
   if (dt != system.config().timeStep_s)
     throw IoError(path + ": checkpoint time step " + std::to_string(dt) + " s differs from integration.time_step_s = " +
@@ -240,7 +245,8 @@ void restoreCheckpoint(const std::string& path, DemSystem& system) {
   const auto pi = h5::readInts(g.get(), "pair_i", path);
   const auto pj = h5::readInts(g.get(), "pair_j", path);
   const auto sp = h5::readDoubles(g.get(), "pair_spring", path);
-  if (pj.size() != pi.size() || sp.size() != 3 * pi.size()) throw IoError(path + ": /checkpoint pair datasets disagree");
+  if (pj.size() != pi.size() || sp.size() != 3 * pi.size())
+    throw IoError(path + ": /checkpoint pair datasets disagree");
   std::vector<NeighbourList::SavedPair> saved(pi.size());
   for (std::size_t k = 0; k < pi.size(); ++k)
     saved[k] = {static_cast<std::uint32_t>(pi[k]), static_cast<std::uint32_t>(pj[k]), sp[3 * k], sp[3 * k + 1],
@@ -250,7 +256,8 @@ void restoreCheckpoint(const std::string& path, DemSystem& system) {
   auto& contacts = system.contacts();
   contacts.resize(system.state().size());
   for (int w = 0; w < wallCount; ++w)
-    contacts.wallSpring[w] = readVec(g.get(), std::string("wall_spring_") + c_wallNames[w], system.state().size(), path);
+    contacts.wallSpring[w] =
+        readVec(g.get(), std::string("wall_spring_") + c_wallNames[w], system.state().size(), path);
   contacts.wallSpringsChanged();
 }
 

@@ -38,9 +38,9 @@ inline constexpr h5::FileFormat c_stateFormat{"fluidbed-mr state", 1, "state fil
 // checkpoint) to PATH atomically.
 // coupled: the gas coupling of a coupled run, which saves itself into /checkpoint/coupling;
 // stream: where the published stream stands (checkpoints only).
-void writeState(const std::string& path, const ParticleState& state, const Scene& scene,
-                const Provenance& provenance, const DemSystem* checkpointOf = nullptr,
-                const CheckpointPart* coupled = nullptr, const StreamPosition* stream = nullptr);
+void writeState(const std::string& path, const ParticleState& state, const Scene& scene, const Provenance& provenance,
+                const DemSystem* checkpointOf = nullptr, const CheckpointPart* coupled = nullptr,
+                const StreamPosition* stream = nullptr);
 // The same into an output opened earlier (its PATH.partial held since before the work), committed.
 void writeState(h5::OutputFile& out, const ParticleState& state, const Scene& scene, const Provenance& provenance,
                 const DemSystem* checkpointOf = nullptr, const CheckpointPart* coupled = nullptr,

@@ -44,9 +44,10 @@ void validateStateInDomain(const ParticleState& s, const std::string& path, cons
     const double x = s.position.x[i], y = s.position.y[i], z = s.position.z[i], r = s.radius[i];
     const bool inside = std::hypot(x, y) < R + r && z > -r && z < H + r;
     if (!inside)
-      throw InputError(path + ": " + datasets.position + ": " + particleName(s, i) + " at (" + formatted("%g", x) + ", " + formatted("%g", y) +
-                       ", " + formatted("%g", z) + ") m is outside the domain (radius bed.diameter_m / 2 = " +
-                       formatted("%g", R) + " m, 0 <= z <= bed.height_m = " + formatted("%g", H) + " m)");
+      throw InputError(path + ": " + datasets.position + ": " + particleName(s, i) + " at (" + formatted("%g", x) +
+                       ", " + formatted("%g", y) + ", " + formatted("%g", z) +
+                       ") m is outside the domain (radius bed.diameter_m / 2 = " + formatted("%g", R) +
+                       " m, 0 <= z <= bed.height_m = " + formatted("%g", H) + " m)");
   }
 }
 
@@ -58,8 +59,8 @@ void validateParticleState(const ParticleState& s, const std::string& path, cons
 
 const StateDatasets& initialStateDatasets(const std::string& path) {
   h5::Handle f = h5::openForReading(path);
-  const bool recording = h5::hasAttribute(f.get(), "format") &&
-                         h5::readStringAttribute(f.get(), "format", path) == c_snapshotFormat.name;
+  const bool recording =
+      h5::hasAttribute(f.get(), "format") && h5::readStringAttribute(f.get(), "format", path) == c_snapshotFormat.name;
   return recording ? c_recordingDatasets : c_stateFileDatasets;
 }
 

@@ -43,9 +43,9 @@ struct WallKernel {
   double Estar_pa, Gstar_pa;  // of the particle-wall pair
   double bedRadius_m, height_m, dt_s;
   bool lid, mono;
-  const double* mass;                      // kg, per particle (polydisperse only)
+  const double* mass;                                     // kg, per particle (polydisperse only)
   double *sx[wallCount], *sy[wallCount], *sz[wallCount];  // springs (m), per wall and particle
-  std::uint8_t* touching;                  // per particle: bit w set while touching wall w
+  std::uint8_t* touching;                                 // per particle: bit w set while touching wall w
 
   // True if particle i touches no wall and had no wall spring: its walls would then do nothing.
   // Clear of the cylinder is tested on rc^2 with a 1 % margin, far beyond rounding.
@@ -85,10 +85,18 @@ struct WallKernel {
         const PairConstants k = mono ? monoK : Law::pairConstants(material, Estar_pa, Gstar_pa, Ri, mass[i]);
         return evaluateContact<Law>(material, k, delta, nrm, vc, spring, dt_s);
       });
-      sx[wall][i] = spring.x; sy[wall][i] = spring.y; sz[wall][i] = spring.z;
-      f.x += r.force.x; f.y += r.force.y; f.z += r.force.z;
-      tally.force_N[wall].x += r.force.x; tally.force_N[wall].y += r.force.y; tally.force_N[wall].z += r.force.z;
-      t.x += Ri * r.nCrossFt.x; t.y += Ri * r.nCrossFt.y; t.z += Ri * r.nCrossFt.z;
+      sx[wall][i] = spring.x;
+      sy[wall][i] = spring.y;
+      sz[wall][i] = spring.z;
+      f.x += r.force.x;
+      f.y += r.force.y;
+      f.z += r.force.z;
+      tally.force_N[wall].x += r.force.x;
+      tally.force_N[wall].y += r.force.y;
+      tally.force_N[wall].z += r.force.z;
+      t.x += Ri * r.nCrossFt.x;
+      t.y += Ri * r.nCrossFt.y;
+      t.z += Ri * r.nCrossFt.z;
     }
   }
 
@@ -119,8 +127,12 @@ struct WallKernel {
         Vec f{force.x[i], force.y[i], force.z[i]}, t{torque.x[i], torque.y[i], torque.z[i]};
         add(i, Vec{p.x[i], p.y[i], p.z[i]}, Vec{v.x[i], v.y[i], v.z[i]}, Vec{w.x[i], w.y[i], w.z[i]}, s.radius[i], f, t,
             tally);
-        force.x[i] = f.x; force.y[i] = f.y; force.z[i] = f.z;
-        torque.x[i] = t.x; torque.y[i] = t.y; torque.z[i] = t.z;
+        force.x[i] = f.x;
+        force.y[i] = f.y;
+        force.z[i] = f.z;
+        torque.x[i] = t.x;
+        torque.y[i] = t.y;
+        torque.z[i] = t.z;
       }
     }
   }

@@ -27,7 +27,11 @@ int clampedIndex(double x, int n) noexcept {
 }  // namespace
 
 CylindricalGrid::CylindricalGrid(int annuli, double annulusWidth_m, int layers, double layerHeight_m)
-    : annuli_(annuli), layers_(layers), dr_(annulusWidth_m), dz_(layerHeight_m), invDr_(1.0 / annulusWidth_m),
+    : annuli_(annuli),
+      layers_(layers),
+      dr_(annulusWidth_m),
+      dz_(layerHeight_m),
+      invDr_(1.0 / annulusWidth_m),
       invDz_(1.0 / layerHeight_m) {
   if (annuli < 1 || layers < 1)
     throw InputError("cylindrical grid: " + std::to_string(annuli) + " annuli and " + std::to_string(layers) +
@@ -95,8 +99,8 @@ CellIndex CylindricalGrid::locateCartesian(double x_m, double y_m, double z_m) c
 
 CellBounds CylindricalGrid::bounds(const CellIndex& c) const noexcept {
   const double dTheta = sectorAngle_rad(c.annulus);
-  return {c.annulus * dr_, (c.annulus + 1) * dr_, c.sector * dTheta, (c.sector + 1) * dTheta,
-          c.layer * dz_,   (c.layer + 1) * dz_};
+  return {c.annulus * dr_,         (c.annulus + 1) * dr_, c.sector * dTheta,
+          (c.sector + 1) * dTheta, c.layer * dz_,         (c.layer + 1) * dz_};
 }
 
 void CylindricalGrid::buildInterfaces() {

@@ -40,8 +40,8 @@ struct CellBounds {
 
 // One sub-face of the cylinder r = r_b = (i + 1) dr between annulus i and i + 1, per unit layer.
 struct RadialSubFace {
-  int innerSector = 0;    // sector in annulus i
-  int outerSector = 0;    // sector in annulus i + 1
+  int innerSector = 0;  // sector in annulus i
+  int outerSector = 0;  // sector in annulus i + 1
   double thetaBegin_rad = 0.0, thetaEnd_rad = 0.0;
   double arcLength_m = 0.0;  // r_b (thetaEnd - thetaBegin)
   double area_m2 = 0.0;      // arcLength dz
@@ -118,9 +118,9 @@ class CylindricalGrid {
   int annuli_, layers_;
   double dr_, dz_, invDr_, invDz_;
   std::vector<std::vector<RadialSubFace>> interfaces_;  // [innerAnnulus]
-  std::vector<std::vector<SectorPlane>> sectorPlanes_;   // [annulus][sector]
-  std::vector<std::vector<Range>> outerRanges_;          // [annulus][sector] into interfaces_[annulus]
-  std::vector<std::vector<Range>> innerRanges_;          // [annulus][sector] into interfaces_[annulus - 1]
+  std::vector<std::vector<SectorPlane>> sectorPlanes_;  // [annulus][sector]
+  std::vector<std::vector<Range>> outerRanges_;         // [annulus][sector] into interfaces_[annulus]
+  std::vector<std::vector<Range>> innerRanges_;         // [annulus][sector] into interfaces_[annulus - 1]
 };
 
 }  // namespace fbmr::fluid

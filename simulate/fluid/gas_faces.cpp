@@ -37,7 +37,8 @@ GasFaces::GasFaces(const CylindricalGrid& grid) : grid_(&grid) {
   for (std::size_t c = 0; c < grid.cellCount(); ++c) {
     const CellIndex ci = grid.cellIndex(c);
     const CellBounds b = grid.bounds(ci);
-    centroid_[c] = sectorCentroid(b.rInner_m, b.rOuter_m, b.thetaBegin_rad, b.thetaEnd_rad, 0.5 * (b.zBottom_m + b.zTop_m));
+    centroid_[c] =
+        sectorCentroid(b.rInner_m, b.rOuter_m, b.thetaBegin_rad, b.thetaEnd_rad, 0.5 * (b.zBottom_m + b.zTop_m));
     if (ci.layer == 0) annulusOfInLayer_[c] = ci.annulus;
   }
   auto addInterior = [&](std::size_t left, std::size_t right, Vec3d area, FaceKind kind, Vec3d faceCentroid) {
@@ -82,9 +83,11 @@ GasFaces::GasFaces(const CylindricalGrid& grid) : grid_(&grid) {
         }
         const Vec3d& cc = centroid_[c];
         if (k == 0)
-          bottom_.push_back({static_cast<std::uint32_t>(c), {0.0, 0.0, -cellArea}, cellArea, 0.5 * dz, {cc.x, cc.y, 0.0}});
+          bottom_.push_back(
+              {static_cast<std::uint32_t>(c), {0.0, 0.0, -cellArea}, cellArea, 0.5 * dz, {cc.x, cc.y, 0.0}});
         if (k == nZ - 1)
-          top_.push_back({static_cast<std::uint32_t>(c), {0.0, 0.0, cellArea}, cellArea, 0.5 * dz, {cc.x, cc.y, nZ * dz}});
+          top_.push_back(
+              {static_cast<std::uint32_t>(c), {0.0, 0.0, cellArea}, cellArea, 0.5 * dz, {cc.x, cc.y, nZ * dz}});
       }
       // Radial sub-faces towards annulus i + 1 (non-conforming, split on the common refinement).
       for (const RadialSubFace& f : grid.interfaceFaces(i))

@@ -27,9 +27,9 @@ struct InteriorFace {
   std::uint32_t left = 0, right = 0;  // flat cell indices
   Vec3d area_m2;                      // area vector, left -> right
   double areaMagnitude_m2 = 0.0;
-  Vec3d leftToRight_m;                // centroid(right) - centroid(left)
-  double distance_m = 0.0;            // |leftToRight|
-  Vec3d centroid_m;                   // of the face (for curved faces: of the arc at its radius)
+  Vec3d leftToRight_m;      // centroid(right) - centroid(left)
+  double distance_m = 0.0;  // |leftToRight|
+  Vec3d centroid_m;         // of the face (for curved faces: of the arc at its radius)
   FaceKind kind = FaceKind::axial;
 };
 

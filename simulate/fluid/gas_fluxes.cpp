@@ -53,7 +53,8 @@ void GasSolver::reconstructVelocity() {
   const double* pack = cellPack_.data();  // (filled by updatePrimitives for this state)
   forEachFace(
       [&](const FaceGeometry& f) {
-        faceValues_[c_faceValues * f.face] = interiorMassFlux(f, pack + c_packStride * f.left, pack + c_packStride * f.right);
+        faceValues_[c_faceValues * f.face] =
+            interiorMassFlux(f, pack + c_packStride * f.left, pack + c_packStride * f.right);
       },
       parallel);
   const Vec3d* weight = stencils_.flux.data();
@@ -103,26 +104,28 @@ void GasSolver::interiorFluxPass() {
   const double momentumDissipation = 0.5 * config_.momentumDissipation * soundSpeed_;  // m/s
   const std::size_t n = mass.size();
   const bool parallel = n >= c_minParallelCells;
-  forEachFace([&](const FaceGeometry& f) {
-    const double* L = cellPack_.data() + c_packStride * f.left;
-    const double* R = cellPack_.data() + c_packStride * f.right;
-    const Vec3d& S = f.area_m2;
-    const double epsF = 0.5 * (L[c_packEps] + R[c_packEps]);
-    const double mdot = interiorMassFlux(f, L, R);  // kg/s, L -> R
-    const double pressureFlux = epsF * momentumDissipationPressure(f, L, R, momentumDissipation);  // times S: N
-    const double* uL = L + c_packU;
-    const double* uR = R + c_packU;
-    // The upwind velocity as selects of values already loaded (not a load from a selected row,
-    // which waits for mdot).
-    const bool fromLeft = mdot >= 0.0;
-    const double upX = fromLeft ? uL[0] : uR[0], upY = fromLeft ? uL[1] : uR[1], upZ = fromLeft ? uL[2] : uR[2];
-    const double viscous = mu * epsF * f.areaMagnitude_m2 / f.distance_m;  // kg/s: times (u_R - u_L)
-    double* v = faceValues_.data() + c_faceValues * f.face;
-    v[0] = mdot;
-    v[1] = mdot * upX - viscous * (uR[0] - uL[0]) + pressureFlux * S.x;
-    v[2] = mdot * upY - viscous * (uR[1] - uL[1]) + pressureFlux * S.y;
-    v[3] = mdot * upZ - viscous * (uR[2] - uL[2]) + pressureFlux * S.z;
-  }, parallel);
+  forEachFace(
+      [&](const FaceGeometry& f) {
+        const double* L = cellPack_.data() + c_packStride * f.left;
+        const double* R = cellPack_.data() + c_packStride * f.right;
+        const Vec3d& S = f.area_m2;
+        const double epsF = 0.5 * (L[c_packEps] + R[c_packEps]);
+        const double mdot = interiorMassFlux(f, L, R);                                                 // kg/s, L -> R
+        const double pressureFlux = epsF * momentumDissipationPressure(f, L, R, momentumDissipation);  // times S: N
+        const double* uL = L + c_packU;
+        const double* uR = R + c_packU;
+        // The upwind velocity as selects of values already loaded (not a load from a selected row,
+        // which waits for mdot).
+        const bool fromLeft = mdot >= 0.0;
+        const double upX = fromLeft ? uL[0] : uR[0], upY = fromLeft ? uL[1] : uR[1], upZ = fromLeft ? uL[2] : uR[2];
+        const double viscous = mu * epsF * f.areaMagnitude_m2 / f.distance_m;  // kg/s: times (u_R - u_L)
+        double* v = faceValues_.data() + c_faceValues * f.face;
+        v[0] = mdot;
+        v[1] = mdot * upX - viscous * (uR[0] - uL[0]) + pressureFlux * S.x;
+        v[2] = mdot * upY - viscous * (uR[1] - uL[1]) + pressureFlux * S.y;
+        v[3] = mdot * upZ - viscous * (uR[2] - uL[2]) + pressureFlux * S.z;
+      },
+      parallel);
 #pragma omp parallel for schedule(static) if (parallel)
   for (std::size_t c = 0; c < n; ++c) {
     double dm = 0.0, fx = 0.0, fy = 0.0, fz = 0.0;
@@ -146,13 +149,12 @@ inline double GasSolver::momentumDissipationPressure(const FaceGeometry& f, cons
   auto term = [&](double na, int a, int b, double db) { return na * 0.5 * (GL[3 * a + b] + GR[3 * a + b]) * db; };
   // n . ((G_L + G_R) / 2) d = sum_ab n_a (G_L + G_R)_ab / 2 d_b: the terms that are not zero, in
   // the order of the full sum (the same bits as that sum).
-  const double averagedSlope = f.inPlane
-                                   ? ((term(nx, 0, 0, d.x) + term(nx, 0, 1, d.y)) + term(ny, 1, 0, d.x)) + term(ny, 1, 1, d.y)
-                                   : term(nz, 2, 2, d.z);
+  const double averagedSlope =
+      f.inPlane ? ((term(nx, 0, 0, d.x) + term(nx, 0, 1, d.y)) + term(ny, 1, 0, d.x)) + term(ny, 1, 1, d.y)
+                : term(nz, 2, 2, d.z);
   const double* mL = L + c_packM;
   const double* mR = R + c_packM;
-  const double fluxThirdDifference =
-      nx * (mR[0] - mL[0]) + ny * (mR[1] - mL[1]) + nz * (mR[2] - mL[2]) - averagedSlope;
+  const double fluxThirdDifference = nx * (mR[0] - mL[0]) + ny * (mR[1] - mL[1]) + nz * (mR[2] - mL[2]) - averagedSlope;
   return -momentumDissipation_m_s * fluxThirdDifference;  // Pa
 }
 

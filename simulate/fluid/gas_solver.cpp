@@ -10,7 +10,7 @@ namespace fbmr::fluid {
 namespace {
 
 OutletSettings outletSettings(const GasConfig& config, const CylindricalGrid& grid) {
-  return {config.outlet, config.outletPressure_pa, config.outletRelaxation, config.gas.isothermalSoundSpeed_m_s(),
+  return {config.outlet,       config.outletPressure_pa, config.outletRelaxation, config.gas.isothermalSoundSpeed_m_s(),
           config.gravity_m_s2, grid.height_m()};
 }
 
@@ -58,8 +58,8 @@ GasSolver::GasSolver(const CylindricalGrid& grid, GasConfig config)
     const double invA = 1.0 / f.areaMagnitude_m2;
     const Vec3d &S = f.area_m2, &d = f.leftToRight_m;
     if (S.z == 0.0 && d.z == 0.0)
-      planeFaces_.push_back({f.left, f.right, k, S.x, S.y, f.areaMagnitude_m2, d.x, d.y, f.distance_m, S.x * invA,
-                             S.y * invA});
+      planeFaces_.push_back(
+          {f.left, f.right, k, S.x, S.y, f.areaMagnitude_m2, d.x, d.y, f.distance_m, S.x * invA, S.y * invA});
     else if (S.x == 0.0 && S.y == 0.0 && d.x == 0.0 && d.y == 0.0)
       axialFaces_.push_back({f.left, f.right, k, S.z, f.areaMagnitude_m2, d.z, f.distance_m, S.z * invA});
     else
@@ -218,7 +218,8 @@ void GasSolver::step(const CellForce& particles) {
   diag_.massBalanceError = (massNow - state_.initialMass_kg - state_.integratedInflow_kg) / state_.initialMass_kg;
   if (!std::isfinite(massNow))
     throw InstabilityError("gas step " + std::to_string(state_.steps) + ": the gas state is not finite (its mass is " +
-                           std::to_string(massNow) + " kg): the gas solver blew up; use a smaller gas step "
+                           std::to_string(massNow) +
+                           " kg): the gas solver blew up; use a smaller gas step "
                            "(fluid.steps_per_particle_step, integration.time_step_s)");
 }
 
@@ -228,7 +229,8 @@ void GasSolver::advance() {
   auto& rates = state_.rates;
   std::array<double*, GasState::c_fields> y{state_.alpha.data(), state_.mx.data(), state_.my.data(), state_.mz.data()};
   std::array<const double*, GasState::c_fields> f0, f1, f2;
-  for (int q = 0; q < GasState::c_fields; ++q) f0[q] = rates[0][q].data(), f1[q] = rates[1][q].data(), f2[q] = rates[2][q].data();
+  for (int q = 0; q < GasState::c_fields; ++q)
+    f0[q] = rates[0][q].data(), f1[q] = rates[1][q].data(), f2[q] = rates[2][q].data();
   const std::size_t n = state_.cellCount();
 #pragma omp parallel for schedule(static) if (n >= c_minParallelCells)
   for (std::size_t c = 0; c < n; ++c)
@@ -243,9 +245,7 @@ void GasSolver::advance() {
   state_.historyDepth = std::min(state_.historyDepth + 1, 2);
 }
 
-OutletCells GasSolver::outletCells() const noexcept {
-  return {p_, ux_, uy_, uz_, state_.alpha, state_.eps};
-}
+OutletCells GasSolver::outletCells() const noexcept { return {p_, ux_, uy_, uz_, state_.alpha, state_.eps}; }
 
 void GasSolver::save(hid_t group) const {
   state_.save(group);

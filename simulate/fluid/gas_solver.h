@@ -58,15 +58,15 @@ namespace fbmr::fluid {
 
 struct GasConfig {
   GasProperties gas;
-  double gravity_m_s2 = 9.81;             // along -z; 0 without [gravity]
-  double timeStep_s = 1.25e-6;            // the gas step
+  double gravity_m_s2 = 9.81;                 // along -z; 0 without [gravity]
+  double timeStep_s = 1.25e-6;                // the gas step
   std::vector<double> inletInterstitial_m_s;  // per annulus, axial (docs/physics.md 8.2)
   double inletVoidage = 0.4;
   OutletKind outlet = OutletKind::characteristic;
-  double outletPressure_pa = 1e5;         // p_infinity
-  double outletRelaxation = 0.25;         // sigma of docs/physics.md 8.1
-  double pressureDissipation = 0.1;       // xi of the mass-flux pressure dissipation (see above)
-  double momentumDissipation = 0.05;      // xi_m of the momentum-flux dissipation (see above)
+  double outletPressure_pa = 1e5;     // p_infinity
+  double outletRelaxation = 0.25;     // sigma of docs/physics.md 8.1
+  double pressureDissipation = 0.1;   // xi of the mass-flux pressure dissipation (see above)
+  double momentumDissipation = 0.05;  // xi_m of the momentum-flux dissipation (see above)
 
   // fluid.* keys (inlet velocities by annulus: inner annuli r < R - dr get fluid.inlet_velocity_inner_m_s,
   // the outer annulus fluid.inlet_velocity_outer_m_s, both scaled by fluid.superficial_velocity_m_s /
@@ -78,12 +78,12 @@ struct GasConfig {
 struct GasDiagnostics {
   double inletMassFlow_kg_s = 0.0, outletMassFlow_kg_s = 0.0;
   double gasMass_kg = 0.0;
-  double massBalanceError = 0.0;       // (M - M_0 - integrated net inflow) / M_0
-  double bottomPressure_pa = 0.0;      // area-mean pressure at the distributor face
-  double topPressure_pa = 0.0;         // area-mean pressure at the outlet face
-  double maxSpeed_m_s = 0.0;           // largest |u| in a cell
-  std::size_t fastestCell = 0;         // the (first) cell with that |u|
-  double maxAcousticCourant = 0.0;     // (|u| + c_T) dt / d_min
+  double massBalanceError = 0.0;    // (M - M_0 - integrated net inflow) / M_0
+  double bottomPressure_pa = 0.0;   // area-mean pressure at the distributor face
+  double topPressure_pa = 0.0;      // area-mean pressure at the outlet face
+  double maxSpeed_m_s = 0.0;        // largest |u| in a cell
+  std::size_t fastestCell = 0;      // the (first) cell with that |u|
+  double maxAcousticCourant = 0.0;  // (|u| + c_T) dt / d_min
 };
 
 // The particles' force on the gas of each cell (N, sum_i w_ic F_d,i; the gas receives minus it,
@@ -200,12 +200,18 @@ class GasSolver {
     bool inPlane;
   };
   static FaceGeometry geometry(const PlaneFace& f) noexcept {
-    return {f.left, f.right, f.face, {f.areaX_m2, f.areaY_m2, 0.0}, f.area_m2, {f.toRightX_m, f.toRightY_m, 0.0},
-            f.distance_m, {f.normalX, f.normalY, 0.0}, true};
+    return {f.left,       f.right,
+            f.face,       {f.areaX_m2, f.areaY_m2, 0.0},
+            f.area_m2,    {f.toRightX_m, f.toRightY_m, 0.0},
+            f.distance_m, {f.normalX, f.normalY, 0.0},
+            true};
   }
   static FaceGeometry geometry(const AxialFace& f) noexcept {
-    return {f.left, f.right, f.face, {0.0, 0.0, f.areaZ_m2}, f.area_m2, {0.0, 0.0, f.toRightZ_m},
-            f.distance_m, {0.0, 0.0, f.normalZ}, false};
+    return {f.left,       f.right,
+            f.face,       {0.0, 0.0, f.areaZ_m2},
+            f.area_m2,    {0.0, 0.0, f.toRightZ_m},
+            f.distance_m, {0.0, 0.0, f.normalZ},
+            false};
   }
   std::vector<PlaneFace> planeFaces_;
   std::vector<AxialFace> axialFaces_;
@@ -216,15 +222,15 @@ class GasSolver {
   void updatePrimitives();
   // The right-hand side of the current state into state_.rates[0] and the outlet's, as passes:
   void computeRhs(const CellForce& particles);
-  void interiorFluxPass();      // each face's fluxes, then each cell's sum over its faces
-  void topLayerPass();          // the top layer's in-plane sums (the outlet's transverse terms)
-  double inletPass();           // kg/s in
-  double outletPass();          // kg/s out
+  void interiorFluxPass();                      // each face's fluxes, then each cell's sum over its faces
+  void topLayerPass();                          // the top layer's in-plane sums (the outlet's transverse terms)
+  double inletPass();                           // kg/s in
+  double outletPass();                          // kg/s out
   void sourcePass(const CellForce& particles);  // grad p, particles, gravity; per unit volume
   // Whether p, u and grad p (updatePrimitives) belong to the current state and voidage: the
   // coupling's updateFields and the step that follows it would otherwise compute them twice.
   bool primitivesCurrent_ = false;
-  void reconstructVelocity();     // recU*_ from the face mass fluxes
+  void reconstructVelocity();  // recU*_ from the face mass fluxes
   // kg/s, left -> right; L and R are the two cells' rows of cellPack_.
   double interiorMassFlux(const FaceGeometry& f, const double* L, const double* R) const noexcept;
   // Superficial mass flux rho_c eps_in u_in through a distributor face (kg m^-2 s^-1, docs/physics.md 8.2).
@@ -242,10 +248,10 @@ class GasSolver {
   // passes: the faces' values (face*_), then each cell's sum over its faces in face order, the
   // same order (and so the same bits) as one serial loop over the faces.
   std::vector<std::uint32_t> cellFaceOffset_, cellFace_;
-  std::vector<double> cellSign_;  // per entry: +1 if the cell is the face's left cell, -1 if its right
-                                 // (a multiply, not a branch: x + (-1) y is x - y exactly)
-  std::vector<std::uint32_t> cellNeighbour_;  // per entry: the cell on the face's other side
-  LeastSquaresStencils stencils_;  // per entry: gradient and face-flux coefficients
+  std::vector<double> cellSign_;                // per entry: +1 if the cell is the face's left cell, -1 if its right
+                                                // (a multiply, not a branch: x + (-1) y is x - y exactly)
+  std::vector<std::uint32_t> cellNeighbour_;    // per entry: the cell on the face's other side
+  LeastSquaresStencils stencils_;               // per entry: gradient and face-flux coefficients
   std::vector<std::uint32_t> topInPlaneFaces_;  // interior faces with both cells in the top layer
   // Per interior face, c_faceValues interleaved values (the flux loop's mass and momentum fluxes;
   // the reconstruction's mass flux): one 32-byte row per face in the per-cell sums, not four arrays.
@@ -262,8 +268,8 @@ class GasSolver {
   // What the face loops read of each cell, one row per cell (three cache lines for the two cells
   // of a face instead of one per field and cell): m, eps, p, u, grad p at the c_pack* offsets, and
   // the least-squares gradient of m, G_ab = dm_a / dx_b at c_packGradM + 3 a + b.
-  static constexpr std::size_t c_packM = 0, c_packEps = 3, c_packP = 4, c_packU = 5, c_packGradP = 8,
-                               c_packGradM = 12, c_packStride = 24;
+  static constexpr std::size_t c_packM = 0, c_packEps = 3, c_packP = 4, c_packU = 5, c_packGradP = 8, c_packGradM = 12,
+                               c_packStride = 24;
   std::vector<double> cellPack_;
   std::vector<double> recUx_, recUy_, recUz_;
   OutletBoundary outlet_;

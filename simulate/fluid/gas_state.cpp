@@ -52,7 +52,8 @@ void GasState::restore(hid_t g, const std::string& file) {
     h5::readRows3(g, c_rateNames[h - 1][1], n, file, r[1], r[2], r[3]);
   }
   const std::int64_t depth = h5::readIntAttribute(g, "history_depth", file);
-  if (depth < 0 || depth > 2) throw IoError(file + ": gas history_depth = " + std::to_string(depth) + " is not in 0..2");
+  if (depth < 0 || depth > 2)
+    throw IoError(file + ": gas history_depth = " + std::to_string(depth) + " is not in 0..2");
   historyDepth = static_cast<int>(depth);
   steps = static_cast<std::uint64_t>(h5::readIntAttribute(g, "steps", file));
   for (int k = 0; k < 3; ++k) netInflowHistory_kg_s[k] = h5::readDoubleAttribute(g, c_netInflowNames[k], file);

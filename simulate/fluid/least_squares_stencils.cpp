@@ -37,7 +37,9 @@ LeastSquaresStencils buildLeastSquaresStencils(const GasFaces& faces, std::span<
       boundaryFlux[f.cell] += f.areaMagnitude_m2 * normal * normal.transpose();
     }
   // The outlet face's offset from its cell's centroid (weight A / d^2, as the interior neighbours).
-  auto outletOffset = [&](const BoundaryFace& f) { return Eigen::Vector3d(toEigen(f.centroid_m) - toEigen(centroid[f.cell])); };
+  auto outletOffset = [&](const BoundaryFace& f) {
+    return Eigen::Vector3d(toEigen(f.centroid_m) - toEigen(centroid[f.cell]));
+  };
   for (const BoundaryFace& f : faces.top()) {
     const Eigen::Vector3d d = outletOffset(f);
     boundaryGradient[f.cell] += (f.areaMagnitude_m2 / d.squaredNorm()) * d * d.transpose();
@@ -48,7 +50,8 @@ LeastSquaresStencils buildLeastSquaresStencils(const GasFaces& faces, std::span<
     for (std::uint32_t e = cellFaceOffset[c]; e < cellFaceOffset[c + 1]; ++e) {
       const InteriorFace& f = interior[cellFace[e]];
       const double sign = f.left == c ? 1.0 : -1.0;
-      const Eigen::Vector3d d = sign * toEigen(f.leftToRight_m), normal = sign * toEigen(f.area_m2) / f.areaMagnitude_m2;
+      const Eigen::Vector3d d = sign * toEigen(f.leftToRight_m),
+                            normal = sign * toEigen(f.area_m2) / f.areaMagnitude_m2;
       gradientMatrix += (f.areaMagnitude_m2 / d.squaredNorm()) * d * d.transpose();
       fluxMatrix += f.areaMagnitude_m2 * normal * normal.transpose();
     }
@@ -57,14 +60,16 @@ LeastSquaresStencils buildLeastSquaresStencils(const GasFaces& faces, std::span<
     for (std::uint32_t e = cellFaceOffset[c]; e < cellFaceOffset[c + 1]; ++e) {
       const InteriorFace& f = interior[cellFace[e]];
       const double sign = f.left == c ? 1.0 : -1.0;
-      const Eigen::Vector3d d = sign * toEigen(f.leftToRight_m), normal = sign * toEigen(f.area_m2) / f.areaMagnitude_m2;
+      const Eigen::Vector3d d = sign * toEigen(f.leftToRight_m),
+                            normal = sign * toEigen(f.area_m2) / f.areaMagnitude_m2;
       out.gradient[e] = fromEigen(gradientInverse[c] * ((f.areaMagnitude_m2 / d.squaredNorm()) * d));
       out.flux[e] = fromEigen(fluxInverse[c] * normal);
     }
   }
   auto boundaryCoefficients = [&](const std::vector<BoundaryFace>& list) {
     std::vector<Vec3d> coefficients;
-    for (const BoundaryFace& f : list) coefficients.push_back(fromEigen(fluxInverse[f.cell] * (toEigen(f.area_m2) / f.areaMagnitude_m2)));
+    for (const BoundaryFace& f : list)
+      coefficients.push_back(fromEigen(fluxInverse[f.cell] * (toEigen(f.area_m2) / f.areaMagnitude_m2)));
     return coefficients;
   };
   out.bottomFlux = boundaryCoefficients(faces.bottom());

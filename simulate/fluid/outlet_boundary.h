@@ -34,8 +34,8 @@ enum class OutletKind {
 // The outlet's settings (from GasConfig).
 struct OutletSettings {
   OutletKind kind = OutletKind::characteristic;
-  double pressure_pa = 1e5;   // p_infinity
-  double relaxation = 0.25;   // sigma
+  double pressure_pa = 1e5;  // p_infinity
+  double relaxation = 0.25;  // sigma
   double soundSpeed_m_s = 0.0, gravity_m_s2 = 9.81, height_m = 0.0;
 };
 
@@ -84,7 +84,7 @@ class OutletBoundary {
 
  private:
   static constexpr int c_fields = 4;  // rho_b, u_x,b, u_y,b, w_b
-  std::vector<BoundaryFace> top_;  // the top faces (GasFaces::top)
+  std::vector<BoundaryFace> top_;     // the top faces (GasFaces::top)
   std::size_t cellsPerLayer_;
   OutletSettings settings_;
   double c2_;

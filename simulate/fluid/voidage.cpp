@@ -60,8 +60,13 @@ double roughTurn(double x_m, double y_m) noexcept {
 // distances to the sectors' bounding half-planes, stretched near the axis.
 class SectorSplit {
  public:
-  SectorSplit(std::span<const SectorPlane> planes, double x_m, double y_m, double rc, double radius, double invRadius) noexcept
-      : planes_(planes), n_(static_cast<int>(planes.size())), x_(x_m), y_(y_m), invRadius_(invRadius),
+  SectorSplit(std::span<const SectorPlane> planes, double x_m, double y_m, double rc, double radius,
+              double invRadius) noexcept
+      : planes_(planes),
+        n_(static_cast<int>(planes.size())),
+        x_(x_m),
+        y_(y_m),
+        invRadius_(invRadius),
         stretch_(rc < radius ? (radius - rc) / (rc * rc * rc) : 0.0) {
     // The sector holding the centre: the j with u_j <= 0 < u_{j+1} (u below), from a rough angle.
     int j = std::min(static_cast<int>(roughTurn(x_m, y_m) * n_), n_ - 1);
@@ -300,11 +305,13 @@ void VoidageField::update(const ParticleSpheres& spheres) {
 #pragma omp parallel for schedule(static, 1) num_threads(threads)
   for (int t = 0; t < threads; ++t) {
     const std::size_t begin = n * t / threads;
-    std::copy(chunkEntries_[t].begin(), chunkEntries_[t].end(), entries_.begin() + static_cast<std::ptrdiff_t>(offsets_[begin]));
+    std::copy(chunkEntries_[t].begin(), chunkEntries_[t].end(),
+              entries_.begin() + static_cast<std::ptrdiff_t>(offsets_[begin]));
   }
   // Solid volume per cell, the same bits for any thread count.
-  spreadInBlocks<1>(*this, solid_.size(), [&](std::size_t p) { return std::array<double, 1>{particleVolume_[p]}; },
-                    {solid_.data()}, solidScratch_);
+  spreadInBlocks<1>(
+      *this, solid_.size(), [&](std::size_t p) { return std::array<double, 1>{particleVolume_[p]}; }, {solid_.data()},
+      solidScratch_);
 }
 
 std::vector<double> VoidageField::voidages() const {

@@ -100,9 +100,9 @@ struct SpreadScratch {
 
 struct VoidageStats {
   double minVoidage = 1.0, meanVoidage = 1.0, maxVoidage = 1.0;  // over all cells
-  std::size_t cellsBelowMinimum = 0;   // cells with eps below the threshold given to stats()
-  std::size_t particlesOutsideGrid = 0;  // particles with volume beyond the wall, plate or top
-  double volumeOutsideGrid_m3 = 0.0;     // that volume, assigned to the boundary cells
+  std::size_t cellsBelowMinimum = 0;                             // cells with eps below the threshold given to stats()
+  std::size_t particlesOutsideGrid = 0;                          // particles with volume beyond the wall, plate or top
+  double volumeOutsideGrid_m3 = 0.0;                             // that volume, assigned to the boundary cells
 };
 
 class VoidageField {
@@ -124,7 +124,8 @@ class VoidageField {
   // The volume of particle p as of the last update (m^3).
   double particleVolume_m3(std::size_t particle) const noexcept { return particleVolume_[particle]; }
   std::span<const CellWeight> weights(std::size_t particle) const noexcept {
-    return std::span<const CellWeight>(entries_).subspan(offsets_[particle], offsets_[particle + 1] - offsets_[particle]);
+    return std::span<const CellWeight>(entries_).subspan(offsets_[particle],
+                                                         offsets_[particle + 1] - offsets_[particle]);
   }
   // Every particle's weights, particle after particle, and where particle p's begin (p <= count):
   // for loops over the weights of a range of particles without a loop per particle (whose varying
@@ -151,11 +152,11 @@ class VoidageField {
   std::vector<std::size_t> offsets_;
   std::vector<CellWeight> entries_;
   std::vector<double> solid_;
-  SpreadScratch solidScratch_;           // the solid volume's spread (weight_spread.h)
-  std::vector<double> outsideFraction_;  // per particle
+  SpreadScratch solidScratch_;                         // the solid volume's spread (weight_spread.h)
+  std::vector<double> outsideFraction_;                // per particle
   std::vector<std::vector<CellWeight>> chunkEntries_;  // per thread, reused across updates
   std::vector<std::size_t> counts_;
-  std::vector<double> particleVolume_;   // per particle
+  std::vector<double> particleVolume_;  // per particle
   // Per particle row (analytic method): where its sphere last lay wholly inside one cell and the
   // domain, and how far its centre may move from there (squared) with the weights unchanged. A
   // cache that checks itself: it is used only for a sphere of the same radius within that distance,

@@ -27,7 +27,8 @@ CylindricalGrid makeFineGrid(const CylindricalGrid& fluid, double width_m, doubl
   const std::string radialKey = "fluid.voidage_grid_radial_m = " + formatNumber(width_m) + " m";
   const std::string axialKey = "fluid.voidage_grid_axial_m = " + formatNumber(height_m) + " m";
   if (!(width_m > 0.0) || !std::isfinite(width_m)) throw InputError(prefixed(origin, radialKey + ": must be positive"));
-  if (!(height_m > 0.0) || !std::isfinite(height_m)) throw InputError(prefixed(origin, axialKey + ": must be positive"));
+  if (!(height_m > 0.0) || !std::isfinite(height_m))
+    throw InputError(prefixed(origin, axialKey + ": must be positive"));
   const double ratio = fluid.radius_m() / width_m;
   const double annuli = std::round(ratio);
   if (annuli < 1.0 || std::fabs(ratio - annuli) > c_integerTolerance)
@@ -37,8 +38,9 @@ CylindricalGrid makeFineGrid(const CylindricalGrid& fluid, double width_m, doubl
   const double layers = std::max(1.0, std::ceil(fluid.height_m() / height_m - c_integerTolerance));
   const double cells = 4.0 * annuli * annuli * layers;
   if (cells > static_cast<double>(c_maxVoidageGridCells))
-    throw InputError(prefixed(origin, radialKey + " and " + axialKey + " give a voidage grid of " + formatNumber(cells) +
-                                          " cells, more than the " + std::to_string(c_maxVoidageGridCells) + " allowed"));
+    throw InputError(prefixed(origin, radialKey + " and " + axialKey + " give a voidage grid of " +
+                                          formatNumber(cells) + " cells, more than the " +
+                                          std::to_string(c_maxVoidageGridCells) + " allowed"));
   return CylindricalGrid(static_cast<int>(annuli), fluid.radius_m() / annuli, static_cast<int>(layers), height_m);
 }
 
@@ -84,7 +86,8 @@ VoidageGrid::VoidageGrid(const CylindricalGrid& fluidGrid, double radialWidth_m,
 }
 
 void VoidageGrid::buildTable(const CylindricalGrid& fluid) {
-  std::vector<double> rPlanes = finePlanes(fine_.annuli(), fine_.annulusWidth_m(), fluid.annuli(), fluid.annulusWidth_m());
+  std::vector<double> rPlanes =
+      finePlanes(fine_.annuli(), fine_.annulusWidth_m(), fluid.annuli(), fluid.annulusWidth_m());
   rPlanes.back() = fluid.radius_m();  // the same wall
   const std::vector<double> zPlanes =
       finePlanes(fine_.layers(), fine_.layerHeight_m(), fluid.layers(), fluid.layerHeight_m());
@@ -141,7 +144,8 @@ double VoidageGrid::fluidCellWeights(double x_m, double y_m, double z_m, double 
     for (const FineCellOverlap& o : overlaps(f.cell)) {
       const double w = f.weight * o.fraction;
       if (!(w > 0.0)) continue;
-      const auto same = std::find_if(out.begin(), out.end(), [&](const CellWeight& e) { return e.cell == o.fluidCell; });
+      const auto same =
+          std::find_if(out.begin(), out.end(), [&](const CellWeight& e) { return e.cell == o.fluidCell; });
       if (same == out.end())
         out.push_back({o.fluidCell, 0, w});
       else

@@ -106,7 +106,7 @@ class VoidageGrid {
   double fluidRadius_m_, fluidHeight_m_;
   std::vector<std::size_t> rowBegin_;  // fine cell -> first entry in table_ (size fine cells + 1)
   std::vector<FineCellOverlap> table_;
-  std::vector<double> inDomain_m3_;    // per fine cell
+  std::vector<double> inDomain_m3_;  // per fine cell
 };
 
 }  // namespace fbmr::fluid

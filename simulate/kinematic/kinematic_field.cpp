@@ -24,9 +24,9 @@ void checkDisplacementResolved(const Scene& scene, const KinematicConfig& c) {
   const double resolvable_m = 1e-3 * c.diameter_m * 0x1p53;
   if (!(largest_m <= resolvable_m))
     throw InputError(scene.where("motion.velocity_m_s") + " = " + formatNumber(c.velocity_m_s) +
-                     ": moves a particle up to " + formatNumber(largest_m) + " m over run.duration_s = " +
-                     formatNumber(duration_s) + " s, beyond the " + formatNumber(resolvable_m) +
-                     " m over which positions keep a thousandth of particles.diameter_m");
+                     ": moves a particle up to " + formatNumber(largest_m) +
+                     " m over run.duration_s = " + formatNumber(duration_s) + " s, beyond the " +
+                     formatNumber(resolvable_m) + " m over which positions keep a thousandth of particles.diameter_m");
 }
 
 }  // namespace
@@ -55,27 +55,38 @@ KinematicConfig KinematicConfig::fromScene(const Scene& scene) {
 
 double kinematicVelocity(KinematicFieldKind field, double V, double r, double R, double t, double T) noexcept {
   switch (field) {
-    case KinematicFieldKind::plug: return V;
-    case KinematicFieldKind::gulfStream: return V * (1.0 - 2.0 * r * r / (R * R));
-    case KinematicFieldKind::rest: return 0.0;
-    case KinematicFieldKind::pulsed: return V * std::sin(2.0 * c_pi * t / T);
+    case KinematicFieldKind::plug:
+      return V;
+    case KinematicFieldKind::gulfStream:
+      return V * (1.0 - 2.0 * r * r / (R * R));
+    case KinematicFieldKind::rest:
+      return 0.0;
+    case KinematicFieldKind::pulsed:
+      return V * std::sin(2.0 * c_pi * t / T);
   }
   return 0.0;
 }
 
 double kinematicDisplacement(KinematicFieldKind field, double V, double r, double R, double t, double T) noexcept {
   switch (field) {
-    case KinematicFieldKind::plug: return V * t;
-    case KinematicFieldKind::gulfStream: return V * (1.0 - 2.0 * r * r / (R * R)) * t;
-    case KinematicFieldKind::rest: return 0.0;
-    case KinematicFieldKind::pulsed: return V * T / (2.0 * c_pi) * (1.0 - std::cos(2.0 * c_pi * t / T));
+    case KinematicFieldKind::plug:
+      return V * t;
+    case KinematicFieldKind::gulfStream:
+      return V * (1.0 - 2.0 * r * r / (R * R)) * t;
+    case KinematicFieldKind::rest:
+      return 0.0;
+    case KinematicFieldKind::pulsed:
+      return V * T / (2.0 * c_pi) * (1.0 - std::cos(2.0 * c_pi * t / T));
   }
   return 0.0;
 }
 
-
 KinematicMotion::KinematicMotion(const KinematicConfig& c)
-    : config_(c), x0_(c.count), y0_(c.count), z0_(c.count), r_(c.count),
+    : config_(c),
+      x0_(c.count),
+      y0_(c.count),
+      z0_(c.count),
+      r_(c.count),
       radius_(particleRadii(c.count, c.diameter_m, c.diameterSpread, c.seed)) {
   for (std::size_t i = 0; i < c.count; ++i) {
     // Uniform over the disk the centre can reach (r <= R - radius), uniform in z.
@@ -95,7 +106,8 @@ void KinematicMotion::evaluate(double t, std::span<double> position, std::span<d
   const std::size_t n = count();
 #pragma omp parallel for schedule(static)
   for (std::size_t i = 0; i < n; ++i) {
-    double z = std::fmod(z0_[i] + kinematicDisplacement(c.field, c.velocity_m_s, r_[i], c.bedRadius_m, t, c.period_s), H);
+    double z =
+        std::fmod(z0_[i] + kinematicDisplacement(c.field, c.velocity_m_s, r_[i], c.bedRadius_m, t, c.period_s), H);
     if (z < 0.0) z += H;
     if (z >= H) z -= H;  // -tiny + H rounds to H
     position[3 * i] = x0_[i];

@@ -32,8 +32,9 @@ MrWindowLayout mrLayout(const Scene& scene, double settle_s) {
   const StudyMember member = StudyMember::fromScene(scene);
   const ScheduleShare share = shareOf(scheduled, member);
   if (share.count == 0)
-    throw InputError(scene.where("study.members") + " = " + std::to_string(member.members) + ": more members than the " +
-                     std::to_string(scheduled) + " excitations (mr.averages x map.nz) to share");
+    throw InputError(scene.where("study.members") + " = " + std::to_string(member.members) +
+                     ": more members than the " + std::to_string(scheduled) +
+                     " excitations (mr.averages x map.nz) to share");
   m.firstWindow = static_cast<std::uint32_t>(share.first);
   m.windows = static_cast<std::uint32_t>(share.count);
   m.firstExcitation_s = settle_s;
@@ -50,7 +51,8 @@ OutputSchedule OutputSchedule::fromScene(const Scene& scene) {
   const bool stopAfterMr = scene.getBool("run.stop_after_mr");
   if (stopAfterMr) {
     if (!s.mr_)
-      throw InputError(scene.where("run.stop_after_mr") + " = true: the scene has no [mr] table, so no excitation to stop after");
+      throw InputError(scene.where("run.stop_after_mr") +
+                       " = true: the scene has no [mr] table, so no excitation to stop after");
     duration = s.mr_->end_s();
   }
   if (s.settle_s_ > duration)
@@ -61,13 +63,14 @@ OutputSchedule OutputSchedule::fromScene(const Scene& scene) {
   // A small tolerance so that duration = settle + k * interval includes frame k.
   const double frames = std::floor((duration - s.settle_s_) / s.frameInterval_s_ + 1e-9) + 1;
   if (!(frames <= 1e15))
-    throw InputError(scene.where("output.frames.interval_s") + " = " + formatNumber(s.frameInterval_s_) +
-                     ": gives " + formatNumber(frames) + " frames over the run, more than can be counted");
+    throw InputError(scene.where("output.frames.interval_s") + " = " + formatNumber(s.frameInterval_s_) + ": gives " +
+                     formatNumber(frames) + " frames over the run, more than can be counted");
   s.frames_ = static_cast<std::uint64_t>(frames);
   if (s.mr_ && !stopAfterMr && s.mr_->end_s() > duration * (1 + 1e-12))
     throw InputError(scene.where("run.duration_s") + " = " + formatNumber(duration) + ": too short for " +
                      std::to_string(s.mr_->windows) + " excitations (windows " + std::to_string(s.mr_->firstWindow) +
-                     " to " + std::to_string(s.mr_->endWindow() - 1) + " of mr.averages x map.nz); needs at least " + formatNumber(s.mr_->end_s()) + " s (or run.stop_after_mr = true)");
+                     " to " + std::to_string(s.mr_->endWindow() - 1) + " of mr.averages x map.nz); needs at least " +
+                     formatNumber(s.mr_->end_s()) + " s (or run.stop_after_mr = true)");
   if (s.mr_) s.nextWindow_ = s.mr_->firstWindow;
   return s;
 }

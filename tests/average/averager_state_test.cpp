@@ -85,7 +85,8 @@ TEST(AveragerState, RefusesAnotherSceneOrOtherMethods) {
   Averager otherSlice(grid, SliceConfig::fromScene(other), c_all);
   fbmr::testing::expectContains(
       fbmr::testing::messageOf<IoError>([&] { loadAveragerState(dir.file("state.h5"), other, otherSlice); }),
-      {"state.h5: saved for another scene (slice.tophat_halfwidth_m is 'tophat_halfwidth_m = 0.0025' there, 'tophat_halfwidth_m = 0.003' here)"});
+      {"state.h5: saved for another scene (slice.tophat_halfwidth_m is 'tophat_halfwidth_m = 0.0025' there, "
+       "'tophat_halfwidth_m = 0.003' here)"});
   Averager fewer(grid, SliceConfig::fromScene(scene), {AveragingMethod::frame1});
   fbmr::testing::expectContains(
       fbmr::testing::messageOf<IoError>([&] { loadAveragerState(dir.file("state.h5"), scene, fewer); }),

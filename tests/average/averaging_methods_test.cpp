@@ -11,9 +11,9 @@
 #include <string>
 #include <vector>
 
-#include "common/slice_weights.h"
 #include "common/errors.h"
 #include "common/rng.h"
+#include "common/slice_weights.h"
 
 namespace fbmr {
 namespace {
@@ -90,8 +90,7 @@ TEST(Averager, OneParticleInOneVoxel) {
   EXPECT_EQ(byName(maps, "frame2").weight[p], 1.0);
   EXPECT_EQ(byName(maps, "particle_tophat").weight[p], 1.0);
   EXPECT_NEAR(byName(maps, "particle_gaussian").weight[p], gaussian(y), 1e-15);
-  EXPECT_NEAR(byName(maps, "particle_volume_gaussian").weight[p], gaussian(y) * volume(r),
-              1e-15 * volume(r));
+  EXPECT_NEAR(byName(maps, "particle_volume_gaussian").weight[p], gaussian(y) * volume(r), 1e-15 * volume(r));
   EXPECT_EQ(byName(maps, "particle_volume_gaussian").weightUnits, "m^3");
 }
 
@@ -113,7 +112,8 @@ TEST(Averager, EmptyVoxelsAreNanWithWeightZero) {
 
 TEST(Averager, ParticleOnTheTophatEdge) {
   // |y| = 2.5 mm: out of the top-hat slice (eq 3 is strict) but weighted ~0.1 by the Gaussian.
-  const auto maps = average({Frame({{cx(20), 2.5e-3, cz(5), -0.2, 6e-4}}), Frame({{cx(20), -2.5e-3, cz(5), -0.2, 6e-4}})});
+  const auto maps =
+      average({Frame({{cx(20), 2.5e-3, cz(5), -0.2, 6e-4}}), Frame({{cx(20), -2.5e-3, cz(5), -0.2, 6e-4}})});
   const std::size_t p = at(20, 5);
   for (const char* name : {"frame1", "frame2", "particle_tophat"}) {
     SCOPED_TRACE(name);
@@ -178,11 +178,11 @@ TEST(Averager, ParticleVersusFrameBasedAsInSection32) {
 
 TEST(Averager, ParticlesOutsideTheGridAreCounted) {
   const double nan = std::nan("");
-  const Frame f({{0.05, 0.0, 0.01, 1.0, 6e-4},     // beyond the right edge
-                 {0.0, 0.0, -0.001, 1.0, 6e-4},    // below the distributor
-                 {0.0, 0.0, 0.1, 1.0, 6e-4},       // above the top
-                 {nan, 0.0, 0.01, 1.0, 6e-4},      // not a position
-                 {cx(32), 0.0, cz(0), 0.5, 6e-4}}); // inside
+  const Frame f({{0.05, 0.0, 0.01, 1.0, 6e-4},       // beyond the right edge
+                 {0.0, 0.0, -0.001, 1.0, 6e-4},      // below the distributor
+                 {0.0, 0.0, 0.1, 1.0, 6e-4},         // above the top
+                 {nan, 0.0, 0.01, 1.0, 6e-4},        // not a position
+                 {cx(32), 0.0, cz(0), 0.5, 6e-4}});  // inside
   Averager a(MapGrid{}, SliceConfig{}, c_all);
   a.addFrame(f.data());
   EXPECT_EQ(a.outsideGrid(), 4u);
@@ -288,8 +288,12 @@ TEST(AveragingMethods, EachRegistryRowIsItsComposition) {
     for (std::size_t p = 0; p < pixels; ++p) {
       double expected = std::numeric_limits<double>::quiet_NaN();
       switch (spec.normalisation) {
-        case Normalisation::particleSum: if (wSum[p] > 0.0) expected = wvSum[p] / wSum[p]; break;
-        case Normalisation::voxelMeanOverOccupied: if (occupied[p] > 0.0) expected = meanSum[p] / occupied[p]; break;
+        case Normalisation::particleSum:
+          if (wSum[p] > 0.0) expected = wvSum[p] / wSum[p];
+          break;
+        case Normalisation::voxelMeanOverOccupied:
+          if (occupied[p] > 0.0) expected = meanSum[p] / occupied[p];
+          break;
         case Normalisation::voxelMeanOverAllFrames:
           if (occupied[p] > 0.0) expected = meanSum[p] / static_cast<double>(frames.size());
           break;

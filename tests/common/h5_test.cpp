@@ -3,8 +3,8 @@
 
 #include <gtest/gtest.h>
 
-#include <filesystem>
 #include <cstdint>
+#include <filesystem>
 #include <fstream>
 #include <vector>
 
@@ -109,8 +109,7 @@ TEST(OpenForReading, TruncatedFile) {
   const auto size = fs::file_size(path);
   fs::resize_file(path, size / 2);
   const std::string e = openError(path);
-  ASSERT_FALSE(e.empty()) << "expected an IoError for a file truncated from " << size << " to " << size / 2
-                          << " bytes";
+  ASSERT_FALSE(e.empty()) << "expected an IoError for a file truncated from " << size << " to " << size / 2 << " bytes";
   EXPECT_EQ(e.rfind(path + ": ", 0), 0u) << "expected the message to start with the file name; actual: " << e;
 }
 
@@ -174,8 +173,8 @@ TEST(ReadDoubles, IntegerDatasetsAreConvertedExactly) {
     h5::OutputFile file(path);
     const hsize_t dims[2] = {2, 3};
     h5::Handle space(H5Screate_simple(2, dims, nullptr));
-    h5::Handle ds(H5Dcreate2(file.root(), "position", H5T_STD_I32LE, space.get(), H5P_DEFAULT, H5P_DEFAULT,
-                             H5P_DEFAULT));
+    h5::Handle ds(
+        H5Dcreate2(file.root(), "position", H5T_STD_I32LE, space.get(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT));
     ASSERT_GE(H5Dwrite(ds.get(), H5T_NATIVE_INT32, H5S_ALL, H5S_ALL, H5P_DEFAULT, values.data()), 0);
     ds = h5::Handle();
     file.commit();

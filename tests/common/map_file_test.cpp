@@ -85,8 +85,7 @@ TEST(MapFile, MissingMethodListsTheMaps) {
   const MapGrid grid;
   writeFile(path, grid, {makeMap("frame1", grid, 0.0), makeMap("frame2", grid, 0.0)});
   const std::string e = readError(path, "mr_type");
-  EXPECT_NE(e.find(path + ": no map 'mr_type' (maps in file: frame1, frame2)"), std::string::npos)
-      << "actual: " << e;
+  EXPECT_NE(e.find(path + ": no map 'mr_type' (maps in file: frame1, frame2)"), std::string::npos) << "actual: " << e;
 }
 
 TEST(MapFile, WrongDatasetShapeIsRejected) {

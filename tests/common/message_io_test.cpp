@@ -1,7 +1,7 @@
 // Unit tests of common/message_io.cpp: OutgoingStream numbering per topic, totals and the end
 // message, seen through a capturing MessageSink; isHdf5Path.
-#include "tests/support/capturing_sink.h"
 #include "common/message_io.h"
+#include "tests/support/capturing_sink.h"
 
 #include <gtest/gtest.h>
 
@@ -50,7 +50,7 @@ TEST(OutgoingStream, NumbersEachTopicFromZeroAndKeepsTotals) {
 
   ASSERT_EQ(a.messages.size(), 9u);
   ASSERT_EQ(b.messages.size(), 9u) << "every sink gets every message";
-  const Topic topics[] = {Topic::frame, Topic::mr, Topic::mr, Topic::frame, Topic::mr,
+  const Topic topics[] = {Topic::frame, Topic::mr, Topic::mr,    Topic::frame, Topic::mr,
                           Topic::mr,    Topic::mr, Topic::frame, Topic::end};
   const std::uint64_t sequences[] = {0, 0, 1, 1, 2, 3, 4, 2, 0};
   for (std::size_t i = 0; i < a.messages.size(); ++i) {

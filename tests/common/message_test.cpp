@@ -1,7 +1,7 @@
 // Unit tests of common/message.cpp: decoding multipart messages (built by hand as
 // Publisher::write lays them out) and the per-topic order checks of StreamChecker.
-#include "tests/support/expect_message.h"
 #include "common/message.h"
+#include "tests/support/expect_message.h"
 
 #include <gtest/gtest.h>
 
@@ -45,9 +45,7 @@ std::vector<Part> encode(const SnapshotView& m) {
   return parts;
 }
 
-std::vector<std::span<const std::byte>> spans(const std::vector<Part>& parts) {
-  return {parts.begin(), parts.end()};
-}
+std::vector<std::span<const std::byte>> spans(const std::vector<Part>& parts) { return {parts.begin(), parts.end()}; }
 
 struct Sample {
   std::vector<double> position{0.001, -0.002, 0.003, 0.004, 0.005, -0.006};
@@ -295,8 +293,7 @@ TEST(StreamChecker, GapNamesTheMissingRange) {
 
 TEST(StreamChecker, GapAtTheStartSuggestsWait) {
   StreamChecker c("ipc://x", {Topic::frame});
-  expectContains(acceptError(c, snapshotOf(Topic::frame, 3)),
-                 {"gap: messages 0..2 never arrived", "--wait N"});
+  expectContains(acceptError(c, snapshotOf(Topic::frame, 3)), {"gap: messages 0..2 never arrived", "--wait N"});
 }
 
 TEST(StreamChecker, SequencesArePerTopic) {
@@ -311,8 +308,7 @@ TEST(StreamChecker, OutOfOrderIsRejected) {
   c.accept(snapshotOf(Topic::frame, 0));
   c.accept(snapshotOf(Topic::frame, 1));
   c.accept(snapshotOf(Topic::frame, 2));
-  expectContains(acceptError(c, snapshotOf(Topic::frame, 1)),
-                 {"frame message #1", "out of order (expected #3)"});
+  expectContains(acceptError(c, snapshotOf(Topic::frame, 1)), {"frame message #1", "out of order (expected #3)"});
 }
 
 TEST(StreamChecker, EndFrameTotalsMismatch) {
@@ -326,8 +322,7 @@ TEST(StreamChecker, EndMrTotalsMismatch) {
   StreamChecker c("ipc://x", {Topic::mr});
   c.accept(mrSample(0, 0, 2));
   c.accept(mrSample(1, 1, 2));
-  expectContains(acceptError(c, endOf(0, 2, 2)),
-                 {"end message reports 2 mr samples in 2 windows, received 2 in 1"});
+  expectContains(acceptError(c, endOf(0, 2, 2)), {"end message reports 2 mr samples in 2 windows, received 2 in 1"});
 }
 
 TEST(StreamChecker, UnsubscribedTopicsAreNotChecked) {

@@ -1,7 +1,7 @@
 // Unit tests of common/scene.cpp and common/scene_schema.cpp: validation against the key registry,
 // --set overrides, defaults, table presence and the effective-scene round trip.
-#include "tests/support/expect_message.h"
 #include "common/scene.h"
+#include "tests/support/expect_message.h"
 
 #include <gtest/gtest.h>
 
@@ -51,11 +51,15 @@ TEST(SceneValidation, UnknownTableNamesIt) {
 TEST(SceneValidation, RetiredSliceKeysNameTheirReplacement) {
   // Each stage had its own name for the one slice; [slice] holds it for both.
   const std::pair<const char*, const char*> renamed[] = {
-      {"[average]\ngaussian_sigma_m = 1e-3\n", "test.toml: average.gaussian_sigma_m was renamed: set slice.gaussian_sigma_m instead"},
-      {"[average]\ntophat_halfwidth_m = 1e-3\n", "test.toml: average.tophat_halfwidth_m was renamed: set slice.tophat_halfwidth_m instead"},
-      {"[average]\nslice_centre_y_m = 0.0\n", "test.toml: average.slice_centre_y_m was renamed: set slice.centre_y_m instead"},
+      {"[average]\ngaussian_sigma_m = 1e-3\n",
+       "test.toml: average.gaussian_sigma_m was renamed: set slice.gaussian_sigma_m instead"},
+      {"[average]\ntophat_halfwidth_m = 1e-3\n",
+       "test.toml: average.tophat_halfwidth_m was renamed: set slice.tophat_halfwidth_m instead"},
+      {"[average]\nslice_centre_y_m = 0.0\n",
+       "test.toml: average.slice_centre_y_m was renamed: set slice.centre_y_m instead"},
       {"[mr]\nslice_sigma_m = 1e-3\n", "test.toml: mr.slice_sigma_m was renamed: set slice.gaussian_sigma_m instead"},
-      {"[mr]\nslice_halfwidth_m = 1e-3\n", "test.toml: mr.slice_halfwidth_m was renamed: set slice.tophat_halfwidth_m instead"},
+      {"[mr]\nslice_halfwidth_m = 1e-3\n",
+       "test.toml: mr.slice_halfwidth_m was renamed: set slice.tophat_halfwidth_m instead"},
       {"[mr]\nslice_centre_y_m = 0.0\n", "test.toml: mr.slice_centre_y_m was renamed: set slice.centre_y_m instead"}};
   for (const auto& [toml, message] : renamed) {
     const std::string e = loadError(toml);
@@ -156,8 +160,8 @@ TEST(SceneDefaults, UndeclaredKeyOrWrongGetterIsALogicError) {
 }
 
 TEST(SceneTables, HasTableForPresentAbsentAndEmptyTables) {
-  Scene s = Scene::fromString("[fluid]\ndrag = \"wen_yu\"\n[gravity]\n[output.frames]\ninterval_s = 0.02\n",
-                              "test.toml");
+  Scene s =
+      Scene::fromString("[fluid]\ndrag = \"wen_yu\"\n[gravity]\n[output.frames]\ninterval_s = 0.02\n", "test.toml");
   EXPECT_TRUE(s.hasTable("fluid"));
   EXPECT_TRUE(s.hasTable("gravity")) << "an empty table is present";
   EXPECT_TRUE(s.hasTable("output.frames"));
@@ -169,10 +173,10 @@ TEST(SceneTables, HasTableForPresentAbsentAndEmptyTables) {
 }
 
 TEST(SceneOverrides, SetOverridesEachType) {
-  Scene s = Scene::fromString("[particles]\ncount = 10\n[run]\nduration_s = 1.0\n", "test.toml",
-                              {"particles.count=500", "run.duration_s=0.2", "mr.t2star=false",
-                               "motion.field=gulf_stream", "output.frames.interval_s=0.02",
-                               "contact.model=\"hertz_tsuji\""});
+  Scene s =
+      Scene::fromString("[particles]\ncount = 10\n[run]\nduration_s = 1.0\n", "test.toml",
+                        {"particles.count=500", "run.duration_s=0.2", "mr.t2star=false", "motion.field=gulf_stream",
+                         "output.frames.interval_s=0.02", "contact.model=\"hertz_tsuji\""});
   EXPECT_EQ(s.getInt("particles.count"), 500);
   EXPECT_EQ(s.getDouble("run.duration_s"), 0.2);
   EXPECT_EQ(s.getBool("mr.t2star"), false);
@@ -214,10 +218,18 @@ void expectSameValues(const Scene& a, const Scene& b) {
         << spec.key;
     if (!a.isSet(spec.key) && !spec.fallback) continue;
     switch (spec.type) {
-      case ValueType::real: EXPECT_EQ(a.getDouble(spec.key), b.getDouble(spec.key)) << spec.key; break;
-      case ValueType::integer: EXPECT_EQ(a.getInt(spec.key), b.getInt(spec.key)) << spec.key; break;
-      case ValueType::boolean: EXPECT_EQ(a.getBool(spec.key), b.getBool(spec.key)) << spec.key; break;
-      case ValueType::text: EXPECT_EQ(a.getString(spec.key), b.getString(spec.key)) << spec.key; break;
+      case ValueType::real:
+        EXPECT_EQ(a.getDouble(spec.key), b.getDouble(spec.key)) << spec.key;
+        break;
+      case ValueType::integer:
+        EXPECT_EQ(a.getInt(spec.key), b.getInt(spec.key)) << spec.key;
+        break;
+      case ValueType::boolean:
+        EXPECT_EQ(a.getBool(spec.key), b.getBool(spec.key)) << spec.key;
+        break;
+      case ValueType::text:
+        EXPECT_EQ(a.getString(spec.key), b.getString(spec.key)) << spec.key;
+        break;
     }
   }
 }
@@ -231,8 +243,8 @@ TEST(SceneEffectiveToml, RoundTripsAndIncludesSetValues) {
       "[gravity]\n"
       "[mr]\naverages = 4\nt2star = false\n";
   Scene a = Scene::fromString(toml, "test.toml",
-                              {"run.duration_s=0.2", "output.frames.interval_s=0.003", "mr.seed=7",
-                               "fluid.drag=wen_yu", "particles.diameter_m=1.1e-3"});
+                              {"run.duration_s=0.2", "output.frames.interval_s=0.003", "mr.seed=7", "fluid.drag=wen_yu",
+                               "particles.diameter_m=1.1e-3"});
   const std::string effective = a.effectiveToml();
   Scene b = Scene::fromString(effective, "effective.toml");
   expectSameValues(a, b);
@@ -244,8 +256,8 @@ TEST(SceneEffectiveToml, RoundTripsAndIncludesSetValues) {
   EXPECT_EQ(b.getDouble("particles.diameter_m"), 1.1e-3);
   EXPECT_EQ(b.getString("particles.from_file"), "a \"quoted\" path.h5");
   EXPECT_EQ(b.getDouble("motion.velocity_m_s"), -0.123456789012345);
-  expectContains(effective, {"[run]\n", "duration_s = 0.2\n", "[output.frames]\n", "interval_s = 0.003\n",
-                             "[fluid]\n", "drag = \"wen_yu\"\n", "seed = 7\n"});
+  expectContains(effective, {"[run]\n", "duration_s = 0.2\n", "[output.frames]\n", "interval_s = 0.003\n", "[fluid]\n",
+                             "drag = \"wen_yu\"\n", "seed = 7\n"});
   // Defaults of present tables are written out; absent tables stay absent.
   EXPECT_TRUE(b.isSet("contact.youngs_modulus_pa"));
   EXPECT_EQ(b.getDouble("contact.youngs_modulus_pa"), 1.2e8);
@@ -265,7 +277,6 @@ TEST(SceneEffectiveToml, ControlCharactersInATextValueRoundTrip) {
   expectContains(effective, {"from_file = \"bed\\u0001\\u001F\\u007F\\u0009tab\\u000Aline\\\\.h5\"\n"});
   EXPECT_EQ(Scene::fromString(effective, "effective.toml").getString("particles.from_file"), path);
 }
-
 
 void writeText(const std::string& path, const std::string& text) { std::ofstream(path) << text; }
 
@@ -339,12 +350,13 @@ TEST(SceneValidation, AMisspeltKeyOrTableGetsTheNearestDeclaredName) {
 }
 
 TEST(SceneReads, KeysSetButNeverReadAreListedWithTheirSource) {
-  const Scene s = Scene::fromString("[bed]\ndiameter_m = 0.05\nheight_m = 0.2\n[contact]\nfriction = 0.2\n"
-                                    "[mr]\naverages = 4\n",
-                                    "test.toml", {"contact.poisson_ratio=0.3"});
+  const Scene s = Scene::fromString(
+      "[bed]\ndiameter_m = 0.05\nheight_m = 0.2\n[contact]\nfriction = 0.2\n"
+      "[mr]\naverages = 4\n",
+      "test.toml", {"contact.poisson_ratio=0.3"});
   EXPECT_EQ(s.getDouble("bed.diameter_m"), 0.05);
   (void)s.getDouble("contact.youngs_modulus_pa");  // a default read: not set, so never listed
-  const Scene copy = s;                              // a copy reads for the original
+  const Scene copy = s;                            // a copy reads for the original
   EXPECT_EQ(copy.getDouble("bed.height_m"), 0.2);
   EXPECT_EQ(s.unreadKeys({"bed", "contact"}),
             (std::vector<std::string>{"test.toml: contact.friction", "--set: contact.poisson_ratio"}));

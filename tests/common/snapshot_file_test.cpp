@@ -1,7 +1,7 @@
 // Unit tests of common/snapshot_file.cpp: recording a stream (frames and mr samples) with
 // SnapshotFileWriter and replaying it with SnapshotFileReader gives back the same messages.
-#include "tests/support/capturing_sink.h"
 #include "common/snapshot_file.h"
+#include "tests/support/capturing_sink.h"
 
 #include <gtest/gtest.h>
 #include <sys/wait.h>
@@ -30,8 +30,13 @@ std::vector<double> ramp(double start, double step, std::size_t n) {
 }
 
 Provenance testProvenance() {
-  return {.program = "test", .version = "0.0", .commandLine = "snapshot_file_test", .startTime = "2024-01-01T00:00:00Z",
-          .host = "host", .gitCommit = "0123456789ab", .inputs = {}};
+  return {.program = "test",
+          .version = "0.0",
+          .commandLine = "snapshot_file_test",
+          .startTime = "2024-01-01T00:00:00Z",
+          .host = "host",
+          .gitCommit = "0123456789ab",
+          .inputs = {}};
 }
 
 // Emits, in time order (a frame first on a tie, as the simulation does): a frame at 0, window 0
@@ -232,9 +237,10 @@ TEST(SnapshotFile, AbortedRunIsKeptMarkedIncomplete) {
   ASSERT_TRUE(std::filesystem::exists(kept));
   const std::string refused = testing::messageOf<IoError>([&] { SnapshotFileReader(kept, {Topic::frame, Topic::mr}); });
   testing::expectContains(refused, {kept + ": incomplete recording (stopped by signal): it holds 2 frames and 2 mr "
-                                            "samples in 1 whole windows; replay it with --accept-partial"});
+                                           "samples in 1 whole windows; replay it with --accept-partial"});
   std::string said;
-  SnapshotFileReader reader(kept, {Topic::frame, Topic::mr}, {std::nullopt, true, [&](const std::string& l) { said = l; }});
+  SnapshotFileReader reader(kept, {Topic::frame, Topic::mr},
+                            {std::nullopt, true, [&](const std::string& l) { said = l; }});
   testing::expectContains(said, {"holds 2 frames", "--accept-partial"});
   Snapshot s;
   std::vector<std::string> order;

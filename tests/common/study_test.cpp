@@ -83,8 +83,7 @@ TEST(Study, RecordRoundTripsAndOldFilesAreOneMember) {
   EXPECT_EQ(r.members, 3);
   EXPECT_EQ(r.held, (std::vector<int>{0, 1, 2}));
   EXPECT_TRUE(r.allHeld());
-  EXPECT_EQ(h5::readStringAttribute(h5::openGroup(file.get(), "study", path).get(), "merged_from", path),
-            "a.h5\nb.h5");
+  EXPECT_EQ(h5::readStringAttribute(h5::openGroup(file.get(), "study", path).get(), "merged_from", path), "a.h5\nb.h5");
   const std::string old = dir.file("old.h5");
   {
     h5::OutputFile f(old);

@@ -22,8 +22,12 @@ const std::vector<std::string> c_keys = {"map.nz=8", "mr.averages=2"};
 test::Motion3 rising(std::size_t i, double t) {
   const double v = 0.02 * static_cast<double>(i % 5) - 0.03;
   const double jump = i == 7 && t > 1e-3 ? 0.01 : 0.0;
-  return {-0.01 + 0.002 * static_cast<double>(i % 11), 0.4e-3 * static_cast<double>(i % 3), 0.028 + 1e-3 * i + v * t + jump,
-          0.0, 0.0, v};
+  return {-0.01 + 0.002 * static_cast<double>(i % 11),
+          0.4e-3 * static_cast<double>(i % 3),
+          0.028 + 1e-3 * i + v * t + jump,
+          0.0,
+          0.0,
+          v};
 }
 
 bool sameBits(const std::vector<double>& a, const std::vector<double>& b) {
@@ -84,7 +88,8 @@ TEST(AcquisitionState, RefusesAStateOfAnotherScene) {
     loadAcquisitionState(dir.file("state.h5"), other, fresh);
     FAIL() << "a state of another phase-encode seed must be refused";
   } catch (const IoError& e) {
-    fbmr::testing::expectContains(e.what(), {"state.h5: saved for another scene (mr.seed is 'seed = 1' there, 'seed = 9' here)"});
+    fbmr::testing::expectContains(e.what(),
+                                  {"state.h5: saved for another scene (mr.seed is 'seed = 1' there, 'seed = 9' here)"});
   }
   EXPECT_EQ(fresh.done(), 0u) << "nothing loaded from a refused state";
 }

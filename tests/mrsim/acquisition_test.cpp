@@ -121,7 +121,8 @@ TEST(Acquisition, MembersTogetherAcquireTheSingleRun) {
     for (auto v : visits) EXPECT_EQ(v, 3);
     double dre = 0.0, dim = 0.0;
     for (std::size_t i = 0; i < re.size(); ++i)
-      dre = std::max(dre, std::abs(re[i] - single.kspace().re[i])), dim = std::max(dim, std::abs(im[i] - single.kspace().im[i]));
+      dre = std::max(dre, std::abs(re[i] - single.kspace().re[i])),
+      dim = std::max(dim, std::abs(im[i] - single.kspace().im[i]));
     EXPECT_LE(dre, 1e-12 * maxAbs(single.kspace().re)) << members << " members";
     EXPECT_LE(dim, 1e-12 * maxAbs(single.kspace().im)) << members << " members";
   }
@@ -135,7 +136,8 @@ TEST(Acquisition, MembersTakeContiguousBlocks) {
         {"map.nz=16", "mr.phase_order=sequential", "study.members=2", "study.member=" + std::to_string(k)}));
     Acquisition acq(p, "test");
     test::feedAll(acq, p, 1, still);
-    for (int l = 0; l < 16; ++l) EXPECT_EQ(acq.kspace().visits[l], l / 8 == k ? 1 : 0) << "member " << k << " line " << l;
+    for (int l = 0; l < 16; ++l)
+      EXPECT_EQ(acq.kspace().visits[l], l / 8 == k ? 1 : 0) << "member " << k << " line " << l;
   }
   const SequenceParams p =
       SequenceParams::fromScene(test::scene({"map.nz=16", "mr.averages=4", "study.members=2", "study.member=1"}));
@@ -145,8 +147,7 @@ TEST(Acquisition, MembersTakeContiguousBlocks) {
 }
 
 TEST(Acquisition, AMemberMissingWindowsOfItsBlockIsIncomplete) {
-  const SequenceParams p =
-      SequenceParams::fromScene(test::scene({"map.nz=16", "study.members=2", "study.member=1"}));
+  const SequenceParams p = SequenceParams::fromScene(test::scene({"map.nz=16", "study.members=2", "study.member=1"}));
   Acquisition acq(p, "test");
   for (std::uint32_t w = 0; w < 12; ++w) test::feedWindow(acq, p, w, 1, still);
   try {

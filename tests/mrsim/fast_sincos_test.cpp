@@ -19,7 +19,8 @@ TEST(FastSinCos, MatchesLibmToFewUlpOverThePhaseRange) {
 
 TEST(FastSinCos, QuadrantBoundariesAndSigns) {
   const double pi = 3.14159265358979323846;
-  for (double x : {0.0, pi / 4, pi / 2, 3 * pi / 4, pi, -pi / 2, -pi, 1e4, -1e4, 0.785398163397448, -2.356194490192345}) {
+  for (double x :
+       {0.0, pi / 4, pi / 2, 3 * pi / 4, pi, -pi / 2, -pi, 1e4, -1e4, 0.785398163397448, -2.356194490192345}) {
     double s, c;
     fastSinCos(x, s, c);
     EXPECT_NEAR(s, std::sin(x), 4e-16) << "x = " << x;

@@ -24,8 +24,8 @@ struct Motion3 {
 using MotionFn = std::function<Motion3(std::size_t i, double t)>;
 
 // Feeds window w of n particles (radius r) through the acquisition, one message per sample.
-inline void feedWindow(Acquisition& acq, const SequenceParams& p, std::uint32_t w, std::size_t n, const MotionFn& motion,
-                       double radius_m = 0.6e-3) {
+inline void feedWindow(Acquisition& acq, const SequenceParams& p, std::uint32_t w, std::size_t n,
+                       const MotionFn& motion, double radius_m = 0.6e-3) {
   const int samples = p.samplesPerWindow();
   std::vector<double> pos(3 * n), vel(3 * n), rad(n, radius_m);
   for (int s = 0; s < samples; ++s) {

@@ -19,7 +19,8 @@ TEST(PhaseOrder, RandomPermutationVisitsEveryLineOncePerAverage) {
       ++inAverage[static_cast<std::size_t>(l)];
       ++visits[static_cast<std::size_t>(l)];
     }
-    for (int l = 0; l < lines; ++l) ASSERT_EQ(inAverage[static_cast<std::size_t>(l)], 1) << "average " << a << " line " << l;
+    for (int l = 0; l < lines; ++l)
+      ASSERT_EQ(inAverage[static_cast<std::size_t>(l)], 1) << "average " << a << " line " << l;
   }
   for (int l = 0; l < lines; ++l) EXPECT_EQ(visits[static_cast<std::size_t>(l)], averages) << "line " << l;
 }

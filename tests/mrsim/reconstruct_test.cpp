@@ -55,14 +55,16 @@ std::size_t peak(const std::vector<double>& magnitude) {
 TEST(Reconstruct, OneParticlePeaksInItsPixel) {
   const SequenceParams p = SequenceParams::fromScene(test::scene());
   Reconstructor rec(p);
-  const double points[][2] = {{0.0071, 0.0213}, {-0.0203, 0.0031}, {0.00047, 0.0005}, {-0.00047, 0.0652}, {0.0295, 0.0406}};
+  const double points[][2] = {
+      {0.0071, 0.0213}, {-0.0203, 0.0031}, {0.00047, 0.0005}, {-0.00047, 0.0652}, {0.0295, 0.0406}};
   for (const auto& pt : points) {
     Acquisition acq(p, "test");
     test::feedAll(acq, p, 1, [&](std::size_t, double) { return test::Motion3{pt[0], 0.0, pt[1], 0, 0, 0}; });
     const Reconstruction r = rec.run(acq.kspace(), acq.stats());
     const auto expected = p.grid.pixelOf(pt[0], pt[1]);
     ASSERT_GE(expected, 0);
-    EXPECT_EQ(peak(r.magnitude), static_cast<std::size_t>(expected)) << "particle at x = " << pt[0] << ", z = " << pt[1];
+    EXPECT_EQ(peak(r.magnitude), static_cast<std::size_t>(expected))
+        << "particle at x = " << pt[0] << ", z = " << pt[1];
   }
 }
 

@@ -31,7 +31,8 @@ TEST(Sequence, SineLobeMomentsMatchQuadrature) {
   auto g = [&](double t) { return (t >= t0 && t <= t0 + d) ? 0.045 * std::sin(M_PI * (t - t0) / d) : 0.0; };
   for (double a : {0.0, 0.1e-3, 0.3e-3, 0.6e-3}) {
     const double b = a + 1e-5;
-    const Moments exact = sineLobeMoments(0.045, t0, d, a, b), num = numericMoments(g, std::max(a, t0), std::min(b, t0 + d));
+    const Moments exact = sineLobeMoments(0.045, t0, d, a, b),
+                  num = numericMoments(g, std::max(a, t0), std::min(b, t0 + d));
     const double shift = std::max(a, t0) - a;  // numeric moments are about max(a, t0)
     EXPECT_NEAR(exact.i0, num.i0, 1e-12 * 0.045 * 1e-5) << "a = " << a;
     EXPECT_NEAR(exact.i1, num.i1 + shift * num.i0, 1e-12 * 0.045 * 1e-10) << "a = " << a;
@@ -72,7 +73,8 @@ TEST(Sequence, LayoutMomentsGiveKSpaceSteps) {
 }
 
 TEST(Sequence, ReadoutBetweenSamplesUsesPartialMoments) {
-  const SequenceParams p = SequenceParams::fromScene(test::scene({"mr.echo_time_s=3.055e-3", "mr.readout_start_s=2.735e-3"}));
+  const SequenceParams p =
+      SequenceParams::fromScene(test::scene({"mr.echo_time_s=3.055e-3", "mr.readout_start_s=2.735e-3"}));
   const WindowLayout w = WindowLayout::build(p);
   EXPECT_EQ(w.readInterval[0], 273);  // t_0 = 2.735 ms is halfway through [2.73, 2.74]
   for (int j : {0, 32, 63})

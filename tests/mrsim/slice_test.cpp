@@ -20,16 +20,13 @@ TEST(Slice, GaussianIsOneTenthTwoAndAHalfMillimetresFromTheCentre) {
 }
 
 TEST(Slice, TophatIsOneInsideOnly) {
-  const SequenceParams p =
-      SequenceParams::fromScene(test::scene({"mr.slice=tophat", "slice.centre_y_m=-1e-3"}));
+  const SequenceParams p = SequenceParams::fromScene(test::scene({"mr.slice=tophat", "slice.centre_y_m=-1e-3"}));
   EXPECT_EQ(sliceWeight(p, 1.49e-3), 1.0);
   EXPECT_EQ(sliceWeight(p, -3.49e-3), 1.0);
   EXPECT_EQ(sliceWeight(p, 1.51e-3), 0.0);
   EXPECT_EQ(sliceWeight(p, -3.51e-3), 0.0);
 }
 
-TEST(Slice, SignalDensityIsTheVolume) {
-  EXPECT_NEAR(signalDensity(0.6e-3), 4.0 / 3.0 * M_PI * 0.216e-9, 1e-24);
-}
+TEST(Slice, SignalDensityIsTheVolume) { EXPECT_NEAR(signalDensity(0.6e-3), 4.0 / 3.0 * M_PI * 0.216e-9, 1e-24); }
 
 }  // namespace fbmr::mr

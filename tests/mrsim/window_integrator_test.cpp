@@ -30,15 +30,16 @@ void runWindow(WindowIntegrator& w, const SequenceParams& p, std::size_t n, cons
 // (negative in phi for +G: the image phase exp(-i phi) then reads upward motion as positive).
 TEST(WindowIntegrator, ConstantVelocityFlowPhaseIsExact) {
   for (const char* motion : {"true", "false"}) {
-    const SequenceParams p = SequenceParams::fromScene(test::scene({std::string("mr.motion_during_sequence=") + motion}));
+    const SequenceParams p =
+        SequenceParams::fromScene(test::scene({std::string("mr.motion_during_sequence=") + motion}));
     const WindowLayout layout = WindowLayout::build(p);
     WindowIntegrator w(p, layout);
     const double v[3] = {0.1, -0.25, 0.013}, z0[3] = {0.02, 0.001, 0.06};
-    runWindow(w, p, 3, [&](std::size_t i, double t) {
-      return test::Motion3{0.004, 0.0, z0[i] + v[i] * t, 0.0, 0.0, v[i]};
-    });
+    runWindow(w, p, 3,
+              [&](std::size_t i, double t) { return test::Motion3{0.004, 0.0, z0[i] + v[i] * t, 0.0, 0.0, v[i]}; });
     for (std::size_t i = 0; i < 3; ++i) {
-      const double expected = -p.gamma_rad_s_T * v[i] * p.flowGradient_T_m * p.flowSeparation_s * p.flowLobeDuration_s * 2 / M_PI;
+      const double expected =
+          -p.gamma_rad_s_T * v[i] * p.flowGradient_T_m * p.flowSeparation_s * p.flowLobeDuration_s * 2 / M_PI;
       EXPECT_NEAR(w.flowPhase(i) / expected, 1.0, 1e-12) << "v = " << v[i] << ", motion_during_sequence = " << motion;
     }
   }
@@ -71,7 +72,8 @@ TEST(WindowIntegrator, StaticParticleGivesThePlaneWave) {
   for (int f = 0; f < 3; ++f)
     for (int l = 0; l < p.grid.nz; ++l)
       for (int j = 0; j < p.grid.nx; ++j) {
-        const double phi = 2 * M_PI * ((j - 32) * (x - p.isocentreX_m) / p.fovX_m() + (l - 32) * (z - p.isocentreZ_m) / p.fovZ_m());
+        const double phi =
+            2 * M_PI * ((j - 32) * (x - p.isocentreX_m) / p.fovX_m() + (l - 32) * (z - p.isocentreZ_m) / p.fovZ_m());
         const std::complex<double> expected = std::polar(rhoW, -phi);
         const std::size_t at = k.index(f, l, j);
         worst = std::max(worst, std::abs(std::complex<double>(k.re[at], k.im[at]) - expected) / rhoW);
@@ -87,10 +89,14 @@ TEST(WindowIntegrator, AJumpIsDroppedAndCounted) {
   // (periodic re-entry); particle 2 crosses the top of the coil region; particle 3 sits above it.
   auto motion = [&](std::size_t i, double t) {
     switch (i) {
-      case 0: return test::Motion3{0.003, 0.0, 0.01 + 0.1 * t, 0, 0, 0.1};
-      case 1: return test::Motion3{-0.003, 0.0, std::fmod(0.02985 + 0.1 * t, 0.03), 0, 0, 0.1};
-      case 2: return test::Motion3{0.0, 0.0, p.coilZMax_m - 1e-4 + 0.1 * t, 0, 0, 0.1};
-      default: return test::Motion3{0.0, 0.0, p.coilZMax_m + 0.01, 0, 0, 0.0};
+      case 0:
+        return test::Motion3{0.003, 0.0, 0.01 + 0.1 * t, 0, 0, 0.1};
+      case 1:
+        return test::Motion3{-0.003, 0.0, std::fmod(0.02985 + 0.1 * t, 0.03), 0, 0, 0.1};
+      case 2:
+        return test::Motion3{0.0, 0.0, p.coilZMax_m - 1e-4 + 0.1 * t, 0, 0, 0.1};
+      default:
+        return test::Motion3{0.0, 0.0, p.coilZMax_m + 0.01, 0, 0, 0.0};
     }
   };
   WindowIntegrator all(p, layout), alone(p, layout);

@@ -11,8 +11,8 @@ namespace fbmr::testing {
 // Expects `message` to contain every one of `parts`.
 inline void expectContains(const std::string& message, const std::vector<std::string>& parts) {
   for (const auto& p : parts)
-    EXPECT_NE(message.find(p), std::string::npos) << "expected the message to contain: " << p
-                                                  << "\n  actual message: " << message;
+    EXPECT_NE(message.find(p), std::string::npos)
+        << "expected the message to contain: " << p << "\n  actual message: " << message;
 }
 
 // The what() of the Error that fn throws, or "" if it throws none.

@@ -10,7 +10,8 @@ namespace fbmr::dem {
 std::vector<std::string_view> contactLawNames() {
   return [&]<std::size_t... I>(std::index_sequence<I...>) {
     return std::vector<std::string_view>{std::tuple_element_t<I, ContactLawList>::name...};
-  }(std::make_index_sequence<c_contactLawCount>{});
+  }
+  (std::make_index_sequence<c_contactLawCount>{});
 }
 
 ContactLawId findContactLaw(std::string_view name, const std::string& where) {
@@ -36,9 +37,8 @@ void readContactLaw(const Scene& scene, ContactMaterial& m) {
         throw InputError(scene.where(key) + ": a parameter of contact.model = \"" + Law::name +
                          "\", not of the chosen \"" + std::string(chosen) + "\"");
   };
-  [&]<std::size_t... I>(std::index_sequence<I...>) {
-    (refuseKeysOf(std::tuple_element_t<I, ContactLawList>{}), ...);
-  }(std::make_index_sequence<c_contactLawCount>{});
+  [&]<std::size_t... I>(std::index_sequence<I...>) { (refuseKeysOf(std::tuple_element_t<I, ContactLawList>{}), ...); }
+  (std::make_index_sequence<c_contactLawCount>{});
   withContactLaw(m.law, [&](auto law) { decltype(law)::readScene(scene, m); });
 }
 

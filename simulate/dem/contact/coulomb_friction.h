@@ -11,8 +11,8 @@ namespace fbmr::contact {
 // Result of the tangential law: force on i and the updated spring displacement.
 template <class T>
 struct TangentialOf {
-  T fx, fy, fz;     // N
-  T dx, dy, dz;     // m, spring displacement after the Coulomb limit
+  T fx, fy, fz;  // N
+  T dx, dy, dz;  // m, spring displacement after the Coulomb limit
 };
 
 //   trial F* = -k_t delta_t - eta_t v_t
@@ -42,7 +42,7 @@ inline TangentialOf<T> coulombTangentialForce(T kt, T etat, double mu, T fnAbs, 
   // Spring at the Coulomb limit (docs/physics.md 2.4).
   const simd::MaskOf<T> stiff = kt > 0.0;
   const T inv = select(stiff, 1.0 / select(stiff, kt, simd::splat<T>(1.0)), simd::splat<T>(0.0));
-  return {select(stick, fx, sfx),  select(stick, fy, sfy),  select(stick, fz, sfz),
+  return {select(stick, fx, sfx),         select(stick, fy, sfy),         select(stick, fz, sfz),
           select(stick, dsx, -sfx * inv), select(stick, dsy, -sfy * inv), select(stick, dsz, -sfz * inv)};
 }
 

@@ -49,8 +49,8 @@ struct ContactResultOf {
 };
 using ContactResult = ContactResultOf<double>;
 template <class Law, class T, class K>
-inline ContactResultOf<T> evaluateContact(const ContactMaterial& mat, const PairConstantsOf<K>& k, T delta,
-                                          Vec3<T> n, Vec3<T> v, Vec3<T>& spring, double dt) noexcept {
+inline ContactResultOf<T> evaluateContact(const ContactMaterial& mat, const PairConstantsOf<K>& k, T delta, Vec3<T> n,
+                                          Vec3<T> v, Vec3<T>& spring, double dt) noexcept {
   const T vn = dot(v, n);
   const Vec3<T> vt{v.x - vn * n.x, v.y - vn * n.y, v.z - vn * n.z};
   Vec3<T> s = projectSpring(spring, n);

@@ -20,7 +20,9 @@ struct HertzMindlinTsujiLaw {
   // contact.normal_damping: the shipped scenes give it, and under another law it stays unread, so
   // that `--set contact.model=...` switches any of them.
   static constexpr std::array<const char*, 0> exclusiveSceneKeys = {};
-  static void readScene(const Scene& scene, ContactMaterial& m) { m.alphaN = scene.getDouble("contact.normal_damping"); }
+  static void readScene(const Scene& scene, ContactMaterial& m) {
+    m.alphaN = scene.getDouble("contact.normal_damping");
+  }
 
   // k_n = 4/3 E* sqrt(R*), k_t' = 8 G* sqrt(R*) (docs/physics.md 2.2, 2.4).
   template <class T>
@@ -31,12 +33,12 @@ struct HertzMindlinTsujiLaw {
   }
 
   template <class T, class K>
-  static ContactForcesOf<T> forces(const ContactMaterial& mat, const PairConstantsOf<K>& k, T delta, T vn, T vtx,
-                                   T vty, T vtz, T sx, T sy, T sz) noexcept {
+  static ContactForcesOf<T> forces(const ContactMaterial& mat, const PairConstantsOf<K>& k, T delta, T vn, T vtx, T vty,
+                                   T vtz, T sx, T sy, T sz) noexcept {
     const auto o = contact::OverlapOf<T>::of(delta);
     const T fn = contact::normalForce(k.kn, k.sqrtMkn, mat.alphaN, o, vn);
-    return {fn, contact::tangentialForce(k.kt, k.sqrtMkt, mat.alphaT, mat.friction, o, simd::abs(fn), vtx, vty, vtz,
-                                         sx, sy, sz)};
+    return {fn, contact::tangentialForce(k.kt, k.sqrtMkt, mat.alphaT, mat.friction, o, simd::abs(fn), vtx, vty, vtz, sx,
+                                         sy, sz)};
   }
 
   // The elastic Hertz time (docs/physics.md 2.5); the Tsuji dashpot at alpha_n = 0.02 lengthens it
@@ -60,8 +62,8 @@ struct HertzMindlinTsujiLaw {
   // At the Hertz peak overlap delta_max of an impact at v: the normal tangent stiffness
   // dF_n/d delta = 3/2 k_n sqrt(delta_max) and the Mindlin k_t = k_t' sqrt(delta_max)
   // (docs/physics.md 2.4, 6.3).
-  static ContactModeRates modeRates(const ContactMaterial& mat, double Estar, double Gstar, double Rstar,
-                                    double mStar, double v) noexcept {
+  static ContactModeRates modeRates(const ContactMaterial& mat, double Estar, double Gstar, double Rstar, double mStar,
+                                    double v) noexcept {
     const PairConstants k = pairConstants(mat, Estar, Gstar, Rstar, mStar);
     const double root = std::sqrt(contact::hertzMaxOverlap(mStar, Estar, Rstar, v));
     return {std::sqrt(1.5 * k.kn * root / mStar), std::sqrt(3.5 * k.kt * root / mStar)};

@@ -61,8 +61,8 @@ inline T normalForce(K kn, K sqrtMk, double alphaN, const OverlapOf<T>& o, T vn_
 // Tsuji tangential force with Coulomb sliding (docs/physics.md 2.4):
 //   k_t = k_t' sqrt(delta_n),  eta_t = alpha_t sqrt(m* k_t') delta_n^{1/4}, then coulombTangentialForce.
 template <class T, class K>
-inline TangentialOf<T> tangentialForce(K ktPrime, K sqrtMkt, double alphaT, double mu, const OverlapOf<T>& o,
-                                       T fnAbs, T vtx, T vty, T vtz, T dsx, T dsy, T dsz) noexcept {
+inline TangentialOf<T> tangentialForce(K ktPrime, K sqrtMkt, double alphaT, double mu, const OverlapOf<T>& o, T fnAbs,
+                                       T vtx, T vty, T vtz, T dsx, T dsy, T dsz) noexcept {
   const T kt = ktPrime * o.sqrtDelta;
   const T etat = alphaT * sqrtMkt * o.quarterDelta;
   return coulombTangentialForce(kt, etat, mu, fnAbs, vtx, vty, vtz, dsx, dsy, dsz);

@@ -51,7 +51,8 @@ namespace fbmr::dem {
 struct LinearSpringDashpotLaw {
   static constexpr const char* name = "linear_spring_dashpot";
   static constexpr const char* summary = "linear spring-dashpot (Hooke), damping from restitution, Coulomb sliding";
-  static constexpr std::array<const char*, 2> exclusiveSceneKeys = {"contact.restitution", "contact.characteristic_velocity_m_s"};
+  static constexpr std::array<const char*, 2> exclusiveSceneKeys = {"contact.restitution",
+                                                                    "contact.characteristic_velocity_m_s"};
   static void readScene(const Scene& scene, ContactMaterial& m) {
     m.alphaN = 2.0 * contact::linearDampingRatio(scene.getDouble("contact.restitution"));
     m.characteristicVelocity_m_s = scene.getDouble("contact.characteristic_velocity_m_s");
@@ -65,8 +66,8 @@ struct LinearSpringDashpotLaw {
   }
 
   template <class T, class K>
-  static ContactForcesOf<T> forces(const ContactMaterial& mat, const PairConstantsOf<K>& k, T delta, T vn, T vtx,
-                                   T vty, T vtz, T sx, T sy, T sz) noexcept {
+  static ContactForcesOf<T> forces(const ContactMaterial& mat, const PairConstantsOf<K>& k, T delta, T vn, T vtx, T vty,
+                                   T vtz, T sx, T sy, T sz) noexcept {
     const T fn = k.kn * delta + mat.alphaN * k.sqrtMkn * vn;
     const T kt = simd::lanes<T>(k.kt), etat = simd::lanes<T>(mat.alphaT * k.sqrtMkt);
     return {fn, contact::coulombTangentialForce(kt, etat, mat.friction, simd::abs(fn), vtx, vty, vtz, sx, sy, sz)};
@@ -82,8 +83,8 @@ struct LinearSpringDashpotLaw {
     return mat.alphaN < 2.0 ? contact::linearRestitution(0.5 * mat.alphaN) : 0.0;
   }
 
-  static ContactModeRates modeRates(const ContactMaterial& mat, double Estar, double Gstar, double Rstar,
-                                    double mStar, double) noexcept {
+  static ContactModeRates modeRates(const ContactMaterial& mat, double Estar, double Gstar, double Rstar, double mStar,
+                                    double) noexcept {
     const PairConstants k = pairConstants(mat, Estar, Gstar, Rstar, mStar);
     return {std::sqrt(k.kn / mStar), std::sqrt(3.5 * k.kt / mStar)};
   }

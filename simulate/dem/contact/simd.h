@@ -21,20 +21,34 @@ using Double4 = double __attribute__((vector_size(32)));
 using Mask4 = std::int64_t __attribute__((vector_size(32)));  // lanes all ones (true) or zero (false)
 inline constexpr int c_lanes = 4;
 
-template <class T> struct Traits;
-template <> struct Traits<double> { using Mask = bool; };
-template <> struct Traits<Double4> { using Mask = Mask4; };
-template <class T> using MaskOf = typename Traits<T>::Mask;
+template <class T>
+struct Traits;
+template <>
+struct Traits<double> {
+  using Mask = bool;
+};
+template <>
+struct Traits<Double4> {
+  using Mask = Mask4;
+};
+template <class T>
+using MaskOf = typename Traits<T>::Mask;
 
-template <class T> [[gnu::always_inline]] inline T splat(double x) noexcept {
-  if constexpr (sizeof(T) == sizeof(double)) return x;
-  else return T{x, x, x, x};
+template <class T>
+[[gnu::always_inline]] inline T splat(double x) noexcept {
+  if constexpr (sizeof(T) == sizeof(double))
+    return x;
+  else
+    return T{x, x, x, x};
 }
 
 // A value that is either per lane already (T) or one for every lane (double), as T.
-template <class T, class K> [[gnu::always_inline]] inline T lanes(K x) noexcept {
-  if constexpr (sizeof(K) == sizeof(T)) return x;
-  else return splat<T>(x);
+template <class T, class K>
+[[gnu::always_inline]] inline T lanes(K x) noexcept {
+  if constexpr (sizeof(K) == sizeof(T))
+    return x;
+  else
+    return splat<T>(x);
 }
 
 [[gnu::always_inline]] inline double select(bool m, double a, double b) noexcept { return m ? a : b; }

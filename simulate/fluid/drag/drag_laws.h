@@ -57,11 +57,11 @@ double gidaspowBlendWeight(double voidage) noexcept;
 
 // The state of one particle's drag, in SI units.
 struct DragInput {
-  double diameter_m = 0.0;             // particle diameter d
-  double voidage = 1.0;                // eps at the particle (0 < eps <= 1)
-  double superficialSlip_m_s = 0.0;    // U_s = eps |u - v| (magnitude)
-  double gasDensity_kg_m3 = 0.0;       // rho_g
-  double viscosity_pa_s = 0.0;         // mu
+  double diameter_m = 0.0;           // particle diameter d
+  double voidage = 1.0;              // eps at the particle (0 < eps <= 1)
+  double superficialSlip_m_s = 0.0;  // U_s = eps |u - v| (magnitude)
+  double gasDensity_kg_m3 = 0.0;     // rho_g
+  double viscosity_pa_s = 0.0;       // mu
 };
 
 // Re = rho_g U_s d / mu = eps rho_g |u - v| d / mu (docs/physics.md 4.1).

@@ -18,9 +18,9 @@ class Scene;
 namespace fbmr::fluid {
 
 struct DragLaw {
-  std::string_view name;           // the scene value of fluid.drag
-  DragCoefficientFn coefficient;   // F(eps, Re), docs/physics.md 4.1 normalisation
-  std::string_view reference;      // equation and source, for logs and output attributes
+  std::string_view name;          // the scene value of fluid.drag
+  DragCoefficientFn coefficient;  // F(eps, Re), docs/physics.md 4.1 normalisation
+  std::string_view reference;     // equation and source, for logs and output attributes
 };
 
 using DragLawRegistry = std::map<std::string, DragLaw, std::less<>>;

@@ -41,7 +41,7 @@ Drag closedFormDrag(double vx, double vz, double eps) {
 
 struct Crossing {
   double worstLow = 1.0, worstHigh = 0.0;  // measured / closed-form drag at eps = 1 and at the cell's own eps
-  double worstJump = 0.0;                 // largest step-to-step change of the drag, relative
+  double worstJump = 0.0;                  // largest step-to-step change of the drag, relative
   double xEnd = 0.0, yEnd = 0.0, vxEnd = 0.0;
   bool finite = true;
 };
@@ -55,7 +55,8 @@ Crossing cross(double y0) {
   // The gas settles into its uniform rise for 4 ms while the particle approaches from x = -6 mm.
   dem::DemSystem sys(c, dem::testing::makeState({{-6e-3, y0, 0.01, 0.5, 0, 0}}));
   sys.addExternalForce(&coupling);
-  const double cellVolume = M_PI * 4.4e-3 * 4.4e-3 / 4 * 0.02, particleVolume = 4.0 / 3.0 * M_PI * std::pow(c_radius_m, 3);
+  const double cellVolume = M_PI * 4.4e-3 * 4.4e-3 / 4 * 0.02,
+               particleVolume = 4.0 / 3.0 * M_PI * std::pow(c_radius_m, 3);
   const double epsOwn = 1 - particleVolume / cellVolume;
   Crossing out;
   double previous = 0.0;
@@ -83,9 +84,10 @@ Crossing cross(double y0) {
 TEST(AxisCrossing, DragStaysTheUniformFlowClosedFormAndSmoothThroughTheAxisCells) {
   for (double y0 : {0.25e-3, 0.0}) {
     const Crossing o = cross(y0);
-    std::printf("y0 = %g mm: drag / closed form in [%.4f (eps = 1), %.4f (own cell)], largest step change %.2e, "
-                "end x = %.3f mm, y = %.3g mm, vx = %.5f m/s\n",
-                y0 * 1e3, o.worstLow, o.worstHigh, o.worstJump, o.xEnd * 1e3, o.yEnd * 1e3, o.vxEnd);
+    std::printf(
+        "y0 = %g mm: drag / closed form in [%.4f (eps = 1), %.4f (own cell)], largest step change %.2e, "
+        "end x = %.3f mm, y = %.3g mm, vx = %.5f m/s\n",
+        y0 * 1e3, o.worstLow, o.worstHigh, o.worstJump, o.xEnd * 1e3, o.yEnd * 1e3, o.vxEnd);
     EXPECT_TRUE(o.finite) << "y0 = " << y0;
     EXPECT_GT(o.xEnd, 5.5e-3) << "the particle crossed the axis";
     // Between the closed forms at eps = 1 and at its own cell's eps (the band of the split), with

@@ -47,8 +47,8 @@ dem::ParticleState latticeBed(double radius_m, double spacing_m, int layers) {
 std::string bedScene(double superficial, int annuli, int stepsPerGasStep = 1, bool gravity = true) {
   return "[particles]\ncount = 1\n[fluid]\ninlet_profile = \"uniform\"\nsuperficial_velocity_m_s = " +
          std::to_string(superficial) + "\nannuli = " + std::to_string(annuli) +
-         "\nsteps_per_particle_step = " + std::to_string(stepsPerGasStep) + "\n[bed]\ndiameter_m = " +
-         std::to_string(2 * 4.4e-3 * annuli) + "\n" + (gravity ? "[gravity]\n" : "");
+         "\nsteps_per_particle_step = " + std::to_string(stepsPerGasStep) +
+         "\n[bed]\ndiameter_m = " + std::to_string(2 * 4.4e-3 * annuli) + "\n" + (gravity ? "[gravity]\n" : "");
 }
 
 // The coupling's force on each particle added to `force`, as the DEM's integrator adds it.
@@ -117,7 +117,8 @@ dem::ParticleState stratifiedBed(int annuli, int layers, int perCell) {
       ci.layer = layer;
       const fluid::CellBounds b = grid.bounds(ci);
       for (int n = 0; n < perCell; ++n) {
-        const double r = std::sqrt(b.rInner_m * b.rInner_m + u(n % 5, 5) * (b.rOuter_m * b.rOuter_m - b.rInner_m * b.rInner_m));
+        const double r =
+            std::sqrt(b.rInner_m * b.rInner_m + u(n % 5, 5) * (b.rOuter_m * b.rOuter_m - b.rInner_m * b.rInner_m));
         const double theta = b.thetaBegin_rad + u((n / 5) % 5, 5) * (b.thetaEnd_rad - b.thetaBegin_rad);
         x.push_back(r * std::cos(theta));
         y.push_back(r * std::sin(theta));
@@ -155,10 +156,11 @@ TEST(FluidCoupling, FixedBedPressureDropMatchesTheClosedFormOverAVelocitySweep) 
     const double expected = fluid::fixedBedPressureDrop_pa(law, material, bed.voidage, u, bed.height_m);
     // Force balance of the gas (docs/physics.md 5.6): sum_i F_d,i = eps Delta P A.
     const double balance = bed.dragForce_N / (bed.voidage * c_pi * 8.8e-3 * 8.8e-3);
-    std::printf("U = %.2f m/s: eps = %.4f, H = %.1f mm: Delta P = %.3f Pa, closed form %.3f Pa (%+.2f %%); "
-                "sum F_d / (eps A) = %.3f Pa\n",
-                u, bed.voidage, bed.height_m * 1e3, bed.pressureDrop_pa, expected,
-                100.0 * (bed.pressureDrop_pa / expected - 1.0), balance);
+    std::printf(
+        "U = %.2f m/s: eps = %.4f, H = %.1f mm: Delta P = %.3f Pa, closed form %.3f Pa (%+.2f %%); "
+        "sum F_d / (eps A) = %.3f Pa\n",
+        u, bed.voidage, bed.height_m * 1e3, bed.pressureDrop_pa, expected,
+        100.0 * (bed.pressureDrop_pa / expected - 1.0), balance);
     EXPECT_NEAR(bed.pressureDrop_pa / expected, 1.0, 0.02) << "U = " << u;
     EXPECT_NEAR(balance / bed.pressureDrop_pa, 1.0, 0.01) << "U = " << u;
   }
@@ -264,7 +266,8 @@ TEST(FluidCoupling, LongCouplingIntervalsStayStableInADenseBedWithTheSamePressur
   // that, this bed diverged from K = 34 on (dt beta / (eps rho_g) = 0.55 over the interval).
   const DenseBedRun every = denseBed(2), long1 = denseBed(80), long2 = denseBed(200);
   for (const auto& [name, r] : {std::pair{"K = 2", every}, std::pair{"K = 80", long1}, std::pair{"K = 200", long2}})
-    std::printf("%-8s Delta P = %.4f Pa, over the last 5 ms %.4f - %.4f Pa\n", name, r.pressureDrop_pa, r.low_pa, r.high_pa);
+    std::printf("%-8s Delta P = %.4f Pa, over the last 5 ms %.4f - %.4f Pa\n", name, r.pressureDrop_pa, r.low_pa,
+                r.high_pa);
   EXPECT_GT(every.pressureDrop_pa, 300.0);  // a dense bed: several times the fluidised bed's
   for (const DenseBedRun& r : {long1, long2}) {
     EXPECT_NEAR(r.pressureDrop_pa / every.pressureDrop_pa, 1.0, 1e-4);

@@ -35,7 +35,8 @@ double tangentialEnergy(double ktPrime, double delta, double sx, double sy, doub
 EnergyParts energy(const DemSystem& sys) {
   const ParticleState& s = sys.state();
   const DemConfig& c = sys.config();
-  const double Es = contact::effectiveYoungs(1.2e8, 0.33, 1.2e8, 0.33), Gs = contact::effectiveShear(1.2e8, 0.33, 1.2e8, 0.33);
+  const double Es = contact::effectiveYoungs(1.2e8, 0.33, 1.2e8, 0.33),
+               Gs = contact::effectiveShear(1.2e8, 0.33, 1.2e8, 0.33);
   EnergyParts e;
   e.kinetic_j = sys.diagnostics().kineticEnergy_j;
   for (std::size_t i = 0; i < s.size(); ++i) e.gravity_j += s.mass[i] * c.gravity_m_s2 * s.position.z[i];
@@ -49,8 +50,8 @@ EnergyParts energy(const DemSystem& sys) {
       if (delta <= 0) continue;
       const double Rstar = s.radius[i] * s.radius[j] / (s.radius[i] + s.radius[j]);
       e.normalSpring_j += normalEnergy(contact::hertzStiffness(Es, Rstar), delta);
-      e.tangentialSpring_j +=
-          tangentialEnergy(contact::mindlinStiffness(Gs, Rstar), delta, list.spring.x[k], list.spring.y[k], list.spring.z[k]);
+      e.tangentialSpring_j += tangentialEnergy(contact::mindlinStiffness(Gs, Rstar), delta, list.spring.x[k],
+                                               list.spring.y[k], list.spring.z[k]);
     }
   // Walls (cylinder, plate; no lid here): m* = m, R* = R, the same material.
   const auto& ws = sys.contacts().wallSpring;
@@ -87,10 +88,11 @@ TEST(BedEnergy, DenseBedSettlingForTwoTenthsOfASecondNeverGainsEnergy) {
   }
   const EnergyParts end = energy(sys);
   const double dissipated = start.total() - end.total();
-  std::printf("E start %.6e J (gravity %.6e), end %.6e J (kinetic %.3e, normal springs %.3e, tangential %.3e); "
-              "dissipated %.4e J; largest rise above the running minimum %.3e J at t = %.4f s; contacts/particle %.2f\n",
-              start.total(), start.gravity_j, end.total(), end.kinetic_j, end.normalSpring_j, end.tangentialSpring_j,
-              dissipated, worstRise, worstRiseAt, sys.diagnostics().contactsPerParticle);
+  std::printf(
+      "E start %.6e J (gravity %.6e), end %.6e J (kinetic %.3e, normal springs %.3e, tangential %.3e); "
+      "dissipated %.4e J; largest rise above the running minimum %.3e J at t = %.4f s; contacts/particle %.2f\n",
+      start.total(), start.gravity_j, end.total(), end.kinetic_j, end.normalSpring_j, end.tangentialSpring_j,
+      dissipated, worstRise, worstRiseAt, sys.diagnostics().contactsPerParticle);
   EXPECT_GT(sys.diagnostics().contactsPerParticle, 4.0) << "a dense bed: many enduring contacts";
   EXPECT_GT(sticking, 0.0) << "the tangential springs were loaded";
   EXPECT_LT(end.kinetic_j, 1e-3 * dissipated) << "the bed has come to rest";

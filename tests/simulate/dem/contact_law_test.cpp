@@ -63,8 +63,7 @@ HeadOn headOn(const DemConfig& c, double v) {
     const auto& s = sys.state();
     const double overlap = 2 * r - (s.position.x[1] - s.position.x[0]);
     const double t = s.time_s;
-    if (previousOverlap <= 0 && overlap > 0)
-      start_s = t - c.timeStep_s * overlap / (overlap - previousOverlap);
+    if (previousOverlap <= 0 && overlap > 0) start_s = t - c.timeStep_s * overlap / (overlap - previousOverlap);
     if (start_s >= 0 && previousOverlap > 0 && overlap <= 0)
       out.contact_s = t - c.timeStep_s * overlap / (overlap - previousOverlap) - start_s;
     if (out.contact_s > 0 && overlap < -2 * gap) {

@@ -32,9 +32,15 @@ inline ParticleState makeState(const std::vector<P>& ps, double density = 900.0)
   for (const auto& p : ps) radii.push_back(p.r);
   s.initialise(radii, density);
   for (std::size_t i = 0; i < ps.size(); ++i) {
-    s.position.x[i] = ps[i].x; s.position.y[i] = ps[i].y; s.position.z[i] = ps[i].z;
-    s.velocity.x[i] = ps[i].vx; s.velocity.y[i] = ps[i].vy; s.velocity.z[i] = ps[i].vz;
-    s.angularVelocity.x[i] = ps[i].wx; s.angularVelocity.y[i] = ps[i].wy; s.angularVelocity.z[i] = ps[i].wz;
+    s.position.x[i] = ps[i].x;
+    s.position.y[i] = ps[i].y;
+    s.position.z[i] = ps[i].z;
+    s.velocity.x[i] = ps[i].vx;
+    s.velocity.y[i] = ps[i].vy;
+    s.velocity.z[i] = ps[i].vz;
+    s.angularVelocity.x[i] = ps[i].wx;
+    s.angularVelocity.y[i] = ps[i].wy;
+    s.angularVelocity.z[i] = ps[i].wz;
   }
   return s;
 }

@@ -42,7 +42,8 @@ Impact impact(bool onPlate, double dt, double alphaN) {
   for (int k = 0; k < 400000; ++k) {
     sys.step();
     const auto& s = sys.state();
-    const double overlap = onPlate ? c_radius_m - s.position.z[0] : 2 * c_radius_m - (s.position.x[1] - s.position.x[0]);
+    const double overlap =
+        onPlate ? c_radius_m - s.position.z[0] : 2 * c_radius_m - (s.position.x[1] - s.position.x[0]);
     if (overlap > 0) {
       touched = true;
       ++out.contactSteps;
@@ -59,7 +60,8 @@ Impact impact(bool onPlate, double dt, double alphaN) {
 TEST(Impact, PairAtFiveMetresPerSecondFollowsHertz) {
   const double dt = 1.25e-7, mStar = 0.5 * sphereMass_kg(), Rstar = 0.5 * c_radius_m;
   const Impact o = impact(false, dt, 0.0);
-  const double delta = hertzPeakOverlap_m(mStar, Rstar, c_speed_m_s), tc = hertzContactTime_s(mStar, Rstar, c_speed_m_s);
+  const double delta = hertzPeakOverlap_m(mStar, Rstar, c_speed_m_s),
+               tc = hertzContactTime_s(mStar, Rstar, c_speed_m_s);
   EXPECT_NEAR(o.peakOverlap_m / delta, 1.0, 2e-3) << "Hertz peak overlap " << delta << " m";
   EXPECT_NEAR(o.contactSteps * dt, tc, 2 * dt) << "Hertz contact time " << tc << " s";
   EXPECT_NEAR(o.reboundSpeed_m_s / c_speed_m_s, 1.0, 1e-4) << "undamped: the pair separates at its approach speed";
@@ -70,7 +72,8 @@ TEST(Impact, SphereOnThePlateAtFiveMetresPerSecondFollowsHertz) {
   // Sphere on a flat wall of the same material: m* = m, R* = R.
   const double dt = 1.25e-7, m = sphereMass_kg();
   const Impact o = impact(true, dt, 0.0);
-  const double delta = hertzPeakOverlap_m(m, c_radius_m, c_speed_m_s), tc = hertzContactTime_s(m, c_radius_m, c_speed_m_s);
+  const double delta = hertzPeakOverlap_m(m, c_radius_m, c_speed_m_s),
+               tc = hertzContactTime_s(m, c_radius_m, c_speed_m_s);
   EXPECT_NEAR(o.peakOverlap_m / delta, 1.0, 2e-3) << "Hertz peak overlap " << delta << " m";
   EXPECT_NEAR(o.contactSteps * dt, tc, 2 * dt) << "Hertz contact time " << tc << " s";
   EXPECT_NEAR(o.reboundSpeed_m_s / c_speed_m_s, 1.0, 1e-4);

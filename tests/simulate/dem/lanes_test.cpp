@@ -47,11 +47,15 @@ void expectLanesGiveTheBitsOfOneAtATime(const ContactMaterial& mat) {
       Vec d{u(rng), u(rng), u(rng)};
       const double len = std::sqrt(dot(d, d));
       n[l] = {d.x / len, d.y / len, d.z / len};
-      v[l] = round % 5 == 0 && l == 2 ? Vec{0, 0, 0} : Vec{1e-3 * scale * u(rng), 1e-3 * scale * u(rng), 1e-3 * scale * u(rng)};
-      spring[l] = round % 3 == 0 && l == 0 ? Vec{0, 0, 0} : Vec{1e-7 * scale * u(rng), 1e-7 * scale * u(rng), 1e-7 * scale * u(rng)};
+      v[l] = round % 5 == 0 && l == 2 ? Vec{0, 0, 0}
+                                      : Vec{1e-3 * scale * u(rng), 1e-3 * scale * u(rng), 1e-3 * scale * u(rng)};
+      spring[l] = round % 3 == 0 && l == 0 ? Vec{0, 0, 0}
+                                           : Vec{1e-7 * scale * u(rng), 1e-7 * scale * u(rng), 1e-7 * scale * u(rng)};
     }
-    Vec3<Double4> n4{{n[0].x, n[1].x, n[2].x, n[3].x}, {n[0].y, n[1].y, n[2].y, n[3].y}, {n[0].z, n[1].z, n[2].z, n[3].z}};
-    Vec3<Double4> v4{{v[0].x, v[1].x, v[2].x, v[3].x}, {v[0].y, v[1].y, v[2].y, v[3].y}, {v[0].z, v[1].z, v[2].z, v[3].z}};
+    Vec3<Double4> n4{
+        {n[0].x, n[1].x, n[2].x, n[3].x}, {n[0].y, n[1].y, n[2].y, n[3].y}, {n[0].z, n[1].z, n[2].z, n[3].z}};
+    Vec3<Double4> v4{
+        {v[0].x, v[1].x, v[2].x, v[3].x}, {v[0].y, v[1].y, v[2].y, v[3].y}, {v[0].z, v[1].z, v[2].z, v[3].z}};
     Vec3<Double4> s4{{spring[0].x, spring[1].x, spring[2].x, spring[3].x},
                      {spring[0].y, spring[1].y, spring[2].y, spring[3].y},
                      {spring[0].z, spring[1].z, spring[2].z, spring[3].z}};
@@ -60,11 +64,12 @@ void expectLanesGiveTheBitsOfOneAtATime(const ContactMaterial& mat) {
     for (int l = 0; l < 4; ++l) {
       const Vec before = spring[l];
       const ContactResult r = evaluateContact<Law>(mat, k, delta[l], n[l], v[l], spring[l], 1.25e-6);
-      const double got[9] = {r4.force.x[l], r4.force.y[l], r4.force.z[l], r4.nCrossFt.x[l], r4.nCrossFt.y[l],
-                             r4.nCrossFt.z[l], s4.x[l], s4.y[l], s4.z[l]};
-      const double want[9] = {r.force.x, r.force.y, r.force.z, r.nCrossFt.x, r.nCrossFt.y, r.nCrossFt.z,
-                              spring[l].x, spring[l].y, spring[l].z};
-      for (int c = 0; c < 9; ++c) ASSERT_EQ(bits(got[c]), bits(want[c])) << "round " << round << " lane " << l << " value " << c;
+      const double got[9] = {r4.force.x[l],    r4.force.y[l], r4.force.z[l], r4.nCrossFt.x[l], r4.nCrossFt.y[l],
+                             r4.nCrossFt.z[l], s4.x[l],       s4.y[l],       s4.z[l]};
+      const double want[9] = {r.force.x,    r.force.y,   r.force.z,   r.nCrossFt.x, r.nCrossFt.y,
+                              r.nCrossFt.z, spring[l].x, spring[l].y, spring[l].z};
+      for (int c = 0; c < 9; ++c)
+        ASSERT_EQ(bits(got[c]), bits(want[c])) << "round " << round << " lane " << l << " value " << c;
       for (int c = 0; c < 9; ++c) ASSERT_TRUE(std::isfinite(want[c]));
       // Sliding when the spring was reset to the Coulomb limit (it changed by more than v_t dt).
       const double moved = std::hypot(spring[l].x - before.x, spring[l].y - before.y, spring[l].z - before.z);

@@ -28,7 +28,8 @@ constexpr double r = 0.6e-3;
 TEST(TangentialHistory, StaysInTheTangentPlaneAndIsErasedWhenTheContactOpens) {
   // B rests obliquely on A (A on the plate): B slides and rolls off, the contact rotates.
   DemConfig c = testing::paperConfig(1.25e-6, 0.02, true);
-  DemSystem sys(c, testing::makeState({{0, 0, r, 0, 0, 0}, {0.5 * r, 0, r + std::sqrt(4 * r * r - 0.25 * r * r) - 1e-8, 0, 0, 0}}));
+  DemSystem sys(c, testing::makeState(
+                       {{0, 0, r, 0, 0, 0}, {0.5 * r, 0, r + std::sqrt(4 * r * r - 0.25 * r * r) - 1e-8, 0, 0, 0}}));
   bool sawSpring = false, opened = false;
   for (int k = 0; k < 60000 && !opened; ++k) {
     sys.step();
@@ -144,7 +145,8 @@ std::unique_ptr<DemSystem> resumedFromCheckpoint(const DemConfig& c, const DemSy
   const auto path = std::filesystem::temp_directory_path() / ("fbmr_restart_" + std::to_string(getpid()) + ".h5");
   const Scene scene = Scene::fromString("[particles]\ncount = " + std::to_string(first.state().size()) + "\n", "test");
   writeState(path.string(), first.state(), scene, Provenance{}, &first);
-  auto resumed = std::make_unique<DemSystem>(c, readCheckpointState(path.string(), 900.0), DemSystem::Ordering::keepOrder);
+  auto resumed =
+      std::make_unique<DemSystem>(c, readCheckpointState(path.string(), 900.0), DemSystem::Ordering::keepOrder);
   restoreCheckpoint(path.string(), *resumed);
   std::filesystem::remove(path);
   return resumed;
@@ -241,8 +243,10 @@ TEST(PairBlocks, TheBlockSizeChangesOnlyTheRoundingOfTheSums) {
     other.mutableState().pairBlockRows = blockRows;
     other.step();
     ASSERT_GT(other.lastContacts().pairContacts, 500u);
-    if (blockRows == 64) EXPECT_GT(other.lastContacts().farPairContacts, 200u);
-    else EXPECT_EQ(other.lastContacts().farPairContacts, 0u);
+    if (blockRows == 64)
+      EXPECT_GT(other.lastContacts().farPairContacts, 200u);
+    else
+      EXPECT_EQ(other.lastContacts().farPairContacts, 0u);
     const double h = c.timeStep_s;
     for (std::size_t i = 0; i < start.size(); ++i) {
       ASSERT_EQ(other.state().id[i], chosen.state().id[i]);
@@ -295,7 +299,8 @@ TEST(Sorting, ReSortingRestoresParallelBlocksInAMixedBed) {
   c.sortInterval_steps = 50;
   ParticleState start = fallingLattice(0.999);
   std::vector<std::uint32_t> scramble(start.size());
-  for (std::size_t k = 0; k < scramble.size(); ++k) scramble[k] = static_cast<std::uint32_t>((k * 7919) % scramble.size());
+  for (std::size_t k = 0; k < scramble.size(); ++k)
+    scramble[k] = static_cast<std::uint32_t>((k * 7919) % scramble.size());
   start.permute(scramble);
   DemSystem sys(c, start, DemSystem::Ordering::keepOrder);
   sys.mutableState().pairBlockRows = 256;
@@ -310,8 +315,8 @@ TEST(Sorting, ReSortingRestoresParallelBlocksInAMixedBed) {
 TEST(Hazards, ANonFiniteVelocityStopsTheRunNamingTheParticle) {
   DemConfig c = testing::paperConfig(1.25e-6, 0.02, true);
   for (std::size_t n : {std::size_t{2}, std::size_t{2500}}) {  // the serial and the parallel pass
-    ParticleState start = n == 2 ? testing::makeState({{0, 0, 0.01, 0, 0, 0}, {0.005, 0, 0.01, 0, 0, 0}})
-                                 : fallingLattice();
+    ParticleState start =
+        n == 2 ? testing::makeState({{0, 0, 0.01, 0, 0, 0}, {0.005, 0, 0.01, 0, 0, 0}}) : fallingLattice();
     const std::uint32_t victim = static_cast<std::uint32_t>(n - 1);
     for (std::size_t i = 0; i < n; ++i)
       if (start.id[i] == victim) start.velocity.y[i] = std::numeric_limits<double>::quiet_NaN();
@@ -343,8 +348,10 @@ TEST(ExternalForce, OneModelOrTwoGiveTheAnalyticTrajectory) {
       const double mg = sys.state().mass[0] * 9.81;
       testing::HeldForce whole({0.2 * mg, 0.0}, {1.5 * mg, 0.5 * mg});
       testing::HeldForce lift({0.0, 0.0}, {1.0 * mg, 0.5 * mg}), rest({0.2 * mg, 0.0}, {0.5 * mg, 0.0});
-      if (split == 0) sys.addExternalForce(&whole);
-      else sys.addExternalForce(&lift), sys.addExternalForce(&rest);
+      if (split == 0)
+        sys.addExternalForce(&whole);
+      else
+        sys.addExternalForce(&lift), sys.addExternalForce(&rest);
       sys.run(16000);
       const auto& s = sys.state();
       const std::size_t lifted = s.position.z[0] < s.position.z[1] ? 0 : 1;  // (rows may be sorted)

@@ -80,10 +80,11 @@ TEST(WallForce, ASettledBedAtRestIsHeldByItsWeightOnThePlateAndTheWall) {
   // far below 1e-4 W.
   const double T = m.steps * c.timeStep_s;
   EXPECT_LT(std::abs(d.momentum_kg_m_s.z - p0) / T, 1e-4 * weight) << "the bed is not at rest";
-  std::printf("settled bed of 300: walls / W - 1 = %.2e (plate %.4f W, cylinder %.4f W), dP/dt = %.2e W, "
-              "(walls - dP/dt) / W - 1 = %.2e\n",
-              walls / weight - 1, m.wallZ(wallPlate) / weight, m.wallZ(wallCylinder) / weight,
-              (d.momentum_kg_m_s.z - p0) / T / weight, (walls - (d.momentum_kg_m_s.z - p0) / T) / weight - 1);
+  std::printf(
+      "settled bed of 300: walls / W - 1 = %.2e (plate %.4f W, cylinder %.4f W), dP/dt = %.2e W, "
+      "(walls - dP/dt) / W - 1 = %.2e\n",
+      walls / weight - 1, m.wallZ(wallPlate) / weight, m.wallZ(wallCylinder) / weight,
+      (d.momentum_kg_m_s.z - p0) / T / weight, (walls - (d.momentum_kg_m_s.z - p0) / T) / weight - 1);
   EXPECT_NEAR(walls, weight, 1e-4 * weight) << "plate " << m.wallZ(wallPlate) << " N, cylinder "
                                             << m.wallZ(wallCylinder) << " N, lid " << m.wallZ(wallLid) << " N";
   EXPECT_NEAR(walls - (d.momentum_kg_m_s.z - p0) / T, weight, 1e-6 * weight) << "impulse = Delta P + W T";
@@ -104,8 +105,10 @@ TEST(ExternalForceTotal, IsTheSumOfTheModelsForces) {
       const double mg = sys.state().mass[0] * g;
       testing::HeldForce whole({0.2 * mg, 0.0}, {1.5 * mg, 0.5 * mg});
       testing::HeldForce lift({0.0, 0.0}, {1.0 * mg, 0.5 * mg}), rest({0.2 * mg, 0.0}, {0.5 * mg, 0.0});
-      if (models == 1) sys.addExternalForce(&whole);
-      else sys.addExternalForce(&lift), sys.addExternalForce(&rest);
+      if (models == 1)
+        sys.addExternalForce(&whole);
+      else
+        sys.addExternalForce(&lift), sys.addExternalForce(&rest);
       const ForceMeans m = runAndSum(sys, 100);
       const Vec last = sys.lastForceTotals().external_N;
       EXPECT_EQ(last.x, 0.2 * mg) << "integrator " << static_cast<int>(scheme) << ", models " << models;

@@ -24,7 +24,9 @@ struct WallHit {
 WallHit hitWall(const P& start, double dx, double dy, double dz, double v, bool gravity = false) {
   DemConfig c = testing::paperConfig(dt, 0.02, gravity);
   P p = start;
-  p.vx = v * dx; p.vy = v * dy; p.vz = v * dz;
+  p.vx = v * dx;
+  p.vy = v * dy;
+  p.vz = v * dz;
   DemSystem sys(c, testing::makeState({p}));
   int steps = 0;
   bool touched = false;
@@ -36,7 +38,8 @@ WallHit hitWall(const P& start, double dx, double dy, double dz, double v, bool 
     if (touched && !inContact && k > 10) {
       const auto& s = sys.state();
       // Let AB3's two-step force tail act, then read the normal speed.
-      sys.step(); sys.step();
+      sys.step();
+      sys.step();
       const double vn = -(s.velocity.x[0] * dx + s.velocity.y[0] * dy + s.velocity.z[0] * dz);
       return {vn / v, steps};
     }

@@ -187,8 +187,8 @@ TEST(CylindricalGrid, SceneValidationNamesTheKeys) {
   EXPECT_NE(large.find("extends beyond"), std::string::npos) << large;
   EXPECT_EQ(gridError({"fluid.annuli=6", "fluid.annulus_width_m=3.6666667e-3"}), "");
   EXPECT_EQ(gridError({"bed.diameter_m=0.04", "fluid.annulus_width_m=0.004"}), "");
-  const CylindricalGrid fine =
-      CylindricalGrid::fromScene(Scene::fromString("[fluid]\n", "g", {"fluid.annuli=10", "fluid.annulus_width_m=0.0022"}));
+  const CylindricalGrid fine = CylindricalGrid::fromScene(
+      Scene::fromString("[fluid]\n", "g", {"fluid.annuli=10", "fluid.annulus_width_m=0.0022"}));
   EXPECT_EQ(fine.cellsPerLayer(), 400);
   EXPECT_THROW(CylindricalGrid(0, 1e-3, 1, 1e-3), InputError);
   EXPECT_THROW(CylindricalGrid(1, -1e-3, 1, 1e-3), InputError);

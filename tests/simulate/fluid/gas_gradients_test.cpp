@@ -46,7 +46,8 @@ TEST(GasGradients, LinearPressureIsReadExactlyInEveryCell) {
     gas.setVoidage(eps);  // the gradient is of p, whatever the voidage
     for (std::uint64_t seed = 1; seed <= 4; ++seed) {
       // p = a + b x + c y + d z, |grad p| up to 1e4 Pa/m; a keeps p > 0 over the grid.
-      const double a = 3e3, b = coefficient(seed, 0, 1e4), cy = coefficient(seed, 1, 1e4), d = coefficient(seed, 2, 1e4);
+      const double a = 3e3, b = coefficient(seed, 0, 1e4), cy = coefficient(seed, 1, 1e4),
+                   d = coefficient(seed, 2, 1e4);
       const double norm = std::sqrt(b * b + cy * cy + d * d);
       std::vector<double> p(grid.cellCount()), zero(grid.cellCount(), 0.0);
       for (std::size_t c = 0; c < p.size(); ++c) {
@@ -78,9 +79,11 @@ TEST(GasGradients, UniformVelocityOfAnyDirectionIsReconstructedExactlyInEveryCel
       gas.setState(std::vector<double>(n, 1e5), std::vector<double>(n, u.x), std::vector<double>(n, u.y),
                    std::vector<double>(n, u.z));
       gas.updateFields();
-      const auto rx = gas.reconstructedVelocityX(), ry = gas.reconstructedVelocityY(), rz = gas.reconstructedVelocityZ();
+      const auto rx = gas.reconstructedVelocityX(), ry = gas.reconstructedVelocityY(),
+                 rz = gas.reconstructedVelocityZ();
       double worst = 0.0;
-      for (std::size_t c = 0; c < n; ++c) worst = std::max(worst, std::hypot(rx[c] - u.x, ry[c] - u.y, rz[c] - u.z) / speed);
+      for (std::size_t c = 0; c < n; ++c)
+        worst = std::max(worst, std::hypot(rx[c] - u.x, ry[c] - u.y, rz[c] - u.z) / speed);
       EXPECT_LT(worst, 1e-12) << g.annuli << " annuli, " << g.layers << " layers, seed " << seed;
     }
   }
@@ -129,9 +132,9 @@ TEST(GasGradients, OneAndTwoThreadsGiveTheSameBits) {
     gas.updateFields();
     const GasState& state = gas.state();
     std::vector<double> out;
-    for (const std::span<const double> field : {std::span<const double>(state.alpha), std::span<const double>(state.mx),
-                                                std::span<const double>(state.mz), gas.reconstructedVelocityX(),
-                                                gas.reconstructedVelocityZ(), gas.pressureGradientX()})
+    for (const std::span<const double> field :
+         {std::span<const double>(state.alpha), std::span<const double>(state.mx), std::span<const double>(state.mz),
+          gas.reconstructedVelocityX(), gas.reconstructedVelocityZ(), gas.pressureGradientX()})
       out.insert(out.end(), field.begin(), field.end());
     return out;
   };

@@ -154,8 +154,7 @@ TEST(GasSolver, AcousticPulseLeavesThroughTheCharacteristicOutlet) {
 TEST(GasSolver, InletMassFlowMatchesTable3AndGasMassIsConserved) {
   // Hazard 21: m_dot = rho_g Q = 1.060e-3 kg/s for Table 3's velocities (Q = 9.07e-4 m^3/s).
   const CylindricalGrid grid = paperGrid();
-  const Scene scene = Scene::fromString(
-      "[fluid]\nsuperficial_velocity_m_s = 0.59664\n[gravity]\n", "inlet.toml");
+  const Scene scene = Scene::fromString("[fluid]\nsuperficial_velocity_m_s = 0.59664\n[gravity]\n", "inlet.toml");
   GasConfig config = GasConfig::fromScene(scene, grid, 1.25e-6);
   EXPECT_NEAR(config.inletInterstitial_m_s[0], 1.83, 1e-4);
   EXPECT_NEAR(config.inletInterstitial_m_s[4], 0.89, 1e-4);

@@ -16,7 +16,8 @@
 namespace fbmr::h5test {
 
 inline std::string scratchH5(const std::string& name) {
-  return (std::filesystem::temp_directory_path() / ("fbmr_" + std::to_string(::getpid()) + "_" + name + ".h5")).string();
+  return (std::filesystem::temp_directory_path() / ("fbmr_" + std::to_string(::getpid()) + "_" + name + ".h5"))
+      .string();
 }
 
 // Creates PATH with one group `part` and lets save write into it.

@@ -44,12 +44,27 @@ struct Path {
 };
 
 const Path c_paths[] = {
-    {"vertical through layer planes", [](double h) { return line({0.01, 0.002, 0.002}, {0.01, 0.002, 0.012}, h); }},
+    {"vertical through layer planes",
+     [](double h) {
+       return line({0.01, 0.002, 0.002}, {0.01, 0.002, 0.012}, h);
+     }},
     {"azimuthal through sector planes", [](double h) { return arc(0.011, 0.0, c_pi / 3, 0.012, h); }},
-    {"radial through annulus circles to the wall", [](double h) { return line({0.002, 0.0002, 0.012}, {0.0214, 0.002147, 0.012}, h); }},
-    {"straight through the axis", [](double h) { return line({-0.002, 0.0, 0.012}, {0.002, 0.0, 0.012}, h); }},
-    {"past the axis at 0.2 mm", [](double h) { return line({-0.002, 0.0002, 0.012}, {0.002, 0.0002, 0.012}, h); }},
-    {"diagonal across everything", [](double h) { return line({-0.015, -0.012, 0.001}, {0.012, 0.017, 0.014}, h); }},
+    {"radial through annulus circles to the wall",
+     [](double h) {
+       return line({0.002, 0.0002, 0.012}, {0.0214, 0.002147, 0.012}, h);
+     }},
+    {"straight through the axis",
+     [](double h) {
+       return line({-0.002, 0.0, 0.012}, {0.002, 0.0, 0.012}, h);
+     }},
+    {"past the axis at 0.2 mm",
+     [](double h) {
+       return line({-0.002, 0.0002, 0.012}, {0.002, 0.0002, 0.012}, h);
+     }},
+    {"diagonal across everything",
+     [](double h) {
+       return line({-0.015, -0.012, 0.001}, {0.012, 0.017, 0.014}, h);
+     }},
 };
 
 TEST(VoidageContinuity, ACrossingParticleChangesTheVoidageSmoothly) {

@@ -17,8 +17,8 @@
 #include "common/rng.h"
 #include "common/scene.h"
 #include "simulate/fluid/voidage.h"
-#include "tests/simulate/fluid/voidage_test_support.h"
 #include "simulate/fluid/voidage_grid.h"
+#include "tests/simulate/fluid/voidage_test_support.h"
 
 namespace fbmr::fluid {
 namespace {
@@ -100,7 +100,8 @@ TEST(VoidageGridTable, RowsSumToTheInDomainVolumeAndColumnsToTheFluidCellVolume)
       total += rowVolume;
     }
     const double vc = g.cellVolume_m3();
-    for (std::size_t c = 0; c < g.cellCount(); ++c) ASSERT_NEAR(columns[c], vc, 1e-12 * vc) << gc.name << ": fluid cell " << c;
+    for (std::size_t c = 0; c < g.cellCount(); ++c)
+      ASSERT_NEAR(columns[c], vc, 1e-12 * vc) << gc.name << ": fluid cell " << c;
     const double domain = c_pi * g.radius_m() * g.radius_m() * g.height_m();
     EXPECT_NEAR(total, domain, 1e-12 * domain) << gc.name;
   }
@@ -116,8 +117,12 @@ TEST(VoidageGridTable, CoincidentPlanesGiveNoSlivers) {
     for (const FineCellOverlap& o : vg.overlaps(f)) {
       const CellIndex ci = g.cellIndex(o.fluidCell);
       ASSERT_EQ(ci.annulus, fi.annulus / 2);
-      if (fi.layer == 4) { ASSERT_EQ(ci.layer, 3); }  // [16, 20) mm lies in [15, 20) mm
-      if (fi.layer == 5) { ASSERT_EQ(ci.layer, 4); }  // [20, 24) mm lies in [20, 25) mm
+      if (fi.layer == 4) {
+        ASSERT_EQ(ci.layer, 3);
+      }  // [16, 20) mm lies in [15, 20) mm
+      if (fi.layer == 5) {
+        ASSERT_EQ(ci.layer, 4);
+      }  // [20, 24) mm lies in [20, 25) mm
     }
     // Fine annulus 0 is fluid annulus 0's inner half with the same four sectors.
     if (fi.annulus == 0 && fi.layer == 5) {
@@ -134,20 +139,37 @@ TEST(VoidageGridTable, CoincidentPlanesGiveNoSlivers) {
 std::vector<Point> boundaryCases() {
   const double deg = c_pi / 180.0;
   return {
-      polar(0.010, 0.3, 0.004),       polar(0.010, 0.3, 0.0043),                // fine layer plane
-      polar(0.010, 0.3, 0.005),       polar(0.010, 0.3, 0.0053),                // fluid layer plane
-      polar(0.010, 0.3, 0.020),       polar(0.010, 0.3, 0.0197),                // both
-      polar(0.011, 18 * deg, 0.013),  polar(0.011, 18.5 * deg, 0.013),          // fluid sector plane, annulus 3
-      polar(0.0121, 360.0 / 44 * deg, 0.013), polar(0.0121, 360.0 / 44 * deg + 0.03, 0.013),  // fine sector, fine annulus 5
-      polar(0.0066, 0.0, 0.013),      polar(0.0066, 2 * c_pi - 1e-9, 0.013),   // theta = 0 in annulus 1
-      polar(0.0022, 0.3, 0.013),      polar(0.0024, 2.0, 0.013),                // fine annulus circle
-      polar(0.0044, 0.3, 0.013),      polar(0.0090, 2.0, 0.013),                // fluid annulus circles
-      polar(0.0175, 10 * deg, 0.0098),                                          // circle + sector + layer
-      {0.0, 0.0, 0.013},              {1e-13, 0.0, 0.013},  {-0.0, -0.0, 0.013},  // the axis
-      polar(0.3e-3, 0.4, 0.013),      polar(0.6e-3, -2.0, 0.013), polar(0.9e-3, 3.1, 0.005),
-      polar(0.0214, 1.0, 0.013),      polar(0.02145, 0.0, 0.013), polar(0.0214, 10 * deg, 0.0),  // wall
-      polar(0.005, 1.0, 0.6e-3),      polar(0.005, 1.0, 0.59e-3),                // plate
-      polar(0.005, 1.0, 0.1147),      polar(0.005, 1.0, 0.1149), polar(0.0214, 0.2, 0.1152),  // top (fine layer sticks out)
+      polar(0.010, 0.3, 0.004),
+      polar(0.010, 0.3, 0.0043),  // fine layer plane
+      polar(0.010, 0.3, 0.005),
+      polar(0.010, 0.3, 0.0053),  // fluid layer plane
+      polar(0.010, 0.3, 0.020),
+      polar(0.010, 0.3, 0.0197),  // both
+      polar(0.011, 18 * deg, 0.013),
+      polar(0.011, 18.5 * deg, 0.013),  // fluid sector plane, annulus 3
+      polar(0.0121, 360.0 / 44 * deg, 0.013),
+      polar(0.0121, 360.0 / 44 * deg + 0.03, 0.013),  // fine sector, fine annulus 5
+      polar(0.0066, 0.0, 0.013),
+      polar(0.0066, 2 * c_pi - 1e-9, 0.013),  // theta = 0 in annulus 1
+      polar(0.0022, 0.3, 0.013),
+      polar(0.0024, 2.0, 0.013),  // fine annulus circle
+      polar(0.0044, 0.3, 0.013),
+      polar(0.0090, 2.0, 0.013),        // fluid annulus circles
+      polar(0.0175, 10 * deg, 0.0098),  // circle + sector + layer
+      {0.0, 0.0, 0.013},
+      {1e-13, 0.0, 0.013},
+      {-0.0, -0.0, 0.013},  // the axis
+      polar(0.3e-3, 0.4, 0.013),
+      polar(0.6e-3, -2.0, 0.013),
+      polar(0.9e-3, 3.1, 0.005),
+      polar(0.0214, 1.0, 0.013),
+      polar(0.02145, 0.0, 0.013),
+      polar(0.0214, 10 * deg, 0.0),  // wall
+      polar(0.005, 1.0, 0.6e-3),
+      polar(0.005, 1.0, 0.59e-3),  // plate
+      polar(0.005, 1.0, 0.1147),
+      polar(0.005, 1.0, 0.1149),
+      polar(0.0214, 0.2, 0.1152),  // top (fine layer sticks out)
   };
 }
 
@@ -165,7 +187,9 @@ TEST(VoidageGridWeights, PartitionOfUnityAtFineAndFluidBoundariesAxisAndWall) {
         EXPECT_GT(w[k].weight, 0.0);
         EXPECT_LE(w[k].weight, 1.0);
         EXPECT_LT(w[k].cell, g.cellCount());
-        if (k > 0) { EXPECT_GT(w[k].cell, w[k - 1].cell) << "cell listed twice or out of order"; }
+        if (k > 0) {
+          EXPECT_GT(w[k].cell, w[k - 1].cell) << "cell listed twice or out of order";
+        }
         sum += w[k].weight;
       }
       EXPECT_NEAR(sum, 1.0, 1e-15) << gc.name << " at " << p.x << " " << p.y << " " << p.z;
@@ -262,14 +286,32 @@ struct Path {
 };
 
 const Path c_paths[] = {
-    {"vertical through fine and fluid layers", false, [](double h) { return line({0.01, 0.002, 0.002}, {0.01, 0.002, 0.022}, h); }},
+    {"vertical through fine and fluid layers", false,
+     [](double h) {
+       return line({0.01, 0.002, 0.002}, {0.01, 0.002, 0.022}, h);
+     }},
     {"azimuthal through sector planes", false, [](double h) { return arc(0.011, 0.0, c_pi / 3, 0.012, h); }},
     {"azimuthal in fine annulus 1", false, [](double h) { return arc(0.0030, 0.0, c_pi, 0.013, h); }},
-    {"radial through circles to the wall", false, [](double h) { return line({0.0012, 0.0002, 0.012}, {0.0214, 0.002147, 0.012}, h); }},
-    {"through the top", false, [](double h) { return line({0.005, 0.001, 0.112}, {0.006, 0.001, 0.1153}, h); }},
-    {"straight through the axis", true, [](double h) { return line({-0.002, 0.0, 0.012}, {0.002, 0.0, 0.012}, h); }},
-    {"past the axis at 0.2 mm", true, [](double h) { return line({-0.002, 0.0002, 0.012}, {0.002, 0.0002, 0.012}, h); }},
-    {"diagonal across everything", false, [](double h) { return line({-0.015, -0.012, 0.001}, {0.012, 0.017, 0.024}, h); }},
+    {"radial through circles to the wall", false,
+     [](double h) {
+       return line({0.0012, 0.0002, 0.012}, {0.0214, 0.002147, 0.012}, h);
+     }},
+    {"through the top", false,
+     [](double h) {
+       return line({0.005, 0.001, 0.112}, {0.006, 0.001, 0.1153}, h);
+     }},
+    {"straight through the axis", true,
+     [](double h) {
+       return line({-0.002, 0.0, 0.012}, {0.002, 0.0, 0.012}, h);
+     }},
+    {"past the axis at 0.2 mm", true,
+     [](double h) {
+       return line({-0.002, 0.0002, 0.012}, {0.002, 0.0002, 0.012}, h);
+     }},
+    {"diagonal across everything", false,
+     [](double h) {
+       return line({-0.015, -0.012, 0.001}, {0.012, 0.017, 0.024}, h);
+     }},
 };
 
 // max_c |after_c - before_c| and sum_c |after_c - before_c| of two sparse weight lists; `scratch`
@@ -277,7 +319,8 @@ const Path c_paths[] = {
 struct Change {
   double maxAbs = 0.0, sumAbs = 0.0;
 };
-Change change(const std::vector<CellWeight>& before, const std::vector<CellWeight>& after, std::vector<double>& scratch) {
+Change change(const std::vector<CellWeight>& before, const std::vector<CellWeight>& after,
+              std::vector<double>& scratch) {
   for (const CellWeight& e : before) scratch[e.cell] -= e.weight;
   for (const CellWeight& e : after) scratch[e.cell] += e.weight;
   Change c;
@@ -402,7 +445,9 @@ TEST(VoidageGridAccuracy, MisplacedVolumeAgainstASampledSphereForBothMethods) {
   vg.fluidCellWeights(inside.x, inside.y, inside.z, c_radius, v);
   const std::uint32_t home = static_cast<std::uint32_t>(g.flatIndex(g.locateCartesian(inside.x, inside.y, inside.z)));
   for (const CellWeight& e : v)
-    if (e.cell == home) { EXPECT_GT(e.weight, 0.5); }
+    if (e.cell == home) {
+      EXPECT_GT(e.weight, 0.5);
+    }
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -508,13 +553,15 @@ TEST(VoidageGridCost, UpdateTimeInThePaperBed) {
   const UpdateTime a1 = bestUpdateTime(analytic, spheres, 1), v1 = bestUpdateTime(grid, spheres, 1);
   const UpdateTime a2 = bestUpdateTime(analytic, spheres, 2), v2 = bestUpdateTime(grid, spheres, 2);
   // On one thread the thread's CPU time does not count time lost to other jobs on a shared machine.
-  std::printf("update() of 30,250 particles, best of 9: 1 thread: analytic %.2f ms (CPU %.2f ms), voidage grid "
-              "%.2f ms (CPU %.2f ms, %.2fx); 2 threads: analytic %.2f ms, voidage grid %.2f ms (%.2fx); "
-              "table built in %.2f ms\n",
-              1e3 * a1.wall_s, 1e3 * a1.cpu_s, 1e3 * v1.wall_s, 1e3 * v1.cpu_s, v1.cpu_s / a1.cpu_s, 1e3 * a2.wall_s,
-              1e3 * v2.wall_s, v2.wall_s / a2.wall_s, 1e3 * build_s);
+  std::printf(
+      "update() of 30,250 particles, best of 9: 1 thread: analytic %.2f ms (CPU %.2f ms), voidage grid "
+      "%.2f ms (CPU %.2f ms, %.2fx); 2 threads: analytic %.2f ms, voidage grid %.2f ms (%.2fx); "
+      "table built in %.2f ms\n",
+      1e3 * a1.wall_s, 1e3 * a1.cpu_s, 1e3 * v1.wall_s, 1e3 * v1.cpu_s, v1.cpu_s / a1.cpu_s, 1e3 * a2.wall_s,
+      1e3 * v2.wall_s, v2.wall_s / a2.wall_s, 1e3 * build_s);
   std::size_t entriesA = 0, entriesV = 0;
-  for (std::size_t p = 0; p < spheres.size(); ++p) entriesA += analytic.weights(p).size(), entriesV += grid.weights(p).size();
+  for (std::size_t p = 0; p < spheres.size(); ++p)
+    entriesA += analytic.weights(p).size(), entriesV += grid.weights(p).size();
   std::printf("fluid cells per particle: analytic %.2f, voidage grid %.2f\n",
               static_cast<double>(entriesA) / spheres.size(), static_cast<double>(entriesV) / spheres.size());
   // The two fields hold the same solid volume; how far apart the voidages are in the packed bed.
@@ -527,9 +574,10 @@ TEST(VoidageGridCost, UpdateTimeInThePaperBed) {
     if (layer >= 1 && layer <= 4) bulkWorst = std::max(bulkWorst, d);
     sq += d * d;
   }
-  std::printf("voidage grid - analytic over the %zu cells: rms %.4f, max |d eps| %.4f (layer %d), "
-              "%.4f in layers 1-4 (5-25 mm, inside the bed)\n",
-              g.cellCount(), std::sqrt(sq / g.cellCount()), worst, worstLayer, bulkWorst);
+  std::printf(
+      "voidage grid - analytic over the %zu cells: rms %.4f, max |d eps| %.4f (layer %d), "
+      "%.4f in layers 1-4 (5-25 mm, inside the bed)\n",
+      g.cellCount(), std::sqrt(sq / g.cellCount()), worst, worstLayer, bulkWorst);
 }
 
 }  // namespace

@@ -23,14 +23,25 @@ using namespace fbmr::fluid::testing;
 std::vector<Point> boundaryCases() {
   const double deg = c_pi / 180.0;
   return {
-      polar(0.010, 0.3, 0.005),           polar(0.010, 0.3, 0.0053),          // layer plane
-      polar(0.011, 18 * deg, 0.02),       polar(0.011, 18.5 * deg, 0.02),     // sector plane, annulus 3
-      polar(0.0044, 0.3, 0.02),           polar(0.0090, 2.0, 0.02),           // annulus circles
-      polar(0.0175, 10 * deg, 0.01),                                          // circle + sector + layer
-      {0.0, 0.0, 0.02},                   {1e-13, 0.0, 0.02},   {-0.0, -0.0, 0.02},  // the axis
-      polar(0.3e-3, 0.4, 0.02),           polar(0.6e-3, -2.0, 0.02),  polar(0.9e-3, 3.1, 0.005),
-      polar(0.0214, 1.0, 0.02),           polar(0.02145, 0.0, 0.02),  polar(0.0214, 10 * deg, 0.0),  // wall
-      polar(0.005, 1.0, 0.6e-3),          polar(0.005, 1.0, 0.59e-3), polar(0.005, 1.0, 0.1147),     // plate, top
+      polar(0.010, 0.3, 0.005),
+      polar(0.010, 0.3, 0.0053),  // layer plane
+      polar(0.011, 18 * deg, 0.02),
+      polar(0.011, 18.5 * deg, 0.02),  // sector plane, annulus 3
+      polar(0.0044, 0.3, 0.02),
+      polar(0.0090, 2.0, 0.02),       // annulus circles
+      polar(0.0175, 10 * deg, 0.01),  // circle + sector + layer
+      {0.0, 0.0, 0.02},
+      {1e-13, 0.0, 0.02},
+      {-0.0, -0.0, 0.02},  // the axis
+      polar(0.3e-3, 0.4, 0.02),
+      polar(0.6e-3, -2.0, 0.02),
+      polar(0.9e-3, 3.1, 0.005),
+      polar(0.0214, 1.0, 0.02),
+      polar(0.02145, 0.0, 0.02),
+      polar(0.0214, 10 * deg, 0.0),  // wall
+      polar(0.005, 1.0, 0.6e-3),
+      polar(0.005, 1.0, 0.59e-3),
+      polar(0.005, 1.0, 0.1147),  // plate, top
   };
 }
 

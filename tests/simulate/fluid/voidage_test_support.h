@@ -107,8 +107,8 @@ inline void expectSpreadingConserves(const CylindricalGrid& g, const VoidageFiel
     given += force.back(), scale += std::fabs(force.back());
   }
   SpreadScratch scratch;
-  spreadInBlocks<1>(field, g.cellCount(), [&](std::size_t i) { return std::array<double, 1>{force[i]}; },
-                    {cellSums.data()}, scratch);
+  spreadInBlocks<1>(
+      field, g.cellCount(), [&](std::size_t i) { return std::array<double, 1>{force[i]}; }, {cellSums.data()}, scratch);
   for (double s : cellSums) received += s;
   EXPECT_NEAR(received, given, 1e-14 * scale);
   const std::vector<double> constant(g.cellCount(), 7.25);

@@ -15,8 +15,8 @@ namespace fbmr {
 namespace {
 
 constexpr double c_pi = 3.14159265358979323846;
-constexpr double c_R = 0.022;   // m
-constexpr double c_T = 0.06;    // s
+constexpr double c_R = 0.022;  // m
+constexpr double c_T = 0.06;   // s
 using K = KinematicFieldKind;
 
 TEST(KinematicVelocity, Plug) {
@@ -122,8 +122,7 @@ TEST(KinematicMotion, PlacesParticlesInsideTheBed) {
     const double r = std::hypot(s.position[3 * i], s.position[3 * i + 1]);
     ASSERT_EQ(s.velocity[3 * i], 0.0);
     ASSERT_EQ(s.velocity[3 * i + 1], 0.0);
-    ASSERT_NEAR(s.velocity[3 * i + 2], kinematicVelocity(K::gulfStream, 0.1, r, c.bedRadius_m, 0.0, c.period_s),
-                1e-15);
+    ASSERT_NEAR(s.velocity[3 * i + 2], kinematicVelocity(K::gulfStream, 0.1, r, c.bedRadius_m, 0.0, c.period_s), 1e-15);
   }
 }
 
@@ -203,8 +202,8 @@ TEST(KinematicConfig, FromScene) {
   EXPECT_EQ(c.count, 12u);
   EXPECT_EQ(c.seed, 5u);
   try {
-    (void)KinematicConfig::fromScene(Scene::fromString(
-        "[bed]\nheight_m = 0.01\n[particles]\ncount = 1\n[motion]\nbed_height_m = 0.02\n", "k.toml"));
+    (void)KinematicConfig::fromScene(
+        Scene::fromString("[bed]\nheight_m = 0.01\n[particles]\ncount = 1\n[motion]\nbed_height_m = 0.02\n", "k.toml"));
     ADD_FAILURE() << "expected an InputError: motion.bed_height_m above bed.height_m";
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("k.toml: motion.bed_height_m"), std::string::npos) << e.what();

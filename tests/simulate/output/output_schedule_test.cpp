@@ -1,7 +1,7 @@
 // Unit tests of simulate/output/output_schedule.cpp: frame counts, MR window layout, the merged
 // event order and the timing checks.
-#include "tests/support/expect_message.h"
 #include "simulate/output/output_schedule.h"
+#include "tests/support/expect_message.h"
 
 #include <gtest/gtest.h>
 
@@ -160,14 +160,13 @@ TEST(OutputSchedule, AMemberPublishesItsBlockOfTheScheduleNumberedGlobally) {
 TEST(OutputSchedule, StopAfterMrEndsTheRunWithTheLastWindow) {
   // Member 1 of 2 of 8 excitations: windows 4-7 from t = 0.5, the last ending at
   // 0.5 + 3 x 0.01 + 0.00338 = 0.53338 s, whatever run.duration_s says.
-  OutputSchedule s = schedule(c_mrScene, {"run.stop_after_mr=true", "run.duration_s=100", "study.members=2",
-                                          "study.member=1"});
+  OutputSchedule s =
+      schedule(c_mrScene, {"run.stop_after_mr=true", "run.duration_s=100", "study.members=2", "study.member=1"});
   EXPECT_NEAR(s.duration_s(), 0.53338, 1e-12);
   EXPECT_EQ(s.frameCount(), 4u) << "frames at 0.50, 0.51, 0.52, 0.53";
   EXPECT_NEAR(s.lastEventTime_s(), 0.53338, 1e-12);
   EXPECT_EQ(schedule(c_mrScene).duration_s(), 0.6) << "without it the run ends at run.duration_s";
-  expectContains(scheduleError("[run]\nstop_after_mr = true\n"),
-                 {"s.toml: run.stop_after_mr = true", "no [mr] table"});
+  expectContains(scheduleError("[run]\nstop_after_mr = true\n"), {"s.toml: run.stop_after_mr = true", "no [mr] table"});
   expectContains(scheduleError(c_mrScene, {"study.members=9"}),
                  {"study.members = 9", "more members than the 8 excitations"});
 }

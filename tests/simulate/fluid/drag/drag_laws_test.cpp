@@ -119,8 +119,9 @@ TEST(Gidaspow, BlendIsContinuousAcross08WhereTheSwitchJumps) {
     for (int pass = 0; pass < 2; ++pass) {
       const double h = pass == 0 ? 1e-5 : 5e-6;
       for (double eps = 0.75; eps < 0.85; eps += h)
-        maxStep[pass] = std::max(maxStep[pass], std::fabs(gidaspowBlendedDrag(eps + h, re) - gidaspowBlendedDrag(eps, re)) /
-                                                    gidaspowBlendedDrag(eps, re));
+        maxStep[pass] =
+            std::max(maxStep[pass], std::fabs(gidaspowBlendedDrag(eps + h, re) - gidaspowBlendedDrag(eps, re)) /
+                                        gidaspowBlendedDrag(eps, re));
     }
     EXPECT_LT(maxStep[0], 0.05 * jump) << "Re " << re;
     EXPECT_NEAR(maxStep[1] / maxStep[0], 0.5, 0.05) << "Re " << re;

@@ -24,7 +24,7 @@ double seconds(Clock::time_point a, Clock::time_point b) { return std::chrono::d
 }  // namespace
 
 namespace {
-// Rows ordered by the cell (z-major, then y, then x) of a grid as wide as the neighbour range, so
+// Rows ordered by the cell (z-major, then y, then x) of the neighbour list's grid (binIntoCells), so
 // that neighbours sit close in memory and a particle's neighbours are at most about two layers of
 // cells further down the rows; a stable sort keeps the given order within a cell.
 std::vector<std::uint32_t> spatialOrder(const ParticleState& s, double skin_m) {
@@ -32,19 +32,8 @@ std::vector<std::uint32_t> spatialOrder(const ParticleState& s, double skin_m) {
   std::vector<std::uint32_t> order(n);
   for (std::size_t i = 0; i < n; ++i) order[i] = static_cast<std::uint32_t>(i);
   if (n < 2) return order;
-  const double cell = 2.0 * *std::max_element(s.radius.begin(), s.radius.end()) + skin_m;
-  double lo[3] = {1e300, 1e300, 1e300};
-  for (std::size_t i = 0; i < n; ++i) {
-    lo[0] = std::min(lo[0], s.position.x[i]);
-    lo[1] = std::min(lo[1], s.position.y[i]);
-    lo[2] = std::min(lo[2], s.position.z[i]);
-  }
-  std::vector<std::uint64_t> key(n);
-  for (std::size_t i = 0; i < n; ++i) {
-    const auto c = [&](double v, int a) { return static_cast<std::uint64_t>(std::max(0.0, (v - lo[a]) / cell)); };
-    key[i] = (c(s.position.z[i], 2) << 42) | (c(s.position.y[i], 1) << 21) | c(s.position.x[i], 0);
-  }
-  std::stable_sort(order.begin(), order.end(), [&](std::uint32_t a, std::uint32_t b) { return key[a] < key[b]; });
+  const std::vector<std::uint32_t> cell = binIntoCells(s, skin_m).cellOf;
+  std::stable_sort(order.begin(), order.end(), [&](std::uint32_t a, std::uint32_t b) { return cell[a] < cell[b]; });
   return order;
 }
 

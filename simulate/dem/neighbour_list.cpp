@@ -50,13 +50,10 @@ void NeighbourList::restoreSprings(const std::vector<SavedPair>& saved) {
   }
 }
 
-// The particles on a grid of cells over their bounding box, cells at least one interaction range
-// wide: cellStart_ and cellParticles_ (particles by cell, in row order), and each particle's cell.
-NeighbourList::CellGrid NeighbourList::binParticles(const ParticleState& s, std::vector<std::uint32_t>& cellOf) {
+CellBinning binIntoCells(const ParticleState& s, double skin_m) {
   const std::size_t n = s.size();
   const auto& p = s.position;
-  CellGrid grid;
-  int* dims = grid.dims;
+  CellBinning b;
   double lo[3] = {1e300, 1e300, 1e300}, hi[3] = {-1e300, -1e300, -1e300}, rMax = 0.0;
   for (std::size_t i = 0; i < n; ++i) {
     const double c[3] = {p.x[i], p.y[i], p.z[i]};
@@ -66,24 +63,27 @@ NeighbourList::CellGrid NeighbourList::binParticles(const ParticleState& s, std:
     }
     rMax = std::max(rMax, s.radius[i]);
   }
-  const double cell = 2.0 * rMax + skin_m_;
+  const double cell = 2.0 * rMax + skin_m;
+  int* dims = b.dims;
   for (int a = 0; a < 3; ++a) dims[a] = std::max(1, static_cast<int>((hi[a] - lo[a]) / cell) + 1);
-  const std::size_t cells = static_cast<std::size_t>(dims[0]) * dims[1] * dims[2];
   auto cellCoord = [&](double v, int a) { return std::min(dims[a] - 1, static_cast<int>((v - lo[a]) / cell)); };
+  b.cellOf.resize(n);
+  for (std::size_t i = 0; i < n; ++i)
+    b.cellOf[i] = static_cast<std::uint32_t>(
+        (static_cast<std::size_t>(cellCoord(p.z[i], 2)) * dims[1] + cellCoord(p.y[i], 1)) * dims[0] +
+        cellCoord(p.x[i], 0));
+  return b;
+}
+
+void NeighbourList::sortIntoCells(const CellBinning& b) {
+  const std::size_t n = b.cellOf.size();
+  const std::size_t cells = static_cast<std::size_t>(b.dims[0]) * b.dims[1] * b.dims[2];
   cellStart_.assign(cells + 1, 0);
-  for (std::size_t i = 0; i < n; ++i) {
-    const std::size_t c = (static_cast<std::size_t>(cellCoord(p.z[i], 2)) * dims[1] + cellCoord(p.y[i], 1)) * dims[0] +
-                          cellCoord(p.x[i], 0);
-    cellOf[i] = static_cast<std::uint32_t>(c);
-    ++cellStart_[c + 1];
-  }
+  for (std::size_t i = 0; i < n; ++i) ++cellStart_[b.cellOf[i] + 1];
   for (std::size_t c = 0; c < cells; ++c) cellStart_[c + 1] += cellStart_[c];
   cellParticles_.resize(n);
-  {
-    std::vector<std::uint32_t> fill(cellStart_.begin(), cellStart_.end() - 1);
-    for (std::size_t i = 0; i < n; ++i) cellParticles_[fill[cellOf[i]]++] = static_cast<std::uint32_t>(i);
-  }
-  return grid;
+  std::vector<std::uint32_t> fill(cellStart_.begin(), cellStart_.end() - 1);
+  for (std::size_t i = 0; i < n; ++i) cellParticles_[fill[b.cellOf[i]]++] = static_cast<std::uint32_t>(i);
 }
 
 // Moves the next arrays in (nextOffset_, nextPartner_ filled), carrying the tangential springs
@@ -114,9 +114,10 @@ void NeighbourList::build(const ParticleState& s) {
   const auto& p = s.position;
   if (n >= std::numeric_limits<std::uint32_t>::max()) throw InputError("too many particles for 32-bit indices");
 
-  std::vector<std::uint32_t> cellOf(n);
-  const CellGrid grid = binParticles(s, cellOf);
-  const int* dims = grid.dims;
+  const CellBinning binning = binIntoCells(s, skin_m_);
+  sortIntoCells(binning);
+  const std::vector<std::uint32_t>& cellOf = binning.cellOf;
+  const int* dims = binning.dims;
 
   // Candidates j > i in the 27 surrounding cells: the three cells along x of each (y, z) row
   // are consecutive in cellParticles_, so nine ranges. One pass, in fixed chunks of particles

@@ -14,6 +14,16 @@
 
 namespace fbmr::dem {
 
+// The particles on a grid of cubic cells over their bounding box, each cell as wide as the
+// neighbour range (2 r_max + skin): each particle's cell, numbered z-major (then y, then x), so
+// that the order of the cell numbers is the lexicographic order of (z, y, x). The neighbour list
+// and the row sort (dem_system.cpp) use the same cells.
+struct CellBinning {
+  int dims[3] = {1, 1, 1};            // cells along x, y, z
+  std::vector<std::uint32_t> cellOf;  // per particle
+};
+CellBinning binIntoCells(const ParticleState& s, double skin_m);
+
 class NeighbourList {
  public:
   explicit NeighbourList(double skin_m) : skin_m_(skin_m) {}
@@ -50,10 +60,8 @@ class NeighbourList {
 
  private:
   std::int64_t findPair(std::uint32_t i, std::uint32_t j) const noexcept;
-  struct CellGrid {
-    int dims[3];  // cells along x, y, z
-  };
-  CellGrid binParticles(const ParticleState& s, std::vector<std::uint32_t>& cellOf);
+  // cellStart_ and cellParticles_ (particles by cell, in row order) for these cells.
+  void sortIntoCells(const CellBinning& cells);
   void carrySprings(std::size_t n);
 
   double skin_m_;

@@ -22,8 +22,7 @@ inline constexpr Ab3Coefficients ab3Coefficients(int depth) noexcept {
   return c_ab3Coefficients[static_cast<std::size_t>(std::clamp(depth, 0, 2))];
 }
 
-// The increment h (c0 f0 + c1 f1 + c2 f2) of one AB3 step (the DEM's SIMD loop writes the same
-// expression inline).
+// The increment h (c0 f0 + c1 f1 + c2 f2) of one AB3 step (inlined into the DEM's SIMD loop too).
 inline constexpr double ab3Increment(const Ab3Coefficients& c, double h, double f0, double f1, double f2) noexcept {
   return h * (c.c0 * f0 + c.c1 * f1 + c.c2 * f2);
 }

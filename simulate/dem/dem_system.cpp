@@ -99,7 +99,8 @@ struct Ab3Rows {
   double *fx, *fy, *fz, *tx, *ty, *tz;                                // force and torque, read, then zeroed
   const double *im, *ii, *rad, *refX, *refY, *refZ;                   // 1/m, 1/I, radius; positions at the list's build
   const double *ex, *ey, *ez;                                         // the external models' force (N), or null
-  double h, g, c0, c1, c2, bedRadius_m, height_m, rebuildDisplacement2_m2;
+  Ab3Coefficients ab3;
+  double h, g, bedRadius_m, height_m, rebuildDisplacement2_m2;
 };
 
 struct Ab3RowFlags {
@@ -107,7 +108,7 @@ struct Ab3RowFlags {
   int moved;    // some row moved beyond half the skin since the list was built
 };
 
-// Rows [begin, end): y += h (c0 f_n + c1 f_{n-1} + c2 f_{n-2}) for the position, velocity and
+// Rows [begin, end): the AB3 step (simulate/ab3.h) of the position, velocity and
 // angular velocity (SIMD); force and torque are left as zeros for the next step.
 Ab3RowFlags ab3UpdateRows(const Ab3Rows& u, std::size_t begin, std::size_t end) {
   // Raw pointers: no two of the arrays alias.
@@ -126,7 +127,8 @@ Ab3RowFlags ab3UpdateRows(const Ab3Rows& u, std::size_t begin, std::size_t end) 
   const double* __restrict refX = u.refX, * __restrict refY = u.refY, * __restrict refZ = u.refZ;
   const double* __restrict ex = u.ex, * __restrict ey = u.ey, * __restrict ez = u.ez;
   const bool external = ex != nullptr;
-  const double h = u.h, g = u.g, c0 = u.c0, c1 = u.c1, c2 = u.c2;
+  const Ab3Coefficients ab3 = u.ab3;
+  const double h = u.h, g = u.g;
   const double Rw = u.bedRadius_m, H = u.height_m, limit2 = u.rebuildDisplacement2_m2;
   const double big = std::numeric_limits<double>::max();
   int bad = 0, moved = 0;
@@ -143,15 +145,15 @@ Ab3RowFlags ab3UpdateRows(const Ab3Rows& u, std::size_t begin, std::size_t end) 
     tx[i] = 0.0;
     ty[i] = 0.0;
     tz[i] = 0.0;
-    const double x = px[i] + h * (c0 * ux + c1 * v1x[i] + c2 * v2x[i]);
-    const double y = py[i] + h * (c0 * uy + c1 * v1y[i] + c2 * v2y[i]);
-    const double z = pz[i] + h * (c0 * uz + c1 * v1z[i] + c2 * v2z[i]);
-    const double nvx = ux + h * (c0 * ax + c1 * a1x[i] + c2 * a2x[i]);
-    const double nvy = uy + h * (c0 * ay + c1 * a1y[i] + c2 * a2y[i]);
-    const double nvz = uz + h * (c0 * az + c1 * a1z[i] + c2 * a2z[i]);
-    const double ox = wx[i] + h * (c0 * bx + c1 * b1x[i] + c2 * b2x[i]);
-    const double oy = wy[i] + h * (c0 * by + c1 * b1y[i] + c2 * b2y[i]);
-    const double oz = wz[i] + h * (c0 * bz + c1 * b1z[i] + c2 * b2z[i]);
+    const double x = px[i] + ab3Increment(ab3, h, ux, v1x[i], v2x[i]);
+    const double y = py[i] + ab3Increment(ab3, h, uy, v1y[i], v2y[i]);
+    const double z = pz[i] + ab3Increment(ab3, h, uz, v1z[i], v2z[i]);
+    const double nvx = ux + ab3Increment(ab3, h, ax, a1x[i], a2x[i]);
+    const double nvy = uy + ab3Increment(ab3, h, ay, a1y[i], a2y[i]);
+    const double nvz = uz + ab3Increment(ab3, h, az, a1z[i], a2z[i]);
+    const double ox = wx[i] + ab3Increment(ab3, h, bx, b1x[i], b2x[i]);
+    const double oy = wy[i] + ab3Increment(ab3, h, by, b1y[i], b2y[i]);
+    const double oz = wz[i] + ab3Increment(ab3, h, bz, b1z[i], b2z[i]);
     px[i] = x;
     py[i] = y;
     pz[i] = z;
@@ -236,9 +238,7 @@ Ab3Rows ab3RowsOf(ParticleState& s, Vec3Array& force, Vec3Array& torque, const N
   u.ez = any ? external.z_N.data() : nullptr;
   u.h = config.timeStep_s;
   u.g = config.gravity_m_s2;
-  u.c0 = ab3.c0;
-  u.c1 = ab3.c1;
-  u.c2 = ab3.c2;
+  u.ab3 = ab3;
   u.bedRadius_m = config.bedRadius_m;
   u.height_m = config.domainHeight_m;
   u.rebuildDisplacement2_m2 = list.rebuildDisplacement2_m2();

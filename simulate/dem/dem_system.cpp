@@ -109,8 +109,11 @@ struct Ab3RowFlags {
 };
 
 // Rows [begin, end): the AB3 step (simulate/ab3.h) of the position, velocity and
-// angular velocity (SIMD); force and torque are left as zeros for the next step.
-Ab3RowFlags ab3UpdateRows(const Ab3Rows& u, std::size_t begin, std::size_t end) {
+// angular velocity (SIMD); force and torque are left as zeros for the next step. External: whether
+// u.ex.. hold the external models' force (a template parameter: a branch in the loop would keep
+// it scalar).
+template <bool External>
+Ab3RowFlags ab3UpdateRowsOf(const Ab3Rows& u, std::size_t begin, std::size_t end) {
   // Raw pointers: no two of the arrays alias.
   double* __restrict px = u.px, * __restrict py = u.py, * __restrict pz = u.pz;
   double* __restrict vx = u.vx, * __restrict vy = u.vy, * __restrict vz = u.vz;
@@ -126,17 +129,21 @@ Ab3RowFlags ab3UpdateRows(const Ab3Rows& u, std::size_t begin, std::size_t end) 
   const double* __restrict im = u.im, * __restrict ii = u.ii, * __restrict rad = u.rad;
   const double* __restrict refX = u.refX, * __restrict refY = u.refY, * __restrict refZ = u.refZ;
   const double* __restrict ex = u.ex, * __restrict ey = u.ey, * __restrict ez = u.ez;
-  const bool external = ex != nullptr;
   const Ab3Coefficients ab3 = u.ab3;
   const double h = u.h, g = u.g;
   const double Rw = u.bedRadius_m, H = u.height_m, limit2 = u.rebuildDisplacement2_m2;
-  const double big = std::numeric_limits<double>::max();
-  int bad = 0, moved = 0;
-#pragma omp simd reduction(| : bad, moved)
+  // The checks are reductions of doubles, not of flags: a flag needs a select per row, which SSE2
+  // cannot vectorise, and would keep the whole loop scalar. Each is exact in any order:
+  //   nonFinite = sum of 0 x over the new state: 0 if every value is finite, else NaN;
+  //   insideMargin = min of (Rw + r)^2 - rc^2, z + r, H + r - z: > 0 iff every row is inside
+  //     (the sign of a difference of doubles is that of the comparison it replaces);
+  //   maxMoved2 = max of the squared displacement since the list was built.
+  double nonFinite = 0.0, insideMargin = std::numeric_limits<double>::infinity(), maxMoved2 = 0.0;
+#pragma omp simd reduction(+ : nonFinite) reduction(min : insideMargin) reduction(max : maxMoved2)
   for (std::size_t i = begin; i < end; ++i) {
     const double ux = vx[i], uy = vy[i], uz = vz[i];
     double Fx = fx[i], Fy = fy[i], Fz = fz[i];
-    if (external) Fx += ex[i], Fy += ey[i], Fz += ez[i];
+    if constexpr (External) Fx += ex[i], Fy += ey[i], Fz += ez[i];
     const double ax = Fx * im[i], ay = Fy * im[i], az = Fz * im[i] - g;
     const double bx = tx[i] * ii[i], by = ty[i] * ii[i], bz = tz[i] * ii[i];
     fx[i] = 0.0;
@@ -172,18 +179,23 @@ Ab3RowFlags ab3UpdateRows(const Ab3Rows& u, std::size_t begin, std::size_t end) 
     b2x[i] = bx;
     b2y[i] = by;
     b2z[i] = bz;
-    // Escape on the new state (|v| <= max is false for NaN and infinities), and the displacement
-    // since the neighbour list was built. (Bitwise & and |, no branches, so that the loop stays SIMD.)
+    // Escape on the new state, and the displacement since the neighbour list was built.
     const double r = rad[i];
-    const int finite = (std::fabs(x) <= big) & (std::fabs(y) <= big) & (std::fabs(z) <= big) & (std::fabs(nvx) <= big) &
-                       (std::fabs(nvy) <= big) & (std::fabs(nvz) <= big) & (std::fabs(ox) <= big) &
-                       (std::fabs(oy) <= big) & (std::fabs(oz) <= big);
-    const int inside = (x * x + y * y < (Rw + r) * (Rw + r)) & (z > -r) & (z < H + r);
-    bad |= (finite & inside) ^ 1;
+    nonFinite += 0.0 * x + 0.0 * y + 0.0 * z + 0.0 * nvx + 0.0 * nvy + 0.0 * nvz + 0.0 * ox + 0.0 * oy + 0.0 * oz;
+    const double wallMargin = (Rw + r) * (Rw + r) - (x * x + y * y), plateMargin = z + r, topMargin = (H + r) - z;
+    insideMargin = wallMargin < insideMargin ? wallMargin : insideMargin;
+    insideMargin = plateMargin < insideMargin ? plateMargin : insideMargin;
+    insideMargin = topMargin < insideMargin ? topMargin : insideMargin;
     const double dx = x - refX[i], dy = y - refY[i], dz = z - refZ[i];
-    moved |= dx * dx + dy * dy + dz * dz > limit2;
+    const double moved2 = dx * dx + dy * dy + dz * dz;
+    maxMoved2 = moved2 > maxMoved2 ? moved2 : maxMoved2;
   }
-  return {bad, moved};
+  const bool bad = !(nonFinite == 0.0) || !(insideMargin > 0.0);
+  return {bad ? 1 : 0, maxMoved2 > limit2 ? 1 : 0};
+}
+
+Ab3RowFlags ab3UpdateRows(const Ab3Rows& u, std::size_t begin, std::size_t end) {
+  return u.ex ? ab3UpdateRowsOf<true>(u, begin, end) : ab3UpdateRowsOf<false>(u, begin, end);
 }
 
 // The arrays of this step's AB3 pass. The history rotates: the new derivative goes into slot 2's
@@ -563,11 +575,13 @@ void DemSystem::checkStability(std::size_t bad) const {
                             " steps; keep at least ~20), or an initial packing that overlaps";
   if (bad < n) {
     const double x = s.position.x[bad], y = s.position.y[bad], z = s.position.z[bad];
-    const bool finite = std::isfinite(x) && std::isfinite(y) && std::isfinite(z);
+    bool finite = true;
+    for (const Vec3Array* a : {&s.position, &s.velocity, &s.angularVelocity})
+      finite = finite && std::isfinite(a->x[bad]) && std::isfinite(a->y[bad]) && std::isfinite(a->z[bad]);
     throw InstabilityError(where + ": particle " + std::to_string(s.id[bad]) +
                            (finite ? " left the domain at (" + formatted("%.4g", x) + ", " + formatted("%.4g", y) +
                                          ", " + formatted("%.4g", z) + ") m"
-                                   : " has a non-finite position or velocity") +
+                                   : " has a non-finite position, velocity or angular velocity") +
                            "; " + cause);
   }
   if (lastStats_.maxOverlapFraction > config_.maxOverlapFraction) {

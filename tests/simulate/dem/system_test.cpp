@@ -1,5 +1,5 @@
 // Whole-system DEM checks (docs/physics.md 11, hazards 5 and 23): tangential history,
-// coincident particles, escapes and NaN, a packed bed at rest, bit-identical restart, 1 thread ==
+// coincident particles, escapes (every bound) and NaN, a packed bed at rest, bit-identical restart, 1 thread ==
 // 2 threads, the pair loop's blocks (far pairs, block size), and an external force whose linear part
 // the integrator adds.
 #include <gtest/gtest.h>
@@ -383,6 +383,50 @@ TEST(Hazards, AParticleThatLeavesTheTopStopsTheRun) {
     EXPECT_NE(std::string(e.what()).find("particle 1 left the domain"), std::string::npos) << e.what();
     EXPECT_NE(std::string(e.what()).find("step 1 "), std::string::npos) << e.what();
   }
+}
+
+// Every way out of the domain, and a non-finite angular velocity, is caught in the step it happens,
+// by the serial pass (2 particles) and the parallel one (2500): the AB3 pass's checks are reductions
+// over the rows (dem_system.cpp), so each bound is tested on its own. The victim starts 1 um inside
+// the bound (the centre may lie up to one radius beyond a wall) and moves 6.25 um out in step 1.
+TEST(Hazards, EveryWayOutOfTheDomainStopsTheRunInItsStep) {
+  struct Way {
+    const char* name;
+    P victim;  // x, y, z, vx, vy, vz
+    double spin_rad_s;
+    const char* message;
+  };
+  DemConfig c = testing::paperConfig(1.25e-6, 0.02, false);
+  c.domainHeight_m = 0.12;
+  const double Rw = c.bedRadius_m, H = c.domainHeight_m, inf = std::numeric_limits<double>::infinity();
+  const Way ways[] = {
+      {"the wall", {Rw + r - 1e-6, 0, 0.05, 5.0, 0, 0}, 0.0, "left the domain"},
+      {"the wall, off an axis", {0.0, -(Rw + r - 1e-6), 0.05, 0, -5.0, 0}, 0.0, "left the domain"},
+      {"the plate", {0.0, 0.0, -r + 1e-6, 0, 0, -5.0}, 0.0, "left the domain"},
+      {"the top", {0.0, 0.0, H + r - 1e-6, 0, 0, 5.0}, 0.0, "left the domain"},
+      {"an infinite spin", {0.0, 0.0, 0.05, 0, 0, 0}, inf, "has a non-finite"},
+  };
+  for (const Way& way : ways)
+    for (std::size_t n : {std::size_t{2}, std::size_t{2500}}) {
+      ParticleState start =
+          n == 2 ? testing::makeState({{0.01, 0.01, 0.03, 0, 0, 0}, {0, 0, 0.05, 0, 0, 0}}) : fallingLattice();
+      const std::uint32_t victim = static_cast<std::uint32_t>(n - 1);
+      for (std::size_t i = 0; i < n; ++i)
+        if (start.id[i] == victim) {
+          start.position.x[i] = way.victim.x, start.position.y[i] = way.victim.y, start.position.z[i] = way.victim.z;
+          start.velocity.x[i] = way.victim.vx, start.velocity.y[i] = way.victim.vy, start.velocity.z[i] = way.victim.vz;
+          start.angularVelocity.x[i] = way.spin_rad_s;
+        }
+      DemSystem sys(c, start, DemSystem::Ordering::keepOrder);
+      try {
+        sys.step();
+        ADD_FAILURE() << way.name << ", " << n << " particles: step 1 must be an InstabilityError";
+      } catch (const InstabilityError& e) {
+        const std::string what = e.what();
+        EXPECT_NE(what.find("particle " + std::to_string(victim) + " " + way.message), std::string::npos)
+            << way.name << ", " << n << " particles: " << what;
+      }
+    }
 }
 
 TEST(DemConfig, IntegratorNamesAreTheSchemasChoices) {

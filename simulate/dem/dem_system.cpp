@@ -113,7 +113,7 @@ struct Ab3RowFlags {
 // u.ex.. hold the external models' force (a template parameter: a branch in the loop would keep
 // it scalar).
 template <bool External>
-Ab3RowFlags ab3UpdateRowsOf(const Ab3Rows& u, std::size_t begin, std::size_t end) {
+[[gnu::always_inline]] inline Ab3RowFlags ab3UpdateRowsOf(const Ab3Rows& u, std::size_t begin, std::size_t end) {
   // Raw pointers: no two of the arrays alias.
   double* __restrict px = u.px, * __restrict py = u.py, * __restrict pz = u.pz;
   double* __restrict vx = u.vx, * __restrict vy = u.vy, * __restrict vz = u.vz;
@@ -194,7 +194,9 @@ Ab3RowFlags ab3UpdateRowsOf(const Ab3Rows& u, std::size_t begin, std::size_t end
   return {bad ? 1 : 0, maxMoved2 > limit2 ? 1 : 0};
 }
 
-Ab3RowFlags ab3UpdateRows(const Ab3Rows& u, std::size_t begin, std::size_t end) {
+// An AVX2 clone (4 doubles a vector; no FMA, so the same bits as the SSE2 default).
+[[gnu::target_clones("avx2", "default")]] Ab3RowFlags ab3UpdateRows(const Ab3Rows& u, std::size_t begin,
+                                                                    std::size_t end) {
   return u.ex ? ab3UpdateRowsOf<true>(u, begin, end) : ab3UpdateRowsOf<false>(u, begin, end);
 }
 

@@ -86,15 +86,24 @@ void NeighbourList::sortIntoCells(const CellBinning& b) {
   for (std::size_t i = 0; i < n; ++i) cellParticles_[fill[b.cellOf[i]]++] = static_cast<std::uint32_t>(i);
 }
 
+namespace {
+// v resized to n entries; when it must grow, with room for a quarter more, so that a list that
+// grows during a run reallocates (and faults in fresh pages, one thread) rarely, not every build.
+template <class T>
+void resizeWithRoom(std::vector<T>& v, std::size_t n) {
+  if (v.capacity() < n) v.reserve(n + n / 4);
+  v.resize(n);
+}
+}  // namespace
+
 // Moves the next arrays in (nextOffset_, nextPartner_ filled), carrying the tangential springs
-// over by (i, j); pairs that are new start unloaded. (Every entry is written here, in parallel, so
-// the arrays are sized without filling.)
+// over by (i, j); pairs that are new start unloaded. (Every entry is written here, in parallel.)
 void NeighbourList::carrySprings(std::size_t n) {
   std::vector<std::uint32_t>& newOffset = nextOffset_;
   std::vector<std::uint32_t>& newPartner = nextPartner_;
   Vec3Array& newSpring = nextSpring_;
-  for (std::vector<double>* a : {&newSpring.x, &newSpring.y, &newSpring.z}) a->resize(newPartner.size());
-  row_.resize(newPartner.size());
+  for (std::vector<double>* a : {&newSpring.x, &newSpring.y, &newSpring.z}) resizeWithRoom(*a, newPartner.size());
+  resizeWithRoom(row_, newPartner.size());
 #pragma omp parallel for if (n >= c_minParallelParticles) schedule(dynamic, 256)
   for (std::size_t i = 0; i < n; ++i)
     for (std::uint32_t k = newOffset[i]; k < newOffset[i + 1]; ++k) {
@@ -107,6 +116,13 @@ void NeighbourList::carrySprings(std::size_t n) {
   offset_.swap(newOffset);
   partner_.swap(newPartner);
   spring.swap(newSpring);
+  if (builds_ == 0) {
+    // The first build (the system's construction) also sizes the other buffers, which the second
+    // build fills: their pages are faulted in here, not in a step.
+    resizeWithRoom(nextOffset_, offset_.size());
+    resizeWithRoom(nextPartner_, partner_.size());
+    for (std::vector<double>* a : {&nextSpring_.x, &nextSpring_.y, &nextSpring_.z}) resizeWithRoom(*a, partner_.size());
+  }
 }
 
 void NeighbourList::build(const ParticleState& s) {
@@ -159,7 +175,7 @@ void NeighbourList::build(const ParticleState& s) {
   }
   for (std::size_t i = 0; i < n; ++i) newOffset[i + 1] += newOffset[i];
   std::vector<std::uint32_t>& newPartner = nextPartner_;
-  newPartner.resize(newOffset[n]);
+  resizeWithRoom(newPartner, newOffset[n]);
 #pragma omp parallel for if (n >= c_minParallelParticles) schedule(static)
   for (std::size_t b = 0; b < chunks; ++b)
     std::copy(chunkPartners_[b].begin(), chunkPartners_[b].end(), newPartner.begin() + newOffset[b * chunk]);

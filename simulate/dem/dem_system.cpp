@@ -101,6 +101,10 @@ struct Ab3Rows {
   const double *ex, *ey, *ez;                                         // the external models' force (N), or null
   Ab3Coefficients ab3;
   double h, g, bedRadius_m, height_m, rebuildDisplacement2_m2;
+  // Every particle alike (ContactForces' monodisperse test): 1/m, 1/I and the radius are these
+  // constants, the values every row of im, ii and rad holds (the same bits, 3 arrays fewer to stream).
+  bool mono;
+  double monoInvMass, monoInvInertia, monoRadius_m;
 };
 
 struct Ab3RowFlags {
@@ -110,9 +114,9 @@ struct Ab3RowFlags {
 
 // Rows [begin, end): the AB3 step (simulate/ab3.h) of the position, velocity and
 // angular velocity (SIMD); force and torque are left as zeros for the next step. External: whether
-// u.ex.. hold the external models' force (a template parameter: a branch in the loop would keep
-// it scalar).
-template <bool External>
+// u.ex.. hold the external models' force; Mono: u.mono (template parameters: a branch in the loop
+// would keep it scalar).
+template <bool External, bool Mono>
 [[gnu::always_inline]] inline Ab3RowFlags ab3UpdateRowsOf(const Ab3Rows& u, std::size_t begin, std::size_t end) {
   // Raw pointers: no two of the arrays alias.
   double* __restrict px = u.px, * __restrict py = u.py, * __restrict pz = u.pz;
@@ -144,8 +148,9 @@ template <bool External>
     const double ux = vx[i], uy = vy[i], uz = vz[i];
     double Fx = fx[i], Fy = fy[i], Fz = fz[i];
     if constexpr (External) Fx += ex[i], Fy += ey[i], Fz += ez[i];
-    const double ax = Fx * im[i], ay = Fy * im[i], az = Fz * im[i] - g;
-    const double bx = tx[i] * ii[i], by = ty[i] * ii[i], bz = tz[i] * ii[i];
+    const double invM = Mono ? u.monoInvMass : im[i], invI = Mono ? u.monoInvInertia : ii[i];
+    const double ax = Fx * invM, ay = Fy * invM, az = Fz * invM - g;
+    const double bx = tx[i] * invI, by = ty[i] * invI, bz = tz[i] * invI;
     fx[i] = 0.0;
     fy[i] = 0.0;
     fz[i] = 0.0;
@@ -180,7 +185,7 @@ template <bool External>
     b2y[i] = by;
     b2z[i] = bz;
     // Escape on the new state, and the displacement since the neighbour list was built.
-    const double r = rad[i];
+    const double r = Mono ? u.monoRadius_m : rad[i];
     nonFinite += 0.0 * x + 0.0 * y + 0.0 * z + 0.0 * nvx + 0.0 * nvy + 0.0 * nvz + 0.0 * ox + 0.0 * oy + 0.0 * oz;
     const double wallMargin = (Rw + r) * (Rw + r) - (x * x + y * y), plateMargin = z + r, topMargin = (H + r) - z;
     insideMargin = wallMargin < insideMargin ? wallMargin : insideMargin;
@@ -197,7 +202,8 @@ template <bool External>
 // An AVX2 clone (4 doubles a vector; no FMA, so the same bits as the SSE2 default).
 [[gnu::target_clones("avx2", "default")]] Ab3RowFlags ab3UpdateRows(const Ab3Rows& u, std::size_t begin,
                                                                     std::size_t end) {
-  return u.ex ? ab3UpdateRowsOf<true>(u, begin, end) : ab3UpdateRowsOf<false>(u, begin, end);
+  if (u.mono) return u.ex ? ab3UpdateRowsOf<true, true>(u, begin, end) : ab3UpdateRowsOf<false, true>(u, begin, end);
+  return u.ex ? ab3UpdateRowsOf<true, false>(u, begin, end) : ab3UpdateRowsOf<false, false>(u, begin, end);
 }
 
 // The arrays of this step's AB3 pass. The history rotates: the new derivative goes into slot 2's
@@ -385,7 +391,9 @@ void DemSystem::integrateAb3() {
   const Ab3Coefficients ab3 = ab3Coefficients(s.historyDepth);
   const bool walls = config_.contacts;
   const WallKernel wall = contacts_.wallKernel(s, h);
-  const Ab3Rows u = ab3RowsOf(s, force_, torque_, list_, external_N_, config_, ab3);
+  Ab3Rows u = ab3RowsOf(s, force_, torque_, list_, external_N_, config_, ab3);
+  u.mono = wall.mono && n > 0;
+  if (u.mono) u.monoInvMass = s.invMass[0], u.monoInvInertia = s.invInertia[0], u.monoRadius_m = s.radius[0];
   const bool external = !external_N_.empty();
   const double* __restrict ex = u.ex, * __restrict ey = u.ey, * __restrict ez = u.ez;
   std::size_t escaped = n;

@@ -26,6 +26,12 @@ struct Scene::Impl {
   std::set<std::string, std::less<>> tables;               // tables present (dotted paths)
   // Keys read through the typed getters; shared by copies, which read on behalf of the original.
   std::shared_ptr<std::set<std::string, std::less<>>> read = std::make_shared<std::set<std::string, std::less<>>>();
+  // Keys whose presence isSet asked for, and tables whose presence hasTable asked for; shared
+  // by copies like `read` (Scene::consulted).
+  std::shared_ptr<std::set<std::string, std::less<>>> presenceAsked =
+      std::make_shared<std::set<std::string, std::less<>>>();
+  std::shared_ptr<std::set<std::string, std::less<>>> tablesAsked =
+      std::make_shared<std::set<std::string, std::less<>>>();
 };
 
 namespace {
@@ -331,9 +337,15 @@ Scene Scene::load(const std::string& path, const std::vector<std::string>& overr
   return Scene(parse(readSceneText(path, "scene file"), path, overrides, presetPaths, true));
 }
 
-bool Scene::hasTable(std::string_view tablePath) const { return impl_->tables.count(tablePath) > 0; }
+bool Scene::hasTable(std::string_view tablePath) const {
+  impl_->tablesAsked->emplace(tablePath);
+  return impl_->tables.count(tablePath) > 0;
+}
 
-bool Scene::isSet(std::string_view key) const { return impl_->given.count(key) > 0; }
+bool Scene::isSet(std::string_view key) const {
+  impl_->presenceAsked->emplace(key);
+  return impl_->given.count(key) > 0;
+}
 
 namespace {
 const SceneValue& lookup(const Scene::Impl& impl, std::string_view key, ValueType want) {
@@ -394,6 +406,16 @@ std::vector<std::string> Scene::unreadKeys(const std::vector<std::string>& table
     if (inTables(key) && !impl_->read->count(key) && std::find(exempt.begin(), exempt.end(), key) == exempt.end())
       unread.push_back(impl_->origin.at(key) + ": " + key);
   return unread;
+}
+
+std::vector<std::string> Scene::consulted() const {
+  std::set<std::string, std::less<>> keys = *impl_->read;
+  keys.insert(impl_->presenceAsked->begin(), impl_->presenceAsked->end());
+  std::vector<std::string> lines;
+  for (const auto& key : keys) lines.push_back("key " + key);
+  for (const auto& table : *impl_->tablesAsked)
+    lines.push_back("table " + table + (impl_->tables.count(table) ? " present" : " absent"));
+  return lines;
 }
 
 std::string Scene::where(std::string_view key) const { return impl_->source + ": " + std::string(key); }

@@ -66,6 +66,12 @@ class Scene {
   std::vector<std::string> unreadKeys(const std::vector<std::string>& tables,
                                       const std::vector<std::string>& exempt = {}) const;
 
+  // Everything the scene has answered so far, by this scene or a copy of it, sorted: "key K" for
+  // every key whose value (a getter) or presence (isSet) was asked for, "table T present" or
+  // "table T absent" for every table whose presence was asked for (hasTable). A run that asks
+  // the same questions and gets the same answers from another scene behaves the same.
+  std::vector<std::string> consulted() const;
+
   // An InputError message prefix naming the source and key: "scene.toml: mr.averages".
   std::string where(std::string_view key) const;
 

@@ -19,6 +19,7 @@ fbmr_warnings(fbmr_dem)
 target_compile_options(fbmr_dem PRIVATE -fno-math-errno)
 
 add_library(fbmr_simulate
+  consulted_keys.cpp
   kinematic/kinematic_field.cpp
   frame_fields.cpp
   output/frame_diagnostics.cpp

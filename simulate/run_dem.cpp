@@ -14,6 +14,7 @@
 #include "common/format.h"
 #include "common/output_paths.h"
 #include "common/progress.h"
+#include "simulate/consulted_keys.h"
 #include "simulate/coupling/fluid_coupling.h"
 #include "simulate/dem/contact/contact_laws.h"
 #include "simulate/dem/contact_time_step.h"
@@ -188,8 +189,10 @@ void runDem(StageEnv& env, const Scene& scene) {
   const DemConfig config = DemConfig::fromScene(scene);
   const auto& a = env.args();
   checkRunOutputPaths(env, scene);
-  // Read only for a recording (else the keys are reported unused), before any work.
-  const FrameFieldChoice frameChoice = a.count("record") ? FrameFieldChoice::fromScene(scene) : FrameFieldChoice{};
+  // Read only for a recording (else the keys are reported unused), before any work; a listing
+  // of the keys a run reads includes them, since a run may record.
+  const FrameFieldChoice frameChoice =
+      a.count("record") || a.count("list-read-keys") ? FrameFieldChoice::fromScene(scene) : FrameFieldChoice{};
   const std::string restartPath = restartFileOf(env, c_stateFormat);
   DemSystem sys(config, initialState(scene, config, restartPath),
                 restartPath.empty() ? DemSystem::Ordering::sortSpatially : DemSystem::Ordering::keepOrder);
@@ -216,6 +219,7 @@ void runDem(StageEnv& env, const Scene& scene) {
   const DemRunPlan plan = planRun(env, scene, schedule, sys.state(), config.timeStep_s);
   const std::string& checkpointPath = plan.checkpointPath;
   env.warnUnreadSceneKeys(scene, c_simulateRunTables, c_packingInputKeys);
+  if (listReadKeysInstead(env, scene)) return;
   auto checkpoint = [&](const StreamPosition& next) {
     writeState(checkpointPath, sys.state(), scene, env.provenance(), &sys, gas.get(), &next);
   };

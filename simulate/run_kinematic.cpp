@@ -9,6 +9,7 @@
 #include "common/format.h"
 #include "common/h5.h"
 #include "common/progress.h"
+#include "simulate/consulted_keys.h"
 #include "simulate/kinematic/kinematic_field.h"
 #include "simulate/output/output_schedule.h"
 #include "simulate/scene_tables.h"
@@ -65,6 +66,7 @@ void runKinematic(StageEnv& env, const Scene& scene) {
   const std::size_t n = motion.count();
   std::vector<double> position(3 * n), velocity(3 * n);
   env.warnUnreadSceneKeys(scene, c_simulateRunTables);
+  if (listReadKeysInstead(env, scene)) return;
   ProgressReporter progress(env.name(), "t [s]", schedule.lastEventTime_s(), "messages/s");
   std::uint64_t events = 0, skipped = 0;
   // Checkpoints fall before the first event at or after each multiple of the interval that is

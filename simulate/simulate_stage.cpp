@@ -4,6 +4,7 @@
 
 #include "common/errors.h"
 #include "common/transport.h"
+#include "simulate/consulted_keys.h"
 #include "simulate/run_dem.h"
 #include "simulate/run_kinematic.h"
 #include "simulate/stage_outputs.h"
@@ -15,6 +16,7 @@ namespace {
 void addOptions(cxxopts::Options& o) {
   addOutputOptions(o);
   addDemOptions(o);
+  addListReadKeysOption(o);
 }
 
 enum class MotionKind { dem, kinematic };
@@ -29,6 +31,7 @@ void run(StageEnv& env) {
               << "give --keys " << dir << " to simulate, mrsim and average)" << std::endl;
     return;
   }
+  refuseOutputsWithListReadKeys(env);
   const Scene scene = env.loadScene();
   const MotionKind kind = scene.getChoice("motion.kind", c_motionKindNames);
   if (env.args().count("pack")) {

@@ -22,7 +22,8 @@ foreach(t
     dem_pipeline
     coupled_pipeline
     coupled_force_balance
-    member_stage_dies)
+    member_stage_dies
+    member_variants)
   fbmr_add_script_test(NAME pipeline_${t} SCRIPT tests/pipelines/${t}_test.sh TIMEOUT 180)
 endforeach()
 # Workflows of several coupled runs each: about a minute on an idle machine, several when loaded.

@@ -72,7 +72,7 @@ if ((${#names[@]})); then
   # Each variant must leave simulate's stream as it is: simulate, set up as it will run, says
   # what it reads of the scene.
   "$bin/simulate" "${args[@]}" --list-read-keys >"$out/simulate_reads.txt.partial" \
-    2>"$out/simulate_reads.log" || { cat "$out/simulate_reads.log" >&2; exit 2; }
+    2>"$out/simulate_reads.log" || { rc=$?; cat "$out/simulate_reads.log" >&2; exit "$rc"; }
   mv "$out/simulate_reads.txt.partial" "$out/simulate_reads.txt"
   for i in "${!names[@]}"; do
     mapfile -d '' -t assignments < <(assignments_of "$i")

@@ -4,7 +4,9 @@ pipelines/accuracy/Snakefile, its cost (wall time per simulated second), its bed
 standard deviation of the pressure drop, mean bed height, from the recording's /diagnostics)
 and its deviation from the reference (squared difference of each map from the reference's same
 map, and its own Table 5). `reference/bed1`, the reference on the second packing, is the noise
-floor of every deviation.
+floor of every deviation. A run that analysed another run's stream (its timing.txt says
+shares_simulation_of=RUN) has that run's cost and recording: the simulation a user choosing that
+setting pays.
 
 Usage: accuracy_table.py --out accuracy.csv --png accuracy.png --runs NAME/bedK ...
 """
@@ -27,9 +29,10 @@ def read_csv(path):
 
 
 def read_timing(path):
+    """Wall and simulated time, and the run whose simulation this one shared ("" for its own)."""
     with open(path) as f:
         values = dict(line.strip().split("=", 1) for line in f if "=" in line)
-    return float(values["wall_s"]), float(values["simulated_s"])
+    return float(values["wall_s"]), float(values["simulated_s"]), values.get("shares_simulation_of", "")
 
 
 def bed_metrics(path):
@@ -42,13 +45,13 @@ def bed_metrics(path):
 
 
 def row_of(run):
-    wall_s, simulated_s = read_timing(os.path.join(run, "timing.txt"))
+    wall_s, simulated_s, shares = read_timing(os.path.join(run, "timing.txt"))
     dp_mean, dp_std, height = bed_metrics(os.path.join(run, "recording.h5"))
     dev = read_csv(os.path.join(run, "deviation.csv"))
     t5 = read_csv(os.path.join(run, "table5.csv"))
     name, bed = run.rsplit("/", 1)
     row = {"run": name, "bed": bed, "wall_h_per_simulated_s": wall_s / 3600 / simulated_s,
-           "simulated_s": simulated_s, "pressure_drop_mean_pa": dp_mean, "pressure_drop_std_pa": dp_std,
+           "shares_simulation_of": shares, "simulated_s": simulated_s, "pressure_drop_mean_pa": dp_mean, "pressure_drop_std_pa": dp_std,
            "bed_height_mean_m": height}
     for m in MAPS:
         if m not in dev:

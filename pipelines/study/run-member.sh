@@ -8,8 +8,9 @@
 #   run-member.sh BIN DIR MEMBERS MEMBER THREADS --scene S [--preset P] [--set k=v ...]
 # Reads DIR/bed.h5; writes DIR/mr.h5, DIR/average.h5 and DIR/timing.txt (the wall time of all the
 # invocations that worked on the member, simulated time), each only when complete; with RECORD=1
-# also DIR/recording.h5. Every invocation, stopped or not, appends its wall time and exit status
-# to DIR/invocations.txt.
+# also DIR/recording.h5; with VARIANTS=FILE also the analyses of the member's stream that FILE
+# names (pipelines/member.sh), in DIR/variants/NAME/. Every invocation, stopped or not, appends
+# its wall time and exit status to DIR/invocations.txt.
 set -euo pipefail
 here=$(cd "$(dirname "$0")/../.." && pwd)
 bin=${1:?usage: run-member.sh BIN DIR MEMBERS MEMBER THREADS --scene S ...}

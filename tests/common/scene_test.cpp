@@ -368,5 +368,19 @@ TEST(SceneReads, KeysSetButNeverReadAreListedWithTheirSource) {
   EXPECT_TRUE(s.unreadKeys({"m"}).empty()) << "a table is matched whole, not as a prefix";
 }
 
+TEST(SceneReads, ConsultedListsEveryQuestionAndTheTablesAnswers) {
+  const Scene s = Scene::fromString("[bed]\ndiameter_m = 0.05\n[mr]\naverages = 4\n", "test.toml");
+  EXPECT_TRUE(s.consulted().empty());
+  (void)s.getDouble("bed.diameter_m");
+  (void)s.getDouble("contact.youngs_modulus_pa");  // a default: its value was still asked for
+  EXPECT_FALSE(s.isSet("particles.from_file"));    // a presence: what the run does may hang on it
+  const Scene copy = s;                            // a copy asks for the original
+  EXPECT_TRUE(copy.hasTable("mr"));
+  EXPECT_FALSE(copy.hasTable("fluid"));
+  EXPECT_EQ(s.consulted(), (std::vector<std::string>{"key bed.diameter_m", "key contact.youngs_modulus_pa",
+                                                     "key particles.from_file", "table fluid absent",
+                                                     "table mr present"}));
+}
+
 }  // namespace
 }  // namespace fbmr

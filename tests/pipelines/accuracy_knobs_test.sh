@@ -23,7 +23,7 @@ maps = ["mr_type", "frame1", "frame2", "particle_tophat", "particle_gaussian", "
 for name in knobs:
     r = rows.get((name, "bed0"))
     assert r is not None, f"{name}: no row"
-    values = {k: float(v) for k, v in r.items() if k not in ("run", "bed")}
+    values = {k: float(v) for k, v in r.items() if k not in ("run", "bed", "shares_simulation_of")}
     bad = [k for k, v in values.items() if not math.isfinite(v)]
     assert not bad, f"{name}: not finite: {bad}"
     if all(key in preset and preset[key] == value for key, value in knobs[name].items()):

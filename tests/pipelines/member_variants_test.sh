@@ -36,9 +36,9 @@ mapfile -t slab_sets < <(sets_of "${SLAB[@]}")
 member "$WORK/own_no_t2star" "${t2_sets[@]}" || fail "member no_t2star failed"
 member "$WORK/own_slab_2mm" "${slab_sets[@]}" || fail "member slab_2mm failed"
 member "$WORK/own_reference" || fail "member reference failed"
-same_results "$WORK/own_reference" "$WORK/shared"
-same_results "$WORK/own_no_t2star" "$WORK/shared/variants/no_t2star"
-same_results "$WORK/own_slab_2mm" "$WORK/shared/variants/slab_2mm"
+same_files "$WORK/own_reference" "$WORK/shared"
+same_files "$WORK/own_no_t2star" "$WORK/shared/variants/no_t2star"
+same_files "$WORK/own_slab_2mm" "$WORK/shared/variants/slab_2mm"
 # The variants really differ from the reference: otherwise (a) would prove nothing.
 if same_results "$WORK/own_reference" "$WORK/shared/variants/slab_2mm" >/dev/null 2>&1; then
   fail "the 2 mm top-hat slab gave the reference's results"
@@ -47,6 +47,7 @@ if same_results "$WORK/own_reference" "$WORK/shared/variants/no_t2star" >/dev/nu
   fail "T2* off gave the reference's results"
 fi
 grep -qx "key mr.averages" "$WORK/shared/simulate_reads.txt" || fail "simulate_reads.txt lacks mr.averages"
+grep -qx "table mr present" "$WORK/shared/simulate_reads.txt" || fail "simulate_reads.txt lacks the [mr] question"
 ! grep -q "mr.t2star\|slice\." "$WORK/shared/simulate_reads.txt" || fail "simulate reads a variant's key"
 
 # (b) Stopped after every one of the seven stages logged checkpoint 2, then the same command again.
@@ -63,9 +64,10 @@ done
 VARIANTS="$WORK/variants.txt" member "$WORK/stopped" || { tail -5 "$WORK/stopped.log" >&2; fail "member.sh did not resume"; }
 grep -q "member.sh: resuming .*/stopped from checkpoint [2-9]" "$WORK/stopped.log" || fail "member.sh did not resume"
 [[ $(grep -c "restarted from .*checkpoint" "$WORK/stopped.log") -ge 6 ]] || fail "not every subscriber restarted"
-same_results "$WORK/shared" "$WORK/stopped"
-same_results "$WORK/shared/variants/no_t2star" "$WORK/stopped/variants/no_t2star"
-same_results "$WORK/shared/variants/slab_2mm" "$WORK/stopped/variants/slab_2mm"
+for v in "" /variants/no_t2star /variants/slab_2mm; do
+  same_results "$WORK/shared$v" "$WORK/stopped$v"
+  same_files "$WORK/shared$v" "$WORK/stopped$v"
+done
 
 # (c) A key simulate reads never shares the stream: refused before any stage starts.
 printf 'no_t2star mr.t2star=false\nhalf mr.averages=2\n' >"$WORK/bad_variants.txt"
@@ -84,6 +86,11 @@ rc=0
 $PY "$SRC/pipelines/shares_stream.py" "$WORK/listing.txt" gravity.x=1 mr.t2star=false >"$WORK/why.txt" || rc=$?
 ((rc == 1)) && grep -q "^gravity.x: it adds the table \[gravity\]" "$WORK/why.txt" && ! grep -q mr.t2star "$WORK/why.txt" \
   || fail "an added table was let share, or mr.t2star refused: $(cat "$WORK/why.txt")"
+
+# The listing runs nothing and writes nothing.
+expect_fail "--list-read-keys with --publish" "$BIN/simulate" --scene "$SCENE" "${SETS[@]}" --list-read-keys \
+  --publish "$(ipc_endpoint listing)"
+expect_stderr "--list-read-keys runs nothing and writes nothing: drop --publish"
 
 # (d) A variant whose mrsim fails at its start (a slice profile it does not know) ends the member.
 printf 'broken mr.slice=nonsense\n' >"$WORK/broken.txt"

@@ -94,3 +94,14 @@ resume_case() {
   grep -q "restarted from .*checkpoint $n" "$dir/average.log" || fail "average did not restart from checkpoint $n"
   same_results "$ref" "$dir"
 }
+
+# same_files REF DIR: DIR's mr.h5 and average.h5 equal REF's in every dataset and attribute
+# (h5diff), /provenance aside (the command line, the start time and the input files' checksums).
+same_files() {
+  local name
+  for name in mr.h5 average.h5; do
+    h5diff --exclude-path /provenance "$1/$name" "$2/$name" >"$WORK/h5diff.out" 2>&1 \
+      || fail "$2/$name differs from $1/$name: $(head -20 "$WORK/h5diff.out")"
+  done
+  echo "ok: $2: mr.h5 and average.h5 equal $1's (h5diff, /provenance aside)"
+}

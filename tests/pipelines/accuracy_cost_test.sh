@@ -29,13 +29,14 @@ grep -qx "mr_no_t2star mr.t2star=false" "$WORK/acc/reference/bed0/variants.txt" 
 [[ ! -e $WORK/acc/mr_no_t2star/bed0/member.log && ! -e $WORK/acc/mr_no_t2star/bed0/simulate.out ]] \
   || fail "mr_no_t2star simulated on its own"
 [[ -e $WORK/acc/gas2_refresh10/bed0/simulate.out ]] || fail "gas2_refresh10 did not simulate"
-# The shared variant against a member of its own on the same bed: the same bits.
-mkdir -p "$WORK/own"
-ln -s "$WORK/acc/bed0.h5" "$WORK/own/bed.h5"
-RECORD=0 "$SRC/pipelines/study/run-member.sh" "$BIN" "$WORK/own" 2 0 2 --scene "$SRC/tests/pipelines/scenes/coupled_tiny.toml" \
-  --preset "$SRC/tests/pipelines/scenes/accuracy_tiny_preset.toml" --set mr.t2star=false >"$WORK/own.log" 2>&1 \
-  || { tail -5 "$WORK/own.log"; fail "the separate mr_no_t2star member failed"; }
-same_files "$WORK/own" "$WORK/acc/mr_no_t2star/bed0"
+# The shared variant against a member of its own on the same bed: the same bits. It runs in a
+# folder of the workflow's name, so that its scene (particles.from_file) is the same text too.
+mkdir -p "$WORK/own/reference/bed0"
+ln -s "$WORK/acc/bed0.h5" "$WORK/own/reference/bed0/bed.h5"
+(cd "$WORK/own" && "$SRC/pipelines/study/run-member.sh" "$BIN" reference/bed0 2 0 2 \
+  --scene "$SRC/tests/pipelines/scenes/coupled_tiny.toml" --preset "$SRC/tests/pipelines/scenes/accuracy_tiny_preset.toml" \
+  --set mr.t2star=false) >"$WORK/own.log" 2>&1 || { tail -5 "$WORK/own.log"; fail "the separate mr_no_t2star member failed"; }
+same_files "$WORK/own/reference/bed0" "$WORK/acc/mr_no_t2star/bed0"
 $PY - "$WORK/acc/accuracy.csv" <<'PYEOF'
 import csv, math, sys
 rows = {(r["run"], r["bed"]): r for r in csv.DictReader(open(sys.argv[1]))}

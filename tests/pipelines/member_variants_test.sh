@@ -97,7 +97,8 @@ printf 'broken mr.slice=nonsense\n' >"$WORK/broken.txt"
 rc=0
 VARIANTS="$WORK/broken.txt" member "$WORK/broken" || rc=$?
 ((rc == 2)) || fail "a member whose variant failed: expected exit 2, got $rc"
-grep -q "mrsim: error: .*mr.slice" "$WORK/broken.log" || fail "the variant's error is not shown: $(cat "$WORK/broken.log")"
+# Both of the variant's stages refuse the profile; the first to exit ends the member.
+grep -Eq "^(mrsim|average): error: .*mr.slice" "$WORK/broken.log" || fail "the variant's error is not shown: $(cat "$WORK/broken.log")"
 for f in mr.h5 average.h5 variants/broken/mr.h5 variants/broken/average.h5; do
   [[ ! -e $WORK/broken/$f ]] || fail "the member whose variant failed left $f"
 done

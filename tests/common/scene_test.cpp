@@ -377,9 +377,9 @@ TEST(SceneReads, ConsultedListsEveryQuestionAndTheTablesAnswers) {
   const Scene copy = s;                            // a copy asks for the original
   EXPECT_TRUE(copy.hasTable("mr"));
   EXPECT_FALSE(copy.hasTable("fluid"));
-  EXPECT_EQ(s.consulted(), (std::vector<std::string>{"key bed.diameter_m", "key contact.youngs_modulus_pa",
-                                                     "key particles.from_file", "table fluid absent",
-                                                     "table mr present"}));
+  EXPECT_EQ(s.consulted(),
+            (std::vector<std::string>{"key bed.diameter_m", "key contact.youngs_modulus_pa", "key particles.from_file",
+                                      "table fluid absent", "table mr present"}));
 }
 
 }  // namespace

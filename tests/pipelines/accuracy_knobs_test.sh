@@ -32,5 +32,13 @@ for name in knobs:
         continue
     assert any(values[f"d2_{m}_m2_s2"] > 0 for m in maps), f"{name}: moved no map"
 print("every knob ran:", len(knobs), f"({restated} restating the reference: exactly zero)")
+# The knobs that set no key simulate reads, and only they, are analysed on the reference's stream
+# (docs/accuracy-cost.md): the MR model and the slice.
+shared = {name for (name, bed), r in rows.items() if r["shares_simulation_of"] == "reference"}
+expected = {"mr_frozen_motion", "mr_no_t2star", "mr_tophat_slice", "slice_2mm", "slice_10mm"}
+assert shared == expected, f"shared {sorted(shared)}, expected {sorted(expected)}"
+simulations = len(rows) - len(shared)
+assert simulations == 17, simulations
+print(f"{len(rows)} rows from {simulations} simulations; shared: {sorted(shared)}")
 PYEOF
 echo "PASS accuracy_knobs"

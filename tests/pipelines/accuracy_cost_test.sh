@@ -6,7 +6,8 @@
 # the plot is written. T2* off changes nothing simulate reads: it is a variant of the reference's
 # bed-0 member (docs/stream.md, "Analyses that share a stream"), with the reference's cost and
 # recording and no simulation of its own, and its maps equal a separate member of its own bit for
-# bit; the coupling knob sets keys simulate reads and runs its own.
+# bit; the coupling knob sets keys simulate reads and runs its own. Run again with a shareable knob
+# the finished reference did not analyse (frozen motion), that knob simulates on its own.
 set -euo pipefail
 source "$(dirname "$0")/lib.sh" "$@"
 source "$(dirname "$0")/resume_lib.sh"
@@ -64,4 +65,13 @@ for c in ("wall_h_per_simulated_s", "simulated_s", "pressure_drop_mean_pa", "pre
     assert t2[c] == ref[c], f"mr_no_t2star's {c} is not the reference's simulation's: {t2[c]} != {ref[c]}"
 print("accuracy.csv ok:", {k[0] + "/" + k[1]: float(r["d2_mr_type_m2_s2"]) for k, r in rows.items()})
 PYEOF
+# A shareable knob that the finished reference ran without (left out by --only) runs on its own.
+"$SRC/pipelines/accuracy-cost.sh" --scene "$SRC/tests/pipelines/scenes/coupled_tiny.toml" \
+  --preset "$SRC/tests/pipelines/scenes/accuracy_tiny_preset.toml" --only "mr_no_t2star mr_frozen_motion" \
+  --cores 2 --members 2 --out "$WORK/acc" >"$WORK/acc2.log" 2>&1 || { cat "$WORK/acc2.log"; fail "the second accuracy-cost.sh failed"; }
+grep -qx "mr_frozen_motion shared" "$WORK/acc/sharing.txt" || fail "mr_frozen_motion is not shareable"
+[[ -e $WORK/acc/mr_frozen_motion/bed0/simulate.out && ! -e $WORK/acc/reference/bed0/variants/mr_frozen_motion ]] \
+  || fail "mr_frozen_motion did not run on its own beside the finished reference"
+grep -q "^mr_frozen_motion,bed0,[^,]*,," "$WORK/acc/accuracy.csv" || fail "mr_frozen_motion's row says it shares: $(cat "$WORK/acc/accuracy.csv")"
+grep -q "^mr_no_t2star,bed0,[^,]*,reference," "$WORK/acc/accuracy.csv" || fail "mr_no_t2star no longer shares"
 echo "PASS accuracy_cost"

@@ -26,6 +26,7 @@ add_library(fbmr_simulate
   output/output_schedule.cpp
   run_dem.cpp
   run_dem_loop.cpp
+  run_dem_loop_checkpoint.cpp
   run_kinematic.cpp
   simulate_stage.cpp
   stage_outputs.cpp

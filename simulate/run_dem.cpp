@@ -220,11 +220,17 @@ void runDem(StageEnv& env, const Scene& scene) {
   const std::string& checkpointPath = plan.checkpointPath;
   env.warnUnreadSceneKeys(scene, c_simulateRunTables, c_packingInputKeys);
   if (listReadKeysInstead(env, scene)) return;
+  const DemRunLoop* saving = nullptr;  // the loop, once built: its output sums go with each checkpoint
   auto checkpoint = [&](const StreamPosition& next) {
-    writeState(checkpointPath, sys.state(), scene, env.provenance(), &sys, gas.get(), &next);
+    writeState(checkpointPath, sys.state(), scene, env.provenance(), &sys, gas.get(), &next, saving);
   };
   DemRunLoop loop(env, sys, gas.get(), *out, frameFields ? &*frameFields : nullptr, plan, config.bedRadius_m,
                   checkpoint);
+  saving = &loop;
+  if (!restartPath.empty() && !restoreOutputPart(restartPath, loop))
+    env.log(restartPath +
+            ": a checkpoint without /checkpoint/output (an older version): the first frame's "
+            "interval means and the summary's means cover only the steps after the restart");
   try {
     loop.run(schedule, resumed);
   } catch (const std::exception& e) {
@@ -235,7 +241,7 @@ void runDem(StageEnv& env, const Scene& scene) {
   out->stream.finish(EndStatus::complete, "");
   if (!checkpointPath.empty()) {
     const StreamPosition end = loop.finalCheckpointPosition();
-    writeState(checkpointPath, sys.state(), scene, env.provenance(), &sys, gas.get(), &end);
+    writeState(checkpointPath, sys.state(), scene, env.provenance(), &sys, gas.get(), &end, &loop);
   }
   const double wall = loop.progress().elapsed_s();
   loop.progress().finish(static_cast<double>(sys.state().step - plan.firstStep));

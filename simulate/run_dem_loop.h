@@ -10,6 +10,7 @@
 #include "common/progress.h"
 #include "common/stage.h"
 #include "simulate/coupling/fluid_coupling.h"
+#include "simulate/dem/checkpoint_part.h"
 #include "simulate/dem/dem_system.h"
 #include "simulate/frame_fields.h"
 #include "simulate/output/frame_diagnostics.h"
@@ -43,7 +44,10 @@ struct GasAverages {
 // The time loop of one DEM run: steps to each scheduled event and emits it; at a frame, its
 // fields and its /diagnostics row. Checkpoints and progress lines fall on the steps their
 // triggers name; a checkpoint at step k precedes the events of step k, as a restart expects.
-class DemRunLoop {
+// As a CheckpointPart it saves and restores its sums between outputs (the means of the frame under
+// way and of the end-of-run summary), so that a restart between two frames records the frame an
+// uninterrupted run records.
+class DemRunLoop final : public dem::CheckpointPart {
  public:
   using SaveCheckpoint = std::function<void(const StreamPosition&)>;
   DemRunLoop(StageEnv& env, dem::DemSystem& sys, coupling::FluidCoupling* gas, StageOutputs& out,
@@ -58,6 +62,8 @@ class DemRunLoop {
   }
   ProgressReporter& progress() noexcept { return progress_; }
   const GasAverages& gasAverages() const noexcept { return averages_; }
+  void saveCheckpoint(hid_t group) const override;
+  void restoreCheckpoint(hid_t group, const std::string& file) override;
 
  private:
   void advanceTo(std::uint64_t target);

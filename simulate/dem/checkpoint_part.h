@@ -1,6 +1,7 @@
-// A model outside the DEM whose state a checkpoint carries (the gas coupling). It writes and reads
-// its own named datasets, with units, in the group /checkpoint/coupling (docs/formats.md,
-// "State files and checkpoints"); state_file.h creates and opens the group.
+// A model outside the DEM whose state a checkpoint carries (the gas coupling in /checkpoint/coupling,
+// the run loop's output sums in /checkpoint/output). It writes and reads its own named datasets,
+// with units, in its group (docs/formats.md, "State files and checkpoints"); state_file.h creates
+// and opens the group.
 #pragma once
 
 #include <string>
@@ -10,6 +11,8 @@
 namespace fbmr::dem {
 
 inline constexpr const char* c_checkpointPartGroup = "coupling";
+// The group of the run loop's sums between outputs (simulate/run_dem_loop.h).
+inline constexpr const char* c_outputPartGroup = "output";
 
 class CheckpointPart {
  public:

@@ -104,13 +104,15 @@ ParticleState readRecordingLastFrame(const std::string& path, double density) {
 }  // namespace
 
 void writeState(const std::string& path, const ParticleState& s, const Scene& scene, const Provenance& provenance,
-                const DemSystem* system, const CheckpointPart* coupled, const StreamPosition* stream) {
+                const DemSystem* system, const CheckpointPart* coupled, const StreamPosition* stream,
+                const CheckpointPart* outputs) {
   h5::OutputFile out(path);
-  writeState(out, s, scene, provenance, system, coupled, stream);
+  writeState(out, s, scene, provenance, system, coupled, stream, outputs);
 }
 
 void writeState(h5::OutputFile& out, const ParticleState& s, const Scene& scene, const Provenance& provenance,
-                const DemSystem* system, const CheckpointPart* coupled, const StreamPosition* stream) {
+                const DemSystem* system, const CheckpointPart* coupled, const StreamPosition* stream,
+                const CheckpointPart* outputs) {
   const hid_t root = out.root();
   h5::writeFormat(root, c_stateFormat);
   h5::writeAttribute(root, "time_s", s.time_s);
@@ -160,6 +162,7 @@ void writeState(h5::OutputFile& out, const ParticleState& s, const Scene& scene,
       writeVec(g, std::string("wall_spring_") + c_wallNames[w], contacts.wallSpring[w], "m");
     labelCheckpoint(g, s.size(), springs.size());
     if (coupled) coupled->saveCheckpoint(h5::createGroup(g, c_checkpointPartGroup).get());
+    if (outputs) outputs->saveCheckpoint(h5::createGroup(g, c_outputPartGroup).get());
   }
   if (stream) writeStreamPosition(root, *stream);
   if (system)
@@ -223,6 +226,14 @@ void restoreCheckpointPart(const std::string& path, CheckpointPart* coupled) {
   if (!coupled && has)
     throw IoError(path + ": checkpoint of a coupled run (it has " + part + "), but the scene has no [fluid]");
   if (coupled) coupled->restoreCheckpoint(h5::openGroup(g.get(), c_checkpointPartGroup, path).get(), path);
+}
+
+bool restoreOutputPart(const std::string& path, CheckpointPart& outputs) {
+  h5::Handle f = openState(path);
+  h5::Handle g = h5::openGroup(f.get(), "checkpoint", path);
+  if (!h5::exists(g.get(), c_outputPartGroup)) return false;
+  outputs.restoreCheckpoint(h5::openGroup(g.get(), c_outputPartGroup, path).get(), path);
+  return true;
 }
 
 std::optional<StreamPosition> readCheckpointStream(const std::string& path) {

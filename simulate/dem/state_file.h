@@ -37,14 +37,15 @@ inline constexpr h5::FileFormat c_stateFormat{"fluidbed-mr state", 1, "state fil
 // Writes positions, velocities, angular velocities and radii (and, if `system` is given, the full
 // checkpoint) to PATH atomically.
 // coupled: the gas coupling of a coupled run, which saves itself into /checkpoint/coupling;
-// stream: where the published stream stands (checkpoints only).
+// stream: where the published stream stands (checkpoints only); outputs: the run loop's sums
+// between outputs (the frame means under way), saved into /checkpoint/output.
 void writeState(const std::string& path, const ParticleState& state, const Scene& scene, const Provenance& provenance,
                 const DemSystem* checkpointOf = nullptr, const CheckpointPart* coupled = nullptr,
-                const StreamPosition* stream = nullptr);
+                const StreamPosition* stream = nullptr, const CheckpointPart* outputs = nullptr);
 // The same into an output opened earlier (its PATH.partial held since before the work), committed.
 void writeState(h5::OutputFile& out, const ParticleState& state, const Scene& scene, const Provenance& provenance,
                 const DemSystem* checkpointOf = nullptr, const CheckpointPart* coupled = nullptr,
-                const StreamPosition* stream = nullptr);
+                const StreamPosition* stream = nullptr, const CheckpointPart* outputs = nullptr);
 
 // Reads an initial state (state file or recording); masses from the density.
 ParticleState readInitialState(const std::string& path, double density_kg_m3);
@@ -59,6 +60,8 @@ ParticleState readCheckpointState(const std::string& path, double density_kg_m3)
 // disagree on being coupled, and for a checkpoint of an older version (its gas and coupling in one
 // position-serialised /checkpoint/fluid_state), which has to be rerun.
 void restoreCheckpointPart(const std::string& path, CheckpointPart* coupled);
+// Restores /checkpoint/output into `outputs`; false (nothing restored) for a checkpoint without it.
+bool restoreOutputPart(const std::string& path, CheckpointPart& outputs);
 // The stream position stored with a checkpoint; nullopt for a checkpoint without one.
 std::optional<StreamPosition> readCheckpointStream(const std::string& path);
 

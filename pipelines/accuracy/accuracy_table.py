@@ -1,11 +1,12 @@
 #!/usr/bin/env python3
 """The accuracy-cost table and plot (docs/accuracy-cost.md): one row per run of
 pipelines/accuracy/Snakefile, its cost (wall time per simulated second), its bed (mean and
-standard deviation of the pressure drop, mean bed height, from the recording's /diagnostics)
+standard deviation of the pressure drop, mean bed height, from the run's /diagnostics as
+run-member.sh joins them into diagnostics.csv)
 and its deviation from the reference (squared difference of each map from the reference's same
 map, and its own Table 5). `reference/bed1`, the reference on the second packing, is the noise
 floor of every deviation. A run that analysed another run's stream (its timing.txt says
-shares_simulation_of=RUN) has that run's cost and recording: the simulation a user choosing that
+shares_simulation_of=RUN) has that run's cost and diagnostics: the simulation a user choosing that
 setting pays.
 
 Usage: accuracy_table.py --out accuracy.csv --png accuracy.png --runs NAME/bedK ...
@@ -15,7 +16,6 @@ import csv
 import os
 import sys
 
-import h5py
 import numpy as np
 
 MAPS = ["mr_type", "frame1", "frame2", "particle_tophat", "particle_gaussian", "particle_volume_gaussian"]
@@ -36,17 +36,20 @@ def read_timing(path):
 
 
 def bed_metrics(path):
-    with h5py.File(path, "r") as f:
-        if "diagnostics" not in f or "pressure_drop" not in f["diagnostics"]:
-            return float("nan"), float("nan"), float("nan")
-        d = f["diagnostics"]
-        dp, h = d["pressure_drop"][()], d["bed_height"][()]
-        return float(np.mean(dp)), float(np.std(dp)), float(np.mean(h))
+    """Mean and standard deviation of the pressure drop and mean bed height over the frames of
+    diagnostics.csv (NaN where the run has no gas: a DEM-only scene)."""
+    with open(path, newline="") as f:
+        rows = list(csv.DictReader(f))
+    if not rows or "pressure_drop" not in rows[0]:
+        return float("nan"), float("nan"), float("nan")
+    dp = np.array([float(r["pressure_drop"]) for r in rows])
+    h = np.array([float(r["bed_height"]) for r in rows])
+    return float(np.mean(dp)), float(np.std(dp)), float(np.mean(h))
 
 
 def row_of(run):
     wall_s, simulated_s, shares = read_timing(os.path.join(run, "timing.txt"))
-    dp_mean, dp_std, height = bed_metrics(os.path.join(run, "recording.h5"))
+    dp_mean, dp_std, height = bed_metrics(os.path.join(run, "diagnostics.csv"))
     dev = read_csv(os.path.join(run, "deviation.csv"))
     t5 = read_csv(os.path.join(run, "table5.csv"))
     name, bed = run.rsplit("/", 1)

@@ -8,7 +8,9 @@
 #   run-member.sh BIN DIR MEMBERS MEMBER THREADS --scene S [--preset P] [--set k=v ...]
 # Reads DIR/bed.h5; writes DIR/mr.h5, DIR/average.h5 and DIR/timing.txt (the wall time of all the
 # invocations that worked on the member, simulated time), each only when complete; with RECORD=1
-# also DIR/recording.h5; with VARIANTS=FILE also the analyses of the member's stream that FILE
+# also the recording (DIR/recording.h5, or for a resumed member the pieces pipelines/member.sh
+# names) and DIR/diagnostics.csv, the whole run's /diagnostics joined from them
+# (pipelines/study/member_diagnostics.py); with VARIANTS=FILE also the analyses of the member's stream that FILE
 # names (pipelines/member.sh), in DIR/variants/NAME/. Every invocation, stopped or not, appends
 # its wall time and exit status to DIR/invocations.txt.
 set -euo pipefail
@@ -39,6 +41,9 @@ cat "$dir/simulate.out"
 simulated=$(sed -nE 's/.* steps to t = ([0-9.eE+-]+) s in .*/\1/p' "$dir/simulate.out")
 [[ -n $simulated ]] || { echo "run-member.sh: $dir/simulate.out lacks the summary line" >&2; exit 3; }
 wall=$(awk -v a="$start" -v b="$end" -v e="$earlier" 'BEGIN { printf "%.1f", b - a + e }')
+if [[ ${RECORD:-0} == 1 ]]; then
+  "${PYTHON:-/usr/bin/python3}" "$here/pipelines/study/member_diagnostics.py" "$dir" --out "$dir/diagnostics.csv"
+fi
 printf 'member=%s\nmembers=%s\nwall_s=%s\ninvocations=%s\nsimulated_s=%s\n' "$member" "$members" "$wall" "$invocations" \
   "$simulated" >"$dir/timing.txt.partial"
 mv "$dir/timing.txt.partial" "$dir/timing.txt"

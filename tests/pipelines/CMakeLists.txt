@@ -32,8 +32,8 @@ foreach(t
     accuracy_cost)
   fbmr_add_script_test(NAME pipeline_${t} SCRIPT tests/pipelines/${t}_test.sh TIMEOUT 900)
 endforeach()
-# Each runs a member (three stages) five or six times: 20-30 s alone, minutes on a loaded host.
-foreach(t resume_kinematic resume_coupled)
+# Each runs a member (three stages) three to six times: 20-30 s alone, minutes on a loaded host.
+foreach(t resume_kinematic resume_coupled member_diagnostics)
   fbmr_add_script_test(NAME pipeline_${t} SCRIPT tests/pipelines/${t}_test.sh TIMEOUT 400)
 endforeach()
 

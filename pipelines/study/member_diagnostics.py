@@ -1,0 +1,95 @@
+#!/usr/bin/env python3
+"""The /diagnostics of a whole member run (docs/formats.md), as one CSV, from its recording or,
+for a member stopped and resumed (pipelines/member.sh), from the pieces it left: the first run's
+recording (recording.h5 when it completed, recording.partial.h5 when it was stopped,
+recording.h5.partial when it was killed) and each continuation recording.from-checkpoint-N(...),
+whose row k is frame message continues_run_from_frame + k of the stream.
+
+Each frame comes from the earliest piece that holds it: a restart repeats the stopped run bit for
+bit, and a continuation's first frame, which repeats the frame at its checkpoint, has NaN where
+no step of its own run preceded it. The pieces must cover every frame from 0 to the end of a
+complete last piece; else nothing is written and the exit status is 3.
+
+  member_diagnostics.py DIR --out DIR/diagnostics.csv
+"""
+import argparse
+import csv
+import glob
+import math
+import os
+import re
+import sys
+
+import h5py
+import numpy as np
+
+
+def fail(message):
+    print(f"member_diagnostics.py: {message}", file=sys.stderr)
+    sys.exit(3)
+
+
+def pieces(directory):
+    """(start frame, path, complete) of every readable piece, the first run's first."""
+    found = []
+    first = [p for p in ("recording.h5", "recording.partial.h5", "recording.h5.partial")
+             if os.path.exists(os.path.join(directory, p))]
+    if not first:
+        fail(f"{directory}: no recording (recording.h5, recording.partial.h5 or recording.h5.partial)")
+    found.append((0, os.path.join(directory, first[0])))
+    for path in glob.glob(os.path.join(directory, "recording.from-checkpoint-*")):
+        if not re.search(r"recording\.from-checkpoint-\d+(\.h5|\.partial\.h5|\.h5\.partial)$", path):
+            continue
+        found.append((None, path))
+    out = []
+    for start, path in found:
+        try:
+            f = h5py.File(path, "r")
+        except OSError as e:  # a killed writer's file can be unreadable; coverage then fails below
+            print(f"member_diagnostics.py: {path}: unreadable, skipped ({e})", file=sys.stderr)
+            continue
+        with f:
+            if start is None:
+                if "continues_run_from_frame" not in f.attrs:
+                    fail(f"{path}: a continuation without continues_run_from_frame")
+                start = int(f.attrs["continues_run_from_frame"])
+            complete = int(f.attrs.get("complete", 0)) == 1
+            columns = {k: f["diagnostics"][k][()] for k in f["diagnostics"]} if "diagnostics" in f else {}
+        out.append((start, path, complete, columns))
+    return sorted(out, key=lambda p: (p[0], p[1]))
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    ap.add_argument("directory")
+    ap.add_argument("--out", required=True)
+    a = ap.parse_args()
+    parts = pieces(a.directory)
+    last_start, last_path, last_complete, last_columns = max(parts, key=lambda p: p[0])
+    if not last_complete:
+        fail(f"{last_path}: the last piece is not complete (the member has not finished)")
+    names = sorted(set.intersection(*(set(p[3]) for p in parts)))
+    if "time" not in names:
+        fail(f"{a.directory}: the recordings hold no /diagnostics/time")
+    total = last_start + len(last_columns["time"])
+    rows = [None] * total
+    for start, path, _, columns in parts:  # earliest piece first: it wins
+        for k in range(len(columns["time"])):
+            f = start + k
+            if f < total and rows[f] is None:
+                rows[f] = [columns[n][k] for n in names]
+    missing = [f for f, r in enumerate(rows) if r is None]
+    if missing:
+        fail(f"{a.directory}: frames {missing[0]}..{missing[-1]} ({len(missing)} of {total}) are in no piece")
+    tmp = a.out + ".partial"
+    with open(tmp, "w", newline="") as f:
+        w = csv.writer(f)
+        w.writerow(["frame"] + names)
+        for i, r in enumerate(rows):
+            w.writerow([i] + [repr(float(v)) for v in r])
+    os.replace(tmp, a.out)
+    print(f"member_diagnostics.py: {a.out}: {total} frames from {len(parts)} piece(s)")
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,88 @@
+#!/usr/bin/env bash
+# The whole run's /diagnostics of a recorded member (pipelines/study/run-member.sh with RECORD=1,
+# pipelines/study/member_diagnostics.py), on the coupled tiny bed: a member stopped with SIGTERM
+# and one killed with SIGKILL, each after its 2nd checkpoint and then resumed, leave their
+# recording in pieces; the diagnostics.csv joined from them equals the uninterrupted member's,
+# every column but the wall-clock steps_per_second, frame for frame. Pieces that miss frames, or a
+# run that has not finished, give no CSV and exit 3.
+set -euo pipefail
+source "$(dirname "$0")/lib.sh" "$@"
+SCENE="$SRC/tests/pipelines/scenes/coupled_tiny.toml"
+"$BIN/simulate" --scene "$SCENE" --pack "$WORK/bed.h5" >/dev/null 2>&1
+SETS=(--set mr.averages=1 --set map.nz=4 --set mr.excitation_interval_s=0.004 --set output.frames.interval_s=0.001)
+member() {  # member DIR: run-member.sh on the packed bed, stderr to DIR.log
+  mkdir -p "$1"
+  ln -sf "$WORK/bed.h5" "$1/bed.h5"
+  RECORD=1 PYTHON="$PY" CHECKPOINT_S=0.003 "$SRC/pipelines/study/run-member.sh" "$BIN" "$1" 1 0 1 \
+    --scene "$SCENE" "${SETS[@]}" >"$1.out" 2>>"$1.log"
+}
+# stop DIR SIGNAL: starts the member in a session of its own (as a workflow manager or a batch
+# system would) and signals its whole process group once simulate has logged its 2nd checkpoint;
+# the member must not have finished.
+stop() {
+  local dir=$1 sig=$2 m
+  mkdir -p "$dir"
+  ln -sf "$WORK/bed.h5" "$dir/bed.h5"
+  RECORD=1 PYTHON="$PY" CHECKPOINT_S=0.003 setsid "$SRC/pipelines/study/run-member.sh" "$BIN" "$dir" 1 0 1 \
+    --scene "$SCENE" "${SETS[@]}" >"$dir.out" 2>>"$dir.log" &
+  m=$!
+  PIDS+=("$m")
+  wait_for_line "$dir.log" "^simulate: checkpoint 2 at t = " --pid "$m"
+  kill -"$sig" -- -"$m" || fail "$sig: the member finished before it was stopped"
+  if wait "$m"; then fail "$sig: the member finished before it was stopped"; fi
+  # Every stage of the group has exited (a stage still writing would hold its files).
+  $PY -c 'import os, sys, time
+deadline = time.monotonic() + 60
+while time.monotonic() < deadline:
+    try:
+        os.killpg(int(sys.argv[1]), 0)
+    except ProcessLookupError:
+        sys.exit(0)
+    time.sleep(0.05)
+sys.exit("a stage of the stopped member is still running")' "$m" || fail "$sig: the stopped member did not end"
+  [[ ! -e $dir/diagnostics.csv && ! -e $dir/timing.txt ]] || fail "$sig: the stopped member wrote its results"
+}
+without_rate() {  # the CSV without the wall-clock column
+  $PY -c 'import csv, sys
+rows = list(csv.DictReader(open(sys.argv[1])))
+assert rows, "no rows"
+for r in rows:
+    r.pop("steps_per_second", None)
+    print(",".join(f"{k}={r[k]}" for k in sorted(r)))' "$1"
+}
+
+member "$WORK/ref" || { cat "$WORK/ref.log" >&2; fail "the uninterrupted member failed"; }
+[[ -e $WORK/ref/recording.h5 ]] || fail "the uninterrupted member has no recording.h5"
+without_rate "$WORK/ref/diagnostics.csv" >"$WORK/ref.rows"
+frames=$(wc -l <"$WORK/ref.rows")
+((frames >= 10)) || fail "only $frames frames recorded"
+grep -q "pressure_drop=" "$WORK/ref.rows" || fail "the diagnostics lack the gas's pressure drop"
+
+for sig in TERM KILL; do
+  dir=$WORK/stopped_$sig
+  stop "$dir" "$sig"
+  member "$dir" || { tail -5 "$dir.log" >&2; fail "$sig: the member did not resume"; }
+  grep -q "member.sh: resuming .* from checkpoint" "$dir.log" || fail "$sig: the member did not resume"
+  ls "$dir"/recording.from-checkpoint-*.h5 >/dev/null 2>&1 || fail "$sig: no continuation recording"
+  [[ ! -e $dir/recording.h5 ]] || fail "$sig: a resumed member wrote recording.h5"
+  grep -q "from 2 piece(s)" "$dir.out" || fail "$sig: the diagnostics were not joined from 2 pieces: $(cat "$dir.out")"
+  without_rate "$dir/diagnostics.csv" >"$dir.rows"
+  cmp -s "$WORK/ref.rows" "$dir.rows" || { diff "$WORK/ref.rows" "$dir.rows" | head -5 >&2; fail "$sig: the joined diagnostics differ"; }
+  echo "ok: $sig: $frames frames joined from the stopped run and its continuation, as uninterrupted"
+done
+
+# Without the stopped run's own recording the first frames are in no piece.
+mkdir -p "$WORK/gap"
+cp "$WORK/stopped_TERM"/recording.from-checkpoint-*.h5 "$WORK/gap/"
+rc=0
+$PY "$SRC/pipelines/study/member_diagnostics.py" "$WORK/gap" --out "$WORK/gap/diagnostics.csv" 2>"$WORK/gap.err" || rc=$?
+((rc == 3)) && grep -q "no recording" "$WORK/gap.err" || fail "no first recording: expected exit 3, got $rc: $(cat "$WORK/gap.err")"
+cp "$WORK/stopped_TERM/recording.h5.partial" "$WORK/stopped_TERM/recording.partial.h5" "$WORK/gap/" 2>/dev/null || true
+# A member that has not finished: its last piece is not complete.
+mkdir -p "$WORK/unfinished"
+cp "$WORK/stopped_TERM/recording.partial.h5" "$WORK/unfinished/"
+rc=0
+$PY "$SRC/pipelines/study/member_diagnostics.py" "$WORK/unfinished" --out "$WORK/unfinished/d.csv" 2>"$WORK/unf.err" || rc=$?
+((rc == 3)) && grep -q "not complete" "$WORK/unf.err" && [[ ! -e $WORK/unfinished/d.csv ]] \
+  || fail "an unfinished member: expected exit 3 and no CSV, got $rc: $(cat "$WORK/unf.err")"
+echo "PASS member_diagnostics"

@@ -35,7 +35,7 @@ double ProgressReporter::elapsed_s() const {
 std::string ProgressReporter::line(double done, double steps, const std::string& extra) const {
   const double t = elapsed_s();
   const double rate = t > 0 ? steps / t : 0;
-  const double eta = done > 0 ? t * (total_ - done) / done : NAN;
+  const double eta = done > startDone_ ? t * (total_ - done) / (done - startDone_) : NAN;
   char buf[256];
   if (!std::isfinite(total_)) {  // open-ended work (a stream of unknown length)
     std::snprintf(buf, sizeof buf, "%s: %s %.6g, %.3g %s, elapsed %s", stage_.c_str(), unit_.c_str(), done, rate,

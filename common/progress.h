@@ -18,11 +18,14 @@ class ProgressReporter {
   // Final line (always printed if any progress line was printed, or if forced).
   void finish(double steps, const std::string& extra = "", bool force = false);
   double elapsed_s() const;
+  // The work already done when this reporter started (a restart's simulated time): the ETA is
+  // then the rate since the start applied to what is left.
+  void startAt(double done) noexcept { startDone_ = done; }
 
  private:
   std::string line(double done, double steps, const std::string& extra) const;
   std::string stage_, unit_, rateUnit_;
-  double total_, interval_s_;
+  double total_, interval_s_, startDone_ = 0.0;
   std::chrono::steady_clock::time_point start_, last_;
   bool printed_ = false;
 };

@@ -50,7 +50,9 @@ DemRunLoop::DemRunLoop(StageEnv& env, DemSystem& sys, coupling::FluidCoupling* g
       save_(std::move(save)),
       checkpoints_(plan.checkpointEvery),
       progressLines_(c_progressCheckSteps),
-      progress_(env.name(), "t [s]", plan.lastStep * sys.config().timeStep_s, "steps/s") {}
+      progress_(env.name(), "t [s]", plan.lastStep * sys.config().timeStep_s, "steps/s") {
+  progress_.startAt(static_cast<double>(plan.firstStep) * sys.config().timeStep_s);  // (0 unless restarted)
+}
 
 void DemRunLoop::run(OutputSchedule& schedule, ResumedStream& resumed) {
   const double dt = sys_.config().timeStep_s;

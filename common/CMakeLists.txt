@@ -18,6 +18,7 @@ add_library(fbmr_common
   snapshot_file.cpp
   snapshot_values.cpp
   stage.cpp
+  stderr_line.cpp
   study.cpp
   ipc_socket.cpp
   stream_keys.cpp

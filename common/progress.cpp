@@ -2,7 +2,8 @@
 
 #include <cmath>
 #include <cstdio>
-#include <iostream>
+
+#include "common/stderr_line.h"
 
 namespace fbmr {
 
@@ -53,12 +54,12 @@ void ProgressReporter::update(double done, double steps, const std::string& extr
   if (std::chrono::duration<double>(now - last_).count() < interval_s_) return;
   last_ = now;
   printed_ = true;
-  std::cerr << line(done, steps, extra) << std::endl;
+  writeStderrLine(line(done, steps, extra));
 }
 
 void ProgressReporter::finish(double steps, const std::string& extra, bool force) {
   if (!printed_ && !force) return;
-  std::cerr << line(std::isfinite(total_) ? total_ : steps, steps, extra) << " (done)" << std::endl;
+  writeStderrLine(line(std::isfinite(total_) ? total_ : steps, steps, extra) + " (done)");
 }
 
 }  // namespace fbmr

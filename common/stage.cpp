@@ -13,6 +13,7 @@
 
 #include "common/errors.h"
 #include "common/scene_schema.h"
+#include "common/stderr_line.h"
 
 namespace fbmr {
 
@@ -50,7 +51,7 @@ std::string StageEnv::required(const std::string& flag) const {
   return args_[flag].as<std::string>();
 }
 
-void StageEnv::log(const std::string& line) const { std::cerr << name_ << ": " << line << std::endl; }
+void StageEnv::log(const std::string& line) const { writeStderrLine(name_ + ": " + line); }
 
 void StageEnv::warnUnreadSceneKeys(const Scene& scene, const std::vector<std::string>& tables,
                                    const std::vector<std::string>& exempt) const {
@@ -126,7 +127,7 @@ int runStage(int argc, char** argv, const StageDefinition& stage) {
   std::signal(SIGPIPE, SIG_IGN);
   std::signal(SIGXFSZ, SIG_IGN);  // beyond the file size limit a write fails (EFBIG) and is reported
   auto fail = [&](ExitCode code, const std::string& message) {
-    std::cerr << stage.name << ": error: " << message << std::endl;
+    writeStderrLine(stage.name + ": error: " + message);
     return static_cast<int>(code);
   };
   try {

@@ -15,13 +15,13 @@ complete last piece; else nothing is written and the exit status is 3.
 import argparse
 import csv
 import glob
-import math
 import os
 import re
 import sys
 
-import h5py
-import numpy as np
+HERE = os.path.dirname(os.path.realpath(__file__))
+sys.path.insert(0, os.path.join(HERE, os.pardir, os.pardir, "python"))
+from fluidbed_mr import FormatError, open_recording  # noqa: E402
 
 
 def fail(message):
@@ -44,18 +44,19 @@ def pieces(directory):
     out = []
     for start, path in found:
         try:
-            f = h5py.File(path, "r")
-        except OSError as e:  # a killed writer's file can be unreadable; coverage then fails below
+            rec = open_recording(path, accept_partial=True)
+        except FormatError as e:  # a killed writer's file can be unreadable; coverage then fails below
             print(f"member_diagnostics.py: {path}: unreadable, skipped ({e})", file=sys.stderr)
             continue
-        with f:
-            if start is None:
-                if "continues_run_from_frame" not in f.attrs:
-                    fail(f"{path}: a continuation without continues_run_from_frame")
-                start = int(f.attrs["continues_run_from_frame"])
-            complete = int(f.attrs.get("complete", 0)) == 1
-            columns = {k: f["diagnostics"][k][()] for k in f["diagnostics"]} if "diagnostics" in f else {}
-        out.append((start, path, complete, columns))
+        with rec:
+            if start is not None and rec.first_frame != start:
+                fail(f"{path}: the first run's recording continues another (continues_run_from_frame)")
+            if start is None and "continues_run_from_frame" not in rec.attrs:
+                fail(f"{path}: a continuation without continues_run_from_frame")
+            complete = int(rec.attrs.get("complete", 0)) == 1
+            # Whole frames only (a killed writer's last frame may be cut short).
+            columns = {k: v[: len(rec)] for k, v in rec.diagnostics.items()}
+            out.append((rec.first_frame, path, complete, columns))
     return sorted(out, key=lambda p: (p[0], p[1]))
 
 

@@ -207,9 +207,10 @@ template <bool External, bool Mono>
 }
 
 // The arrays of this step's AB3 pass. The history rotates: the new derivative goes into slot 2's
-// storage once slot 2 has been read, then slots 1 and 2 swap (no copies).
+// storage once slot 2 has been read, then slots 1 and 2 swap (no copies). mono: every particle
+// alike (WallKernel::mono).
 Ab3Rows ab3RowsOf(ParticleState& s, Vec3Array& force, Vec3Array& torque, const NeighbourList& list,
-                  const ParticleForces& external, const DemConfig& config, const Ab3Coefficients& ab3) {
+                  const ParticleForces& external, const DemConfig& config, const Ab3Coefficients& ab3, bool mono) {
   Ab3Rows u{};
   u.px = s.position.x.data();
   u.py = s.position.y.data();
@@ -262,6 +263,8 @@ Ab3Rows ab3RowsOf(ParticleState& s, Vec3Array& force, Vec3Array& torque, const N
   u.bedRadius_m = config.bedRadius_m;
   u.height_m = config.domainHeight_m;
   u.rebuildDisplacement2_m2 = list.rebuildDisplacement2_m2();
+  u.mono = mono && s.size() > 0;
+  if (u.mono) u.monoInvMass = s.invMass[0], u.monoInvInertia = s.invInertia[0], u.monoRadius_m = s.radius[0];
   return u;
 }
 
@@ -391,9 +394,7 @@ void DemSystem::integrateAb3() {
   const Ab3Coefficients ab3 = ab3Coefficients(s.historyDepth);
   const bool walls = config_.contacts;
   const WallKernel wall = contacts_.wallKernel(s, h);
-  Ab3Rows u = ab3RowsOf(s, force_, torque_, list_, external_N_, config_, ab3);
-  u.mono = wall.mono && n > 0;
-  if (u.mono) u.monoInvMass = s.invMass[0], u.monoInvInertia = s.invInertia[0], u.monoRadius_m = s.radius[0];
+  const Ab3Rows u = ab3RowsOf(s, force_, torque_, list_, external_N_, config_, ab3, wall.mono);
   const bool external = !external_N_.empty();
   const double* __restrict ex = u.ex, * __restrict ey = u.ey, * __restrict ez = u.ez;
   std::size_t escaped = n;

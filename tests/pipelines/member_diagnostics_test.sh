@@ -77,7 +77,6 @@ cp "$WORK/stopped_TERM"/recording.from-checkpoint-*.h5 "$WORK/gap/"
 rc=0
 $PY "$SRC/pipelines/study/member_diagnostics.py" "$WORK/gap" --out "$WORK/gap/diagnostics.csv" 2>"$WORK/gap.err" || rc=$?
 ((rc == 3)) && grep -q "no recording" "$WORK/gap.err" || fail "no first recording: expected exit 3, got $rc: $(cat "$WORK/gap.err")"
-cp "$WORK/stopped_TERM/recording.h5.partial" "$WORK/stopped_TERM/recording.partial.h5" "$WORK/gap/" 2>/dev/null || true
 # A member that has not finished: its last piece is not complete.
 mkdir -p "$WORK/unfinished"
 cp "$WORK/stopped_TERM/recording.partial.h5" "$WORK/unfinished/"

@@ -65,7 +65,7 @@ void ContactForces::permuteRows(const std::vector<std::uint32_t>& order) {
 }
 
 void ContactForces::beginPairs(const ParticleState& s, NeighbourList& list, double dt, Vec3Array& force,
-                               Vec3Array& torque) {
+                               Vec3Array& torque, double rowCostInPairs) {
   resize(s.size());
   if (monodisperse_ < 0) monodisperse_ = monodisperse(s) ? 1 : 0;
   const std::size_t n = s.size();
@@ -114,15 +114,16 @@ void ContactForces::beginPairs(const ParticleState& s, NeighbourList& list, doub
   p.force = &force;
   p.torque = &torque;
   farPairs_.resize(p.blocks);
-  // A block's cost, in screened list entries: its entries and its touching pairs of the last
-  // pass (the contact law, c_contactCostInPairs entries each).
+  // A block's cost, in screened list entries: its entries, its touching pairs of the last pass
+  // (the contact law, c_contactCostInPairs entries each) and the caller's work on its rows.
   constexpr double c_contactCostInPairs = 8.0;
   if (blockContacts_.size() != p.blocks) blockContacts_.assign(p.blocks, 0);
   blockCostPrefix_.assign(p.blocks + 1, 0.0);
   for (std::size_t b = 0; b < p.blocks; ++b) {
     const std::size_t rowBegin = b * p.rowsPerBlock, rowEnd = std::min(n, rowBegin + p.rowsPerBlock);
     blockCostPrefix_[b + 1] = blockCostPrefix_[b] + static_cast<double>(p.offsets[rowEnd] - p.offsets[rowBegin]) +
-                              c_contactCostInPairs * static_cast<double>(blockContacts_[b]);
+                              c_contactCostInPairs * static_cast<double>(blockContacts_[b]) +
+                              rowCostInPairs * static_cast<double>(rowEnd - rowBegin);
   }
   blockFlags_.beginPass(p.blocks);
 }
@@ -180,6 +181,16 @@ void ContactForces::waitForRows(std::size_t rowBegin, std::size_t rowEnd) const 
   // Block d reads and writes rows [dS, (d + C)S): those that reach [rowBegin, rowEnd).
   for (std::size_t d = firstBlock >= C - 1 ? firstBlock - (C - 1) : 0; d <= lastBlock && d < p.blocks; ++d)
     if (d < threadBlocks_[t] || d >= threadBlocks_[t + 1]) blockFlags_.waitDone(d);
+}
+
+std::size_t ContactForces::firstRowOnlyThisThreadTouches() const {
+  const auto t = static_cast<std::size_t>(omp_get_thread_num());
+  const PairPass& p = pass_;
+  const auto [rowBegin, rowEnd] = rowsOfThread();
+  if (t == 0) return rowBegin;
+  // Block d touches rows [dS, (d + C)S): the last of the lower threads' blocks reaches below
+  // (first + C - 1)S.
+  return std::clamp((threadBlocks_[t] + c_pairBlockColours - 1) * p.rowsPerBlock, rowBegin, rowEnd);
 }
 
 ContactStats ContactForces::endPairs() {

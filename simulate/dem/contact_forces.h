@@ -57,10 +57,16 @@ class ContactForces {
   // thread's block that reads or writes them is done. endPairs (serial, after the region) adds
   // the far pairs and gives the stats. Updating rows before endPairs is right only where no pair
   // reaches beyond its block's rows (pairsStayInTheirBlocks: there are then no far pairs).
-  void beginPairs(const ParticleState& s, NeighbourList& list, double dt, Vec3Array& force, Vec3Array& torque);
+  // rowCostInPairs: the caller's work per row in the same pass, in list entries, which the split
+  // of the blocks between the threads balances along with the pairs (0 for the pairs alone).
+  void beginPairs(const ParticleState& s, NeighbourList& list, double dt, Vec3Array& force, Vec3Array& torque,
+                  double rowCostInPairs = 0.0);
   void pairsOfThread();
   std::pair<std::size_t, std::size_t> rowsOfThread() const;
   void waitForRows(std::size_t rowBegin, std::size_t rowEnd) const;
+  // The first of this thread's rows (rowsOfThread) that no other thread's block reaches: the rows
+  // below it wait for the blocks that the thread below runs last.
+  std::size_t firstRowOnlyThisThreadTouches() const;
   ContactStats endPairs();
   // True if every pair of the list lies within the rows its block may write (cached per build).
   bool pairsStayInTheirBlocks(const ParticleState& s, const NeighbourList& list);

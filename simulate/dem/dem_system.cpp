@@ -343,7 +343,10 @@ void DemSystem::computeForces() {
   if (!config_.contacts)
     lastStats_ = {};
   else if (ab3 && contacts_.pairsStayInTheirBlocks(state_, list_)) {
-    contacts_.beginPairs(state_, list_, config_.timeStep_s, force_, torque_);
+    // A row's walls and update cost about 4 list entries: of the weights 0, 2, 4, 6 and 8, 4 gave
+    // the agitated paper bed its best 2-thread rate (docs/results/dem-scaling.md).
+    constexpr double c_ab3RowCostInPairs = 4.0;
+    contacts_.beginPairs(state_, list_, config_.timeStep_s, force_, torque_, c_ab3RowCostInPairs);
     fusedPairs_ = true;
   } else if (ab3)
     lastStats_ = contacts_.computePairs(state_, list_, config_.timeStep_s, force_, torque_);
@@ -413,7 +416,7 @@ void DemSystem::integrateAb3() {
     // This thread's chunks: those that start in its run of pair blocks (fused), else an even share.
     const auto threads = static_cast<std::size_t>(omp_get_num_threads());
     const auto t = static_cast<std::size_t>(omp_get_thread_num());
-    std::size_t firstChunk = t * chunks / threads, endChunk = (t + 1) * chunks / threads;
+    std::size_t firstChunk = t * chunks / threads, endChunk = (t + 1) * chunks / threads, startChunk = firstChunk;
     if (fused) {
       const auto p0 = Clock::now();
       contacts_.pairsOfThread();
@@ -421,10 +424,16 @@ void DemSystem::integrateAb3() {
       firstChunk = (rowBegin + chunk - 1) / chunk;
       endChunk = (rowEnd + chunk - 1) / chunk;
       if (t == 0) pairPhase_s = seconds(p0, Clock::now());
-      contacts_.waitForRows(firstChunk * chunk, std::min(n, endChunk * chunk));
+      // The rows that only this thread's blocks touch first, then those the thread below reaches:
+      // its blocks there are the last it runs, and waiting for them before the whole run left this
+      // thread idle. (The chunks' tallies are added in chunk order after the pass: any order
+      // gives the same bits.)
+      startChunk = std::min(endChunk, std::max(firstChunk, contacts_.firstRowOnlyThisThreadTouches() / chunk));
     }
-    for (std::size_t c = firstChunk; c < endChunk; ++c) {
+    for (std::size_t k = 0; k < endChunk - firstChunk; ++k) {
+      const std::size_t c = startChunk + k < endChunk ? startChunk + k : startChunk + k - (endChunk - firstChunk);
       const std::size_t begin = c * chunk, end = std::min(n, begin + chunk);
+      if (fused) contacts_.waitForRows(begin, end);
       if (walls) {  // (without contacts there are no pair torques to scale either)
         WallTally tally;
         wall.addRows(s, begin, end, force_, torque_, tally);

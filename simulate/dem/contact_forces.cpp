@@ -134,9 +134,11 @@ void ContactForces::pairsOfThread() {
   const auto t = static_cast<std::size_t>(omp_get_thread_num());
 #pragma omp single
   {
-    threadBlocks_ = splitByCost(blockCostPrefix_, threads);
+    threadBlocks_ = splitByCost(blockCostPrefix_, balance_.shares(threads));
     threadTally_.assign(threads, PairKernelTally{});
+    threadStart_.resize(threads);
   }
+  if (threads > 1) threadStart_[t] = std::chrono::steady_clock::now();
   const std::size_t first = threadBlocks_[t], last = threadBlocks_[t + 1];
   constexpr std::size_t C = c_pairBlockColours;
   // A block within reach of another thread's run may wait for it; within each colour such
@@ -164,6 +166,14 @@ void ContactForces::pairsOfThread() {
       if (b < interiorBegin || b >= interiorEnd) runBlock(b);
   }
   threadTally_[t] = tally;
+}
+
+void ContactForces::threadDone() {
+  const auto threads = static_cast<std::size_t>(omp_get_num_threads());
+  if (threads < 2) return;
+  const auto t = static_cast<std::size_t>(omp_get_thread_num());
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - threadStart_[t]).count();
+  balance_.record(t, blockCostPrefix_[threadBlocks_[t + 1]] - blockCostPrefix_[threadBlocks_[t]], seconds);
 }
 
 std::pair<std::size_t, std::size_t> ContactForces::rowsOfThread() const {
@@ -292,7 +302,10 @@ ContactStats ContactForces::computePairs(const ParticleState& s, NeighbourList& 
   const auto t0 = std::chrono::steady_clock::now();
   beginPairs(s, list, dt, force, torque);
 #pragma omp parallel if (s.size() >= c_minParallelParticles)
-  pairsOfThread();
+  {
+    pairsOfThread();
+    threadDone();
+  }
   const ContactStats stats = endPairs();
   pairSeconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return stats;

@@ -4,6 +4,8 @@
 // (contact_forces.cpp). The laws themselves are in contact/ (contact_laws.h lists them).
 #pragma once
 
+#include <chrono>
+
 #include <cstdint>
 #include <utility>
 #include <vector>
@@ -67,6 +69,9 @@ class ContactForces {
   // The first of this thread's rows (rowsOfThread) that no other thread's block reaches: the rows
   // below it wait for the blocks that the thread below runs last.
   std::size_t firstRowOnlyThisThreadTouches() const;
+  // From each thread of the region when its work of the pass is done (its pairs and, fused, its
+  // rows): the time it took sets its share of the next pass (ThreadBalance).
+  void threadDone();
   ContactStats endPairs();
   // True if every pair of the list lies within the rows its block may write (cached per build).
   bool pairsStayInTheirBlocks(const ParticleState& s, const NeighbourList& list);
@@ -97,6 +102,9 @@ class ContactForces {
   BlockFlags blockFlags_;
   std::vector<std::size_t> threadBlocks_;
   std::vector<PairKernelTally> threadTally_;
+  // The threads' shares of the cost, and when each thread's work in the current pass began.
+  ThreadBalance balance_;
+  std::vector<std::chrono::steady_clock::time_point> threadStart_;
   // The current pass (beginPairs .. endPairs).
   struct PairPass {
     std::size_t n = 0, rowsPerBlock = 1, blocks = 0;

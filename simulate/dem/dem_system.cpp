@@ -448,6 +448,7 @@ void DemSystem::integrateAb3() {
       if (bad) escaped = std::min(escaped, firstEscapedRow(s, config_, begin, end));
       rebuild |= moved;
     }
+    if (fused) contacts_.threadDone();
   }
   if (fused) {
     lastStats_ = contacts_.endPairs();

@@ -8,6 +8,7 @@ fbmr_add_gtest(NAME dem_tangential_stability_test SOURCES tangential_stability_t
 fbmr_add_gtest(NAME dem_lanes_test SOURCES lanes_test.cpp LIBS fbmr_dem)
 fbmr_add_gtest(NAME dem_wall_force_test SOURCES wall_force_test.cpp LIBS fbmr_dem)
 fbmr_add_gtest(NAME dem_state_validation_test SOURCES state_validation_test.cpp LIBS fbmr_dem)
+fbmr_add_gtest(NAME dem_pair_schedule_test SOURCES pair_schedule_test.cpp LIBS fbmr_dem)
 fbmr_add_gtest(NAME dem_bed_energy_test SOURCES bed_energy_test.cpp LIBS fbmr_dem LABELS long TIMEOUT 1800)
 # GNU function multiversioning (target_clones) is what picks the AVX2 pair kernel and AB3 update.
 if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")

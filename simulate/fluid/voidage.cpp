@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 
 #include "common/constants.h"
 #include "common/errors.h"
@@ -171,9 +172,11 @@ double appendCellWeights(const CylindricalGrid& grid, double x_m, double y_m, do
   const double outside = fractionOutside(grid.radius_m(), grid.height_m(), rc, z_m, radius_m);
   // Most spheres lie inside one layer and one annulus (cells are several diameters wide), and then
   // most inside one sector: one weight of exactly 1, what the products below would give.
+  // (A sphere in one annulus but not one sector keeps this split for the products below.)
+  std::optional<SectorSplit> oneAnnulusSplit;
   if (evenShare == 0.0 && layers.size() == 1 && annuli.size() == 1) {
     const int a = annuli[0].index;
-    const SectorSplit split(grid.sectorPlanes(a), x_m, y_m, rc, radius_m, invRadius);
+    const SectorSplit& split = oneAnnulusSplit.emplace(grid.sectorPlanes(a), x_m, y_m, rc, radius_m, invRadius);
     const int j = split.centre();
     if (split.behind(j, false) == 0.0 && split.behind(split.next(j), true) == 1.0) {
       const int k = layers[0].index;
@@ -197,6 +200,8 @@ double appendCellWeights(const CylindricalGrid& grid, double x_m, double y_m, do
     sectors.clear();
     if (onAxis) {  // the even split alone: no angle at all on the axis (hazard 22)
       sectorFactors(grid.sectors(a.index), nullptr, evenShare, sectors);
+    } else if (oneAnnulusSplit) {
+      sectorFactors(grid.sectors(a.index), &*oneAnnulusSplit, evenShare, sectors);
     } else {
       const SectorSplit split(grid.sectorPlanes(a.index), x_m, y_m, rc, radius_m, invRadius);
       sectorFactors(grid.sectors(a.index), &split, evenShare, sectors);

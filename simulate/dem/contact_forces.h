@@ -5,7 +5,6 @@
 #pragma once
 
 #include <chrono>
-
 #include <cstdint>
 #include <utility>
 #include <vector>

@@ -33,8 +33,8 @@ std::vector<std::size_t> splitByCost(const std::vector<double>& costPrefix, cons
     // every run but the last up to a block too many), never before the previous one.
     before += shares[p - 1];
     const double target = total * before;
-    std::size_t at = std::min<std::size_t>(
-        blocks, static_cast<std::size_t>(std::lower_bound(costPrefix.begin(), costPrefix.end(), target) - costPrefix.begin()));
+    const auto past = std::lower_bound(costPrefix.begin(), costPrefix.end(), target);
+    std::size_t at = std::min(blocks, static_cast<std::size_t>(past - costPrefix.begin()));
     if (at > 0 && target - costPrefix[at - 1] < costPrefix[at] - target) --at;
     first[p] = std::max(first[p - 1], at);
   }

@@ -5,10 +5,10 @@ recording (recording.h5 when it completed, recording.partial.h5 when it was stop
 recording.h5.partial when it was killed) and each continuation recording.from-checkpoint-N(...),
 whose row k is frame message continues_run_from_frame + k of the stream.
 
-Each frame comes from the earliest piece that holds it: a restart repeats the stopped run bit for
-bit, and a continuation's first frame, which repeats the frame at its checkpoint, has NaN where
-no step of its own run preceded it. The pieces must cover every frame from 0 to the end of a
-complete last piece; else nothing is written and the exit status is 3.
+Each frame comes from the earliest run's piece that holds it: a restart repeats the stopped run
+bit for bit, and a continuation's first frame, which repeats the frame at its checkpoint, has NaN where
+no step of its own run preceded it. The pieces must cover every frame from 0 to the end of the
+latest run's piece, which must be complete; else nothing is written and the exit status is 3.
 
   member_diagnostics.py DIR --out DIR/diagnostics.csv
 """
@@ -30,19 +30,22 @@ def fail(message):
 
 
 def pieces(directory):
-    """(start frame, path, complete) of every readable piece, the first run's first."""
+    """(start frame, run, path, complete, columns) of every readable piece, in the order of the
+    runs that wrote them: run -1 is the first run, run N the continuation from checkpoint N
+    (checkpoint numbers only grow from run to run). Several runs may start at the same frame: a
+    run resumed before it recorded a new frame continues from the frame its predecessor did."""
     found = []
     first = [p for p in ("recording.h5", "recording.partial.h5", "recording.h5.partial")
              if os.path.exists(os.path.join(directory, p))]
     if not first:
         fail(f"{directory}: no recording (recording.h5, recording.partial.h5 or recording.h5.partial)")
-    found.append((0, os.path.join(directory, first[0])))
+    found.append((0, -1, os.path.join(directory, first[0])))
     for path in glob.glob(os.path.join(directory, "recording.from-checkpoint-*")):
-        if not re.search(r"recording\.from-checkpoint-\d+(\.h5|\.partial\.h5|\.h5\.partial)$", path):
-            continue
-        found.append((None, path))
+        m = re.search(r"recording\.from-checkpoint-(\d+)(\.h5|\.partial\.h5|\.h5\.partial)$", path)
+        if m:
+            found.append((None, int(m.group(1)), path))
     out = []
-    for start, path in found:
+    for start, run, path in found:
         try:
             rec = open_recording(path, accept_partial=True)
         except FormatError as e:  # a killed writer's file can be unreadable; coverage then fails below
@@ -56,8 +59,8 @@ def pieces(directory):
             complete = int(rec.attrs.get("complete", 0)) == 1
             # Whole frames only (a killed writer's last frame may be cut short).
             columns = {k: v[: len(rec)] for k, v in rec.diagnostics.items()}
-            out.append((rec.first_frame, path, complete, columns))
-    return sorted(out, key=lambda p: (p[0], p[1]))
+            out.append((rec.first_frame, run, path, complete, columns))
+    return sorted(out, key=lambda p: (p[1], p[0]))
 
 
 def main():
@@ -66,16 +69,18 @@ def main():
     ap.add_argument("--out", required=True)
     a = ap.parse_args()
     parts = pieces(a.directory)
-    last_start, last_path, last_complete, last_columns = max(parts, key=lambda p: p[0])
+    last_start, _, last_path, last_complete, last_columns = parts[-1]  # the latest run's
     if not last_complete:
         fail(f"{last_path}: the last piece is not complete (the member has not finished)")
-    names = sorted(set.intersection(*(set(p[3]) for p in parts)))
+    # (A run stopped before its first frame leaves a piece without rows, and without columns.)
+    recorded = [set(p[4]) for p in parts if len(p[4].get("time", ())) > 0]
+    names = sorted(set.intersection(*recorded)) if recorded else []
     if "time" not in names:
         fail(f"{a.directory}: the recordings hold no /diagnostics/time")
-    total = last_start + len(last_columns["time"])
+    total = last_start + len(last_columns.get("time", ()))
     rows = [None] * total
-    for start, path, _, columns in parts:  # earliest piece first: it wins
-        for k in range(len(columns["time"])):
+    for start, _, _, _, columns in parts:  # the earliest run first: it wins
+        for k in range(len(columns.get("time", ()))):
             f = start + k
             if f < total and rows[f] is None:
                 rows[f] = [columns[n][k] for n in names]

@@ -77,6 +77,23 @@ cp "$WORK/stopped_TERM"/recording.from-checkpoint-*.h5 "$WORK/gap/"
 rc=0
 $PY "$SRC/pipelines/study/member_diagnostics.py" "$WORK/gap" --out "$WORK/gap/diagnostics.csv" 2>"$WORK/gap.err" || rc=$?
 ((rc == 3)) && grep -q "no recording" "$WORK/gap.err" || fail "no first recording: expected exit 3, got $rc: $(cat "$WORK/gap.err")"
+# Two runs that start at the same frame (a run resumed again before it recorded a new frame):
+# the latest run's piece is the last, whatever the names' order. Here an unfinished continuation
+# from checkpoint 1 starts where the finished one from the later checkpoint does.
+mkdir -p "$WORK/same_start"
+cp "$WORK/stopped_TERM"/recording.partial.h5 "$WORK/stopped_TERM"/recording.from-checkpoint-*.h5 "$WORK/same_start/"
+later=$(ls "$WORK/same_start"/recording.from-checkpoint-*.h5)
+[[ $later =~ from-checkpoint-([0-9]+)\.h5$ ]] && ((BASH_REMATCH[1] > 1)) || fail "same start: expected a continuation from a checkpoint after 1: $later"
+$PY -c 'import h5py, shutil, sys
+shutil.copy(sys.argv[1], sys.argv[2])
+with h5py.File(sys.argv[2], "r+") as f:
+    f.attrs["complete"] = 0' "$later" "$WORK/same_start/recording.from-checkpoint-1.partial.h5"
+$PY "$SRC/pipelines/study/member_diagnostics.py" "$WORK/same_start" --out "$WORK/same_start/diagnostics.csv" \
+  >"$WORK/same_start.out" 2>&1 || fail "same start: $(cat "$WORK/same_start.out")"
+without_rate "$WORK/same_start/diagnostics.csv" >"$WORK/same_start.rows"
+cmp -s "$WORK/ref.rows" "$WORK/same_start.rows" || fail "same start: the joined diagnostics differ"
+echo "ok: two continuations from the same frame: the latest run's piece ends the member"
+
 # A member that has not finished: its last piece is not complete.
 mkdir -p "$WORK/unfinished"
 cp "$WORK/stopped_TERM/recording.partial.h5" "$WORK/unfinished/"

@@ -32,8 +32,9 @@ def fail(message):
 def pieces(directory):
     """(start frame, run, path, complete, columns) of every readable piece, in the order of the
     runs that wrote them: run -1 is the first run, run N the continuation from checkpoint N
-    (checkpoint numbers only grow from run to run). Several runs may start at the same frame: a
-    run resumed before it recorded a new frame continues from the frame its predecessor did."""
+    (checkpoint numbers only grow from run to run; of several runs from one checkpoint, only the
+    last can have finished). Several runs may start at the same frame: a run resumed before it
+    recorded a new frame continues from the frame its predecessor did."""
     found = []
     first = [p for p in ("recording.h5", "recording.partial.h5", "recording.h5.partial")
              if os.path.exists(os.path.join(directory, p))]
@@ -60,7 +61,8 @@ def pieces(directory):
             # Whole frames only (a killed writer's last frame may be cut short).
             columns = {k: v[: len(rec)] for k, v in rec.diagnostics.items()}
             out.append((rec.first_frame, run, path, complete, columns))
-    return sorted(out, key=lambda p: (p[1], p[0]))
+    # Runs from the same checkpoint: a stopped or failed attempt before the one that finished.
+    return sorted(out, key=lambda p: (p[1], p[3], p[0]))
 
 
 def main():

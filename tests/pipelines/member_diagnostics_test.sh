@@ -93,6 +93,18 @@ $PY "$SRC/pipelines/study/member_diagnostics.py" "$WORK/same_start" --out "$WORK
 without_rate "$WORK/same_start/diagnostics.csv" >"$WORK/same_start.rows"
 cmp -s "$WORK/ref.rows" "$WORK/same_start.rows" || fail "same start: the joined diagnostics differ"
 echo "ok: two continuations from the same frame: the latest run's piece ends the member"
+# Two runs from the same checkpoint (an attempt that failed, then one that finished): the
+# finished one ends the member.
+rm "$WORK/same_start/recording.from-checkpoint-1.partial.h5" "$WORK/same_start/diagnostics.csv"
+$PY -c 'import h5py, shutil, sys
+shutil.copy(sys.argv[1], sys.argv[1].replace(".h5", ".partial.h5"))
+with h5py.File(sys.argv[1].replace(".h5", ".partial.h5"), "r+") as f:
+    f.attrs["complete"] = 0' "$later"
+$PY "$SRC/pipelines/study/member_diagnostics.py" "$WORK/same_start" --out "$WORK/same_start/diagnostics.csv" \
+  >"$WORK/same_start.out" 2>&1 || fail "same checkpoint: $(cat "$WORK/same_start.out")"
+without_rate "$WORK/same_start/diagnostics.csv" >"$WORK/same_start.rows"
+cmp -s "$WORK/ref.rows" "$WORK/same_start.rows" || fail "same checkpoint: the joined diagnostics differ"
+echo "ok: two runs from the same checkpoint: the finished one ends the member"
 
 # A member that has not finished: its last piece is not complete.
 mkdir -p "$WORK/unfinished"

@@ -428,12 +428,13 @@ void DemSystem::integrateAb3() {
       // its blocks there are the last it runs, and waiting for them before the whole run left this
       // thread idle. (The chunks' tallies are added in chunk order after the pass: any order
       // gives the same bits.)
-      startChunk = std::min(endChunk, std::max(firstChunk, contacts_.firstRowOnlyThisThreadTouches() / chunk));
+      startChunk =
+          std::min(endChunk, std::max(firstChunk, (contacts_.firstRowOnlyThisThreadTouches() + chunk - 1) / chunk));
     }
     for (std::size_t k = 0; k < endChunk - firstChunk; ++k) {
       const std::size_t c = startChunk + k < endChunk ? startChunk + k : startChunk + k - (endChunk - firstChunk);
       const std::size_t begin = c * chunk, end = std::min(n, begin + chunk);
-      if (fused) contacts_.waitForRows(begin, end);
+      if (fused && c < startChunk) contacts_.waitForRows(begin, end);  // (the chunks from startChunk: no other's)
       if (walls) {  // (without contacts there are no pair torques to scale either)
         WallTally tally;
         wall.addRows(s, begin, end, force_, torque_, tally);

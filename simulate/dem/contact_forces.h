@@ -65,8 +65,8 @@ class ContactForces {
   void pairsOfThread();
   std::pair<std::size_t, std::size_t> rowsOfThread() const;
   void waitForRows(std::size_t rowBegin, std::size_t rowEnd) const;
-  // The first of this thread's rows (rowsOfThread) that no other thread's block reaches: the rows
-  // below it wait for the blocks that the thread below runs last.
+  // The first of this thread's rows (rowsOfThread) from which no lower thread's block reaches
+  // them (an order for the caller's work: it still waits for every row).
   std::size_t firstRowOnlyThisThreadTouches() const;
   // From each thread of the region when its work of the pass is done (its pairs and, fused, its
   // rows): the time it took sets its share of the next pass (ThreadBalance).

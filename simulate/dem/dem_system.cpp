@@ -417,6 +417,7 @@ void DemSystem::integrateAb3() {
     const auto threads = static_cast<std::size_t>(omp_get_num_threads());
     const auto t = static_cast<std::size_t>(omp_get_thread_num());
     std::size_t firstChunk = t * chunks / threads, endChunk = (t + 1) * chunks / threads, startChunk = firstChunk;
+    bool deferLast = false;
     if (fused) {
       const auto p0 = Clock::now();
       contacts_.pairsOfThread();
@@ -424,17 +425,24 @@ void DemSystem::integrateAb3() {
       firstChunk = (rowBegin + chunk - 1) / chunk;
       endChunk = (rowEnd + chunk - 1) / chunk;
       if (t == 0) pairPhase_s = seconds(p0, Clock::now());
-      // The rows that only this thread's blocks touch first, then those the thread below reaches:
-      // its blocks there are the last it runs, and waiting for them before the whole run left this
-      // thread idle. (The chunks' tallies are added in chunk order after the pass: any order
-      // gives the same bits.)
+      // Every chunk waits for the other threads' blocks that reach its rows (waitForRows; for most
+      // chunks there are none). The order only saves waiting: first the rows that only this
+      // thread's blocks touch, then those the thread below reaches (its blocks there are the last
+      // it runs; waiting for them before the whole run left this thread idle), and last a chunk
+      // that runs on into the next thread's first block (where the block rows are not a multiple
+      // of the chunk), which that thread runs late in its pass. (The chunks' tallies are added in
+      // chunk order after the pass: any order gives the same bits.)
       startChunk =
           std::min(endChunk, std::max(firstChunk, (contacts_.firstRowOnlyThisThreadTouches() + chunk - 1) / chunk));
+      deferLast = endChunk > startChunk && std::min(n, endChunk * chunk) > rowEnd;
     }
+    const std::size_t freeChunks = endChunk - startChunk - (deferLast ? 1 : 0), lowerChunks = startChunk - firstChunk;
     for (std::size_t k = 0; k < endChunk - firstChunk; ++k) {
-      const std::size_t c = startChunk + k < endChunk ? startChunk + k : startChunk + k - (endChunk - firstChunk);
+      const std::size_t c = k < freeChunks                 ? startChunk + k
+                            : k < freeChunks + lowerChunks ? firstChunk + (k - freeChunks)
+                                                           : endChunk - 1;
       const std::size_t begin = c * chunk, end = std::min(n, begin + chunk);
-      if (fused && c < startChunk) contacts_.waitForRows(begin, end);  // (the chunks from startChunk: no other's)
+      if (fused) contacts_.waitForRows(begin, end);
       if (walls) {  // (without contacts there are no pair torques to scale either)
         WallTally tally;
         wall.addRows(s, begin, end, force_, torque_, tally);

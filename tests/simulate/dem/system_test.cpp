@@ -205,6 +205,34 @@ TEST(Threads, One2And3ThreadsGiveIdenticalResults) {
   expectIdentical(result[0], result[2]);
 }
 
+TEST(Threads, BlocksThatChunksStraddleGiveIdenticalResultsOn1_2And3Threads) {
+  // Pair blocks of a multiple of 64 rows that is not one of the AB3 pass's 256-row chunks: a
+  // thread's last chunk then runs on into the next thread's first block, and must wait for it
+  // before it updates those rows (the paper bed's blocks are 384 rows).
+  DemConfig c = testing::paperConfig(1.25e-6, 0.02, true);
+  const ParticleState start = fallingLattice();
+  std::uint32_t rows = DemSystem(c, start).state().pairBlockRows;
+  if (rows % 256 == 0) rows += 64;
+  ParticleState result[3];
+  for (int threads = 1; threads <= 3; ++threads) {
+    omp_set_num_threads(threads);
+    DemSystem sys(c, start);
+    sys.mutableState().pairBlockRows = rows;
+    std::uint64_t far = 0;
+    for (int k = 0; k < 400; ++k) {
+      sys.step();
+      far += sys.lastContacts().farPairContacts;
+    }
+    result[threads - 1] = sys.state();
+    EXPECT_EQ(far, 0u) << "every pair within its block's rows: the AB3 pass updates rows beside the pairs";
+    EXPECT_GT(sys.lastContacts().pairContacts, 100u) << "the test needs contacts to mean anything";
+  }
+  omp_set_num_threads(2);
+  EXPECT_NE(rows % 256, 0u);
+  expectIdentical(result[0], result[1]);
+  expectIdentical(result[0], result[2]);
+}
+
 TEST(PairBlocks, FarPairsGiveTheSameBitsOn1_2And3Threads) {
   // Blocks of 64 rows: most touching pairs reach beyond the rows their block may write and take
   // the serial far-pair path; the bits must still not depend on the thread count.

@@ -14,8 +14,9 @@
 
 namespace fbmr {
 
-void writeStreamPosition(hid_t root, const StreamPosition& p) {
+void writeStreamPosition(hid_t root, const StreamPosition& p, CheckpointPoint point) {
   h5::Handle g = h5::createGroup(root, "stream");
+  h5::writeAttribute(g.get(), "end_of_run", static_cast<std::int64_t>(point == CheckpointPoint::endOfRun ? 1 : 0));
   h5::writeAttribute(g.get(), "frames", static_cast<std::int64_t>(p.frames));
   h5::writeAttribute(g.get(), "mr_samples", static_cast<std::int64_t>(p.mrSamples));
   h5::writeAttribute(g.get(), "mr_windows", static_cast<std::int64_t>(p.mrWindows));
@@ -34,14 +35,33 @@ std::optional<StreamPosition> readStreamPosition(hid_t root, const std::string& 
   return StreamPosition{count("frames"), count("mr_samples"), count("mr_windows"), count("checkpoints")};
 }
 
+bool isEndOfRunCheckpoint(hid_t root) {
+  if (!h5::exists(root, "stream")) return false;
+  h5::Handle g = h5::openGroup(root, "stream", "");
+  return h5::hasAttribute(g.get(), "end_of_run") && h5::readIntAttribute(g.get(), "end_of_run", "/stream") != 0;
+}
+
 std::string previousCheckpointPath(const std::string& path) {
   const std::filesystem::path p(path);
   return (p.parent_path() / (p.stem().string() + ".previous" + p.extension().string())).string();
 }
 
+namespace {
+// Whether the checkpoint now at `path` was saved at the end of a run. A file that cannot be read
+// counts as a message's checkpoint: it is kept as the previous one, as before this mark existed.
+bool replacesEndOfRunCheckpoint(const std::string& path) {
+  try {
+    h5::Handle f = h5::openForReading(path);
+    return isEndOfRunCheckpoint(f.get());
+  } catch (const std::exception&) {
+    return false;
+  }
+}
+}  // namespace
+
 void commitCheckpoint(h5::OutputFile& out) {
   const std::string previous = previousCheckpointPath(out.path());
-  if (std::filesystem::exists(out.path())) {
+  if (std::filesystem::exists(out.path()) && !replacesEndOfRunCheckpoint(out.path())) {
     const std::string linking = previous + ".partial";
     std::error_code ec;
     std::filesystem::remove(linking, ec);
@@ -53,25 +73,34 @@ void commitCheckpoint(h5::OutputFile& out) {
 }
 
 namespace {
-std::uint64_t checkpointNumber(const std::string& path, const h5::FileFormat& format) {
+// The checkpoint message a file was saved at; nullopt for an end-of-run checkpoint.
+struct SavedAt {
+  std::uint64_t checkpoints = 0;
+  bool endOfRun = false;
+  bool atMessage(std::uint64_t n) const { return !endOfRun && checkpoints == n; }
+  std::string said() const {
+    return endOfRun ? "the end of a run after checkpoint " + std::to_string(checkpoints)
+                    : "checkpoint " + std::to_string(checkpoints);
+  }
+};
+
+SavedAt savedAt(const std::string& path, const h5::FileFormat& format) {
   h5::Handle f = h5::openFormatted(path, format);
   const auto p = readStreamPosition(f.get(), path);
-  return p ? p->checkpoints : 0;
+  return {p ? p->checkpoints : 0, isEndOfRunCheckpoint(f.get())};
 }
 }  // namespace
 
 std::string chooseRestartFile(const std::string& path, std::optional<std::uint64_t> checkpoint,
                               const h5::FileFormat& format) {
   if (!checkpoint) return path;
-  const std::uint64_t here = checkpointNumber(path, format);
-  if (here == *checkpoint) return path;
+  const SavedAt here = savedAt(path, format);
+  if (here.atMessage(*checkpoint)) return path;
   const std::string previous = previousCheckpointPath(path);
-  if (std::filesystem::exists(previous) && checkpointNumber(previous, format) == *checkpoint) return previous;
-  throw InputError("--restart-checkpoint " + std::to_string(*checkpoint) + ": " + path + " holds checkpoint " +
-                   std::to_string(here) + ", and " + previous +
-                   (std::filesystem::exists(previous)
-                        ? " holds checkpoint " + std::to_string(checkpointNumber(previous, format))
-                        : " is absent"));
+  const bool hasPrevious = std::filesystem::exists(previous);
+  if (hasPrevious && savedAt(previous, format).atMessage(*checkpoint)) return previous;
+  throw InputError("--restart-checkpoint " + std::to_string(*checkpoint) + ": " + path + " holds " + here.said() +
+                   ", and " + previous + (hasPrevious ? " holds " + savedAt(previous, format).said() : " is absent"));
 }
 
 std::string restartFileOf(const StageEnv& env, const h5::FileFormat& format) {

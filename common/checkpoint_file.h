@@ -23,18 +23,31 @@ namespace fbmr {
 class Scene;
 class StageEnv;
 
-void writeStreamPosition(hid_t root, const StreamPosition& position);
+// Where a checkpoint was saved: at a checkpoint message (the point subscribers save their states
+// at), or at the end of simulate's run, which no message announces: its position may lie after
+// the last message, even inside an mr window (docs/stream.md, "Checkpoints").
+enum class CheckpointPoint { message, endOfRun };
+
+// /stream: the position's attributes, and end_of_run (1 for CheckpointPoint::endOfRun, else 0).
+void writeStreamPosition(hid_t root, const StreamPosition& position, CheckpointPoint point = CheckpointPoint::message);
 // The position stored in /stream; nullopt if the file has none (a checkpoint that predates it).
 std::optional<StreamPosition> readStreamPosition(hid_t root, const std::string& path);
+// Whether /stream marks the file as saved at the end of a run (end_of_run = 1; absent means a
+// message's checkpoint).
+bool isEndOfRunCheckpoint(hid_t root);
 
 // run.h5 -> run.previous.h5
 std::string previousCheckpointPath(const std::string& path);
 // Keeps the checkpoint now at out.path() as its previous one (a hard link, so that a checkpoint
-// is on disk at every instant), then commits out under out.path().
+// is on disk at every instant), then commits out under out.path(). An end-of-run checkpoint is
+// never kept as the previous one: replacing it keeps the previous file, so that after a run ends
+// (and after a rerun from its last message's checkpoint ends again) the checkpoint of the last
+// message, where the subscribers' states are, is still on disk.
 void commitCheckpoint(h5::OutputFile& out);
 
 // The file to restart from: path, or its previous checkpoint if `checkpoint` is given and path
-// is at another checkpoint number. InputError naming both files if neither is at it.
+// is not at that checkpoint message (another number, or the end of its run: the message's
+// checkpoint is then the previous file). InputError naming both files if neither is at it.
 std::string chooseRestartFile(const std::string& path, std::optional<std::uint64_t> checkpoint,
                               const h5::FileFormat& format);
 // The same from a stage's --restart and --restart-checkpoint options (empty without --restart).

@@ -13,6 +13,7 @@ packages=(
   python3-zmq
   libfftw3-dev
   libhdf5-dev
+  hdf5-tools  # h5diff: the resume tests compare outputs with it (tests/pipelines/resume_lib.sh)
   libeigen3-dev
   libcxxopts-dev
   libgtest-dev

@@ -241,7 +241,8 @@ void runDem(StageEnv& env, const Scene& scene) {
   out->stream.finish(EndStatus::complete, "");
   if (!checkpointPath.empty()) {
     const StreamPosition end = loop.finalCheckpointPosition();
-    writeState(checkpointPath, sys.state(), scene, env.provenance(), &sys, gas.get(), &end, &loop);
+    writeState(checkpointPath, sys.state(), scene, env.provenance(), &sys, gas.get(), &end, &loop,
+               CheckpointPoint::endOfRun);
   }
   const double wall = loop.progress().elapsed_s();
   loop.progress().finish(static_cast<double>(sys.state().step - plan.firstStep));

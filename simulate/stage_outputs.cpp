@@ -75,13 +75,14 @@ ResumedStream::ResumedStream(StageOutputs& out, std::optional<StreamPosition> at
   if (out.recorder) out.recorder->continuesRun(*at_, time_s, path_);
 }
 
-void ResumedStream::skip(const OutputEvent& e) {
+void ResumedStream::skip(const OutputEvent& e, const OutputSchedule& schedule) {
   if (e.kind == OutputEvent::Kind::frame) {
     ++skipped_.frames;
     return;
   }
   ++skipped_.mrSamples;
-  if (e.sample == 0) ++skipped_.mrWindows;  // a window the restart skips was sent whole
+  // StreamPosition counts complete windows: an end-of-run checkpoint may lie inside one.
+  if (e.sample + 1 == schedule.mr()->samplesPerWindow) ++skipped_.mrWindows;
 }
 
 void ResumedStream::check() {
@@ -89,12 +90,13 @@ void ResumedStream::check() {
   checked_ = true;
   if (skipped_.frames == at_->frames && skipped_.mrSamples == at_->mrSamples && skipped_.mrWindows == at_->mrWindows)
     return;
-  throw IoError(path_ + ": its stream position (" + std::to_string(at_->frames) + " frames, " +
-                std::to_string(at_->mrSamples) +
-                " mr samples) is not where this scene's schedule stands at the "
-                "restart point (" +
-                std::to_string(skipped_.frames) + " frames, " + std::to_string(skipped_.mrSamples) +
-                " mr samples): a checkpoint of another scene?");
+  auto said = [](const StreamPosition& p) {
+    return std::to_string(p.frames) + " frames, " + std::to_string(p.mrSamples) + " mr samples, " +
+           std::to_string(p.mrWindows) + " complete mr windows";
+  };
+  throw IoError(path_ + ": its stream position (" + said(*at_) +
+                ") is not where this scene's schedule stands at the restart point (" + said(skipped_) +
+                "): a checkpoint of another scene?");
 }
 
 void publishCheckpoint(StageOutputs& out, const StageEnv& env, double time_s, std::uint64_t step,

@@ -58,7 +58,7 @@ void addOutputOptions(cxxopts::Options& options);
 class ResumedStream {
  public:
   ResumedStream(StageOutputs& out, std::optional<StreamPosition> at, double time_s, std::string path);
-  void skip(const OutputEvent& event);
+  void skip(const OutputEvent& event, const OutputSchedule& schedule);
   // Before the first event sent after the restart point (and at the end): IoError on a mismatch.
   void check();
 

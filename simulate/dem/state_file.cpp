@@ -105,14 +105,14 @@ ParticleState readRecordingLastFrame(const std::string& path, double density) {
 
 void writeState(const std::string& path, const ParticleState& s, const Scene& scene, const Provenance& provenance,
                 const DemSystem* system, const CheckpointPart* coupled, const StreamPosition* stream,
-                const CheckpointPart* outputs) {
+                const CheckpointPart* outputs, CheckpointPoint point) {
   h5::OutputFile out(path);
-  writeState(out, s, scene, provenance, system, coupled, stream, outputs);
+  writeState(out, s, scene, provenance, system, coupled, stream, outputs, point);
 }
 
 void writeState(h5::OutputFile& out, const ParticleState& s, const Scene& scene, const Provenance& provenance,
                 const DemSystem* system, const CheckpointPart* coupled, const StreamPosition* stream,
-                const CheckpointPart* outputs) {
+                const CheckpointPart* outputs, CheckpointPoint point) {
   const hid_t root = out.root();
   h5::writeFormat(root, c_stateFormat);
   h5::writeAttribute(root, "time_s", s.time_s);
@@ -164,7 +164,7 @@ void writeState(h5::OutputFile& out, const ParticleState& s, const Scene& scene,
     if (coupled) coupled->saveCheckpoint(h5::createGroup(g, c_checkpointPartGroup).get());
     if (outputs) outputs->saveCheckpoint(h5::createGroup(g, c_outputPartGroup).get());
   }
-  if (stream) writeStreamPosition(root, *stream);
+  if (stream) writeStreamPosition(root, *stream, point);
   if (system)
     commitCheckpoint(out);
   else

@@ -20,6 +20,7 @@
 #include <string>
 #include <vector>
 
+#include "common/checkpoint_file.h"
 #include "common/h5.h"
 #include "common/message.h"
 #include "simulate/dem/checkpoint_part.h"
@@ -38,14 +39,17 @@ inline constexpr h5::FileFormat c_stateFormat{"fluidbed-mr state", 1, "state fil
 // checkpoint) to PATH atomically.
 // coupled: the gas coupling of a coupled run, which saves itself into /checkpoint/coupling;
 // stream: where the published stream stands (checkpoints only); outputs: the run loop's sums
-// between outputs (the frame means under way), saved into /checkpoint/output.
+// between outputs (the frame means under way), saved into /checkpoint/output; point: whether
+// the checkpoint is a checkpoint message's or the run's end (common/checkpoint_file.h).
 void writeState(const std::string& path, const ParticleState& state, const Scene& scene, const Provenance& provenance,
                 const DemSystem* checkpointOf = nullptr, const CheckpointPart* coupled = nullptr,
-                const StreamPosition* stream = nullptr, const CheckpointPart* outputs = nullptr);
+                const StreamPosition* stream = nullptr, const CheckpointPart* outputs = nullptr,
+                CheckpointPoint point = CheckpointPoint::message);
 // The same into an output opened earlier (its PATH.partial held since before the work), committed.
 void writeState(h5::OutputFile& out, const ParticleState& state, const Scene& scene, const Provenance& provenance,
                 const DemSystem* checkpointOf = nullptr, const CheckpointPart* coupled = nullptr,
-                const StreamPosition* stream = nullptr, const CheckpointPart* outputs = nullptr);
+                const StreamPosition* stream = nullptr, const CheckpointPart* outputs = nullptr,
+                CheckpointPoint point = CheckpointPoint::message);
 
 // Reads an initial state (state file or recording); masses from the density.
 ParticleState readInitialState(const std::string& path, double density_kg_m3);

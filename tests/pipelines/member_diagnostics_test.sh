@@ -4,7 +4,8 @@
 # and one killed with SIGKILL, each after its 2nd checkpoint and then resumed, leave their
 # recording in pieces; the diagnostics.csv joined from them equals the uninterrupted member's,
 # every column but the wall-clock steps_per_second, frame for frame. Pieces that miss frames, or a
-# run that has not finished, give no CSV and exit 3.
+# run that has not finished, give no CSV and exit 3. A finished member run again resumes and
+# gives the same results.
 set -euo pipefail
 source "$(dirname "$0")/lib.sh" "$@"
 SCENE="$SRC/tests/pipelines/scenes/coupled_tiny.toml"
@@ -70,6 +71,22 @@ for sig in TERM KILL; do
   cmp -s "$WORK/ref.rows" "$dir.rows" || { diff "$WORK/ref.rows" "$dir.rows" | head -5 >&2; fail "$sig: the joined diagnostics differ"; }
   echo "ok: $sig: $frames frames joined from the stopped run and its continuation, as uninterrupted"
 done
+
+# A finished member run again, its results removed (as a workflow does when a later step fails):
+# it resumes from the last checkpoint message, where the stages' states are, not from simulate's
+# end-of-run checkpoint, and gives the same maps and diagnostics; a second rerun does the same,
+# so the rerun's own end-of-run checkpoint has not displaced that message's checkpoint.
+member "$WORK/rerun" || fail "the member to be rerun failed"
+for round in 1 2; do
+  rm "$WORK/rerun"/{mr.h5,average.h5,timing.txt,diagnostics.csv}
+  member "$WORK/rerun" || { grep -E "error|resuming" "$WORK/rerun.log" >&2; fail "rerun $round of a finished member failed"; }
+  grep -c "member.sh: resuming .* from checkpoint" "$WORK/rerun.log" | grep -qx "$round" \
+    || fail "rerun $round of a finished member did not resume from a checkpoint"
+  for f in mr.h5 average.h5; do $CHECK equal "$WORK/ref/$f" "$WORK/rerun/$f" >/dev/null; done
+  without_rate "$WORK/rerun/diagnostics.csv" >"$WORK/rerun.rows"
+  cmp -s "$WORK/ref.rows" "$WORK/rerun.rows" || fail "rerun $round: the diagnostics differ"
+done
+echo "ok: a finished member run twice more resumes from its last checkpoint message, same results"
 
 # Without the stopped run's own recording the first frames are in no piece.
 mkdir -p "$WORK/gap"

@@ -48,6 +48,8 @@ fbmr_add_script_test(NAME pipeline_accuracy_knobs SCRIPT tests/pipelines/accurac
                      TIMEOUT 3600 LABELS long)
 fbmr_add_script_test(NAME pipeline_study_slurm SCRIPT tests/pipelines/study_slurm_test.sh
                      TIMEOUT 1200 LABELS long)
+fbmr_add_script_test(NAME pipeline_accuracy_slurm SCRIPT tests/pipelines/accuracy_slurm_test.sh
+                     TIMEOUT 1200 LABELS long)
 add_test(NAME stationarity COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tests/pipelines/stationarity_test.py)
 add_test(NAME frame1_question
          COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tests/pipelines/frame1_question_test.py

@@ -1,6 +1,7 @@
 # Snakemake 7.21 profile (its built-in Slurm executor): every pack and every member of the study
 # is one Slurm job; merging, comparing and the report run where Snakemake runs (docs/study.md).
-# Use: pipelines/paper-study.sh ... --slurm   (or snakemake --profile pipelines/study/slurm ...)
+# Use: pipelines/paper-study.sh ... --slurm   (or snakemake --profile pipelines/study/slurm ...);
+# pipelines/accuracy-cost.sh --slurm uses it too (its packs and runs are the jobs).
 # Name your partition and account on the command line, e.g.
 #   pipelines/paper-study.sh --preset fast --members 4 --out DIR --slurm -- \
 #     --default-resources slurm_partition=compute slurm_account=myproject

@@ -20,6 +20,7 @@ packages=(
   libtomlplusplus-dev
   libssl-dev
   python3 python3-matplotlib python3-h5py python3-numpy
+  python3-xarray python3-h5netcdf  # the test that opens every output with xarray (tests/python/check_xarray.py)
   snakemake
   clang-format-14
 )

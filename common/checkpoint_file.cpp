@@ -73,7 +73,7 @@ void commitCheckpoint(h5::OutputFile& out) {
 }
 
 namespace {
-// The checkpoint message a file was saved at; nullopt for an end-of-run checkpoint.
+// Where a file was saved: after how many checkpoint messages, and whether at the end of a run.
 struct SavedAt {
   std::uint64_t checkpoints = 0;
   bool endOfRun = false;

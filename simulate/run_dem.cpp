@@ -214,7 +214,7 @@ void runDem(StageEnv& env, const Scene& scene) {
   auto out = openStageOutputs(env, scene);
   std::optional<FrameFieldRecorder> frameFields;
   if (frameChoice.any()) frameFields.emplace(frameChoice, *out->recorder, gas.get(), config.gravity_m_s2);
-  ResumedStream resumed(*out, restartPath.empty() ? std::nullopt : readCheckpointStream(restartPath),
+  ResumedStream resumed(*out, schedule, restartPath.empty() ? std::nullopt : readCheckpointStream(restartPath),
                         sys.state().time_s, restartPath);
   const DemRunPlan plan = planRun(env, scene, schedule, sys.state(), config.timeStep_s);
   const std::string& checkpointPath = plan.checkpointPath;

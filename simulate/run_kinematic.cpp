@@ -62,7 +62,7 @@ void runKinematic(StageEnv& env, const Scene& scene) {
   const std::string restartPath = restartFileOf(env, c_kinematicCheckpointFormat);
   const KinematicRestart restart = readKinematicCheckpoint(restartPath);
   auto out = openStageOutputs(env, scene);
-  ResumedStream resumed(*out, restart.next, restart.time_s, restartPath);
+  ResumedStream resumed(*out, schedule, restart.next, restart.time_s, restartPath);
   const std::size_t n = motion.count();
   std::vector<double> position(3 * n), velocity(3 * n);
   env.warnUnreadSceneKeys(scene, c_simulateRunTables);

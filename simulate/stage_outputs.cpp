@@ -68,9 +68,17 @@ std::unique_ptr<StageOutputs> openStageOutputs(const StageEnv& env, const Scene&
   return out;
 }
 
-ResumedStream::ResumedStream(StageOutputs& out, std::optional<StreamPosition> at, double time_s, std::string path)
+ResumedStream::ResumedStream(StageOutputs& out, const OutputSchedule& schedule, std::optional<StreamPosition> at,
+                             double time_s, std::string path)
     : at_(at), path_(std::move(path)) {
   if (!at_) return;
+  const auto& mr = schedule.mr();
+  if (out.recordsMr && mr && at_->mrSamples != at_->mrWindows * mr->samplesPerWindow)
+    throw InputError(path_ + ": the end of a run inside an mr window (" + std::to_string(at_->mrSamples) +
+                     " mr samples, " + std::to_string(at_->mrWindows) + " complete windows of " +
+                     std::to_string(mr->samplesPerWindow) +
+                     "): --record-mr cannot start a window's recording there; restart without --record-mr, or "
+                     "from a checkpoint message's file (--restart-checkpoint N)");
   out.stream.resumeAt(*at_);
   if (out.recorder) out.recorder->continuesRun(*at_, time_s, path_);
 }

@@ -57,7 +57,10 @@ void addOutputOptions(cxxopts::Options& options);
 // from `at` (simulated time time_s). Without `at` (no restart) it does nothing.
 class ResumedStream {
  public:
-  ResumedStream(StageOutputs& out, std::optional<StreamPosition> at, double time_s, std::string path);
+  // InputError if `at` lies inside an mr window (an end-of-run checkpoint) and the run records
+  // the mr windows: a recorded window starts at its first sample.
+  ResumedStream(StageOutputs& out, const OutputSchedule& schedule, std::optional<StreamPosition> at, double time_s,
+                std::string path);
   void skip(const OutputEvent& event, const OutputSchedule& schedule);
   // Before the first event sent after the restart point (and at the end): IoError on a mismatch.
   void check();

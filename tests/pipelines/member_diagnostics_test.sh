@@ -87,6 +87,18 @@ for round in 1 2; do
   cmp -s "$WORK/ref.rows" "$WORK/rerun.rows" || fail "rerun $round: the diagnostics differ"
 done
 echo "ok: a finished member run twice more resumes from its last checkpoint message, same results"
+# simulate alone restarted from that end-of-run checkpoint (it lies inside the last mr window:
+# the last step's events are sent again) finishes; recording the mr windows from there is refused
+# with one line, since a recorded window starts at its first sample.
+RUN_SETS=(--scene "$SCENE" "${SETS[@]}" --set study.members=1 --set study.member=0
+          --set "particles.from_file=$WORK/rerun/bed.h5" --set run.stop_after_mr=true
+          --restart "$WORK/rerun/simulate_checkpoint.h5")
+"$BIN/simulate" "${RUN_SETS[@]}" >/dev/null 2>"$WORK/tail.err" || fail "a restart from the end of the run failed: $(tail -1 "$WORK/tail.err")"
+expect_fail "--record-mr from inside a window" "$BIN/simulate" "${RUN_SETS[@]}" --record "$WORK/tail.h5" --record-mr
+grep -q "simulate_checkpoint.h5: the end of a run inside an mr window .*--record-mr cannot start" "$WORK/last.err" \
+  || fail "--record-mr from inside a window: $(cat "$WORK/last.err")"
+[[ ! -e $WORK/tail.h5 ]] || fail "the refused run left a recording"
+echo "ok: simulate restarts from the end-of-run checkpoint; --record-mr there is refused"
 
 # Without the stopped run's own recording the first frames are in no piece.
 mkdir -p "$WORK/gap"

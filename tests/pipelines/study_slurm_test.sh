@@ -6,22 +6,12 @@
 # packages slurm-wlm and munge (WITH_SLURM=1 scripts/setup.sh).
 set -euo pipefail
 source "$(dirname "$0")/lib.sh" "$@"
-for exe in munged mungekey slurmctld slurmd sbatch sinfo; do
-  command -v "$exe" >/dev/null ||
-    fail "'$exe' not found: this test needs the Debian packages slurm-wlm and munge (WITH_SLURM=1 scripts/setup.sh)"
-done
-[[ $(id -u) -eq 0 ]] || fail "this test starts slurmd, which needs root"
-
-CLUSTER=$WORK/slurm
-LOCAL="$SRC/scripts/slurm-local.sh"
-trap '"$LOCAL" stop "$CLUSTER" || true; cleanup' EXIT
-# munged requires every folder above its socket to be searchable by all users.
-chmod 755 "$WORK"
-eval "$("$LOCAL" start "$CLUSTER")"
+source "$(dirname "$0")/slurm_lib.sh"
+slurm_start
 [[ $SLURM_CONF == "$CLUSTER/slurm.conf" ]] || fail "slurm-local.sh start printed SLURM_CONF=$SLURM_CONF"
-pids_before=$("$LOCAL" status "$CLUSTER" | grep running)
-"$LOCAL" start "$CLUSTER" >/dev/null 2>&1 || fail "a second slurm-local.sh start failed"
-[[ $("$LOCAL" status "$CLUSTER" | grep running) == "$pids_before" ]] || fail "a second start restarted daemons"
+pids_before=$("$SLURM_LOCAL" status "$CLUSTER" | grep running)
+"$SLURM_LOCAL" start "$CLUSTER" >/dev/null 2>&1 || fail "a second slurm-local.sh start failed"
+[[ $("$SLURM_LOCAL" status "$CLUSTER" | grep running) == "$pids_before" ]] || fail "a second start restarted daemons"
 
 # No USER in the environment (as under cron or some CI runners): paper-study.sh provides it.
 # Status checked every second instead of the profile's 30 s, so the test takes minutes.
@@ -35,23 +25,12 @@ $PY "$SRC/tests/pipelines/check_study.py" "$WORK/study"
 # Every pack and member went through Slurm: Snakemake named its Slurm job, the cluster's job
 # record says that job completed on this node under the rule's name, and the job's own log holds
 # that rule's run; the cheap rules ran locally.
-mapfile -t submitted < <(sed -nE 's/^Job [0-9]+ has been submitted with SLURM jobid ([0-9]+) .*/\1/p' "$WORK/study.log")
-((${#submitted[@]} == 4)) || { cat "$WORK/study.log"; fail "expected 4 Slurm jobs (2 packs, 2 members), Snakemake submitted ${#submitted[@]}"; }
-declare -A rules=()
-for id in "${submitted[@]}"; do
-  record=$(grep -E "^JobId=$id " "$CLUSTER/log/jobcomp.txt") || fail "Slurm has no record of job $id"
-  [[ $record == *" JobState=COMPLETED "* ]] || fail "Slurm job $id did not complete: $record"
-  rule=$(sed -nE 's/.* Name=snakejob_([a-z_]+)_[0-9]+ .*/\1/p' <<<"$record")
-  [[ $rule == pack || $rule == member ]] || fail "Slurm job $id ran '$rule', not a pack or member: $record"
-  grep -q "^rule $rule:" "$WORK/study/.snakemake/slurm_logs/rule_$rule/$id.log" ||
-    fail "the log of Slurm job $id lacks its rule $rule"
-  rules[$rule]=$((${rules[$rule]:-0} + 1))
-done
-[[ ${rules[pack]:-0} == 2 && ${rules[member]:-0} == 2 ]] || fail "Slurm ran ${rules[pack]:-0} packs and ${rules[member]:-0} members, expected 2 of each"
-for rule in merge half compare noise_floor report; do
-  grep -q "^localrule $rule:" "$WORK/study.log" || fail "rule $rule did not run locally"
-done
-echo "Slurm jobs ${submitted[*]}: 2 packs and 2 members completed"
+slurm_jobs "$WORK/study.log" "$WORK/study"
+((${#SUBMITTED[@]} == 4)) || { cat "$WORK/study.log"; fail "expected 4 Slurm jobs (2 packs, 2 members), Snakemake submitted ${#SUBMITTED[@]}"; }
+[[ ${JOBS_OF_RULE[pack]:-0} == 2 && ${JOBS_OF_RULE[member]:-0} == 2 ]] ||
+  fail "Slurm ran ${JOBS_OF_RULE[pack]:-0} packs and ${JOBS_OF_RULE[member]:-0} members, expected 2 of each"
+slurm_ran_locally "$WORK/study.log" merge half compare noise_floor report
+echo "Slurm jobs ${SUBMITTED[*]}: 2 packs and 2 members completed"
 
 # Stopped while its jobs run, the study cancels them (scancel): none is left in the queue. The
 # members run 30 s of coupled time here, far longer than the test waits.
@@ -62,24 +41,10 @@ BUILD_DIR="$BUILD" "$SRC/pipelines/paper-study.sh" \
   --max-status-checks-per-second 1 >"$WORK/stopped.log" 2>&1 &
 STUDY=$!
 PIDS+=("$STUDY")
-wait_for_line "$WORK/stopped.log" "has been submitted with SLURM jobid" --pid "$STUDY"
-mapfile -t queued < <(squeue -h -o %i)
-((${#queued[@]})) || fail "no job in the queue after Snakemake submitted one"
-kill -TERM "$STUDY"
-if wait "$STUDY"; then fail "the stopped study exited 0"; fi
-# Each job that was queued when the study was stopped ended cancelled, not completed: Slurm's job
-# record (a line of jobcomp.txt, written when slurmd has ended the job) says so. Then no job of
-# the study is left in the queue.
-for id in "${queued[@]}"; do
-  wait_for_line "$CLUSTER/log/jobcomp.txt" "^JobId=$id "
-  record=$(grep -E "^JobId=$id " "$CLUSTER/log/jobcomp.txt")
-  [[ $record == *" JobState=CANCELLED"* ]] || fail "the stopped study's job $id was not cancelled: $record"
-done
-left=$(squeue -h -o "%i %j %T")
-[[ -z $left ]] || fail "the stopped study left Slurm jobs behind: $left"
-echo "stopped study: its Slurm jobs ${queued[*]} were cancelled"
+slurm_stop_cancels "$STUDY" "$WORK/stopped.log"
+echo "stopped study: its Slurm jobs ${CANCELLED[*]} were cancelled"
 
-"$LOCAL" stop "$CLUSTER"
-if "$LOCAL" status "$CLUSTER" >"$WORK/status.txt"; then cat "$WORK/status.txt"; fail "the cluster still runs after stop"; fi
+"$SLURM_LOCAL" stop "$CLUSTER"
+if "$SLURM_LOCAL" status "$CLUSTER" >"$WORK/status.txt"; then cat "$WORK/status.txt"; fail "the cluster still runs after stop"; fi
 [[ $(grep -c ": not running" "$WORK/status.txt") == 3 ]] || { cat "$WORK/status.txt"; fail "a daemon outlived stop"; }
 echo "PASS study_slurm"

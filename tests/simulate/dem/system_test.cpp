@@ -187,6 +187,16 @@ TEST(Restart, AParallelRunRestartedAcrossARowSortIsBitIdentical) {
   expectIdentical(straight.state(), resumed->state());
 }
 
+// Runs `steps` steps of sys; returns the far pairs (pairs beyond their block's rows) they met.
+std::uint64_t stepsCountingFarPairs(DemSystem& sys, int steps) {
+  std::uint64_t far = 0;
+  for (int k = 0; k < steps; ++k) {
+    sys.step();
+    far += sys.lastContacts().farPairContacts;
+  }
+  return far;
+}
+
 TEST(Threads, One2And3ThreadsGiveIdenticalResults) {
   // Above the parallel threshold; 3 threads split the pair blocks unevenly and, on a 2-core
   // machine, wait for a thread that is not running (pair_schedule.h).
@@ -218,11 +228,7 @@ TEST(Threads, BlocksThatChunksStraddleGiveIdenticalResultsOn1_2And3Threads) {
     omp_set_num_threads(threads);
     DemSystem sys(c, start);
     sys.mutableState().pairBlockRows = rows;
-    std::uint64_t far = 0;
-    for (int k = 0; k < 400; ++k) {
-      sys.step();
-      far += sys.lastContacts().farPairContacts;
-    }
+    const std::uint64_t far = stepsCountingFarPairs(sys, 400);
     result[threads - 1] = sys.state();
     EXPECT_EQ(far, 0u) << "every pair within its block's rows: the AB3 pass updates rows beside the pairs";
     EXPECT_GT(sys.lastContacts().pairContacts, 100u) << "the test needs contacts to mean anything";
@@ -243,11 +249,7 @@ TEST(PairBlocks, FarPairsGiveTheSameBitsOn1_2And3Threads) {
     omp_set_num_threads(threads);
     DemSystem sys(c, start);
     sys.mutableState().pairBlockRows = 64;
-    std::uint64_t far = 0;
-    for (int k = 0; k < 400; ++k) {
-      sys.step();
-      far += sys.lastContacts().farPairContacts;
-    }
+    const std::uint64_t far = stepsCountingFarPairs(sys, 400);
     result[threads - 1] = sys.state();
     EXPECT_GT(far, 10000u) << "the test needs far pairs to mean anything";
   }

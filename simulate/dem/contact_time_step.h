@@ -13,6 +13,10 @@ namespace fbmr::dem {
 // The impact speed at which the contact time is quoted and the packing's step is chosen: a fast
 // ordinary impact in a bubbling bed (docs/physics.md 2.5 table).
 inline constexpr double c_checkImpactSpeed_m_s = 2.0;
+// Steps per pair contact at c_checkImpactSpeed_m_s below which an instability is put down to the
+// time step (the paper's 1.25 us gives 21, docs/physics.md 2.5); at or above it the message says
+// the step resolves the contacts and points elsewhere.
+inline constexpr double c_minStepsPerContact = 20.0;
 // The fastest impact the stability limit must hold for: a bubble's wake or a splash (the 5 m/s
 // impacts of tests/simulate/dem/impact_test.cpp). The modes stiffen as v^{1/5} (Hertz).
 inline constexpr double c_fastestImpactSpeed_m_s = 5.0;

@@ -598,11 +598,21 @@ void DemSystem::checkStability(std::size_t bad) const {
   // The pair's contact time at the check speed: the resolution the step must give.
   const double r0 = n ? s.radius[0] : 0.0, m0 = n ? s.mass[0] : 0.0;
   const double tc = pairContactTime_s(config_, r0, m0, c_checkImpactSpeed_m_s);
-  const std::string cause = "likely cause: integration.time_step_s = " + formatted("%.3g", dt) +
-                            " s too large for the contact stiffness (contact time at " +
-                            formatted("%g", c_checkImpactSpeed_m_s) + " m/s is " + formatted("%.3g", tc) +
-                            " s = " + formatted("%.0f", tc / dt) +
-                            " steps; keep at least ~20), or an initial packing that overlaps";
+  // Blame the step only where it does not resolve a contact (c_minStepsPerContact); else say so,
+  // with the last pass's largest overlap, and point outside the contacts.
+  const double stepsPerContact = tc / dt;
+  const std::string contact = "contact time at " + formatted("%g", c_checkImpactSpeed_m_s) + " m/s is " +
+                              formatted("%.3g", tc) + " s = " + formatted("%.0f", stepsPerContact) + " steps";
+  const std::string cause =
+      stepsPerContact < c_minStepsPerContact
+          ? "likely cause: integration.time_step_s = " + formatted("%.3g", dt) +
+                " s too large for the contact stiffness (" + contact + "; keep at least " +
+                formatted("%.0f", c_minStepsPerContact) + "), or an initial packing that overlaps"
+          : "integration.time_step_s = " + formatted("%.3g", dt) + " s resolves the contacts (" + contact +
+                ") and the largest overlap of the last step was " +
+                formatted("%.3g", 100 * lastStats_.maxOverlapFraction) +
+                " % of a diameter: look for a force from outside the contacts (the gas coupling, an external "
+                "force), a non-finite value in the starting state, or an initial packing that overlaps";
   if (bad < n) {
     const double x = s.position.x[bad], y = s.position.y[bad], z = s.position.z[bad];
     bool finite = true;

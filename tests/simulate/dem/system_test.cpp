@@ -358,6 +358,10 @@ TEST(Hazards, ANonFiniteVelocityStopsTheRunNamingTheParticle) {
       EXPECT_NE(std::string(e.what()).find("particle " + std::to_string(victim) + " has a non-finite"),
                 std::string::npos)
           << e.what();
+      // The paper's step gives 21 steps per contact: the message must not blame it.
+      EXPECT_NE(std::string(e.what()).find("s resolves the contacts (contact time at 2 m/s is"), std::string::npos)
+          << e.what();
+      EXPECT_EQ(std::string(e.what()).find("too large"), std::string::npos) << e.what();
     }
   }
 }

@@ -35,10 +35,11 @@ std::optional<StreamPosition> readStreamPosition(hid_t root, const std::string& 
   return StreamPosition{count("frames"), count("mr_samples"), count("mr_windows"), count("checkpoints")};
 }
 
-bool isEndOfRunCheckpoint(hid_t root) {
+bool isEndOfRunCheckpoint(hid_t root, const std::string& path) {
   if (!h5::exists(root, "stream")) return false;
-  h5::Handle g = h5::openGroup(root, "stream", "");
-  return h5::hasAttribute(g.get(), "end_of_run") && h5::readIntAttribute(g.get(), "end_of_run", "/stream") != 0;
+  h5::Handle g = h5::openGroup(root, "stream", path);
+  return h5::hasAttribute(g.get(), "end_of_run") &&
+         h5::readIntAttribute(g.get(), "end_of_run", path + ": /stream") != 0;
 }
 
 std::string previousCheckpointPath(const std::string& path) {
@@ -52,7 +53,7 @@ namespace {
 bool replacesEndOfRunCheckpoint(const std::string& path) {
   try {
     h5::Handle f = h5::openForReading(path);
-    return isEndOfRunCheckpoint(f.get());
+    return isEndOfRunCheckpoint(f.get(), path);
   } catch (const std::exception&) {
     return false;
   }
@@ -87,7 +88,7 @@ struct SavedAt {
 SavedAt savedAt(const std::string& path, const h5::FileFormat& format) {
   h5::Handle f = h5::openFormatted(path, format);
   const auto p = readStreamPosition(f.get(), path);
-  return {p ? p->checkpoints : 0, isEndOfRunCheckpoint(f.get())};
+  return {p ? p->checkpoints : 0, isEndOfRunCheckpoint(f.get(), path)};
 }
 }  // namespace
 

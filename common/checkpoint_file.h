@@ -32,9 +32,9 @@ enum class CheckpointPoint { message, endOfRun };
 void writeStreamPosition(hid_t root, const StreamPosition& position, CheckpointPoint point = CheckpointPoint::message);
 // The position stored in /stream; nullopt if the file has none (a checkpoint that predates it).
 std::optional<StreamPosition> readStreamPosition(hid_t root, const std::string& path);
-// Whether /stream marks the file as saved at the end of a run (end_of_run = 1; absent means a
-// message's checkpoint).
-bool isEndOfRunCheckpoint(hid_t root);
+// Whether /stream marks the file (at `path`, for messages) as saved at the end of a run
+// (end_of_run = 1; absent means a message's checkpoint).
+bool isEndOfRunCheckpoint(hid_t root, const std::string& path);
 
 // run.h5 -> run.previous.h5
 std::string previousCheckpointPath(const std::string& path);

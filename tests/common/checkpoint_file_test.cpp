@@ -37,7 +37,7 @@ struct Saved {
 Saved read(const std::string& path) {
   h5::Handle f = h5::openFormatted(path, c_format);
   const auto p = readStreamPosition(f.get(), path);
-  return {p->frames, p->checkpoints, isEndOfRunCheckpoint(f.get())};
+  return {p->frames, p->checkpoints, isEndOfRunCheckpoint(f.get(), path)};
 }
 
 TEST(CheckpointFile, EachMessageCheckpointKeepsTheOneBeforeAsPrevious) {
@@ -94,6 +94,27 @@ TEST(CheckpointFile, AFileWithoutTheMarkIsAMessagesCheckpoint) {
   save(path, 12, 2, CheckpointPoint::endOfRun);
   EXPECT_EQ(read(previousCheckpointPath(path)), (Saved{8, 2, false}));
   EXPECT_EQ(chooseRestartFile(path, 2, c_format), previousCheckpointPath(path));
+}
+
+TEST(CheckpointFile, AMarkThatIsNotAnIntegerIsRefusedNamingTheFile) {
+  testing::TempDir dir;
+  const std::string path = dir.file("c.h5");
+  {
+    h5::OutputFile out(path);
+    h5::writeFormat(out.root(), c_format);
+    writeStreamPosition(out.root(), StreamPosition{8, 0, 0, 2});
+    h5::Handle g = h5::openGroup(out.root(), "stream", path);
+    ASSERT_GE(H5Adelete(g.get(), "end_of_run"), 0);
+    h5::writeAttribute(g.get(), "end_of_run", std::string("yes"));
+    out.commit();
+  }
+  try {
+    chooseRestartFile(path, 2, c_format);
+    FAIL() << "expected an error";
+  } catch (const std::exception& e) {
+    EXPECT_NE(std::string(e.what()).find(path + ": /stream"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("end_of_run"), std::string::npos) << e.what();
+  }
 }
 
 }  // namespace

@@ -98,10 +98,11 @@ std::string chooseRestartFile(const std::string& path, std::optional<std::uint64
   const SavedAt here = savedAt(path, format);
   if (here.atMessage(*checkpoint)) return path;
   const std::string previous = previousCheckpointPath(path);
-  const bool hasPrevious = std::filesystem::exists(previous);
-  if (hasPrevious && savedAt(previous, format).atMessage(*checkpoint)) return previous;
+  const std::optional<SavedAt> before =
+      std::filesystem::exists(previous) ? std::optional(savedAt(previous, format)) : std::nullopt;
+  if (before && before->atMessage(*checkpoint)) return previous;
   throw InputError("--restart-checkpoint " + std::to_string(*checkpoint) + ": " + path + " holds " + here.said() +
-                   ", and " + previous + (hasPrevious ? " holds " + savedAt(previous, format).said() : " is absent"));
+                   ", and " + previous + (before ? " holds " + before->said() : " is absent"));
 }
 
 std::string restartFileOf(const StageEnv& env, const h5::FileFormat& format) {

@@ -60,7 +60,7 @@ void DemRunLoop::run(OutputSchedule& schedule, ResumedStream& resumed) {
   while (auto e = schedule.next()) {
     const auto target = static_cast<std::uint64_t>(std::llround(e->time_s / dt));
     if (target < plan_.firstStep) {  // before the restart point: sent by the interrupted run
-      resumed.skip(*e, schedule);
+      resumed.skip(*e);
       continue;
     }
     if (target > plan_.lastStep) break;

@@ -83,7 +83,7 @@ void runKinematic(StageEnv& env, const Scene& scene) {
     while (auto e = schedule.next()) {
       throwIfStopRequested(env.name());
       if (restart.next && skipped < restart.next->frames + restart.next->mrSamples) {
-        resumed.skip(*e, schedule);  // sent by the interrupted run
+        resumed.skip(*e);  // sent by the interrupted run
         ++skipped;
         continue;
       }

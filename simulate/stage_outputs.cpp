@@ -70,27 +70,26 @@ std::unique_ptr<StageOutputs> openStageOutputs(const StageEnv& env, const Scene&
 
 ResumedStream::ResumedStream(StageOutputs& out, const OutputSchedule& schedule, std::optional<StreamPosition> at,
                              double time_s, std::string path)
-    : at_(at), path_(std::move(path)) {
+    : at_(at), samplesPerWindow_(schedule.mr() ? schedule.mr()->samplesPerWindow : 0), path_(std::move(path)) {
   if (!at_) return;
-  const auto& mr = schedule.mr();
-  if (out.recordsMr && mr && at_->mrSamples != at_->mrWindows * mr->samplesPerWindow)
+  if (out.recordsMr && samplesPerWindow_ && at_->mrSamples != at_->mrWindows * samplesPerWindow_)
     throw InputError(path_ + ": the end of a run inside an mr window (" + std::to_string(at_->mrSamples) +
                      " mr samples, " + std::to_string(at_->mrWindows) + " complete windows of " +
-                     std::to_string(mr->samplesPerWindow) +
+                     std::to_string(samplesPerWindow_) +
                      "): --record-mr cannot start a window's recording there; restart without --record-mr, or "
                      "from a checkpoint message's file (--restart-checkpoint N)");
   out.stream.resumeAt(*at_);
   if (out.recorder) out.recorder->continuesRun(*at_, time_s, path_);
 }
 
-void ResumedStream::skip(const OutputEvent& e, const OutputSchedule& schedule) {
+void ResumedStream::skip(const OutputEvent& e) {
   if (e.kind == OutputEvent::Kind::frame) {
     ++skipped_.frames;
     return;
   }
   ++skipped_.mrSamples;
   // StreamPosition counts complete windows: an end-of-run checkpoint may lie inside one.
-  if (e.sample + 1 == schedule.mr()->samplesPerWindow) ++skipped_.mrWindows;
+  if (e.sample + 1 == samplesPerWindow_) ++skipped_.mrWindows;
 }
 
 void ResumedStream::check() {

@@ -61,12 +61,13 @@ class ResumedStream {
   // the mr windows: a recorded window starts at its first sample.
   ResumedStream(StageOutputs& out, const OutputSchedule& schedule, std::optional<StreamPosition> at, double time_s,
                 std::string path);
-  void skip(const OutputEvent& event, const OutputSchedule& schedule);
+  void skip(const OutputEvent& event);
   // Before the first event sent after the restart point (and at the end): IoError on a mismatch.
   void check();
 
  private:
   std::optional<StreamPosition> at_;
+  std::uint32_t samplesPerWindow_ = 0;  // the schedule's (0 without mr windows)
   std::string path_;
   StreamPosition skipped_;
   bool checked_ = false;
